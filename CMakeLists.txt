@@ -1,0 +1,48 @@
+cmake_minimum_required(VERSION 3.16)
+project(EBBA VERSION 0.1.0 LANGUAGES CXX)
+
+# EBBA: experience-based behavior adaptation of legged robots.
+# Layers (each a library, each depending only on those below it):
+#   sim -> control -> adaptation -> widgets -> app
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+add_compile_options(-Wall -Wextra)
+option(EBBA_WERROR "Treat warnings as errors" OFF)
+if(EBBA_WERROR)
+  add_compile_options(-Werror)
+endif()
+
+find_package(PkgConfig REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(SQLite3 REQUIRED)
+pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
+pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
+find_package(Threads REQUIRED)
+find_package(Qt5 5.12 REQUIRED COMPONENTS Core Gui Widgets OpenGL Test)
+find_package(OpenSceneGraph 3.6 REQUIRED COMPONENTS osgViewer osgGA osgUtil osgDB osgText)
+find_package(GTest REQUIRED)
+find_package(benchmark REQUIRED)
+
+# Where the shipped resources live (robots, tracks, library configs). Executables also look
+# next to themselves (../resources) and in EBBA_RESOURCES at run time.
+set(EBBA_RESOURCE_DIR "${CMAKE_SOURCE_DIR}/resources")
+set(EBBA_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared")
+
+enable_testing()
+include(GoogleTest)
+
+add_subdirectory(core)
+add_subdirectory(sim)
+add_subdirectory(control)
+add_subdirectory(adaptation)
+add_subdirectory(widgets)
+add_subdirectory(app)
+add_subdirectory(test)

@@ -1,0 +1,1 @@
+# adaptation: evaluation, context, knowledge bases, configurators. No sim/, no Qt.

@@ -1,0 +1,1 @@
+# control: locomotion (kinematics, CPG, posture, limbs, reflexes). Knows nothing of sim/.

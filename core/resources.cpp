@@ -1,0 +1,86 @@
+#include "core/resources.h"
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+
+#include "core/input_error.h"
+
+namespace fs = std::filesystem;
+
+namespace ebba {
+
+std::string resourceRoot() {
+  if (const char* env = std::getenv("EBBA_RESOURCES"); env && *env) return env;
+  return EBBA_RESOURCE_DIR;
+}
+
+namespace {
+std::string joinNames(const std::vector<std::string>& v) {
+  std::string s;
+  for (const auto& n : v) s += (s.empty() ? "" : ", ") + n;
+  return s;
+}
+}  // namespace
+
+std::vector<std::string> shippedRobots() {
+  std::vector<std::string> names;
+  const fs::path dir = fs::path(resourceRoot()) / "robots";
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    if (e.is_directory() && fs::exists(e.path() / "robot.yaml")) {
+      names.push_back(e.path().filename().string());
+    }
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+std::vector<std::string> shippedTracks() {
+  std::vector<std::string> names;
+  const fs::path dir = fs::path(resourceRoot()) / "tracks";
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    if (e.is_regular_file() && e.path().extension() == ".yaml") {
+      names.push_back(e.path().stem().string());
+    }
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+std::string resolveRobotDir(const std::string& nameOrPath) {
+  if (nameOrPath.empty()) throw InputError("--robot: empty robot name");
+  const bool looksLikePath = nameOrPath.find('/') != std::string::npos || nameOrPath[0] == '.';
+  if (looksLikePath) {
+    const fs::path p(nameOrPath);
+    if (fs::is_directory(p)) {
+      if (!fs::exists(p / "robot.yaml")) {
+        throw InputError(nameOrPath, 0, "robot folder has no robot.yaml");
+      }
+      return p.string();
+    }
+    throw InputError(nameOrPath, 0, "no such robot folder");
+  }
+  const fs::path p = fs::path(resourceRoot()) / "robots" / nameOrPath;
+  if (fs::exists(p / "robot.yaml")) return p.string();
+  throw InputError("unknown robot '" + nameOrPath + "' (shipped: " + joinNames(shippedRobots()) +
+                   "; or give the path of a robot folder)");
+}
+
+std::string resolveTrackFile(const std::string& nameOrPath) {
+  if (nameOrPath.empty()) throw InputError("--track: empty track name");
+  const bool looksLikePath = nameOrPath.find('/') != std::string::npos ||
+                             (nameOrPath.size() > 5 &&
+                              nameOrPath.compare(nameOrPath.size() - 5, 5, ".yaml") == 0);
+  if (looksLikePath) {
+    if (fs::is_regular_file(nameOrPath)) return nameOrPath;
+    throw InputError(nameOrPath, 0, "no such track file");
+  }
+  const fs::path p = fs::path(resourceRoot()) / "tracks" / (nameOrPath + ".yaml");
+  if (fs::exists(p)) return p.string();
+  throw InputError("unknown track '" + nameOrPath + "' (shipped: " + joinNames(shippedTracks()) +
+                   "; or give the path of a track YAML file)");
+}
+
+}  // namespace ebba

@@ -1,0 +1,18 @@
+// Resource lookup: a shipped robot or track by name, or a path given by the user.
+// Search order: $EBBA_RESOURCES, then the source tree's resources/ baked in at build time.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace ebba {
+
+std::string resourceRoot();
+// A robot folder: a shipped robot's name ("hexapod") or a path to a folder holding robot.yaml.
+std::string resolveRobotDir(const std::string& nameOrPath);
+// A track file: a shipped track's name ("drc") or a path to a YAML file.
+std::string resolveTrackFile(const std::string& nameOrPath);
+std::vector<std::string> shippedRobots();
+std::vector<std::string> shippedTracks();
+
+}  // namespace ebba

@@ -1,0 +1,45 @@
+// Render-neutral snapshot of everything visible in the simulation: shapes with size, pose and
+// colour. The 3D view draws only this; it never touches ODE.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <memory>
+#include <vector>
+
+namespace ebba::sim {
+
+struct Color {
+  float r = 0.7f, g = 0.7f, b = 0.7f, a = 1.0f;
+};
+
+// A regular grid of heights, centred on the owning shape's pose (x along columns).
+struct HeightFieldData {
+  int nx = 0, ny = 0;           // samples along x and y
+  double dx = 0.0, dy = 0.0;    // spacing (m)
+  std::vector<float> z;         // ny rows of nx heights, row-major, relative to the shape pose
+  double height(int ix, int iy) const { return z[static_cast<size_t>(iy) * nx + ix]; }
+};
+
+enum class ShapeKind { Box, Sphere, Cylinder, Capsule, Plane, HeightField };
+
+struct Shape {
+  ShapeKind kind = ShapeKind::Box;
+  // Box: full extents x, y, z. Sphere: radius in x. Cylinder/Capsule: radius in x, length (of the
+  // cylindrical part) in y, axis along local z. Plane: visual extents x, y. HeightField: unused.
+  Eigen::Vector3d size = Eigen::Vector3d::Zero();
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();
+  Color color;
+  std::shared_ptr<const HeightFieldData> heightfield;  // HeightField only
+  int body = -1;  // robot body index for dynamic shapes, -1 for static terrain
+};
+
+struct Snapshot {
+  double time_s = 0.0;
+  std::shared_ptr<const std::vector<Shape>> terrain;  // static; shared between snapshots
+  std::vector<Shape> robot;                           // dynamic, in world coordinates
+  std::vector<Eigen::Vector2d> path;                  // the track path (x, y)
+  std::vector<Eigen::Vector3d> contact_points;        // foot contact points this step
+};
+
+}  // namespace ebba::sim

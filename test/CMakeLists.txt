@@ -1,0 +1,3 @@
+# One GoogleTest executable per layer; GUI tests carry the label "gui" (run under xvfb-run).
+add_subdirectory(sim)
+add_subdirectory(adaptation)

@@ -1,0 +1,1 @@
+# widgets: Qt widgets that draw what they are given.
