@@ -29,6 +29,7 @@ find_package(Threads REQUIRED)
 find_package(Qt5 5.12 REQUIRED COMPONENTS Core Gui Widgets OpenGL Test)
 find_package(OpenSceneGraph 3.6 REQUIRED COMPONENTS osgViewer osgGA osgUtil osgDB osgText)
 find_package(GTest REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 find_package(benchmark REQUIRED)
 
 # Where the shipped resources live (robots, tracks, library configs). Executables also look

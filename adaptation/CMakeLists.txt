@@ -1,1 +1,11 @@
-# adaptation: evaluation, context, knowledge bases, configurators. No sim/, no Qt.
+# adaptation: evaluation, context, knowledge bases, configurators. May use control/, not sim/ or Qt.
+file(GLOB EBBA_ADAPTATION_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+if(EBBA_ADAPTATION_SOURCES)
+  add_library(ebba_adaptation STATIC ${EBBA_ADAPTATION_SOURCES})
+else()
+  add_library(ebba_adaptation INTERFACE)
+endif()
+if(EBBA_ADAPTATION_SOURCES)
+  target_include_directories(ebba_adaptation PUBLIC ${CMAKE_SOURCE_DIR})
+  target_link_libraries(ebba_adaptation PUBLIC ebba_core Eigen3::Eigen SQLite::SQLite3)
+endif()

@@ -1,3 +1,4 @@
 # One GoogleTest executable per layer; GUI tests carry the label "gui" (run under xvfb-run).
 add_subdirectory(sim)
 add_subdirectory(adaptation)
+add_subdirectory(bench)

@@ -1,0 +1,55 @@
+// The command registry of the headless CLI `ebba`: every command lives in its own cmd_*.cpp
+// and registers itself with EBBA_COMMAND, so adding a command touches no other file.
+#pragma once
+
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace ebba::app {
+
+using CommandFn = std::function<int(const std::vector<std::string>& args)>;
+
+struct CommandInfo {
+  std::string name;
+  std::string summary;  // one line for `ebba help`
+  std::string usage;    // full usage text for `ebba help NAME` and on bad arguments
+  CommandFn run;
+};
+
+std::map<std::string, CommandInfo>& commandRegistry();
+
+struct CommandRegistrar {
+  CommandRegistrar(const std::string& name, const std::string& summary, const std::string& usage,
+                   CommandFn fn);
+};
+
+// Simple argument access for commands: --key value, --flag; throws InputError naming the option.
+class Args {
+ public:
+  Args(const std::vector<std::string>& args, const std::string& command);
+  bool flag(const std::string& name);  // --name present (consumed)
+  bool has(const std::string& name) const;
+  std::string str(const std::string& name, const std::string& def);
+  std::string required(const std::string& name);
+  double num(const std::string& name, double def);
+  long long integer(const std::string& name, long long def);
+  std::vector<double> nums(const std::string& name, size_t expected);  // "a,b,c"
+  std::vector<std::string> positional() const { return positional_; }
+  // Call after reading every option: any option not consumed is an error.
+  void finish() const;
+
+ private:
+  std::string command_;
+  std::map<std::string, std::string> values_;
+  std::map<std::string, bool> used_;
+  std::vector<std::string> positional_;
+};
+
+}  // namespace ebba::app
+
+#define EBBA_CAT2(a, b) a##b
+#define EBBA_CAT(a, b) EBBA_CAT2(a, b)
+#define EBBA_COMMAND(name, summary, usage, fn) \
+  static ::ebba::app::CommandRegistrar EBBA_CAT(ebba_cmd_, __LINE__)(name, summary, usage, fn)
