@@ -37,7 +37,9 @@ Args::Args(const std::vector<std::string>& args, const std::string& command) : c
   }
 }
 
-bool Args::has(const std::string& name) const { return values_.count(name) > 0; }
+bool Args::has(const std::string& name) const {
+  return values_.count(name) > 0;
+}
 
 bool Args::flag(const std::string& name) {
   auto it = values_.find(name);
@@ -93,8 +95,8 @@ std::vector<double> Args::nums(const std::string& name, size_t expected) {
   size_t start = 0;
   while (start <= s.size()) {
     const size_t comma = s.find(',', start);
-    const std::string part = s.substr(start, comma == std::string::npos ? std::string::npos
-                                                                         : comma - start);
+    const std::string part =
+        s.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
     try {
       size_t used = 0;
       const double v = std::stod(part, &used);

@@ -1,7 +1,9 @@
 # core: what every layer shares and nothing else: input errors, strict YAML access,
-# resource lookup. (DESIGN.md lists five layers; `control/` must not see `sim/`, so the
-# few shared utilities live here instead of in either.)
-add_library(ebba_core STATIC input_error.cpp yaml_reader.cpp resources.cpp)
+# resource lookup, the robot description read from URDF + robot.yaml. (DESIGN.md lists five
+# layers; `control/` must not see `sim/`, yet both need the robot's links and joints, so these
+# shared pieces live here instead of in either.)
+file(GLOB EBBA_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(ebba_core STATIC ${EBBA_CORE_SOURCES})
 target_include_directories(ebba_core PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(ebba_core PUBLIC yaml-cpp)
+target_link_libraries(ebba_core PUBLIC yaml-cpp Eigen3::Eigen PkgConfig::URDFDOM)
 target_compile_definitions(ebba_core PRIVATE EBBA_RESOURCE_DIR="${EBBA_RESOURCE_DIR}")

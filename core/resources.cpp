@@ -70,9 +70,9 @@ std::string resolveRobotDir(const std::string& nameOrPath) {
 
 std::string resolveTrackFile(const std::string& nameOrPath) {
   if (nameOrPath.empty()) throw InputError("--track: empty track name");
-  const bool looksLikePath = nameOrPath.find('/') != std::string::npos ||
-                             (nameOrPath.size() > 5 &&
-                              nameOrPath.compare(nameOrPath.size() - 5, 5, ".yaml") == 0);
+  const bool looksLikePath =
+      nameOrPath.find('/') != std::string::npos ||
+      (nameOrPath.size() > 5 && nameOrPath.compare(nameOrPath.size() - 5, 5, ".yaml") == 0);
   if (looksLikePath) {
     if (fs::is_regular_file(nameOrPath)) return nameOrPath;
     throw InputError(nameOrPath, 0, "no such track file");

@@ -25,7 +25,7 @@ class YamlNode {
 
   bool has(const std::string& key) const;
   YamlNode operator[](const std::string& key) const;  // required child
-  YamlNode at(size_t index) const;                     // required sequence element
+  YamlNode at(size_t index) const;                    // required sequence element
   size_t size() const;
   bool isMap() const { return node_.IsMap(); }
   bool isSequence() const { return node_.IsSequence(); }

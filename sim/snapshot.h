@@ -14,9 +14,9 @@ struct Color {
 
 // A regular grid of heights, centred on the owning shape's pose (x along columns).
 struct HeightFieldData {
-  int nx = 0, ny = 0;           // samples along x and y
-  double dx = 0.0, dy = 0.0;    // spacing (m)
-  std::vector<float> z;         // ny rows of nx heights, row-major, relative to the shape pose
+  int nx = 0, ny = 0;         // samples along x and y
+  double dx = 0.0, dy = 0.0;  // spacing (m)
+  std::vector<float> z;       // ny rows of nx heights, row-major, relative to the shape pose
   double height(int ix, int iy) const { return z[static_cast<size_t>(iy) * nx + ix]; }
 };
 

@@ -61,8 +61,8 @@ void World::nearCallbackBare(void* data, dGeomID a, dGeomID b) {
 }
 
 void World::collide(dGeomID a, dGeomID b, bool record) {
-  const int n = dCollide(a, b, static_cast<int>(scratch_.size()), scratch_.data(),
-                         sizeof(dContactGeom));
+  const int n =
+      dCollide(a, b, static_cast<int>(scratch_.size()), scratch_.data(), sizeof(dContactGeom));
   if (n <= 0) return;
   const auto* ia = static_cast<const GeomInfo*>(dGeomGetData(a));
   const auto* ib = static_cast<const GeomInfo*>(dGeomGetData(b));
@@ -118,7 +118,8 @@ bool World::checkBodies() const {
       if (!std::isfinite(p[i]) || !std::isfinite(v[i]) || !std::isfinite(w[i])) return false;
     }
     if (std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) > params_.max_linear_speed) return false;
-    if (std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]) > params_.max_angular_speed) return false;
+    if (std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]) > params_.max_angular_speed)
+      return false;
   }
   return true;
 }

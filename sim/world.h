@@ -12,12 +12,12 @@
 namespace ebba::sim {
 
 struct PhysicsParams {
-  double step_s = 0.001;       // fixed physics step
-  int iterations = 40;         // quickstep iterations
-  double erp = 0.2;            // global error reduction
-  double cfm = 1e-6;           // global constraint force mixing
+  double step_s = 0.001;  // fixed physics step
+  int iterations = 40;    // quickstep iterations
+  double erp = 0.2;       // global error reduction
+  double cfm = 1e-6;      // global constraint force mixing
   Eigen::Vector3d gravity{0.0, 0.0, -9.81};
-  int max_contacts = 4;        // contact points per geometry pair
+  int max_contacts = 4;  // contact points per geometry pair
   // Divergence guard: a body faster than these is treated as exploded physics.
   double max_linear_speed = 50.0;    // m/s
   double max_angular_speed = 500.0;  // rad/s
@@ -97,7 +97,7 @@ class World {
   dSpaceID robot_space_ = nullptr;
   dJointGroupID contact_group_ = nullptr;
   std::vector<dBodyID> bodies_;
-  std::deque<GeomInfo> geom_infos_;            // stable addresses for dGeomSetData
+  std::deque<GeomInfo> geom_infos_;           // stable addresses for dGeomSetData
   std::deque<dJointFeedback> feedback_pool_;  // one per contact of the current step (stable)
   std::vector<ContactRecord> contacts_;
   std::vector<dContactGeom> scratch_;

@@ -1,0 +1,364 @@
+#include "sim/robot.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/input_error.h"
+
+namespace ebba::sim {
+
+namespace {
+
+void setBodyPose(dBodyID b, const Eigen::Isometry3d& t) {
+  dBodySetPosition(b, t.translation().x(), t.translation().y(), t.translation().z());
+  const Eigen::Quaterniond q(t.linear());
+  const dQuaternion dq = {q.w(), q.x(), q.y(), q.z()};
+  dBodySetQuaternion(b, dq);
+  dBodySetLinearVel(b, 0, 0, 0);
+  dBodySetAngularVel(b, 0, 0, 0);
+}
+
+Eigen::Vector3d vec(const dReal* v) {
+  return {v[0], v[1], v[2]};
+}
+
+double wrapAngle(double a) {
+  return std::atan2(std::sin(a), std::cos(a));
+}
+
+}  // namespace
+
+Eigen::Vector3d BaseState::rpy() const {
+  const Eigen::Matrix3d r = orientation.toRotationMatrix();
+  const double pitch = std::asin(std::clamp(-r(2, 0), -1.0, 1.0));
+  const double roll = std::atan2(r(2, 1), r(2, 2));
+  const double yaw = std::atan2(r(1, 0), r(0, 0));
+  return {roll, pitch, yaw};
+}
+
+Robot::Robot(World& world, const RobotDescription& desc, int robot_index, uint64_t seed)
+    : world_(world), desc_(desc), index_(robot_index), rng_(seed) {
+  const size_t nl = desc_.links.size();
+  const std::vector<Eigen::Isometry3d> p0 =
+      desc_.linkPoses(std::vector<double>(desc_.actuated.size(), 0.0));
+
+  // Bodies: the root link and every link moved by a driven joint start a body; links on fixed
+  // joints are merged into their parent's body (mass, COM and inertia combined).
+  link_body_.assign(nl, -1);
+  for (size_t l = 0; l < nl; ++l) {
+    const int pj = desc_.links[l].parent_joint;
+    if (pj < 0 || desc_.joints[pj].actuated()) {
+      link_body_[l] = static_cast<int>(bodies_.size());
+      Body b;
+      b.root_link = static_cast<int>(l);
+      bodies_.push_back(b);
+    } else {
+      link_body_[l] = link_body_[desc_.joints[pj].parent_link];
+    }
+  }
+  link_in_body_.assign(nl, Eigen::Isometry3d::Identity());
+  for (size_t bi = 0; bi < bodies_.size(); ++bi) {
+    Body& b = bodies_[bi];
+    const Eigen::Isometry3d rootInv = p0[b.root_link].inverse();
+    double m = 0.0;
+    Eigen::Vector3d com = Eigen::Vector3d::Zero();
+    std::vector<std::pair<int, Eigen::Isometry3d>> members;
+    for (size_t l = 0; l < nl; ++l) {
+      if (link_body_[l] != static_cast<int>(bi)) continue;
+      const Eigen::Isometry3d t = rootInv * p0[l];
+      members.push_back({static_cast<int>(l), t});
+      m += desc_.links[l].mass;
+      com += desc_.links[l].mass * (t * desc_.links[l].com);
+    }
+    com /= m;
+    // Parallel-axis theorem, in the root link's axes about the combined COM.
+    Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();
+    for (const auto& [l, t] : members) {
+      const LinkSpec& ls = desc_.links[l];
+      const Eigen::Vector3d d = t * ls.com - com;
+      inertia += t.linear() * ls.inertia * t.linear().transpose() +
+                 ls.mass * (d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose());
+    }
+    Eigen::Isometry3d comShift = Eigen::Isometry3d::Identity();
+    comShift.translation() = -com;
+    for (auto& [l, t] : members) {
+      link_in_body_[l] = comShift * t;
+      b.links.push_back({l, link_in_body_[l]});
+    }
+    // ODE wants the centre of mass at the body origin: the body frame is the root link frame
+    // moved to the combined COM, and every geometry and link is offset by -com.
+    b.id = dBodyCreate(world_.id());
+    dMass mass;
+    dMassSetParameters(&mass, m, 0, 0, 0, inertia(0, 0), inertia(1, 1), inertia(2, 2),
+                       inertia(0, 1), inertia(0, 2), inertia(1, 2));
+    if (!dMassCheck(&mass)) {
+      throw InputError(desc_.urdf_file, 0,
+                       "link '" + desc_.links[b.root_link].name + "': invalid combined mass");
+    }
+    dBodySetMass(b.id, &mass);
+    Eigen::Isometry3d comT = Eigen::Isometry3d::Identity();
+    comT.translation() = com;
+    setBodyPose(b.id, p0[b.root_link] * comT);
+    world_.registerBody(b.id);
+    total_mass_ += m;
+  }
+
+  // Collision geometries.
+  std::vector<int> foot_of_link(nl, -1);
+  for (size_t i = 0; i < desc_.legs.size(); ++i) foot_of_link[desc_.legs[i].foot_link] = (int)i;
+  for (size_t l = 0; l < nl; ++l) {
+    for (const CollisionSpec& cs : desc_.links[l].collisions) {
+      dGeomID g = nullptr;
+      switch (cs.kind) {
+        case CollisionKind::Box:
+          g = dCreateBox(world_.robotSpace(), cs.size.x(), cs.size.y(), cs.size.z());
+          break;
+        case CollisionKind::Sphere:
+          g = dCreateSphere(world_.robotSpace(), cs.size.x());
+          break;
+        case CollisionKind::Cylinder:
+          g = dCreateCylinder(world_.robotSpace(), cs.size.x(), cs.size.y());
+          break;
+        case CollisionKind::Capsule:
+          g = dCreateCapsule(world_.robotSpace(), cs.size.x(), cs.size.y());
+          break;
+      }
+      const int bi = link_body_[l];
+      dGeomSetBody(g, bodies_[bi].id);
+      const Eigen::Isometry3d off = link_in_body_[l] * cs.origin;
+      dGeomSetOffsetPosition(g, off.translation().x(), off.translation().y(),
+                             off.translation().z());
+      const Eigen::Quaterniond q(off.linear());
+      const dQuaternion dq = {q.w(), q.x(), q.y(), q.z()};
+      dGeomSetOffsetQuaternion(g, dq);
+      GeomInfo info;
+      info.owner = GeomOwner::Robot;
+      info.robot = index_;
+      info.body = bi;
+      info.foot = foot_of_link[l];
+      const ContactSpec& c = info.foot >= 0 ? desc_.foot_contact : desc_.body_contact;
+      info.surface.mu = c.mu;
+      info.surface.soft_erp = c.soft_erp;
+      info.surface.soft_cfm = c.soft_cfm;
+      world_.registerGeom(g, info);
+      geoms_.push_back({g, bi, cs});
+    }
+  }
+
+  // Driven joints become hinges. ODE measures a hinge angle as body1 relative to body2, so the
+  // child is body1: then the ODE angle and rate are the URDF joint angle and rate. The zero
+  // angle is the configuration at the time the axis is set: q = 0 here.
+  servos_.reserve(desc_.actuated.size());
+  for (int j : desc_.actuated) {
+    const JointSpec& js = desc_.joints[j];
+    Servo s;
+    s.joint = j;
+    s.body1 = link_body_[js.child_link];
+    s.body2 = link_body_[js.parent_link];
+    s.id = dJointCreateHinge(world_.id(), nullptr);
+    dJointAttach(s.id, bodies_[s.body1].id, bodies_[s.body2].id);
+    const Eigen::Isometry3d jf = p0[js.parent_link] * js.origin;
+    const Eigen::Vector3d axis = jf.linear() * js.axis;
+    dJointSetHingeAnchor(s.id, jf.translation().x(), jf.translation().y(), jf.translation().z());
+    dJointSetHingeAxis(s.id, axis.x(), axis.y(), axis.z());
+    if (js.kind == JointKind::Revolute) {
+      dJointSetHingeParam(s.id, dParamLoStop, js.lower);
+      dJointSetHingeParam(s.id, dParamHiStop, js.upper);
+    }
+    dJointSetHingeParam(s.id, dParamFMax, js.effort);
+    servos_.push_back(s);
+  }
+  for (auto& s : servos_) dJointSetFeedback(s.id, &s.feedback);
+
+  const size_t na = desc_.actuated.size();
+  sensors_.joint_position.assign(na, 0.0);
+  sensors_.joint_velocity.assign(na, 0.0);
+  sensors_.joint_torque.assign(na, 0.0);
+  sensors_.foot_force.assign(desc_.legs.size(), Eigen::Vector3d::Zero());
+  setPose(Eigen::Isometry3d::Identity(), desc_.stand_pose);
+}
+
+void Robot::setPose(const Eigen::Isometry3d& base, const std::vector<double>& q) {
+  if (q.size() != desc_.actuated.size()) {
+    throw std::invalid_argument("Robot::setPose: wrong number of joint angles");
+  }
+  const std::vector<Eigen::Isometry3d> p = desc_.linkPoses(q);
+  for (const Body& b : bodies_) {
+    setBodyPose(b.id, base * p[b.root_link] * link_in_body_[b.root_link].inverse());
+  }
+  setJointTargets(q);
+  have_prev_velocity_ = false;
+}
+
+void Robot::placeStanding(double x, double y, double yaw_rad,
+                          const std::function<double(double, double)>& heightAt, double clearance) {
+  Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
+  base.linear() = Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  base.translation() = Eigen::Vector3d(x, y, 0.0);
+  // Lowest point of each foot geometry in the stand pose, relative to a base at z = 0.
+  const std::vector<Eigen::Isometry3d> p = desc_.linkPoses(desc_.stand_pose);
+  double z = -1e9;
+  for (const LegSpec& leg : desc_.legs) {
+    for (const CollisionSpec& cs : desc_.links[leg.foot_link].collisions) {
+      const Eigen::Isometry3d g = base * p[leg.foot_link] * cs.origin;
+      const double bottom = g.translation().z() - cs.size.x();  // spheres and capsule ends
+      const double ground = heightAt(g.translation().x(), g.translation().y());
+      z = std::max(z, ground - bottom);
+    }
+  }
+  base.translation().z() = z + clearance;
+  setPose(base, desc_.stand_pose);
+}
+
+void Robot::setJointTargets(const std::vector<double>& q) {
+  targets_.resize(desc_.actuated.size());
+  for (size_t i = 0; i < targets_.size() && i < q.size(); ++i) {
+    const JointSpec& js = desc_.joints[desc_.actuated[i]];
+    const double v = std::isfinite(q[i]) ? q[i] : targets_[i];
+    targets_[i] = js.kind == JointKind::Revolute ? std::clamp(v, js.lower, js.upper) : v;
+  }
+}
+
+void Robot::applyServos() {
+  const double gain = desc_.servo.position_gain;
+  for (size_t i = 0; i < servos_.size(); ++i) {
+    const Servo& s = servos_[i];
+    const JointSpec& js = desc_.joints[s.joint];
+    double err = targets_[i] - dJointGetHingeAngle(s.id);
+    if (js.kind == JointKind::Continuous) err = wrapAngle(err);
+    // Position servo of a real drive: proportional velocity command, limited to the drive's
+    // speed, realised by ODE's motor with the drive's torque as the force limit.
+    const double vel = std::clamp(gain * err, -js.velocity, js.velocity);
+    dJointSetHingeParam(s.id, dParamVel, vel);
+    if (js.damping > 0.0 || js.friction > 0.0) {
+      const double rate = dJointGetHingeAngleRate(s.id);
+      const double tau = -js.damping * rate - js.friction * std::tanh(rate / 0.01);
+      dJointAddHingeTorque(s.id, tau);
+    }
+  }
+}
+
+double Robot::noise(double sigma) {
+  return sigma > 0.0 ? sigma * normal_(rng_) : 0.0;
+}
+
+void Robot::updateSensors(const World& world) {
+  const SensorNoiseSpec& n = desc_.noise;
+  sensors_.time_s = world.time();
+  for (size_t i = 0; i < servos_.size(); ++i) {
+    const Servo& s = servos_[i];
+    sensors_.joint_position[i] = dJointGetHingeAngle(s.id) + noise(n.joint_position_rad);
+    sensors_.joint_velocity[i] = dJointGetHingeAngleRate(s.id) + noise(n.joint_velocity_rad_s);
+    // Drive torque: the joint's torque on the child about its axis, without the moment of the
+    // joint's constraint force (ODE reports the torque about the child's COM).
+    dVector3 anchor, axis;
+    dJointGetHingeAnchor(s.id, anchor);
+    dJointGetHingeAxis(s.id, axis);
+    const Eigen::Vector3d r = vec(anchor) - vec(dBodyGetPosition(bodies_[s.body1].id));
+    const Eigen::Vector3d t = vec(s.feedback.t1) - r.cross(vec(s.feedback.f1));
+    sensors_.joint_torque[i] = vec(axis).dot(t) + noise(n.joint_torque_nm);
+  }
+  const dBodyID base = bodies_[0].id;
+  const Eigen::Quaterniond q(dBodyGetQuaternion(base)[0], dBodyGetQuaternion(base)[1],
+                             dBodyGetQuaternion(base)[2], dBodyGetQuaternion(base)[3]);
+  const Eigen::Matrix3d rt = q.toRotationMatrix().transpose();
+  for (auto& f : sensors_.foot_force) f.setZero();
+  contact_points_.clear();
+  body_contact_ = false;
+  for (const ContactRecord& c : world.contacts()) {
+    if (c.robot != index_) continue;
+    if (c.foot >= 0) {
+      sensors_.foot_force[c.foot] += c.forceOnRobot();
+      contact_points_.push_back(c.position);
+    } else {
+      body_contact_ = true;
+    }
+  }
+  for (auto& f : sensors_.foot_force) {
+    f = rt * f;
+    if (n.foot_force_n > 0.0) {
+      f += Eigen::Vector3d(noise(n.foot_force_n), noise(n.foot_force_n), noise(n.foot_force_n));
+    }
+  }
+  // IMU at the base body's centre of mass.
+  Eigen::Quaterniond qi = q;
+  if (n.imu_orientation_deg > 0.0) {
+    const double s = n.imu_orientation_deg * M_PI / 180.0;
+    qi = q * Eigen::AngleAxisd(noise(s), Eigen::Vector3d::UnitZ()) *
+         Eigen::AngleAxisd(noise(s), Eigen::Vector3d::UnitY()) *
+         Eigen::AngleAxisd(noise(s), Eigen::Vector3d::UnitX());
+  }
+  sensors_.imu.orientation = qi.normalized();
+  const Eigen::Vector3d w = vec(dBodyGetAngularVel(base));
+  const Eigen::Vector3d v = vec(dBodyGetLinearVel(base));
+  sensors_.imu.angular_velocity =
+      rt * w +
+      Eigen::Vector3d(noise(n.imu_gyro_rad_s), noise(n.imu_gyro_rad_s), noise(n.imu_gyro_rad_s));
+  const Eigen::Vector3d a = have_prev_velocity_
+                                ? Eigen::Vector3d((v - prev_base_velocity_) / world.params().step_s)
+                                : Eigen::Vector3d::Zero();
+  sensors_.imu.linear_acceleration =
+      rt * (a - world.params().gravity) +
+      Eigen::Vector3d(noise(n.imu_accel_m_s2), noise(n.imu_accel_m_s2), noise(n.imu_accel_m_s2));
+  prev_base_velocity_ = v;
+  have_prev_velocity_ = true;
+}
+
+Eigen::Isometry3d Robot::bodyPose(int b) const {
+  const dBodyID id = bodies_[b].id;
+  const dReal* p = dBodyGetPosition(id);
+  const dReal* q = dBodyGetQuaternion(id);
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.linear() = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).toRotationMatrix();
+  t.translation() = Eigen::Vector3d(p[0], p[1], p[2]);
+  return t;
+}
+
+BaseState Robot::groundTruth() const {
+  BaseState s;
+  const Eigen::Isometry3d t = bodyPose(0) * link_in_body_[0];
+  s.position = t.translation();
+  s.orientation = Eigen::Quaterniond(t.linear());
+  dVector3 v;
+  dBodyGetPointVel(bodies_[0].id, s.position.x(), s.position.y(), s.position.z(), v);
+  s.linear_velocity = vec(v);
+  s.angular_velocity = vec(dBodyGetAngularVel(bodies_[0].id));
+  return s;
+}
+
+std::vector<double> Robot::trueJointPositions() const {
+  std::vector<double> q(servos_.size());
+  for (size_t i = 0; i < servos_.size(); ++i) q[i] = dJointGetHingeAngle(servos_[i].id);
+  return q;
+}
+
+void Robot::appendShapes(std::vector<Shape>& out) const {
+  for (const Geom& g : geoms_) {
+    Shape s;
+    switch (g.spec.kind) {
+      case CollisionKind::Box:
+        s.kind = ShapeKind::Box;
+        break;
+      case CollisionKind::Sphere:
+        s.kind = ShapeKind::Sphere;
+        break;
+      case CollisionKind::Cylinder:
+        s.kind = ShapeKind::Cylinder;
+        break;
+      case CollisionKind::Capsule:
+        s.kind = ShapeKind::Capsule;
+        break;
+    }
+    s.size = g.spec.size;
+    const dReal* p = dGeomGetPosition(g.id);
+    dQuaternion q;
+    dGeomGetQuaternion(g.id, q);
+    s.position = Eigen::Vector3d(p[0], p[1], p[2]);
+    s.orientation = Eigen::Quaterniond(q[0], q[1], q[2], q[3]);
+    s.color = {g.spec.rgba[0], g.spec.rgba[1], g.spec.rgba[2], g.spec.rgba[3]};
+    s.body = g.body;
+    out.push_back(std::move(s));
+  }
+}
+
+}  // namespace ebba::sim

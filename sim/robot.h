@@ -1,0 +1,125 @@
+// Robot: a robot description built into an ODE World. Joints are position-controlled servos
+// (targets in, velocity- and torque-limited like real drives, no other way to move a joint);
+// sensors read like the real robots' (joint position/velocity/torque, foot forces, IMU), with
+// optional seeded noise. Ground truth of the base is separate and meant for scoring only.
+#pragma once
+
+#include <ode/ode.h>
+
+#include <Eigen/Geometry>
+#include <functional>
+#include <random>
+#include <vector>
+
+#include "core/robot_description.h"
+#include "sim/snapshot.h"
+#include "sim/world.h"
+
+namespace ebba::sim {
+
+struct ImuReading {
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  // base in world
+  Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();       // base frame (rad/s)
+  Eigen::Vector3d linear_acceleration = Eigen::Vector3d::Zero();    // base frame, specific force
+};
+
+// What the robot's own sensors report; vectors are indexed like RobotDescription::actuated
+// (joints) and RobotDescription::legs (feet).
+struct SensorReadings {
+  double time_s = 0.0;
+  std::vector<double> joint_position, joint_velocity, joint_torque;
+  std::vector<Eigen::Vector3d> foot_force;  // force of the ground on each foot, base frame (N)
+  ImuReading imu;
+};
+
+struct BaseState {
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d linear_velocity = Eigen::Vector3d::Zero();   // world frame
+  Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();  // world frame
+  // Roll, pitch, yaw (rad) of the ZYX convention.
+  Eigen::Vector3d rpy() const;
+};
+
+class Robot {
+ public:
+  // Builds the robot with its base at `base` and the joints at `q` (default: stand pose).
+  Robot(World& world, const RobotDescription& desc, int robot_index, uint64_t seed);
+  Robot(const Robot&) = delete;
+  Robot& operator=(const Robot&) = delete;
+
+  const RobotDescription& description() const { return desc_; }
+
+  // Teleports the robot: base pose and joint angles, all velocities zero, targets = q.
+  void setPose(const Eigen::Isometry3d& base, const std::vector<double>& q);
+  // Places the robot in its stand pose at (x, y, yaw) with the lowest foot `clearance` above the
+  // terrain given by heightAt.
+  void placeStanding(double x, double y, double yaw_rad,
+                     const std::function<double(double, double)>& heightAt,
+                     double clearance = 0.002);
+
+  // Servo targets per actuated joint (rad), clamped to the joint limits.
+  void setJointTargets(const std::vector<double>& q);
+  const std::vector<double>& jointTargets() const { return targets_; }
+
+  // Before every physics step: the servo law sets each joint motor.
+  void applyServos();
+  // After every physics step: reads the sensors from the world's state and contact feedback.
+  void updateSensors(const World& world);
+
+  const SensorReadings& sensors() const { return sensors_; }
+  BaseState groundTruth() const;
+  // Exact joint angles (no noise), for tests and hashing.
+  std::vector<double> trueJointPositions() const;
+  // Ground-truth foot contact positions of the last step (world frame).
+  const std::vector<Eigen::Vector3d>& contactPoints() const { return contact_points_; }
+  // Whether a non-foot body touches the ground (tip-over or belly contact).
+  bool bodyTouchesGround() const { return body_contact_; }
+
+  void appendShapes(std::vector<Shape>& out) const;
+  double totalMass() const { return total_mass_; }
+  int bodyCount() const { return static_cast<int>(bodies_.size()); }
+
+ private:
+  struct Body {
+    dBodyID id = nullptr;
+    int root_link = -1;
+    // Pose of each merged link relative to the body frame (the body origin is its COM).
+    std::vector<std::pair<int, Eigen::Isometry3d>> links;
+  };
+  struct Geom {
+    dGeomID id = nullptr;
+    int body = -1;
+    CollisionSpec spec;
+  };
+  struct Servo {
+    dJointID id = nullptr;
+    int joint = -1;  // index in desc_.joints
+    int body1 = -1;  // child body (ODE body1) and parent body (body2)
+    int body2 = -1;
+    dJointFeedback feedback{};
+  };
+
+  Eigen::Isometry3d bodyPose(int b) const;
+  double noise(double sigma);
+
+  World& world_;
+  const RobotDescription& desc_;
+  int index_;
+  std::vector<Body> bodies_;
+  std::vector<int> link_body_;                   // link -> body
+  std::vector<Eigen::Isometry3d> link_in_body_;  // link frame in its body frame
+  std::vector<Geom> geoms_;
+  std::vector<Servo> servos_;  // one per actuated joint, same order
+  std::vector<double> targets_;
+  SensorReadings sensors_;
+  std::vector<Eigen::Vector3d> contact_points_;
+  Eigen::Vector3d prev_base_velocity_ = Eigen::Vector3d::Zero();
+  bool have_prev_velocity_ = false;
+  bool body_contact_ = false;
+  double total_mass_ = 0.0;
+  std::mt19937_64 rng_;
+  std::normal_distribution<double> normal_{0.0, 1.0};
+};
+
+}  // namespace ebba::sim
