@@ -235,6 +235,26 @@ double Terrain::heightAt(double x, double y) const {
   return q.hit ? q.top : 0.0;  // no hit can only happen without a ground plane
 }
 
+std::shared_ptr<const std::vector<Eigen::Vector3d>> Terrain::pathOnTerrain(double spacing,
+                                                                           double lift) const {
+  if (!(spacing > 0.0)) throw std::invalid_argument("Terrain::pathOnTerrain: spacing must be > 0");
+  auto out = std::make_shared<std::vector<Eigen::Vector3d>>();
+  const auto& path = track_.path;
+  for (size_t i = 0; i + 1 < path.size(); ++i) {
+    const Eigen::Vector2d a = path[i], b = path[i + 1];
+    const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm() / spacing)));
+    for (int k = 0; k < n; ++k) {
+      const Eigen::Vector2d p = a + (b - a) * (static_cast<double>(k) / n);
+      out->emplace_back(p.x(), p.y(), heightAt(p.x(), p.y()) + lift);
+    }
+  }
+  if (!path.empty()) {
+    out->emplace_back(path.back().x(), path.back().y(),
+                      heightAt(path.back().x(), path.back().y()) + lift);
+  }
+  return out;
+}
+
 ElevationGrid Terrain::sample(const Eigen::Vector2d& center, double yaw, double length,
                               double width, double patch, int subsamples) const {
   if (!(patch > 0.0) || !(length >= 0.0) || !(width >= 0.0) || subsamples < 1) {

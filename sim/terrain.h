@@ -46,6 +46,11 @@ class Terrain {
   // margin) first, then every element's boxes and heightfields. Built once, shared.
   std::shared_ptr<const std::vector<Shape>> staticShapes() const { return shapes_; }
 
+  // The track path draped over the terrain for the 3D view (Snapshot::path): points every
+  // `spacing` m along the polyline (and at its corners), `lift` m above heightAt.
+  std::shared_ptr<const std::vector<Eigen::Vector3d>> pathOnTerrain(double spacing = 0.1,
+                                                                    double lift = 0.01) const;
+
   // Number of ODE geometries the terrain added to the World (plane included).
   size_t geomCount() const { return geom_count_; }
   // Highest point of the terrain's geometry (m), from the axis-aligned bounding boxes.

@@ -388,6 +388,18 @@ TEST(Terrain, StaticShapesDescribeTheGeometry) {
   EXPECT_EQ(hf.body, -1);
 }
 
+TEST(Terrain, PathIsDrapedOverTheTerrain) {
+  World world;
+  Terrain terrain(world, inlineTrack("  - {type: step, start: [0.5, 0], height: 0.1, length: 0.2, "
+                                     "width: 1}\n"));
+  const auto path = terrain.pathOnTerrain(0.1, 0.01);
+  ASSERT_EQ(path->size(), 11u);  // 0, 0.1, ... 1.0
+  EXPECT_NEAR(path->front().z(), 0.01, 1e-9);
+  EXPECT_NEAR((*path)[6].x(), 0.6, 1e-12);
+  EXPECT_NEAR((*path)[6].z(), 0.11, 1e-9);
+  EXPECT_NEAR(path->back().x(), 1.0, 1e-12);
+}
+
 TEST(Terrain, ShippedTracksBuildAndMatchTheirLayout) {
   for (const std::string name : {"flat", "drc", "indoor", "outdoor"}) {
     const TrackSpec t = loadTrack(resolveTrackFile(name));
