@@ -16,6 +16,15 @@ CommandRegistrar::CommandRegistrar(const std::string& name, const std::string& s
   commandRegistry()[name] = CommandInfo{name, summary, usage, std::move(fn)};
 }
 
+std::map<std::string, CommandInfo>& benchRegistry() {
+  static std::map<std::string, CommandInfo> registry;
+  return registry;
+}
+
+BenchRegistrar::BenchRegistrar(const std::string& name, const std::string& summary, CommandFn fn) {
+  benchRegistry()[name] = CommandInfo{name, summary, "ebba bench " + name, std::move(fn)};
+}
+
 Args::Args(const std::vector<std::string>& args, const std::string& command) : command_(command) {
   for (size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];

@@ -25,6 +25,12 @@ struct CommandRegistrar {
                    CommandFn fn);
 };
 
+// `ebba bench NAME`: benchmarks register like commands.
+std::map<std::string, CommandInfo>& benchRegistry();
+struct BenchRegistrar {
+  BenchRegistrar(const std::string& name, const std::string& summary, CommandFn fn);
+};
+
 // Simple argument access for commands: --key value, --flag; throws InputError naming the option.
 class Args {
  public:
@@ -53,3 +59,5 @@ class Args {
 #define EBBA_CAT(a, b) EBBA_CAT2(a, b)
 #define EBBA_COMMAND(name, summary, usage, fn) \
   static ::ebba::app::CommandRegistrar EBBA_CAT(ebba_cmd_, __LINE__)(name, summary, usage, fn)
+#define EBBA_BENCH(name, summary, fn) \
+  static ::ebba::app::BenchRegistrar EBBA_CAT(ebba_bench_, __LINE__)(name, summary, fn)

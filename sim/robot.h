@@ -79,6 +79,10 @@ class Robot {
   void appendShapes(std::vector<Shape>& out) const;
   double totalMass() const { return total_mass_; }
   int bodyCount() const { return static_cast<int>(bodies_.size()); }
+  template <typename F>
+  void forEachBody(F&& f) const {
+    for (const Body& b : bodies_) f(b.id);
+  }
 
  private:
   struct Body {

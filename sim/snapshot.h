@@ -36,10 +36,12 @@ struct Shape {
 
 struct Snapshot {
   double time_s = 0.0;
-  std::shared_ptr<const std::vector<Shape>> terrain;  // static; shared between snapshots
-  std::vector<Shape> robot;                           // dynamic, in world coordinates
-  std::vector<Eigen::Vector2d> path;                  // the track path (x, y)
-  std::vector<Eigen::Vector3d> contact_points;        // foot contact points this step
+  std::shared_ptr<const std::vector<Shape>> terrain;         // static; shared between snapshots
+  std::vector<Shape> robot;                                  // dynamic, in world coordinates
+  std::shared_ptr<const std::vector<Eigen::Vector3d>> path;  // track path on the terrain
+  Eigen::Vector3d base_position = Eigen::Vector3d::Zero();   // robot base (camera focus)
+  double base_yaw = 0.0;                                     // rad
+  std::vector<Eigen::Vector3d> contact_points;               // foot contact points this step
 };
 
 }  // namespace ebba::sim

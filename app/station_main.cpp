@@ -1,0 +1,98 @@
+// ebba-station: the operator station (Qt GUI).
+#include <QApplication>
+#include <QCommandLineParser>
+#include <QDir>
+#include <QFileInfo>
+#include <QTimer>
+#include <cstdio>
+#include <iostream>
+
+#include "app/gui_main_window.h"
+#include "core/input_error.h"
+#include "widgets/scene_view.h"
+
+int main(int argc, char** argv) {
+  QApplication::setAttribute(Qt::AA_ShareOpenGLContexts);
+  QApplication app(argc, argv);
+  QApplication::setApplicationName("ebba-station");
+  QApplication::setOrganizationName("EBBA");
+
+  QCommandLineParser parser;
+  parser.setApplicationDescription(
+      "EBBA operator station: drive and tune legged robots, record knowledge bases.");
+  parser.addHelpOption();
+  QCommandLineOption robotOpt("robot", "Shipped robot name or robot folder.", "R", "hexapod");
+  QCommandLineOption trackOpt("track", "Shipped track name or track YAML file.", "T", "flat");
+  QCommandLineOption shotOpt("screenshot", "Write a PNG of the whole window (with --quit-after).",
+                             "FILE");
+  QCommandLineOption quitOpt("quit-after", "Run S seconds of simulated time, then quit.", "S");
+  QCommandLineOption speedOpt("speed", "Simulation speed: multiple of real time, 0 = max.", "X",
+                              "1");
+  parser.addOptions({robotOpt, trackOpt, shotOpt, quitOpt, speedOpt});
+  parser.process(app);
+
+  bool ok = true;
+  double quitAfter = -1.0;
+  if (parser.isSet(quitOpt)) {
+    quitAfter = parser.value(quitOpt).toDouble(&ok);
+    if (!ok || quitAfter < 0.0) {
+      std::cerr << "ebba-station: error: --quit-after needs a number of seconds >= 0\n";
+      return 2;
+    }
+  }
+  const double speed = parser.value(speedOpt).toDouble(&ok);
+  if (!ok || speed < 0.0) {
+    std::cerr << "ebba-station: error: --speed needs a number >= 0\n";
+    return 2;
+  }
+  const QString shot = parser.value(shotOpt);
+  if (!shot.isEmpty() && quitAfter < 0.0) {
+    std::cerr << "ebba-station: error: --screenshot needs --quit-after S\n";
+    return 2;
+  }
+
+  ebba::app::StationWindowOptions opts;
+  opts.robot = parser.value(robotOpt).toStdString();
+  opts.track = parser.value(trackOpt).toStdString();
+  opts.gl = qEnvironmentVariableIntValue("EBBA_NO_GL") == 0;
+  // A screenshot run is a batch job: simulate as fast as possible up to the requested time.
+  opts.speed = shot.isEmpty() ? speed : 0.0;
+
+  std::unique_ptr<ebba::app::MainWindow> window;
+  try {
+    window = std::make_unique<ebba::app::MainWindow>(opts);
+  } catch (const ebba::InputError& e) {
+    std::cerr << "ebba-station: error: " << e.what() << "\n";
+    return 2;
+  }
+  window->resize(1280, 800);
+  window->show();
+
+  if (quitAfter >= 0.0) {
+    window->runner().pauseAt(quitAfter);
+    auto* w = window.get();
+    QObject::connect(w, &ebba::app::MainWindow::refreshed, w, [w, quitAfter, shot](double t) {
+      if (t + 1e-9 < quitAfter || !w->runner().paused()) return;
+      static bool done = false;
+      if (done) return;
+      done = true;
+      // One more frame so the view shows the final snapshot, then grab the whole window.
+      QTimer::singleShot(100, w, [w, shot] {
+        int rc = 0;
+        if (!shot.isEmpty()) {
+          const QImage img = w->grab().toImage();
+          if (img.isNull() || !img.save(shot, "PNG")) {
+            std::cerr << "ebba-station: error: cannot write screenshot " << shot.toStdString()
+                      << "\n";
+            rc = 1;
+          } else {
+            std::cout << "screenshot written: " << QFileInfo(shot).absoluteFilePath().toStdString()
+                      << "\n";
+          }
+        }
+        QApplication::exit(rc);
+      });
+    });
+  }
+  return app.exec();
+}

@@ -1,0 +1,103 @@
+#include "sim/simulation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+namespace ebba::sim {
+
+Simulation::Simulation(std::shared_ptr<const RobotDescription> robot,
+                       std::shared_ptr<const TrackSpec> track, const SimulationOptions& options)
+    : robot_desc_(std::move(robot)), track_(std::move(track)) {
+  world_ = std::make_unique<World>(options.physics);
+  terrain_ = std::make_unique<Terrain>(*world_, *track_);
+  robot_ = std::make_unique<Robot>(*world_, *robot_desc_, 0, options.seed);
+  placeRobotAtStart();
+  // The path drawn on the terrain, every 5 cm, slightly above the surface.
+  auto path = std::make_shared<std::vector<Eigen::Vector3d>>();
+  const auto& pts = track_->path;
+  for (size_t i = 0; i + 1 < pts.size(); ++i) {
+    const double len = (pts[i + 1] - pts[i]).norm();
+    const int n = std::max(1, static_cast<int>(std::ceil(len / 0.05)));
+    for (int k = 0; k < n; ++k) {
+      const Eigen::Vector2d p = pts[i] + (pts[i + 1] - pts[i]) * (static_cast<double>(k) / n);
+      path->emplace_back(p.x(), p.y(), terrain_->heightAt(p.x(), p.y()));
+    }
+  }
+  if (!pts.empty()) {
+    path->emplace_back(pts.back().x(), pts.back().y(),
+                       terrain_->heightAt(pts.back().x(), pts.back().y()));
+  }
+  path3d_ = path;
+}
+
+Simulation::~Simulation() {
+  robot_.reset();
+  terrain_.reset();
+  world_.reset();
+}
+
+void Simulation::placeRobot(double x, double y, double yaw_rad) {
+  robot_->placeStanding(x, y, yaw_rad,
+                        [this](double px, double py) { return terrain_->heightAt(px, py); });
+}
+
+void Simulation::placeRobotAtStart() {
+  placeRobot(track_->start.x, track_->start.y, track_->start.yaw_deg * M_PI / 180.0);
+}
+
+bool Simulation::step() {
+  if (world_->diverged()) return false;
+  robot_->applyServos();
+  const bool ok = world_->step();
+  robot_->updateSensors(*world_);
+  if (world_->lastMaxPenetration() > max_penetration_) {
+    max_penetration_ = world_->lastMaxPenetration();
+  }
+  return ok;
+}
+
+bool Simulation::run(double seconds) {
+  const long long n = std::llround(seconds / world_->params().step_s);
+  for (long long i = 0; i < n; ++i) {
+    if (!step()) return false;
+  }
+  return true;
+}
+
+Snapshot Simulation::snapshot() const {
+  Snapshot s;
+  s.time_s = world_->time();
+  s.terrain = terrain_->staticShapes();
+  robot_->appendShapes(s.robot);
+  s.path = path3d_;
+  s.contact_points = robot_->contactPoints();
+  const BaseState base = robot_->groundTruth();
+  s.base_position = base.position;
+  s.base_yaw = base.rpy().z();
+  return s;
+}
+
+uint64_t Simulation::stateHash() const {
+  // FNV-1a over the bytes of every body's position, orientation and velocities.
+  uint64_t h = 1469598103934665603ull;
+  auto mix = [&h](const dReal* v, int n) {
+    unsigned char bytes[sizeof(dReal)];
+    for (int i = 0; i < n; ++i) {
+      std::memcpy(bytes, &v[i], sizeof(dReal));
+      for (unsigned char b : bytes) {
+        h ^= b;
+        h *= 1099511628211ull;
+      }
+    }
+  };
+  robot_->forEachBody([&](dBodyID b) {
+    mix(dBodyGetPosition(b), 3);
+    mix(dBodyGetQuaternion(b), 4);
+    mix(dBodyGetLinearVel(b), 3);
+    mix(dBodyGetAngularVel(b), 3);
+  });
+  return h;
+}
+
+}  // namespace ebba::sim
