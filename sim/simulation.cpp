@@ -13,22 +13,7 @@ Simulation::Simulation(std::shared_ptr<const RobotDescription> robot,
   terrain_ = std::make_unique<Terrain>(*world_, *track_);
   robot_ = std::make_unique<Robot>(*world_, *robot_desc_, 0, options.seed);
   placeRobotAtStart();
-  // The path drawn on the terrain, every 5 cm, slightly above the surface.
-  auto path = std::make_shared<std::vector<Eigen::Vector3d>>();
-  const auto& pts = track_->path;
-  for (size_t i = 0; i + 1 < pts.size(); ++i) {
-    const double len = (pts[i + 1] - pts[i]).norm();
-    const int n = std::max(1, static_cast<int>(std::ceil(len / 0.05)));
-    for (int k = 0; k < n; ++k) {
-      const Eigen::Vector2d p = pts[i] + (pts[i + 1] - pts[i]) * (static_cast<double>(k) / n);
-      path->emplace_back(p.x(), p.y(), terrain_->heightAt(p.x(), p.y()));
-    }
-  }
-  if (!pts.empty()) {
-    path->emplace_back(pts.back().x(), pts.back().y(),
-                       terrain_->heightAt(pts.back().x(), pts.back().y()));
-  }
-  path3d_ = path;
+  path3d_ = terrain_->pathOnTerrain(0.05, 0.0);
 }
 
 Simulation::~Simulation() {

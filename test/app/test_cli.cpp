@@ -1,0 +1,119 @@
+// The headless CLI as a user runs it: JSON on stdout, clear errors and exit codes.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+  int status = -1;
+  std::string out;  // stdout and stderr together
+};
+
+Result run(const std::string& args, bool with_stderr = true) {
+  const std::string cmd =
+      std::string(EBBA_CLI) + " " + args + (with_stderr ? " 2>&1" : " 2>/dev/null");
+  Result r;
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return r;
+  std::array<char, 4096> buf{};
+  size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
+  const int st = pclose(p);
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return r;
+}
+
+std::string tempFile(const std::string& name, const std::string& text) {
+  const fs::path p = fs::temp_directory_path() / name;
+  std::ofstream(p) << text;
+  return p.string();
+}
+
+}  // namespace
+
+TEST(Cli, SimPrintsTheDocumentedJson) {
+  const Result r = run("sim --robot quadruped --track flat --duration 0.5 --seed 3", false);
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char* k : {"sim_time_s", "wall_time_s", "real_time_factor", "base_start", "base_end",
+                        "max_penetration_m", "diverged"}) {
+    EXPECT_TRUE(j.contains(k)) << k;
+  }
+  for (const char* k : {"x", "y", "z", "roll_deg", "pitch_deg", "yaw_deg"}) {
+    EXPECT_TRUE(j["base_end"].contains(k)) << k;
+  }
+  EXPECT_NEAR(j["sim_time_s"].get<double>(), 0.5, 1e-9);
+  EXPECT_FALSE(j["diverged"].get<bool>());
+  EXPECT_NEAR(j["base_end"]["z"].get<double>(), 0.42, 0.03);
+}
+
+TEST(Cli, SameSeedSameStateHash) {
+  const Result a = run("sim --robot hexapod --track outdoor --duration 0.3 --seed 5", false);
+  const Result b = run("sim --robot hexapod --track outdoor --duration 0.3 --seed 5", false);
+  ASSERT_EQ(a.status, 0);
+  ASSERT_EQ(b.status, 0);
+  EXPECT_EQ(nlohmann::json::parse(a.out)["state_hash"], nlohmann::json::parse(b.out)["state_hash"]);
+}
+
+TEST(Cli, UnknownRobotAndTrackNames) {
+  Result r = run("sim --robot octopod --track flat --duration 1");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.out.find("unknown robot 'octopod'"), std::string::npos) << r.out;
+  r = run("sim --robot hexapod --track moon --duration 1");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.out.find("unknown track 'moon'"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("drc"), std::string::npos) << r.out;  // lists the shipped tracks
+}
+
+TEST(Cli, RobotAndTrackByPath) {
+  const std::string track = tempFile("ebba_cli_track.yaml",
+                                     "name: t\nstart: {x: 0, y: 0, yaw_deg: 90}\n"
+                                     "bounds: {x: [-3, 3], y: [-3, 3]}\npath: [[0, 0], [0, 2]]\n");
+  const Result r = run("sim --robot " + std::string(EBBA_TEST_DATA_DIR) + "/robots/arm --track " +
+                           track + " --duration 0.2",
+                       false);
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["robot"], "arm");
+}
+
+TEST(Cli, BadTrackFileNamesFileAndLine) {
+  const std::string track = tempFile("ebba_cli_badtrack.yaml",
+                                     "name: t\nstart: {x: 0, y: 0, yaw_deg: 0}\n"
+                                     "bounds: {x: [-3, 3], y: [-3, 3]}\npath: [[0, 0], [2, 0]]\n"
+                                     "elements:\n  - type: volcano\n    height: 3\n");
+  const Result r = run("sim --robot hexapod --track " + track + " --duration 0.2");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.out.find("ebba_cli_badtrack.yaml:6"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("volcano"), std::string::npos) << r.out;
+}
+
+TEST(Cli, BadOptionsAreRejected) {
+  Result r = run("sim --robot hexapod --track flat --duration soon");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.out.find("--duration"), std::string::npos) << r.out;
+  r = run("sim --robot hexapod --track flat --durration 1");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.out.find("unknown option --durration"), std::string::npos) << r.out;
+  r = run("sim --track flat");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.out.find("missing option --robot"), std::string::npos) << r.out;
+  r = run("frobnicate");
+  EXPECT_EQ(r.status, 2);
+}
+
+// Physics that explodes is reported in the JSON and stops with a non-zero status.
+TEST(Cli, DivergedPhysicsStopsWithNonZeroStatus) {
+  const Result r = run("sim --robot " + std::string(EBBA_TEST_DATA_DIR) +
+                       "/robots/unstable --track flat --duration 2");
+  EXPECT_EQ(r.status, 3) << r.out;
+  EXPECT_NE(r.out.find("\"diverged\": true"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("diverged at t ="), std::string::npos) << r.out;
+}

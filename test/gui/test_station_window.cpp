@@ -1,0 +1,111 @@
+// The station window under a real display (xvfb-run in ./ebba.sh test).
+#include <gtest/gtest.h>
+
+#include <QApplication>
+#include <QElapsedTimer>
+#include <QImage>
+#include <QSignalSpy>
+#include <QTest>
+#include <cstdlib>
+#include <string>
+
+#include "app/gui_main_window.h"
+#include "widgets/scene_view.h"
+
+using ebba::app::MainWindow;
+using ebba::app::StationWindowOptions;
+
+namespace {
+
+// Waits (processing events) until the station's simulated time reaches t.
+bool waitForSimTime(MainWindow& w, double t, int timeout_ms = 30000) {
+  QElapsedTimer timer;
+  timer.start();
+  while (w.station().snapshot()->time_s < t) {
+    if (timer.elapsed() > timeout_ms) return false;
+    QTest::qWait(20);
+  }
+  return true;
+}
+
+// Share of pixels in the central square that differ clearly from the colour of the corner.
+double centreDifference(const QImage& img) {
+  const QColor bg = img.pixelColor(5, img.height() - 5);
+  const int cx = img.width() / 2, cy = img.height() / 2,
+            r = std::min(img.width(), img.height()) / 8;
+  int differ = 0, total = 0;
+  for (int y = cy - r; y < cy + r; ++y) {
+    for (int x = cx - r; x < cx + r; ++x) {
+      const QColor c = img.pixelColor(x, y);
+      const int d = std::abs(c.red() - bg.red()) + std::abs(c.green() - bg.green()) +
+                    std::abs(c.blue() - bg.blue());
+      differ += d > 60;
+      ++total;
+    }
+  }
+  return static_cast<double>(differ) / total;
+}
+
+}  // namespace
+
+TEST(StationWindow, OpensAndTheSimulationRuns) {
+  StationWindowOptions o;
+  o.robot = "hexapod";
+  o.track = "flat";
+  o.speed = 0.0;
+  MainWindow w(o);
+  w.resize(1024, 700);
+  w.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&w));
+  QSignalSpy spy(&w, &MainWindow::refreshed);
+  ASSERT_TRUE(spy.wait(5000));
+  ASSERT_TRUE(waitForSimTime(w, 0.5));
+  EXPECT_FALSE(w.station().diverged());
+}
+
+TEST(StationWindow, ThreeDViewShowsTheRobot) {
+  StationWindowOptions o;
+  o.robot = "hexapod";
+  o.track = "flat";
+  o.speed = 0.0;
+  MainWindow w(o);
+  w.resize(1024, 700);
+  w.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&w));
+  ASSERT_TRUE(w.sceneView()->hasGl()) << "no OpenGL context under this display";
+  ASSERT_TRUE(waitForSimTime(w, 0.3));
+  w.runner().setPaused(true);
+  QTest::qWait(200);
+  ASSERT_GT(w.sceneView()->framesRendered(), 0);
+  const QImage img = w.sceneView()->grabView();
+  ASSERT_FALSE(img.isNull());
+  // The follow camera centres the robot: its body and legs cover much of the centre.
+  EXPECT_GT(centreDifference(img), 0.2);
+}
+
+TEST(StationWindow, WithoutOpenGlTheViewSaysSoAndTheStationRuns) {
+  StationWindowOptions o;
+  o.robot = "quadruped";
+  o.track = "flat";
+  o.gl = false;
+  o.speed = 0.0;
+  MainWindow w(o);
+  w.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&w));
+  EXPECT_FALSE(w.sceneView()->hasGl());
+  ASSERT_TRUE(waitForSimTime(w, 0.3));
+}
+
+int main(int argc, char** argv) {
+  // Test discovery runs at build time, where there may be no display: listing needs no Qt.
+  for (int i = 1; i < argc; ++i) {
+    if (std::string(argv[i]) == "--gtest_list_tests") {
+      ::testing::InitGoogleTest(&argc, argv);
+      return RUN_ALL_TESTS();
+    }
+  }
+  QApplication::setAttribute(Qt::AA_ShareOpenGLContexts);
+  QApplication app(argc, argv);
+  ::testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}
