@@ -9,7 +9,7 @@ set(EBBA_APP_LIB_SOURCES ${EBBA_APP_ALL})
 list(FILTER EBBA_APP_LIB_SOURCES EXCLUDE REGEX "/(cmd_|gui_)[^/]*\\.cpp$|_main\\.cpp$")
 add_library(ebba_app_lib STATIC ${EBBA_APP_LIB_SOURCES})
 target_include_directories(ebba_app_lib PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(ebba_app_lib PUBLIC ebba_sim ebba_adaptation ebba_core Threads::Threads
+target_link_libraries(ebba_app_lib PUBLIC ebba_sim ebba_adaptation ebba_control ebba_core Threads::Threads
   nlohmann_json::nlohmann_json)
 
 file(GLOB EBBA_CMD_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)

@@ -268,6 +268,19 @@ def build_hexapod():
         electronics_w=35.0,
         copper_loss=0.03,
         tip_over=(50, 50),
+        # The 19 behavior parameters (thesis Appendix) as (min, max, default). Chosen for this
+        # model: step_base_x/y from the stand pose (front-rear and left-right foot distance),
+        # body_shift_z = stand height, a tripod (phase_shift 0) with a 2 s cycle as default.
+        behavior=[
+            ("body_rot_roll", -0.2, 0.2, 0.0), ("body_rot_pitch", -0.3, 0.3, 0.0),
+            ("body_rot_yaw", -0.2, 0.2, 0.0), ("body_shift_x", -0.1, 0.1, 0.0),
+            ("body_shift_y", -0.1, 0.1, 0.0), ("body_shift_z", 0.12, 0.30, 0.22),
+            ("com_cpg_scale", 0.0, 1.0, 0.0), ("phase_shift", 0.0, 1.0, 0.0),
+            ("phase_shortage", 0.0, 0.9, 0.0), ("step_length_x", -0.25, 0.25, 0.0),
+            ("step_length_y", -0.15, 0.15, 0.0), ("step_length_z", 0.02, 0.2, 0.08),
+            ("step_base_x", 0.55, 0.85, 0.7), ("step_base_y", 0.65, 1.0, 0.82),
+            ("t_cycle", 1.0, 6.0, 2.0), ("t_down", 0.02, 0.3, 0.1), ("t_lift", 0.02, 0.3, 0.1),
+            ("t_shift", 0.05, 0.8, 0.3), ("turn_rate", -0.35, 0.35, 0.0)],
     )
     return rb
 
@@ -387,6 +400,19 @@ def build_quadruped():
         electronics_w=40.0,
         copper_loss=0.03,
         tip_over=(45, 45),
+        # The 19 behavior parameters as (min, max, default): thesis Table 7.1 (Charlie) where it
+        # gives them, except step_length_z (0.1-0.4 m there; this model's legs are 0.44 m long,
+        # so 0.04-0.2 m); the rest chosen for this model. Default: single-leg walk, 4 s cycle.
+        behavior=[
+            ("body_rot_roll", -0.2, 0.2, 0.0), ("body_rot_pitch", -0.2, 0.2, 0.0),
+            ("body_rot_yaw", -0.2, 0.2, 0.0), ("body_shift_x", -0.06, 0.0, -0.03),
+            ("body_shift_y", -0.06, 0.06, 0.0), ("body_shift_z", 0.40, 0.44, 0.42),
+            ("com_cpg_scale", 0.0, 0.5, 0.5), ("phase_shift", 0.2, 1.0, 1.0),
+            ("phase_shortage", 0.0, 0.9, 0.0), ("step_length_x", -0.25, 0.25, 0.0),
+            ("step_length_y", -0.1, 0.1, 0.0), ("step_length_z", 0.04, 0.2, 0.08),
+            ("step_base_x", 0.5, 0.6, 0.55), ("step_base_y", 0.3, 0.45, 0.36),
+            ("t_cycle", 2.0, 8.0, 4.0), ("t_down", 0.02, 0.2, 0.05), ("t_lift", 0.02, 0.2, 0.05),
+            ("t_shift", 0.05, 0.6, 0.15), ("turn_rate", -0.17, 0.17, 0.0)],
     )
     return rb
 
@@ -600,7 +626,10 @@ def yaml_text(rb):
           "  body: {mu: 0.5, soft_erp: 0.2, soft_cfm: 1.0e-5}",
           "tip_over:",
           "  max_roll_deg: %d" % e["tip_over"][0],
-          "  max_pitch_deg: %d" % e["tip_over"][1]]
+          "  max_pitch_deg: %d" % e["tip_over"][1],
+          "behavior:                  # thesis Appendix, 19 parameters: [min, max, default]"]
+    for name, lo, hi, default in e["behavior"]:
+        o.append("  %s: [%s, %s, %s]" % (name, fy(lo), fy(hi), fy(default)))
     return "\n".join(o) + "\n"
 
 

@@ -68,3 +68,23 @@ contact:
 tip_over:
   max_roll_deg: 50
   max_pitch_deg: 50
+behavior:                  # thesis Appendix, 19 parameters: [min, max, default]
+  body_rot_roll: [-0.2, 0.2, 0.0]
+  body_rot_pitch: [-0.3, 0.3, 0.0]
+  body_rot_yaw: [-0.2, 0.2, 0.0]
+  body_shift_x: [-0.1, 0.1, 0.0]
+  body_shift_y: [-0.1, 0.1, 0.0]
+  body_shift_z: [0.12, 0.3, 0.22]
+  com_cpg_scale: [0.0, 1.0, 0.0]
+  phase_shift: [0.0, 1.0, 0.0]
+  phase_shortage: [0.0, 0.9, 0.0]
+  step_length_x: [-0.25, 0.25, 0.0]
+  step_length_y: [-0.15, 0.15, 0.0]
+  step_length_z: [0.02, 0.2, 0.08]
+  step_base_x: [0.55, 0.85, 0.7]
+  step_base_y: [0.65, 1.0, 0.82]
+  t_cycle: [1.0, 6.0, 2.0]
+  t_down: [0.02, 0.3, 0.1]
+  t_lift: [0.02, 0.3, 0.1]
+  t_shift: [0.05, 0.8, 0.3]
+  turn_rate: [-0.35, 0.35, 0.0]

@@ -54,3 +54,23 @@ contact:
 tip_over:
   max_roll_deg: 45
   max_pitch_deg: 45
+behavior:                  # thesis Appendix, 19 parameters: [min, max, default]
+  body_rot_roll: [-0.2, 0.2, 0.0]
+  body_rot_pitch: [-0.2, 0.2, 0.0]
+  body_rot_yaw: [-0.2, 0.2, 0.0]
+  body_shift_x: [-0.06, 0.0, -0.03]
+  body_shift_y: [-0.06, 0.06, 0.0]
+  body_shift_z: [0.4, 0.44, 0.42]
+  com_cpg_scale: [0.0, 0.5, 0.5]
+  phase_shift: [0.2, 1.0, 1.0]
+  phase_shortage: [0.0, 0.9, 0.0]
+  step_length_x: [-0.25, 0.25, 0.0]
+  step_length_y: [-0.1, 0.1, 0.0]
+  step_length_z: [0.04, 0.2, 0.08]
+  step_base_x: [0.5, 0.6, 0.55]
+  step_base_y: [0.3, 0.45, 0.36]
+  t_cycle: [2.0, 8.0, 4.0]
+  t_down: [0.02, 0.2, 0.05]
+  t_lift: [0.02, 0.2, 0.05]
+  t_shift: [0.05, 0.6, 0.15]
+  turn_rate: [-0.17, 0.17, 0.0]
