@@ -1,5 +1,6 @@
 # One GoogleTest executable per layer; GUI tests carry the label "gui" (run under xvfb-run).
 add_subdirectory(sim)
+add_subdirectory(control)
 add_subdirectory(adaptation)
 add_subdirectory(app)
 add_subdirectory(gui)
