@@ -1,0 +1,155 @@
+// Sogpr: Stream Online Gaussian Process Regression (thesis 6.2), an incremental GP with a
+// bounded kernel matrix that learns from an unlimited stream and predicts all outputs at once.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "adaptation/gp_kernel.h"
+#include "adaptation/marginal_likelihood.h"
+
+namespace ebba::adaptation {
+
+enum class ImportanceType { Distance, Variance };          // type_delta: DD (eq. 6.6) or VD (6.4)
+enum class ReplacementType { SlidingWindow, Importance };  // type_forget: SW or IB
+enum class LearnResult { SampleLearning, Augmented, Replaced };
+
+// Table 6.1; the defaults are its best combination for the manipulation data (M = 200,
+// delta_min = 0.3 with DD, alpha_mem = 0.9, SW, DD, fixed threshold).
+struct SogprOptions {
+  int budget = 200;        // M, maximum size of the kernel matrix
+  double delta_min = 0.3;  // importance threshold that triggers case learning
+  double alpha_mem = 0.9;  // memorizing factor of sample learning (eq. 6.8)
+  ReplacementType replacement = ReplacementType::SlidingWindow;
+  ImportanceType importance = ImportanceType::Distance;
+  bool adapt_delta = false;  // adapt_delta: eq. 6.19
+  // Importance-based replacement by the Sherman-Morrison form of eq. 6.14-6.16 (true) or, by
+  // default, by the same downdate + augment as the sliding window applied at the least
+  // important slot: mathematically identical, but removing the most redundant element makes the
+  // rank-2 Sherman-Morrison step ill-conditioned (on Sarcos it needed a refactorization about
+  // every 6th update, downdate + augment about every 1000th).
+  bool sherman_morrison = false;
+  // Fit the hyperparameters (eq. 6.20-6.25) on the kernel elements when the kernel matrix
+  // first becomes full (the initial ones come from the constructor).
+  bool optimize_hyper_when_full = false;
+  HyperOptOptions hyper_opt;
+  // Numerical care of the incrementally updated inverse: after every inverse update the updated
+  // column of K K^-1 - I is tested, and every check_interval updates one more (rotating)
+  // column; a residual (which bounds the relative error of K^-1) above residual_tolerance (or 10x
+  // the residual right after the last factorization) rebuilds K^-1 by Cholesky. 0 disables the
+  // test. refactor_interval > 0 also rebuilds it on a fixed schedule.
+  int check_interval = 8;
+  int refactor_interval = 0;
+  double residual_tolerance = 1e-8;
+  int alpha_refresh_interval = 512;  // recompute K^-1 Y after this many sample-learning steps
+};
+
+struct SogprStats {
+  long long samples = 0;
+  long long sample_learning = 0;
+  long long augmented = 0;
+  long long replaced = 0;
+  long long refactorizations = 0;
+  long long residual_checks = 0;
+  long long jitter_factorizations = 0;  // Cholesky needed extra diagonal jitter
+  long long hyper_optimizations = 0;
+  double hyper_us = 0;  // wall-clock time spent in optimizeHyperparameters()
+  double last_residual = 0;
+};
+
+class Sogpr {
+ public:
+  Sogpr(int input_dim, int output_dim, const SogprOptions& options = SogprOptions(),
+        const GpHyperparameters& hyper = GpHyperparameters());
+
+  // One stream sample: importance (6.2.1), then sample learning (6.2.2) or case learning (6.2.3).
+  LearnResult learn(const Eigen::Ref<const Eigen::VectorXd>& x,
+                    const Eigen::Ref<const Eigen::VectorXd>& y);
+  // Mean of every output (eq. 6.3) and its variance (eq. 6.4; the latent variance, shared by all
+  // outputs because they share one kernel). No allocation; not thread-safe (shared buffers).
+  void predict(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> mean,
+               Eigen::Ref<Eigen::VectorXd> variance) const;
+
+  // Prior mean of the outputs (subtracted before learning); default 0. Only before learning.
+  void setPriorMean(const Eigen::VectorXd& mean);
+  const Eigen::VectorXd& priorMean() const { return prior_mean_; }
+  // New hyperparameters: the kernel matrix and its inverse are rebuilt.
+  void setHyperparameters(const GpHyperparameters& hyper);
+  const GpHyperparameters& hyperparameters() const { return kernel_.hyper(); }
+  // Gradient ascent on the log marginal likelihood of the current kernel elements.
+  HyperOptResult optimizeHyperparameters();
+  // Rebuild K from the stored inputs and K^-1 by Cholesky (with jitter if needed).
+  void refactorize();
+
+  int size() const { return n_; }
+  int budget() const { return m_; }
+  int inputDim() const { return d_; }
+  int outputDim() const { return a_; }
+  double deltaMin() const { return delta_min_; }  // current threshold (eq. 6.19)
+  const SogprOptions& options() const { return opt_; }
+  const SogprStats& stats() const { return stats_; }
+  Eigen::MatrixXd inputs() const { return x_.leftCols(n_); }  // D x n
+  Eigen::MatrixXd outputs() const;                            // n x A, prior mean added
+  Eigen::MatrixXd kernelMatrix() const { return k_.topLeftCorner(n_, n_); }
+  Eigen::MatrixXd inverse() const { return kinv_.topLeftCorner(n_, n_); }
+  // Importance of every kernel element: distance to the nearest other element (DD) or the
+  // variance at the element predicted by the others, 1/[K^-1]_ii - sigma_n^2 (VD).
+  Eigen::VectorXd importanceList() const;
+  // Largest |K K^-1 - I| over all entries (O(n^3); for tests and diagnostics).
+  double inverseResidual() const;
+
+  // Versioned binary file; throws ebba::InputError naming the file on any problem.
+  void save(const std::string& path) const;
+  static Sogpr load(const std::string& path);
+
+ private:
+  void rawSqDist(const Eigen::Ref<const Eigen::VectorXd>& x) const;
+  void kernelVector(const Eigen::Ref<const Eigen::VectorXd>& x) const;
+  void caseLearning(const Eigen::Ref<const Eigen::VectorXd>& x, bool have_e);
+  void augment(int j, const Eigen::Ref<const Eigen::VectorXd>& x, bool have_e);
+  void downdate(int j);
+  bool replaceWoodbury(int j, const Eigen::Ref<const Eigen::VectorXd>& x);
+  void store(int j, const Eigen::Ref<const Eigen::VectorXd>& x);
+  void updateNeighbours(int j, bool replaced_j);
+  int replacementSlot() const;
+  void afterInverseUpdate(int j);
+  double residualLimit() const;
+  double columnResidual(int p) const;
+
+  int d_, a_, m_;
+  SogprOptions opt_;
+  RbfKernel kernel_;
+  Eigen::VectorXd prior_mean_;
+  int n_ = 0;
+  double delta_min_;
+  bool hyper_done_ = false;
+  Eigen::MatrixXd x_;             // D x M raw inputs (one kernel element per column)
+  Eigen::MatrixXd xs_;            // D x M inputs scaled by 1/l
+  Eigen::MatrixXd y_;             // M x A outputs minus the prior mean
+  Eigen::MatrixXd k_;             // M x M kernel matrix, eq. 6.2 (top-left n x n in use)
+  Eigen::MatrixXd kinv_;          // M x M its inverse, kept up to date incrementally
+  Eigen::MatrixXd alpha_;         // M x A  K^-1 Y, so that eq. 6.3 is one product
+  Eigen::VectorXd nn_dist_;       // DD importance list (squared distances)
+  std::vector<int> nn_idx_;       // nearest kernel element of each element
+  std::vector<long long> stamp_;  // insertion time, for the sliding window
+  long long clock_ = 0;
+  int since_check_ = 0, since_refactor_ = 0, since_alpha_ = 0;
+  long long check_column_ = 0;
+  double baseline_residual_ = 0;
+  SogprStats stats_;
+
+  // Preallocated work buffers (sized M or D); mutable for predict().
+  mutable Eigen::MatrixXd diff_;         // D x M
+  mutable Eigen::VectorXd d2_, ks_, e_;  // raw squared distances, k_s, K^-1 k_s
+  mutable Eigen::VectorXd xs_buf_;       // scaled query
+  Eigen::VectorXd y_buf_, f_buf_, tmp_;  // A, M, M
+  Eigen::MatrixXd p_buf_, q_buf_;        // M x 2 for the Woodbury update
+  Eigen::MatrixXd pty_buf_;              // 2 x A
+  mutable Eigen::VectorXd res_buf_;      // M, residual test
+};
+
+const char* toString(LearnResult r);
+
+}  // namespace ebba::adaptation
