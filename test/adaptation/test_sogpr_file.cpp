@@ -1,0 +1,120 @@
+// Versioned SOGPR file: round trip, wrong version, truncation, missing file.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+
+#include "adaptation/sogpr.h"
+#include "core/input_error.h"
+#include "sarcos_fixture.h"
+
+namespace ebba::adaptation {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string tempPath(const std::string& name) {
+  return (fs::temp_directory_path() / ("ebba_sogpr_" + std::to_string(::getpid()) + "_" + name))
+      .string();
+}
+
+Sogpr trainedModel(int samples) {
+  const Eigen::MatrixXd& d = testing::sarcosScaled();
+  SogprOptions o;
+  o.budget = 50;
+  o.replacement = ReplacementType::Importance;
+  GpHyperparameters h;
+  h.signal_std = 0.4;
+  h.noise_std = 0.03;
+  h.lengthscales(0) = 1.4;
+  Sogpr m(21, 7, o, h);
+  m.setPriorMean(Eigen::VectorXd::Constant(7, 0.5));
+  for (int i = 0; i < samples; ++i)
+    m.learn(d.row(i).head(21).transpose(), d.row(i).tail(7).transpose());
+  return m;
+}
+
+std::string readAll(const std::string& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+void writeAll(const std::string& p, const std::string& s) {
+  std::ofstream out(p, std::ios::binary | std::ios::trunc);
+  out << s;
+}
+
+template <typename F>
+std::string inputErrorOf(F f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(no InputError)";
+}
+
+TEST(SogprFile, RoundTripPredictsAndLearnsIdentically) {
+  Sogpr a = trainedModel(600);
+  const std::string p = tempPath("roundtrip.sogpr");
+  a.save(p);
+  Sogpr b = Sogpr::load(p);
+  EXPECT_EQ(b.size(), a.size());
+  EXPECT_EQ(b.stats().samples, a.stats().samples);
+  EXPECT_EQ(b.deltaMin(), a.deltaMin());
+  EXPECT_EQ(b.inputs(), a.inputs());
+  EXPECT_EQ(b.outputs(), a.outputs());
+  const Eigen::MatrixXd& d = testing::sarcosScaled();
+  Eigen::VectorXd ma(7), va(7), mb(7), vb(7);
+  for (int i = 600; i < 900; ++i) {  // keep learning: both must stay in step
+    a.learn(d.row(i).head(21).transpose(), d.row(i).tail(7).transpose());
+    b.learn(d.row(i).head(21).transpose(), d.row(i).tail(7).transpose());
+  }
+  EXPECT_EQ(b.inputs(), a.inputs());
+  for (int i = 1000; i < 1050; ++i) {
+    a.predict(d.row(i).head(21).transpose(), ma, va);
+    b.predict(d.row(i).head(21).transpose(), mb, vb);
+    EXPECT_LT((ma - mb).cwiseAbs().maxCoeff(), 1e-9);
+    EXPECT_NEAR(va(0), vb(0), 1e-9);
+  }
+  std::remove(p.c_str());
+}
+
+TEST(SogprFile, OtherVersionIsAClearError) {
+  const std::string p = tempPath("version.sogpr");
+  trainedModel(100).save(p);
+  std::string bytes = readAll(p);
+  bytes[8] = 2;  // version field follows the 8-byte magic
+  writeAll(p, bytes);
+  const std::string msg = inputErrorOf([&] { Sogpr::load(p); });
+  EXPECT_NE(msg.find(p), std::string::npos) << msg;
+  EXPECT_NE(msg.find("version 2"), std::string::npos) << msg;
+  std::remove(p.c_str());
+}
+
+TEST(SogprFile, TruncatedFileIsAClearError) {
+  const std::string p = tempPath("truncated.sogpr");
+  trainedModel(100).save(p);
+  const std::string bytes = readAll(p);
+  for (size_t len : {size_t(0), size_t(5), size_t(30), bytes.size() / 2, bytes.size() - 1}) {
+    writeAll(p, bytes.substr(0, len));
+    const std::string msg = inputErrorOf([&] { Sogpr::load(p); });
+    EXPECT_NE(msg.find(p), std::string::npos) << msg;
+    EXPECT_NE(msg.find("truncated"), std::string::npos) << "length " << len << ": " << msg;
+  }
+  std::remove(p.c_str());
+}
+
+TEST(SogprFile, MissingOrForeignFileIsAnInputError) {
+  EXPECT_NE(inputErrorOf([] { Sogpr::load("/nonexistent/model.sogpr"); }).find("/nonexistent"),
+            std::string::npos);
+  const std::string p = tempPath("foreign.sogpr");
+  writeAll(p, "hello, this is not a model at all");
+  EXPECT_NE(inputErrorOf([&] { Sogpr::load(p); }).find("not a SOGPR"), std::string::npos);
+  std::remove(p.c_str());
+}
+
+}  // namespace
+}  // namespace ebba::adaptation
