@@ -1,0 +1,114 @@
+// BehaviorLibrary: one robot's behavior library (thesis 4.2, Figure 4.2) as ONE SQLite file: its
+// configuration and the experiences of all its knowledge bases, written so that a crash never
+// loses or corrupts an experience whose store() returned, with queries and Table 4.1 statistics.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "adaptation/experience.h"
+#include "adaptation/library_config.h"
+
+namespace ebba::adaptation {
+
+// A knowledge base (thesis 4.2, Table 4.1): the experiences of one motion controller for one
+// action and setup, further split by how behaviors were selected and a label ("op1").
+struct KnowledgeBaseKey {
+  std::string setup, action, motion_controller;
+  Selection selection = Selection::Manual;
+  std::string label;
+  bool operator<(const KnowledgeBaseKey& o) const;
+  bool operator==(const KnowledgeBaseKey& o) const;
+};
+
+// The thesis-style identifier (Table 4.1): robot letter, setup letter, selection letter (M/A)
+// and the capitalized label, e.g. "SSM_Op1", "CSA_Walk"; "SSM" without a label.
+std::string knowledgeBaseId(const LibraryConfig& config, const KnowledgeBaseKey& key);
+
+// Which experiences a query returns. Setups never mix (thesis 4.2): `setup` is required unless
+// `all_setups` is set. Empty strings match everything.
+struct ExperienceFilter {
+  std::string setup;
+  bool all_setups = false;
+  std::string action, motion_controller, operator_name, session, track, label;
+  std::optional<Selection> selection;
+  std::int64_t limit = 0;  // 0: all; otherwise the first `limit` in storage order
+};
+
+// The columns of Table 4.1 for a set of experiences.
+struct KnowledgeBaseStats {
+  std::string id;        // knowledgeBaseId, or "total" for a sum row
+  KnowledgeBaseKey key;  // for a total: only the fields common to all its experiences
+  int B = 0;             // behavior parameters that vary (min < max over the experiences)
+  int Z = 0;             // context features that vary
+  int A = 0;             // performance features recorded (finite in at least one experience)
+  std::int64_t experiences = 0;
+  std::int64_t behaviors = 0;    // distinct behaviors
+  double avg_evaluations = 0.0;  // experiences / behaviors
+  double hours = 0.0;            // sum of evaluation cycle durations / 3600
+};
+
+class BehaviorLibrary {
+ public:
+  // Bumped when the table layout changes; a file with a newer version is refused.
+  static constexpr int kSchemaVersion = 1;
+
+  // A new library file from a configuration; an existing file is an error. The configuration
+  // (its complete YAML, LibraryConfig::toYaml) is stored inside, so the file is self-contained.
+  static BehaviorLibrary create(const std::string& path, const LibraryConfig& config,
+                                const std::string& config_source = "");
+  // Opens an existing file. Errors (InputError naming the file): missing file, not SQLite, not
+  // an EBBA library, a newer schema version, or another robot than `expected_robot` (if given).
+  static BehaviorLibrary open(const std::string& path, const std::string& expected_robot = "");
+
+  BehaviorLibrary(BehaviorLibrary&&) noexcept;
+  BehaviorLibrary& operator=(BehaviorLibrary&&) noexcept;
+  ~BehaviorLibrary();
+
+  const std::string& path() const;
+  const LibraryConfig& config() const;
+  const std::string& robot() const { return config().robot; }
+
+  // Throws InputError(reason) if the experience cannot be stored here: another robot, a setup,
+  // action or motion controller the configuration does not declare, a non-finite behavior
+  // value or time, a malformed label, name or wall time.
+  void validate(const Experience& e) const;
+  // Stores one experience in its own transaction and returns its id. Repeated evaluations of
+  // one behavior share its behavior row. An empty robot or wall time is filled in (now).
+  std::int64_t store(const Experience& e);
+  // Stores all in one transaction: all or nothing. Throws InputError naming the first invalid
+  // one (its index in `es`) before anything is written.
+  void storeAll(const std::vector<Experience>& es);
+
+  std::vector<Experience> experiences(const ExperienceFilter& f) const;
+  std::int64_t experienceCount(const ExperienceFilter& f) const;
+  // The knowledge bases that hold experiences matching `f`, sorted.
+  std::vector<KnowledgeBaseKey> knowledgeBases(const ExperienceFilter& f) const;
+  // The setups that hold experiences, sorted.
+  std::vector<std::string> setupsInUse() const;
+
+  // Table 4.1 columns over all experiences matching `f` (id "total").
+  KnowledgeBaseStats stats(const ExperienceFilter& f) const;
+  // One row per knowledge base matching `f`.
+  std::vector<KnowledgeBaseStats> statsPerKnowledgeBase(const ExperienceFilter& f) const;
+
+  // Adds every experience of another library file of the same robot (thesis 4.4.2: operator
+  // knowledge bases merged into SSM_In, SSM_Full), in one transaction. Behaviors are
+  // deduplicated; operator, session and knowledge base of each experience are kept, so the
+  // experience count adds up. Returns the number of experiences added.
+  std::int64_t mergeFrom(const std::string& other_path);
+
+  // "ok" or SQLite's description of the damage.
+  std::string integrityCheck() const;
+  std::string metaValue(const std::string& key) const;
+
+ private:
+  struct Impl;
+  explicit BehaviorLibrary(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace ebba::adaptation
