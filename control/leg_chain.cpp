@@ -285,7 +285,7 @@ IkResult LegChain::solveFrom(const Eigen::Vector3d& target, LegVector& q,
   constexpr double kMaxGain = 8.0;
   double mu = 0.0, posture_gain = options.posture_gain, last_null_step = 0.0;
   double cost_before = (q - preferred_).squaredNorm();
-  int it = 0;
+  int it = 0, stalled = 0;
   for (; it < options.max_iterations; ++it) {
     double gain = posture_gain, null_step = 0.0;
     const double err_before = err;
@@ -332,7 +332,10 @@ IkResult LegChain::solveFrom(const Eigen::Vector3d& target, LegVector& q,
       best = q;
       best_err = err;
     }
-    if (done || !accepted) break;
+    // Off target and hardly improving (an unreachable target, or a local minimum at a limit):
+    // the closest point is found to a few micrometres; stop.
+    stalled = err >= tol && err_before - err < 1e-5 * L ? stalled + 1 : 0;
+    if (done || !accepted || stalled >= 3) break;
   }
   if (err >= tol && best_err < err) {
     q = best;
