@@ -21,7 +21,7 @@ using LegVector = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, kMax
 // relative to the chain's length L (sum of its link offsets), so they suit robots of any size.
 struct IkOptions {
   double tolerance = 1e-5;          // m: converged when |target - foot| is below this
-  int max_iterations = 100;         // upper bound (a warm-started solve needs 2..5)
+  int max_iterations = 100;         // upper bound (warm starts need 1..3, cold ~15)
   double posture_gain = 0.5;        // 0..1: share of the way to the preferred posture (in the
                                     // null space of the task) taken per iteration; 0 = off
   double posture_tolerance = 1e-4;  // rad: the posture is settled when the null-space step is
