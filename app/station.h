@@ -1,22 +1,44 @@
-// Station: owns the simulation (and, as the layers grow, control, evaluation, recording,
-// scoring and the configurator) and advances them in one step(). Commands from other threads
-// (GUI, tests) go through a thread-safe queue and are applied at step boundaries. Qt-free:
-// the GUI and the CLI use the same Station.
+// Station: owns the simulation and the walking control (and, as the layers grow, evaluation,
+// recording, scoring and the configurator) and advances them together in one step(): the
+// control runs every control period between physics steps, copying sensors to the control and
+// joint targets back, as a robot driver would. Commands from other threads (GUI, tests) go
+// through a thread-safe queue and apply at step boundaries. Qt-free: GUI and CLI share it.
 #pragma once
 
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <vector>
 
 #include "app/scenario.h"
+#include "control/trajectory_follower.h"
+#include "control/velocity_helper.h"
+#include "control/walking_controller.h"
 #include "sim/simulation.h"
 
 namespace ebba::app {
 
 struct StationOptions {
   sim::SimulationOptions sim;
-  double snapshot_period_s = 0.01;  // how often the render snapshot is refreshed (sim time)
+  control::ControllerOptions control;
+  control::FollowerOptions follow;
+  double snapshot_period_s = 0.01;  // render snapshot refresh (sim time)
+  // Follower commands are quantized so that the behavior stays constant between changes
+  // (experiences need whole step cycles of one behavior).
+  double follow_vx_step = 0.01;       // m/s
+  double follow_vrot_step_deg = 1.0;  // deg/s
+};
+
+// Where the robot is and what happened to it (ground truth: for scoring, not for control).
+struct StationStatus {
+  double time_s = 0.0;
+  sim::BaseState base;
+  int falls = 0;
+  bool tipped = false;  // in the current control period
+  bool following = false;
+  bool path_done = false;
+  control::VelocityCommand command;  // the velocity command in force
 };
 
 class Station {
@@ -27,14 +49,35 @@ class Station {
 
   // Thread-safe: queue a command; it runs inside the next step(), before the physics.
   void post(Command command);
-  // Applies queued commands and advances one physics step. Returns false once the physics
-  // diverged (the station then stays stopped; see diverged()).
+  // Applies queued commands, runs the control when a control period starts, and advances one
+  // physics step. Returns false once the physics diverged (the station then stays stopped).
   bool step();
+  // Steps for `seconds` of simulated time; false if the physics diverged.
+  bool run(double seconds);
+
+  // --- called from the station thread (inside commands, or by the CLI that owns it) ---
+  // The behavior as commanded by the operator or the configurator (the interpolator blends).
+  std::vector<control::ClampReport> setBehavior(const control::Behavior& b);
+  // Manual driving: velocity command through the inverse of eq. 3.9; zero stops (stop logic).
+  std::vector<control::ClampReport> setVelocity(const control::VelocityCommand& v);
+  void setFollowPath(bool on);
+  void stop();
+  // Sets the robot back, standing, at the path point closest to it (after a failure).
+  void resetToNearestPathPoint();
 
   double time() const { return sim_->time(); }
   bool diverged() const { return sim_->diverged(); }
   sim::Simulation& simulation() { return *sim_; }
+  control::WalkingController& controller() { return *controller_; }
+  const control::WalkingController& controller() const { return *controller_; }
+  const control::TrajectoryFollower& follower() const { return *follower_; }
   const Scenario& scenario() const { return scenario_; }
+  const StationStatus& status() const { return status_; }
+  const StationOptions& options() const { return options_; }
+  // Physics steps per control period.
+  int controlEvery() const { return control_every_; }
+  // Called after every control period (station thread): hooks for evaluation, recording, ...
+  void addControlListener(std::function<void(Station&)> f) { listeners_.push_back(std::move(f)); }
 
   // Thread-safe: the latest published render snapshot (never null after construction).
   std::shared_ptr<const sim::Snapshot> snapshot() const;
@@ -42,9 +85,22 @@ class Station {
   void publishSnapshot();
 
  private:
+  void controlStep();
+  bool checkTipOver();
+
   Scenario scenario_;
   StationOptions options_;
   std::unique_ptr<sim::Simulation> sim_;
+  std::unique_ptr<control::WalkingController> controller_;
+  std::unique_ptr<control::TrajectoryFollower> follower_;
+  std::vector<std::function<void(Station&)>> listeners_;
+  control::Behavior manual_behavior_;  // the operator's behavior (velocity parts set by commands)
+  control::VelocityCommand applied_velocity_;
+  StationStatus status_;
+  int control_every_ = 10;
+  long long physics_steps_ = 0;
+  bool was_tipped_ = false;
+  control::ControlInput input_;
   mutable std::mutex queue_mutex_;
   std::vector<Command> queue_;
   mutable std::mutex snapshot_mutex_;

@@ -1,0 +1,53 @@
+// TrajectoryFollower (thesis 5.3.1): follows a polyline path with a target point 0.5 m ahead of
+// the closest path point; velocity_x from 0 to a maximum, lower for a larger heading error;
+// velocity_rot within +-10 deg/s; velocity_y 0.
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "control/velocity_helper.h"
+
+namespace ebba::control {
+
+struct FollowerOptions {
+  double lookahead_m = 0.5;
+  double max_velocity_x = 0.1;         // m/s
+  double max_velocity_rot_deg = 10.0;  // deg/s
+  double heading_gain = 0.5;           // 1/s: velocity_rot per rad of heading error
+  double stop_heading_deg = 60.0;      // velocity_x reaches 0 at this heading error
+  double goal_tolerance_m = 0.15;      // done within this distance of the path end
+};
+
+struct PathProgress {
+  double s = 0.0;         // arc length of the closest point (m)
+  double distance = 0.0;  // lateral distance to the path (m)
+  Eigen::Vector2d closest = Eigen::Vector2d::Zero();
+  double heading = 0.0;  // path direction at the closest point (rad)
+};
+
+class TrajectoryFollower {
+ public:
+  TrajectoryFollower(std::vector<Eigen::Vector2d> path, const FollowerOptions& options = {});
+
+  // The command for the robot at (x, y) with heading yaw (rad).
+  VelocityCommand command(const Eigen::Vector2d& position, double yaw);
+  bool done() const { return done_; }
+  double length() const { return total_; }
+  // Closest point on the path (searches the whole path; monotone progress is not required).
+  PathProgress project(const Eigen::Vector2d& p) const;
+  Eigen::Vector2d pointAt(double s) const;
+  double headingAt(double s) const;
+  const FollowerOptions& options() const { return options_; }
+  void setMaxVelocity(double vx) { options_.max_velocity_x = vx; }
+
+ private:
+  std::vector<Eigen::Vector2d> path_;
+  std::vector<double> cum_;  // arc length at each vertex
+  double total_ = 0.0;
+  FollowerOptions options_;
+  bool done_ = false;
+  double progress_ = 0.0;  // furthest arc length reached, to avoid jumping back at crossings
+};
+
+}  // namespace ebba::control

@@ -1,0 +1,115 @@
+// WalkingController: the modular CPG of thesis 3.3 assembled. It reads what a robot driver
+// provides (joint angles, foot forces, body orientation) and writes joint targets; it knows
+// nothing of the simulator. Modules: behavior interpolator, period coordinator and gait
+// generator (CPG), posture controller, one limb controller per leg, EDR coordinator, frame
+// transforms (eq. 3.1) and inverse kinematics.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <memory>
+#include <vector>
+
+#include "control/behavior.h"
+#include "control/behavior_interpolator.h"
+#include "control/gait_generator.h"
+#include "control/limb_controller.h"
+#include "control/period_coordinator.h"
+#include "control/posture_controller.h"
+#include "control/robot_kinematics.h"
+#include "core/robot_description.h"
+
+namespace ebba::control {
+
+struct ControlInput {
+  std::vector<double> joint_position;                               // per actuated joint (rad)
+  std::vector<Eigen::Vector3d> foot_force;                          // per leg, robot frame (N)
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  // IMU, robot in world
+};
+
+struct ControllerOptions {
+  double period_s = 0.01;            // control period
+  double blend_time_s = 2.0;         // behavior interpolator
+  bool edr = true;                   // elevation and depression reflexes
+  double contact_share = 0.15;       // contact when |F_z| > share * weight / legs
+  double inhibit_deg = 2.0;          // EDR inhibition threshold of the inclination error (eq. 3.10)
+  double height_compensation = 0.5;  // 1/s: EDR coordinator's body-height compensation rate
+};
+
+struct LegStatus {
+  LimbPhase phase = LimbPhase::Stance;
+  bool contact = false;
+  Eigen::Vector3d foot_loco = Eigen::Vector3d::Zero();  // foot target, LocoFrame
+  double edr_offset = 0.0;
+  bool ik_ok = true;
+};
+
+class WalkingController {
+ public:
+  WalkingController(const RobotDescription& robot, const ControllerOptions& options = {});
+
+  const BehaviorSchema& schema() const { return schema_; }
+  // The commanded behavior: clamped to the limits (what was out of range is returned) and
+  // blended in by the interpolator.
+  std::vector<ClampReport> setBehavior(const Behavior& b);
+  void setBehaviorImmediately(const Behavior& b);
+  // Walking requested (false: the period coordinator's stop logic).
+  void setWalking(bool walking) { walking_ = walking; }
+  bool walking() const { return walking_; }
+  void setEdrEnabled(bool on);
+
+  // One control period: joint targets for the input.
+  const std::vector<double>& update(const ControlInput& in);
+  // Back to standing with the feet under the stand pose (after a reset of the robot).
+  void reset();
+
+  const Behavior& appliedBehavior() const { return interp_.current(); }
+  const Behavior& commandedBehavior() const { return interp_.target(); }
+  bool blending() const { return interp_.blending(); }
+  const PeriodCoordinator& clock() const { return coordinator_; }
+  const std::vector<LegStatus>& legs() const { return status_; }
+  int legCount() const { return static_cast<int>(limbs_.size()); }
+  const RobotKinematics& kinematics() const { return kin_; }
+  const GaitGenerator& gait() const { return gait_; }
+  // Completed global step cycles, and whether the last one ran with one constant behavior
+  // (no blend, no new target): the trigger of an evaluation (thesis 4.3).
+  long long completedCycles() const { return completed_cycles_; }
+  bool lastCycleConstant() const { return last_cycle_constant_; }
+  // Swing portions were scaled down to respect eq. 3.8 in the last period.
+  bool swingLimited() const { return swing_limited_; }
+  // Measured inclination error of eq. 3.10 (roll, pitch; rad).
+  Eigen::Vector2d inclinationError() const { return incl_err_; }
+  Eigen::Isometry3d locoToRobot() const { return loco_robot_; }
+  const std::vector<double>& jointTargets() const { return q_target_; }
+
+ private:
+  SwingParams swingParamsFor(int leg, const Behavior& b) const;
+  void edrCoordinator(const ControlInput& in, const Behavior& b);
+
+  ControllerOptions options_;
+  BehaviorSchema schema_;
+  RobotKinematics kin_;
+  GaitGenerator gait_;
+  BehaviorInterpolator interp_;
+  PeriodCoordinator coordinator_;
+  std::unique_ptr<PostureController> posture_;
+  std::vector<LimbController> limbs_;
+  std::vector<LegStatus> status_;
+  std::vector<double> offsets_;         // per-leg lift-off phase, updated while the leg stands
+  std::vector<long long> cycle_index_;  // floor(clock - offset) at the last period
+  std::vector<double> swing_start_;     // clock - offset at the start of the current swing
+  std::vector<Eigen::Vector3d> stand_feet_loco_;
+  std::vector<double> q_target_;
+  double ground_z_ = 0.0;
+  double weight_ = 0.0;
+  bool walking_ = false;
+  bool swing_limited_ = false;
+  long long completed_cycles_ = 0;
+  long long global_cycle_ = 0;
+  long long cycle_revision_ = -1;
+  bool cycle_blended_ = false;
+  bool last_cycle_constant_ = false;
+  Eigen::Vector2d incl_err_ = Eigen::Vector2d::Zero();
+  Eigen::Isometry3d loco_robot_ = Eigen::Isometry3d::Identity();
+};
+
+}  // namespace ebba::control
