@@ -64,14 +64,16 @@ void Station::resetToNearestPathPoint() {
   controller_->reset();
   input_.joint_position = scenario_.robot->stand_pose;
   was_tipped_ = false;
+  belly_time_ = 0.0;
 }
 
 bool Station::checkTipOver() {
   const sim::BaseState& b = status_.base;
   const Eigen::Vector3d rpy = b.rpy() * 180.0 / M_PI;
   const auto& r = *scenario_.robot;
+  belly_time_ = sim_->robot().bodyTouchesGround() ? belly_time_ + options_.control.period_s : 0.0;
   return std::fabs(rpy.x()) > r.max_roll_deg || std::fabs(rpy.y()) > r.max_pitch_deg ||
-         sim_->robot().bodyTouchesGround();
+         belly_time_ >= options_.belly_contact_s;
 }
 
 void Station::controlStep() {

@@ -28,6 +28,8 @@ struct StationOptions {
   // (experiences need whole step cycles of one behavior).
   double follow_vx_step = 0.01;       // m/s
   double follow_vrot_step_deg = 1.0;  // deg/s
+  // The base body resting on the terrain this long counts as a failure (a brush does not).
+  double belly_contact_s = 0.5;
 };
 
 // Where the robot is and what happened to it (ground truth: for scoring, not for control).
@@ -35,7 +37,7 @@ struct StationStatus {
   double time_s = 0.0;
   sim::BaseState base;
   int falls = 0;
-  bool tipped = false;  // in the current control period
+  bool tipped = false;  // tipped over now (attitude beyond the limits, or the belly down)
   bool following = false;
   bool path_done = false;
   control::VelocityCommand command;  // the velocity command in force
@@ -100,6 +102,7 @@ class Station {
   int control_every_ = 10;
   long long physics_steps_ = 0;
   bool was_tipped_ = false;
+  double belly_time_ = 0.0;  // how long the base body has touched the terrain (s)
   control::ControlInput input_;
   mutable std::mutex queue_mutex_;
   std::vector<Command> queue_;

@@ -216,7 +216,15 @@ const std::vector<double>& WalkingController::update(const ControlInput& in) {
   // Eq. 3.4/3.5 and the frame transforms of eq. 3.1, then inverse kinematics.
   const Eigen::Vector3d com = kin_.centerOfMass(in.joint_position);
   loco_robot_ = posture_->robotPose(b, com);
-  const Eigen::Isometry3d robotFromLoco = loco_robot_.inverse();
+  Eigen::Isometry3d transform = loco_robot_;
+  if (options_.attitude_gain > 0.0) {
+    const double k = options_.attitude_gain;
+    transform.linear() =
+        loco_robot_.linear() * (Eigen::AngleAxisd(-k * incl_err_.y(), Eigen::Vector3d::UnitY()) *
+                                Eigen::AngleAxisd(-k * incl_err_.x(), Eigen::Vector3d::UnitX()))
+                                   .toRotationMatrix();
+  }
+  const Eigen::Isometry3d robotFromLoco = transform.inverse();
   std::vector<Eigen::Vector3d> targets(n);
   for (int l = 0; l < n; ++l) targets[l] = robotFromLoco * feet[l];
   std::vector<IkResult> results;

@@ -33,6 +33,10 @@ struct ControllerOptions {
   double contact_share = 0.15;       // contact when |F_z| > share * weight / legs
   double inhibit_deg = 2.0;          // EDR inhibition threshold of the inclination error (eq. 3.10)
   double height_compensation = 0.5;  // 1/s: EDR coordinator's body-height compensation rate
+  // Share of the measured inclination error (eq. 3.10) that the frame transform of eq. 3.1
+  // corrects: 0 is the open-loop posture, 1 expresses the foot targets in the measured body
+  // attitude (the legs on the low side extend, which rights the body).
+  double attitude_gain = 0.25;
 };
 
 struct LegStatus {

@@ -265,13 +265,16 @@ void Robot::updateSensors(const World& world) {
   for (auto& f : sensors_.foot_force) f.setZero();
   contact_points_.clear();
   body_contact_ = false;
+  leg_contact_ = false;
   for (const ContactRecord& c : world.contacts()) {
     if (c.robot != index_) continue;
     if (c.foot >= 0) {
       sensors_.foot_force[c.foot] += c.forceOnRobot();
       contact_points_.push_back(c.position);
-    } else {
+    } else if (c.body == 0) {
       body_contact_ = true;
+    } else {
+      leg_contact_ = true;
     }
   }
   for (auto& f : sensors_.foot_force) {

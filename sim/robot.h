@@ -73,8 +73,10 @@ class Robot {
   std::vector<double> trueJointPositions() const;
   // Ground-truth foot contact positions of the last step (world frame).
   const std::vector<Eigen::Vector3d>& contactPoints() const { return contact_points_; }
-  // Whether a non-foot body touches the ground (tip-over or belly contact).
+  // Whether the base body (not a leg segment) touches the terrain: belly contact or tip-over.
   bool bodyTouchesGround() const { return body_contact_; }
+  // Whether any leg segment other than a foot touches the terrain (shin on an edge).
+  bool legSegmentTouches() const { return leg_contact_; }
 
   void appendShapes(std::vector<Shape>& out) const;
   double totalMass() const { return total_mass_; }
@@ -121,6 +123,7 @@ class Robot {
   Eigen::Vector3d prev_base_velocity_ = Eigen::Vector3d::Zero();
   bool have_prev_velocity_ = false;
   bool body_contact_ = false;
+  bool leg_contact_ = false;
   double total_mass_ = 0.0;
   std::mt19937_64 rng_;
   std::normal_distribution<double> normal_{0.0, 1.0};

@@ -1,0 +1,163 @@
+// Locomotion in the simulator (thesis 3.3): both robots walk, turn, stop, climb and follow a
+// path, with short simulated times. Ground truth is used for checking only.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "app/station.h"
+#include "app/walk_stats.h"
+#include "core/resources.h"
+
+using namespace ebba;
+using namespace ebba::app;
+
+namespace {
+
+const std::string kBehaviors = resourceRoot() + "/behaviors/";
+const std::string kTestTracks = std::string(EBBA_TEST_DATA_DIR) + "/../../app/data/tracks/";
+
+struct WalkResult {
+  Eigen::Vector3d velocity;  // mean, heading frame; rot in rad/s
+  control::VelocityCommand theoretical;
+  double drift_deg = 0.0, deviation = 0.0, rms_deg = 0.0, x = 0.0;
+  int falls = 0;
+  bool done = false;
+};
+
+WalkResult walk(const std::string& robot, const std::string& track, const std::string& preset,
+                const control::VelocityCommand* v, double seconds, bool edr = true) {
+  StationOptions opt;
+  opt.control.edr = edr;
+  Station st(loadScenario(robot, track), opt);
+  control::Behavior b = st.controller().schema().defaults();
+  if (!preset.empty()) b = st.controller().schema().loadPreset(kBehaviors + preset);
+  st.controller().setBehaviorImmediately(b);
+  st.setBehavior(b);
+  if (v) {
+    st.setVelocity(*v);
+  } else {
+    st.setFollowPath(true);
+  }
+  WalkStats stats(st, v == nullptr);
+  const long long steps = std::llround(seconds / 0.001);
+  for (long long i = 0; i < steps; ++i) {
+    EXPECT_TRUE(st.step());
+    if (i % st.controlEvery() == 0) stats.sample(st);
+    if (!v && st.status().path_done) break;
+  }
+  WalkResult r;
+  r.velocity = stats.meanVelocity();
+  r.theoretical = control::theoreticalVelocity(st.controller().appliedBehavior());
+  r.drift_deg = stats.headingDriftDeg(st);
+  r.deviation = stats.meanPathDeviation();
+  r.rms_deg = stats.rmsRollPitchDeg();
+  r.falls = st.status().falls;
+  r.done = st.status().path_done;
+  r.x = st.status().base.position.x();
+  return r;
+}
+
+}  // namespace
+
+// Default tripod at 0.1 m/s: within 15 % of eq. 3.9, heading drift under 10 deg, no fall.
+TEST(Walking, HexapodTripodFollowsTheCommandedVelocity) {
+  const control::VelocityCommand v{0.1, 0.0, 0.0};
+  const WalkResult r = walk("hexapod", "flat", "", &v, 20.0);
+  EXPECT_EQ(r.falls, 0);
+  EXPECT_NEAR(r.theoretical.vx, 0.1, 1e-9);
+  EXPECT_NEAR(r.velocity.x(), r.theoretical.vx, 0.15 * r.theoretical.vx);
+  EXPECT_LT(std::fabs(r.velocity.y()), 0.01);
+  EXPECT_LT(std::fabs(r.drift_deg), 10.0);
+}
+
+TEST(Walking, HexapodWaveGaitWalks) {
+  const control::VelocityCommand v{0.05, 0.0, 0.0};
+  StationOptions opt;
+  Station st(loadScenario("hexapod", "flat"), opt);
+  control::Behavior b = st.controller().schema().defaults();
+  b[control::Param::phase_shift] = 1.0;  // one leg after the other
+  b[control::Param::t_lift] = 0.03;
+  b[control::Param::t_shift] = 0.1;
+  b[control::Param::t_down] = 0.03;
+  st.controller().setBehaviorImmediately(b);
+  st.setBehavior(b);
+  st.setVelocity(v);
+  WalkStats stats(st, false);
+  for (int i = 0; i < 20000; ++i) {
+    ASSERT_TRUE(st.step());
+    if (i % st.controlEvery() == 0) stats.sample(st);
+  }
+  EXPECT_EQ(st.status().falls, 0);
+  EXPECT_NEAR(stats.meanVelocity().x(), 0.05, 0.15 * 0.05);
+}
+
+TEST(Walking, QuadrupedSingleLegWalkAndTrot) {
+  const control::VelocityCommand walkV{0.05, 0.0, 0.0};
+  const WalkResult w = walk("quadruped", "flat", "", &walkV, 30.0);
+  EXPECT_EQ(w.falls, 0);
+  EXPECT_GT(w.velocity.x(), 0.03);
+  const control::VelocityCommand trotV{0.06, 0.0, 0.0};
+  const WalkResult t = walk("quadruped", "flat", "quadruped_trot.yaml", &trotV, 30.0);
+  EXPECT_EQ(t.falls, 0);
+  EXPECT_GT(t.velocity.x(), 0.04);
+}
+
+// A pure turn_rate turns on the spot at the commanded rotational speed within 20 %.
+TEST(Walking, PointTurnAtTheCommandedRate) {
+  const control::VelocityCommand v{0.0, 0.0, 8.0 * M_PI / 180.0};
+  const WalkResult r = walk("hexapod", "flat", "", &v, 20.0);
+  EXPECT_EQ(r.falls, 0);
+  EXPECT_NEAR(r.velocity.z(), v.vrot, 0.2 * v.vrot);
+  EXPECT_LT(std::hypot(r.velocity.x(), r.velocity.y()), 0.01);
+}
+
+// Stop: every foot in stance within one cycle and the robot stands still; walking resumes.
+TEST(Walking, StopStandsWithinOneCycleAndRestarts) {
+  Station st(loadScenario("hexapod", "flat"));
+  st.setVelocity({0.1, 0.0, 0.0});
+  st.run(5.3);
+  st.stop();
+  const double tCycle = st.controller().appliedBehavior()[control::Param::t_cycle];
+  double waited = 0.0;
+  while (st.controller().clock().running() && waited < tCycle) {
+    st.run(0.01);
+    waited += 0.01;
+  }
+  EXPECT_LT(waited, tCycle);
+  for (const auto& l : st.controller().legs()) EXPECT_EQ(l.phase, control::LimbPhase::Stance);
+  st.run(1.0);
+  const Eigen::Vector3d p0 = st.status().base.position;
+  st.run(2.0);
+  EXPECT_LT((st.status().base.position - p0).norm(), 0.005);  // stands
+  st.setVelocity({0.1, 0.0, 0.0});
+  st.run(4.0);
+  EXPECT_GT(st.status().base.position.x() - p0.x(), 0.2);  // walks again
+  EXPECT_EQ(st.status().falls, 0);
+}
+
+// With the documented climbing behavior the hexapod crosses the DRC track's 15 deg ramp and
+// 0.1 m step (x up to 6.5 m) without a fall.
+TEST(Walking, HexapodClimbsTheDrcRampAndStep) {
+  const control::VelocityCommand v{0.1, 0.0, 0.0};
+  const WalkResult r = walk("hexapod", "drc", "hexapod_climb.yaml", &v, 75.0);
+  EXPECT_EQ(r.falls, 0);
+  EXPECT_GT(r.x, 6.5);
+}
+
+// On a stepping field the EDR reflexes lower the RMS of body roll and pitch.
+TEST(Walking, EdrReflexSteadiesTheBodyOnASteppingField) {
+  const control::VelocityCommand v{0.08, 0.0, 0.0};
+  const std::string field = kTestTracks + "stepping_field.yaml";
+  const WalkResult on = walk("hexapod", field, "", &v, 40.0, true);
+  const WalkResult off = walk("hexapod", field, "", &v, 40.0, false);
+  EXPECT_EQ(on.falls, 0);
+  EXPECT_LT(on.rms_deg, off.rms_deg);
+}
+
+// The trajectory follower keeps the hexapod on the flat track's path with its 90 deg turn.
+TEST(Walking, FollowPathOnFlat) {
+  const WalkResult r = walk("hexapod", "flat", "", nullptr, 120.0);
+  EXPECT_TRUE(r.done);
+  EXPECT_EQ(r.falls, 0);
+  EXPECT_LT(r.deviation, 0.15);
+}
