@@ -1,0 +1,167 @@
+#include "adaptation/case_based_configurator.h"
+
+#include <cstdio>
+#include <limits>
+
+#include "core/input_error.h"
+
+namespace ebba::adaptation {
+
+namespace {
+
+std::string declaredNames(const std::vector<std::string>& v) {
+  std::string s;
+  for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
+  return s;
+}
+
+}  // namespace
+
+CaseBasedConfigurator::CaseBasedConfigurator(const LibraryConfig& config, const std::string& setup,
+                                             const CaseBasedConfiguratorOptions& options)
+    : config_(config), setup_(setup), options_(options) {
+  if (!config_.findSetup(setup_)) {
+    std::vector<std::string> names;
+    for (const auto& s : config_.setups) names.push_back(s.name);
+    throw InputError("case-based configurator: unknown setup '" + setup_ +
+                     "' (the library declares " + declaredNames(names) + ")");
+  }
+  if (options_.k < 1) throw InputError("case-based configurator: k must be >= 1");
+  for (const auto& a : config_.actions) {
+    for (const auto& mc : a.motion_controllers) {
+      case_bases_.emplace(std::make_pair(a.name, mc), CaseBase(config_, options_.case_base));
+    }
+  }
+}
+
+CaseBasedConfigurator::CaseBasedConfigurator(const LibraryConfig& config, const std::string& setup,
+                                             const std::vector<Experience>& experiences,
+                                             const CaseBasedConfiguratorOptions& options)
+    : CaseBasedConfigurator(config, setup, options) {
+  for (auto& [key, cb] : case_bases_) cb.reserve(experiences.size() / 2 + 16, experiences.size());
+  for (const auto& e : experiences) {
+    if (!e.robot.empty() && e.robot != config_.robot) {
+      throw InputError("case-based configurator: an experience of robot '" + e.robot +
+                       "' in a library of robot '" + config_.robot + "'");
+    }
+    retain(e);
+  }
+}
+
+CaseBasedConfigurator CaseBasedConfigurator::fromLibrary(
+    const BehaviorLibrary& library, const std::string& setup,
+    const CaseBasedConfiguratorOptions& options) {
+  CaseBasedConfigurator c(library.config(), setup, options);
+  for (auto& [key, cb] : c.case_bases_) {
+    ExperienceFilter f;
+    f.setup = setup;
+    f.action = key.first;
+    f.motion_controller = key.second;
+    const auto es = library.experiences(f);
+    cb = CaseBase::build(c.config_, es, options.case_base);
+  }
+  return c;
+}
+
+const ActionConfig& CaseBasedConfigurator::action(const std::string& name) const {
+  const ActionConfig* a = config_.findAction(name);
+  if (!a) {
+    std::vector<std::string> names;
+    for (const auto& x : config_.actions) names.push_back(x.name);
+    throw InputError("case-based configurator: unknown action '" + name +
+                     "' (the library declares " + declaredNames(names) + ")");
+  }
+  return *a;
+}
+
+const CaseBase* CaseBasedConfigurator::caseBase(const std::string& action,
+                                                const std::string& motion_controller) const {
+  const auto it = case_bases_.find({action, motion_controller});
+  return it == case_bases_.end() ? nullptr : &it->second;
+}
+
+CaseBase* CaseBasedConfigurator::mutableCaseBase(const std::string& action,
+                                                 const std::string& motion_controller) {
+  const auto it = case_bases_.find({action, motion_controller});
+  return it == case_bases_.end() ? nullptr : &it->second;
+}
+
+bool CaseBasedConfigurator::retain(const Experience& e) {
+  if (e.setup != setup_) return false;
+  CaseBase* cb = mutableCaseBase(e.action, e.motion_controller);
+  return cb && cb->retain(e);
+}
+
+CaseQuery CaseBasedConfigurator::query(const std::string& action_name, const Performance& commanded,
+                                       const Context& z, const Prioritization& prio) const {
+  action(action_name);
+  prio.validate();
+  CaseQuery q;
+  q.a = config_.targetValues(action_name, commanded);
+  q.z = z;
+  q.w = prio.w;
+  q.w_z = prio.w_z;
+  return q;
+}
+
+std::vector<ControllerRanking> CaseBasedConfigurator::rank(const std::string& action_name,
+                                                           const Performance& commanded,
+                                                           const Context& z,
+                                                           const Prioritization& prio,
+                                                           std::size_t limit) const {
+  const CaseQuery q = query(action_name, commanded, z, prio);
+  std::vector<ControllerRanking> out;
+  for (const auto& mc : action(action_name).motion_controllers) {
+    const CaseBase* cb = caseBase(action_name, mc);
+    out.push_back({mc, cb, cb->rank(q, limit)});
+  }
+  return out;
+}
+
+Inference CaseBasedConfigurator::infer(const std::string& action_name, const Performance& commanded,
+                                       const Context& z, const Prioritization& prio) const {
+  const CaseQuery q = query(action_name, commanded, z, prio);
+  const ActionConfig& a = action(action_name);
+  Inference inf;
+  int winner = -1;
+  for (const auto& mc : a.motion_controllers) {
+    const CaseBase* cb = caseBase(action_name, mc);
+    // Eq. 5.7 needs only the K best: a partial sort.
+    const auto ranking = cb->rank(q, static_cast<std::size_t>(options_.k));
+    ControllerEstimate est;
+    est.motion_controller = mc;
+    est.usable_cases = ranking.size();
+    est.merged = cb->merge(ranking, options_.k);
+    inf.controllers.push_back(est);
+    const int i = static_cast<int>(inf.controllers.size()) - 1;
+    if (est.merged.k > 0 && (winner < 0 || est.merged.s_c > inf.controllers[winner].merged.s_c)) {
+      winner = i;
+    }
+  }
+  if (winner < 0) {
+    inf.behavior = config_.behavior.defaults();
+    inf.expected.fill(std::numeric_limits<double>::quiet_NaN());
+    inf.motion_controller = a.motion_controllers.empty() ? "" : a.motion_controllers.front();
+    inf.is_default = true;
+    inf.note = "no usable case for action '" + action_name + "' in setup '" + setup_ +
+               "': the library's default behavior";
+    return inf;
+  }
+  const ControllerEstimate& w = inf.controllers[winner];
+  inf.behavior = w.merged.b;
+  inf.expected = w.merged.expected;
+  inf.motion_controller = w.motion_controller;
+  inf.s_c = w.merged.s_c;
+  inf.k = w.merged.k;
+  char buf[160];
+  std::snprintf(buf, sizeof buf,
+                "k-NN merge of %d case(s) of motion controller '%s' (best s_c %.4f)", w.merged.k,
+                w.motion_controller.c_str(), w.merged.s_c);
+  inf.note = buf;
+  if (inf.controllers.size() > 1)
+    inf.note +=
+        ", the best estimate of " + std::to_string(inf.controllers.size()) + " motion controllers";
+  return inf;
+}
+
+}  // namespace ebba::adaptation
