@@ -1,0 +1,211 @@
+#include "widgets/score_board.h"
+
+#include <QFormLayout>
+#include <QGroupBox>
+#include <QHeaderView>
+#include <QLabel>
+#include <QProgressBar>
+#include <QPushButton>
+#include <QStackedWidget>
+#include <QTableWidget>
+#include <QTextBrowser>
+#include <QVBoxLayout>
+#include <algorithm>
+#include <cmath>
+
+namespace ebba::widgets {
+
+namespace {
+
+constexpr int kBarSteps = 1000;
+
+QString percent(double fraction) {
+  return QString::number(100.0 * fraction, 'f', 1) + " %";
+}
+
+void showBar(QProgressBar* bar, double fraction) {
+  const double f = std::isfinite(fraction) ? std::clamp(fraction, 0.0, 1.0) : 0.0;
+  bar->setValue(static_cast<int>(std::lround(f * kBarSteps)));
+  bar->setFormat(std::isfinite(fraction) ? percent(f) : QStringLiteral("–"));
+  const char* colour = f < 0.4 ? "#d9534f" : f < 0.7 ? "#f0ad4e" : "#5cb85c";
+  bar->setStyleSheet(QString("QProgressBar { border: 1px solid #aaa; border-radius: 2px; "
+                             "text-align: center; max-height: 16px; }"
+                             "QProgressBar::chunk { background: %1; }")
+                         .arg(colour));
+}
+
+// A numeric cell that sorts by its value, not its text.
+class NumberItem : public QTableWidgetItem {
+ public:
+  bool operator<(const QTableWidgetItem& other) const override {
+    return data(Qt::UserRole).toDouble() < other.data(Qt::UserRole).toDouble();
+  }
+};
+
+QTableWidgetItem* numberItem(double v, const QString& text) {
+  auto* item = new NumberItem;
+  item->setData(Qt::DisplayRole, text);
+  item->setData(Qt::UserRole, v);
+  item->setTextAlignment(Qt::AlignRight | Qt::AlignVCenter);
+  return item;
+}
+
+}  // namespace
+
+ScoreBoard::ScoreBoard(QWidget* parent) : QWidget(parent) {
+  setObjectName("scoreBoard");
+  auto* layout = new QVBoxLayout(this);
+  layout->setContentsMargins(4, 4, 4, 4);
+
+  operator_ = new QLabel(tr("Operator: –"));
+  operator_->setObjectName("scoreOperator");
+  QFont bold = operator_->font();
+  bold.setBold(true);
+  operator_->setFont(bold);
+  layout->addWidget(operator_);
+
+  stack_ = new QStackedWidget;
+  auto* live = new QGroupBox(tr("Live scores"));
+  auto* form = new QFormLayout(live);
+  form->setVerticalSpacing(3);
+  const QString names[5] = {tr("Accuracy"), tr("Efficiency"), tr("Stability"), tr("Completed"),
+                            tr("Overall")};
+  const QString tips[5] = {
+      tr("Position accuracy: mean distance to the path, 0.1 m = 100 %, 0.5 m = 0 %"),
+      tr("Energy per distance: 0.7 Wh/m = 100 %, 1.4 Wh/m = 0 % (robot-specific limits)"),
+      tr("Mean dynamic stability angle dsa: 30° = 100 %, 0° = 0 %"),
+      tr("Share of the track completed without a failure"),
+      tr("Equally weighted mean of the criteria")};
+  const char* object_names[5] = {"scoreAccuracy", "scoreEfficiency", "scoreStability",
+                                 "scoreCompleted", "scoreOverall"};
+  for (int i = 0; i < 5; ++i) {
+    bars_[i] = new QProgressBar;
+    bars_[i]->setObjectName(object_names[i]);
+    bars_[i]->setRange(0, kBarSteps);
+    bars_[i]->setToolTip(tips[i]);
+    showBar(bars_[i], 0.0);
+    auto* label = new QLabel(names[i]);
+    label->setToolTip(tips[i]);
+    if (i == 4) form->addRow(new QLabel);  // a gap before the overall score
+    form->addRow(label, bars_[i]);
+    if (i == 2) {
+      failures_ = new QLabel("0");
+      failures_->setObjectName("scoreFailures");
+      failures_->setToolTip(tr("Tip-overs and belly contacts on this run"));
+      form->addRow(tr("Failures"), failures_);
+    }
+  }
+  stack_->addWidget(live);
+
+  auto* report_page = new QWidget;
+  auto* report_layout = new QVBoxLayout(report_page);
+  report_layout->setContentsMargins(0, 0, 0, 0);
+  report_ = new QTextBrowser;
+  report_->setObjectName("scoreReport");
+  report_layout->addWidget(report_);
+  auto* close = new QPushButton(tr("Close report"));
+  close->setObjectName("scoreCloseReport");
+  connect(close, &QPushButton::clicked, this, [this] {
+    showLive();
+    emit reportClosed();
+  });
+  report_layout->addWidget(close, 0, Qt::AlignRight);
+  stack_->addWidget(report_page);
+  layout->addWidget(stack_);
+
+  auto* past = new QGroupBox(tr("Past runs"));
+  auto* past_layout = new QVBoxLayout(past);
+  past_layout->setContentsMargins(2, 2, 2, 2);
+  table_ = new QTableWidget(0, 10);
+  table_->setObjectName("scorePastRuns");
+  table_->setHorizontalHeaderLabels({tr("Date"), tr("Operator"), tr("Mode"), tr("Track"),
+                                     tr("Acc. %"), tr("Eff. %"), tr("Stab. %"), tr("Fail."),
+                                     tr("Compl. %"), tr("Overall %")});
+  table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
+  table_->setSelectionBehavior(QAbstractItemView::SelectRows);
+  table_->setAlternatingRowColors(true);
+  table_->verticalHeader()->hide();
+  table_->verticalHeader()->setDefaultSectionSize(table_->fontMetrics().height() + 6);
+  table_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+  table_->horizontalHeader()->setStretchLastSection(true);
+  past_layout->addWidget(table_);
+  layout->addWidget(past, 1);
+}
+
+void ScoreBoard::setScores(const ScoreValues& s) {
+  scores_ = s;
+  showBar(bars_[0], s.accuracy);
+  showBar(bars_[1], s.efficiency);
+  showBar(bars_[2], s.stability);
+  showBar(bars_[3], s.completed);
+  showBar(bars_[4], s.overall);
+  failures_->setText(QString::number(s.failures));
+  failures_->setStyleSheet(s.failures > 0 ? "color: #c9302c; font-weight: bold;" : "");
+}
+
+void ScoreBoard::setOperatorName(const QString& name) {
+  operator_->setText(tr("Operator: %1").arg(name.isEmpty() ? QString("–") : name));
+}
+
+void ScoreBoard::showFinalReport(const RunRecord& run) {
+  const ScoreValues& s = run.scores;
+  int rank = 1;
+  for (const auto& r : runs_) rank += r.track == run.track && r.scores.overall > s.overall;
+  int on_track = 1;
+  for (const auto& r : runs_) on_track += r.track == run.track;
+  QString html;
+  html += QString("<h3>%1 – %2</h3>").arg(run.track.toHtmlEscaped(), run.mode.toHtmlEscaped());
+  html += tr("<p>Operator <b>%1</b>, %2, %3 s</p>")
+              .arg(run.operator_name.toHtmlEscaped(), run.date.toHtmlEscaped())
+              .arg(run.duration_s, 0, 'f', 1);
+  html += "<table cellspacing='0' cellpadding='3' border='1'>";
+  const std::pair<QString, double> rows[] = {{tr("Position accuracy"), s.accuracy},
+                                             {tr("Efficiency"), s.efficiency},
+                                             {tr("Stability"), s.stability},
+                                             {tr("Completed"), s.completed}};
+  for (const auto& [name, v] : rows) {
+    html += QString("<tr><td>%1</td><td align='right'>%2</td></tr>").arg(name, percent(v));
+  }
+  html += tr("<tr><td>Failures</td><td align='right'>%1</td></tr>").arg(s.failures);
+  html += tr("<tr><td><b>Overall</b></td><td align='right'><b>%1</b></td></tr>")
+              .arg(percent(s.overall));
+  html += "</table>";
+  html += tr("<p>Rank %1 of %2 runs on this track.</p>").arg(rank).arg(on_track);
+  report_->setHtml(html);
+  setScores(s);
+  stack_->setCurrentIndex(1);
+}
+
+void ScoreBoard::showLive() {
+  stack_->setCurrentIndex(0);
+}
+
+bool ScoreBoard::isShowingReport() const {
+  return stack_->currentIndex() == 1;
+}
+
+void ScoreBoard::setPastRuns(const std::vector<RunRecord>& runs) {
+  runs_ = runs;
+  table_->setSortingEnabled(false);
+  table_->setRowCount(static_cast<int>(runs.size()));
+  for (int r = 0; r < static_cast<int>(runs.size()); ++r) {
+    const RunRecord& run = runs[r];
+    table_->setItem(r, 0, new QTableWidgetItem(run.date));
+    table_->setItem(r, 1, new QTableWidgetItem(run.operator_name));
+    table_->setItem(r, 2, new QTableWidgetItem(run.mode));
+    table_->setItem(r, 3, new QTableWidgetItem(run.track));
+    const double v[3] = {run.scores.accuracy, run.scores.efficiency, run.scores.stability};
+    for (int c = 0; c < 3; ++c) {
+      table_->setItem(r, 4 + c, numberItem(v[c], QString::number(100 * v[c], 'f', 1)));
+    }
+    table_->setItem(r, 7, numberItem(run.scores.failures, QString::number(run.scores.failures)));
+    table_->setItem(
+        r, 8,
+        numberItem(run.scores.completed, QString::number(100 * run.scores.completed, 'f', 0)));
+    table_->setItem(
+        r, 9, numberItem(run.scores.overall, QString::number(100 * run.scores.overall, 'f', 1)));
+  }
+  table_->setSortingEnabled(true);
+}
+
+}  // namespace ebba::widgets
