@@ -1,0 +1,242 @@
+#include "widgets/knowledge_panel.h"
+
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QFormLayout>
+#include <QHBoxLayout>
+#include <QHeaderView>
+#include <QLabel>
+#include <QLineEdit>
+#include <QPushButton>
+#include <QTabWidget>
+#include <QTableWidget>
+#include <QTreeWidget>
+#include <QVBoxLayout>
+#include <algorithm>
+
+#include "control/behavior.h"
+#include "widgets/model_slice_plot.h"
+
+namespace ebba::widgets {
+
+namespace {
+
+QString number(double v) {
+  return QString::number(v, 'g', 5);
+}
+
+}  // namespace
+
+KnowledgePanel::KnowledgePanel(QWidget* parent) : QWidget(parent) {
+  setObjectName("knowledgePanel");
+  auto* layout = new QVBoxLayout(this);
+  layout->setContentsMargins(4, 4, 4, 4);
+  layout->setSpacing(4);
+
+  auto* form = new QFormLayout;
+  form->setVerticalSpacing(3);
+  form->setFieldGrowthPolicy(QFormLayout::AllNonFixedFieldsGrow);
+  library_ = new QLabel(tr("–"));
+  library_->setObjectName("knowledgeLibrary");
+  library_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  library_->setMinimumWidth(80);
+  library_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
+  form->addRow(tr("Library"), library_);
+  kb_id_ = new QLabel(tr("–"));
+  kb_id_->setObjectName("knowledgeBaseId");
+  kb_id_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  form->addRow(tr("Knowledge base"), kb_id_);
+  operator_ = new QLineEdit;
+  operator_->setObjectName("knowledgeOperator");
+  operator_->setPlaceholderText(tr("who operates (recorded with every experience)"));
+  connect(operator_, &QLineEdit::editingFinished, this, [this] {
+    if (operator_->isModified()) {
+      operator_->setModified(false);
+      emit operatorNameChanged(operator_->text().trimmed());
+    }
+  });
+  form->addRow(tr("Operator"), operator_);
+  record_ = new QPushButton;
+  record_->setObjectName("knowledgeRecord");
+  record_->setCheckable(true);
+  record_->setToolTip(tr("Store every evaluated behavior as an experience (b, z, p)"));
+  connect(record_, &QPushButton::toggled, this, [this](bool on) {
+    showRecording(on);
+    emit recordingToggled(on);
+  });
+  form->addRow(tr("Recording"), record_);
+  session_ = new QLabel("0");
+  session_->setObjectName("knowledgeSessionCount");
+  session_->setToolTip(tr("Experiences recorded in this session"));
+  form->addRow(tr("This session"), session_);
+  evaluations_ = new QLabel("–");
+  evaluations_->setObjectName("knowledgeEvaluations");
+  evaluations_->setToolTip(tr("Mean number of evaluations per behavior in the knowledge base"));
+  form->addRow(tr("Evaluations / behavior"), evaluations_);
+  layout->addLayout(form);
+
+  auto* buttons = new QHBoxLayout;
+  auto* merge = new QPushButton(tr("Merge…"));
+  merge->setObjectName("knowledgeMerge");
+  merge->setToolTip(tr("Merge another knowledge base into this one"));
+  connect(merge, &QPushButton::clicked, this, [this] {
+    const QString f =
+        QFileDialog::getOpenFileName(this, tr("Merge knowledge base"), last_dir_,
+                                     tr("Knowledge bases (*.db *.sqlite *.csv);;All (*)"));
+    if (f.isEmpty()) return;
+    last_dir_ = QFileInfo(f).absolutePath();
+    emit mergeRequested(f);
+  });
+  auto* exp = new QPushButton(tr("Export…"));
+  exp->setObjectName("knowledgeExport");
+  exp->setToolTip(tr("Export the knowledge base (experiences as CSV)"));
+  connect(exp, &QPushButton::clicked, this, [this] {
+    const QString f = QFileDialog::getSaveFileName(this, tr("Export knowledge base"), last_dir_,
+                                                   tr("CSV (*.csv);;All (*)"));
+    if (f.isEmpty()) return;
+    last_dir_ = QFileInfo(f).absolutePath();
+    emit exportRequested(f);
+  });
+  buttons->addWidget(merge);
+  buttons->addWidget(exp);
+  buttons->addStretch(1);
+  layout->addLayout(buttons);
+
+  tabs_ = new QTabWidget;
+  tabs_->setObjectName("knowledgeTabs");
+  tabs_->setDocumentMode(true);
+  experience_ = new QTreeWidget;
+  experience_->setObjectName("knowledgeLastExperience");
+  experience_->setColumnCount(3);
+  experience_->setHeaderLabels({tr("Feature"), tr("Value"), tr("Unit")});
+  experience_->setRootIsDecorated(true);
+  experience_->setUniformRowHeights(true);
+  experience_->header()->setSectionResizeMode(0, QHeaderView::ResizeToContents);
+  tabs_->addTab(experience_, tr("Last experience"));
+
+  ranking_ = new QTableWidget(0, 5);
+  ranking_->setObjectName("knowledgeRanking");
+  ranking_->setHorizontalHeaderLabels({tr("Case"), "s_c", "s_a", "s_z", tr("Count")});
+  ranking_->horizontalHeaderItem(1)->setToolTip(tr("case similarity"));
+  ranking_->horizontalHeaderItem(2)->setToolTip(tr("action (performance) similarity"));
+  ranking_->horizontalHeaderItem(3)->setToolTip(tr("state context similarity"));
+  ranking_->horizontalHeaderItem(4)->setToolTip(tr("evaluations of the case's behavior"));
+  ranking_->setEditTriggers(QAbstractItemView::NoEditTriggers);
+  ranking_->setSelectionBehavior(QAbstractItemView::SelectRows);
+  ranking_->setAlternatingRowColors(true);
+  ranking_->verticalHeader()->setDefaultSectionSize(ranking_->fontMetrics().height() + 6);
+  ranking_->horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);
+  tabs_->addTab(ranking_, tr("Case ranking"));
+
+  slice_ = new ModelSlicePlot;
+  tabs_->addTab(slice_, tr("Model slice"));
+  layout->addWidget(tabs_, 1);
+
+  showRecording(false);
+  setLastExperience({});
+}
+
+void KnowledgePanel::setFeatures(const std::vector<FeatureSpec>& context,
+                                 const std::vector<FeatureSpec>& performance) {
+  context_ = context;
+  performance_ = performance;
+}
+
+void KnowledgePanel::setLibraryPath(const QString& path) {
+  library_->setText(path.isEmpty() ? tr("–") : path);
+  library_->setToolTip(path);
+}
+
+void KnowledgePanel::setKnowledgeBaseId(const QString& id) {
+  kb_id_->setText(id.isEmpty() ? tr("–") : id);
+}
+
+void KnowledgePanel::setRecording(bool on) {
+  const QSignalBlocker block(record_);
+  record_->setChecked(on);
+  showRecording(on);
+}
+
+bool KnowledgePanel::isRecording() const {
+  return record_->isChecked();
+}
+
+void KnowledgePanel::showRecording(bool on) {
+  record_->setText(on ? tr("● Recording") : tr("○ Not recording"));
+  record_->setStyleSheet(on ? "QPushButton { color: #c9302c; font-weight: bold; }" : "");
+}
+
+void KnowledgePanel::setOperatorName(const QString& name) {
+  if (operator_->hasFocus() && operator_->isModified()) return;  // the operator is typing
+  operator_->setText(name);
+  operator_->setModified(false);
+}
+
+QString KnowledgePanel::operatorName() const {
+  return operator_->text().trimmed();
+}
+
+void KnowledgePanel::setSessionExperiences(int count) {
+  session_->setText(QString::number(count));
+}
+
+void KnowledgePanel::setEvaluationsPerBehavior(double mean) {
+  evaluations_->setText(QString::number(mean, 'f', 1));
+}
+
+void KnowledgePanel::setLastExperience(const ExperienceView& e) {
+  experience_->clear();
+  auto section = [&](const QString& title, const std::vector<double>& values, auto name_of) {
+    auto* top = new QTreeWidgetItem(experience_, {title});
+    QFont bold = top->font(0);
+    bold.setBold(true);
+    top->setFont(0, bold);
+    for (size_t i = 0; i < values.size(); ++i) {
+      const auto [name, unit] = name_of(i);
+      new QTreeWidgetItem(top, {name, number(values[i]), unit});
+    }
+    top->setExpanded(true);
+  };
+  auto spec_name = [](const std::vector<FeatureSpec>& specs, const char* prefix) {
+    return [&specs, prefix](size_t i) {
+      if (i < specs.size()) {
+        return std::pair(QString::fromStdString(specs[i].name),
+                         QString::fromStdString(specs[i].unit));
+      }
+      return std::pair(QString("%1%2").arg(prefix).arg(i), QString());
+    };
+  };
+  section(tr("behavior b"), e.b, [](size_t i) {
+    if (i < static_cast<size_t>(control::kBehaviorSize)) {
+      const auto& p = control::paramInfo()[i];
+      return std::pair(QString(p.name), QString(p.unit));
+    }
+    return std::pair(QString("b%1").arg(i), QString());
+  });
+  section(tr("state context z"), e.z, spec_name(context_, "z"));
+  section(tr("performance p"), e.p, spec_name(performance_, "p"));
+}
+
+void KnowledgePanel::setCaseRanking(const std::vector<CaseRankRow>& rows) {
+  ranking_rows_ = rows;
+  const int n = std::min(static_cast<int>(rows.size()), top_n_);
+  ranking_->setRowCount(n);
+  for (int r = 0; r < n; ++r) {
+    const CaseRankRow& c = rows[r];
+    const QString cells[5] = {QString::number(c.case_id), QString::number(c.s_c, 'f', 3),
+                              QString::number(c.s_a, 'f', 3), QString::number(c.s_z, 'f', 3),
+                              QString::number(c.counter)};
+    for (int col = 0; col < 5; ++col) {
+      auto* item = new QTableWidgetItem(cells[col]);
+      item->setTextAlignment(Qt::AlignRight | Qt::AlignVCenter);
+      ranking_->setItem(r, col, item);
+    }
+  }
+}
+
+void KnowledgePanel::setTopN(int n) {
+  top_n_ = std::max(n, 1);
+  setCaseRanking(ranking_rows_);
+}
+
+}  // namespace ebba::widgets
