@@ -1,0 +1,165 @@
+// ModelBasedConfigurator (model_based_configurator.h): the cost of eq. 6.5 and the optimization
+// loop of Figure 6.1.
+//
+// The cost, on limit-normalized values (thesis 6.1: "normalized between [0, 1] according to
+// robot and application-specific limits"): with a_f the normalized target of feature f, mu_f the
+// normalized prediction (eq. 6.3), sigma^2 the normalized prediction variance (eq. 6.4; one
+// kernel, so the same for every feature) and w'_f = w_f for the features that have a target
+// (0 otherwise),
+//   squared error:  c = sum_f w'_f (mu_f - a_f)^2 + k_u sum_f w'_f sigma^2
+//   absolute error: c = sum_f w'_f |mu_f - a_f|  + k_u sum_f w'_f sigma
+// i.e. eq. 6.5 with the uncertainty vector u (one u_f per feature) weighted like the errors, so
+// that u is in the unit of err: for the squared error, c is then exactly the expected weighted
+// squared error under the GP posterior, E[(p_f - a_f)^2] = (mu_f - a_f)^2 + sigma^2. k_u is
+// ConfiguratorOptions::uncertainty_weight (1), 0 when use_uncertainty is off (eq. 6.1).
+#include "adaptation/model_based_configurator.h"
+
+#include <cmath>
+#include <memory>
+
+#include "adaptation/cmaes.h"
+#include "adaptation/pso.h"
+#include "core/input_error.h"
+
+namespace ebba::adaptation {
+
+const char* toString(ConfiguratorOptimizer o) {
+  return o == ConfiguratorOptimizer::Cmaes ? "cmaes" : "pso";
+}
+
+const char* toString(ErrorFunction e) {
+  return e == ErrorFunction::Squared ? "squared" : "absolute";
+}
+
+struct ModelBasedConfigurator::Problem {
+  Performance target{};   // physical, NaN outside the cost
+  Eigen::VectorXd t;      // normalized target (0 where not in the cost)
+  Eigen::VectorXd w;      // effective weights w'
+  double weight_sum = 0;  // sum of w'
+  Eigen::VectorXd x;      // model input: adaptable part filled per candidate, then context
+  Eigen::VectorXd mean;   // prediction buffer
+  int nb = 0;
+};
+
+ModelBasedConfigurator::ModelBasedConfigurator(const PerformanceModel& model,
+                                               const ConfiguratorOptions& options)
+    : model_(model), opt_(options) {}
+
+ModelBasedConfigurator::Problem ModelBasedConfigurator::prepare(
+    const std::string& action, const Performance& commanded, const Context& z,
+    const std::array<double, kPerformanceSize>& w) const {
+  const LibraryConfig& c = model_.config();
+  Problem p;
+  p.target = c.targetValues(action, commanded);  // InputError for an unknown action
+  p.t = Eigen::VectorXd::Zero(kPerformanceSize);
+  p.w = Eigen::VectorXd::Zero(kPerformanceSize);
+  for (int f = 0; f < kPerformanceSize; ++f) {
+    if (!std::isfinite(w[f]) || w[f] < 0) {
+      throw InputError("prioritization: the weight of " + std::string(performanceInfo()[f].name) +
+                       " must be finite and >= 0, not " + std::to_string(w[f]));
+    }
+    if (!std::isfinite(p.target[f])) continue;  // not commanded or not part of the action
+    p.t(f) = c.normalizePerformance(f, p.target[f]);
+    p.w(f) = w[f];
+    p.weight_sum += w[f];
+  }
+  p.nb = static_cast<int>(model_.adaptable().size());
+  p.x = model_.input(c.behavior.defaults(), z);
+  p.mean.resize(kPerformanceSize);
+  return p;
+}
+
+namespace {
+
+// Eq. 6.5 for the prepared problem; x already holds the candidate.
+CostTerms costOf(const PerformanceModel& model, const ConfiguratorOptions& o,
+                 const Eigen::VectorXd& t, const Eigen::VectorXd& w, double weight_sum,
+                 const Eigen::VectorXd& x, Eigen::VectorXd& mean) {
+  double var = 0;
+  model.predictNormalized(x, mean, &var);
+  CostTerms c;
+  if (o.error == ErrorFunction::Squared) {
+    c.error = w.dot((mean - t).cwiseAbs2());
+    if (o.use_uncertainty) c.uncertainty = o.uncertainty_weight * weight_sum * var;
+  } else {
+    c.error = w.dot((mean - t).cwiseAbs());
+    if (o.use_uncertainty) c.uncertainty = o.uncertainty_weight * weight_sum * std::sqrt(var);
+  }
+  c.total = c.error + c.uncertainty;
+  return c;
+}
+
+}  // namespace
+
+CostTerms ModelBasedConfigurator::evaluate(const control::Behavior& b, const std::string& action,
+                                           const Performance& commanded, const Context& z,
+                                           const std::array<double, kPerformanceSize>& w) const {
+  Problem p = prepare(action, commanded, z, w);
+  p.x = model_.input(b, z);
+  return costOf(model_, opt_, p.t, p.w, p.weight_sum, p.x, p.mean);
+}
+
+ConfiguratorResult ModelBasedConfigurator::solve(
+    const std::string& action, const Performance& commanded, const Context& z,
+    const std::array<double, kPerformanceSize>& w) const {
+  Problem p = prepare(action, commanded, z, w);
+  const int nb = p.nb;
+  const std::vector<int>& idx = model_.adaptable();
+  const LibraryConfig& c = model_.config();
+
+  Box box;
+  box.lower = Eigen::VectorXd::Zero(nb);
+  box.upper = Eigen::VectorXd::Ones(nb);
+  OptimizerBudget budget;
+  budget.max_evaluations = opt_.max_evaluations;
+  budget.max_seconds = opt_.max_seconds;
+
+  const control::Behavior start = opt_.start ? *opt_.start : c.behavior.defaults();
+  Eigen::VectorXd x0(nb);
+  for (int k = 0; k < nb; ++k)
+    x0(k) = std::min(1.0, std::max(0.0, model_.normalizeParam(idx[k], start[idx[k]])));
+
+  std::unique_ptr<AskTellOptimizer> opt;
+  if (opt_.optimizer == ConfiguratorOptimizer::Cmaes) {
+    CmaesOptions co;
+    co.x0 = x0;
+    co.sigma0 = 0.3;
+    co.population = opt_.population;
+    co.tol_fun = opt_.tol_fun;
+    co.tol_x = opt_.tol_x;
+    co.seed = opt_.seed;
+    opt = std::make_unique<Cmaes>(nb, co, box, budget);
+  } else {
+    PsoOptions po;
+    po.particles = opt_.population;
+    po.stall_iterations = opt_.pso_stall_iterations;
+    po.stall_tolerance = opt_.tol_fun;
+    po.seed = opt_.seed;
+    opt = std::make_unique<Pso>(nb, po, box, budget);
+  }
+
+  const StopReason why = opt->minimize([&](const Eigen::VectorXd& xb) {
+    p.x.head(nb) = xb;
+    return costOf(model_, opt_, p.t, p.w, p.weight_sum, p.x, p.mean).total;
+  });
+
+  ConfiguratorResult r;
+  r.behavior = c.behavior.defaults();
+  const Eigen::VectorXd& best = opt->best();
+  for (int k = 0; k < nb; ++k) r.behavior[idx[k]] = model_.denormalizeParam(idx[k], best(k));
+  // Exactly the limits, in spite of rounding in denormalize.
+  r.behavior = c.behavior.clamp(r.behavior);
+  p.x = model_.input(r.behavior, z);
+  r.cost = costOf(model_, opt_, p.t, p.w, p.weight_sum, p.x, p.mean);
+  double var = 0;
+  model_.predictNormalized(p.x, p.mean, &var);
+  r.predicted = model_.denormalize(p.mean, var);
+  r.target = p.target;
+  r.evaluations = opt->evaluations();
+  r.stop = why;
+  r.converged = why == StopReason::TolFun || why == StopReason::TolX;
+  r.seconds = opt->elapsedSeconds();
+  return r;
+}
+
+}  // namespace ebba::adaptation
