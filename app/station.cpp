@@ -14,6 +14,7 @@ Station::Station(const Scenario& scenario, const StationOptions& options)
   options_.control.period_s = control_every_ * dt;
   controller_ = std::make_unique<control::WalkingController>(*scenario_.robot, options_.control);
   follower_ = std::make_unique<control::TrajectoryFollower>(scenario_.track->path, options_.follow);
+  evaluation_ = std::make_unique<EvaluationPipeline>(*scenario_.robot, options_.evaluation);
   manual_behavior_ = controller_->schema().defaults();
   input_.joint_position = scenario_.robot->stand_pose;
   status_.base = sim_->robot().groundTruth();
@@ -62,6 +63,7 @@ void Station::resetToNearestPathPoint() {
   const control::PathProgress p = follower_->project(b.position.head<2>());
   sim_->placeRobot(p.closest.x(), p.closest.y(), p.heading);
   controller_->reset();
+  evaluation_->reset();
   input_.joint_position = scenario_.robot->stand_pose;
   was_tipped_ = false;
   belly_time_ = 0.0;
@@ -86,9 +88,15 @@ void Station::controlStep() {
     const double qv = options_.follow_vx_step, qr = options_.follow_vrot_step_deg * M_PI / 180.0;
     c.vx = std::round(c.vx / qv) * qv;
     c.vrot = std::round(c.vrot / qr) * qr;
-    if (c.vx != applied_velocity_.vx || c.vrot != applied_velocity_.vrot ||
-        c.vy != applied_velocity_.vy) {
+    const double hold =
+        options_.follow_hold_cycles * controller_->appliedBehavior()[control::Param::t_cycle] +
+        options_.control.blend_time_s;
+    const bool stopping = c.vx == 0.0 && c.vrot == 0.0;
+    if ((c.vx != applied_velocity_.vx || c.vrot != applied_velocity_.vrot ||
+         c.vy != applied_velocity_.vy) &&
+        (sim_->time() - follow_changed_at_ >= hold || stopping)) {
       setVelocity(c);
+      follow_changed_at_ = sim_->time();
     }
   }
   // The robot driver: sensors to the control, joint targets back.
@@ -102,6 +110,18 @@ void Station::controlStep() {
   status_.tipped = tipped;
   if (tipped && !was_tipped_) ++status_.falls;
   was_tipped_ = tipped;
+
+  // Self-evaluation (thesis 3.4, 3.5, 4.3): an experience per evaluated step cycle. A cycle in
+  // which the robot tipped over is no experience of its behavior's normal performance, but it
+  // is one of its failure: it is kept.
+  evaluation_->update(sim_->time(), options_.control.period_s, s, *controller_, sim_->terrain(),
+                      status_.base);
+  if (auto e = evaluation_->takeExperience()) {
+    e->robot = scenario_.robot->name;
+    e->track = scenario_.track->name;
+    last_experience_ = *e;
+    for (auto& f : experience_listeners_) f(*this, *e);
+  }
   for (auto& f : listeners_) f(*this);
 }
 

@@ -11,6 +11,7 @@
 #include <optional>
 #include <vector>
 
+#include "app/evaluation_pipeline.h"
 #include "app/scenario.h"
 #include "control/trajectory_follower.h"
 #include "control/velocity_helper.h"
@@ -23,11 +24,16 @@ struct StationOptions {
   sim::SimulationOptions sim;
   control::ControllerOptions control;
   control::FollowerOptions follow;
+  EvaluationOptions evaluation;
   double snapshot_period_s = 0.01;  // render snapshot refresh (sim time)
   // Follower commands are quantized so that the behavior stays constant between changes
   // (experiences need whole step cycles of one behavior).
-  double follow_vx_step = 0.01;       // m/s
-  double follow_vrot_step_deg = 1.0;  // deg/s
+  double follow_vx_step = 0.02;       // m/s
+  double follow_vrot_step_deg = 2.0;  // deg/s
+  // A follower command is held at least this many step cycles (plus the blend), so that its
+  // behavior can be evaluated before the next correction (the thesis' operators were told the
+  // same, 4.4.2).
+  double follow_hold_cycles = 2.0;
   // The base body resting on the terrain this long counts as a failure (a brush does not).
   double belly_contact_s = 0.5;
 };
@@ -80,6 +86,14 @@ class Station {
   int controlEvery() const { return control_every_; }
   // Called after every control period (station thread): hooks for evaluation, recording, ...
   void addControlListener(std::function<void(Station&)> f) { listeners_.push_back(std::move(f)); }
+  // Called for every evaluated step cycle (station thread), with robot and track filled in.
+  using ExperienceListener = std::function<void(Station&, const adaptation::Experience&)>;
+  void addExperienceListener(ExperienceListener f) {
+    experience_listeners_.push_back(std::move(f));
+  }
+  const EvaluationPipeline& evaluation() const { return *evaluation_; }
+  const std::optional<adaptation::Experience>& lastExperience() const { return last_experience_; }
+  long long experiencesEvaluated() const { return evaluation_->cyclesEvaluated(); }
 
   // Thread-safe: the latest published render snapshot (never null after construction).
   std::shared_ptr<const sim::Snapshot> snapshot() const;
@@ -96,13 +110,18 @@ class Station {
   std::unique_ptr<control::WalkingController> controller_;
   std::unique_ptr<control::TrajectoryFollower> follower_;
   std::vector<std::function<void(Station&)>> listeners_;
+  std::vector<ExperienceListener> experience_listeners_;
+  std::unique_ptr<EvaluationPipeline> evaluation_;
+  std::optional<adaptation::Experience> last_experience_;
   control::Behavior manual_behavior_;  // the operator's behavior (velocity parts set by commands)
   control::VelocityCommand applied_velocity_;
   StationStatus status_;
   int control_every_ = 10;
   long long physics_steps_ = 0;
   bool was_tipped_ = false;
-  double belly_time_ = 0.0;  // how long the base body has touched the terrain (s)
+  double belly_time_ = 0.0;
+  double follow_changed_at_ = -1e9;  // sim time of the last follower command change  // how long
+                                     // the base body has touched the terrain (s)
   control::ControlInput input_;
   mutable std::mutex queue_mutex_;
   std::vector<Command> queue_;
