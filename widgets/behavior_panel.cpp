@@ -12,6 +12,7 @@
 #include <QMenu>
 #include <QMessageBox>
 #include <QScrollArea>
+#include <QScrollBar>
 #include <QSlider>
 #include <QTextStream>
 #include <QToolButton>
@@ -81,6 +82,9 @@ BehaviorPanel::BehaviorPanel(QWidget* parent) : QWidget(parent) {
   scroll->setWidgetResizable(true);
   scroll->setFrameShape(QFrame::NoFrame);
   scroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+  // No horizontal scrolling: the rows (with their buttons) always fit.
+  scroll->setMinimumWidth(body->minimumSizeHint().width() +
+                          scroll->verticalScrollBar()->sizeHint().width() + 4);
   layout->addWidget(scroll, 1);
 
   status_ = new QLabel;
@@ -346,9 +350,10 @@ void BehaviorPanel::updateMarks() {
     r.name->setStyleSheet(modified ? QString("QCheckBox { color: %1; }").arg(kModifiedColour)
                                    : QString());
   }
-  status_->setText(differing == 0
-                       ? tr("All parameters at their defaults.")
-                       : tr("%n parameter(s) differ from the default (bold).", "", differing));
+  status_->setText(differing == 0 ? tr("All parameters at their defaults.")
+                   : differing == 1
+                       ? tr("1 parameter differs from its default (bold).")
+                       : tr("%1 parameters differ from their defaults (bold).").arg(differing));
 }
 
 int BehaviorPanel::toSlider(int i, double v) const {

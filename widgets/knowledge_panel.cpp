@@ -36,6 +36,7 @@ KnowledgePanel::KnowledgePanel(QWidget* parent) : QWidget(parent) {
   auto* form = new QFormLayout;
   form->setVerticalSpacing(3);
   form->setFieldGrowthPolicy(QFormLayout::AllNonFixedFieldsGrow);
+  form->setRowWrapPolicy(QFormLayout::WrapLongRows);
   library_ = new QLabel(tr("–"));
   library_->setObjectName("knowledgeLibrary");
   library_->setTextInteractionFlags(Qt::TextSelectableByMouse);
@@ -111,7 +112,10 @@ KnowledgePanel::KnowledgePanel(QWidget* parent) : QWidget(parent) {
   experience_->setHeaderLabels({tr("Feature"), tr("Value"), tr("Unit")});
   experience_->setRootIsDecorated(true);
   experience_->setUniformRowHeights(true);
+  experience_->header()->setStretchLastSection(false);
   experience_->header()->setSectionResizeMode(0, QHeaderView::ResizeToContents);
+  experience_->header()->setSectionResizeMode(1, QHeaderView::Stretch);
+  experience_->header()->setSectionResizeMode(2, QHeaderView::ResizeToContents);
   tabs_->addTab(experience_, tr("Last experience"));
 
   ranking_ = new QTableWidget(0, 5);

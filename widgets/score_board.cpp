@@ -6,7 +6,6 @@
 #include <QLabel>
 #include <QProgressBar>
 #include <QPushButton>
-#include <QStackedWidget>
 #include <QTableWidget>
 #include <QTextBrowser>
 #include <QVBoxLayout>
@@ -64,8 +63,7 @@ ScoreBoard::ScoreBoard(QWidget* parent) : QWidget(parent) {
   operator_->setFont(bold);
   layout->addWidget(operator_);
 
-  stack_ = new QStackedWidget;
-  auto* live = new QGroupBox(tr("Live scores"));
+  auto* live = live_ = new QGroupBox(tr("Live scores"));
   auto* form = new QFormLayout(live);
   form->setVerticalSpacing(3);
   const QString names[5] = {tr("Accuracy"), tr("Efficiency"), tr("Stability"), tr("Completed"),
@@ -95,9 +93,9 @@ ScoreBoard::ScoreBoard(QWidget* parent) : QWidget(parent) {
       form->addRow(tr("Failures"), failures_);
     }
   }
-  stack_->addWidget(live);
+  layout->addWidget(live);
 
-  auto* report_page = new QWidget;
+  auto* report_page = report_page_ = new QWidget;
   auto* report_layout = new QVBoxLayout(report_page);
   report_layout->setContentsMargins(0, 0, 0, 0);
   report_ = new QTextBrowser;
@@ -110,8 +108,8 @@ ScoreBoard::ScoreBoard(QWidget* parent) : QWidget(parent) {
     emit reportClosed();
   });
   report_layout->addWidget(close, 0, Qt::AlignRight);
-  stack_->addWidget(report_page);
-  layout->addWidget(stack_);
+  layout->addWidget(report_page, 1);
+  showLive();
 
   auto* past = new QGroupBox(tr("Past runs"));
   auto* past_layout = new QVBoxLayout(past);
@@ -173,15 +171,17 @@ void ScoreBoard::showFinalReport(const RunRecord& run) {
   html += tr("<p>Rank %1 of %2 runs on this track.</p>").arg(rank).arg(on_track);
   report_->setHtml(html);
   setScores(s);
-  stack_->setCurrentIndex(1);
+  live_->hide();
+  report_page_->show();
 }
 
 void ScoreBoard::showLive() {
-  stack_->setCurrentIndex(0);
+  report_page_->hide();
+  live_->show();
 }
 
 bool ScoreBoard::isShowingReport() const {
-  return stack_->currentIndex() == 1;
+  return !report_page_->isHidden();
 }
 
 void ScoreBoard::setPastRuns(const std::vector<RunRecord>& runs) {

@@ -10,7 +10,7 @@
 
 class QLabel;
 class QProgressBar;
-class QStackedWidget;
+class QGroupBox;
 class QTableWidget;
 class QTextBrowser;
 
@@ -68,7 +68,8 @@ class ScoreBoard : public QWidget {
   QLabel* operator_ = nullptr;
   std::array<QProgressBar*, 5> bars_{};
   QLabel* failures_ = nullptr;
-  QStackedWidget* stack_ = nullptr;
+  QGroupBox* live_ = nullptr;
+  QWidget* report_page_ = nullptr;  // shown instead of live_ when the track is done
   QTextBrowser* report_ = nullptr;
   QTableWidget* table_ = nullptr;
 };

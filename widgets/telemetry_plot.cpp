@@ -21,6 +21,7 @@
 #include <QTimer>
 #include <QToolButton>
 #include <QVBoxLayout>
+#include <algorithm>
 #include <cmath>
 
 namespace ebba::widgets {
@@ -78,7 +79,7 @@ TelemetryPlot::TelemetryPlot(QWidget* parent) : QWidget(parent) {
   list_->setObjectName("telemetrySeries");
   list_->setToolTip(tr("Series to show"));
   list_->setMinimumWidth(120);
-  list_->setMaximumWidth(220);
+  list_->setMaximumWidth(200);
   connect(list_, &QListWidget::itemChanged, this, [this](QListWidgetItem* item) {
     setSeriesVisible(list_->row(item), item->checkState() == Qt::Checked);
   });
@@ -107,6 +108,7 @@ TelemetryPlot::TelemetryPlot(QWidget* parent) : QWidget(parent) {
   zoomer_->setMousePattern(QwtEventPattern::MouseSelect3, Qt::NoButton);
   split->addWidget(plot_);
   split->setStretchFactor(1, 1);
+  split->setSizes({140, 400});
   layout->addWidget(split, 1);
 
   timer_ = new QTimer(this);
@@ -224,7 +226,7 @@ std::pair<double, double> TelemetryPlot::visibleRange() const {
   }
   if (ring_.size() == 0) return {0.0, window_s_};
   const double last = ring_.time(ring_.size() - 1);
-  return {last - window_s_, last};
+  return {std::max(ring_.time(0), last - window_s_), last};
 }
 
 void TelemetryPlot::onTick() {
@@ -254,7 +256,7 @@ void TelemetryPlot::redraw() {
     curves_[s]->setSamples(points);
   }
   if (follow) {
-    plot_->setAxisScale(QwtPlot::xBottom, std::max(from, to - window_s_), to);
+    plot_->setAxisScale(QwtPlot::xBottom, from, to > from ? to : from + 1.0);
     if (normalized_)
       plot_->setAxisScale(QwtPlot::yLeft, -0.05, 1.05);
     else
