@@ -334,13 +334,16 @@ MergedBehavior CaseBase::merge(const std::vector<RankedCase>& ranking, int K) co
   const bool equal = !(sum > 0.0);
   const auto weight = [&](int k) { return equal ? 1.0 : ranking[k].s_c; };
   if (equal) sum = m.k;
-  // Eq. 5.7 for the adaptable parameters; the others keep the library's defaults (4.2). With one
-  // case its values are copied (no rounding): the tested behavior itself.
+  // Eq. 5.7 for the adaptable parameters; the others keep the library's defaults (4.2). Written
+  // as b(1) + sum s_c(k) (b(k) - b(1)) / sum s_c(k), which is the same mean but keeps a value
+  // that all K cases share exactly (and a single case's behavior) free of rounding.
+  const control::Behavior& first = cases_[ranking[0].case_index].b;
   for (int i = 0; i < control::kBehaviorSize; ++i) {
     if (!config_.adaptable[i]) continue;
     double acc = 0.0;
-    for (int k = 0; k < m.k; ++k) acc += weight(k) * cases_[ranking[k].case_index].b[i];
-    m.b[i] = m.k == 1 ? cases_[ranking[0].case_index].b[i] : acc / sum;
+    for (int k = 1; k < m.k; ++k)
+      acc += weight(k) * (cases_[ranking[k].case_index].b[i] - first[i]);
+    m.b[i] = first[i] + acc / sum;
   }
   m.b = config_.behavior.clamp(m.b);
   for (int i = 0; i < kPerformanceSize; ++i) {
