@@ -9,7 +9,7 @@ WalkStats::WalkStats(const Station& station, bool follow_path) : follow_(follow_
   settle_time_ =
       station.time() + station.options().control.blend_time_s + b[control::Param::t_cycle];
   const sim::BaseState s = station.status().base;
-  last_xy_ = s.position.head<2>();
+  start_xy_ = last_xy_ = s.position.head<2>();
   last_yaw_ = s.rpy().z();
 }
 
@@ -71,10 +71,12 @@ nlohmann::json WalkStats::report(const Station& station) const {
   const sim::BaseState s = station.status().base;
   nlohmann::json j = {
       {"sim_time_s", station.time()},
-      {"distance_m", distance_},
+      {"distance_m", distance()},
+      {"path_length_m", distance_},
       {"velocity_actual_mps", {v.x(), v.y(), v.z() * 180.0 / M_PI}},
       {"velocity_theoretical_mps", {theo.vx, theo.vy, theo.vrot * 180.0 / M_PI}},
-      {"heading_drift_deg", headingDriftDeg(station)},
+      {"heading_drift_deg",
+       follow_ ? nlohmann::json(nullptr) : nlohmann::json(headingDriftDeg(station))},
       {"falls", station.status().falls},
       {"rms_roll_pitch_deg", rmsRollPitchDeg()},
       {"base_end", poseJson(s)},

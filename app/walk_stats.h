@@ -18,7 +18,9 @@ class WalkStats {
   void sample(const Station& station);
   nlohmann::json report(const Station& station) const;
 
-  double distance() const { return distance_; }
+  // Straight-line displacement from the start (m), and the length of the way the base took.
+  double distance() const { return (last_xy_ - start_xy_).norm(); }
+  double pathLength() const { return distance_; }
   // Mean velocity over the steady part (after the first cycle and the blend): x, y in the
   // heading frame (m/s), rotation (rad/s).
   Eigen::Vector3d meanVelocity() const;
@@ -29,7 +31,7 @@ class WalkStats {
  private:
   bool follow_;
   double settle_time_;
-  Eigen::Vector2d last_xy_ = Eigen::Vector2d::Zero();
+  Eigen::Vector2d start_xy_ = Eigen::Vector2d::Zero(), last_xy_ = Eigen::Vector2d::Zero();
   double distance_ = 0.0;
   bool steady_ = false;
   double t_steady_ = 0.0, yaw_steady_ = 0.0, yaw_unwrapped_ = 0.0, last_yaw_ = 0.0;
