@@ -254,6 +254,7 @@ int cmdKb(const std::vector<std::string>& argv) {
     throw InputError("kb: missing subcommand (create, stats, list, merge, export, import)");
   }
   const std::string sub = argv[0];
+  if (sub == "generate") return commandRegistry()["kb generate"].run({++argv.begin(), argv.end()});
   Args args(std::vector<std::string>(argv.begin() + 1, argv.end()), "kb " + sub);
   if (sub != "merge" && !args.positional().empty()) {
     throw InputError("kb " + sub + ": unexpected argument '" + args.positional().front() + "'");
