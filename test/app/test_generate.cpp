@@ -1,0 +1,369 @@
+// `ebba kb generate` (thesis 4.4.2, automated behavior evaluation): the behavior grid, the
+// procedural scenes, the tagging of one evaluated pair, and a parallel run that, interrupted
+// (SIGKILL, SIGTERM) and resumed, stores exactly what an uninterrupted run stores.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <string>
+#include <thread>
+
+#include "adaptation/knowledge_base.h"
+#include "app/behavior_generator.h"
+#include "app/experience_recorder.h"
+#include "app/knowledge_generation.h"
+#include "app/scenario.h"
+#include "app/scenario_generator.h"
+#include "core/input_error.h"
+#include "core/resources.h"
+
+namespace fs = std::filesystem;
+using namespace ebba;
+using namespace ebba::app;
+
+namespace {
+
+control::BehaviorSchema schemaOf(const std::string& robot) {
+  return control::BehaviorSchema::fromRobot(*loadScenario(robot, "flat").robot);
+}
+
+BehaviorGenerator grid(const std::string& text, const std::string& robot = "quadruped") {
+  return BehaviorGenerator::fromYaml(YamlNode::loadString(text, "grid.yaml"), schemaOf(robot));
+}
+
+// The InputError's line for a bad document, or -1 if it did not throw.
+template <typename F>
+int errorLine(F f, std::string* message = nullptr) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    if (message) *message = e.what();
+    return e.line();
+  }
+  return -1;
+}
+
+std::string writeFile(const std::string& name, const std::string& text) {
+  const fs::path p = fs::temp_directory_path() / name;
+  std::ofstream(p) << text;
+  return p.string();
+}
+
+std::string readText(const std::string& file) {
+  std::ifstream in(file);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+std::string freshLibrary(const std::string& name) {
+  const std::string p = (fs::temp_directory_path() / name).string();
+  for (const char* s : {"", "-wal", "-shm", ".generate-done", ".generate-lock"}) fs::remove(p + s);
+  return p;
+}
+
+const char* kGrid3x3 =
+    "parameters:\n"
+    "  step_length_z: {range: [0.06, 0.1], values: 3}\n"
+    "  body_shift_z: {range: [0.41, 0.43], values: 3}\n"
+    "  step_base_x: {values: [0.52, 0.55, 0.58]}\n"
+    "velocity: [0.06, 0, 0]\n";
+
+}  // namespace
+
+TEST(GenerateGrid, ThreeParametersTimesThreeValuesGive27Behaviors) {
+  const BehaviorGenerator g = grid(kGrid3x3);
+  ASSERT_EQ(g.count(), 27u);
+  const auto bs = g.behaviors(0);
+  std::set<std::array<double, control::kBehaviorSize>> distinct;
+  for (const auto& b : bs) distinct.insert(b.values);
+  EXPECT_EQ(distinct.size(), 27u);
+  using control::Param;
+  // Document order, the last parameter fastest.
+  EXPECT_DOUBLE_EQ(bs[0][Param::step_length_z], 0.06);
+  EXPECT_DOUBLE_EQ(bs[0][Param::step_base_x], 0.52);
+  EXPECT_DOUBLE_EQ(bs[1][Param::step_base_x], 0.55);
+  EXPECT_DOUBLE_EQ(bs[3][Param::body_shift_z], 0.42);
+  EXPECT_DOUBLE_EQ(bs[26][Param::step_length_z], 0.1);
+  EXPECT_DOUBLE_EQ(bs[9][Param::step_length_z], 0.08);
+  // The velocity sets the step length from the inverse of eq. 3.9; the rest keep defaults.
+  const auto schema = schemaOf("quadruped");
+  for (const auto& b : bs) {
+    EXPECT_NEAR(control::theoreticalVelocity(b).vx, 0.06, 1e-9);
+    EXPECT_EQ(b[Param::t_cycle], schema.limits(Param::t_cycle).def);
+  }
+}
+
+TEST(GenerateGrid, NoiseIsSeededAndStaysWithinTheLimits) {
+  // Values at the limits with 50% noise: clamping must keep every value inside.
+  const std::string text =
+      "parameters:\n"
+      "  t_cycle: {range: [2, 8], values: 3}\n"
+      "  phase_shift: {values: [0.2, 1.0]}\n"
+      "  body_shift_x: {values: [-0.06]}\n"
+      "noise: 0.5\n";
+  const BehaviorGenerator g = grid(text);
+  const auto schema = schemaOf("quadruped");
+  const auto a = g.behaviors(7), b = g.behaviors(7), c = g.behaviors(8);
+  ASSERT_EQ(a.size(), 6u);
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a, c);
+  int moved = 0;
+  const auto exact = grid(std::string(text).replace(text.find("0.5\n"), 3, "0")).behaviors(7);
+  for (size_t i = 0; i < a.size(); ++i) {
+    for (int p = 0; p < control::kBehaviorSize; ++p) {
+      EXPECT_GE(a[i][p], schema.limits(p).min);
+      EXPECT_LE(a[i][p], schema.limits(p).max);
+      // Noise at most 50% of the range (t_cycle: 6 s, phase_shift: 0.8).
+      if (p == static_cast<int>(control::Param::t_cycle)) {
+        EXPECT_LE(std::fabs(a[i][p] - exact[i][p]), 3.0 + 1e-12);
+      }
+      if (a[i][p] != exact[i][p]) ++moved;
+    }
+  }
+  EXPECT_GE(moved, 6);
+  // A behavior does not depend on what else is generated.
+  EXPECT_EQ(g.behavior(4, 7), a[4]);
+}
+
+TEST(GenerateGrid, MistakesNameTheFileAndLine) {
+  std::string msg;
+  EXPECT_EQ(
+      errorLine([] { grid("parameters:\n  t_cycle: {values: [3]}\n  t_cylce: {values: [2]}\n"); },
+                &msg),
+      3);
+  EXPECT_NE(msg.find("grid.yaml"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("t_cylce"), std::string::npos) << msg;
+  EXPECT_EQ(errorLine([] { grid("parameters:\n  t_cycle: {range: [1, 4], values: 3}\n"); }, &msg),
+            2);  // 1 s is below the quadruped's t_cycle limit
+  EXPECT_NE(msg.find("limits"), std::string::npos) << msg;
+  EXPECT_EQ(errorLine([] { grid("parameters:\n  t_cycle: {range: [4, 2], values: 3}\n"); }), 2);
+  EXPECT_EQ(errorLine([] { grid("parameters:\n  t_cycle: {range: [2, 4]}\n"); }), 2);
+  EXPECT_EQ(errorLine([] { grid("parameters:\n  t_cycle: {values: [2]}\nnoise: 2\n"); }), 3);
+  EXPECT_EQ(errorLine([] { grid("parameters:\n  t_cycle: {values: [2]}\nspeed: 2\n"); }, &msg), 3);
+  EXPECT_NE(msg.find("speed"), std::string::npos) << msg;
+  EXPECT_EQ(errorLine([] {
+              grid(
+                  "parameters:\n  t_cycle: {values: [2]}\n  step_length_x: {values: [0.1]}\n"
+                  "velocity: [0.1, 0, 0]\n");
+            }),
+            3);
+  EXPECT_EQ(errorLine([] { grid("parameters:\n  t_cycle: {values: [2]}\nbase: nope.yaml\n"); }), 3);
+  EXPECT_GT(errorLine([] { grid("noise: 0.1\n"); }), -1);
+}
+
+TEST(GenerateScenarios, ShippedScenesExpandToValidNamedTracks) {
+  const ScenarioGenerator s =
+      ScenarioGenerator::load(resourceRoot() + "/generation/scenarios.yaml");
+  std::vector<std::string> names;
+  for (const auto& sc : s.scenes()) names.push_back(sc.name);
+  const std::vector<std::string> expected = {"flat",         "slope5",       "slope10",
+                                             "slope15",      "step0.05",     "step0.1",
+                                             "rough0.04-s1", "rough0.04-s2", "blocks0.02-0.08-s1"};
+  EXPECT_EQ(names, expected);
+  for (size_t i = 0; i < s.count(); ++i) {
+    const auto t = s.track(i);
+    EXPECT_EQ(t->name, names[i]);
+    EXPECT_EQ(t->elements.size(), i == 0 ? 0u : 1u) << names[i];
+    EXPECT_TRUE(t->bounds.contains(t->start.x, t->start.y));
+    EXPECT_GE(t->pathLength(), s.length() - 1e-9);
+  }
+  // The seeds give different rough fields.
+  const auto t1 = s.track(6), t2 = s.track(7);
+  const auto& h1 = std::get<sim::HeightfieldElement>(t1->elements[0].shape);
+  const auto& h2 = std::get<sim::HeightfieldElement>(t2->elements[0].shape);
+  EXPECT_NE(h1.heights, h2.heights);
+  // Every shipped scenarios file loads.
+  for (const char* f : {"flat.yaml", "scenarios.yaml"}) {
+    EXPECT_NO_THROW(ScenarioGenerator::load(resourceRoot() + "/generation/" + f)) << f;
+  }
+}
+
+TEST(GenerateScenarios, MistakesNameTheFileAndLine) {
+  auto load = [](const std::string& text) {
+    return ScenarioGenerator::fromYaml(YamlNode::loadString(text, "scenes.yaml"));
+  };
+  std::string msg;
+  EXPECT_EQ(errorLine([&] { load("scenarios:\n  - {kind: flat}\n  - {kind: cliff}\n"); }, &msg), 3);
+  EXPECT_NE(msg.find("scenes.yaml"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("cliff"), std::string::npos) << msg;
+  EXPECT_EQ(errorLine([&] { load("scenarios:\n  - kind: slope\n    angles_deg: [5, 70]\n"); }), 3);
+  EXPECT_EQ(errorLine([&] { load("scenarios:\n  - {kind: step, heights: [0.1], hight: 1}\n"); }),
+            2);
+  EXPECT_EQ(errorLine([&] { load("scenarios:\n  - {kind: flat}\n  - {kind: flat}\n"); }, &msg), 3);
+  EXPECT_NE(msg.find("twice"), std::string::npos) << msg;
+  EXPECT_EQ(errorLine([&] { load("scenarios:\n  - {kind: rough, seeds: [1]}\n"); }), 2);
+  EXPECT_EQ(errorLine([&] { load("length: 1\nscenarios:\n  - {kind: flat}\n"); }), 1);
+  EXPECT_EQ(errorLine([&] { load("scenarios: []\n"); }), 1);
+}
+
+TEST(Generate, OnePairIsTaggedAndKeyed) {
+  GenerationOptions o;
+  o.robot = "quadruped";
+  o.grid_file = writeFile("ebba_gen_one_grid.yaml",
+                          "parameters:\n  t_cycle: {values: [2, 2.5]}\nvelocity: [0.05, 0, 0]\n"
+                          "evaluation_s: 8\n");
+  o.scenarios_file = writeFile("ebba_gen_one_scenes.yaml",
+                               "length: 4\nscenarios:\n  - {kind: flat}\n  - {kind: slope, "
+                               "angles_deg: [10]}\n");
+  o.library = freshLibrary("ebba_gen_one.ebba");
+  o.label = "walk";
+  const KnowledgeGeneration gen(o);
+  ASSERT_EQ(gen.units().size(), 4u);
+  std::set<std::string> keys;
+  for (const auto& u : gen.units()) keys.insert(u.key);
+  EXPECT_EQ(keys.size(), 4u);
+  EXPECT_EQ(gen.units()[1].behavior, 0u);
+  EXPECT_EQ(gen.units()[1].scene, 1u);
+  EXPECT_EQ(gen.units()[1].key.rfind("gen:walk:", 0), 0u) << gen.units()[1].key;
+  // The same content gives the same keys (what resuming relies on).
+  EXPECT_EQ(KnowledgeGeneration(o).units()[3].key, gen.units()[3].key);
+  const PairResult r = gen.evaluate(gen.units()[0]);
+  EXPECT_FALSE(r.tipped || r.diverged || r.aborted || r.left_scene);
+  ASSERT_GE(r.experiences.size(), 2u);
+  for (const auto& e : r.experiences) {
+    EXPECT_EQ(e.selection, adaptation::Selection::Auto);
+    EXPECT_EQ(e.operator_name, "generator");
+    EXPECT_EQ(e.label, "walk");
+    EXPECT_EQ(e.session, gen.units()[0].key);
+    EXPECT_EQ(e.track, "flat");
+    EXPECT_DOUBLE_EQ(e.b[control::Param::t_cycle], 2.0);
+  }
+  // Committed pairs are done: one with experiences in the library, one without in the sidecar.
+  {
+    auto lib = ExperienceRecorder::openOrCreate(o.library, "quadruped");
+    gen.commit(lib, gen.units()[0], r);
+    gen.commit(lib, gen.units()[3], PairResult{});
+    EXPECT_EQ(lib.experienceCount([] {
+      adaptation::ExperienceFilter f;
+      f.setup = "sim";
+      return f;
+    }()),
+              static_cast<std::int64_t>(r.experiences.size()));
+  }
+  const auto done = gen.doneKeys();
+  EXPECT_EQ(done, (std::set<std::string>{gen.units()[0].key, gen.units()[3].key}));
+  EXPECT_EQ(readText(gen.sidecarPath()), gen.units()[3].key + "\n");
+}
+
+namespace {
+
+// Starts `ebba kb generate ...` in its own process group; stdout/stderr to `log`.
+pid_t startCli(const std::string& args, const std::string& log) {
+  const std::string cmd =
+      std::string("exec ") + EBBA_CLI + " kb generate " + args + " > " + log + " 2>&1";
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::setpgid(0, 0);
+    ::execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  ::setpgid(pid, pid);
+  return pid;
+}
+
+int waitExit(pid_t pid) {
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
+  return WEXITSTATUS(status);
+}
+
+// Experiences per session (pair) in a library.
+std::map<std::string, int> perSession(const std::string& lib) {
+  std::map<std::string, int> n;
+  if (!fs::exists(lib)) return n;
+  const auto l = adaptation::BehaviorLibrary::open(lib);
+  adaptation::ExperienceFilter f;
+  f.setup = "sim";
+  for (const auto& e : l.experiences(f)) ++n[e.session];
+  return n;
+}
+
+// Waits until the library holds at least `pairs` pairs (or the run ended).
+void waitForPairs(const std::string& lib, size_t pairs, pid_t pid) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(90);
+  while (std::chrono::steady_clock::now() < until) {
+    if (perSession(lib).size() >= pairs) return;
+    int status = 0;
+    if (::waitpid(pid, &status, WNOHANG) == pid) return;
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+}
+
+}  // namespace
+
+TEST(Generate, InterruptedAndResumedRunStoresWhatAnUninterruptedRunStores) {
+  // 3 parameters x 3 values over 3 scenes = 81 pairs, about 2 experiences each.
+  const std::string gridFile =
+      writeFile("ebba_gen_grid.yaml",
+                std::string(kGrid3x3) + "noise: 0.1\nevaluation_s: 6\nwarmup_cycles: 0\n");
+  // t_cycle 2 s: 3 cycles in 6 s; the Station discards the first (it starts from standing).
+  std::ofstream(gridFile, std::ios::app)
+      << "base: " << writeFile("ebba_gen_base.yaml", "t_cycle: 2\n") << "\n";
+  const std::string scenes =
+      writeFile("ebba_gen_scenes.yaml",
+                "length: 4\nscenarios:\n  - {kind: flat}\n  - {kind: slope, angles_deg: [10]}\n"
+                "  - {kind: rough, amplitude: 0.03, seeds: [1]}\n");
+  const std::string libA = freshLibrary("ebba_gen_a.ebba"), libB = freshLibrary("ebba_gen_b.ebba");
+  const std::string common =
+      "--robot quadruped --grid " + gridFile + " --scenarios " + scenes + " --jobs 2 --seed 3 ";
+  const std::string logA = (fs::temp_directory_path() / "ebba_gen_a.log").string();
+  const std::string logB = (fs::temp_directory_path() / "ebba_gen_b.log").string();
+
+  // Interrupted twice: SIGKILL of the whole process group (a crash), then SIGTERM (clean stop).
+  pid_t b = startCli(common + "--library " + libB, logB);
+  waitForPairs(libB, 6, b);
+  ::kill(-b, SIGKILL);
+  EXPECT_EQ(waitExit(b), 128 + SIGKILL);
+  const size_t afterKill = perSession(libB).size();
+  EXPECT_GE(afterKill, 6u);
+  EXPECT_LT(afterKill, 81u);
+  b = startCli(common + "--library " + libB, logB);
+  waitForPairs(libB, afterKill + 6, b);
+  ::kill(b, SIGTERM);
+  EXPECT_EQ(waitExit(b), 130) << readText(logB);
+  EXPECT_NE(readText(logB).find("interrupted"), std::string::npos) << readText(logB);
+  EXPECT_GT(perSession(libB).size(), afterKill);
+
+  // Meanwhile an uninterrupted run into another library (both run on the two cores).
+  const pid_t a = startCli(common + "--library " + libA, logA);
+  b = startCli(common + "--library " + libB, logB);
+  ASSERT_EQ(waitExit(a), 0) << readText(logA);
+  ASSERT_EQ(waitExit(b), 0) << readText(logB);
+  const std::string outA = readText(logA), outB = readText(logB);
+  EXPECT_NE(outA.find("left"), std::string::npos) << outA;  // progress with the time left
+  EXPECT_NE(outB.find("were done before"), std::string::npos) << outB;
+
+  const auto nA = perSession(libA), nB = perSession(libB);
+  int totalA = 0, totalB = 0;
+  for (const auto& [s, n] : nA) totalA += n;
+  for (const auto& [s, n] : nB) totalB += n;
+  EXPECT_GE(totalA, 81);
+  EXPECT_EQ(totalA, totalB);
+  // The same pairs with the same number of experiences each: none stored twice.
+  EXPECT_EQ(nA, nB);
+  auto sidecar = [](const std::string& lib) {
+    std::multiset<std::string> lines;
+    std::ifstream in(lib + ".generate-done");
+    for (std::string l; std::getline(in, l);) lines.insert(l);
+    return lines;
+  };
+  const auto sideA = sidecar(libA), sideB = sidecar(libB);
+  EXPECT_EQ(std::set<std::string>(sideB.begin(), sideB.end()).size(), sideB.size());
+  EXPECT_EQ(sideA, sideB);
+  EXPECT_EQ(nA.size() + sideA.size(), 81u);
+  for (const auto& s : sideA) EXPECT_EQ(nA.count(s), 0u) << s;
+
+  // A run over a complete library evaluates nothing.
+  const std::string logC = (fs::temp_directory_path() / "ebba_gen_c.log").string();
+  ASSERT_EQ(waitExit(startCli(common + "--library " + libB, logC)), 0);
+  EXPECT_NE(readText(logC).find("generated 0 experiences in 0 pairs"), std::string::npos)
+      << readText(logC);
+  EXPECT_EQ(perSession(libB), nB);
+}
