@@ -6,6 +6,7 @@
 #include "app/cli.h"
 #include "app/experience_recorder.h"
 #include "app/record_schedule.h"
+#include "app/run_scorer.h"
 #include "app/scenario.h"
 #include "app/station.h"
 #include "core/input_error.h"
@@ -59,6 +60,8 @@ int cmdRecord(const std::vector<std::string>& argv) {
   } else {
     station.setVelocity(schedule.velocity);
   }
+  RunScorer scorer(station);
+  long long steps = 0;
   while (station.time() < schedule.duration_s) {
     // The scripted operator's behavior changes, at times or path positions.
     const double s = station.follower().project(station.status().base.position.head<2>()).s;
@@ -78,8 +81,15 @@ int cmdRecord(const std::vector<std::string>& argv) {
       std::cerr << "record: error: the physics diverged at t = " << station.time() << " s\n";
       return 3;
     }
-    // A tip-over: set back to the nearest path point, as the thesis' operators were (4.4.2).
-    if (station.status().tipped) station.resetToNearestPathPoint();
+    if (++steps % station.controlEvery() == 0) scorer.sample(station);
+    // A tip-over or leaving the bounds: set back to the nearest path point, as the thesis'
+    // operators were (4.4.2), and scored as a failure (5.3.1).
+    const auto& base = station.status().base;
+    if (station.status().tipped ||
+        !sc.track->bounds.contains(base.position.x(), base.position.y())) {
+      scorer.addFailure();
+      station.resetToNearestPathPoint();
+    }
     if (schedule.follow_path && station.status().path_done) break;
   }
   const auto stats = recorder.library().stats([&] {
@@ -95,6 +105,12 @@ int cmdRecord(const std::vector<std::string>& argv) {
       static_cast<long long>(recorder.stored()), static_cast<long long>(stats.behaviors),
       station.time(), station.evaluation().cyclesDiscarded(), station.status().falls,
       ro.library.c_str());
+  const RunScores sc2 = scorer.scores();
+  std::printf(
+      "scores: accuracy %.1f %%  efficiency %.1f %%  stability %.1f %%  failures %d  completed %s  "
+      "overall %.1f %%  time %.1f s\n",
+      sc2.accuracy, sc2.efficiency, sc2.stability, sc2.failures, sc2.completed ? "yes" : "no",
+      sc2.overall, station.time());
   return 0;
 }
 

@@ -41,6 +41,9 @@ class EvaluationPipeline {
 
   const adaptation::PerformanceValues& livePerformance() const { return live_p_; }
   const adaptation::ContextValues& liveContext() const { return live_z_; }
+  // Power (W) and force-angle margin (deg) of the latest sample, for scoring.
+  double instantPower() const { return instant_power_; }
+  double instantDsa() const { return live_p_.dsa; }
   // The smoothed context of the region the robot walks into during the next cycle: the
   // configurator's input.
   adaptation::ContextValues contextAhead() const { return ahead_.value(); }
@@ -61,6 +64,7 @@ class EvaluationPipeline {
   adaptation::PerformanceValues live_p_;
   adaptation::ContextValues live_z_;
   std::optional<adaptation::Experience> pending_;
+  double instant_power_ = 0.0;
   double next_context_time_ = 0.0;
   double cycle_start_time_ = 0.0;
   long long last_cycle_count_ = 0;
