@@ -323,10 +323,10 @@ GenerationSummary KnowledgeGeneration::run() {
     std::string eta = "-";
     if (finished > 0) eta = hms(e / finished * static_cast<double>(todo - finished));
     std::fprintf(stderr,
-                 "kb generate: %zu/%zu pairs (%zu done before), %lld experiences, %s elapsed, "
-                 "%s left%s\n",
-                 sum.pairs_skipped + finished, units_.size(), sum.pairs_skipped, sum.experiences,
-                 hms(e).c_str(), final ? "0:00" : eta.c_str(),
+                 "kb generate: %zu/%zu pairs (%zu done before, this run %zu/%zu), %lld "
+                 "experiences, %s elapsed, %s left%s\n",
+                 sum.pairs_skipped + finished, units_.size(), sum.pairs_skipped, finished, todo,
+                 sum.experiences, hms(e).c_str(), final ? "0:00" : eta.c_str(),
                  sum.interrupted ? " (interrupted)" : "");
   };
   while (true) {
