@@ -129,7 +129,9 @@ struct BehaviorLibrary::Impl {
     }
     ins_kb.run();
     if (!sel_kb.step()) sqliteFail(db, path, "knowledge base row missing");
-    return kb_ids[key] = sel_kb.getInt(0);
+    const std::int64_t id = sel_kb.getInt(0);
+    sel_kb.reset();  // an unreset statement keeps a read snapshot open across the commit
+    return kb_ids[key] = id;
   }
 
   std::int64_t sessionId(const Experience& e) {
@@ -141,7 +143,9 @@ struct BehaviorLibrary::Impl {
     }
     ins_session.run();
     if (!sel_session.step()) sqliteFail(db, path, "session row missing");
-    return session_ids[key] = sel_session.getInt(0);
+    const std::int64_t id = sel_session.getInt(0);
+    sel_session.reset();
+    return session_ids[key] = id;
   }
 
   // Repeated evaluations of one behavior share its row (UNIQUE over the 19 values).
@@ -156,7 +160,9 @@ struct BehaviorLibrary::Impl {
     ins_behavior.run();
     if (sqlite3_changes(db) == 1) return sqlite3_last_insert_rowid(db);
     if (!sel_behavior.step()) sqliteFail(db, path, "behavior row missing");
-    return sel_behavior.getInt(0);
+    const std::int64_t id = sel_behavior.getInt(0);
+    sel_behavior.reset();
+    return id;
   }
 
   // Inside a transaction.

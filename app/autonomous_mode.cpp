@@ -50,7 +50,7 @@ std::array<int, 4> AutonomousMode::bins(const adaptation::Context& z) const {
 
 void AutonomousMode::onExperience(Station& st, const adaptation::Experience& in) {
   (void)st;
-  if (!options_.learn) return;
+  if (!options_.learn || !enabled_) return;
   adaptation::Experience e = in;
   e.setup = options_.setup;
   e.action = options_.action;
@@ -69,6 +69,7 @@ void AutonomousMode::onExperience(Station& st, const adaptation::Experience& in)
 }
 
 void AutonomousMode::onControl(Station& st) {
+  if (!enabled_) return;
   const control::VelocityCommand cmd = st.status().command;
   const adaptation::Context z = st.evaluation().contextAhead().toArray();
   bool zFinite = true;

@@ -41,6 +41,13 @@ class AutonomousMode {
                  const AutonomousOptions& options,
                  std::unique_ptr<adaptation::PerformanceModel> model = nullptr);
 
+  // Off: the configurator stays loaded but does not drive (manual mode).
+  void setEnabled(bool on) {
+    enabled_ = on;
+    prio_changed_ = true;
+  }
+  bool enabled() const { return enabled_; }
+  void setLearning(bool on) { options_.learn = on; }
   // Changeable at run time (from the station thread).
   void setPrioritization(const adaptation::Prioritization& p);
   const adaptation::Prioritization& prioritization() const { return prio_; }
@@ -63,6 +70,7 @@ class AutonomousMode {
   std::unique_ptr<adaptation::PerformanceModel> model_;
   std::unique_ptr<adaptation::ModelBasedConfigurator> mbc_;
   adaptation::Prioritization prio_;
+  bool enabled_ = true;
   bool prio_changed_ = true, experiences_changed_ = false;
   control::VelocityCommand last_command_{1e9, 1e9, 1e9};
   std::array<int, 4> last_bins_{-1, -1, -1, -1};

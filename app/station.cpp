@@ -151,9 +151,26 @@ bool Station::run(double seconds) {
 
 void Station::publishSnapshot() {
   auto s = std::make_shared<const sim::Snapshot>(sim_->snapshot());
+  auto st = std::make_shared<StationState>();
+  st->time_s = sim_->time();
+  st->applied = controller_->appliedBehavior();
+  st->commanded = controller_->commandedBehavior();
+  st->blending = controller_->blending();
+  st->live_p = evaluation_->livePerformance().toArray();
+  st->live_z = evaluation_->liveContext().toArray();
+  st->ahead_z = evaluation_->contextAhead().toArray();
+  st->status = status_;
+  st->experiences_evaluated = evaluation_->cyclesEvaluated();
+  st->last_experience = last_experience_;
   next_snapshot_time_ = sim_->time() + options_.snapshot_period_s;
   std::lock_guard<std::mutex> lock(snapshot_mutex_);
   snapshot_ = std::move(s);
+  state_ = std::move(st);
+}
+
+std::shared_ptr<const StationState> Station::state() const {
+  std::lock_guard<std::mutex> lock(snapshot_mutex_);
+  return state_;
 }
 
 std::shared_ptr<const sim::Snapshot> Station::snapshot() const {

@@ -49,6 +49,19 @@ struct StationStatus {
   control::VelocityCommand command;  // the velocity command in force
 };
 
+// What the GUI shows of the Station, copied at every snapshot (thread-safe to read).
+struct StationState {
+  double time_s = 0.0;
+  control::Behavior applied, commanded;
+  bool blending = false;
+  adaptation::Performance live_p{};
+  adaptation::Context live_z{}, ahead_z{};
+  StationStatus status;
+  long long experiences_evaluated = 0;
+  std::optional<adaptation::Experience> last_experience;
+  std::vector<Eigen::Vector3d> support_polygon;  // stance feet, world frame (for the 3D view)
+};
+
 class Station {
  public:
   using Command = std::function<void(Station&)>;
@@ -99,6 +112,8 @@ class Station {
   std::shared_ptr<const sim::Snapshot> snapshot() const;
   // Publishes the current state now (the runner does so when it pauses).
   void publishSnapshot();
+  // Thread-safe: the state published with the latest snapshot.
+  std::shared_ptr<const StationState> state() const;
 
  private:
   void controlStep();
@@ -127,6 +142,7 @@ class Station {
   std::vector<Command> queue_;
   mutable std::mutex snapshot_mutex_;
   std::shared_ptr<const sim::Snapshot> snapshot_;
+  std::shared_ptr<const StationState> state_;
   double next_snapshot_time_ = 0.0;
 };
 

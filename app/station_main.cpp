@@ -3,6 +3,7 @@
 #include <QCommandLineParser>
 #include <QDir>
 #include <QFileInfo>
+#include <QSettings>
 #include <QTimer>
 #include <cstdio>
 #include <iostream>
@@ -21,14 +22,19 @@ int main(int argc, char** argv) {
   parser.setApplicationDescription(
       "EBBA operator station: drive and tune legged robots, record knowledge bases.");
   parser.addHelpOption();
-  QCommandLineOption robotOpt("robot", "Shipped robot name or robot folder.", "R", "hexapod");
-  QCommandLineOption trackOpt("track", "Shipped track name or track YAML file.", "T", "flat");
+  QCommandLineOption robotOpt("robot", "Shipped robot name or robot folder (default: the last).",
+                              "R");
+  QCommandLineOption trackOpt("track", "Shipped track name or track YAML file (default: the last).",
+                              "T");
+  QCommandLineOption libraryOpt("library", "Behavior library file to record into and adapt from.",
+                                "FILE");
+  QCommandLineOption operatorOpt("operator", "Operator name for recordings and scores.", "NAME");
   QCommandLineOption shotOpt("screenshot", "Write a PNG of the whole window (with --quit-after).",
                              "FILE");
   QCommandLineOption quitOpt("quit-after", "Run S seconds of simulated time, then quit.", "S");
   QCommandLineOption speedOpt("speed", "Simulation speed: multiple of real time, 0 = max.", "X",
                               "1");
-  parser.addOptions({robotOpt, trackOpt, shotOpt, quitOpt, speedOpt});
+  parser.addOptions({robotOpt, trackOpt, libraryOpt, operatorOpt, shotOpt, quitOpt, speedOpt});
   parser.process(app);
 
   bool ok = true;
@@ -52,8 +58,20 @@ int main(int argc, char** argv) {
   }
 
   ebba::app::StationWindowOptions opts;
-  opts.robot = parser.value(robotOpt).toStdString();
-  opts.track = parser.value(trackOpt).toStdString();
+  // The last robot, track and operator persist; a screenshot run uses the defaults.
+  QSettings settings;
+  const bool batch = !shot.isEmpty();
+  opts.robot = parser.isSet(robotOpt) ? parser.value(robotOpt).toStdString()
+               : batch                ? "hexapod"
+                       : settings.value("station/robot", "hexapod").toString().toStdString();
+  opts.track = parser.isSet(trackOpt) ? parser.value(trackOpt).toStdString()
+               : batch                ? "flat"
+                       : settings.value("station/track", "flat").toString().toStdString();
+  opts.operator_name =
+      parser.isSet(operatorOpt)
+          ? parser.value(operatorOpt).toStdString()
+          : settings.value("station/operator", "operator").toString().toStdString();
+  opts.library = parser.value(libraryOpt).toStdString();
   opts.gl = qEnvironmentVariableIntValue("EBBA_NO_GL") == 0;
   // A screenshot run is a batch job: simulate as fast as possible up to the requested time.
   opts.speed = shot.isEmpty() ? speed : 0.0;
@@ -64,6 +82,9 @@ int main(int argc, char** argv) {
   } catch (const ebba::InputError& e) {
     std::cerr << "ebba-station: error: " << e.what() << "\n";
     return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "ebba-station: error: " << e.what() << "\n";
+    return 1;
   }
   window->resize(1280, 800);
   window->show();

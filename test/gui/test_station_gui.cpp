@@ -1,0 +1,120 @@
+// The operator station as an operator uses it (under xvfb-run): docks, live behavior edits
+// through the command queue, recording, autonomous mode, prioritization, scores, persistence.
+#include <gtest/gtest.h>
+
+#include <QDockWidget>
+#include <QElapsedTimer>
+#include <QSettings>
+#include <QTest>
+#include <filesystem>
+
+#include "adaptation/knowledge_base.h"
+#include "app/gui_main_window.h"
+#include "widgets/behavior_panel.h"
+#include "widgets/prioritization_panel.h"
+#include "widgets/run_control.h"
+#include "widgets/score_board.h"
+
+using namespace ebba;
+using ebba::app::MainWindow;
+using ebba::app::StationWindowOptions;
+namespace fs = std::filesystem;
+
+namespace {
+
+bool waitUntil(const std::function<bool()>& cond, int timeout_ms = 60000) {
+  QElapsedTimer t;
+  t.start();
+  while (!cond()) {
+    if (t.elapsed() > timeout_ms) return false;
+    QTest::qWait(20);
+  }
+  return true;
+}
+
+StationWindowOptions options(const std::string& tag) {
+  StationWindowOptions o;
+  o.robot = "hexapod";
+  o.track = "flat";
+  o.speed = 0.0;
+  o.library = (fs::temp_directory_path() / ("ebba_gui_" + tag + ".ebba")).string();
+  for (const char* ext : {"", "-wal", "-shm"}) fs::remove(o.library + ext);
+  o.settings_file = (fs::temp_directory_path() / ("ebba_gui_" + tag + ".ini")).string();
+  o.operator_name = "tester";
+  return o;
+}
+
+}  // namespace
+
+TEST(StationGui, OpensWithAllDocks) {
+  MainWindow w(options("docks"));
+  w.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&w));
+  for (const char* name : {"behaviorDock", "runDock", "prioritizationDock", "scoreDock",
+                           "knowledgeDock", "telemetryDock"}) {
+    EXPECT_NE(w.findChild<QDockWidget*>(name), nullptr) << name;
+  }
+}
+
+TEST(StationGui, BehaviorEditReachesTheStation) {
+  MainWindow w(options("edit"));
+  w.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&w));
+  control::Behavior b = w.behaviorPanel()->behavior();
+  b[control::Param::t_cycle] = 3.0;
+  emit w.behaviorPanel()->behaviorEdited(b);  // what a slider release sends
+  ASSERT_TRUE(
+      waitUntil([&] { return w.station().state()->commanded[control::Param::t_cycle] == 3.0; }));
+}
+
+TEST(StationGui, RecordingThenAutonomousModeThenPrioritization) {
+  MainWindow w(options("record"));
+  w.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&w));
+  w.setRecording(true);
+  w.station().post([](app::Station& s) { s.setFollowPath(true); });
+  const double t0 = w.station().state()->time_s;
+  ASSERT_TRUE(waitUntil([&] { return w.station().state()->time_s > t0 + 20.0; }, 120000));
+  ASSERT_TRUE(waitUntil([&] { return w.experiencesRecorded() > 0; }));
+  {
+    auto lib = adaptation::BehaviorLibrary::open(w.libraryPath(), "hexapod");
+    adaptation::ExperienceFilter f;
+    f.setup = "sim";
+    EXPECT_GT(lib.experienceCount(f), 0);
+  }
+  // Autonomous case-based mode: the behavior panel turns read-only and shows the choice.
+  w.runControl()->setMode(widgets::RunControl::Mode::AutonomousCaseBased);
+  emit w.runControl()->modeChanged(widgets::RunControl::Mode::AutonomousCaseBased);
+  EXPECT_TRUE(w.behaviorPanel()->isReadOnly());
+  ASSERT_TRUE(waitUntil([&] { return w.modeName() == "autonomous case-based"; }));
+  ASSERT_TRUE(
+      waitUntil([&] { return w.behaviorPanel()->behavior() == w.station().state()->applied; }));
+  // A prioritization change reaches the configurator.
+  widgets::Weights weights{};
+  weights.fill(0.0);
+  weights[8] = 1.0;  // epd
+  emit w.prioritizationPanel()->prioritizationChanged(weights);
+  ASSERT_TRUE(waitUntil([&] { return w.configuratorWeights()[8] == 1.0; }));
+  EXPECT_EQ(w.configuratorWeights()[0], 0.0);
+  // The score board has been updated by the run.
+  ASSERT_TRUE(waitUntil([&] { return w.scoreBoard()->scores().accuracy > 0.0; }));
+}
+
+TEST(StationGui, LayoutPersistsAcrossRestarts) {
+  const StationWindowOptions o = options("layout");
+  QByteArray state;
+  {
+    MainWindow w(o);
+    w.show();
+    ASSERT_TRUE(QTest::qWaitForWindowExposed(&w));
+    w.findChild<QDockWidget*>("telemetryDock")->hide();
+    state = w.saveState();
+    w.close();
+  }
+  QSettings s(QString::fromStdString(o.settings_file), QSettings::IniFormat);
+  EXPECT_EQ(s.value("window/state").toByteArray(), state);
+  MainWindow again(o);
+  again.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&again));
+  EXPECT_FALSE(again.findChild<QDockWidget*>("telemetryDock")->isVisible());
+}
