@@ -92,6 +92,7 @@ int cmdRecord(const std::vector<std::string>& argv) {
     }
     if (schedule.follow_path && station.status().path_done) break;
   }
+  scorer.sample(station);  // the final state (the path may have just been completed)
   const auto stats = recorder.library().stats([&] {
     adaptation::ExperienceFilter f;
     f.setup = ro.setup;

@@ -117,11 +117,25 @@ int cmdRun(const std::vector<std::string>& argv) {
   }
   const auto t0 = std::chrono::steady_clock::now();
   size_t nextStep = 0;
+  // Per profile step: the commanded and the achieved (ground truth) forward velocity.
+  nlohmann::json profileReport = nlohmann::json::array();
+  double stepStartT = station.time(), stepStartX = station.status().base.position.x();
+  auto closeStep = [&](size_t i) {
+    const double dt = station.time() - stepStartT;
+    if (i == 0 || dt <= 0.0) return;
+    profileReport.push_back(
+        {{"at_s", profile.steps[i - 1].at_s},
+         {"commanded_vx", profile.steps[i - 1].v.vx},
+         {"actual_vx", (station.status().base.position.x() - stepStartX) / dt}});
+    stepStartT = station.time();
+    stepStartX = station.status().base.position.x();
+  };
   const double endTime = useProfile ? std::min(maxTime, profile.duration_s) : maxTime;
   while (station.time() < endTime) {
     if (useProfile) {
       // Velocity steps over time; eq. 7.1 corrects the heading toward the x axis.
       while (nextStep < profile.steps.size() && station.time() >= profile.steps[nextStep].at_s) {
+        closeStep(nextStep);
         ++nextStep;
       }
       if (nextStep > 0) {
@@ -161,6 +175,7 @@ int cmdRun(const std::vector<std::string>& argv) {
     }
     if (!useProfile && station.status().path_done) break;
   }
+  if (useProfile) closeStep(nextStep);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const RunScores s = scorer.scores();
   nlohmann::json out = {
@@ -176,6 +191,7 @@ int cmdRun(const std::vector<std::string>& argv) {
       {"inferences", autonomous.inferences()},
       {"real_time_factor", wall > 0 ? station.time() / wall : 0.0},
       {"score_trace", scorer.trace()},
+      {"profile", profileReport},
       {"behaviors", behaviors},
   };
   std::printf(

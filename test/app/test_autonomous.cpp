@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <vector>
 
 #include "core/resources.h"
 
@@ -49,4 +50,71 @@ TEST(Autonomous, CaseBasedRunOverDrcFromOperatorKnowledge) {
   EXPECT_GT(j["inferences"].get<int>(), 1);
   EXPECT_FALSE(j["score_trace"].empty());
   EXPECT_FALSE(j["behaviors"].empty());
+}
+
+// Learning (thesis 5.3.4): from a knowledge base of flat ground only, repeated autonomous runs
+// with --learn over a step need fewer new context evaluations and get faster.
+TEST(Autonomous, LearningOverAnObstacleNeedsFewerNewContextsAndGetsFaster) {
+  const std::string lib = (fs::temp_directory_path() / "ebba_auto_learn.ebba").string();
+  for (const char* ext : {"", "-wal", "-shm"}) fs::remove(lib + ext);
+  const std::string cli = EBBA_CLI;
+  ASSERT_EQ(sh(cli + " record --robot hexapod --track flat --library " + lib +
+               " --operator op1 --schedule " + ebba::resourceRoot() +
+               "/schedules/flat_operator.yaml > /dev/null"),
+            0);
+  const std::string track =
+      std::string(EBBA_TEST_DATA_DIR) + "/../../app/data/tracks/obstacle_step.yaml";
+  std::vector<long long> contexts;
+  std::vector<double> times;
+  for (int run = 1; run <= 5; ++run) {
+    const std::string report =
+        (fs::temp_directory_path() / ("ebba_learn_" + std::to_string(run) + ".json")).string();
+    ASSERT_EQ(sh(cli + " run --robot hexapod --track " + track + " --mode cbr --library " + lib +
+                 " --learn --max-time 200 --seed " + std::to_string(run) + " --report " + report +
+                 " > /dev/null"),
+              0);
+    std::ifstream in(report);
+    const auto j = nlohmann::json::parse(in);
+    EXPECT_TRUE(j["scores"]["completed"].get<bool>()) << run;
+    EXPECT_GT(j["experiences_recorded"].get<long long>(), 0) << run;
+    contexts.push_back(j["new_context_evaluations"].get<long long>());
+    times.push_back(j["traversal_time_s"].get<double>());
+  }
+  // The first run meets the step's contexts for the first time; later runs know them.
+  EXPECT_GT(contexts.front(), 0);
+  EXPECT_LE(2 * contexts.back(), contexts.front());
+  EXPECT_LE(contexts[3] + contexts[4], contexts[0] + contexts[1]);
+  EXPECT_LT(times[3] + times[4], times[0] + times[1]);
+}
+
+// Model-based mode (thesis 7.1): the quadruped follows a velocity step profile on flat ground
+// with a SOGPR model trained from an automatically generated knowledge base.
+TEST(Autonomous, ModelBasedQuadrupedFollowsAVelocityProfile) {
+  const std::string lib = (fs::temp_directory_path() / "ebba_auto_model.ebba").string();
+  for (const char* ext : {"", "-wal", "-shm", ".generate-done", ".generate-lock"}) {
+    fs::remove(lib + ext);
+  }
+  const std::string cli = EBBA_CLI;
+  const std::string data = std::string(EBBA_TEST_DATA_DIR) + "/../../app/data";
+  ASSERT_EQ(sh(cli + " kb generate --robot quadruped --grid " + data +
+               "/quadruped_small_grid.yaml --scenarios " + ebba::resourceRoot() +
+               "/generation/flat.yaml --library " + lib + " --jobs 2 > /dev/null 2>&1"),
+            0);
+  const std::string report = (fs::temp_directory_path() / "ebba_model_run.json").string();
+  ASSERT_EQ(sh(cli + " run --robot quadruped --track flat --mode model --library " + lib +
+               " --profile " + ebba::resourceRoot() + "/profiles/velocity_steps.yaml --report " +
+               report + " > /dev/null"),
+            0);
+  std::ifstream in(report);
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["scores"]["failures"].get<int>(), 0);
+  const auto& p = j["profile"];
+  ASSERT_EQ(p.size(), 5u);
+  for (const auto& step : p) {
+    EXPECT_NEAR(step["actual_vx"].get<double>(), step["commanded_vx"].get<double>(), 0.03)
+        << step.dump();
+  }
+  // Up and down again: the fastest step is the fastest command.
+  EXPECT_GT(p[2]["actual_vx"].get<double>(), p[0]["actual_vx"].get<double>() + 0.02);
+  EXPECT_GT(p[2]["actual_vx"].get<double>(), p[4]["actual_vx"].get<double>() + 0.02);
 }
