@@ -333,6 +333,7 @@ void MainWindow::setRecording(bool on) {
 void MainWindow::setMode(int mode) {
   mode_ = mode;
   behavior_->setReadOnly(mode != 0);
+  run_->setMode(static_cast<widgets::RunControl::Mode>(mode));
   auto ex = extras_;
   station_->post([ex, mode](Station& st) {
     try {

@@ -2,14 +2,17 @@
 #include <QApplication>
 #include <QCommandLineParser>
 #include <QDir>
+#include <QElapsedTimer>
 #include <QFileInfo>
 #include <QSettings>
 #include <QTimer>
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 
 #include "app/gui_main_window.h"
 #include "core/input_error.h"
+#include "widgets/run_control.h"
 #include "widgets/scene_view.h"
 
 int main(int argc, char** argv) {
@@ -29,12 +32,20 @@ int main(int argc, char** argv) {
   QCommandLineOption libraryOpt("library", "Behavior library file to record into and adapt from.",
                                 "FILE");
   QCommandLineOption operatorOpt("operator", "Operator name for recordings and scores.", "NAME");
+  QCommandLineOption modeOpt("mode",
+                             "Start in this mode: manual, cbr (autonomous case-based) or model "
+                             "(autonomous model-based); autonomous modes follow the path.",
+                             "MODE", "manual");
   QCommandLineOption shotOpt("screenshot", "Write a PNG of the whole window (with --quit-after).",
                              "FILE");
   QCommandLineOption quitOpt("quit-after", "Run S seconds of simulated time, then quit.", "S");
+  QCommandLineOption statsOpt("stats",
+                              "At exit, print JSON frame statistics of the GUI thread and the "
+                              "simulation's real-time factor.");
   QCommandLineOption speedOpt("speed", "Simulation speed: multiple of real time, 0 = max.", "X",
                               "1");
-  parser.addOptions({robotOpt, trackOpt, libraryOpt, operatorOpt, shotOpt, quitOpt, speedOpt});
+  parser.addOptions(
+      {robotOpt, trackOpt, libraryOpt, operatorOpt, modeOpt, shotOpt, quitOpt, speedOpt, statsOpt});
   parser.process(app);
 
   bool ok = true;
@@ -52,6 +63,11 @@ int main(int argc, char** argv) {
     return 2;
   }
   const QString shot = parser.value(shotOpt);
+  const QString mode = parser.value(modeOpt);
+  if (mode != "manual" && mode != "cbr" && mode != "model") {
+    std::cerr << "ebba-station: error: --mode must be manual, cbr or model\n";
+    return 2;
+  }
   if (!shot.isEmpty() && quitAfter < 0.0) {
     std::cerr << "ebba-station: error: --screenshot needs --quit-after S\n";
     return 2;
@@ -88,6 +104,11 @@ int main(int argc, char** argv) {
   }
   window->resize(1280, 800);
   window->show();
+  if (mode != "manual") {
+    window->setMode(mode == "cbr" ? 1 : 2);
+    window->station().post([](ebba::app::Station& s) { s.setFollowPath(true); });
+    window->runControl()->setFollowPath(true);
+  }
 
   if (quitAfter >= 0.0) {
     window->runner().pauseAt(quitAfter);
@@ -115,5 +136,21 @@ int main(int argc, char** argv) {
       });
     });
   }
-  return app.exec();
+  QElapsedTimer wall;
+  wall.start();
+  const double sim0 = window->station().time();
+  const int rc = app.exec();
+  if (parser.isSet(statsOpt)) {
+    // The GUI thread's frame statistics and how the simulation kept up meanwhile.
+    const double secs = wall.elapsed() / 1000.0;
+    const int frames = window->sceneView()->framesRendered();
+    const double render = window->sceneView()->renderSeconds();
+    std::printf(
+        "{\"frames\": %d, \"wall_s\": %.3f, \"fps\": %.1f, \"render_ms_per_frame\": %.2f, "
+        "\"sim_time_s\": %.3f, \"real_time_factor\": %.3f, \"gl\": %s}\n",
+        frames, secs, frames / std::max(1e-9, secs), frames ? 1000.0 * render / frames : 0.0,
+        window->station().time() - sim0, (window->station().time() - sim0) / std::max(1e-9, secs),
+        window->sceneView()->hasGl() ? "true" : "false");
+  }
+  return rc;
 }

@@ -2,6 +2,7 @@
 
 #include <QMouseEvent>
 #include <QWheelEvent>
+#include <chrono>
 #include <cmath>
 #include <osg/Camera>
 #include <osg/Geode>
@@ -280,6 +281,7 @@ void OsgWidget::updateCamera(const sim::Snapshot& s) {
 
 void OsgWidget::paintGL() {
   if (!viewer_) return;
+  const auto t0 = std::chrono::steady_clock::now();
   // Qt renders this widget into its own framebuffer object; OSG must draw into that one.
   window_->setDefaultFboId(defaultFramebufferObject());
   if (snapshot_) {
@@ -292,6 +294,7 @@ void OsgWidget::paintGL() {
   }
   viewer_->frame();
   ++frames_;
+  render_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 int OsgWidget::buttonOf(Qt::MouseButton b) {

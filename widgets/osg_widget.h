@@ -41,6 +41,8 @@ class OsgWidget : public QOpenGLWidget {
   void setCameraMode(CameraMode mode);
   CameraMode cameraMode() const { return camera_mode_; }
   int framesRendered() const { return frames_; }
+  // Total time spent rendering frames in the GUI thread (s).
+  double renderSeconds() const { return render_s_; }
 
  protected:
   void initializeGL() override;
@@ -78,6 +80,7 @@ class OsgWidget : public QOpenGLWidget {
   bool camera_initialized_ = false;
   Eigen::Vector3d last_focus_ = Eigen::Vector3d::Zero();
   int frames_ = 0;
+  double render_s_ = 0.0;
 };
 
 }  // namespace ebba::widgets

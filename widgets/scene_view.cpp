@@ -64,6 +64,10 @@ int SceneView::framesRendered() const {
   return gl_ ? gl_->framesRendered() : 0;
 }
 
+double SceneView::renderSeconds() const {
+  return gl_ ? gl_->renderSeconds() : 0.0;
+}
+
 QImage SceneView::grabView() {
   if (gl_) return gl_->grabFramebuffer();
   return grab().toImage();

@@ -29,6 +29,7 @@ class SceneView : public QWidget {
   CameraMode cameraMode() const;
   bool hasGl() const { return gl_ != nullptr; }
   int framesRendered() const;
+  double renderSeconds() const;
   QImage grabView();  // the rendered 3D image (or the notice)
 
   // Whether this process can create an OpenGL context at all.
