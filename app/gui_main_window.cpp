@@ -1,6 +1,7 @@
 #include "app/gui_main_window.h"
 
 #include <QCloseEvent>
+#include <QDateTime>
 #include <QDir>
 #include <QDockWidget>
 #include <QKeyEvent>
@@ -167,6 +168,26 @@ MainWindow::MainWindow(const StationWindowOptions& options, QWidget* parent)
           ? QSettings()
           : QSettings(QString::fromStdString(options_.settings_file), QSettings::IniFormat);
   restoreGeometry(settings.value("window/geometry").toByteArray());
+  // Past runs of this library (score board table).
+  for (const QString& line :
+       settings.value("runs/" + QString::fromStdString(library_path_)).toStringList()) {
+    const QStringList f = line.split('|');
+    if (f.size() != 11) continue;
+    widgets::RunRecord r;
+    r.date = f[0];
+    r.operator_name = f[1];
+    r.mode = f[2];
+    r.track = f[3];
+    r.scores.accuracy = f[4].toDouble();
+    r.scores.efficiency = f[5].toDouble();
+    r.scores.stability = f[6].toDouble();
+    r.scores.failures = f[7].toInt();
+    r.scores.completed = f[8].toDouble();
+    r.scores.overall = f[9].toDouble();
+    r.duration_s = f[10].toDouble();
+    past_runs_.push_back(r);
+  }
+  scores_->setPastRuns(past_runs_);
   restoreState(settings.value("window/state").toByteArray());
 
   // 3D view at display rate, panels at 10 Hz: both only read the latest published state.
@@ -413,6 +434,41 @@ void MainWindow::refreshPanels() {
   sv.overall = v.scores.overall / 100.0;
   sv.failures = v.scores.failures;
   scores_->setScores(sv);
+  // The track is done: the final report, and the run joins the past runs of this library.
+  if (st->status.path_done && !reported_) {
+    reported_ = true;
+    widgets::RunRecord r;
+    r.date = QDateTime::currentDateTime().toString(Qt::ISODate);
+    r.operator_name = QString::fromStdString(extras_->operator_name);
+    r.mode = QString::fromStdString(modeName());
+    r.track = QString::fromStdString(station_->scenario().track->name);
+    r.scores = sv;
+    r.duration_s = st->time_s;
+    past_runs_.push_back(r);
+    scores_->setPastRuns(past_runs_);
+    scores_->showFinalReport(r);
+    QSettings settings =
+        options_.settings_file.empty()
+            ? QSettings()
+            : QSettings(QString::fromStdString(options_.settings_file), QSettings::IniFormat);
+    QStringList runs =
+        settings.value("runs/" + QString::fromStdString(library_path_)).toStringList();
+    runs << QStringList{r.date,
+                        r.operator_name,
+                        r.mode,
+                        r.track,
+                        QString::number(sv.accuracy),
+                        QString::number(sv.efficiency),
+                        QString::number(sv.stability),
+                        QString::number(sv.failures),
+                        QString::number(sv.completed),
+                        QString::number(sv.overall),
+                        QString::number(r.duration_s)}
+                .join('|');
+    settings.setValue("runs/" + QString::fromStdString(library_path_), runs);
+  } else if (!st->status.path_done) {
+    reported_ = false;
+  }
   knowledge_->setSessionExperiences(static_cast<int>(v.recorded));
   knowledge_->setCaseRanking(v.ranking);
   if (st->last_experience) {

@@ -12,13 +12,13 @@
 
 #include "app/station.h"
 #include "app/station_runner.h"
+#include "widgets/score_board.h"
 
 namespace ebba::widgets {
 class SceneView;
 class BehaviorPanel;
 class PrioritizationPanel;
 class TelemetryPanel;
-class ScoreBoard;
 class KnowledgePanel;
 class RunControl;
 class DriveControl;
@@ -95,6 +95,8 @@ class MainWindow : public QMainWindow {
   widgets::DriveControl* drive_ = nullptr;
   QTimer timer_, panel_timer_;
   double last_telemetry_t_ = -1.0;
+  bool reported_ = false;  // the final report of this traversal was shown
+  std::vector<widgets::RunRecord> past_runs_;
   int mode_ = 0;
 };
 

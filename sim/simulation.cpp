@@ -57,6 +57,57 @@ Snapshot Simulation::snapshot() const {
   robot_->appendShapes(s.robot);
   s.path = path3d_;
   s.contact_points = robot_->contactPoints();
+  // Support polygon: one point per foot in contact (the mean of its contacts), convex hull by
+  // the monotone chain; the COM of all bodies projected down onto the terrain.
+  std::vector<Eigen::Vector2d> feet;
+  const auto& force = robot_->sensors().foot_force;
+  std::vector<Eigen::Vector3d> sum(force.size(), Eigen::Vector3d::Zero());
+  std::vector<int> count(force.size(), 0);
+  for (const ContactRecord& c : world_->contacts()) {
+    if (c.foot >= 0 && c.foot < static_cast<int>(sum.size())) {
+      sum[c.foot] += c.position;
+      ++count[c.foot];
+    }
+  }
+  double zMean = 0.0;
+  for (size_t i = 0; i < sum.size(); ++i) {
+    if (count[i] == 0) continue;
+    const Eigen::Vector3d p = sum[i] / count[i];
+    feet.emplace_back(p.x(), p.y());
+    zMean += p.z();
+  }
+  if (!feet.empty()) zMean /= static_cast<double>(feet.size());
+  std::sort(feet.begin(), feet.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  });
+  auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
+  };
+  std::vector<Eigen::Vector2d> hull(2 * feet.size());
+  size_t k = 0;
+  for (size_t i = 0; i < feet.size(); ++i) {
+    while (k >= 2 && cross(hull[k - 2], hull[k - 1], feet[i]) <= 0) --k;
+    hull[k++] = feet[i];
+  }
+  for (size_t i = feet.size() - 1, t = k + 1; i > 0 && feet.size() > 1; --i) {
+    while (k >= t && cross(hull[k - 2], hull[k - 1], feet[i - 1]) <= 0) --k;
+    hull[k++] = feet[i - 1];
+  }
+  if (k > 1) --k;  // the last point repeats the first
+  for (size_t i = 0; i < k && feet.size() > 1; ++i) {
+    s.support_polygon.emplace_back(hull[i].x(), hull[i].y(), zMean + 0.005);
+  }
+  double m = 0.0;
+  Eigen::Vector3d com = Eigen::Vector3d::Zero();
+  robot_->forEachBody([&](dBodyID b) {
+    dMass mass;
+    dBodyGetMass(b, &mass);
+    const dReal* p = dBodyGetPosition(b);
+    com += mass.mass * Eigen::Vector3d(p[0], p[1], p[2]);
+    m += mass.mass;
+  });
+  if (m > 0.0) com /= m;
+  s.com_ground = Eigen::Vector3d(com.x(), com.y(), terrain_->heightAt(com.x(), com.y()) + 0.006);
   const BaseState base = robot_->groundTruth();
   s.base_position = base.position;
   s.base_yaw = base.rpy().z();

@@ -42,6 +42,10 @@ struct Snapshot {
   Eigen::Vector3d base_position = Eigen::Vector3d::Zero();   // robot base (camera focus)
   double base_yaw = 0.0;                                     // rad
   std::vector<Eigen::Vector3d> contact_points;               // foot contact points this step
+  // The support polygon (convex hull of the feet in contact, counter-clockwise, on the ground)
+  // and the centre of mass projected along gravity onto the terrain.
+  std::vector<Eigen::Vector3d> support_polygon;
+  Eigen::Vector3d com_ground = Eigen::Vector3d::Zero();
 };
 
 }  // namespace ebba::sim

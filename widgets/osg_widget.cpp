@@ -257,6 +257,24 @@ void OsgWidget::updateContacts(const sim::Snapshot& s) {
     d->setColor(osg::Vec4(0.9f, 0.1f, 0.1f, 1.0f));
     contacts_geode_->addDrawable(d);
   }
+  // Support polygon (green outline) and the projected centre of mass (blue disc): the static
+  // stability at a glance (the COM inside the polygon).
+  if (s.support_polygon.size() >= 2) {
+    osg::ref_ptr<osg::Geometry> g = new osg::Geometry;
+    osg::ref_ptr<osg::Vec3Array> v = new osg::Vec3Array;
+    for (const auto& p : s.support_polygon) v->push_back(osg::Vec3(p.x(), p.y(), p.z()));
+    g->setVertexArray(v);
+    osg::ref_ptr<osg::Vec4Array> c = new osg::Vec4Array;
+    c->push_back(osg::Vec4(0.1f, 0.75f, 0.2f, 1.0f));
+    g->setColorArray(c, osg::Array::BIND_OVERALL);
+    g->addPrimitiveSet(new osg::DrawArrays(GL_LINE_LOOP, 0, static_cast<int>(v->size())));
+    g->getOrCreateStateSet()->setAttributeAndModes(new osg::LineWidth(2.5f));
+    contacts_geode_->addDrawable(g);
+  }
+  osg::ref_ptr<osg::ShapeDrawable> com = new osg::ShapeDrawable(new osg::Cylinder(
+      osg::Vec3(s.com_ground.x(), s.com_ground.y(), s.com_ground.z()), 0.025f, 0.004f));
+  com->setColor(osg::Vec4(0.1f, 0.3f, 0.95f, 1.0f));
+  contacts_geode_->addDrawable(com);
 }
 
 void OsgWidget::updateCamera(const sim::Snapshot& s) {

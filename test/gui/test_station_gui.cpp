@@ -7,6 +7,7 @@
 #include <QSettings>
 #include <QTest>
 #include <filesystem>
+#include <fstream>
 
 #include "adaptation/knowledge_base.h"
 #include "app/gui_main_window.h"
@@ -117,4 +118,22 @@ TEST(StationGui, LayoutPersistsAcrossRestarts) {
   again.show();
   ASSERT_TRUE(QTest::qWaitForWindowExposed(&again));
   EXPECT_FALSE(again.findChild<QDockWidget*>("telemetryDock")->isVisible());
+}
+
+TEST(StationGui, FinishedTrackShowsTheReportAndJoinsThePastRuns) {
+  const fs::path track = fs::temp_directory_path() / "ebba_gui_short.yaml";
+  {
+    std::ofstream f(track);
+    f << "name: short\nstart: {x: 0, y: 0, yaw_deg: 0}\nbounds: {x: [-2, 4], y: [-2, 2]}\n"
+         "path: [[0, 0], [1.0, 0]]\n";
+  }
+  StationWindowOptions o = options("report");
+  o.track = track.string();
+  MainWindow w(o);
+  w.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&w));
+  w.station().post([](app::Station& s) { s.setFollowPath(true); });
+  ASSERT_TRUE(waitUntil([&] { return w.scoreBoard()->isShowingReport(); }, 120000));
+  QSettings s(QString::fromStdString(o.settings_file), QSettings::IniFormat);
+  EXPECT_EQ(s.value("runs/" + QString::fromStdString(w.libraryPath())).toStringList().size(), 1);
 }

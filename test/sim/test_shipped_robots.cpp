@@ -125,3 +125,20 @@ TEST(ShippedRobots, ImuReadsGravityWhenStanding) {
   EXPECT_NEAR(imu.linear_acceleration.z(), 9.81, 0.3);
   EXPECT_LT(imu.angular_velocity.norm(), 0.05);
 }
+
+// The render snapshot carries the support polygon of the feet in contact and the projected COM.
+TEST(ShippedRobots, SnapshotHasSupportPolygonAndProjectedCom) {
+  Simulation s(robot("hexapod"), track("flat"));
+  s.run(0.5);
+  const Snapshot snap = s.snapshot();
+  ASSERT_EQ(snap.support_polygon.size(), 6u);  // all six feet stand, all on the hull
+  // The COM lies inside the polygon (counter-clockwise: left of every edge).
+  const auto& p = snap.support_polygon;
+  for (size_t i = 0; i < p.size(); ++i) {
+    const Eigen::Vector3d a = p[i], b = p[(i + 1) % p.size()];
+    const double cross = (b.x() - a.x()) * (snap.com_ground.y() - a.y()) -
+                         (b.y() - a.y()) * (snap.com_ground.x() - a.x());
+    EXPECT_GT(cross, 0.0) << i;
+  }
+  EXPECT_NEAR(snap.com_ground.z(), 0.0, 0.01);
+}
