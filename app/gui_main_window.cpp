@@ -13,6 +13,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "adaptation/experience_csv.h"
 #include "adaptation/features.h"
 #include "app/autonomous_mode.h"
 #include "app/experience_recorder.h"
@@ -320,6 +321,17 @@ void MainWindow::buildDocks() {
               ex->recorder.reset();  // a new operator is a new recording session
             });
           });
+  connect(knowledge_, &widgets::KnowledgePanel::exportRequested, this, [this](const QString& f) {
+    try {
+      auto lib = ExperienceRecorder::openOrCreate(library_path_, extras_->robot);
+      adaptation::ExperienceFilter filter;
+      filter.setup = "sim";
+      const auto n = adaptation::exportExperienceCsv(lib, filter, f.toStdString());
+      statusBar()->showMessage(tr("exported %1 experiences to %2").arg(n).arg(f), 5000);
+    } catch (const std::exception& e) {
+      QMessageBox::warning(this, tr("Export"), QString::fromStdString(e.what()));
+    }
+  });
   connect(knowledge_, &widgets::KnowledgePanel::mergeRequested, this, [this](const QString& f) {
     try {
       auto lib = ExperienceRecorder::openOrCreate(library_path_, extras_->robot);
