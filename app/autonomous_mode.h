@@ -58,6 +58,7 @@ class AutonomousMode {
   const control::Behavior& lastBehavior() const { return last_; }
   std::string lastNote() const { return note_; }
   const adaptation::CaseBasedConfigurator* caseBased() const { return cbr_.get(); }
+  const adaptation::PerformanceModel* model() const { return model_.get(); }
 
  private:
   void onControl(Station& st);

@@ -10,6 +10,7 @@
 #include <QStandardPaths>
 #include <QStatusBar>
 #include <QVBoxLayout>
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -23,6 +24,7 @@
 #include "widgets/behavior_panel.h"
 #include "widgets/drive_control.h"
 #include "widgets/knowledge_panel.h"
+#include "widgets/model_slice_plot.h"
 #include "widgets/prioritization_panel.h"
 #include "widgets/run_control.h"
 #include "widgets/scene_view.h"
@@ -51,6 +53,8 @@ struct StationExtras {
     std::string note;
     std::array<double, 10> weights{};
     std::vector<widgets::CaseRankRow> ranking;
+    // Model mode: predicted velocity_x with its std along t_cycle (thesis fig. 7.3).
+    std::vector<double> slice_x, slice_mean, slice_std;
     std::string error;
   } view;
 
@@ -64,6 +68,27 @@ struct StationExtras {
     AutonomousMode* a = mode == 1 ? cbr.get() : (mode == 2 ? model.get() : nullptr);
     view.note = a ? a->lastNote() : "";
     view.ranking.clear();
+    view.slice_x.clear();
+    view.slice_mean.clear();
+    view.slice_std.clear();
+    if (a && a->model()) {
+      try {
+        adaptation::Context z = st.evaluation().contextAhead().toArray();
+        for (double& v : z) v = std::isfinite(v) ? v : 0.0;
+        const int param = static_cast<int>(control::Param::t_cycle);
+        const auto& adaptable = a->model()->adaptable();
+        if (std::find(adaptable.begin(), adaptable.end(), param) != adaptable.end()) {
+          for (const auto& pt :
+               a->model()->slice(param, 30, st.controller().appliedBehavior(), z)) {
+            view.slice_x.push_back(pt.value);
+            view.slice_mean.push_back(pt.prediction.mean[0]);
+            view.slice_std.push_back(pt.prediction.std[0]);
+          }
+        }
+      } catch (const std::exception& e) {
+        view.error = e.what();
+      }
+    }
     if (a && a->caseBased()) {
       const control::VelocityCommand c = st.status().command;
       adaptation::Performance commanded;
@@ -483,6 +508,10 @@ void MainWindow::refreshPanels() {
   }
   knowledge_->setSessionExperiences(static_cast<int>(v.recorded));
   knowledge_->setCaseRanking(v.ranking);
+  if (!v.slice_x.empty()) {
+    knowledge_->modelSlice()->setSlice("t_cycle [s]", "velocity_x [m/s]", v.slice_x, v.slice_mean,
+                                       v.slice_std);
+  }
   if (st->last_experience) {
     widgets::ExperienceView e;
     e.b.assign(st->last_experience->b.values.begin(), st->last_experience->b.values.end());
@@ -491,6 +520,10 @@ void MainWindow::refreshPanels() {
     knowledge_->setLastExperience(e);
   }
   if (!v.error.empty()) statusBar()->showMessage(QString::fromStdString(v.error), 8000);
+  const std::string runnerError = runner_->lastError();
+  if (!runnerError.empty()) {
+    statusBar()->showMessage(tr("simulation stopped: %1").arg(QString::fromStdString(runnerError)));
+  }
 }
 
 void MainWindow::saveSettings() {

@@ -44,6 +44,18 @@ void StationRunner::pauseAt(double t) {
   pause_at_ = t;
 }
 
+bool StationRunner::safeStep() {
+  // A failing step (a bad configurator input, a library error) pauses the station with the
+  // message instead of ending the program.
+  try {
+    return station_.step();
+  } catch (const std::exception& e) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    error_ = e.what();
+    return false;
+  }
+}
+
 void StationRunner::loop() {
   // Pacing: simulated time follows wall time times the speed; the reference is re-anchored
   // whenever the speed changes or the runner was paused, so there is no catching up.
@@ -66,7 +78,7 @@ void StationRunner::loop() {
     }
     if (paused_) {
       --single_steps_;
-      station_.step();
+      safeStep();
       if (single_steps_ == 0) station_.publishSnapshot();
       continue;
     }
@@ -79,8 +91,8 @@ void StationRunner::loop() {
     }
     // Run in slices of about 5 ms of simulated time, then check the pacing.
     for (int i = 0; i < 5; ++i) {
-      if (!station_.step()) {
-        paused_ = true;  // diverged: stop and let the user see it
+      if (!safeStep()) {
+        paused_ = true;  // diverged or failed: stop and let the user see it
         break;
       }
     }

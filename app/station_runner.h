@@ -6,6 +6,7 @@
 #include <atomic>
 #include <condition_variable>
 #include <mutex>
+#include <string>
 #include <thread>
 
 #include "app/station.h"
@@ -31,6 +32,11 @@ class StationRunner {
   // Measured over the last second of wall time.
   double realTimeFactor() const { return rtf_.load(); }
   bool running() const { return running_.load(); }
+  // The error that stopped the simulation (an exception in a step); empty if none.
+  std::string lastError() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return error_;
+  }
 
  private:
   void loop();
@@ -43,7 +49,9 @@ class StationRunner {
   std::atomic<double> rtf_{0.0};
   std::atomic<double> pause_at_{-1.0};
   std::atomic<long long> single_steps_{0};
-  std::mutex mutex_;
+  bool safeStep();
+  mutable std::mutex mutex_;
+  std::string error_;
   std::condition_variable wake_;
 };
 

@@ -41,6 +41,7 @@ StationWindowOptions options(const std::string& tag) {
   o.library = (fs::temp_directory_path() / ("ebba_gui_" + tag + ".ebba")).string();
   for (const char* ext : {"", "-wal", "-shm"}) fs::remove(o.library + ext);
   o.settings_file = (fs::temp_directory_path() / ("ebba_gui_" + tag + ".ini")).string();
+  fs::remove(o.settings_file);  // each test starts from no settings
   o.operator_name = "tester";
   return o;
 }
@@ -97,6 +98,12 @@ TEST(StationGui, RecordingThenAutonomousModeThenPrioritization) {
   emit w.prioritizationPanel()->prioritizationChanged(weights);
   ASSERT_TRUE(waitUntil([&] { return w.configuratorWeights()[8] == 1.0; }));
   EXPECT_EQ(w.configuratorWeights()[0], 0.0);
+  // The model-based mode trains its model from the same library and drives too.
+  emit w.runControl()->modeChanged(widgets::RunControl::Mode::AutonomousModelBased);
+  ASSERT_TRUE(waitUntil([&] { return w.modeName() == "autonomous model-based"; }));
+  const double tm = w.station().state()->time_s;
+  ASSERT_TRUE(waitUntil([&] { return w.station().state()->time_s > tm + 3.0; }));
+  EXPECT_TRUE(w.runner().lastError().empty()) << w.runner().lastError();
   // The score board has been updated by the run.
   ASSERT_TRUE(waitUntil([&] { return w.scoreBoard()->scores().accuracy > 0.0; }));
 }
