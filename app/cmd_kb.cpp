@@ -32,6 +32,8 @@ const char* kUsage =
     "      first one's configuration if it does not exist\n"
     "  export --library FILE --out FILE.csv [filters]\n"
     "  import --library FILE --csv FILE.csv     all rows or none\n"
+    "  generate --robot R --grid FILE.yaml --scenarios FILE.yaml --library FILE [--jobs N]\n"
+    "      automated behavior evaluation (ebba help 'kb generate'; resources/generation/)\n"
     "filters: --setup S | --all-setups (setups never mix: without either, the one setup in\n"
     "  the library), --action A, --controller C, --operator O, --session S, --track T,\n"
     "  --label L, --selection manual|auto\n"
@@ -266,12 +268,12 @@ int cmdKb(const std::vector<std::string>& argv) {
   if (sub == "export") return kbExport(args);
   if (sub == "import") return kbImport(args);
   throw InputError("kb: unknown subcommand '" + sub +
-                   "' (create, stats, list, merge, export, import)");
+                   "' (create, stats, list, merge, export, import, generate)");
 }
 
 }  // namespace
 
-EBBA_COMMAND("kb", "behavior library files: create, stats, list, merge, export, import", kUsage,
-             cmdKb);
+EBBA_COMMAND("kb", "behavior library files: create, stats, list, merge, export, import, generate",
+             kUsage, cmdKb);
 
 }  // namespace ebba::app
