@@ -81,15 +81,8 @@ int cmdRecord(const std::vector<std::string>& argv) {
       std::cerr << "record: error: the physics diverged at t = " << station.time() << " s\n";
       return 3;
     }
+    // The Station sets the robot back after a tip-over or a bounds exit (reset_on_failure).
     if (++steps % station.controlEvery() == 0) scorer.sample(station);
-    // A tip-over or leaving the bounds: set back to the nearest path point, as the thesis'
-    // operators were (4.4.2), and scored as a failure (5.3.1).
-    const auto& base = station.status().base;
-    if (station.status().tipped ||
-        !sc.track->bounds.contains(base.position.x(), base.position.y())) {
-      scorer.addFailure();
-      station.resetToNearestPathPoint();
-    }
     if (schedule.follow_path && station.status().path_done) break;
   }
   scorer.sample(station);  // the final state (the path may have just been completed)

@@ -166,13 +166,7 @@ int cmdRun(const std::vector<std::string>& argv) {
         b[control::paramInfo()[i].name] = lastApplied[i];
       behaviors.push_back({{"t_s", station.time()}, {"behavior", b}});
     }
-    // Failures: tipping over or leaving the bounds set the robot back to the path (5.3.1).
-    const auto& base = station.status().base;
-    const bool out = !sc.track->bounds.contains(base.position.x(), base.position.y());
-    if (station.status().tipped || out) {
-      scorer.addFailure();
-      station.resetToNearestPathPoint();
-    }
+    // Failures (tip-overs, bounds exits) set the robot back to the path inside the Station.
     if (!useProfile && station.status().path_done) break;
   }
   if (useProfile) closeStep(nextStep);

@@ -38,6 +38,7 @@ int cmdWalk(const std::vector<std::string>& argv) {
   opt.sim.seed = static_cast<uint64_t>(seed);
   opt.control.edr = !noEdr;
   opt.follow.max_velocity_x = maxVx;
+  opt.reset_on_failure = false;  // report where and how often it fell, without help
   Station station(sc, opt);
   const auto& schema = station.controller().schema();
   control::Behavior behavior = schema.defaults();

@@ -189,10 +189,8 @@ MainWindow::MainWindow(const StationWindowOptions& options, QWidget* parent)
          "P: pause"));
   view_->setSnapshot(station_->snapshot());
 
-  QSettings settings =
-      options_.settings_file.empty()
-          ? QSettings()
-          : QSettings(QString::fromStdString(options_.settings_file), QSettings::IniFormat);
+  const std::unique_ptr<QSettings> settingsFile = openSettings();
+  QSettings& settings = *settingsFile;
   restoreGeometry(settings.value("window/geometry").toByteArray());
   // Past runs of this library (score board table).
   for (const QString& line :
@@ -416,6 +414,13 @@ void MainWindow::setMode(int mode) {
   });
 }
 
+std::unique_ptr<QSettings> MainWindow::openSettings() const {
+  // The user's settings, or a test's own file.
+  if (options_.settings_file.empty()) return std::make_unique<QSettings>();
+  return std::make_unique<QSettings>(QString::fromStdString(options_.settings_file),
+                                     QSettings::IniFormat);
+}
+
 long long MainWindow::experiencesRecorded() const {
   std::lock_guard<std::mutex> lock(extras_->mutex);
   return extras_->view.recorded;
@@ -484,10 +489,8 @@ void MainWindow::refreshPanels() {
     past_runs_.push_back(r);
     scores_->setPastRuns(past_runs_);
     scores_->showFinalReport(r);
-    QSettings settings =
-        options_.settings_file.empty()
-            ? QSettings()
-            : QSettings(QString::fromStdString(options_.settings_file), QSettings::IniFormat);
+    const std::unique_ptr<QSettings> settingsFile = openSettings();
+    QSettings& settings = *settingsFile;
     QStringList runs =
         settings.value("runs/" + QString::fromStdString(library_path_)).toStringList();
     runs << QStringList{r.date,
@@ -527,10 +530,8 @@ void MainWindow::refreshPanels() {
 }
 
 void MainWindow::saveSettings() {
-  QSettings settings =
-      options_.settings_file.empty()
-          ? QSettings()
-          : QSettings(QString::fromStdString(options_.settings_file), QSettings::IniFormat);
+  const std::unique_ptr<QSettings> settingsFile = openSettings();
+  QSettings& settings = *settingsFile;
   settings.setValue("window/geometry", saveGeometry());
   settings.setValue("window/state", saveState());
   settings.setValue("station/robot", QString::fromStdString(options_.robot));

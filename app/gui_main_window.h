@@ -6,6 +6,7 @@
 #pragma once
 
 #include <QMainWindow>
+#include <QSettings>
 #include <QTimer>
 #include <memory>
 #include <mutex>
@@ -79,6 +80,7 @@ class MainWindow : public QMainWindow {
   void buildDocks();
   void keyPressEvent(QKeyEvent* e) override;
   void saveSettings();
+  std::unique_ptr<QSettings> openSettings() const;
 
   StationWindowOptions options_;
   std::unique_ptr<Station> station_;

@@ -10,7 +10,8 @@ nlohmann::json RunScores::json() const {
           {"progress", progress}};
 }
 
-RunScorer::RunScorer(const Station& station) : limits_(station.scenario().track->scoring) {
+RunScorer::RunScorer(const Station& station)
+    : limits_(station.scenario().track->scoring), failures_at_start_(station.status().failures) {
   auto it = limits_.efficiency_wh_per_m.find(station.scenario().robot->name);
   if (it != limits_.efficiency_wh_per_m.end()) efficiency_limits_ = it->second;
   path_length_ = std::max(1e-6, station.follower().length());
@@ -35,6 +36,7 @@ void RunScorer::sample(const Station& station) {
   if (std::isfinite(power)) energy_wh_ += power * dt / 3600.0;
   progress_m_ = std::max(progress_m_, p.s);
   completed_ = completed_ || station.status().path_done;
+  failures_ = station.status().failures - failures_at_start_;
   if (progress_m_ >= next_trace_m_) {
     next_trace_m_ += 0.5;
     const RunScores s = scores();

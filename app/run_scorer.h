@@ -25,8 +25,6 @@ class RunScorer {
   explicit RunScorer(const Station& station);
   // Once per control period (after the Station's control step).
   void sample(const Station& station);
-  // A failure: tipped over or left the bounds (the caller sets the robot back).
-  void addFailure() { ++failures_; }
   RunScores scores() const;
   const nlohmann::json& trace() const { return trace_; }
   double energyWh() const { return energy_wh_; }
@@ -40,7 +38,7 @@ class RunScorer {
   long long seen_experiences_ = 0;
   double energy_wh_ = 0.0;
   double progress_m_ = 0.0;
-  int failures_ = 0;
+  int failures_at_start_ = 0, failures_ = 0;  // the Station counts failures (5.3.1)
   bool completed_ = false;
   double next_trace_m_ = 0.0;
   nlohmann::json trace_ = nlohmann::json::array();

@@ -110,6 +110,13 @@ void Station::controlStep() {
   status_.tipped = tipped;
   if (tipped && !was_tipped_) ++status_.falls;
   was_tipped_ = tipped;
+  const Eigen::Vector3d& p = status_.base.position;
+  const bool out = !scenario_.track->bounds.contains(p.x(), p.y());
+  if (options_.reset_on_failure && (tipped || out)) {
+    ++status_.failures;
+    resetToNearestPathPoint();
+    status_.base = sim_->robot().groundTruth();
+  }
 
   // Self-evaluation (thesis 3.4, 3.5, 4.3): an experience per evaluated step cycle. A cycle in
   // which the robot tipped over is no experience of its behavior's normal performance, but it

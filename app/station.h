@@ -36,13 +36,18 @@ struct StationOptions {
   double follow_hold_cycles = 2.0;
   // The base body resting on the terrain this long counts as a failure (a brush does not).
   double belly_contact_s = 0.5;
+  // A failure (tip-over, or leaving the track's bounds) sets the robot back, standing, to the
+  // nearest path point, as the thesis' operators were (4.4.2, 5.3.1). Off: the robot stays
+  // where it fell (ebba walk reports the raw falls).
+  bool reset_on_failure = true;
 };
 
 // Where the robot is and what happened to it (ground truth: for scoring, not for control).
 struct StationStatus {
   double time_s = 0.0;
   sim::BaseState base;
-  int falls = 0;
+  int falls = 0;        // tip-overs
+  int failures = 0;     // tip-overs and bounds exits that set the robot back (5.3.1)
   bool tipped = false;  // tipped over now (attitude beyond the limits, or the belly down)
   bool following = false;
   bool path_done = false;

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 
 #include "app/station.h"
 #include "app/walk_stats.h"
@@ -160,4 +162,34 @@ TEST(Walking, FollowPathOnFlat) {
   EXPECT_TRUE(r.done);
   EXPECT_EQ(r.falls, 0);
   EXPECT_LT(r.deviation, 0.15);
+}
+
+// Leaving the track's bounds is a failure: the Station counts it and sets the robot back,
+// standing, onto the path (thesis 5.3.1); with reset_on_failure off it walks on.
+TEST(Walking, LeavingTheBoundsIsAFailureAndSetsTheRobotBack) {
+  const std::string track = (std::filesystem::temp_directory_path() / "ebba_bounds.yaml").string();
+  {
+    std::ofstream f(track);
+    f << "name: bounds\nstart: {x: 0, y: 0, yaw_deg: 0}\nbounds: {x: [-1, 0.6], y: [-1, 1]}\n"
+         "path: [[0, 0], [0.5, 0]]\n";
+  }
+  Station st(loadScenario("hexapod", track));
+  st.setVelocity({0.1, 0.0, 0.0});
+  double maxX = 0.0;
+  for (int i = 0; i < 15000 && st.status().failures == 0; ++i) {
+    ASSERT_TRUE(st.step());
+    maxX = std::max(maxX, st.status().base.position.x());
+  }
+  EXPECT_EQ(st.status().failures, 1);
+  EXPECT_EQ(st.status().falls, 0);
+  EXPECT_GT(maxX, 0.5);
+  EXPECT_LT(st.status().base.position.x(), 0.55);  // back on the path (it ends at 0.5)
+
+  StationOptions keep;
+  keep.reset_on_failure = false;
+  Station free(loadScenario("hexapod", track), keep);
+  free.setVelocity({0.1, 0.0, 0.0});
+  free.run(12.0);
+  EXPECT_EQ(free.status().failures, 0);
+  EXPECT_GT(free.status().base.position.x(), 0.7);
 }
