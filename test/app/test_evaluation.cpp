@@ -12,7 +12,7 @@
 #include <thread>
 
 #include "adaptation/knowledge_base.h"
-#include "app/station.h"
+#include "app/station/station.h"
 #include "core/resources.h"
 
 using namespace ebba;

@@ -16,11 +16,11 @@
 #include <thread>
 
 #include "adaptation/knowledge_base.h"
-#include "app/behavior_generator.h"
-#include "app/experience_recorder.h"
-#include "app/knowledge_generation.h"
-#include "app/scenario.h"
-#include "app/scenario_generator.h"
+#include "app/generation/behavior_generator.h"
+#include "app/station/experience_recorder.h"
+#include "app/generation/knowledge_generation.h"
+#include "app/station/scenario.h"
+#include "app/generation/scenario_generator.h"
 #include "core/input_error.h"
 #include "core/resources.h"
 

@@ -6,8 +6,8 @@
 #include <filesystem>
 #include <fstream>
 
-#include "app/station.h"
-#include "app/walk_stats.h"
+#include "app/station/station.h"
+#include "app/station/walk_stats.h"
 #include "core/resources.h"
 
 using namespace ebba;

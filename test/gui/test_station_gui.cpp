@@ -10,7 +10,7 @@
 #include <fstream>
 
 #include "adaptation/knowledge_base.h"
-#include "app/gui_main_window.h"
+#include "app/gui/main_window.h"
 #include "widgets/behavior_panel.h"
 #include "widgets/prioritization_panel.h"
 #include "widgets/run_control.h"

@@ -9,7 +9,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "app/gui_main_window.h"
+#include "app/gui/main_window.h"
 #include "widgets/scene_view.h"
 
 using ebba::app::MainWindow;

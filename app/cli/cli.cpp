@@ -1,0 +1,133 @@
+#include "app/cli/cli.h"
+
+#include <cmath>
+
+#include "core/input_error.h"
+
+namespace ebba::app {
+
+std::map<std::string, CommandInfo>& commandRegistry() {
+  static std::map<std::string, CommandInfo> registry;
+  return registry;
+}
+
+CommandRegistrar::CommandRegistrar(const std::string& name, const std::string& summary,
+                                   const std::string& usage, CommandFn fn) {
+  commandRegistry()[name] = CommandInfo{name, summary, usage, std::move(fn)};
+}
+
+std::map<std::string, CommandInfo>& benchRegistry() {
+  static std::map<std::string, CommandInfo> registry;
+  return registry;
+}
+
+BenchRegistrar::BenchRegistrar(const std::string& name, const std::string& summary, CommandFn fn) {
+  benchRegistry()[name] = CommandInfo{name, summary, "ebba bench " + name, std::move(fn)};
+}
+
+Args::Args(const std::vector<std::string>& args, const std::string& command) : command_(command) {
+  for (size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    if (a.rfind("--", 0) == 0 && a.size() > 2) {
+      std::string key = a.substr(2), value;
+      const auto eq = key.find('=');
+      if (eq != std::string::npos) {
+        value = key.substr(eq + 1);
+        key = key.substr(0, eq);
+      } else if (i + 1 < args.size() && args[i + 1].rfind("--", 0) != 0) {
+        value = args[++i];
+      }
+      if (values_.count(key)) throw InputError(command_ + ": option --" + key + " given twice");
+      values_[key] = value;
+      used_[key] = false;
+    } else {
+      positional_.push_back(a);
+    }
+  }
+}
+
+bool Args::has(const std::string& name) const {
+  return values_.count(name) > 0;
+}
+
+bool Args::flag(const std::string& name) {
+  auto it = values_.find(name);
+  if (it == values_.end()) return false;
+  used_[name] = true;
+  // "--flag positional": the value read after a flag belongs to the positionals.
+  if (!it->second.empty() && it->second != "true") positional_.push_back(it->second);
+  return true;
+}
+
+std::string Args::str(const std::string& name, const std::string& def) {
+  auto it = values_.find(name);
+  if (it == values_.end()) return def;
+  used_[name] = true;
+  if (it->second.empty()) throw InputError(command_ + ": option --" + name + " needs a value");
+  return it->second;
+}
+
+std::string Args::required(const std::string& name) {
+  if (!has(name)) throw InputError(command_ + ": missing option --" + name);
+  return str(name, "");
+}
+
+double Args::num(const std::string& name, double def) {
+  if (!has(name)) return def;
+  const std::string s = str(name, "");
+  try {
+    size_t used = 0;
+    const double v = std::stod(s, &used);
+    if (used != s.size() || !std::isfinite(v)) throw std::invalid_argument(s);
+    return v;
+  } catch (const std::exception&) {
+    throw InputError(command_ + ": option --" + name + ": '" + s + "' is not a number");
+  }
+}
+
+long long Args::integer(const std::string& name, long long def) {
+  if (!has(name)) return def;
+  const std::string s = str(name, "");
+  try {
+    size_t used = 0;
+    const long long v = std::stoll(s, &used);
+    if (used != s.size()) throw std::invalid_argument(s);
+    return v;
+  } catch (const std::exception&) {
+    throw InputError(command_ + ": option --" + name + ": '" + s + "' is not an integer");
+  }
+}
+
+std::vector<double> Args::nums(const std::string& name, size_t expected) {
+  const std::string s = required(name);
+  std::vector<double> out;
+  size_t start = 0;
+  while (start <= s.size()) {
+    const size_t comma = s.find(',', start);
+    const std::string part =
+        s.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    try {
+      size_t used = 0;
+      const double v = std::stod(part, &used);
+      if (used != part.size() || !std::isfinite(v)) throw std::invalid_argument(part);
+      out.push_back(v);
+    } catch (const std::exception&) {
+      throw InputError(command_ + ": option --" + name + ": '" + part + "' is not a number");
+    }
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  if (expected && out.size() != expected) {
+    throw InputError(command_ + ": option --" + name + " needs " + std::to_string(expected) +
+                     " comma-separated numbers, got '" + s + "'");
+  }
+  return out;
+}
+
+void Args::finish() const {
+  for (const auto& [k, used] : used_) {
+    if (!used) throw InputError(command_ + ": unknown option --" + k);
+  }
+}
+
+}  // namespace ebba::app

@@ -1,0 +1,279 @@
+// `ebba kb`: behavior library files (thesis 4.2, 4.4.2): create one, print Table 4.1 statistics,
+// list experiences, merge operator libraries, and export/import CSV.
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "adaptation/experience_csv.h"
+#include "adaptation/knowledge_base.h"
+#include "app/cli/cli.h"
+#include "core/input_error.h"
+
+namespace ebba::app {
+namespace {
+
+using namespace ebba::adaptation;
+using nlohmann::json;
+
+const char* kUsage =
+    "ebba kb SUBCOMMAND [OPTIONS]   behavior library files (resources/libraries/README.md)\n"
+    "  create --robot R --library FILE [--config FILE.yaml]\n"
+    "      a new, empty library; the configuration defaults to resources/libraries/R.yaml\n"
+    "  stats  --library FILE [filters] [--json]\n"
+    "      Table 4.1 per knowledge base (B, Z, A, experiences, behaviors, average\n"
+    "      evaluations per behavior, experience time in h) and a total per setup\n"
+    "  list   --library FILE [--limit N (20, 0: all)] [filters]\n"
+    "  merge  --into FILE FROM.ebba...\n"
+    "      adds every experience of the FROM libraries (same robot); creates FILE with the\n"
+    "      first one's configuration if it does not exist\n"
+    "  export --library FILE --out FILE.csv [filters]\n"
+    "  import --library FILE --csv FILE.csv     all rows or none\n"
+    "  generate --robot R --grid FILE.yaml --scenarios FILE.yaml --library FILE [--jobs N]\n"
+    "      automated behavior evaluation (ebba help 'kb generate'; resources/generation/)\n"
+    "filters: --setup S | --all-setups (setups never mix: without either, the one setup in\n"
+    "  the library), --action A, --controller C, --operator O, --session S, --track T,\n"
+    "  --label L, --selection manual|auto\n"
+    "examples:\n"
+    "  ebba kb create --robot hexapod --library op1.ebba\n"
+    "  ebba kb merge --into in.ebba op1.ebba op2.ebba op3.ebba\n"
+    "  ebba kb stats --library in.ebba --setup sim\n"
+    "  ebba kb export --library in.ebba --setup sim --out in.csv";
+
+// Reads the filter options; resolves the setup as documented in the usage.
+ExperienceFilter readFilter(Args& args, const BehaviorLibrary* lib, bool resolve_setup = true) {
+  ExperienceFilter f;
+  f.setup = args.str("setup", "");
+  f.all_setups = args.flag("all-setups");
+  if (!f.setup.empty() && f.all_setups) {
+    throw InputError("kb: give --setup or --all-setups, not both");
+  }
+  f.action = args.str("action", "");
+  f.motion_controller = args.str("controller", "");
+  f.operator_name = args.str("operator", "");
+  f.session = args.str("session", "");
+  f.track = args.str("track", "");
+  f.label = args.str("label", "");
+  if (args.has("selection")) {
+    Selection s;
+    const std::string v = args.str("selection", "");
+    if (!parseSelection(v, &s)) {
+      throw InputError("kb: --selection must be manual or auto, not '" + v + "'");
+    }
+    f.selection = s;
+  }
+  if (lib && !f.setup.empty() && !lib->config().findSetup(f.setup)) {
+    std::string names;
+    for (const auto& s : lib->config().setups) names += (names.empty() ? "" : ", ") + s.name;
+    throw InputError(
+        lib->path(), 0,
+        "--setup: unknown setup '" + f.setup + "' (the library declares " + names + ")");
+  }
+  if (lib && resolve_setup && f.setup.empty() && !f.all_setups) {
+    const auto used = lib->setupsInUse();
+    if (used.size() > 1) {
+      std::string names;
+      for (const auto& s : used) names += (names.empty() ? "" : ", ") + s;
+      throw InputError(lib->path(), 0,
+                       "the library holds experiences of the setups " + names +
+                           ", which never mix: choose one with --setup or pass --all-setups");
+    }
+    f.setup = used.empty() ? lib->config().setups.front().name : used.front();
+  }
+  return f;
+}
+
+json statsJson(const KnowledgeBaseStats& s) {
+  return {{"id", s.id},
+          {"setup", s.key.setup},
+          {"action", s.key.action},
+          {"motion_controller", s.key.motion_controller},
+          {"selection", selectionName(s.key.selection)},
+          {"label", s.key.label},
+          {"B", s.B},
+          {"Z", s.Z},
+          {"A", s.A},
+          {"experiences", s.experiences},
+          {"behaviors", s.behaviors},
+          {"avg_evaluations", s.avg_evaluations},
+          {"hours", s.hours}};
+}
+
+void printStatsRow(const KnowledgeBaseStats& s, const std::string& id) {
+  std::printf("%-16s %-6s %-8s %-6s %3d %3d %3d %12lld %10lld %10.1f %10.2f\n", id.c_str(),
+              s.key.setup.c_str(), s.key.action.c_str(), s.key.motion_controller.c_str(), s.B, s.Z,
+              s.A, static_cast<long long>(s.experiences), static_cast<long long>(s.behaviors),
+              s.avg_evaluations, s.hours);
+}
+
+int kbCreate(Args& args) {
+  const std::string robot = args.required("robot");
+  const std::string path = args.required("library");
+  std::string config_file = args.str("config", "");
+  args.finish();
+  if (config_file.empty()) config_file = LibraryConfig::shippedFile(robot);
+  const LibraryConfig config = LibraryConfig::loadFile(config_file);
+  if (config.robot != robot) {
+    throw InputError(config_file, 0,
+                     "the configuration is for robot '" + config.robot + "', not '" + robot + "'");
+  }
+  std::ifstream in(config_file);
+  std::stringstream text;
+  text << in.rdbuf();
+  BehaviorLibrary::create(path, config, text.str());
+  std::cout << "created " << path << " (robot " << robot << ", config " << config_file << ")\n";
+  return 0;
+}
+
+int kbStats(Args& args) {
+  const std::string path = args.required("library");
+  const bool as_json = args.flag("json");
+  const BehaviorLibrary lib = BehaviorLibrary::open(path);
+  ExperienceFilter f = readFilter(args, &lib, false);
+  args.finish();
+  // One block per setup: experiences of different setups are never summed (thesis 4.2).
+  std::vector<std::string> setups;
+  if (!f.setup.empty()) {
+    setups = {f.setup};
+  } else {
+    setups = lib.setupsInUse();
+  }
+  json out = {{"library", path},
+              {"robot", lib.robot()},
+              {"knowledge_bases", json::array()},
+              {"totals", json::array()}};
+  if (!as_json) {
+    std::printf("%-16s %-6s %-8s %-6s %3s %3s %3s %12s %10s %10s %10s\n", "Identifier", "setup",
+                "action", "ctrl", "B", "Z", "A", "Experiences", "Behaviors", "Avg.Eval.",
+                "Time [h]");
+  }
+  for (const auto& setup : setups) {
+    ExperienceFilter g = f;
+    g.setup = setup;
+    g.all_setups = false;
+    const auto rows = lib.statsPerKnowledgeBase(g);
+    KnowledgeBaseStats total = lib.stats(g);
+    total.key.setup = setup;
+    for (const auto& r : rows) {
+      if (as_json) {
+        out["knowledge_bases"].push_back(statsJson(r));
+      } else {
+        printStatsRow(r, r.id);
+      }
+    }
+    if (as_json) {
+      out["totals"].push_back(statsJson(total));
+    } else {
+      printStatsRow(total, "total");
+    }
+  }
+  if (as_json) {
+    std::cout << out.dump(2) << "\n";
+  } else if (setups.empty()) {
+    std::cout << "(no experiences)\n";
+  }
+  return 0;
+}
+
+int kbList(Args& args) {
+  const std::string path = args.required("library");
+  const long long limit = args.integer("limit", 20);
+  if (limit < 0) throw InputError("kb list: --limit must be >= 0");
+  const BehaviorLibrary lib = BehaviorLibrary::open(path);
+  ExperienceFilter f = readFilter(args, &lib);
+  args.finish();
+  f.limit = limit;
+  std::printf("%6s %-12s %-10s %-8s %-8s %-24s %8s %8s %6s", "id", "kb", "operator", "session",
+              "track", "wall_time", "sim [s]", "cycle[s]", "b_id");
+  for (const auto& z : contextInfo()) std::printf(" %15s", z.name);
+  for (const auto& p : performanceInfo()) std::printf(" %12s", p.name);
+  std::printf("\n");
+  for (const auto& e : lib.experiences(f)) {
+    const KnowledgeBaseKey key{e.setup, e.action, e.motion_controller, e.selection, e.label};
+    std::printf("%6lld %-12s %-10s %-8s %-8s %-24s %8.2f %8.3f %6lld", static_cast<long long>(e.id),
+                knowledgeBaseId(lib.config(), key).c_str(), e.operator_name.c_str(),
+                e.session.c_str(), e.track.c_str(), e.wall_time.c_str(), e.sim_time,
+                e.cycle_duration, static_cast<long long>(e.behavior_id));
+    for (double v : e.z) std::printf(" %15.4g", v);
+    for (double v : e.p) std::printf(" %12.4g", v);
+    std::printf("\n");
+  }
+  const std::int64_t n = lib.experienceCount(f);
+  if (limit > 0 && n > limit)
+    std::printf("(%lld of %lld shown)\n", limit, static_cast<long long>(n));
+  return 0;
+}
+
+int kbMerge(Args& args) {
+  const std::string into = args.required("into");
+  args.finish();
+  const auto from = args.positional();
+  if (from.empty()) throw InputError("kb merge: name at least one library to merge FROM");
+  if (!std::filesystem::exists(into)) {
+    const BehaviorLibrary first = BehaviorLibrary::open(from.front());
+    BehaviorLibrary::create(into, first.config(), first.metaValue("config_source"));
+    std::cout << "created " << into << " with the configuration of " << from.front() << "\n";
+  }
+  BehaviorLibrary lib = BehaviorLibrary::open(into);
+  std::int64_t total = 0;
+  for (const auto& f : from) {
+    const std::int64_t n = lib.mergeFrom(f);
+    total += n;
+    std::cout << "merged " << n << " experiences from " << f << "\n";
+  }
+  ExperienceFilter all;
+  all.all_setups = true;
+  std::cout << into << ": " << lib.experienceCount(all) << " experiences (" << total << " added)\n";
+  return 0;
+}
+
+int kbExport(Args& args) {
+  const std::string path = args.required("library");
+  const std::string out = args.required("out");
+  const BehaviorLibrary lib = BehaviorLibrary::open(path);
+  const ExperienceFilter f = readFilter(args, &lib);
+  args.finish();
+  const std::int64_t n = exportExperienceCsv(lib, f, out);
+  std::cout << "exported " << n << " experiences to " << out << "\n";
+  return 0;
+}
+
+int kbImport(Args& args) {
+  const std::string path = args.required("library");
+  const std::string csv = args.required("csv");
+  args.finish();
+  BehaviorLibrary lib = BehaviorLibrary::open(path);
+  const std::int64_t n = importExperienceCsv(lib, csv);
+  std::cout << "imported " << n << " experiences from " << csv << " into " << path << "\n";
+  return 0;
+}
+
+int cmdKb(const std::vector<std::string>& argv) {
+  if (argv.empty() || argv[0].rfind("--", 0) == 0) {
+    throw InputError("kb: missing subcommand (create, stats, list, merge, export, import)");
+  }
+  const std::string sub = argv[0];
+  if (sub == "generate") return commandRegistry()["kb generate"].run({++argv.begin(), argv.end()});
+  Args args(std::vector<std::string>(argv.begin() + 1, argv.end()), "kb " + sub);
+  if (sub != "merge" && !args.positional().empty()) {
+    throw InputError("kb " + sub + ": unexpected argument '" + args.positional().front() + "'");
+  }
+  if (sub == "create") return kbCreate(args);
+  if (sub == "stats") return kbStats(args);
+  if (sub == "list") return kbList(args);
+  if (sub == "merge") return kbMerge(args);
+  if (sub == "export") return kbExport(args);
+  if (sub == "import") return kbImport(args);
+  throw InputError("kb: unknown subcommand '" + sub +
+                   "' (create, stats, list, merge, export, import, generate)");
+}
+
+}  // namespace
+
+EBBA_COMMAND("kb", "behavior library files: create, stats, list, merge, export, import, generate",
+             kUsage, cmdKb);
+
+}  // namespace ebba::app

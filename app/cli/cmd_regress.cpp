@@ -1,0 +1,154 @@
+// `ebba regress`: k-fold cross-validated accuracy and speed of SOGPR or the exact GP on a CSV
+// data set (thesis 6.3), printed as one JSON object.
+#include <iostream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "adaptation/csv_matrix.h"
+#include "adaptation/regression_eval.h"
+#include "app/cli/cli.h"
+#include "core/input_error.h"
+
+namespace {
+
+using namespace ebba::adaptation;
+using nlohmann::json;
+
+const char* kUsage =
+    "ebba regress --data FILE.csv --inputs N --model sogpr|exact [options]\n"
+    "  data: numeric CSV without header; the first N columns are inputs, the rest outputs.\n"
+    "  Inputs and outputs are min-max scaled to [0, 1]; prints one JSON object.\n"
+    "  --folds K (5)  --fold I (only fold I)  --seed S (0)\n"
+    "  kernel (eq. 6.2): --signal-std (1) --noise-std (0.05) --lengthscale (1) --ard\n"
+    "    --optimize-hyper (gradient ascent on the log marginal likelihood, eq. 6.20-6.25)\n"
+    "    --hyper-iterations (60)  --hyper-subset N (exact: ML fit on N random points, 500)\n"
+    "  sogpr (Table 6.1): --budget M (200) --delta-min (0.3) --alpha-mem (0.9)\n"
+    "    --replacement window|importance  --importance distance|variance  --adapt-delta\n"
+    "    --check-interval (8) --refactor-interval (0)\n"
+    "  exact: --max-train N (random subset of each training fold)  --no-variance";
+
+json hyperJson(const GpHyperparameters& h) {
+  json l = json::array();
+  for (Eigen::Index i = 0; i < h.lengthscales.size(); ++i) l.push_back(h.lengthscales(i));
+  return {{"signal_std", h.signal_std}, {"noise_std", h.noise_std}, {"lengthscales", l}};
+}
+
+int runRegress(const std::vector<std::string>& argv) {
+  ebba::app::Args args(argv, "regress");
+  const std::string path = args.required("data");
+  const long long inputs = args.integer("inputs", -1);
+  const std::string model = args.str("model", "sogpr");
+  RegressOptions o;
+  if (model == "sogpr") {
+    o.model = RegressModel::Sogpr;
+  } else if (model == "exact") {
+    o.model = RegressModel::Exact;
+  } else {
+    throw ebba::InputError("regress: --model must be sogpr or exact, not '" + model + "'");
+  }
+  o.folds = static_cast<int>(args.integer("folds", 5));
+  o.only_fold = static_cast<int>(args.integer("fold", -1));
+  o.seed = static_cast<std::uint64_t>(args.integer("seed", 0));
+  o.hyper.signal_std = args.num("signal-std", o.hyper.signal_std);
+  o.hyper.noise_std = args.num("noise-std", o.hyper.noise_std);
+  o.hyper.lengthscales.setConstant(1, args.num("lengthscale", 1.0));
+  o.ard = args.flag("ard");
+  o.optimize_hyper = args.flag("optimize-hyper");
+  o.hyper_opt.max_iterations = static_cast<int>(args.integer("hyper-iterations", 60));
+  o.hyper_subset = static_cast<int>(args.integer("hyper-subset", 500));
+  o.sogpr.budget = static_cast<int>(args.integer("budget", 200));
+  o.sogpr.delta_min = args.num("delta-min", 0.3);
+  o.sogpr.alpha_mem = args.num("alpha-mem", 0.9);
+  const std::string repl = args.str("replacement", "window");
+  if (repl == "window") {
+    o.sogpr.replacement = ReplacementType::SlidingWindow;
+  } else if (repl == "importance") {
+    o.sogpr.replacement = ReplacementType::Importance;
+  } else {
+    throw ebba::InputError("regress: --replacement must be window or importance");
+  }
+  const std::string imp = args.str("importance", "distance");
+  if (imp == "distance") {
+    o.sogpr.importance = ImportanceType::Distance;
+  } else if (imp == "variance") {
+    o.sogpr.importance = ImportanceType::Variance;
+  } else {
+    throw ebba::InputError("regress: --importance must be distance or variance");
+  }
+  o.sogpr.adapt_delta = args.flag("adapt-delta");
+  o.sogpr.check_interval = static_cast<int>(args.integer("check-interval", 8));
+  o.sogpr.refactor_interval = static_cast<int>(args.integer("refactor-interval", 0));
+  o.max_train = static_cast<int>(args.integer("max-train", 0));
+  o.predict_variance = !args.flag("no-variance");
+  args.finish();
+
+  if (o.hyper.signal_std <= 0 || o.hyper.noise_std <= 0 || o.hyper.lengthscales(0) <= 0)
+    throw ebba::InputError("regress: --signal-std, --noise-std, --lengthscale must be > 0");
+  if (o.sogpr.budget < 1) throw ebba::InputError("regress: --budget must be >= 1");
+  if (o.sogpr.alpha_mem < 0 || o.sogpr.alpha_mem > 1)
+    throw ebba::InputError("regress: --alpha-mem must be in [0, 1]");
+  if (o.max_train < 0 || o.hyper_subset < 2 || o.hyper_opt.max_iterations < 0)
+    throw ebba::InputError("regress: --max-train, --hyper-subset, --hyper-iterations invalid");
+
+  const Eigen::MatrixXd data = CsvMatrix::load(path);
+  if (inputs < 1 || inputs >= data.cols())
+    throw ebba::InputError(path, 0,
+                           "--inputs must be between 1 and " + std::to_string(data.cols() - 1) +
+                               " (the file has " + std::to_string(data.cols()) + " columns)");
+  if (o.folds < 2 || o.folds > data.rows())
+    throw ebba::InputError("regress: --folds must be between 2 and the number of rows");
+  if (o.only_fold >= o.folds) throw ebba::InputError("regress: --fold must be < --folds");
+
+  const RegressReport r = RegressionEval::crossValidate(data, static_cast<int>(inputs), o);
+  json folds = json::array();
+  for (const FoldResult& f : r.folds) {
+    json jf = {{"fold", f.fold},
+               {"n_train", f.n_train},
+               {"n_test", f.n_test},
+               {"mse01", f.mse01},
+               {"nmse", f.nmse},
+               {"train_us_per_sample", f.train_us_per_sample},
+               {"hyper_fit_ms", f.hyper_us * 1e-3},
+               {"predict_us_per_sample", f.predict_us_per_sample},
+               {"model_size", f.model_size},
+               {"hyper", hyperJson(f.hyper)}};
+    if (o.model == RegressModel::Sogpr)
+      jf["updates"] = {{"sample_learning", f.sogpr.sample_learning},
+                       {"augmented", f.sogpr.augmented},
+                       {"replaced", f.sogpr.replaced},
+                       {"refactorizations", f.sogpr.refactorizations}};
+    folds.push_back(jf);
+  }
+  json out = {{"data", path},
+              {"model", model},
+              {"rows", data.rows()},
+              {"inputs", inputs},
+              {"outputs", data.cols() - inputs},
+              {"seed", o.seed},
+              {"kernel", o.ard ? "rbf-ard" : "rbf-shared"},
+              {"optimize_hyper", o.optimize_hyper},
+              {"mse01", r.mse01},
+              {"nmse", r.nmse},
+              {"train_us_per_sample", r.train_us_per_sample},
+              {"predict_us_per_sample", r.predict_us_per_sample},
+              {"folds", folds}};
+  if (o.model == RegressModel::Sogpr) {
+    out["sogpr"] = {{"budget", o.sogpr.budget},
+                    {"delta_min", o.sogpr.delta_min},
+                    {"alpha_mem", o.sogpr.alpha_mem},
+                    {"replacement", repl},
+                    {"importance", imp},
+                    {"adapt_delta", o.sogpr.adapt_delta}};
+  } else {
+    out["max_train"] = o.max_train;
+    if (o.optimize_hyper) out["hyper_subset"] = o.hyper_subset;
+  }
+  std::cout << out.dump(2) << "\n";
+  return 0;
+}
+
+}  // namespace
+
+EBBA_COMMAND("regress", "cross-validated accuracy and speed of SOGPR or the exact GP", kUsage,
+             runRegress);

@@ -1,0 +1,401 @@
+#include "app/generation/knowledge_generation.h"
+
+#include <fcntl.h>
+#include <poll.h>
+#include <sys/file.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "app/station/experience_recorder.h"
+#include "app/station/station.h"
+#include "core/input_error.h"
+
+namespace ebba::app {
+namespace {
+
+volatile std::sig_atomic_t g_stop = 0;
+extern "C" void onStopSignal(int) {
+  g_stop = 1;
+}
+
+std::string hms(double s) {
+  const long long t = static_cast<long long>(s + 0.5);
+  char buf[32];
+  if (t >= 3600) {
+    std::snprintf(buf, sizeof buf, "%lld:%02lld:%02lld", t / 3600, t / 60 % 60, t % 60);
+  } else {
+    std::snprintf(buf, sizeof buf, "%lld:%02lld", t / 60, t % 60);
+  }
+  return buf;
+}
+
+bool writeAll(int fd, const void* data, size_t n) {
+  const char* p = static_cast<const char*>(data);
+  while (n > 0) {
+    const ssize_t w = ::write(fd, p, n);
+    if (w < 0 && errno == EINTR) continue;
+    if (w <= 0) return false;
+    p += w;
+    n -= static_cast<size_t>(w);
+  }
+  return true;
+}
+
+bool readAll(int fd, void* data, size_t n) {
+  char* p = static_cast<char*>(data);
+  while (n > 0) {
+    const ssize_t r = ::read(fd, p, n);
+    if (r < 0 && errno == EINTR) continue;
+    if (r <= 0) return false;
+    p += r;
+    n -= static_cast<size_t>(r);
+  }
+  return true;
+}
+
+// Worker -> parent: which unit, and how many experiences it stored (-1: failed).
+struct Report {
+  std::int64_t unit;
+  std::int64_t experiences;
+};
+constexpr std::int64_t kQuit = -1;
+
+struct Worker {
+  pid_t pid = -1;
+  int to_worker = -1, from_worker = -1;
+  bool busy = false;
+};
+
+// The worker's loop: units from `in`, a report per unit to `out`; never returns.
+[[noreturn]] void workerMain(const KnowledgeGeneration& gen, int in, int out) {
+  std::signal(SIGINT, onStopSignal);
+  std::signal(SIGTERM, onStopSignal);
+  ::prctl(PR_SET_PDEATHSIG, SIGTERM);  // the parent died (SIGKILL): stop too
+  int code = 0;
+  try {
+    std::int64_t unit = 0;
+    while (!g_stop && readAll(in, &unit, sizeof unit) && unit != kQuit) {
+      Report r{unit, -1};
+      try {
+        const WorkUnit& u = gen.units().at(static_cast<size_t>(unit));
+        const PairResult res = gen.evaluate(u, &g_stop);
+        if (res.aborted) break;  // dropped unstored
+        // A fresh connection per pair: a connection kept across commits can hold a stale read
+        // snapshot, and its next write then fails at once ("database is locked") instead of
+        // waiting for the other workers. Transient lock errors are retried.
+        for (int attempt = 0;; ++attempt) {
+          try {
+            adaptation::BehaviorLibrary library =
+                adaptation::BehaviorLibrary::open(gen.options().library);
+            gen.commit(library, u, res);
+            break;
+          } catch (const std::exception& e) {
+            if (attempt >= 4 || std::string(e.what()).find("locked") == std::string::npos) throw;
+            ::usleep(200000);
+          }
+        }
+        r.experiences = static_cast<std::int64_t>(res.experiences.size());
+      } catch (const std::exception& e) {
+        std::cerr << "kb generate: worker " << ::getpid() << ": pair " << unit << ": " << e.what()
+                  << "\n";
+      }
+      if (!writeAll(out, &r, sizeof r)) break;
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "kb generate: worker " << ::getpid() << ": " << e.what() << "\n";
+    code = 2;
+  }
+  std::cerr.flush();
+  ::_exit(code);
+}
+
+// The generate lock: one run per library at a time (the thesis' experiment file that blocks a
+// behavior for other instances, 4.4.2, generalized to the whole queue).
+int takeLock(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0)
+    throw InputError(path, 0, std::string("cannot open the lock: ") + std::strerror(errno));
+  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    ::close(fd);
+    throw InputError(path, 0, "another `ebba kb generate` is running on this library");
+  }
+  return fd;
+}
+
+}  // namespace
+
+KnowledgeGeneration::KnowledgeGeneration(const GenerationOptions& options)
+    : options_(options),
+      base_(loadScenario(options.robot, "flat")),
+      schema_(control::BehaviorSchema::fromRobot(*base_.robot)),
+      generator_(BehaviorGenerator::load(options.grid_file, schema_)),
+      scenes_(ScenarioGenerator::load(options.scenarios_file)) {
+  if (options_.jobs < 1 || options_.jobs > 256) {
+    throw InputError("kb generate: --jobs must be between 1 and 256");
+  }
+  if (options_.library.empty()) throw InputError("kb generate: no --library");
+  behaviors_ = generator_.behaviors(options_.seed);
+  const auto& g = generator_.grid();
+  for (size_t b = 0; b < behaviors_.size(); ++b) {
+    std::ostringstream content;
+    content.precision(17);
+    content << base_.robot->name << "|" << options_.setup << "|" << g.evaluation_s << "|"
+            << g.warmup_cycles << "|" << options_.seed << "|";
+    for (double v : behaviors_[b].values) content << v << ",";
+    for (size_t s = 0; s < scenes_.count(); ++s) {
+      const std::string hash = hashHex(content.str() + "|" + scenes_.scenes()[s].track_yaml);
+      units_.push_back(
+          {b, s, "gen:" + options_.label + ":" + hash + ":" + scenes_.scenes()[s].name});
+    }
+  }
+}
+
+std::set<std::string> KnowledgeGeneration::doneKeys() const {
+  std::set<std::string> done;
+  if (std::filesystem::exists(options_.library)) {
+    const auto lib = adaptation::BehaviorLibrary::open(options_.library, base_.robot->name);
+    adaptation::ExperienceFilter f;
+    f.setup = options_.setup;
+    f.operator_name = options_.operator_name;
+    f.label = options_.label;
+    for (const auto& e : lib.experiences(f)) done.insert(e.session);
+  }
+  std::ifstream side(sidecarPath());
+  std::string line;
+  // A line cut short by a crash is no key of a unit, so it matches nothing.
+  while (std::getline(side, line)) done.insert(line);
+  return done;
+}
+
+PairResult KnowledgeGeneration::evaluate(const WorkUnit& unit,
+                                         const volatile std::sig_atomic_t* stop) const {
+  Scenario sc = base_;
+  sc.track = scenes_.track(unit.scene);
+  StationOptions opt;
+  opt.sim.seed = options_.seed;
+  Station st(sc, opt);
+  PairResult res;
+  int skip = generator_.grid().warmup_cycles;
+  st.addExperienceListener([&](Station&, const adaptation::Experience& in) {
+    if (skip > 0) {
+      --skip;
+      return;
+    }
+    adaptation::Experience e = in;
+    e.setup = options_.setup;
+    e.action = "walk";
+    e.motion_controller = "cpg";
+    e.selection = adaptation::Selection::Auto;
+    e.label = options_.label;
+    e.operator_name = options_.operator_name;
+    e.session = unit.key;
+    res.experiences.push_back(e);
+  });
+  st.controller().setBehaviorImmediately(behaviors_.at(unit.behavior));
+  st.controller().setWalking(true);
+  // A cycle that ends at evaluation_s (within a few physics steps) still counts.
+  const double until = generator_.grid().evaluation_s + 0.02;
+  while (st.time() < until) {
+    if (stop && *stop) {
+      res.aborted = true;
+      break;
+    }
+    if (!st.step()) {
+      res.diverged = true;
+      break;
+    }
+    if (st.status().tipped) {
+      res.tipped = true;  // the cycles before the fall stay valid experiences
+      break;
+    }
+    const auto& p = st.status().base.position;
+    if (!sc.track->bounds.contains(p.x(), p.y())) {
+      res.left_scene = true;
+      break;
+    }
+  }
+  res.sim_s = st.time();
+  return res;
+}
+
+void KnowledgeGeneration::commit(adaptation::BehaviorLibrary& library, const WorkUnit& unit,
+                                 const PairResult& result) const {
+  if (!result.experiences.empty()) {
+    // One transaction per pair: after a crash the pair is either complete or absent.
+    library.storeAll(result.experiences);
+    return;
+  }
+  // No experience: the library cannot hold the pair, the sidecar does.
+  const std::string path = sidecarPath();
+  const int fd = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0) throw InputError(path, 0, std::string("cannot open: ") + std::strerror(errno));
+  const std::string line = unit.key + "\n";
+  const bool ok = writeAll(fd, line.data(), line.size()) && ::fsync(fd) == 0;
+  ::close(fd);
+  if (!ok) throw InputError(path, 0, std::string("cannot write: ") + std::strerror(errno));
+}
+
+GenerationSummary KnowledgeGeneration::run() {
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  GenerationSummary sum;
+  sum.pairs_total = units_.size();
+  // Create the library (and close it again: no connection may cross a fork).
+  { ExperienceRecorder::openOrCreate(options_.library, base_.robot->name); }
+  const int lock = takeLock(lockPath());
+  const std::set<std::string> done = doneKeys();
+  std::vector<std::int64_t> pending;
+  for (size_t i = 0; i < units_.size(); ++i) {
+    if (done.count(units_[i].key)) {
+      ++sum.pairs_skipped;
+    } else {
+      pending.push_back(static_cast<std::int64_t>(i));
+    }
+  }
+  if (options_.max_pairs > 0 && static_cast<long long>(pending.size()) > options_.max_pairs) {
+    pending.resize(static_cast<size_t>(options_.max_pairs));
+  }
+  const size_t todo = pending.size();
+  if (options_.progress) {
+    std::fprintf(stderr,
+                 "kb generate: %zu behaviors x %zu scenes = %zu pairs, %zu done before, %zu to "
+                 "evaluate with %d worker%s\n",
+                 behaviors_.size(), scenes_.count(), units_.size(), sum.pairs_skipped, todo,
+                 options_.jobs, options_.jobs == 1 ? "" : "s");
+  }
+  g_stop = 0;
+  struct sigaction sa {
+  }, old_int{}, old_term{};
+  sa.sa_handler = onStopSignal;
+  sigemptyset(&sa.sa_mask);
+  ::sigaction(SIGINT, &sa, &old_int);
+  ::sigaction(SIGTERM, &sa, &old_term);
+  std::signal(SIGPIPE, SIG_IGN);
+
+  std::vector<Worker> workers;
+  size_t next = 0;
+  const int jobs = static_cast<int>(std::min<size_t>(options_.jobs, std::max<size_t>(todo, 1)));
+  std::cerr.flush();
+  std::fflush(nullptr);
+  for (int k = 0; k < jobs && todo > 0; ++k) {
+    int down[2], up[2];
+    if (::pipe2(down, O_CLOEXEC) != 0 || ::pipe2(up, O_CLOEXEC) != 0) {
+      throw InputError(std::string("kb generate: pipe: ") + std::strerror(errno));
+    }
+    const pid_t pid = ::fork();
+    if (pid < 0) throw InputError(std::string("kb generate: fork: ") + std::strerror(errno));
+    if (pid == 0) {
+      ::close(down[1]);
+      ::close(up[0]);
+      for (const auto& w : workers) {
+        ::close(w.to_worker);
+        ::close(w.from_worker);
+      }
+      workerMain(*this, down[0], up[1]);
+    }
+    ::close(down[0]);
+    ::close(up[1]);
+    workers.push_back({pid, down[1], up[0], false});
+  }
+  auto feed = [&](Worker& w) {
+    const std::int64_t u = next < todo ? pending[next++] : kQuit;
+    w.busy = u != kQuit && writeAll(w.to_worker, &u, sizeof u);
+    if (u == kQuit) writeAll(w.to_worker, &u, sizeof u);
+  };
+  for (auto& w : workers) feed(w);
+
+  auto lastPrint = Clock::now();
+  size_t finished = 0;  // reports received
+  auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
+  auto progress = [&](bool final) {
+    if (!options_.progress) return;
+    const double e = elapsed();
+    std::string eta = "-";
+    if (finished > 0) eta = hms(e / finished * static_cast<double>(todo - finished));
+    std::fprintf(stderr,
+                 "kb generate: %zu/%zu pairs (%zu done before, this run %zu/%zu), %lld "
+                 "experiences, %s elapsed, %s left%s\n",
+                 sum.pairs_skipped + finished, units_.size(), sum.pairs_skipped, finished, todo,
+                 sum.experiences, hms(e).c_str(), final ? "0:00" : eta.c_str(),
+                 sum.interrupted ? " (interrupted)" : "");
+  };
+  while (true) {
+    std::vector<pollfd> fds;
+    std::vector<Worker*> owners;
+    for (auto& w : workers) {
+      if (w.busy) {
+        fds.push_back({w.from_worker, POLLIN, 0});
+        owners.push_back(&w);
+      }
+    }
+    if (fds.empty()) break;
+    if (g_stop) {
+      sum.interrupted = true;
+      for (auto& w : workers) ::kill(w.pid, SIGTERM);
+      break;
+    }
+    const int n = ::poll(fds.data(), fds.size(), 200);
+    if (n < 0 && errno != EINTR) break;
+    for (size_t i = 0; n > 0 && i < fds.size(); ++i) {
+      if (!(fds[i].revents & (POLLIN | POLLHUP | POLLERR))) continue;
+      Worker& w = *owners[i];
+      Report r{};
+      if (!readAll(w.from_worker, &r, sizeof r)) {
+        w.busy = false;  // the worker ended (stopped or crashed): its pair stays undone
+        continue;
+      }
+      ++finished;
+      if (r.experiences < 0) {
+        ++sum.pairs_failed;
+      } else {
+        ++sum.pairs_done;
+        sum.experiences += r.experiences;
+        if (r.experiences == 0) ++sum.pairs_empty;
+      }
+      feed(w);
+    }
+    if (std::chrono::duration<double>(Clock::now() - lastPrint).count() >=
+        options_.progress_period_s) {
+      lastPrint = Clock::now();
+      progress(false);
+    }
+  }
+  for (auto& w : workers) {
+    ::close(w.to_worker);
+    int status = 0;
+    while (::waitpid(w.pid, &status, 0) < 0 && errno == EINTR) {
+    }
+    // A report written just before the stop still counts (the pair is committed).
+    Report r{};
+    while (readAll(w.from_worker, &r, sizeof r)) {
+      ++finished;
+      if (r.experiences >= 0) {
+        ++sum.pairs_done;
+        sum.experiences += r.experiences;
+        if (r.experiences == 0) ++sum.pairs_empty;
+      } else {
+        ++sum.pairs_failed;
+      }
+    }
+    ::close(w.from_worker);
+  }
+  if (g_stop) sum.interrupted = true;
+  ::sigaction(SIGINT, &old_int, nullptr);
+  ::sigaction(SIGTERM, &old_term, nullptr);
+  ::close(lock);
+  sum.wall_s = elapsed();
+  progress(!sum.interrupted);
+  return sum;
+}
+
+}  // namespace ebba::app

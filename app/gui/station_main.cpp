@@ -1,0 +1,156 @@
+// ebba-station: the operator station (Qt GUI).
+#include <QApplication>
+#include <QCommandLineParser>
+#include <QDir>
+#include <QElapsedTimer>
+#include <QFileInfo>
+#include <QSettings>
+#include <QTimer>
+#include <algorithm>
+#include <cstdio>
+#include <iostream>
+
+#include "app/gui/main_window.h"
+#include "core/input_error.h"
+#include "widgets/run_control.h"
+#include "widgets/scene_view.h"
+
+int main(int argc, char** argv) {
+  QApplication::setAttribute(Qt::AA_ShareOpenGLContexts);
+  QApplication app(argc, argv);
+  QApplication::setApplicationName("ebba-station");
+  QApplication::setOrganizationName("EBBA");
+
+  QCommandLineParser parser;
+  parser.setApplicationDescription(
+      "EBBA operator station: drive and tune legged robots, record knowledge bases.");
+  parser.addHelpOption();
+  QCommandLineOption robotOpt("robot", "Shipped robot name or robot folder (default: the last).",
+                              "R");
+  QCommandLineOption trackOpt("track", "Shipped track name or track YAML file (default: the last).",
+                              "T");
+  QCommandLineOption libraryOpt("library", "Behavior library file to record into and adapt from.",
+                                "FILE");
+  QCommandLineOption operatorOpt("operator", "Operator name for recordings and scores.", "NAME");
+  QCommandLineOption modeOpt("mode",
+                             "Start in this mode: manual, cbr (autonomous case-based) or model "
+                             "(autonomous model-based); autonomous modes follow the path.",
+                             "MODE", "manual");
+  QCommandLineOption shotOpt("screenshot", "Write a PNG of the whole window (with --quit-after).",
+                             "FILE");
+  QCommandLineOption quitOpt("quit-after", "Run S seconds of simulated time, then quit.", "S");
+  QCommandLineOption statsOpt("stats",
+                              "At exit, print JSON frame statistics of the GUI thread and the "
+                              "simulation's real-time factor.");
+  QCommandLineOption speedOpt("speed", "Simulation speed: multiple of real time, 0 = max.", "X",
+                              "1");
+  parser.addOptions(
+      {robotOpt, trackOpt, libraryOpt, operatorOpt, modeOpt, shotOpt, quitOpt, speedOpt, statsOpt});
+  parser.process(app);
+
+  bool ok = true;
+  double quitAfter = -1.0;
+  if (parser.isSet(quitOpt)) {
+    quitAfter = parser.value(quitOpt).toDouble(&ok);
+    if (!ok || quitAfter < 0.0) {
+      std::cerr << "ebba-station: error: --quit-after needs a number of seconds >= 0\n";
+      return 2;
+    }
+  }
+  const double speed = parser.value(speedOpt).toDouble(&ok);
+  if (!ok || speed < 0.0) {
+    std::cerr << "ebba-station: error: --speed needs a number >= 0\n";
+    return 2;
+  }
+  const QString shot = parser.value(shotOpt);
+  const QString mode = parser.value(modeOpt);
+  if (mode != "manual" && mode != "cbr" && mode != "model") {
+    std::cerr << "ebba-station: error: --mode must be manual, cbr or model\n";
+    return 2;
+  }
+  if (!shot.isEmpty() && quitAfter < 0.0) {
+    std::cerr << "ebba-station: error: --screenshot needs --quit-after S\n";
+    return 2;
+  }
+
+  ebba::app::StationWindowOptions opts;
+  // The last robot, track and operator persist; a screenshot run uses the defaults.
+  QSettings settings;
+  const bool batch = !shot.isEmpty();
+  opts.robot = parser.isSet(robotOpt) ? parser.value(robotOpt).toStdString()
+               : batch                ? "hexapod"
+                       : settings.value("station/robot", "hexapod").toString().toStdString();
+  opts.track = parser.isSet(trackOpt) ? parser.value(trackOpt).toStdString()
+               : batch                ? "flat"
+                       : settings.value("station/track", "flat").toString().toStdString();
+  opts.operator_name =
+      parser.isSet(operatorOpt)
+          ? parser.value(operatorOpt).toStdString()
+          : settings.value("station/operator", "operator").toString().toStdString();
+  opts.library = parser.value(libraryOpt).toStdString();
+  opts.gl = qEnvironmentVariableIntValue("EBBA_NO_GL") == 0;
+  // A screenshot run is a batch job: simulate as fast as possible up to the requested time.
+  opts.speed = shot.isEmpty() ? speed : 0.0;
+
+  std::unique_ptr<ebba::app::MainWindow> window;
+  try {
+    window = std::make_unique<ebba::app::MainWindow>(opts);
+  } catch (const ebba::InputError& e) {
+    std::cerr << "ebba-station: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "ebba-station: error: " << e.what() << "\n";
+    return 1;
+  }
+  window->resize(1280, 800);
+  window->show();
+  if (mode != "manual") {
+    window->setMode(mode == "cbr" ? 1 : 2);
+    window->station().post([](ebba::app::Station& s) { s.setFollowPath(true); });
+    window->runControl()->setFollowPath(true);
+  }
+
+  if (quitAfter >= 0.0) {
+    window->runner().pauseAt(quitAfter);
+    auto* w = window.get();
+    QObject::connect(w, &ebba::app::MainWindow::refreshed, w, [w, quitAfter, shot](double t) {
+      if (t + 1e-9 < quitAfter || !w->runner().paused()) return;
+      static bool done = false;
+      if (done) return;
+      done = true;
+      // One more frame so the view shows the final snapshot, then grab the whole window.
+      QTimer::singleShot(100, w, [w, shot] {
+        int rc = 0;
+        if (!shot.isEmpty()) {
+          const QImage img = w->grab().toImage();
+          if (img.isNull() || !img.save(shot, "PNG")) {
+            std::cerr << "ebba-station: error: cannot write screenshot " << shot.toStdString()
+                      << "\n";
+            rc = 1;
+          } else {
+            std::cout << "screenshot written: " << QFileInfo(shot).absoluteFilePath().toStdString()
+                      << "\n";
+          }
+        }
+        QApplication::exit(rc);
+      });
+    });
+  }
+  QElapsedTimer wall;
+  wall.start();
+  const double sim0 = window->station().time();
+  const int rc = app.exec();
+  if (parser.isSet(statsOpt)) {
+    // The GUI thread's frame statistics and how the simulation kept up meanwhile.
+    const double secs = wall.elapsed() / 1000.0;
+    const int frames = window->sceneView()->framesRendered();
+    const double render = window->sceneView()->renderSeconds();
+    std::printf(
+        "{\"frames\": %d, \"wall_s\": %.3f, \"fps\": %.1f, \"render_ms_per_frame\": %.2f, "
+        "\"sim_time_s\": %.3f, \"real_time_factor\": %.3f, \"gl\": %s}\n",
+        frames, secs, frames / std::max(1e-9, secs), frames ? 1000.0 * render / frames : 0.0,
+        window->station().time() - sim0, (window->station().time() - sim0) / std::max(1e-9, secs),
+        window->sceneView()->hasGl() ? "true" : "false");
+  }
+  return rc;
+}

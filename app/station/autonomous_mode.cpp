@@ -1,0 +1,118 @@
+#include "app/station/autonomous_mode.h"
+
+#include <cmath>
+
+namespace ebba::app {
+
+AutonomousMode::AutonomousMode(Station& station, const adaptation::BehaviorLibrary& library,
+                               const AutonomousOptions& options,
+                               std::unique_ptr<adaptation::PerformanceModel> model)
+    : options_(options),
+      config_(library.config()),
+      model_(std::move(model)),
+      prio_(adaptation::Prioritization::preset("path_following")) {
+  if (options_.kind == ConfiguratorKind::CaseBased) {
+    adaptation::CaseBasedConfiguratorOptions o;
+    o.k = options_.k;
+    cbr_ = std::make_unique<adaptation::CaseBasedConfigurator>(
+        adaptation::CaseBasedConfigurator::fromLibrary(library, options_.setup, o));
+  } else {
+    if (!model_) {
+      model_ = std::make_unique<adaptation::PerformanceModel>(config_);
+      adaptation::ExperienceFilter f;
+      f.setup = options_.setup;
+      f.action = options_.action;
+      model_->train(library.experiences(f));
+    }
+    mbc_ = std::make_unique<adaptation::ModelBasedConfigurator>(*model_, options_.model);
+  }
+  last_ = station.controller().commandedBehavior();
+  station.addControlListener([this](Station& st) { onControl(st); });
+  station.addExperienceListener(
+      [this](Station& st, const adaptation::Experience& e) { onExperience(st, e); });
+}
+
+void AutonomousMode::setPrioritization(const adaptation::Prioritization& p) {
+  prio_ = p;
+  prio_changed_ = true;
+}
+
+std::array<int, 4> AutonomousMode::bins(const adaptation::Context& z) const {
+  std::array<int, 4> b{};
+  for (int i = 0; i < 4; ++i) {
+    const auto& l = config_.context_limits[i];
+    const double u = (z[i] - l.min) / std::max(1e-12, l.max - l.min);
+    b[i] = std::clamp(static_cast<int>(std::floor(u * options_.context_bins)), 0,
+                      options_.context_bins - 1);
+  }
+  return b;
+}
+
+void AutonomousMode::onExperience(Station& st, const adaptation::Experience& in) {
+  (void)st;
+  if (!options_.learn || !enabled_) return;
+  adaptation::Experience e = in;
+  e.setup = options_.setup;
+  e.action = options_.action;
+  e.motion_controller =
+      config_.motion_controllers.empty() ? "cpg" : config_.motion_controllers[0].name;
+  if (cbr_) {
+    const auto* cb = cbr_->caseBase(options_.action, e.motion_controller);
+    const size_t before = cb ? cb->contextEvaluationCount() : 0;
+    if (cbr_->retain(e)) ++learned_;
+    cb = cbr_->caseBase(options_.action, e.motion_controller);
+    if (cb && cb->contextEvaluationCount() > before) ++new_context_evaluations_;
+  } else if (model_ && model_->learn(e)) {
+    ++learned_;
+  }
+  experiences_changed_ = true;
+}
+
+void AutonomousMode::onControl(Station& st) {
+  if (!enabled_) return;
+  const control::VelocityCommand cmd = st.status().command;
+  const adaptation::Context z = st.evaluation().contextAhead().toArray();
+  bool zFinite = true;
+  for (double v : z) zFinite = zFinite && std::isfinite(v);
+  const std::array<int, 4> zb = zFinite ? bins(z) : last_bins_;
+  const bool actionChanged =
+      cmd.vx != last_command_.vx || cmd.vy != last_command_.vy || cmd.vrot != last_command_.vrot;
+  const bool contextChanged = zb != last_bins_;
+  if (!(actionChanged || contextChanged || prio_changed_ || experiences_changed_)) return;
+  // Optionally keep a behavior until one evaluation cycle of it was stored (5.3.4).
+  if (options_.wait_for_evaluation && waiting_ && !actionChanged &&
+      st.experiencesEvaluated() <= behavior_evaluated_at_) {
+    return;
+  }
+  last_command_ = cmd;
+  last_bins_ = zb;
+  prio_changed_ = experiences_changed_ = false;
+
+  adaptation::Performance commanded;
+  commanded.fill(std::nan(""));
+  commanded[0] = cmd.vx;
+  commanded[1] = cmd.vy;
+  commanded[2] = cmd.vrot * 180.0 / M_PI;  // velocity_rot is stored in deg/s
+  const adaptation::Context zq = zFinite ? z : adaptation::Context{0, 0, 0, 0};
+  control::Behavior b;
+  if (cbr_) {
+    const adaptation::Inference inf = cbr_->infer(options_.action, commanded, zq, prio_);
+    b = inf.behavior;
+    note_ = inf.note;
+  } else {
+    const adaptation::ConfiguratorResult r = mbc_->solve(options_.action, commanded, zq, prio_.w);
+    b = r.behavior;
+    note_ = r.converged ? "" : "not converged";
+  }
+  ++inferences_;
+  last_ = b;
+  if (options_.velocity_from_eq39) {
+    st.setBehavior(b);  // keeps the velocity command through eq. 3.9
+  } else {
+    st.controller().setBehavior(b);
+  }
+  waiting_ = true;
+  behavior_evaluated_at_ = st.experiencesEvaluated();
+}
+
+}  // namespace ebba::app

@@ -1,0 +1,188 @@
+#include "app/station/station.h"
+
+#include <cmath>
+
+#include "core/input_error.h"
+
+namespace ebba::app {
+
+Station::Station(const Scenario& scenario, const StationOptions& options)
+    : scenario_(scenario), options_(options) {
+  sim_ = std::make_unique<sim::Simulation>(scenario_.robot, scenario_.track, options_.sim);
+  const double dt = sim_->world().params().step_s;
+  control_every_ = std::max(1, static_cast<int>(std::lround(options_.control.period_s / dt)));
+  options_.control.period_s = control_every_ * dt;
+  controller_ = std::make_unique<control::WalkingController>(*scenario_.robot, options_.control);
+  follower_ = std::make_unique<control::TrajectoryFollower>(scenario_.track->path, options_.follow);
+  evaluation_ = std::make_unique<EvaluationPipeline>(*scenario_.robot, options_.evaluation);
+  manual_behavior_ = controller_->schema().defaults();
+  input_.joint_position = scenario_.robot->stand_pose;
+  status_.base = sim_->robot().groundTruth();
+  publishSnapshot();
+}
+
+void Station::post(Command command) {
+  std::lock_guard<std::mutex> lock(queue_mutex_);
+  queue_.push_back(std::move(command));
+}
+
+std::vector<control::ClampReport> Station::setBehavior(const control::Behavior& b) {
+  manual_behavior_ = b;
+  // Keep the velocity command in force: the step lengths follow it for the new timing.
+  const bool hasCommand =
+      applied_velocity_.vx != 0.0 || applied_velocity_.vy != 0.0 || applied_velocity_.vrot != 0.0;
+  if (hasCommand) {
+    manual_behavior_ = control::behaviorForVelocity(b, applied_velocity_, controller_->schema());
+  }
+  return controller_->setBehavior(manual_behavior_);
+}
+
+std::vector<control::ClampReport> Station::setVelocity(const control::VelocityCommand& v) {
+  applied_velocity_ = v;
+  status_.command = v;
+  std::vector<control::ClampReport> report;
+  manual_behavior_ =
+      control::behaviorForVelocity(manual_behavior_, v, controller_->schema(), &report);
+  controller_->setBehavior(manual_behavior_);
+  controller_->setWalking(v.vx != 0.0 || v.vy != 0.0 || v.vrot != 0.0);
+  return report;
+}
+
+void Station::setFollowPath(bool on) {
+  status_.following = on;
+  if (!on) setVelocity({});
+}
+
+void Station::stop() {
+  status_.following = false;
+  setVelocity({});
+}
+
+void Station::resetToNearestPathPoint() {
+  const sim::BaseState b = sim_->robot().groundTruth();
+  const control::PathProgress p = follower_->project(b.position.head<2>());
+  sim_->placeRobot(p.closest.x(), p.closest.y(), p.heading);
+  controller_->reset();
+  evaluation_->reset();
+  input_.joint_position = scenario_.robot->stand_pose;
+  was_tipped_ = false;
+  belly_time_ = 0.0;
+}
+
+bool Station::checkTipOver() {
+  const sim::BaseState& b = status_.base;
+  const Eigen::Vector3d rpy = b.rpy() * 180.0 / M_PI;
+  const auto& r = *scenario_.robot;
+  belly_time_ = sim_->robot().bodyTouchesGround() ? belly_time_ + options_.control.period_s : 0.0;
+  return std::fabs(rpy.x()) > r.max_roll_deg || std::fabs(rpy.y()) > r.max_pitch_deg ||
+         belly_time_ >= options_.belly_contact_s;
+}
+
+void Station::controlStep() {
+  status_.base = sim_->robot().groundTruth();
+  if (status_.following) {
+    const double yaw = status_.base.rpy().z();
+    control::VelocityCommand c = follower_->command(status_.base.position.head<2>(), yaw);
+    status_.path_done = follower_->done();
+    // Quantized so that the behavior only changes when the command really does.
+    const double qv = options_.follow_vx_step, qr = options_.follow_vrot_step_deg * M_PI / 180.0;
+    c.vx = std::round(c.vx / qv) * qv;
+    c.vrot = std::round(c.vrot / qr) * qr;
+    const double hold =
+        options_.follow_hold_cycles * controller_->appliedBehavior()[control::Param::t_cycle] +
+        options_.control.blend_time_s;
+    const bool stopping = c.vx == 0.0 && c.vrot == 0.0;
+    if ((c.vx != applied_velocity_.vx || c.vrot != applied_velocity_.vrot ||
+         c.vy != applied_velocity_.vy) &&
+        (sim_->time() - follow_changed_at_ >= hold || stopping)) {
+      setVelocity(c);
+      follow_changed_at_ = sim_->time();
+    }
+  }
+  // The robot driver: sensors to the control, joint targets back.
+  const sim::SensorReadings& s = sim_->robot().sensors();
+  input_.joint_position = s.joint_position;
+  input_.foot_force = s.foot_force;
+  input_.orientation = s.imu.orientation;
+  sim_->robot().setJointTargets(controller_->update(input_));
+
+  const bool tipped = checkTipOver();
+  status_.tipped = tipped;
+  if (tipped && !was_tipped_) ++status_.falls;
+  was_tipped_ = tipped;
+  const Eigen::Vector3d& p = status_.base.position;
+  const bool out = !scenario_.track->bounds.contains(p.x(), p.y());
+  if (options_.reset_on_failure && (tipped || out)) {
+    ++status_.failures;
+    resetToNearestPathPoint();
+    status_.base = sim_->robot().groundTruth();
+  }
+
+  // Self-evaluation (thesis 3.4, 3.5, 4.3): an experience per evaluated step cycle. A cycle in
+  // which the robot tipped over is no experience of its behavior's normal performance, but it
+  // is one of its failure: it is kept.
+  evaluation_->update(sim_->time(), options_.control.period_s, s, *controller_, sim_->terrain(),
+                      status_.base);
+  if (auto e = evaluation_->takeExperience()) {
+    e->robot = scenario_.robot->name;
+    e->track = scenario_.track->name;
+    last_experience_ = *e;
+    for (auto& f : experience_listeners_) f(*this, *e);
+  }
+  for (auto& f : listeners_) f(*this);
+}
+
+bool Station::step() {
+  std::vector<Command> pending;
+  {
+    std::lock_guard<std::mutex> lock(queue_mutex_);
+    pending.swap(queue_);
+  }
+  for (auto& c : pending) c(*this);
+  if (sim_->diverged()) return false;
+  if (physics_steps_ % control_every_ == 0) controlStep();
+  const bool ok = sim_->step();
+  ++physics_steps_;
+  status_.time_s = sim_->time();
+  if (sim_->time() >= next_snapshot_time_ || !ok) publishSnapshot();
+  return ok;
+}
+
+bool Station::run(double seconds) {
+  const long long n = std::llround(seconds / sim_->world().params().step_s);
+  for (long long i = 0; i < n; ++i) {
+    if (!step()) return false;
+  }
+  return true;
+}
+
+void Station::publishSnapshot() {
+  auto s = std::make_shared<const sim::Snapshot>(sim_->snapshot());
+  auto st = std::make_shared<StationState>();
+  st->time_s = sim_->time();
+  st->applied = controller_->appliedBehavior();
+  st->commanded = controller_->commandedBehavior();
+  st->blending = controller_->blending();
+  st->live_p = evaluation_->livePerformance().toArray();
+  st->live_z = evaluation_->liveContext().toArray();
+  st->ahead_z = evaluation_->contextAhead().toArray();
+  st->status = status_;
+  st->experiences_evaluated = evaluation_->cyclesEvaluated();
+  st->last_experience = last_experience_;
+  next_snapshot_time_ = sim_->time() + options_.snapshot_period_s;
+  std::lock_guard<std::mutex> lock(snapshot_mutex_);
+  snapshot_ = std::move(s);
+  state_ = std::move(st);
+}
+
+std::shared_ptr<const StationState> Station::state() const {
+  std::lock_guard<std::mutex> lock(snapshot_mutex_);
+  return state_;
+}
+
+std::shared_ptr<const sim::Snapshot> Station::snapshot() const {
+  std::lock_guard<std::mutex> lock(snapshot_mutex_);
+  return snapshot_;
+}
+
+}  // namespace ebba::app

@@ -1,0 +1,154 @@
+// Station: owns the simulation and the walking control (and, as the layers grow, evaluation,
+// recording, scoring and the configurator) and advances them together in one step(): the
+// control runs every control period between physics steps, copying sensors to the control and
+// joint targets back, as a robot driver would. Commands from other threads (GUI, tests) go
+// through a thread-safe queue and apply at step boundaries. Qt-free: GUI and CLI share it.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <vector>
+
+#include "app/station/evaluation_pipeline.h"
+#include "app/station/scenario.h"
+#include "control/trajectory_follower.h"
+#include "control/velocity_helper.h"
+#include "control/walking_controller.h"
+#include "sim/simulation.h"
+
+namespace ebba::app {
+
+struct StationOptions {
+  sim::SimulationOptions sim;
+  control::ControllerOptions control;
+  control::FollowerOptions follow;
+  EvaluationOptions evaluation;
+  double snapshot_period_s = 0.01;  // render snapshot refresh (sim time)
+  // Follower commands are quantized so that the behavior stays constant between changes
+  // (experiences need whole step cycles of one behavior).
+  double follow_vx_step = 0.02;       // m/s
+  double follow_vrot_step_deg = 2.0;  // deg/s
+  // A follower command is held at least this many step cycles (plus the blend), so that its
+  // behavior can be evaluated before the next correction (the thesis' operators were told the
+  // same, 4.4.2).
+  double follow_hold_cycles = 2.0;
+  // The base body resting on the terrain this long counts as a failure (a brush does not).
+  double belly_contact_s = 0.5;
+  // A failure (tip-over, or leaving the track's bounds) sets the robot back, standing, to the
+  // nearest path point, as the thesis' operators were (4.4.2, 5.3.1). Off: the robot stays
+  // where it fell (ebba walk reports the raw falls).
+  bool reset_on_failure = true;
+};
+
+// Where the robot is and what happened to it (ground truth: for scoring, not for control).
+struct StationStatus {
+  double time_s = 0.0;
+  sim::BaseState base;
+  int falls = 0;        // tip-overs
+  int failures = 0;     // tip-overs and bounds exits that set the robot back (5.3.1)
+  bool tipped = false;  // tipped over now (attitude beyond the limits, or the belly down)
+  bool following = false;
+  bool path_done = false;
+  control::VelocityCommand command;  // the velocity command in force
+};
+
+// What the GUI shows of the Station, copied at every snapshot (thread-safe to read).
+struct StationState {
+  double time_s = 0.0;
+  control::Behavior applied, commanded;
+  bool blending = false;
+  adaptation::Performance live_p{};
+  adaptation::Context live_z{}, ahead_z{};
+  StationStatus status;
+  long long experiences_evaluated = 0;
+  std::optional<adaptation::Experience> last_experience;
+  std::vector<Eigen::Vector3d> support_polygon;  // stance feet, world frame (for the 3D view)
+};
+
+class Station {
+ public:
+  using Command = std::function<void(Station&)>;
+
+  explicit Station(const Scenario& scenario, const StationOptions& options = {});
+
+  // Thread-safe: queue a command; it runs inside the next step(), before the physics.
+  void post(Command command);
+  // Applies queued commands, runs the control when a control period starts, and advances one
+  // physics step. Returns false once the physics diverged (the station then stays stopped).
+  bool step();
+  // Steps for `seconds` of simulated time; false if the physics diverged.
+  bool run(double seconds);
+
+  // --- called from the station thread (inside commands, or by the CLI that owns it) ---
+  // The behavior as commanded by the operator or the configurator (the interpolator blends).
+  std::vector<control::ClampReport> setBehavior(const control::Behavior& b);
+  // Manual driving: velocity command through the inverse of eq. 3.9; zero stops (stop logic).
+  std::vector<control::ClampReport> setVelocity(const control::VelocityCommand& v);
+  void setFollowPath(bool on);
+  void stop();
+  // Sets the robot back, standing, at the path point closest to it (after a failure).
+  void resetToNearestPathPoint();
+
+  double time() const { return sim_->time(); }
+  bool diverged() const { return sim_->diverged(); }
+  sim::Simulation& simulation() { return *sim_; }
+  control::WalkingController& controller() { return *controller_; }
+  const control::WalkingController& controller() const { return *controller_; }
+  const control::TrajectoryFollower& follower() const { return *follower_; }
+  const Scenario& scenario() const { return scenario_; }
+  const StationStatus& status() const { return status_; }
+  const StationOptions& options() const { return options_; }
+  // Physics steps per control period.
+  int controlEvery() const { return control_every_; }
+  // Called after every control period (station thread): hooks for evaluation, recording, ...
+  void addControlListener(std::function<void(Station&)> f) { listeners_.push_back(std::move(f)); }
+  // Called for every evaluated step cycle (station thread), with robot and track filled in.
+  using ExperienceListener = std::function<void(Station&, const adaptation::Experience&)>;
+  void addExperienceListener(ExperienceListener f) {
+    experience_listeners_.push_back(std::move(f));
+  }
+  const EvaluationPipeline& evaluation() const { return *evaluation_; }
+  const std::optional<adaptation::Experience>& lastExperience() const { return last_experience_; }
+  long long experiencesEvaluated() const { return evaluation_->cyclesEvaluated(); }
+
+  // Thread-safe: the latest published render snapshot (never null after construction).
+  std::shared_ptr<const sim::Snapshot> snapshot() const;
+  // Publishes the current state now (the runner does so when it pauses).
+  void publishSnapshot();
+  // Thread-safe: the state published with the latest snapshot.
+  std::shared_ptr<const StationState> state() const;
+
+ private:
+  void controlStep();
+  bool checkTipOver();
+
+  Scenario scenario_;
+  StationOptions options_;
+  std::unique_ptr<sim::Simulation> sim_;
+  std::unique_ptr<control::WalkingController> controller_;
+  std::unique_ptr<control::TrajectoryFollower> follower_;
+  std::vector<std::function<void(Station&)>> listeners_;
+  std::vector<ExperienceListener> experience_listeners_;
+  std::unique_ptr<EvaluationPipeline> evaluation_;
+  std::optional<adaptation::Experience> last_experience_;
+  control::Behavior manual_behavior_;  // the operator's behavior (velocity parts set by commands)
+  control::VelocityCommand applied_velocity_;
+  StationStatus status_;
+  int control_every_ = 10;
+  long long physics_steps_ = 0;
+  bool was_tipped_ = false;
+  double belly_time_ = 0.0;
+  double follow_changed_at_ = -1e9;  // sim time of the last follower command change  // how long
+                                     // the base body has touched the terrain (s)
+  control::ControlInput input_;
+  mutable std::mutex queue_mutex_;
+  std::vector<Command> queue_;
+  mutable std::mutex snapshot_mutex_;
+  std::shared_ptr<const sim::Snapshot> snapshot_;
+  std::shared_ptr<const StationState> state_;
+  double next_snapshot_time_ = 0.0;
+};
+
+}  // namespace ebba::app

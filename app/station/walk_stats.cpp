@@ -1,0 +1,92 @@
+#include "app/station/walk_stats.h"
+
+#include <cmath>
+
+namespace ebba::app {
+
+WalkStats::WalkStats(const Station& station, bool follow_path) : follow_(follow_path) {
+  const auto& b = station.controller().commandedBehavior();
+  settle_time_ =
+      station.time() + station.options().control.blend_time_s + b[control::Param::t_cycle];
+  const sim::BaseState s = station.status().base;
+  start_xy_ = last_xy_ = s.position.head<2>();
+  last_yaw_ = s.rpy().z();
+}
+
+void WalkStats::sample(const Station& station) {
+  const sim::BaseState s = station.status().base;
+  const Eigen::Vector3d rpy = s.rpy();
+  const double t = station.time();
+  const Eigen::Vector2d xy = s.position.head<2>();
+  distance_ += (xy - last_xy_).norm();
+  last_xy_ = xy;
+  double dyaw = rpy.z() - last_yaw_;
+  dyaw = std::atan2(std::sin(dyaw), std::cos(dyaw));
+  yaw_unwrapped_ += dyaw;
+  last_yaw_ = rpy.z();
+  if (!steady_ && t >= settle_time_) {
+    steady_ = true;
+    t_steady_ = t;
+    yaw_steady_ = yaw_unwrapped_;
+    t_last_ = t;
+  }
+  if (steady_) {
+    const double dt = t - t_last_;
+    t_last_ = t;
+    const double c = std::cos(rpy.z()), sn = std::sin(rpy.z());
+    const Eigen::Vector2d v = s.linear_velocity.head<2>();
+    v_sum_ += dt * Eigen::Vector2d(c * v.x() + sn * v.y(), -sn * v.x() + c * v.y());
+    v_time_ += dt;
+    rp2_sum_ += rpy.x() * rpy.x() + rpy.y() * rpy.y();
+    ++rp_n_;
+  }
+  if (follow_) {
+    dev_sum_ += station.follower().project(xy).distance;
+    ++dev_n_;
+  }
+}
+
+Eigen::Vector3d WalkStats::meanVelocity() const {
+  if (v_time_ <= 0.0) return Eigen::Vector3d::Zero();
+  return {v_sum_.x() / v_time_, v_sum_.y() / v_time_,
+          (yaw_unwrapped_ - yaw_steady_) / std::max(1e-9, t_last_ - t_steady_)};
+}
+
+double WalkStats::headingDriftDeg(const Station& station) const {
+  // Heading change beyond what the commanded turn explains, over the steady part.
+  const control::VelocityCommand theo =
+      control::theoreticalVelocity(station.controller().appliedBehavior());
+  const double span = t_last_ - t_steady_;
+  return (yaw_unwrapped_ - yaw_steady_ - theo.vrot * span) * 180.0 / M_PI;
+}
+
+double WalkStats::rmsRollPitchDeg() const {
+  return rp_n_ ? std::sqrt(rp2_sum_ / rp_n_) * 180.0 / M_PI : 0.0;
+}
+
+nlohmann::json WalkStats::report(const Station& station) const {
+  const Eigen::Vector3d v = meanVelocity();
+  const control::VelocityCommand theo =
+      control::theoreticalVelocity(station.controller().appliedBehavior());
+  const sim::BaseState s = station.status().base;
+  nlohmann::json j = {
+      {"sim_time_s", station.time()},
+      {"distance_m", distance()},
+      {"path_length_m", distance_},
+      {"velocity_actual_mps", {v.x(), v.y(), v.z() * 180.0 / M_PI}},
+      {"velocity_theoretical_mps", {theo.vx, theo.vy, theo.vrot * 180.0 / M_PI}},
+      {"heading_drift_deg",
+       follow_ ? nlohmann::json(nullptr) : nlohmann::json(headingDriftDeg(station))},
+      {"falls", station.status().falls},
+      {"rms_roll_pitch_deg", rmsRollPitchDeg()},
+      {"base_end", poseJson(s)},
+      {"completed_cycles", station.controller().completedCycles()},
+  };
+  if (follow_) {
+    j["path_deviation_mean_m"] = meanPathDeviation();
+    j["path_done"] = station.status().path_done;
+  }
+  return j;
+}
+
+}  // namespace ebba::app
