@@ -1,4 +1,5 @@
 #include "adaptation/knowledge_base.h"
+#include "adaptation/library_schema.h"
 
 #include <sqlite3.h>
 
@@ -107,7 +108,8 @@ std::string schemaSql() {
          "  FROM experiences e JOIN knowledge_bases k ON e.knowledge_base_id = k.id\n"
          "  JOIN setups s ON k.setup_id = s.id JOIN actions a ON k.action_id = a.id\n"
          "  JOIN motion_controllers m ON k.motion_controller_id = m.id\n"
-         "  JOIN behaviors b ON e.behavior_id = b.id JOIN sessions se ON e.session_id = se.id;\n";
+         "  JOIN behaviors b ON e.behavior_id = b.id JOIN sessions se ON e.session_id = se.id;\n" +
+         runsTableSql();
 }
 
 }  // namespace
@@ -196,6 +198,7 @@ BehaviorLibrary BehaviorLibrary::open(const std::string& path, const std::string
                      "library schema version " + version + " is newer than this program's (" +
                          std::to_string(kSchemaVersion) + "); update EBBA to open it");
   }
+  migrateLibrary(impl->db, path, std::stoi(version));
   const std::string robot = impl->meta("robot");
   if (!expected_robot.empty() && robot != expected_robot) {
     throw InputError(path, 0,

@@ -11,6 +11,7 @@
 
 #include "adaptation/experience.h"
 #include "adaptation/library_config.h"
+#include "adaptation/library_schema.h"
 
 namespace ebba::adaptation {
 
@@ -51,10 +52,25 @@ struct KnowledgeBaseStats {
   double hours = 0.0;            // sum of evaluation cycle durations / 3600
 };
 
+// A scored run (thesis 5.3.1) kept in the library beside the knowledge it scored (table runs).
+struct RunEntry {
+  std::int64_t id = 0;
+  std::string started;  // ISO 8601 UTC
+  std::string robot, track, operator_name, mode;
+  double duration_s = 0.0;                                   // simulated
+  double accuracy = 0.0, efficiency = 0.0, stability = 0.0;  // percent
+  int failures = 0;
+  bool completed = false;
+  double progress = 0.0;        // share of the path, 0..1
+  double overall = 0.0;         // percent
+  std::string settings = "{}";  // JSON object: what the run was started with
+};
+
 class BehaviorLibrary {
  public:
-  // Bumped when the table layout changes; a file with a newer version is refused.
-  static constexpr int kSchemaVersion = 1;
+  // Bumped when the table layout changes; a file with a newer version is refused, an older one
+  // is migrated when opened (library_schema.h).
+  static constexpr int kSchemaVersion = kLibrarySchemaVersion;
 
   // A new library file from a configuration; an existing file is an error. The configuration
   // (its complete YAML, LibraryConfig::toYaml) is stored inside, so the file is self-contained.
@@ -100,6 +116,11 @@ class BehaviorLibrary {
   // deduplicated; operator, session and knowledge base of each experience are kept, so the
   // experience count adds up. Returns the number of experiences added.
   std::int64_t mergeFrom(const std::string& other_path);
+
+  // The run history: stores one run in its own transaction (InputError for non-finite scores,
+  // an empty robot, track or mode); all runs, oldest first.
+  std::int64_t storeRun(const RunEntry& r);
+  std::vector<RunEntry> runs() const;
 
   // "ok" or SQLite's description of the damage.
   std::string integrityCheck() const;

@@ -23,9 +23,10 @@ const char* kUsage =
     "ebba kb SUBCOMMAND [OPTIONS]   behavior library files (resources/libraries/README.md)\n"
     "  create --robot R --library FILE [--config FILE.yaml]\n"
     "      a new, empty library; the configuration defaults to resources/libraries/R.yaml\n"
-    "  stats  --library FILE [filters] [--json]\n"
+    "  stats  --library FILE [filters] [--json] [--runs]\n"
     "      Table 4.1 per knowledge base (B, Z, A, experiences, behaviors, average\n"
-    "      evaluations per behavior, experience time in h) and a total per setup\n"
+    "      evaluations per behavior, experience time in h) and a total per setup;\n"
+    "      --runs: the library's run history (scored runs of the station, run, record)\n"
     "  list   --library FILE [--limit N (20, 0: all)] [filters]\n"
     "  merge  --into FILE FROM.ebba...\n"
     "      adds every experience of the FROM libraries (same robot); creates FILE with the\n"
@@ -128,10 +129,53 @@ int kbCreate(Args& args) {
   return 0;
 }
 
+// The run history (table runs): one scored run per row, oldest first.
+int kbRuns(const BehaviorLibrary& lib, bool as_json) {
+  const auto runs = lib.runs();
+  if (as_json) {
+    json out = json::array();
+    for (const auto& r : runs) {
+      out.push_back({{"id", r.id},
+                     {"started", r.started},
+                     {"robot", r.robot},
+                     {"track", r.track},
+                     {"operator", r.operator_name},
+                     {"mode", r.mode},
+                     {"duration_s", r.duration_s},
+                     {"scores",
+                      {{"accuracy", r.accuracy},
+                       {"efficiency", r.efficiency},
+                       {"stability", r.stability},
+                       {"failures", r.failures},
+                       {"completed", r.completed},
+                       {"progress", r.progress},
+                       {"overall", r.overall}}},
+                     {"settings", json::parse(r.settings, nullptr, false)}});
+    }
+    std::cout << json{{"library", lib.path()}, {"runs", out}}.dump(2) << "\n";
+    return 0;
+  }
+  std::printf("%4s %-24s %-10s %-10s %-6s %8s %6s %6s %6s %4s %4s %7s\n", "id", "started", "track",
+              "operator", "mode", "time [s]", "acc %", "eff %", "stab %", "fail", "done",
+              "overall");
+  for (const auto& r : runs) {
+    std::printf("%4lld %-24s %-10s %-10s %-6s %8.1f %6.1f %6.1f %6.1f %4d %4s %7.1f\n",
+                static_cast<long long>(r.id), r.started.c_str(), r.track.c_str(),
+                r.operator_name.c_str(), r.mode.c_str(), r.duration_s, r.accuracy, r.efficiency,
+                r.stability, r.failures, r.completed ? "yes" : "no", r.overall);
+  }
+  if (runs.empty()) std::cout << "(no runs)\n";
+  return 0;
+}
+
 int kbStats(Args& args) {
   const std::string path = args.required("library");
   const bool as_json = args.flag("json");
   const BehaviorLibrary lib = BehaviorLibrary::open(path);
+  if (args.flag("runs")) {
+    args.finish();
+    return kbRuns(lib, as_json);
+  }
   ExperienceFilter f = readFilter(args, &lib, false);
   args.finish();
   // One block per setup: experiences of different setups are never summed (thesis 4.2).
