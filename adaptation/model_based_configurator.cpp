@@ -23,8 +23,31 @@
 
 namespace ebba::adaptation {
 
+const std::array<OptimizerInfo, 2>& optimizerTable() {
+  static const std::array<OptimizerInfo, 2> table{{
+      {ConfiguratorOptimizer::Cmaes, "cmaes", "CMA-ES (thesis 6.1, the default)"},
+      {ConfiguratorOptimizer::Pso, "pso", "particle swarm optimization (thesis 6.1)"},
+  }};
+  return table;
+}
+
 const char* toString(ConfiguratorOptimizer o) {
-  return o == ConfiguratorOptimizer::Cmaes ? "cmaes" : "pso";
+  switch (o) {
+    case ConfiguratorOptimizer::Cmaes:
+      return optimizerTable()[0].name;
+    case ConfiguratorOptimizer::Pso:
+      return optimizerTable()[1].name;
+  }
+  return "?";
+}
+
+ConfiguratorOptimizer parseOptimizer(const std::string& name, const std::string& field) {
+  std::string names;
+  for (const OptimizerInfo& o : optimizerTable()) {
+    if (name == o.name) return o.id;
+    names += std::string(names.empty() ? "" : ", ") + o.name;
+  }
+  throw InputError(field + ": unknown optimizer '" + name + "' (one of " + names + ")");
 }
 
 const char* toString(ErrorFunction e) {
@@ -120,22 +143,27 @@ ConfiguratorResult ModelBasedConfigurator::solve(
     x0(k) = std::min(1.0, std::max(0.0, model_.normalizeParam(idx[k], start[idx[k]])));
 
   std::unique_ptr<AskTellOptimizer> opt;
-  if (opt_.optimizer == ConfiguratorOptimizer::Cmaes) {
-    CmaesOptions co;
-    co.x0 = x0;
-    co.sigma0 = 0.3;
-    co.population = opt_.population;
-    co.tol_fun = opt_.tol_fun;
-    co.tol_x = opt_.tol_x;
-    co.seed = opt_.seed;
-    opt = std::make_unique<Cmaes>(nb, co, box, budget);
-  } else {
-    PsoOptions po;
-    po.particles = opt_.population;
-    po.stall_iterations = opt_.pso_stall_iterations;
-    po.stall_tolerance = opt_.tol_fun;
-    po.seed = opt_.seed;
-    opt = std::make_unique<Pso>(nb, po, box, budget);
+  switch (opt_.optimizer) {
+    case ConfiguratorOptimizer::Cmaes: {
+      CmaesOptions co;
+      co.x0 = x0;
+      co.sigma0 = 0.3;
+      co.population = opt_.population;
+      co.tol_fun = opt_.tol_fun;
+      co.tol_x = opt_.tol_x;
+      co.seed = opt_.seed;
+      opt = std::make_unique<Cmaes>(nb, co, box, budget);
+      break;
+    }
+    case ConfiguratorOptimizer::Pso: {
+      PsoOptions po;
+      po.particles = opt_.population;
+      po.stall_iterations = opt_.pso_stall_iterations;
+      po.stall_tolerance = opt_.tol_fun;
+      po.seed = opt_.seed;
+      opt = std::make_unique<Pso>(nb, po, box, budget);
+      break;
+    }
   }
 
   const StopReason why = opt->minimize([&](const Eigen::VectorXd& xb) {

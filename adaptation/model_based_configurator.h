@@ -15,7 +15,18 @@
 
 namespace ebba::adaptation {
 
+// The black-box optimizers of 6.1. The closed set in one place: a new one is an enumerator, its
+// row in optimizerTable(), and its case in ModelBasedConfigurator::solve (exhaustive switch).
 enum class ConfiguratorOptimizer { Cmaes, Pso };
+struct OptimizerInfo {
+  ConfiguratorOptimizer id;
+  const char* name;  // command-line name
+  const char* what;  // one line for the usage text
+};
+const std::array<OptimizerInfo, 2>& optimizerTable();
+// By command-line name; InputError naming `field` and listing the names otherwise.
+ConfiguratorOptimizer parseOptimizer(const std::string& name,
+                                     const std::string& field = "--optimizer");
 // err() of eq. 6.1, feature-wise on limit-normalized values (thesis 6.1: "e.g. absolute error
 // or squared error"); squared is the default, as for the context similarity (eq. 5.2).
 enum class ErrorFunction { Squared, Absolute };

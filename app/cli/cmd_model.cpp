@@ -281,10 +281,7 @@ int modelSolve(Args& args) {
   const Context z = readContext(args);
   const Weights w = readPrio(args);
   ConfiguratorOptions o;
-  const std::string opt = args.str("optimizer", "cmaes");
-  if (opt != "cmaes" && opt != "pso")
-    throw InputError("model solve: --optimizer must be cmaes or pso, not '" + opt + "'");
-  o.optimizer = opt == "cmaes" ? ConfiguratorOptimizer::Cmaes : ConfiguratorOptimizer::Pso;
+  o.optimizer = parseOptimizer(args.str("optimizer", "cmaes"), "model solve: --optimizer");
   o.max_seconds = args.num("budget-s", 1.0);
   o.max_evaluations = args.integer("max-evals", o.max_evaluations);
   o.use_uncertainty = !args.flag("no-uncertainty");
