@@ -74,6 +74,11 @@ have_display() { [ -n "${DISPLAY:-}" ] || [ -n "${WAYLAND_DISPLAY:-}" ]; }
 run_tests() {
   local xvfb=(xvfb-run -a -s "-screen 0 1280x1024x24")
   local rc=0
+  # Tests write their scratch files to the temporary directory: one of its own per run, so
+  # that two checkouts testing on one machine never share a file.
+  TMPDIR="$(mktemp -d "${TMPDIR:-/tmp}/ebba-test.XXXXXX")"
+  export TMPDIR
+  trap 'rm -rf "$TMPDIR"' EXIT
   log "running headless tests"
   (cd "$BUILD_DIR" && ctest --output-on-failure -j "$JOBS" -LE gui "$@") || rc=1
   log "running GUI tests under xvfb-run"

@@ -1,10 +1,19 @@
 #include "app/cli/cli.h"
 
 #include <cmath>
+#include <fstream>
 
 #include "core/input_error.h"
 
 namespace ebba::app {
+
+void writeReportFile(const std::string& path, const nlohmann::json& j) {
+  std::ofstream f(path);
+  if (!f) throw InputError(path, 0, "cannot write the report");
+  f << j.dump(2) << "\n";
+  f.close();
+  if (!f) throw InputError(path, 0, "the report could not be written in full");
+}
 
 std::map<std::string, CommandInfo>& commandRegistry() {
   static std::map<std::string, CommandInfo> registry;

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 namespace ebba::app {
 
 using CommandFn = std::function<int(const std::vector<std::string>& args)>;
@@ -30,6 +32,10 @@ std::map<std::string, CommandInfo>& benchRegistry();
 struct BenchRegistrar {
   BenchRegistrar(const std::string& name, const std::string& summary, CommandFn fn);
 };
+
+// Writes `j` (indented) to `path`; InputError naming the file if it cannot be written in full
+// (checked after closing, so a full disk or /dev/full is an error, not a silent loss).
+void writeReportFile(const std::string& path, const nlohmann::json& j);
 
 // Simple argument access for commands: --key value, --flag; throws InputError naming the option.
 class Args {

@@ -4,11 +4,8 @@
 #include <iostream>
 
 #include "app/cli/cli.h"
-#include "app/station/experience_recorder.h"
 #include "app/station/record_schedule.h"
-#include "app/station/run_scorer.h"
-#include "app/station/scenario.h"
-#include "app/station/station.h"
+#include "app/station/session.h"
 #include "core/input_error.h"
 
 namespace ebba::app {
@@ -29,82 +26,98 @@ void printExperience(const adaptation::Experience& e) {
   std::fflush(stdout);
 }
 
-int cmdRecord(const std::vector<std::string>& argv) {
-  Args args(argv, "record");
-  const std::string robot = args.required("robot");
-  const std::string track = args.required("track");
-  RecorderOptions ro;
-  ro.library = args.required("library");
-  ro.operator_name = args.required("operator");
-  const std::string scheduleFile = args.required("schedule");
-  const long long seed = args.integer("seed", 0);
-  ro.setup = args.str("setup", "sim");
-  ro.label = args.str("label", "");
-  ro.session = args.str("session", "");
-  args.finish();
+struct RecordRequest {
+  std::string robot, track, schedule;
+  SessionOptions session;
+};
 
-  const Scenario sc = loadScenario(robot, track);
+RecordRequest parse(const std::vector<std::string>& argv) {
+  Args args(argv, "record");
+  RecordRequest r;
+  r.robot = args.required("robot");
+  r.track = args.required("track");
+  SessionOptions& so = r.session;
+  so.library = args.required("library");
+  so.recorder.operator_name = args.required("operator");
+  r.schedule = args.required("schedule");
+  so.station.sim.seed = static_cast<uint64_t>(args.integer("seed", 0));
+  so.recorder.setup = args.str("setup", "sim");
+  so.recorder.label = args.str("label", "");
+  so.recorder.session = args.str("session", "");
+  args.finish();
+  so.recording = true;
+  return r;
+}
+
+struct RecordResult {
+  long long stored = 0, behaviors = 0, discarded = 0;
+  int falls = 0;
+  double time_s = 0.0;
+  RunScores scores;
+  bool diverged = false;
+};
+
+RecordResult compute(RecordRequest r) {
+  const Scenario sc = loadScenario(r.robot, r.track);
   const control::BehaviorSchema schema = control::BehaviorSchema::fromRobot(*sc.robot);
-  RecordSchedule schedule = RecordSchedule::load(scheduleFile, schema);
-  StationOptions opt;
-  opt.sim.seed = static_cast<uint64_t>(seed);
-  opt.follow.max_velocity_x = schedule.max_velocity;
-  Station station(sc, opt);
-  ExperienceRecorder recorder(sc.robot->name, ro);
-  station.addExperienceListener(
-      [&](Station&, const adaptation::Experience& e) { printExperience(recorder.store(e)); });
+  RecordSchedule schedule = RecordSchedule::load(r.schedule, schema);
+  r.session.station.follow.max_velocity_x = schedule.max_velocity;
+  Session session(sc, r.session);
+  session.onStored(printExperience);
+  Station& station = session.station();
   control::Behavior b = schema.defaults();
   station.controller().setBehaviorImmediately(b);
   if (schedule.follow_path) {
-    station.setFollowPath(true);
+    session.apply(command::FollowPath{true});
   } else {
-    station.setVelocity(schedule.velocity);
+    session.apply(command::Drive{schedule.velocity});
   }
-  RunScorer scorer(station);
-  long long steps = 0;
-  while (station.time() < schedule.duration_s) {
-    // The scripted operator's behavior changes, at times or path positions.
-    const double s = station.follower().project(station.status().base.position.head<2>()).s;
-    for (auto& ch : schedule.changes) {
-      if (ch.applied) continue;
-      if ((ch.at_s && station.time() + 1e-9 >= *ch.at_s) || (ch.at_path_m && s >= *ch.at_path_m)) {
-        ch.applied = true;
-        for (const auto& [i, v] : ch.parameters) b[i] = v;
-        for (const auto& c : station.setBehavior(b)) {
+  // The scripted operator's behavior changes, at times or path positions. The Station sets
+  // the robot back after a tip-over or a bounds exit (reset_on_failure).
+  const Session::DriveResult res =
+      session.drive(schedule.duration_s, schedule.follow_path, [&](Session& s) {
+        for (const auto& c : schedule.applyDue(s.station(), b)) {
           std::cerr << "record: " << c.name << " = " << c.requested << " clamped to " << c.applied
                     << "\n";
         }
-        if (ch.velocity) station.setVelocity(*ch.velocity);
-      }
-    }
-    if (!station.step()) {
-      std::cerr << "record: error: the physics diverged at t = " << station.time() << " s\n";
-      return 3;
-    }
-    // The Station sets the robot back after a tip-over or a bounds exit (reset_on_failure).
-    if (++steps % station.controlEvery() == 0) scorer.sample(station);
-    if (schedule.follow_path && station.status().path_done) break;
-  }
-  scorer.sample(station);  // the final state (the path may have just been completed)
-  const auto stats = recorder.library().stats([&] {
-    adaptation::ExperienceFilter f;
-    f.setup = ro.setup;
-    f.operator_name = ro.operator_name;
-    f.session = recorder.options().session;
-    return f;
-  }());
+      });
+  RecordResult out;
+  out.diverged = res.diverged;
+  out.time_s = station.time();
+  const ExperienceRecorder& rec = *session.recorder();
+  adaptation::ExperienceFilter f;
+  f.setup = rec.options().setup;
+  f.operator_name = rec.options().operator_name;
+  f.session = rec.options().session;
+  out.stored = rec.stored();
+  out.behaviors = rec.library().stats(f).behaviors;
+  out.discarded = station.evaluation().cyclesDiscarded();
+  out.falls = station.status().falls;
+  out.scores = session.view()->scores;
+  return out;
+}
+
+void render(const RecordResult& r, const std::string& library) {
   std::printf(
       "recorded %lld experiences of %lld behaviors in %.1f s simulated (%lld cycles discarded: "
       "blending or incomplete), falls %d, library %s\n",
-      static_cast<long long>(recorder.stored()), static_cast<long long>(stats.behaviors),
-      station.time(), station.evaluation().cyclesDiscarded(), station.status().falls,
-      ro.library.c_str());
-  const RunScores sc2 = scorer.scores();
+      r.stored, r.behaviors, r.time_s, r.discarded, r.falls, library.c_str());
+  const RunScores& s = r.scores;
   std::printf(
       "scores: accuracy %.1f %%  efficiency %.1f %%  stability %.1f %%  failures %d  completed %s  "
       "overall %.1f %%  time %.1f s\n",
-      sc2.accuracy, sc2.efficiency, sc2.stability, sc2.failures, sc2.completed ? "yes" : "no",
-      sc2.overall, station.time());
+      s.accuracy, s.efficiency, s.stability, s.failures, s.completed ? "yes" : "no", s.overall,
+      r.time_s);
+}
+
+int cmdRecord(const std::vector<std::string>& argv) {
+  const RecordRequest req = parse(argv);
+  const RecordResult r = compute(req);
+  if (r.diverged) {
+    std::cerr << "record: error: the physics diverged at t = " << r.time_s << " s\n";
+    return 3;
+  }
+  render(r, req.session.library);
   return 0;
 }
 

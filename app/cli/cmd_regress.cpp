@@ -34,12 +34,20 @@ json hyperJson(const GpHyperparameters& h) {
   return {{"signal_std", h.signal_std}, {"noise_std", h.noise_std}, {"lengthscales", l}};
 }
 
-int runRegress(const std::vector<std::string>& argv) {
+struct RegressRequest {
+  std::string path, model, replacement, importance;
+  long long inputs = -1;
+  RegressOptions options;
+};
+
+RegressRequest parse(const std::vector<std::string>& argv) {
   ebba::app::Args args(argv, "regress");
-  const std::string path = args.required("data");
-  const long long inputs = args.integer("inputs", -1);
-  const std::string model = args.str("model", "sogpr");
-  RegressOptions o;
+  RegressRequest q;
+  q.path = args.required("data");
+  q.inputs = args.integer("inputs", -1);
+  q.model = args.str("model", "sogpr");
+  RegressOptions& o = q.options;
+  const std::string& model = q.model;
   if (model == "sogpr") {
     o.model = RegressModel::Sogpr;
   } else if (model == "exact") {
@@ -60,7 +68,8 @@ int runRegress(const std::vector<std::string>& argv) {
   o.sogpr.budget = static_cast<int>(args.integer("budget", 200));
   o.sogpr.delta_min = args.num("delta-min", 0.3);
   o.sogpr.alpha_mem = args.num("alpha-mem", 0.9);
-  const std::string repl = args.str("replacement", "window");
+  q.replacement = args.str("replacement", "window");
+  const std::string& repl = q.replacement;
   if (repl == "window") {
     o.sogpr.replacement = ReplacementType::SlidingWindow;
   } else if (repl == "importance") {
@@ -68,7 +77,8 @@ int runRegress(const std::vector<std::string>& argv) {
   } else {
     throw ebba::InputError("regress: --replacement must be window or importance");
   }
-  const std::string imp = args.str("importance", "distance");
+  q.importance = args.str("importance", "distance");
+  const std::string& imp = q.importance;
   if (imp == "distance") {
     o.sogpr.importance = ImportanceType::Distance;
   } else if (imp == "variance") {
@@ -91,16 +101,13 @@ int runRegress(const std::vector<std::string>& argv) {
   if (o.max_train < 0 || o.hyper_subset < 2 || o.hyper_opt.max_iterations < 0)
     throw ebba::InputError("regress: --max-train, --hyper-subset, --hyper-iterations invalid");
 
-  const Eigen::MatrixXd data = CsvMatrix::load(path);
-  if (inputs < 1 || inputs >= data.cols())
-    throw ebba::InputError(path, 0,
-                           "--inputs must be between 1 and " + std::to_string(data.cols() - 1) +
-                               " (the file has " + std::to_string(data.cols()) + " columns)");
-  if (o.folds < 2 || o.folds > data.rows())
-    throw ebba::InputError("regress: --folds must be between 2 and the number of rows");
-  if (o.only_fold >= o.folds) throw ebba::InputError("regress: --fold must be < --folds");
+  return q;
+}
 
-  const RegressReport r = RegressionEval::crossValidate(data, static_cast<int>(inputs), o);
+json render(const RegressRequest& q, const Eigen::MatrixXd& data, const RegressReport& r) {
+  const RegressOptions& o = q.options;
+  const std::string& path = q.path;
+  const long long inputs = q.inputs;
   json folds = json::array();
   for (const FoldResult& f : r.folds) {
     json jf = {{"fold", f.fold},
@@ -121,7 +128,7 @@ int runRegress(const std::vector<std::string>& argv) {
     folds.push_back(jf);
   }
   json out = {{"data", path},
-              {"model", model},
+              {"model", q.model},
               {"rows", data.rows()},
               {"inputs", inputs},
               {"outputs", data.cols() - inputs},
@@ -134,17 +141,32 @@ int runRegress(const std::vector<std::string>& argv) {
               {"predict_us_per_sample", r.predict_us_per_sample},
               {"folds", folds}};
   if (o.model == RegressModel::Sogpr) {
-    out["sogpr"] = {{"budget", o.sogpr.budget},
-                    {"delta_min", o.sogpr.delta_min},
-                    {"alpha_mem", o.sogpr.alpha_mem},
-                    {"replacement", repl},
-                    {"importance", imp},
-                    {"adapt_delta", o.sogpr.adapt_delta}};
+    out["sogpr"] = {{"budget", o.sogpr.budget},       {"delta_min", o.sogpr.delta_min},
+                    {"alpha_mem", o.sogpr.alpha_mem}, {"replacement", q.replacement},
+                    {"importance", q.importance},     {"adapt_delta", o.sogpr.adapt_delta}};
   } else {
     out["max_train"] = o.max_train;
     if (o.optimize_hyper) out["hyper_subset"] = o.hyper_subset;
   }
-  std::cout << out.dump(2) << "\n";
+  return out;
+}
+
+int runRegress(const std::vector<std::string>& argv) {
+  const RegressRequest q = parse(argv);
+  const RegressOptions& o = q.options;
+  const std::string& path = q.path;
+  const long long inputs = q.inputs;
+  const Eigen::MatrixXd data = CsvMatrix::load(path);
+  if (inputs < 1 || inputs >= data.cols())
+    throw ebba::InputError(path, 0,
+                           "--inputs must be between 1 and " + std::to_string(data.cols() - 1) +
+                               " (the file has " + std::to_string(data.cols()) + " columns)");
+  if (o.folds < 2 || o.folds > data.rows())
+    throw ebba::InputError("regress: --folds must be between 2 and the number of rows");
+  if (o.only_fold >= o.folds) throw ebba::InputError("regress: --fold must be < --folds");
+
+  const RegressReport r = RegressionEval::crossValidate(data, static_cast<int>(inputs), o);
+  std::cout << render(q, data, r).dump(2) << "\n";
   return 0;
 }
 

@@ -2,91 +2,106 @@
 // track's path; prints what it achieved against eq. 3.9.
 #include <chrono>
 #include <cmath>
-#include <fstream>
 #include <iostream>
 
 #include "app/cli/cli.h"
-#include "app/station/scenario.h"
-#include "app/station/station.h"
+#include "app/station/session.h"
 #include "app/station/walk_stats.h"
 #include "core/input_error.h"
+#include "core/units.h"
 
 namespace ebba::app {
 namespace {
 
-int cmdWalk(const std::vector<std::string>& argv) {
-  Args args(argv, "walk");
-  const std::string robot = args.required("robot");
-  const std::string track = args.required("track");
-  const std::string behaviorArg = args.str("behavior", "default");
-  const bool follow = args.flag("follow-path");
-  const bool hasVelocity = args.has("velocity");
-  std::vector<double> vel = hasVelocity ? args.nums("velocity", 3) : std::vector<double>{0, 0, 0};
-  const double duration = args.num("duration", 30.0);
-  const long long seed = args.integer("seed", 0);
-  const std::string reportFile = args.str("report", "");
-  const bool noEdr = args.flag("no-edr");
-  const double maxVx = args.num("max-velocity", 0.1);
-  args.finish();
-  if (follow == hasVelocity)
-    throw InputError("walk: give exactly one of --velocity and --follow-path");
-  if (!(duration > 0.0) || duration > 1e5)
-    throw InputError("walk: --duration must be in (0, 1e5] s");
+struct WalkRequest {
+  std::string robot, track, behavior, report;
+  bool follow = false;
+  control::VelocityCommand velocity;
+  double duration = 30.0;
+  long long seed = 0;
+  bool edr = true;
+  SessionOptions session;
+};
 
-  const Scenario sc = loadScenario(robot, track);
-  StationOptions opt;
-  opt.sim.seed = static_cast<uint64_t>(seed);
-  opt.control.edr = !noEdr;
-  opt.follow.max_velocity_x = maxVx;
-  opt.reset_on_failure = false;  // report where and how often it fell, without help
-  Station station(sc, opt);
+WalkRequest parse(const std::vector<std::string>& argv) {
+  Args args(argv, "walk");
+  WalkRequest r;
+  r.robot = args.required("robot");
+  r.track = args.required("track");
+  r.behavior = args.str("behavior", "default");
+  r.follow = args.flag("follow-path");
+  const bool hasVelocity = args.has("velocity");
+  const std::vector<double> v =
+      hasVelocity ? args.nums("velocity", 3) : std::vector<double>{0, 0, 0};
+  r.velocity = {v[0], v[1], deg2rad(v[2])};
+  r.duration = args.num("duration", 30.0);
+  r.seed = args.integer("seed", 0);
+  r.report = args.str("report", "");
+  r.edr = !args.flag("no-edr");
+  StationOptions& so = r.session.station;
+  so.follow.max_velocity_x = args.num("max-velocity", 0.1);
+  args.finish();
+  if (r.follow == hasVelocity)
+    throw InputError("walk: give exactly one of --velocity and --follow-path");
+  if (!(r.duration > 0.0) || r.duration > 1e5)
+    throw InputError("walk: --duration must be in (0, 1e5] s");
+  so.sim.seed = static_cast<uint64_t>(r.seed);
+  so.control.edr = r.edr;
+  so.reset_on_failure = false;  // report where and how often it fell, without help
+  return r;
+}
+
+// The report, and whether the physics diverged.
+nlohmann::json compute(const WalkRequest& r, bool& diverged) {
+  const Scenario sc = loadScenario(r.robot, r.track);
+  Session session(sc, r.session);
+  Station& station = session.station();
   const auto& schema = station.controller().schema();
   control::Behavior behavior = schema.defaults();
   std::vector<control::ClampReport> clamped;
-  if (behaviorArg != "default") behavior = schema.loadPreset(behaviorArg, &clamped);
+  if (r.behavior != "default") behavior = schema.loadPreset(r.behavior, &clamped);
+  // The applied behavior at once: no blend time for the first step.
   station.controller().setBehaviorImmediately(behavior);
-  station.setBehavior(behavior);
+  session.apply(command::SetBehavior{behavior});
   for (const auto& c : clamped) {
     std::cerr << "walk: " << c.name << " = " << c.requested << " is outside its limits; using "
               << c.applied << "\n";
   }
-  if (follow) {
-    station.setFollowPath(true);
+  if (r.follow) {
+    session.apply(command::FollowPath{true});
   } else {
-    control::VelocityCommand v{vel[0], vel[1], vel[2] * M_PI / 180.0};
-    for (const auto& c : station.setVelocity(v)) {
+    for (const auto& c : station.setVelocity(r.velocity)) {
       std::cerr << "walk: the command needs " << c.name << " = " << c.requested
                 << ", outside its limits; using " << c.applied << "\n";
     }
   }
-  // The applied behavior once blended: no blend time for the first step.
-  WalkStats stats(station, follow);
+  WalkStats stats(station, r.follow);
   const auto t0 = std::chrono::steady_clock::now();
-  bool ok = true;
-  const long long steps = std::llround(duration / station.simulation().world().params().step_s);
-  for (long long i = 0; i < steps && ok; ++i) {
-    ok = station.step();
-    if (i % station.controlEvery() == 0) stats.sample(station);
-    if (follow && station.status().path_done) break;
-  }
+  const Session::DriveResult res =
+      session.drive(r.duration, r.follow, [&](Session& s) { stats.sample(s.station()); });
+  stats.sample(station);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  diverged = res.diverged;
   nlohmann::json out = stats.report(station);
   out["robot"] = sc.robot->name;
   out["track"] = sc.track->name;
-  out["seed"] = seed;
-  out["mode"] = follow ? "follow-path" : "velocity";
+  out["seed"] = r.seed;
+  out["mode"] = r.follow ? "follow-path" : "velocity";
   out["wall_time_s"] = wall;
   out["real_time_factor"] = wall > 0.0 ? station.time() / wall : 0.0;
   out["diverged"] = station.diverged();
-  out["edr"] = !noEdr;
+  out["edr"] = r.edr;
+  return out;
+}
+
+int cmdWalk(const std::vector<std::string>& argv) {
+  const WalkRequest r = parse(argv);
+  bool diverged = false;
+  const nlohmann::json out = compute(r, diverged);
   std::cout << out.dump(2) << std::endl;
-  if (!reportFile.empty()) {
-    std::ofstream f(reportFile);
-    if (!f) throw InputError(reportFile, 0, "cannot write the report");
-    f << out.dump(2) << "\n";
-  }
-  if (!ok) {
-    std::cerr << "walk: error: the physics diverged at t = " << station.time() << " s\n";
+  if (!r.report.empty()) writeReportFile(r.report, out);
+  if (diverged) {
+    std::cerr << "walk: error: the physics diverged at t = " << out["sim_time_s"] << " s\n";
     return 3;
   }
   return 0;

@@ -21,6 +21,7 @@
 #include "app/station/run_scorer.h"
 #include "core/input_error.h"
 #include "core/resources.h"
+#include "core/units.h"
 #include "widgets/behavior_panel.h"
 #include "widgets/drive_control.h"
 #include "widgets/knowledge_panel.h"
@@ -33,85 +34,6 @@
 #include "widgets/widget_types.h"
 
 namespace ebba::app {
-
-// Lives in the station thread: every member is touched only by posted commands and listeners;
-// `view` is what the GUI may read (under the mutex).
-struct StationExtras {
-  std::string robot, library, operator_name;
-  std::unique_ptr<ExperienceRecorder> recorder;
-  bool recording = false;
-  std::unique_ptr<AutonomousMode> cbr, model;
-  std::unique_ptr<RunScorer> scorer;
-  int mode = 0;
-  adaptation::Prioritization prio = adaptation::Prioritization::preset("path_following");
-
-  mutable std::mutex mutex;
-  struct View {
-    long long recorded = 0;
-    RunScores scores;
-    std::string mode = "manual";
-    std::string note;
-    std::array<double, 10> weights{};
-    std::vector<widgets::CaseRankRow> ranking;
-    // Model mode: predicted velocity_x with its std along t_cycle (thesis fig. 7.3).
-    std::vector<double> slice_x, slice_mean, slice_std;
-    std::string error;
-  } view;
-
-  void publish(Station& st) {
-    std::lock_guard<std::mutex> lock(mutex);
-    view.recorded = recorder ? recorder->stored() : 0;
-    if (scorer) view.scores = scorer->scores();
-    view.mode =
-        mode == 0 ? "manual" : (mode == 1 ? "autonomous case-based" : "autonomous model-based");
-    view.weights = prio.w;
-    AutonomousMode* a = mode == 1 ? cbr.get() : (mode == 2 ? model.get() : nullptr);
-    view.note = a ? a->lastNote() : "";
-    view.ranking.clear();
-    view.slice_x.clear();
-    view.slice_mean.clear();
-    view.slice_std.clear();
-    if (a && a->model()) {
-      try {
-        adaptation::Context z = st.evaluation().contextAhead().toArray();
-        for (double& v : z) v = std::isfinite(v) ? v : 0.0;
-        const int param = static_cast<int>(control::Param::t_cycle);
-        const auto& adaptable = a->model()->adaptable();
-        if (std::find(adaptable.begin(), adaptable.end(), param) != adaptable.end()) {
-          for (const auto& pt :
-               a->model()->slice(param, 30, st.controller().appliedBehavior(), z)) {
-            view.slice_x.push_back(pt.value);
-            view.slice_mean.push_back(pt.prediction.mean[0]);
-            view.slice_std.push_back(pt.prediction.std[0]);
-          }
-        }
-      } catch (const std::exception& e) {
-        view.error = e.what();
-      }
-    }
-    if (a && a->caseBased()) {
-      const control::VelocityCommand c = st.status().command;
-      adaptation::Performance commanded;
-      commanded.fill(std::nan(""));
-      commanded[0] = c.vx;
-      commanded[1] = c.vy;
-      commanded[2] = c.vrot * 180.0 / M_PI;
-      adaptation::Context z = st.evaluation().contextAhead().toArray();
-      for (double& v : z) v = std::isfinite(v) ? v : 0.0;
-      for (const auto& r : a->caseBased()->rank("walk", commanded, z, prio, 10)) {
-        for (const auto& rc : r.ranking) {
-          widgets::CaseRankRow row;
-          row.case_id = rc.case_index;
-          row.s_c = rc.s_c;
-          row.s_a = rc.s_a;
-          row.s_z = rc.s_z;
-          row.counter = r.case_base->evaluation(rc.evaluation).counter;
-          view.ranking.push_back(row);
-        }
-      }
-    }
-  }
-};
 
 namespace {
 
@@ -143,6 +65,53 @@ QString defaultLibrary(const std::string& robot) {
   return dir + "/ebba-" + QString::fromStdString(robot) + ".ebba";
 }
 
+// The run control lists the modes in the order of app::modes().
+widgets::RunControl::Mode toWidget(Mode m) {
+  switch (m) {
+    case Mode::Manual:
+      return widgets::RunControl::Mode::Manual;
+    case Mode::CaseBased:
+      return widgets::RunControl::Mode::AutonomousCaseBased;
+    case Mode::ModelBased:
+      return widgets::RunControl::Mode::AutonomousModelBased;
+  }
+  return widgets::RunControl::Mode::Manual;
+}
+
+Mode fromWidget(widgets::RunControl::Mode m) {
+  switch (m) {
+    case widgets::RunControl::Mode::Manual:
+      return Mode::Manual;
+    case widgets::RunControl::Mode::AutonomousCaseBased:
+      return Mode::CaseBased;
+    case widgets::RunControl::Mode::AutonomousModelBased:
+      return Mode::ModelBased;
+  }
+  return Mode::Manual;
+}
+
+widgets::ScoreValues toWidget(const RunScores& s) {
+  widgets::ScoreValues v;
+  v.accuracy = s.accuracy / 100.0;
+  v.efficiency = s.efficiency / 100.0;
+  v.stability = s.stability / 100.0;
+  v.completed = s.completed ? 1.0 : s.progress;
+  v.overall = s.overall / 100.0;
+  v.failures = s.failures;
+  return v;
+}
+
+widgets::RunRecord toWidget(const app::RunRecord& r) {
+  widgets::RunRecord w;
+  w.date = QString::fromStdString(r.started_utc);
+  w.operator_name = QString::fromStdString(r.operator_name);
+  w.mode = modeLabel(r.mode);
+  w.track = QString::fromStdString(r.track);
+  w.scores = toWidget(r.scores);
+  w.duration_s = r.duration_s;
+  return w;
+}
+
 QStringList toList(const std::vector<std::string>& v) {
   QStringList l;
   for (const auto& s : v) l << QString::fromStdString(s);
@@ -156,30 +125,18 @@ MainWindow::MainWindow(const StationWindowOptions& options, QWidget* parent)
   setObjectName("ebbaStationWindow");
   qRegisterMetaType<control::Behavior>();
   qRegisterMetaType<widgets::Weights>();
-  station_ = std::make_unique<Station>(loadScenario(options_.robot, options_.track));
-  runner_ = std::make_unique<StationRunner>(*station_);
+  const Scenario scenario = loadScenario(options_.robot, options_.track);
+  library_path_ = options_.library.empty() ? defaultLibrary(scenario.robot->name).toStdString()
+                                           : options_.library;
+  SessionOptions so;
+  so.library = library_path_;
+  so.recorder.operator_name = options_.operator_name.empty() ? "operator" : options_.operator_name;
+  session_ = std::make_unique<Session>(scenario, so);
+  runner_ = std::make_unique<StationRunner>(session_->station());
   runner_->setSpeed(options_.speed);
-  library_path_ = options_.library.empty()
-                      ? defaultLibrary(station_->scenario().robot->name).toStdString()
-                      : options_.library;
-  extras_ = std::make_shared<StationExtras>();
-  extras_->robot = station_->scenario().robot->name;
-  extras_->library = library_path_;
-  extras_->operator_name = options_.operator_name.empty() ? "operator" : options_.operator_name;
-  extras_->scorer = std::make_unique<RunScorer>(*station_);
-  auto extras = extras_;
-  station_->addControlListener([extras](Station& st) {
-    extras->scorer->sample(st);
-    // Publish the GUI's view about ten times a second.
-    if (static_cast<long long>(st.time() * 100.0) % 10 == 0) extras->publish(st);
-  });
-  station_->addExperienceListener([extras](Station&, const adaptation::Experience& e) {
-    if (extras->recording && extras->recorder) extras->recorder->store(e);
-  });
-
   setWindowTitle(QString("EBBA operator station - %1 on %2")
-                     .arg(QString::fromStdString(station_->scenario().robot->name),
-                          QString::fromStdString(station_->scenario().track->name)));
+                     .arg(QString::fromStdString(scenario.robot->name),
+                          QString::fromStdString(scenario.track->name)));
   view_ = new widgets::SceneView(this, options_.gl);
   view_->setObjectName("sceneView");
   setCentralWidget(view_);
@@ -187,30 +144,13 @@ MainWindow::MainWindow(const StationWindowOptions& options, QWidget* parent)
   statusBar()->showMessage(
       tr("W/S A/D Q/E or arrows: drive   Space: stop   F/O/T: follow, orbit, top view   "
          "P: pause"));
-  view_->setSnapshot(station_->snapshot());
+  view_->setSnapshot(station().snapshot());
 
   const std::unique_ptr<QSettings> settingsFile = openSettings();
   QSettings& settings = *settingsFile;
   restoreGeometry(settings.value("window/geometry").toByteArray());
-  // Past runs of this library (score board table).
-  for (const QString& line :
-       settings.value("runs/" + QString::fromStdString(library_path_)).toStringList()) {
-    const QStringList f = line.split('|');
-    if (f.size() != 11) continue;
-    widgets::RunRecord r;
-    r.date = f[0];
-    r.operator_name = f[1];
-    r.mode = f[2];
-    r.track = f[3];
-    r.scores.accuracy = f[4].toDouble();
-    r.scores.efficiency = f[5].toDouble();
-    r.scores.stability = f[6].toDouble();
-    r.scores.failures = f[7].toInt();
-    r.scores.completed = f[8].toDouble();
-    r.scores.overall = f[9].toDouble();
-    r.duration_s = f[10].toDouble();
-    past_runs_.push_back(r);
-  }
+  // Past runs of this library: its run history (the Session adds each run it finishes).
+  for (const app::RunRecord& r : *session_->view()->history) past_runs_.push_back(toWidget(r));
   scores_->setPastRuns(past_runs_);
   restoreState(settings.value("window/state").toByteArray());
 
@@ -236,7 +176,7 @@ void MainWindow::buildDocks() {
     addDockWidget(a, d);
     return d;
   };
-  const auto& schema = station_->controller().schema();
+  const auto& schema = station().controller().schema();
   behavior_ = new widgets::BehaviorPanel(this);
   behavior_->setSchema(schema);
   behavior_->setPresetDirectory(QString::fromStdString(resourceRoot() + "/behaviors"));
@@ -258,12 +198,12 @@ void MainWindow::buildDocks() {
   QDockWidget* prioDock =
       dock(prio_, tr("Prioritization"), "prioritizationDock", Qt::RightDockWidgetArea);
   scores_ = new widgets::ScoreBoard(this);
-  scores_->setOperatorName(QString::fromStdString(extras_->operator_name));
+  scores_->setOperatorName(QString::fromStdString(session_->options().recorder.operator_name));
   QDockWidget* scoreDock = dock(scores_, tr("Score board"), "scoreDock", Qt::RightDockWidgetArea);
   knowledge_ = new widgets::KnowledgePanel(this);
   knowledge_->setFeatures(contextSpecs(), performanceSpecs());
   knowledge_->setLibraryPath(QString::fromStdString(library_path_));
-  knowledge_->setOperatorName(QString::fromStdString(extras_->operator_name));
+  knowledge_->setOperatorName(QString::fromStdString(session_->options().recorder.operator_name));
   QDockWidget* knowledgeDock =
       dock(knowledge_, tr("Knowledge"), "knowledgeDock", Qt::RightDockWidgetArea);
   // Score board, prioritization and knowledge share one column as tabs: the 3D view keeps room.
@@ -276,45 +216,35 @@ void MainWindow::buildDocks() {
   telemetry_->setSeries(widgets::TelemetryPanel::Group::Behavior, behaviorSpecs(schema));
   dock(telemetry_, tr("Telemetry"), "telemetryDock", Qt::BottomDockWidgetArea);
 
-  // User actions go through the Station's command queue.
+  // User actions go to the Session as typed commands.
   connect(behavior_, &widgets::BehaviorPanel::behaviorEdited, this,
-          [this](const control::Behavior& b) {
-            station_->post([b](Station& s) { s.setBehavior(b); });
-          });
+          [this](const control::Behavior& b) { session_->post(command::SetBehavior{b}); });
   connect(drive_, &widgets::DriveControl::velocityCommand, this,
           [this](double vx, double vy, double vrot) {
-            station_->post([=](Station& s) {
-              s.setFollowPath(false);
-              s.setVelocity({vx, vy, vrot * M_PI / 180.0});
-            });
+            session_->post(command::Drive{{vx, vy, deg2rad(vrot)}});
           });
   connect(drive_, &widgets::DriveControl::stopRequested, this,
-          [this] { station_->post([](Station& s) { s.stop(); }); });
+          [this] { session_->post(command::Stop{}); });
   connect(run_, &widgets::RunControl::pauseToggled, this,
           [this](bool p) { runner_->setPaused(p); });
   connect(run_, &widgets::RunControl::stepRequested, this, [this] { runner_->singleStep(); });
   connect(run_, &widgets::RunControl::speedChanged, this,
           [this](double f) { runner_->setSpeed(f); });
   connect(run_, &widgets::RunControl::resetToPathRequested, this,
-          [this] { station_->post([](Station& s) { s.resetToNearestPathPoint(); }); });
+          [this] { session_->post(command::ResetToPath{}); });
   connect(run_, &widgets::RunControl::followPathToggled, this,
-          [this](bool on) { station_->post([on](Station& s) { s.setFollowPath(on); }); });
+          [this](bool on) { session_->post(command::FollowPath{on}); });
   connect(run_, &widgets::RunControl::modeChanged, this,
-          [this](widgets::RunControl::Mode m) { setMode(static_cast<int>(m)); });
-  connect(run_, &widgets::RunControl::learningToggled, this, [this](bool on) {
-    auto ex = extras_;
-    station_->post([ex, on](Station&) {
-      if (ex->cbr) ex->cbr->setLearning(on);
-      if (ex->model) ex->model->setLearning(on);
-    });
-  });
+          [this](widgets::RunControl::Mode m) { setMode(fromWidget(m)); });
+  connect(run_, &widgets::RunControl::learningToggled, this,
+          [this](bool on) { session_->post(command::SetLearning{on}); });
   auto restart = [this](const QString& robot, const QString& track) {
     QMessageBox::information(
         this, tr("Robot and track"),
         tr("Start the station again to use %1 on %2; the choice is kept.").arg(robot, track));
-    QSettings s;
-    s.setValue("station/robot", robot);
-    s.setValue("station/track", track);
+    const std::unique_ptr<QSettings> s = openSettings();
+    s->setValue("station/robot", robot);
+    s->setValue("station/track", track);
   };
   connect(run_, &widgets::RunControl::robotSelected, this, [this, restart](const QString& r) {
     restart(r, QString::fromStdString(options_.track));
@@ -324,29 +254,21 @@ void MainWindow::buildDocks() {
   });
   connect(prio_, &widgets::PrioritizationPanel::prioritizationChanged, this,
           [this](const widgets::Weights& w) {
-            auto ex = extras_;
-            station_->post([ex, w](Station&) {
-              ex->prio.name = "custom";
-              ex->prio.w = w;
-              if (ex->cbr) ex->cbr->setPrioritization(ex->prio);
-              if (ex->model) ex->model->setPrioritization(ex->prio);
-            });
+            adaptation::Prioritization p = session_->view()->prioritization;
+            p.name = "custom";
+            p.w = w;
+            session_->post(command::SetPrioritization{p});
           });
   connect(knowledge_, &widgets::KnowledgePanel::recordingToggled, this,
           [this](bool on) { setRecording(on); });
   connect(knowledge_, &widgets::KnowledgePanel::operatorNameChanged, this,
           [this](const QString& n) {
-            auto ex = extras_;
-            const std::string name = n.toStdString();
             scores_->setOperatorName(n);
-            station_->post([ex, name](Station&) {
-              ex->operator_name = name;
-              ex->recorder.reset();  // a new operator is a new recording session
-            });
+            session_->post(command::SetOperator{n.toStdString()});
           });
   connect(knowledge_, &widgets::KnowledgePanel::exportRequested, this, [this](const QString& f) {
     try {
-      auto lib = ExperienceRecorder::openOrCreate(library_path_, extras_->robot);
+      auto lib = ExperienceRecorder::openOrCreate(library_path_, session_->view()->robot);
       adaptation::ExperienceFilter filter;
       filter.setup = "sim";
       const auto n = adaptation::exportExperienceCsv(lib, filter, f.toStdString());
@@ -357,7 +279,7 @@ void MainWindow::buildDocks() {
   });
   connect(knowledge_, &widgets::KnowledgePanel::mergeRequested, this, [this](const QString& f) {
     try {
-      auto lib = ExperienceRecorder::openOrCreate(library_path_, extras_->robot);
+      auto lib = ExperienceRecorder::openOrCreate(library_path_, session_->view()->robot);
       const auto n = lib.mergeFrom(f.toStdString());
       statusBar()->showMessage(tr("merged %1 experiences from %2").arg(n).arg(f), 5000);
     } catch (const std::exception& e) {
@@ -367,51 +289,14 @@ void MainWindow::buildDocks() {
 }
 
 void MainWindow::setRecording(bool on) {
-  auto ex = extras_;
-  station_->post([ex, on](Station& st) {
-    try {
-      if (on && !ex->recorder) {
-        RecorderOptions ro;
-        ro.library = ex->library;
-        ro.operator_name = ex->operator_name;
-        ex->recorder = std::make_unique<ExperienceRecorder>(ex->robot, ro);
-      }
-      ex->recording = on;
-    } catch (const std::exception& e) {
-      std::lock_guard<std::mutex> lock(ex->mutex);
-      ex->view.error = e.what();
-      ex->recording = false;
-    }
-    ex->publish(st);
-  });
+  session_->post(command::SetRecording{on});
 }
 
-void MainWindow::setMode(int mode) {
+void MainWindow::setMode(Mode mode) {
   mode_ = mode;
-  behavior_->setReadOnly(mode != 0);
-  run_->setMode(static_cast<widgets::RunControl::Mode>(mode));
-  auto ex = extras_;
-  station_->post([ex, mode](Station& st) {
-    try {
-      if (mode != 0) {
-        std::unique_ptr<AutonomousMode>& slot = mode == 1 ? ex->cbr : ex->model;
-        if (!slot) {
-          auto lib = ExperienceRecorder::openOrCreate(ex->library, ex->robot);
-          AutonomousOptions o;
-          o.kind = mode == 1 ? ConfiguratorKind::CaseBased : ConfiguratorKind::ModelBased;
-          slot = std::make_unique<AutonomousMode>(st, lib, o);
-          slot->setPrioritization(ex->prio);
-        }
-      }
-      if (ex->cbr) ex->cbr->setEnabled(mode == 1);
-      if (ex->model) ex->model->setEnabled(mode == 2);
-      ex->mode = mode;
-    } catch (const std::exception& e) {
-      std::lock_guard<std::mutex> lock(ex->mutex);
-      ex->view.error = e.what();
-    }
-    ex->publish(st);
-  });
+  behavior_->setReadOnly(isAutonomous(mode));
+  run_->setMode(toWidget(mode));
+  session_->post(command::SetMode{mode});
 }
 
 std::unique_ptr<QSettings> MainWindow::openSettings() const {
@@ -422,36 +307,34 @@ std::unique_ptr<QSettings> MainWindow::openSettings() const {
 }
 
 long long MainWindow::experiencesRecorded() const {
-  std::lock_guard<std::mutex> lock(extras_->mutex);
-  return extras_->view.recorded;
+  return session_->view()->recorded;
 }
 
 std::string MainWindow::modeName() const {
-  std::lock_guard<std::mutex> lock(extras_->mutex);
-  return extras_->view.mode;
+  return modeLabel(session_->view()->mode);
 }
 
 std::array<double, 10> MainWindow::configuratorWeights() const {
-  std::lock_guard<std::mutex> lock(extras_->mutex);
-  return extras_->view.weights;
+  return session_->view()->prioritization.w;
 }
 
 void MainWindow::refresh() {
-  auto snap = station_->snapshot();
+  auto snap = station().snapshot();
   view_->setSnapshot(snap);
   view_->setOverlayText(QString("t = %1 s   real-time factor %2   %3   mode: %4")
                             .arg(snap->time_s, 0, 'f', 2)
                             .arg(runner_->realTimeFactor(), 0, 'f', 2)
                             .arg(runner_->paused() ? "PAUSED" : "running")
-                            .arg(QString::fromStdString(modeName())));
+                            .arg(modeLabel(session_->view()->mode)));
   emit refreshed(snap->time_s);
 }
 
 void MainWindow::refreshPanels() {
-  const auto st = station_->state();
-  if (!st) return;
+  const auto st = station().state();
+  const auto v = session_->view();
+  if (!st || !v) return;
   // The behavior panel shows what runs: the operator's edit, or the configurator's choice.
-  behavior_->setBehavior(mode_ == 0 ? st->commanded : st->applied);
+  behavior_->setBehavior(isAutonomous(v->mode) ? st->applied : st->commanded);
   if (st->time_s > last_telemetry_t_) {
     last_telemetry_t_ = st->time_s;
     telemetry_->addSample(widgets::TelemetryPanel::Group::Performance, st->time_s,
@@ -462,58 +345,36 @@ void MainWindow::refreshPanels() {
         widgets::TelemetryPanel::Group::Behavior, st->time_s,
         std::vector<double>(st->applied.values.begin(), st->applied.values.end()));
   }
-  StationExtras::View v;
-  {
-    std::lock_guard<std::mutex> lock(extras_->mutex);
-    v = extras_->view;
-    extras_->view.error.clear();
-  }
-  widgets::ScoreValues sv;
-  sv.accuracy = v.scores.accuracy / 100.0;
-  sv.efficiency = v.scores.efficiency / 100.0;
-  sv.stability = v.scores.stability / 100.0;
-  sv.completed = v.scores.completed ? 1.0 : v.scores.progress;
-  sv.overall = v.scores.overall / 100.0;
-  sv.failures = v.scores.failures;
-  scores_->setScores(sv);
-  // The track is done: the final report, and the run joins the past runs of this library.
-  if (st->status.path_done && !reported_) {
-    reported_ = true;
-    widgets::RunRecord r;
-    r.date = QDateTime::currentDateTime().toString(Qt::ISODate);
-    r.operator_name = QString::fromStdString(extras_->operator_name);
-    r.mode = QString::fromStdString(modeName());
-    r.track = QString::fromStdString(station_->scenario().track->name);
-    r.scores = sv;
-    r.duration_s = st->time_s;
-    past_runs_.push_back(r);
+  scores_->setScores(toWidget(v->scores));
+  // Finished runs: the final report of the latest, and each joins the past runs of the library.
+  if (v->finished_runs.size() > runs_seen_) {
+    for (size_t i = runs_seen_; i < v->finished_runs.size(); ++i) {
+      past_runs_.push_back(toWidget(v->finished_runs[i]));
+    }
+    runs_seen_ = v->finished_runs.size();
     scores_->setPastRuns(past_runs_);
-    scores_->showFinalReport(r);
-    const std::unique_ptr<QSettings> settingsFile = openSettings();
-    QSettings& settings = *settingsFile;
-    QStringList runs =
-        settings.value("runs/" + QString::fromStdString(library_path_)).toStringList();
-    runs << QStringList{r.date,
-                        r.operator_name,
-                        r.mode,
-                        r.track,
-                        QString::number(sv.accuracy),
-                        QString::number(sv.efficiency),
-                        QString::number(sv.stability),
-                        QString::number(sv.failures),
-                        QString::number(sv.completed),
-                        QString::number(sv.overall),
-                        QString::number(r.duration_s)}
-                .join('|');
-    settings.setValue("runs/" + QString::fromStdString(library_path_), runs);
-  } else if (!st->status.path_done) {
-    reported_ = false;
+    scores_->showFinalReport(past_runs_.back());
   }
-  knowledge_->setSessionExperiences(static_cast<int>(v.recorded));
-  knowledge_->setCaseRanking(v.ranking);
-  if (!v.slice_x.empty()) {
-    knowledge_->modelSlice()->setSlice("t_cycle [s]", "velocity_x [m/s]", v.slice_x, v.slice_mean,
-                                       v.slice_std);
+  knowledge_->setSessionExperiences(static_cast<int>(v->recorded));
+  // The ranking the configurator used for its latest decision (thesis 5.2).
+  std::vector<widgets::CaseRankRow> ranking;
+  for (const RankedCaseView& c : v->decision.ranking) {
+    widgets::CaseRankRow row;
+    row.case_id = c.case_id;
+    row.s_c = c.s_c;
+    row.s_a = c.s_a;
+    row.s_z = c.s_z;
+    row.counter = c.counter;
+    ranking.push_back(row);
+  }
+  knowledge_->setCaseRanking(ranking);
+  if (!v->slice.x.empty()) {
+    const auto& pi = control::paramInfo()[v->slice.param];
+    const auto& fi = adaptation::performanceInfo()[v->slice.feature];
+    knowledge_->modelSlice()->setSlice(
+        QString("%1 [%2]").arg(QString::fromStdString(pi.name), QString::fromStdString(pi.unit)),
+        QString("%1 [%2]").arg(QString::fromStdString(fi.name), QString::fromStdString(fi.unit)),
+        v->slice.x, v->slice.mean, v->slice.std);
   }
   if (st->last_experience) {
     widgets::ExperienceView e;
@@ -522,7 +383,10 @@ void MainWindow::refreshPanels() {
     e.p.assign(st->last_experience->p.begin(), st->last_experience->p.end());
     knowledge_->setLastExperience(e);
   }
-  if (!v.error.empty()) statusBar()->showMessage(QString::fromStdString(v.error), 8000);
+  if (v->error_count > errors_seen_) {
+    errors_seen_ = v->error_count;
+    statusBar()->showMessage(QString::fromStdString(v->error), 8000);
+  }
   const std::string runnerError = runner_->lastError();
   if (!runnerError.empty()) {
     statusBar()->showMessage(tr("simulation stopped: %1").arg(QString::fromStdString(runnerError)));
@@ -536,7 +400,7 @@ void MainWindow::saveSettings() {
   settings.setValue("window/state", saveState());
   settings.setValue("station/robot", QString::fromStdString(options_.robot));
   settings.setValue("station/track", QString::fromStdString(options_.track));
-  settings.setValue("station/operator", QString::fromStdString(extras_->operator_name));
+  settings.setValue("station/operator", QString::fromStdString(session_->view()->operator_name));
   settings.sync();
 }
 

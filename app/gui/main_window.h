@@ -1,8 +1,9 @@
-// MainWindow: the operator station. The 3D view in the centre; docks for the behavior panel
-// and driving, run control, prioritization, score board, knowledge base and telemetry. It
-// renders the Station's latest snapshot and state, and turns what the user does into commands
-// on the Station's queue; the simulation runs in the StationRunner's worker thread and the GUI
-// never waits for it. Layout, robot, track and operator persist (QSettings).
+// MainWindow: the operator station, a front end over a Session. The 3D view in the centre;
+// docks for the behavior panel and driving, run control, prioritization, score board,
+// knowledge base and telemetry. It renders the Station's latest snapshot and the Session's
+// published view, and turns what the user does into Session commands; the simulation runs in
+// the StationRunner's worker thread and the GUI never waits for it. It computes nothing the
+// Session computes. Layout, robot, track and operator persist (QSettings).
 #pragma once
 
 #include <QMainWindow>
@@ -11,7 +12,7 @@
 #include <memory>
 #include <mutex>
 
-#include "app/station/station.h"
+#include "app/station/session.h"
 #include "app/station/station_runner.h"
 #include "widgets/score_board.h"
 
@@ -37,16 +38,14 @@ struct StationWindowOptions {
   std::string settings_file;  // QSettings file (tests); empty: the user's settings
 };
 
-// Station-thread side of the window: recorder, configurators, scorer (see gui_main_window.cpp).
-struct StationExtras;
-
 class MainWindow : public QMainWindow {
   Q_OBJECT
  public:
   explicit MainWindow(const StationWindowOptions& options, QWidget* parent = nullptr);
   ~MainWindow() override;
 
-  Station& station() { return *station_; }
+  Session& session() { return *session_; }
+  Station& station() { return session_->station(); }
   StationRunner& runner() { return *runner_; }
   widgets::SceneView* sceneView() const { return view_; }
   widgets::BehaviorPanel* behaviorPanel() const { return behavior_; }
@@ -56,14 +55,14 @@ class MainWindow : public QMainWindow {
   widgets::RunControl* runControl() const { return run_; }
   const std::string& libraryPath() const { return library_path_; }
 
-  // Thread-safe views of the station-thread extras, for the panels and tests.
+  // From the Session's latest view (thread-safe).
   long long experiencesRecorded() const;
-  std::string modeName() const;
+  std::string modeName() const;  // the mode's label
   std::array<double, 10> configuratorWeights() const;
 
-  // Station-thread actions (posted).
+  // User actions, posted to the Session.
   void setRecording(bool on);
-  void setMode(int mode);  // 0 manual, 1 case-based, 2 model-based
+  void setMode(Mode mode);
 
  signals:
   // Emitted from the GUI thread after each refresh with the simulated time shown.
@@ -83,9 +82,8 @@ class MainWindow : public QMainWindow {
   std::unique_ptr<QSettings> openSettings() const;
 
   StationWindowOptions options_;
-  std::unique_ptr<Station> station_;
+  std::unique_ptr<Session> session_;
   std::unique_ptr<StationRunner> runner_;
-  std::shared_ptr<StationExtras> extras_;
   std::string library_path_;
   widgets::SceneView* view_ = nullptr;
   widgets::BehaviorPanel* behavior_ = nullptr;
@@ -97,9 +95,10 @@ class MainWindow : public QMainWindow {
   widgets::DriveControl* drive_ = nullptr;
   QTimer timer_, panel_timer_;
   double last_telemetry_t_ = -1.0;
-  bool reported_ = false;  // the final report of this traversal was shown
+  size_t runs_seen_ = 0;       // finished runs of the Session already shown and stored
+  long long errors_seen_ = 0;  // Session errors already shown
   std::vector<widgets::RunRecord> past_runs_;
-  int mode_ = 0;
+  Mode mode_ = Mode::Manual;
 };
 
 }  // namespace ebba::app

@@ -63,9 +63,11 @@ int main(int argc, char** argv) {
     return 2;
   }
   const QString shot = parser.value(shotOpt);
-  const QString mode = parser.value(modeOpt);
-  if (mode != "manual" && mode != "cbr" && mode != "model") {
-    std::cerr << "ebba-station: error: --mode must be manual, cbr or model\n";
+  ebba::app::Mode mode = ebba::app::Mode::Manual;
+  try {
+    mode = ebba::app::parseMode(parser.value(modeOpt).toStdString());
+  } catch (const ebba::InputError& e) {
+    std::cerr << "ebba-station: error: " << e.what() << "\n";
     return 2;
   }
   if (!shot.isEmpty() && quitAfter < 0.0) {
@@ -104,9 +106,9 @@ int main(int argc, char** argv) {
   }
   window->resize(1280, 800);
   window->show();
-  if (mode != "manual") {
-    window->setMode(mode == "cbr" ? 1 : 2);
-    window->station().post([](ebba::app::Station& s) { s.setFollowPath(true); });
+  if (ebba::app::isAutonomous(mode)) {
+    window->setMode(mode);
+    window->session().post(ebba::app::command::FollowPath{true});
     window->runControl()->setFollowPath(true);
   }
 

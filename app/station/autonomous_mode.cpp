@@ -2,16 +2,23 @@
 
 #include <cmath>
 
+#include "core/input_error.h"
+#include "core/units.h"
+
 namespace ebba::app {
 
-AutonomousMode::AutonomousMode(Station& station, const adaptation::BehaviorLibrary& library,
+AutonomousMode::AutonomousMode(const Station& station, const adaptation::BehaviorLibrary& library,
                                const AutonomousOptions& options,
                                std::unique_ptr<adaptation::PerformanceModel> model)
     : options_(options),
       config_(library.config()),
       model_(std::move(model)),
       prio_(adaptation::Prioritization::preset("path_following")) {
-  if (options_.kind == ConfiguratorKind::CaseBased) {
+  if (!isAutonomous(options_.mode)) {
+    throw InputError("autonomous mode: '" + std::string(modeName(options_.mode)) +
+                     "' is not a configurator");
+  }
+  if (options_.mode == Mode::CaseBased) {
     adaptation::CaseBasedConfiguratorOptions o;
     o.k = options_.k;
     cbr_ = std::make_unique<adaptation::CaseBasedConfigurator>(
@@ -27,9 +34,6 @@ AutonomousMode::AutonomousMode(Station& station, const adaptation::BehaviorLibra
     mbc_ = std::make_unique<adaptation::ModelBasedConfigurator>(*model_, options_.model);
   }
   last_ = station.controller().commandedBehavior();
-  station.addControlListener([this](Station& st) { onControl(st); });
-  station.addExperienceListener(
-      [this](Station& st, const adaptation::Experience& e) { onExperience(st, e); });
 }
 
 void AutonomousMode::setPrioritization(const adaptation::Prioritization& p) {
@@ -48,8 +52,7 @@ std::array<int, 4> AutonomousMode::bins(const adaptation::Context& z) const {
   return b;
 }
 
-void AutonomousMode::onExperience(Station& st, const adaptation::Experience& in) {
-  (void)st;
+void AutonomousMode::onExperience(const adaptation::Experience& in) {
   if (!options_.learn || !enabled_) return;
   adaptation::Experience e = in;
   e.setup = options_.setup;
@@ -92,18 +95,40 @@ void AutonomousMode::onControl(Station& st) {
   commanded.fill(std::nan(""));
   commanded[0] = cmd.vx;
   commanded[1] = cmd.vy;
-  commanded[2] = cmd.vrot * 180.0 / M_PI;  // velocity_rot is stored in deg/s
+  commanded[2] = rad2deg(cmd.vrot);  // velocity_rot is stored in deg/s
   const adaptation::Context zq = zFinite ? z : adaptation::Context{0, 0, 0, 0};
-  control::Behavior b;
+  Decision d;
+  d.time_s = st.time();
+  d.commanded = commanded;
+  d.z = zq;
   if (cbr_) {
     const adaptation::Inference inf = cbr_->infer(options_.action, commanded, zq, prio_);
-    b = inf.behavior;
-    note_ = inf.note;
+    d.behavior = inf.behavior;
+    d.note = inf.note;
+    d.is_default = inf.is_default;
+    // The ranking this inference used: the winning controller's best cases, its K merged.
+    for (const auto& r : cbr_->rank(options_.action, commanded, zq, prio_, ranking_rows_)) {
+      if (r.motion_controller != inf.motion_controller) continue;
+      for (std::size_t i = 0; i < r.ranking.size(); ++i) {
+        const auto& rc = r.ranking[i];
+        RankedCaseView row;
+        row.case_id = rc.case_index;
+        row.s_c = rc.s_c;
+        row.s_a = rc.s_a;
+        row.s_z = rc.s_z;
+        row.counter = r.case_base->evaluation(rc.evaluation).counter;
+        row.behavior = r.case_base->at(static_cast<std::size_t>(rc.case_index)).b;
+        row.merged = static_cast<int>(i) < inf.k;
+        d.ranking.push_back(row);
+      }
+    }
   } else {
     const adaptation::ConfiguratorResult r = mbc_->solve(options_.action, commanded, zq, prio_.w);
-    b = r.behavior;
-    note_ = r.converged ? "" : "not converged";
+    d.behavior = r.behavior;
+    d.note = r.converged ? "" : "not converged";
   }
+  const control::Behavior b = d.behavior;
+  decision_ = std::move(d);
   ++inferences_;
   last_ = b;
   if (options_.velocity_from_eq39) {

@@ -2,7 +2,8 @@
 // comes from the trajectory follower or velocity commands, the state context from the smoothed
 // region ahead; a new behavior is inferred when the action, the prioritization or the context
 // bin changes, or when new experiences arrive; with learning on, the run's experiences are
-// retained (case-based) or learned (model-based) while it runs.
+// retained (case-based) or learned (model-based) while it runs. Its owner (the Session) calls
+// onControl and onExperience from the station thread; everything here belongs to that thread.
 #pragma once
 
 #include <memory>
@@ -13,14 +14,13 @@
 #include "adaptation/model_based_configurator.h"
 #include "adaptation/performance_model.h"
 #include "adaptation/prioritization.h"
+#include "app/station/mode.h"
 #include "app/station/station.h"
 
 namespace ebba::app {
 
-enum class ConfiguratorKind { CaseBased, ModelBased };
-
 struct AutonomousOptions {
-  ConfiguratorKind kind = ConfiguratorKind::CaseBased;
+  Mode mode = Mode::CaseBased;  // an autonomous mode (InputError for Mode::Manual)
   std::string setup = "sim";
   std::string action = "walk";
   int k = 3;                         // k-NN merge (eq. 5.7)
@@ -33,13 +33,38 @@ struct AutonomousOptions {
   adaptation::ConfiguratorOptions model;  // model-based solver options
 };
 
+// One case of the ranking the configurator used (the expert-system view of thesis 5.2).
+struct RankedCaseView {
+  std::int32_t case_id = -1;
+  double s_c = 0.0, s_a = 0.0, s_z = 0.0;
+  std::int32_t counter = 0;
+  control::Behavior behavior;
+  bool merged = false;  // one of the K cases merged into the applied behavior (eq. 5.7)
+};
+
+// The configurator's latest inference: its inputs and what it chose.
+struct Decision {
+  double time_s = -1.0;  // < 0: none yet
+  adaptation::Performance commanded{};
+  adaptation::Context z{};
+  control::Behavior behavior;
+  std::string note;
+  bool is_default = false;
+  std::vector<RankedCaseView> ranking;  // case-based: the best cases of the winning controller
+};
+
 class AutonomousMode {
  public:
   // The case base is built from the library's experiences of the setup; the model-based mode
   // takes a trained model (or trains one from the library when `model` is null).
-  AutonomousMode(Station& station, const adaptation::BehaviorLibrary& library,
+  AutonomousMode(const Station& station, const adaptation::BehaviorLibrary& library,
                  const AutonomousOptions& options,
                  std::unique_ptr<adaptation::PerformanceModel> model = nullptr);
+
+  // After every control period: infers and applies a behavior when its inputs changed.
+  void onControl(Station& st);
+  // For every evaluated step cycle: retain or learn it (with learning on).
+  void onExperience(const adaptation::Experience& e);
 
   // Off: the configurator stays loaded but does not drive (manual mode).
   void setEnabled(bool on) {
@@ -48,6 +73,10 @@ class AutonomousMode {
   }
   bool enabled() const { return enabled_; }
   void setLearning(bool on) { options_.learn = on; }
+  bool learning() const { return options_.learn; }
+  Mode mode() const { return options_.mode; }
+  // How many of the ranked cases a Decision keeps (the station shows the best ten).
+  void setRankingRows(std::size_t n) { ranking_rows_ = n; }
   // Changeable at run time (from the station thread).
   void setPrioritization(const adaptation::Prioritization& p);
   const adaptation::Prioritization& prioritization() const { return prio_; }
@@ -56,13 +85,12 @@ class AutonomousMode {
   long long newContextEvaluations() const { return new_context_evaluations_; }
   long long learned() const { return learned_; }
   const control::Behavior& lastBehavior() const { return last_; }
-  std::string lastNote() const { return note_; }
+  const std::string& lastNote() const { return decision_.note; }
+  const Decision& lastDecision() const { return decision_; }
   const adaptation::CaseBasedConfigurator* caseBased() const { return cbr_.get(); }
   const adaptation::PerformanceModel* model() const { return model_.get(); }
 
  private:
-  void onControl(Station& st);
-  void onExperience(Station& st, const adaptation::Experience& e);
   std::array<int, 4> bins(const adaptation::Context& z) const;
 
   AutonomousOptions options_;
@@ -78,7 +106,8 @@ class AutonomousMode {
   long long behavior_evaluated_at_ = 0;  // evaluations count when the behavior was applied
   bool waiting_ = false;
   control::Behavior last_;
-  std::string note_;
+  Decision decision_;
+  std::size_t ranking_rows_ = 10;
   long long inferences_ = 0, new_context_evaluations_ = 0, learned_ = 0;
 };
 

@@ -30,6 +30,7 @@ class ExperienceRecorder {
   adaptation::Experience store(const adaptation::Experience& e);
   long long stored() const { return stored_; }
   adaptation::BehaviorLibrary& library() { return *library_; }
+  const adaptation::BehaviorLibrary& library() const { return *library_; }
   const RecorderOptions& options() const { return options_; }
 
   // Opens `path`, or creates it from the robot's shipped library configuration.

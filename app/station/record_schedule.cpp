@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "core/input_error.h"
+#include "core/units.h"
 #include "core/yaml_reader.h"
 
 namespace ebba::app {
@@ -12,7 +13,7 @@ namespace {
 
 control::VelocityCommand readVelocity(const YamlNode& n) {
   const auto v = n.asDoubles(3);
-  return {v[0], v[1], v[2] * M_PI / 180.0};
+  return {v[0], v[1], deg2rad(v[2])};
 }
 
 }  // namespace
@@ -75,6 +76,21 @@ RecordSchedule RecordSchedule::load(const std::string& file,
   }
   (void)schema;
   return s;
+}
+
+std::vector<control::ClampReport> RecordSchedule::applyDue(Station& station, control::Behavior& b) {
+  std::vector<control::ClampReport> clamped;
+  const double s = station.follower().project(station.status().base.position.head<2>()).s;
+  for (auto& ch : changes) {
+    if (ch.applied) continue;
+    if ((ch.at_s && station.time() + 1e-9 >= *ch.at_s) || (ch.at_path_m && s >= *ch.at_path_m)) {
+      ch.applied = true;
+      for (const auto& [i, v] : ch.parameters) b[i] = v;
+      for (const auto& c : station.setBehavior(b)) clamped.push_back(c);
+      if (ch.velocity) station.setVelocity(*ch.velocity);
+    }
+  }
+  return clamped;
 }
 
 }  // namespace ebba::app

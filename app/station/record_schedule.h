@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "app/station/station.h"
 #include "control/behavior.h"
 #include "control/velocity_helper.h"
 
@@ -29,6 +30,10 @@ struct RecordSchedule {
 
   // Throws InputError naming the file, line and field.
   static RecordSchedule load(const std::string& file, const control::BehaviorSchema& schema);
+
+  // Makes the changes that are due (by time or path position) on the operator's behavior `b`
+  // and the Station, once each; returns what had to be clamped to the limits.
+  std::vector<control::ClampReport> applyDue(Station& station, control::Behavior& b);
 };
 
 }  // namespace ebba::app

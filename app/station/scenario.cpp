@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/resources.h"
+#include "core/units.h"
 
 namespace ebba::app {
 
@@ -14,7 +15,7 @@ Scenario loadScenario(const std::string& robot, const std::string& track) {
 }
 
 nlohmann::json poseJson(const sim::BaseState& s) {
-  const Eigen::Vector3d rpy = s.rpy() * 180.0 / M_PI;
+  const Eigen::Vector3d rpy = s.rpy() * rad2deg(1.0);
   return {{"x", s.position.x()}, {"y", s.position.y()},  {"z", s.position.z()},
           {"roll_deg", rpy.x()}, {"pitch_deg", rpy.y()}, {"yaw_deg", rpy.z()}};
 }

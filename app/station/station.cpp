@@ -1,8 +1,10 @@
 #include "app/station/station.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/input_error.h"
+#include "core/units.h"
 
 namespace ebba::app {
 
@@ -71,7 +73,7 @@ void Station::resetToNearestPathPoint() {
 
 bool Station::checkTipOver() {
   const sim::BaseState& b = status_.base;
-  const Eigen::Vector3d rpy = b.rpy() * 180.0 / M_PI;
+  const Eigen::Vector3d rpy = b.rpy() * rad2deg(1.0);
   const auto& r = *scenario_.robot;
   belly_time_ = sim_->robot().bodyTouchesGround() ? belly_time_ + options_.control.period_s : 0.0;
   return std::fabs(rpy.x()) > r.max_roll_deg || std::fabs(rpy.y()) > r.max_pitch_deg ||
@@ -85,7 +87,7 @@ void Station::controlStep() {
     control::VelocityCommand c = follower_->command(status_.base.position.head<2>(), yaw);
     status_.path_done = follower_->done();
     // Quantized so that the behavior only changes when the command really does.
-    const double qv = options_.follow_vx_step, qr = options_.follow_vrot_step_deg * M_PI / 180.0;
+    const double qv = options_.follow_vx_step, qr = deg2rad(options_.follow_vrot_step_deg);
     c.vx = std::round(c.vx / qv) * qv;
     c.vrot = std::round(c.vrot / qr) * qr;
     const double hold =
@@ -127,9 +129,28 @@ void Station::controlStep() {
     e->robot = scenario_.robot->name;
     e->track = scenario_.track->name;
     last_experience_ = *e;
-    for (auto& f : experience_listeners_) f(*this, *e);
+    for (auto& [id, f] : experience_listeners_) f(*this, *e);
   }
-  for (auto& f : listeners_) f(*this);
+  for (auto& [id, f] : listeners_) f(*this);
+}
+
+Station::ListenerId Station::addControlListener(std::function<void(Station&)> f) {
+  listeners_.emplace_back(next_listener_id_, std::move(f));
+  return next_listener_id_++;
+}
+
+Station::ListenerId Station::addExperienceListener(ExperienceListener f) {
+  experience_listeners_.emplace_back(next_listener_id_, std::move(f));
+  return next_listener_id_++;
+}
+
+void Station::removeListener(ListenerId id) {
+  auto drop = [id](auto& v) {
+    v.erase(std::remove_if(v.begin(), v.end(), [id](const auto& e) { return e.first == id; }),
+            v.end());
+  };
+  drop(listeners_);
+  drop(experience_listeners_);
 }
 
 bool Station::step() {

@@ -1,8 +1,10 @@
-// Station: owns the simulation and the walking control (and, as the layers grow, evaluation,
-// recording, scoring and the configurator) and advances them together in one step(): the
-// control runs every control period between physics steps, copying sensors to the control and
-// joint targets back, as a robot driver would. Commands from other threads (GUI, tests) go
-// through a thread-safe queue and apply at step boundaries. Qt-free: GUI and CLI share it.
+// Station: owns the simulation, the walking control and the self-evaluation and advances them
+// together in one step(): the control runs every control period between physics steps, copying
+// sensors to the control and joint targets back, as a robot driver would. Commands from other
+// threads go through a thread-safe queue and apply at step boundaries. Recording, scoring, the
+// configurators and the mode belong to the Session that owns a Station (session.h).
+// Threads: everything is owned by the station thread (the one that calls step()), except post()
+// and the published snapshot()/state(), which any thread may call.
 #pragma once
 
 #include <functional>
@@ -102,13 +104,15 @@ class Station {
   const StationOptions& options() const { return options_; }
   // Physics steps per control period.
   int controlEvery() const { return control_every_; }
-  // Called after every control period (station thread): hooks for evaluation, recording, ...
-  void addControlListener(std::function<void(Station&)> f) { listeners_.push_back(std::move(f)); }
-  // Called for every evaluated step cycle (station thread), with robot and track filled in.
+  // Listeners run on the station thread in the order they were added; the id removes one
+  // (from the station thread, not from inside a listener).
+  using ListenerId = long long;
+  // Called after every control period: hooks for scoring, configurators, views.
+  ListenerId addControlListener(std::function<void(Station&)> f);
+  // Called for every evaluated step cycle, with robot and track filled in.
   using ExperienceListener = std::function<void(Station&, const adaptation::Experience&)>;
-  void addExperienceListener(ExperienceListener f) {
-    experience_listeners_.push_back(std::move(f));
-  }
+  ListenerId addExperienceListener(ExperienceListener f);
+  void removeListener(ListenerId id);
   const EvaluationPipeline& evaluation() const { return *evaluation_; }
   const std::optional<adaptation::Experience>& lastExperience() const { return last_experience_; }
   long long experiencesEvaluated() const { return evaluation_->cyclesEvaluated(); }
@@ -129,8 +133,9 @@ class Station {
   std::unique_ptr<sim::Simulation> sim_;
   std::unique_ptr<control::WalkingController> controller_;
   std::unique_ptr<control::TrajectoryFollower> follower_;
-  std::vector<std::function<void(Station&)>> listeners_;
-  std::vector<ExperienceListener> experience_listeners_;
+  std::vector<std::pair<ListenerId, std::function<void(Station&)>>> listeners_;
+  std::vector<std::pair<ListenerId, ExperienceListener>> experience_listeners_;
+  ListenerId next_listener_id_ = 1;
   std::unique_ptr<EvaluationPipeline> evaluation_;
   std::optional<adaptation::Experience> last_experience_;
   control::Behavior manual_behavior_;  // the operator's behavior (velocity parts set by commands)

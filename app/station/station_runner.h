@@ -1,6 +1,9 @@
 // StationRunner: runs a Station in a worker thread at a chosen speed (real time, x N, or as
 // fast as possible), with pause and single step. The GUI thread only reads snapshots and posts
 // commands; it never waits for the simulation.
+// Threads: the worker thread is the station thread while the runner runs; every public method
+// may be called from any thread (atomics, and the error under its mutex). The Station (and the
+// Session that owns it) must not be stepped by anyone else while the runner runs.
 #pragma once
 
 #include <atomic>

@@ -1,4 +1,5 @@
 #include "app/station/walk_stats.h"
+#include "core/units.h"
 
 #include <cmath>
 
@@ -57,11 +58,11 @@ double WalkStats::headingDriftDeg(const Station& station) const {
   const control::VelocityCommand theo =
       control::theoreticalVelocity(station.controller().appliedBehavior());
   const double span = t_last_ - t_steady_;
-  return (yaw_unwrapped_ - yaw_steady_ - theo.vrot * span) * 180.0 / M_PI;
+  return rad2deg(yaw_unwrapped_ - yaw_steady_ - theo.vrot * span);
 }
 
 double WalkStats::rmsRollPitchDeg() const {
-  return rp_n_ ? std::sqrt(rp2_sum_ / rp_n_) * 180.0 / M_PI : 0.0;
+  return rp_n_ ? rad2deg(std::sqrt(rp2_sum_ / rp_n_)) : 0.0;
 }
 
 nlohmann::json WalkStats::report(const Station& station) const {
@@ -73,8 +74,8 @@ nlohmann::json WalkStats::report(const Station& station) const {
       {"sim_time_s", station.time()},
       {"distance_m", distance()},
       {"path_length_m", distance_},
-      {"velocity_actual_mps", {v.x(), v.y(), v.z() * 180.0 / M_PI}},
-      {"velocity_theoretical_mps", {theo.vx, theo.vy, theo.vrot * 180.0 / M_PI}},
+      {"velocity_actual_mps", {v.x(), v.y(), rad2deg(v.z())}},
+      {"velocity_theoretical_mps", {theo.vx, theo.vy, rad2deg(theo.vrot)}},
       {"heading_drift_deg",
        follow_ ? nlohmann::json(nullptr) : nlohmann::json(headingDriftDeg(station))},
       {"falls", station.status().falls},

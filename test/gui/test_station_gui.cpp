@@ -141,6 +141,10 @@ TEST(StationGui, FinishedTrackShowsTheReportAndJoinsThePastRuns) {
   ASSERT_TRUE(QTest::qWaitForWindowExposed(&w));
   w.station().post([](app::Station& s) { s.setFollowPath(true); });
   ASSERT_TRUE(waitUntil([&] { return w.scoreBoard()->isShowingReport(); }, 120000));
-  QSettings s(QString::fromStdString(o.settings_file), QSettings::IniFormat);
-  EXPECT_EQ(s.value("runs/" + QString::fromStdString(w.libraryPath())).toStringList().size(), 1);
+  // The run joins the library's run history, where the next start finds it.
+  const auto runs = adaptation::BehaviorLibrary::open(w.libraryPath(), "hexapod").runs();
+  ASSERT_EQ(runs.size(), 1u);
+  EXPECT_TRUE(runs[0].completed);
+  EXPECT_EQ(runs[0].track, "short");
+  EXPECT_EQ(runs[0].operator_name, "tester");
 }

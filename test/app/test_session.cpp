@@ -1,0 +1,258 @@
+// The Session, headless: what the station window used to compute itself (mode, recording,
+// runs per mode, the configurator's ranking and model slice, errors of commands) is the
+// Session's and testable without a display.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include <unistd.h>
+
+#include "adaptation/case_based_configurator.h"
+#include "app/station/session.h"
+#include "core/input_error.h"
+
+using namespace ebba;
+using namespace ebba::app;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string tempLibrary(const std::string& tag) {
+  const std::string lib = (fs::temp_directory_path() / ("ebba_session_" + tag + ".ebba")).string();
+  for (const char* ext : {"", "-wal", "-shm"}) fs::remove(lib + ext);
+  return lib;
+}
+
+// A short straight track: the follower finishes it in about 20 s.
+std::string shortTrack() {
+  const fs::path track = fs::temp_directory_path() / "ebba_session_short.yaml";
+  std::ofstream f(track);
+  f << "name: short\nstart: {x: 0, y: 0, yaw_deg: 0}\nbounds: {x: [-2, 4], y: [-2, 2]}\n"
+       "path: [[0, 0], [1.0, 0]]\n";
+  return track.string();
+}
+
+// A library with the experiences of 40 s of path following on flat ground, recorded once per
+// test process (ctest runs the tests of this file in parallel processes).
+const std::string& recordedLibrary() {
+  static const std::string lib = [] {
+    const std::string path = tempLibrary("recorded_" + std::to_string(::getpid()));
+    SessionOptions o;
+    o.library = path;
+    o.recording = true;
+    o.recorder.operator_name = "fixture";
+    Session s(loadScenario("hexapod", "flat"), o);
+    s.apply(command::FollowPath{true});
+    s.drive(40.0, false);
+    return path;
+  }();
+  return lib;
+}
+
+}  // namespace
+
+TEST(Mode, TableNamesParseAndLabels) {
+  ASSERT_EQ(modes().size(), 3u);
+  for (const ModeInfo& m : modes()) {
+    EXPECT_EQ(parseMode(m.name), m.mode);
+    EXPECT_STREQ(modeName(m.mode), m.name);
+    EXPECT_EQ(isAutonomous(m.mode), m.mode != Mode::Manual);
+  }
+  EXPECT_STREQ(modeLabel(Mode::CaseBased), "autonomous case-based");
+  try {
+    parseMode("auto", "--mode");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("--mode"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("manual, cbr, model"), std::string::npos);
+  }
+}
+
+TEST(Session, WithoutALibraryRecordingAndAutonomousModesAreRefused) {
+  Session s(loadScenario("hexapod", "flat"), SessionOptions{});
+  EXPECT_THROW(s.apply(command::SetRecording{true}), InputError);
+  EXPECT_THROW(s.apply(command::SetMode{Mode::CaseBased}), InputError);
+  EXPECT_EQ(s.mode(), Mode::Manual);
+  // Posted, the failure reaches the view instead of stopping the station.
+  s.post(command::SetMode{Mode::ModelBased});
+  s.station().step();
+  const auto v = s.view();
+  EXPECT_EQ(v->mode, Mode::Manual);
+  EXPECT_EQ(v->error_count, 1);
+  EXPECT_NE(v->error.find("library"), std::string::npos) << v->error;
+  EXPECT_FALSE(v->recording);
+}
+
+TEST(Session, RecordsEveryEvaluatedCycleIntoTheLibrary) {
+  const std::string lib = tempLibrary("record");
+  SessionOptions o;
+  o.library = lib;
+  o.recorder.operator_name = "alice";
+  Session s(loadScenario("hexapod", "flat"), o);
+  std::vector<std::int64_t> ids;
+  s.onStored([&](const adaptation::Experience& e) { ids.push_back(e.id); });
+  s.post(command::SetRecording{true});
+  s.apply(command::FollowPath{true});
+  s.drive(25.0, false);
+  const auto v = s.view();
+  EXPECT_TRUE(v->recording);
+  ASSERT_GT(v->recorded, 0);
+  EXPECT_EQ(static_cast<long long>(ids.size()), v->recorded);
+  EXPECT_EQ(v->operator_name, "alice");
+  auto library = adaptation::BehaviorLibrary::open(lib, "hexapod");
+  adaptation::ExperienceFilter f;
+  f.setup = "sim";
+  f.operator_name = "alice";
+  EXPECT_EQ(library.experienceCount(f), v->recorded);
+  // Recording off: nothing more is stored.
+  s.apply(command::SetRecording{false});
+  const long long before = s.view()->recorded;
+  s.drive(35.0, false);
+  EXPECT_EQ(s.view()->recorded, before);
+}
+
+TEST(Session, EachModeIsScoredAsItsOwnRun) {
+  SessionOptions o;
+  o.library = tempLibrary("runs");
+  Session s(loadScenario("hexapod", "flat"), o);
+  s.apply(command::FollowPath{true});
+  s.drive(15.0, false);
+  EXPECT_GT(s.view()->scores.progress, 0.0);
+  EXPECT_EQ(s.view()->run_index, 0);
+  s.apply(command::SetMode{Mode::CaseBased});
+  s.publishView();
+  auto v = s.view();
+  ASSERT_EQ(v->finished_runs.size(), 1u);
+  EXPECT_EQ(v->finished_runs[0].mode, Mode::Manual);
+  EXPECT_GT(v->finished_runs[0].scores.progress, 0.0);
+  EXPECT_NEAR(v->finished_runs[0].duration_s, 15.0, 0.02);
+  EXPECT_EQ(v->run_index, 1);
+  EXPECT_EQ(v->mode, Mode::CaseBased);
+  // The new run starts from nothing.
+  EXPECT_EQ(v->scores.progress, 0.0);
+  s.drive(25.0, false);
+  s.apply(command::NewRun{});
+  s.publishView();
+  v = s.view();
+  ASSERT_EQ(v->finished_runs.size(), 2u);
+  EXPECT_EQ(v->finished_runs[1].mode, Mode::CaseBased);
+}
+
+TEST(Session, TheEndOfThePathRecordsTheRunOnce) {
+  Session s(loadScenario("hexapod", shortTrack()), SessionOptions{});
+  s.apply(command::FollowPath{true});
+  const Session::DriveResult r = s.drive(120.0, true);
+  ASSERT_TRUE(r.path_done);
+  s.drive(s.station().time() + 2.0, false);  // standing at the end adds no run
+  const auto v = s.view();
+  ASSERT_EQ(v->finished_runs.size(), 1u);
+  EXPECT_TRUE(v->finished_runs[0].scores.completed);
+  EXPECT_EQ(v->finished_runs[0].track, "short");
+}
+
+TEST(Session, FinishedRunsJoinTheLibrarysRunHistory) {
+  const std::string lib = tempLibrary("history");
+  SessionOptions o;
+  o.library = lib;
+  o.recorder.operator_name = "carol";
+  {
+    Session s(loadScenario("hexapod", shortTrack()), o);
+    EXPECT_TRUE(s.view()->history->empty());
+    s.apply(command::FollowPath{true});
+    ASSERT_TRUE(s.drive(120.0, true).path_done);
+  }
+  const auto runs = adaptation::BehaviorLibrary::open(lib, "hexapod").runs();
+  ASSERT_EQ(runs.size(), 1u);
+  EXPECT_EQ(runs[0].operator_name, "carol");
+  EXPECT_EQ(runs[0].mode, "manual");
+  EXPECT_TRUE(runs[0].completed);
+  // The next session starts with it in its view.
+  Session next(loadScenario("hexapod", shortTrack()), o);
+  ASSERT_EQ(next.view()->history->size(), 1u);
+  EXPECT_EQ(next.view()->history->front().track, "short");
+  EXPECT_TRUE(next.view()->finished_runs.empty());
+}
+
+TEST(Session, TheViewShowsTheRankingTheConfiguratorUsed) {
+  SessionOptions o;
+  o.library = recordedLibrary();
+  o.create_library = false;
+  o.mode = Mode::CaseBased;
+  Session s(loadScenario("hexapod", "flat"), o);
+  s.apply(command::FollowPath{true});
+  s.drive(6.0, false);
+  const auto v = s.view();
+  ASSERT_GE(v->decision.time_s, 0.0);
+  ASSERT_FALSE(v->decision.ranking.empty());
+  EXPECT_LE(v->decision.ranking.size(), 10u);
+  EXPECT_TRUE(v->decision.ranking.front().merged);
+  // Recomputed from the decision's own inputs, the configurator ranks the same cases first.
+  const auto lib = adaptation::BehaviorLibrary::open(o.library, "hexapod");
+  const auto cbr = adaptation::CaseBasedConfigurator::fromLibrary(lib, "sim");
+  const auto ranked = cbr.rank("walk", v->decision.commanded, v->decision.z, v->prioritization, 10);
+  ASSERT_FALSE(ranked.empty());
+  ASSERT_EQ(ranked[0].ranking.size(), v->decision.ranking.size());
+  for (size_t i = 0; i < ranked[0].ranking.size(); ++i) {
+    EXPECT_EQ(ranked[0].ranking[i].case_index, v->decision.ranking[i].case_id) << i;
+    EXPECT_DOUBLE_EQ(ranked[0].ranking[i].s_c, v->decision.ranking[i].s_c) << i;
+  }
+  // The merged behavior is the one that runs (the step lengths follow eq. 3.9).
+  const auto& applied = s.station().controller().commandedBehavior();
+  EXPECT_EQ(applied[control::Param::t_cycle], v->decision.behavior[control::Param::t_cycle]);
+}
+
+TEST(Session, ModelBasedViewCarriesTheSliceAtItsDecision) {
+  SessionOptions o;
+  o.library = recordedLibrary();
+  o.create_library = false;
+  o.mode = Mode::ModelBased;
+  Session s(loadScenario("hexapod", "flat"), o);
+  s.apply(command::FollowPath{true});
+  s.drive(4.0, false);
+  auto v = s.view();
+  ASSERT_GE(v->decision.time_s, 0.0);
+  ASSERT_EQ(v->slice.x.size(), static_cast<size_t>(o.slice_steps));
+  EXPECT_EQ(v->slice.param, static_cast<int>(control::Param::t_cycle));
+  for (double m : v->slice.mean) EXPECT_TRUE(std::isfinite(m));
+  // Another feature along the same parameter.
+  s.apply(command::SetSliceAxes{static_cast<int>(control::Param::t_cycle), 7});
+  s.publishView();
+  v = s.view();
+  EXPECT_EQ(v->slice.feature, 7);
+  ASSERT_EQ(v->slice.x.size(), static_cast<size_t>(o.slice_steps));
+  EXPECT_THROW(s.apply(command::SetSliceAxes{control::kBehaviorSize, 0}), InputError);
+}
+
+TEST(Session, CommandsThatCannotApplyAreErrors) {
+  SessionOptions o;
+  o.library = recordedLibrary();
+  o.create_library = false;
+  Session s(loadScenario("hexapod", "flat"), o);
+  adaptation::Prioritization zero = adaptation::Prioritization::preset("path_following");
+  zero.w.fill(0.0);
+  EXPECT_THROW(s.apply(command::SetPrioritization{zero}), InputError);
+  EXPECT_THROW(s.apply(command::SetOperator{""}), InputError);
+  s.apply(command::SetMode{Mode::CaseBased});
+  // The configurator drives: an operator's behavior edit is refused, not silently dropped.
+  EXPECT_THROW(s.apply(command::SetBehavior{s.station().controller().schema().defaults()}),
+               InputError);
+  // A prioritization change reaches the configurator.
+  s.apply(command::SetPrioritization{adaptation::Prioritization::preset("efficiency")});
+  ASSERT_NE(s.autonomous(), nullptr);
+  EXPECT_EQ(s.autonomous()->prioritization().name, "efficiency");
+}
+
+TEST(Station, ListenersCanBeRemoved) {
+  Station st(loadScenario("hexapod", "flat"));
+  int a = 0, b = 0;
+  const Station::ListenerId ia = st.addControlListener([&](Station&) { ++a; });
+  st.addControlListener([&](Station&) { ++b; });
+  st.run(0.05);
+  EXPECT_EQ(a, 5);
+  EXPECT_EQ(b, 5);
+  st.removeListener(ia);
+  st.run(0.05);
+  EXPECT_EQ(a, 5);
+  EXPECT_EQ(b, 10);
+}
