@@ -2,6 +2,7 @@
 #include "adaptation/library_schema.h"
 
 #include <sqlite3.h>
+#include <unistd.h>
 
 #include <cctype>
 #include <cmath>
@@ -132,8 +133,11 @@ std::string BehaviorLibrary::metaValue(const std::string& key) const {
 BehaviorLibrary BehaviorLibrary::create(const std::string& path, const LibraryConfig& config,
                                         const std::string& config_source) {
   if (fs::exists(path)) throw InputError(path, 0, "a file of that name already exists");
+  // Built under a temporary name and renamed into place once complete, so that no reader (a
+  // second process, a crash) ever finds a library without its tables.
+  const std::string building = path + ".creating-" + std::to_string(::getpid());
   sqlite3* db = nullptr;
-  if (sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr) !=
+  if (sqlite3_open_v2(building.c_str(), &db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr) !=
       SQLITE_OK) {
     const std::string msg = db ? sqlite3_errmsg(db) : "out of memory";
     sqlite3_close(db);
@@ -167,13 +171,26 @@ BehaviorLibrary BehaviorLibrary::create(const std::string& path, const LibraryCo
     names("actions", actions);
     names("motion_controllers", mcs);
     sqliteExec(db, "COMMIT", path);
+    // Back to a rollback journal for the rename: closing checkpoints and removes the WAL, so
+    // the one file holds everything; open() switches to WAL again.
+    sqliteExec(db, "PRAGMA journal_mode = DELETE", path);
   } catch (...) {
     sqlite3_close(db);
     std::error_code ec;
-    for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(path + suffix, ec);
+    for (const char* suffix : {"", "-wal", "-shm", "-journal"}) fs::remove(building + suffix, ec);
     throw;
   }
   sqlite3_close(db);
+  std::error_code ec;
+  if (fs::exists(path)) {
+    fs::remove(building, ec);
+    throw InputError(path, 0, "a file of that name already exists");
+  }
+  fs::rename(building, path, ec);
+  if (ec) {
+    fs::remove(building, ec);
+    throw InputError(path, 0, "cannot create the library file: " + ec.message());
+  }
   return open(path, config.robot);
 }
 

@@ -39,6 +39,8 @@ RunRequest parse(const std::vector<std::string>& argv) {
   ao.model.optimizer =
       adaptation::parseOptimizer(args.str("optimizer", "cmaes"), "run: --optimizer");
   ao.model.use_uncertainty = !args.flag("no-uncertainty");
+  ao.velocity_source = parseVelocitySource(
+      args.str("velocity-source", toString(ao.velocity_source)), "run: --velocity-source");
   so.prioritization = adaptation::Prioritization::presetOrFile(args.str("prio", "path_following"));
   r.profile = args.str("profile", "");
   so.model_file = args.str("model", "");
@@ -100,6 +102,7 @@ nlohmann::json compute(const RunRequest& r, bool& diverged) {
       {"robot", view->robot},
       {"track", view->track},
       {"mode", modeName(view->mode)},
+      {"velocity_source", toString(r.session.autonomous.velocity_source)},
       {"seed", r.seed},
       {"scores", view->scores.json()},
       {"traversal_time_s", station.time()},
@@ -148,6 +151,7 @@ EBBA_COMMAND(
     "         [--profile FILE.yaml] [--seed N] [--report out.json] [--max-time S=600]\n"
     "         [--max-velocity VX=0.1] [--setup sim] [--operator NAME]\n"
     "         [--optimizer cmaes|pso] [--no-uncertainty]\n"
+    "         [--velocity-source experience|eq39|hybrid]\n"
     "  PRESET: path_following (Table 5.2), efficiency, stability, vibration, accuracy.\n"
     "  A profile: steps: [{at_s, velocity: [vx, vy, vrot_deg_s]}], correction_m (eq. 7.1).",
     cmdRun);

@@ -131,6 +131,7 @@ MainWindow::MainWindow(const StationWindowOptions& options, QWidget* parent)
   SessionOptions so;
   so.library = library_path_;
   so.recorder.operator_name = options_.operator_name.empty() ? "operator" : options_.operator_name;
+  so.autonomous.velocity_source = options_.velocity_source;
   session_ = std::make_unique<Session>(scenario, so);
   runner_ = std::make_unique<StationRunner>(session_->station());
   runner_->setSpeed(options_.speed);

@@ -34,7 +34,8 @@ struct StationWindowOptions {
   std::string library;  // behavior library file (default: ebba-<robot>.ebba in the data folder)
   std::string operator_name;
   bool gl = true;
-  double speed = 1.0;         // 0 = as fast as possible
+  double speed = 1.0;  // 0 = as fast as possible
+  VelocitySource velocity_source = AutonomousOptions{}.velocity_source;
   std::string settings_file;  // QSettings file (tests); empty: the user's settings
 };
 

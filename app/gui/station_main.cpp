@@ -36,6 +36,11 @@ int main(int argc, char** argv) {
                              "Start in this mode: manual, cbr (autonomous case-based) or model "
                              "(autonomous model-based); autonomous modes follow the path.",
                              "MODE", "manual");
+  QCommandLineOption velocityOpt(
+      "velocity-source",
+      "Autonomous modes: step lengths and turn rate from the experience, from eq. 3.9 (eq39), "
+      "or eq. 3.9 corrected by the experience (hybrid).",
+      "SOURCE", ebba::app::toString(ebba::app::AutonomousOptions{}.velocity_source));
   QCommandLineOption shotOpt("screenshot", "Write a PNG of the whole window (with --quit-after).",
                              "FILE");
   QCommandLineOption quitOpt("quit-after", "Run S seconds of simulated time, then quit.", "S");
@@ -44,8 +49,8 @@ int main(int argc, char** argv) {
                               "simulation's real-time factor.");
   QCommandLineOption speedOpt("speed", "Simulation speed: multiple of real time, 0 = max.", "X",
                               "1");
-  parser.addOptions(
-      {robotOpt, trackOpt, libraryOpt, operatorOpt, modeOpt, shotOpt, quitOpt, speedOpt, statsOpt});
+  parser.addOptions({robotOpt, trackOpt, libraryOpt, operatorOpt, modeOpt, velocityOpt, shotOpt,
+                     quitOpt, speedOpt, statsOpt});
   parser.process(app);
 
   bool ok = true;
@@ -64,8 +69,10 @@ int main(int argc, char** argv) {
   }
   const QString shot = parser.value(shotOpt);
   ebba::app::Mode mode = ebba::app::Mode::Manual;
+  ebba::app::VelocitySource velocitySource{};
   try {
     mode = ebba::app::parseMode(parser.value(modeOpt).toStdString());
+    velocitySource = ebba::app::parseVelocitySource(parser.value(velocityOpt).toStdString());
   } catch (const ebba::InputError& e) {
     std::cerr << "ebba-station: error: " << e.what() << "\n";
     return 2;
@@ -90,6 +97,7 @@ int main(int argc, char** argv) {
           ? parser.value(operatorOpt).toStdString()
           : settings.value("station/operator", "operator").toString().toStdString();
   opts.library = parser.value(libraryOpt).toStdString();
+  opts.velocity_source = velocitySource;
   opts.gl = qEnvironmentVariableIntValue("EBBA_NO_GL") == 0;
   // A screenshot run is a batch job: simulate as fast as possible up to the requested time.
   opts.speed = shot.isEmpty() ? speed : 0.0;

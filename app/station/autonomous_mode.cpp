@@ -1,11 +1,63 @@
 #include "app/station/autonomous_mode.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/input_error.h"
 #include "core/units.h"
 
 namespace ebba::app {
+
+const std::array<VelocitySourceInfo, 3>& velocitySources() {
+  static const std::array<VelocitySourceInfo, 3> table{{
+      {VelocitySource::Experience, "experience"},
+      {VelocitySource::Eq39, "eq39"},
+      {VelocitySource::Hybrid, "hybrid"},
+  }};
+  return table;
+}
+
+const char* toString(VelocitySource v) {
+  switch (v) {
+    case VelocitySource::Experience:
+      return velocitySources()[0].name;
+    case VelocitySource::Eq39:
+      return velocitySources()[1].name;
+    case VelocitySource::Hybrid:
+      return velocitySources()[2].name;
+  }
+  return "?";
+}
+
+VelocitySource parseVelocitySource(const std::string& name, const std::string& field) {
+  std::string names;
+  for (const auto& v : velocitySources()) {
+    if (name == v.name) return v.id;
+    names += std::string(names.empty() ? "" : ", ") + v.name;
+  }
+  throw InputError(field + ": unknown velocity source '" + name + "' (one of " + names + ")");
+}
+
+namespace {
+
+// Achieved over theoretical velocity, per axis, from what the experiences expect of `b`; 1 where
+// either is unknown or the axis is not commanded. Kept within [0.5, 2]: a correction beyond that
+// would extrapolate far from anything experienced.
+std::array<double, 3> velocityRatio(const control::Behavior& b,
+                                    const adaptation::Performance& expected) {
+  const control::VelocityCommand theo = control::theoreticalVelocity(b);
+  const std::array<double, 3> t{theo.vx, theo.vy, rad2deg(theo.vrot)};  // p stores deg/s
+  std::array<double, 3> r{1.0, 1.0, 1.0};
+  for (int i = 0; i < 3; ++i) {
+    const double e = expected[i];
+    if (std::isfinite(e) && std::fabs(t[i]) > 1e-6 && e * t[i] > 0.0) {
+      r[i] = std::clamp(e / t[i], 0.5, 2.0);
+    }
+  }
+  return r;
+}
+
+}  // namespace
 
 AutonomousMode::AutonomousMode(const Station& station, const adaptation::BehaviorLibrary& library,
                                const AutonomousOptions& options,
@@ -104,6 +156,7 @@ void AutonomousMode::onControl(Station& st) {
   if (cbr_) {
     const adaptation::Inference inf = cbr_->infer(options_.action, commanded, zq, prio_);
     d.behavior = inf.behavior;
+    d.expected = inf.expected;
     d.note = inf.note;
     d.is_default = inf.is_default;
     // The ranking this inference used: the winning controller's best cases, its K merged.
@@ -125,17 +178,30 @@ void AutonomousMode::onControl(Station& st) {
   } else {
     const adaptation::ConfiguratorResult r = mbc_->solve(options_.action, commanded, zq, prio_.w);
     d.behavior = r.behavior;
+    d.expected = r.predicted.mean;
     d.note = r.converged ? "" : "not converged";
   }
-  const control::Behavior b = d.behavior;
+  const auto& schema = st.controller().schema();
+  switch (options_.velocity_source) {
+    case VelocitySource::Experience:
+      d.applied = d.behavior;
+      break;
+    case VelocitySource::Eq39:
+      d.applied = control::behaviorForVelocity(d.behavior, cmd, schema);
+      break;
+    case VelocitySource::Hybrid: {
+      d.velocity_ratio = velocityRatio(d.behavior, d.expected);
+      const control::VelocityCommand corrected{cmd.vx / d.velocity_ratio[0],
+                                               cmd.vy / d.velocity_ratio[1],
+                                               cmd.vrot / d.velocity_ratio[2]};
+      d.applied = control::behaviorForVelocity(d.behavior, corrected, schema);
+      break;
+    }
+  }
+  st.controller().setBehavior(d.applied);
+  last_ = d.applied;
   decision_ = std::move(d);
   ++inferences_;
-  last_ = b;
-  if (options_.velocity_from_eq39) {
-    st.setBehavior(b);  // keeps the velocity command through eq. 3.9
-  } else {
-    st.controller().setBehavior(b);
-  }
   waiting_ = true;
   behavior_evaluated_at_ = st.experiencesEvaluated();
 }

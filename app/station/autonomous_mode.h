@@ -19,6 +19,24 @@
 
 namespace ebba::app {
 
+// Where the step lengths and turn rate of the applied behavior come from. The configurator
+// always chooses gait and posture; for the velocity parts:
+//   experience  the merged or optimized behavior as it is (the thesis' way, 5.3 and 7.1)
+//   eq39        the inverse of eq. 3.9 for the command at the chosen t_cycle and t_shift
+//   hybrid      eq. 3.9 corrected by the ratio of achieved to theoretical velocity of the
+//               experiences the configurator drew on (case-based: the merged cases' mean
+//               performance; model-based: the predicted velocity at the chosen behavior)
+enum class VelocitySource { Experience, Eq39, Hybrid };
+struct VelocitySourceInfo {
+  VelocitySource id;
+  const char* name;
+};
+const std::array<VelocitySourceInfo, 3>& velocitySources();
+const char* toString(VelocitySource v);
+// InputError naming `field` and listing the names for another one.
+VelocitySource parseVelocitySource(const std::string& name,
+                                   const std::string& field = "--velocity-source");
+
 struct AutonomousOptions {
   Mode mode = Mode::CaseBased;  // an autonomous mode (InputError for Mode::Manual)
   std::string setup = "sim";
@@ -26,9 +44,7 @@ struct AutonomousOptions {
   int k = 3;                         // k-NN merge (eq. 5.7)
   bool learn = false;                // retain / learn the run's experiences
   bool wait_for_evaluation = false;  // adapt only once the running behavior was evaluated (5.3.4)
-  // The configurator picks gait and posture for the context; the step lengths and turn rate
-  // then follow the command through eq. 3.9, so that the robot goes where it is sent.
-  bool velocity_from_eq39 = true;
+  VelocitySource velocity_source = VelocitySource::Eq39;
   int context_bins = 10;
   adaptation::ConfiguratorOptions model;  // model-based solver options
 };
@@ -47,7 +63,12 @@ struct Decision {
   double time_s = -1.0;  // < 0: none yet
   adaptation::Performance commanded{};
   adaptation::Context z{};
-  control::Behavior behavior;
+  control::Behavior behavior;  // as chosen (before the velocity source sets step lengths)
+  control::Behavior applied;   // as applied
+  // What the experiences say the chosen behavior achieves (NaN: unknown), and the hybrid
+  // source's correction: achieved / theoretical velocity per axis (x, y, rot; 1: none).
+  adaptation::Performance expected{};
+  std::array<double, 3> velocity_ratio{1.0, 1.0, 1.0};
   std::string note;
   bool is_default = false;
   std::vector<RankedCaseView> ranking;  // case-based: the best cases of the winning controller

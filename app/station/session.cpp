@@ -151,6 +151,7 @@ void Session::setMode(Mode m) {
   if (model_) model_->setEnabled(m == Mode::ModelBased);
   closeRun();  // each mode is scored as its own run
   mode_ = m;
+  station_->setConfiguratorDrives(isAutonomous(m));
 }
 
 void Session::closeRun() {

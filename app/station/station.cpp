@@ -45,7 +45,8 @@ std::vector<control::ClampReport> Station::setVelocity(const control::VelocityCo
   std::vector<control::ClampReport> report;
   manual_behavior_ =
       control::behaviorForVelocity(manual_behavior_, v, controller_->schema(), &report);
-  controller_->setBehavior(manual_behavior_);
+  // A configurator that drives chooses the step lengths itself (for the new command).
+  if (!configurator_drives_) controller_->setBehavior(manual_behavior_);
   controller_->setWalking(v.vx != 0.0 || v.vy != 0.0 || v.vrot != 0.0);
   return report;
 }
@@ -58,6 +59,12 @@ void Station::setFollowPath(bool on) {
 void Station::stop() {
   status_.following = false;
   setVelocity({});
+}
+
+void Station::setConfiguratorDrives(bool on) {
+  // Back in the operator's hands, the behavior that runs is the operator's to change.
+  if (configurator_drives_ && !on) manual_behavior_ = controller_->commandedBehavior();
+  configurator_drives_ = on;
 }
 
 void Station::resetToNearestPathPoint() {

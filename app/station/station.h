@@ -89,6 +89,10 @@ class Station {
   // Manual driving: velocity command through the inverse of eq. 3.9; zero stops (stop logic).
   std::vector<control::ClampReport> setVelocity(const control::VelocityCommand& v);
   void setFollowPath(bool on);
+  // A configurator chooses the behavior (autonomous modes): velocity commands then set only the
+  // command and the walking state, not the step lengths (the configurator's choice stands).
+  void setConfiguratorDrives(bool on);
+  bool configuratorDrives() const { return configurator_drives_; }
   void stop();
   // Sets the robot back, standing, at the path point closest to it (after a failure).
   void resetToNearestPathPoint();
@@ -140,6 +144,7 @@ class Station {
   std::optional<adaptation::Experience> last_experience_;
   control::Behavior manual_behavior_;  // the operator's behavior (velocity parts set by commands)
   control::VelocityCommand applied_velocity_;
+  bool configurator_drives_ = false;
   StationStatus status_;
   int control_every_ = 10;
   long long physics_steps_ = 0;

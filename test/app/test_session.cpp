@@ -10,6 +10,7 @@
 
 #include "adaptation/case_based_configurator.h"
 #include "app/station/session.h"
+#include "control/velocity_helper.h"
 #include "core/input_error.h"
 
 using namespace ebba;
@@ -256,3 +257,56 @@ TEST(Station, ListenersCanBeRemoved) {
   EXPECT_EQ(a, 5);
   EXPECT_EQ(b, 10);
 }
+
+TEST(VelocitySource, TableAndParse) {
+  for (const auto& v : velocitySources()) EXPECT_EQ(parseVelocitySource(v.name), v.id);
+  EXPECT_THROW(parseVelocitySource("model"), InputError);
+}
+
+// Where the applied step lengths come from, for each source, on the same decision.
+class VelocitySourceRun : public ::testing::TestWithParam<VelocitySource> {};
+
+TEST_P(VelocitySourceRun, AppliedBehaviorFollowsTheSource) {
+  SessionOptions o;
+  o.library = recordedLibrary();
+  o.create_library = false;
+  o.mode = Mode::CaseBased;
+  o.autonomous.velocity_source = GetParam();
+  Session s(loadScenario("hexapod", "flat"), o);
+  s.apply(command::FollowPath{true});
+  s.drive(6.0, false);
+  const Decision d = s.autonomous()->lastDecision();
+  ASSERT_GE(d.time_s, 0.0);
+  const auto& schema = s.station().controller().schema();
+  const control::VelocityCommand cmd = s.station().status().command;
+  ASSERT_GT(cmd.vx, 0.0);
+  using control::Param;
+  switch (GetParam()) {
+    case VelocitySource::Experience:
+      // The case base's behavior as it is, step lengths included.
+      EXPECT_EQ(d.applied, d.behavior);
+      break;
+    case VelocitySource::Eq39: {
+      const control::Behavior expect = control::behaviorForVelocity(d.behavior, cmd, schema);
+      EXPECT_DOUBLE_EQ(d.applied[Param::step_length_x], expect[Param::step_length_x]);
+      EXPECT_NEAR(control::theoreticalVelocity(d.applied).vx, cmd.vx, 1e-9);
+      break;
+    }
+    case VelocitySource::Hybrid: {
+      // The library's experiences achieved a known share of eq. 3.9: the step is scaled by it.
+      const double r = d.velocity_ratio[0];
+      EXPECT_GE(r, 0.5);
+      EXPECT_LE(r, 2.0);
+      ASSERT_TRUE(std::isfinite(d.expected[0]));
+      EXPECT_NEAR(control::theoreticalVelocity(d.applied).vx, cmd.vx / r, 1e-9);
+      break;
+    }
+  }
+  // What was applied is what the controller runs toward.
+  EXPECT_EQ(s.station().controller().commandedBehavior(), d.applied);
+}
+
+INSTANTIATE_TEST_SUITE_P(AllSources, VelocitySourceRun,
+                         ::testing::Values(VelocitySource::Experience, VelocitySource::Eq39,
+                                           VelocitySource::Hybrid),
+                         [](const auto& info) { return std::string(toString(info.param)); });
