@@ -20,6 +20,7 @@ PACKAGES=(
   libyaml-cpp-dev libsqlite3-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   xvfb xauth
+  fonts-dejavu-core  # the vector font of the 3D view's overlay
 )
 
 log() { printf '[ebba] %s\n' "$*" >&2; }

@@ -2,6 +2,7 @@
 
 #include <QCheckBox>
 #include <QDoubleSpinBox>
+#include <QEvent>
 #include <QFile>
 #include <QFileDialog>
 #include <QFileInfo>
@@ -20,6 +21,8 @@
 #include <algorithm>
 #include <cmath>
 #include <exception>
+
+#include "widgets/input_safety.h"
 
 namespace ebba::widgets {
 
@@ -82,9 +85,20 @@ BehaviorPanel::BehaviorPanel(QWidget* parent) : QWidget(parent) {
   scroll->setWidgetResizable(true);
   scroll->setFrameShape(QFrame::NoFrame);
   scroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
-  // No horizontal scrolling: the rows (with their buttons) always fit.
-  scroll->setMinimumWidth(body->minimumSizeHint().width() +
-                          scroll->verticalScrollBar()->sizeHint().width() + 4);
+  // No horizontal scrolling: the rows (with their buttons) always fit. Narrow, the rows drop
+  // their min / max labels (the limits stay in the tooltips), so the panel fits a side dock of
+  // a 1024 px window.
+  const int bar = scroll->verticalScrollBar()->sizeHint().width() + 4;
+  wide_width_ = body->minimumSizeHint().width() + bar;
+  for (Row& r : rows_) {
+    r.min->setVisible(false);
+    r.max->setVisible(false);
+  }
+  for (QLayout* l : body->findChildren<QLayout*>()) l->invalidate();
+  body->layout()->invalidate();
+  scroll->setMinimumWidth(body->minimumSizeHint().width() + bar);
+  scroll_ = scroll;
+  scroll->installEventFilter(this);
   layout->addWidget(scroll, 1);
 
   status_ = new QLabel;
@@ -92,6 +106,8 @@ BehaviorPanel::BehaviorPanel(QWidget* parent) : QWidget(parent) {
   layout->addWidget(status_);
   setEnabled(false);
   status_->setText(tr("No robot loaded."));
+  // Scrolling the panel with the wheel never edits (and sends) a parameter.
+  guardWheel(this);
 }
 
 QWidget* BehaviorPanel::buildToolbar() {
@@ -174,7 +190,7 @@ void BehaviorPanel::buildRow(QGridLayout* grid, int line, int i) {
   r.slider->setObjectName("slider_" + name);
   r.slider->setRange(0, kSliderSteps);
   r.slider->setPageStep(kSliderSteps / 10);
-  r.slider->setMinimumWidth(80);
+  r.slider->setMinimumWidth(50);
   connect(r.slider, &QSlider::valueChanged, this, [this, i](int pos) {
     Row& row = rows_[i];
     const double v = fromSlider(i, pos);
@@ -216,6 +232,17 @@ void BehaviorPanel::buildRow(QGridLayout* grid, int line, int i) {
   grid->addWidget(r.spin, line, 4);
   grid->addWidget(r.unit, line, 5);
   grid->addWidget(r.reset, line, 6);
+}
+
+bool BehaviorPanel::eventFilter(QObject* watched, QEvent* event) {
+  if (watched == scroll_ && event->type() == QEvent::Resize) {
+    const bool wide = scroll_->width() >= wide_width_;
+    for (Row& r : rows_) {
+      r.min->setVisible(wide);
+      r.max->setVisible(wide);
+    }
+  }
+  return QWidget::eventFilter(watched, event);
 }
 
 void BehaviorPanel::showRowMenu(int i, const QPoint& global_pos) {

@@ -58,6 +58,9 @@ class BehaviorPanel : public QWidget {
   // The operator committed a change; b is the complete, clamped behavior.
   void behaviorEdited(const ebba::control::Behavior& b);
 
+ protected:
+  bool eventFilter(QObject* watched, QEvent* event) override;
+
  private:
   struct Row {
     QCheckBox* name = nullptr;
@@ -91,6 +94,8 @@ class BehaviorPanel : public QWidget {
   bool read_only_ = false;
   QString preset_dir_;
   QLabel* banner_ = nullptr;
+  QWidget* scroll_ = nullptr;
+  int wide_width_ = 0;  // scroll area width from which the min / max labels are shown
   QLabel* status_ = nullptr;
   QToolButton* load_ = nullptr;
   std::vector<QToolButton*> edit_buttons_;

@@ -1,13 +1,25 @@
 #include "widgets/drive_control.h"
 
+#include <QAbstractItemView>
+#include <QAbstractSlider>
+#include <QAbstractSpinBox>
+#include <QApplication>
+#include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QEvent>
+#include <QLineEdit>
+#include <QPlainTextEdit>
+#include <QTextEdit>
 #include <QFormLayout>
 #include <QKeyEvent>
 #include <QLabel>
 #include <QPushButton>
 #include <QVBoxLayout>
+#include <algorithm>
 #include <cmath>
+#include <functional>
+
+#include "widgets/input_safety.h"
 
 #ifdef EBBA_HAVE_GAMEPAD
 #include <QGamepad>
@@ -49,7 +61,49 @@ double deadZone(double v) {
   return std::abs(v) < kDeadZone ? 0.0 : v;
 }
 
+bool isArrow(int key) {
+  return key == Qt::Key_Up || key == Qt::Key_Down || key == Qt::Key_Left || key == Qt::Key_Right;
+}
+
+// Application-wide key filter of DriveControl::routeKeysFrom (app filters see a key before the
+// focus widget does).
+class KeyRouter : public QObject {
+ public:
+  using Handler = std::function<bool(QObject*, QEvent*)>;
+  KeyRouter(QObject* parent, Handler handler) : QObject(parent), handler_(std::move(handler)) {}
+
+ protected:
+  bool eventFilter(QObject* watched, QEvent* event) override { return handler_(watched, event); }
+
+ private:
+  Handler handler_;
+};
+
 }  // namespace
+
+bool DriveControl::isTextEditing(QWidget* focus) {
+  if (!focus) return false;
+  if (auto* edit = qobject_cast<QLineEdit*>(focus)) {
+    // The line edit of a spin box holds numbers (letters are no input there); that of an
+    // editable combo box is text.
+    if (qobject_cast<QAbstractSpinBox*>(edit->parentWidget())) return false;
+    return !edit->isReadOnly();
+  }
+  if (auto* combo = qobject_cast<QComboBox*>(focus)) return combo->isEditable();
+  if (auto* text = qobject_cast<QTextEdit*>(focus)) return !text->isReadOnly();
+  if (auto* plain = qobject_cast<QPlainTextEdit*>(focus)) return !plain->isReadOnly();
+  return false;
+}
+
+bool DriveControl::focusNeedsKey(QWidget* focus, int key) {
+  if (!focus) return false;
+  if (isTextEditing(focus)) return true;
+  if (!isArrow(key)) return false;
+  QWidget* w = focus;
+  if (qobject_cast<QAbstractSpinBox*>(w->parentWidget())) w = w->parentWidget();
+  return qobject_cast<QAbstractSpinBox*>(w) || qobject_cast<QAbstractSlider*>(w) ||
+         qobject_cast<QAbstractItemView*>(w);
+}
 
 DriveControl::DriveControl(QWidget* parent) : QWidget(parent) {
   setObjectName("driveControl");
@@ -88,6 +142,11 @@ DriveControl::DriveControl(QWidget* parent) : QWidget(parent) {
   form->addRow(tr("Gamepad"), gamepad_);
   layout->addLayout(form);
 
+  armed_label_ = new QLabel;
+  armed_label_->setObjectName("driveArmed");
+  armed_label_->setToolTip(
+      tr("Whether the drive keys move the robot now (not while typing in a text field)"));
+  layout->addWidget(armed_label_);
   auto* keys = new QLabel(tr("W/S ↑/↓ forward · A/D strafe · Q/E ←/→ turn · Space stop"));
   keys->setWordWrap(true);
   keys->setStyleSheet("color: #666;");
@@ -105,14 +164,96 @@ DriveControl::DriveControl(QWidget* parent) : QWidget(parent) {
   attachTo(this);
   setCommand(0.0, 0.0, 0.0);
   setupGamepad();
+  guardWheel(this);
+  connect(qApp, &QApplication::focusChanged, this, [this] { updateArmed(); });
+  connect(qApp, &QGuiApplication::applicationStateChanged, this, [this] { updateArmed(); });
+  updateArmed();
 }
 
 void DriveControl::attachTo(QWidget* target) {
-  if (target) target->installEventFilter(this);
+  if (!target) return;
+  target->installEventFilter(this);
+  if (target != this) targets_.push_back(target);
+  updateArmed();
 }
 
 void DriveControl::detachFrom(QWidget* target) {
-  if (target) target->removeEventFilter(this);
+  if (!target) return;
+  target->removeEventFilter(this);
+  targets_.erase(std::remove(targets_.begin(), targets_.end(), target), targets_.end());
+  updateArmed();
+}
+
+void DriveControl::routeKeysFrom(QWidget* window) {
+  routed_window_ = window;
+  if (!router_) {
+    router_ = new KeyRouter(this, [this](QObject* watched, QEvent* event) {
+      if (event->type() != QEvent::KeyPress && event->type() != QEvent::KeyRelease) return false;
+      auto* w = qobject_cast<QWidget*>(watched);
+      if (!w || !routed_window_ || (w != routed_window_ && !routed_window_->isAncestorOf(w)))
+        return false;
+      auto* key = static_cast<QKeyEvent*>(event);
+      // A held key's release is always the drive's, wherever the focus went meanwhile.
+      const bool release_of_held = event->type() == QEvent::KeyRelease && isHeld(key->key());
+      if (!release_of_held && focusNeedsKey(QApplication::focusWidget(), key->key()))
+        return false;
+      return handleKey(key);
+    });
+    qApp->installEventFilter(router_);
+  }
+  updateArmed();
+}
+
+bool DriveControl::handleKey(QKeyEvent* key) {
+  if (!key || (key->type() != QEvent::KeyPress && key->type() != QEvent::KeyRelease))
+    return false;
+  if (key->modifiers() & (Qt::ControlModifier | Qt::AltModifier)) return false;
+  const bool pressed = key->type() == QEvent::KeyPress;
+  if (key->key() == Qt::Key_Space) {
+    if (pressed && !key->isAutoRepeat()) stop();
+    return true;
+  }
+  if (directionOf(key->key()) < 0) return false;
+  if (!key->isAutoRepeat()) setHeld(key->key(), pressed);
+  return true;  // held keys: ignore the auto-repeat
+}
+
+bool DriveControl::isHeld(int key) const {
+  const int dir = directionOf(key);
+  return dir >= 0 && held_.count(dir) > 0;
+}
+
+void DriveControl::updateArmed() {
+  QWidget* focus = QApplication::focusWidget();
+  bool armed = false;
+  QString why = tr("click the 3D view to drive");
+  if (focus) {
+    for (const auto& t : targets_) {
+      if (t && (t == focus || t->isAncestorOf(focus))) armed = true;
+    }
+  }
+  if (!armed && routed_window_) {
+    const bool active = routed_window_->isActiveWindow();
+    if (active && focus && isTextEditing(focus)) {
+      why = tr("typing in a text field");
+    } else if (active) {
+      armed = true;
+    } else {
+      why = tr("the window is not active");
+    }
+  }
+  armed_label_->setText(armed ? tr("● Drive keys armed") : tr("○ Drive keys off: %1").arg(why));
+  armed_label_->setStyleSheet(armed ? "QLabel { color: #1e7b34; font-weight: bold; }"
+                                    : "QLabel { color: #777; }");
+  if (!armed && !held_.empty()) {
+    // Disarmed while a key is held (focus into a text field, another window): stop driving.
+    held_.clear();
+    recompute();
+  }
+  if (armed != armed_) {
+    armed_ = armed;
+    emit armedChanged(armed_);
+  }
 }
 
 void DriveControl::setMaxima(double vx, double vy, double vrot) {
@@ -138,14 +279,8 @@ bool DriveControl::eventFilter(QObject* watched, QEvent* event) {
       auto* key = static_cast<QKeyEvent*>(event);
       // Keys typed into the maxima spin boxes stay theirs.
       if (qobject_cast<QDoubleSpinBox*>(watched)) break;
-      if (key->modifiers() & (Qt::ControlModifier | Qt::AltModifier)) break;
-      if (key->key() == Qt::Key_Space) {
-        if (event->type() == QEvent::KeyPress && !key->isAutoRepeat()) stop();
-        return true;
-      }
-      if (directionOf(key->key()) < 0) break;
-      if (!key->isAutoRepeat()) handleKey(key->key(), event->type() == QEvent::KeyPress);
-      return true;  // held keys: ignore the auto-repeat
+      if (handleKey(key)) return true;
+      break;
     }
     case QEvent::FocusOut:
       // The release would go elsewhere: do not keep driving.
@@ -160,7 +295,7 @@ bool DriveControl::eventFilter(QObject* watched, QEvent* event) {
   return QWidget::eventFilter(watched, event);
 }
 
-bool DriveControl::handleKey(int key, bool pressed) {
+bool DriveControl::setHeld(int key, bool pressed) {
   const int dir = directionOf(key);
   if (dir < 0) return false;
   if (pressed)

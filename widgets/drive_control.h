@@ -1,12 +1,16 @@
 // DriveControl: manual velocity commands (vx, vy in m/s, vrot in deg/s) from the keyboard
-// (W/S or Up/Down forward, A/D strafe, Q/E or Left/Right turn, Space stop) on any widget it is
-// attached to, and from a gamepad when Qt Gamepad is available.
+// (W/S or Up/Down forward, A/D strafe, Q/E or Left/Right turn, Space stop), on the widgets it is
+// attached to or window-wide, and from a gamepad when Qt Gamepad is available. It shows whether
+// the drive keys are armed (would drive the robot now).
 #pragma once
 
+#include <QPointer>
 #include <QWidget>
 #include <set>
+#include <vector>
 
 class QDoubleSpinBox;
+class QKeyEvent;
 class QLabel;
 class QGamepad;
 
@@ -20,6 +24,28 @@ class DriveControl : public QWidget {
   // Takes the keys of target (e.g. the 3D view) while it has the focus; several targets allowed.
   void attachTo(QWidget* target);
   void detachFrom(QWidget* target);
+
+  // Window-wide driving: the drive keys drive whichever widget of window has the focus, except
+  // while a text field is being edited (isTextEditing) and except the arrows a focused spin box,
+  // slider or list needs (focusNeedsKey). Releases of held keys are always taken, so a key
+  // released in a text field never leaves the robot driving. One window at a time.
+  void routeKeysFrom(QWidget* window);
+
+  // For a window that routes keys itself (e.g. from keyPressEvent): feeds one KeyPress or
+  // KeyRelease; true if it was a drive key (consumed; auto-repeats are consumed and ignored).
+  // It does not look at the focus: ask focusNeedsKey first.
+  bool handleKey(QKeyEvent* event);
+  // Whether focus is a text field being edited (a line edit, an editable combo, a text edit that
+  // is not read-only), where letters and Space are text. Numeric spin boxes are not: letters
+  // are no input there, so W still drives after typing a number.
+  static bool isTextEditing(QWidget* focus);
+  // Whether focus needs key for itself: any key while text is being edited, the arrows in a spin
+  // box, slider, list or table, nothing in buttons (Space always stops the robot).
+  static bool focusNeedsKey(QWidget* focus, int key);
+
+  // Whether the drive keys would drive now: routed window-wide from an active window whose focus
+  // does not need them, or an attached target has the focus.
+  bool isArmed() const { return armed_; }
 
   // Command at full deflection.
   void setMaxima(double vx_mps, double vy_mps, double vrot_dps);
@@ -39,13 +65,16 @@ class DriveControl : public QWidget {
  signals:
   void velocityCommand(double vx_mps, double vy_mps, double vrot_dps);
   void stopRequested();
+  void armedChanged(bool armed);
 
  protected:
   bool eventFilter(QObject* watched, QEvent* event) override;
 
  private:
   // true if the key is one of the driving keys.
-  bool handleKey(int key, bool pressed);
+  bool setHeld(int key, bool pressed);
+  bool isHeld(int key) const;
+  void updateArmed();
   void recompute();
   void setCommand(double vx, double vy, double vrot);
   void setupGamepad();
@@ -58,6 +87,11 @@ class DriveControl : public QWidget {
   QDoubleSpinBox* max_vrot_ = nullptr;
   QLabel* command_ = nullptr;
   QLabel* gamepad_ = nullptr;
+  QLabel* armed_label_ = nullptr;
+  QObject* router_ = nullptr;  // the application-wide key filter of routeKeysFrom
+  QPointer<QWidget> routed_window_;
+  std::vector<QPointer<QWidget>> targets_;
+  bool armed_ = false;
   QGamepad* pad_ = nullptr;
 };
 

@@ -10,6 +10,7 @@
 #include <QPushButton>
 #include <QTabWidget>
 #include <QTableWidget>
+#include <QToolButton>
 #include <QTreeWidget>
 #include <QVBoxLayout>
 #include <algorithm>
@@ -25,6 +26,8 @@ QString number(double v) {
   return QString::number(v, 'g', 5);
 }
 
+constexpr int kRankFixedColumns = 5;  // case, s_c, s_a, s_z, count; then the behavior
+
 }  // namespace
 
 KnowledgePanel::KnowledgePanel(QWidget* parent) : QWidget(parent) {
@@ -37,16 +40,28 @@ KnowledgePanel::KnowledgePanel(QWidget* parent) : QWidget(parent) {
   form->setVerticalSpacing(3);
   form->setFieldGrowthPolicy(QFormLayout::AllNonFixedFieldsGrow);
   form->setRowWrapPolicy(QFormLayout::WrapLongRows);
+  // Library, knowledge base, evaluations and merge / export: a collapsible section, so that the
+  // panel fits a short window with the ranking and the slice in view.
+  details_ = new QWidget;
+  details_->setObjectName("knowledgeDetails");
+  auto* details_layout = new QVBoxLayout(details_);
+  details_layout->setContentsMargins(0, 0, 0, 0);
+  details_layout->setSpacing(3);
+  auto* details_form = new QFormLayout;
+  details_form->setVerticalSpacing(3);
+  details_form->setFieldGrowthPolicy(QFormLayout::AllNonFixedFieldsGrow);
+  details_form->setRowWrapPolicy(QFormLayout::WrapLongRows);
+  details_layout->addLayout(details_form);
   library_ = new QLabel(tr("–"));
   library_->setObjectName("knowledgeLibrary");
   library_->setTextInteractionFlags(Qt::TextSelectableByMouse);
   library_->setMinimumWidth(80);
   library_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
-  form->addRow(tr("Library"), library_);
+  details_form->addRow(tr("Library"), library_);
   kb_id_ = new QLabel(tr("–"));
   kb_id_->setObjectName("knowledgeBaseId");
   kb_id_->setTextInteractionFlags(Qt::TextSelectableByMouse);
-  form->addRow(tr("Knowledge base"), kb_id_);
+  details_form->addRow(tr("Knowledge base"), kb_id_);
   operator_ = new QLineEdit;
   operator_->setObjectName("knowledgeOperator");
   operator_->setPlaceholderText(tr("who operates (recorded with every experience)"));
@@ -73,8 +88,18 @@ KnowledgePanel::KnowledgePanel(QWidget* parent) : QWidget(parent) {
   evaluations_ = new QLabel("–");
   evaluations_->setObjectName("knowledgeEvaluations");
   evaluations_->setToolTip(tr("Mean number of evaluations per behavior in the knowledge base"));
-  form->addRow(tr("Evaluations / behavior"), evaluations_);
+  details_form->addRow(tr("Evaluations / behavior"), evaluations_);
   layout->addLayout(form);
+  details_toggle_ = new QToolButton;
+  details_toggle_->setObjectName("knowledgeDetailsToggle");
+  details_toggle_->setCheckable(true);
+  details_toggle_->setAutoRaise(true);
+  details_toggle_->setToolButtonStyle(Qt::ToolButtonTextBesideIcon);
+  details_toggle_->setText(tr("Library and knowledge base"));
+  details_toggle_->setFocusPolicy(Qt::TabFocus);
+  connect(details_toggle_, &QToolButton::toggled, this, &KnowledgePanel::setDetailsVisible);
+  layout->addWidget(details_toggle_);
+  layout->addWidget(details_);
 
   auto* buttons = new QHBoxLayout;
   auto* merge = new QPushButton(tr("Merge…"));
@@ -101,7 +126,7 @@ KnowledgePanel::KnowledgePanel(QWidget* parent) : QWidget(parent) {
   buttons->addWidget(merge);
   buttons->addWidget(exp);
   buttons->addStretch(1);
-  layout->addLayout(buttons);
+  details_layout->addLayout(buttons);
 
   tabs_ = new QTabWidget;
   tabs_->setObjectName("knowledgeTabs");
@@ -118,9 +143,16 @@ KnowledgePanel::KnowledgePanel(QWidget* parent) : QWidget(parent) {
   experience_->header()->setSectionResizeMode(2, QHeaderView::ResizeToContents);
   tabs_->addTab(experience_, tr("Last experience"));
 
-  ranking_ = new QTableWidget(0, 5);
+  ranking_ = new QTableWidget(0, kRankFixedColumns + control::kBehaviorSize);
   ranking_->setObjectName("knowledgeRanking");
-  ranking_->setHorizontalHeaderLabels({tr("Case"), "s_c", "s_a", "s_z", tr("Count")});
+  QStringList headers = {tr("Case"), "s_c", "s_a", "s_z", tr("Count")};
+  for (int i = 0; i < control::kBehaviorSize; ++i) headers << control::paramInfo()[i].name;
+  ranking_->setHorizontalHeaderLabels(headers);
+  for (int i = 0; i < control::kBehaviorSize; ++i) {
+    const auto& p = control::paramInfo()[i];
+    ranking_->horizontalHeaderItem(kRankFixedColumns + i)
+        ->setToolTip(*p.unit ? QStringLiteral("%1 [%2]").arg(p.name, p.unit) : QString(p.name));
+  }
   ranking_->horizontalHeaderItem(1)->setToolTip(tr("case similarity"));
   ranking_->horizontalHeaderItem(2)->setToolTip(tr("action (performance) similarity"));
   ranking_->horizontalHeaderItem(3)->setToolTip(tr("state context similarity"));
@@ -129,26 +161,47 @@ KnowledgePanel::KnowledgePanel(QWidget* parent) : QWidget(parent) {
   ranking_->setSelectionBehavior(QAbstractItemView::SelectRows);
   ranking_->setAlternatingRowColors(true);
   ranking_->verticalHeader()->setDefaultSectionSize(ranking_->fontMetrics().height() + 6);
-  ranking_->horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);
+  ranking_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+  ranking_->setHorizontalScrollMode(QAbstractItemView::ScrollPerPixel);
   tabs_->addTab(ranking_, tr("Case ranking"));
 
   slice_ = new ModelSlicePlot;
+  std::vector<FeatureSpec> params;
+  for (const auto& p : control::paramInfo()) params.push_back({p.name, p.unit, 0.0, 1.0});
+  slice_->setParameters(params, static_cast<int>(control::Param::t_cycle));
   tabs_->addTab(slice_, tr("Model slice"));
   layout->addWidget(tabs_, 1);
 
   showRecording(false);
   setLastExperience({});
+  setDetailsVisible(false);
+}
+
+void KnowledgePanel::setDetailsVisible(bool visible) {
+  details_->setVisible(visible);
+  const QSignalBlocker block(details_toggle_);
+  details_toggle_->setChecked(visible);
+  details_toggle_->setArrowType(visible ? Qt::DownArrow : Qt::RightArrow);
+  layout()->invalidate();
+  updateGeometry();
+}
+
+bool KnowledgePanel::detailsVisible() const {
+  return !details_->isHidden();
 }
 
 void KnowledgePanel::setFeatures(const std::vector<FeatureSpec>& context,
                                  const std::vector<FeatureSpec>& performance) {
   context_ = context;
   performance_ = performance;
+  slice_->setFeatures(performance, 0);
 }
 
 void KnowledgePanel::setLibraryPath(const QString& path) {
   library_->setText(path.isEmpty() ? tr("–") : path);
   library_->setToolTip(path);
+  details_toggle_->setToolTip(path.isEmpty() ? tr("Library and knowledge base")
+                                             : tr("Library: %1").arg(path));
 }
 
 void KnowledgePanel::setKnowledgeBaseId(const QString& id) {
@@ -225,17 +278,45 @@ void KnowledgePanel::setCaseRanking(const std::vector<CaseRankRow>& rows) {
   ranking_rows_ = rows;
   const int n = std::min(static_cast<int>(rows.size()), top_n_);
   ranking_->setRowCount(n);
+  const int chosen = chosenRow();
+  QFont bold = ranking_->font();
+  bold.setBold(true);
   for (int r = 0; r < n; ++r) {
     const CaseRankRow& c = rows[r];
-    const QString cells[5] = {QString::number(c.case_id), QString::number(c.s_c, 'f', 3),
-                              QString::number(c.s_a, 'f', 3), QString::number(c.s_z, 'f', 3),
-                              QString::number(c.counter)};
-    for (int col = 0; col < 5; ++col) {
+    const bool is_chosen = r == chosen;
+    QStringList cells = {(is_chosen ? QStringLiteral("★ ") : QString()) + QString::number(c.case_id),
+                         QString::number(c.s_c, 'f', 3), QString::number(c.s_a, 'f', 3),
+                         QString::number(c.s_z, 'f', 3), QString::number(c.counter)};
+    for (int i = 0; i < control::kBehaviorSize; ++i) {
+      cells << (i < static_cast<int>(c.behavior.size()) ? number(c.behavior[i]) : QString("–"));
+    }
+    for (int col = 0; col < cells.size(); ++col) {
       auto* item = new QTableWidgetItem(cells[col]);
       item->setTextAlignment(Qt::AlignRight | Qt::AlignVCenter);
+      if (is_chosen) {
+        item->setFont(bold);
+        item->setBackground(QColor("#dff0d8"));
+        item->setToolTip(tr("the case the configurator applies"));
+      }
       ranking_->setItem(r, col, item);
     }
   }
+}
+
+void KnowledgePanel::setChosenCase(int case_id) {
+  chosen_case_ = case_id;
+  setCaseRanking(ranking_rows_);
+}
+
+int KnowledgePanel::chosenRow() const {
+  const int n = std::min(static_cast<int>(ranking_rows_.size()), top_n_);
+  for (int r = 0; r < n; ++r) {
+    if (ranking_rows_[r].chosen) return r;
+  }
+  for (int r = 0; r < n; ++r) {
+    if (chosen_case_ >= 0 && ranking_rows_[r].case_id == chosen_case_) return r;
+  }
+  return -1;
 }
 
 void KnowledgePanel::setTopN(int n) {

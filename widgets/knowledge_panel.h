@@ -14,6 +14,7 @@ class QLineEdit;
 class QPushButton;
 class QTabWidget;
 class QTableWidget;
+class QToolButton;
 class QTreeWidget;
 
 namespace ebba::widgets {
@@ -21,11 +22,14 @@ namespace ebba::widgets {
 class ModelSlicePlot;
 
 // One ranked case (thesis 3.6): case similarity s_c from action similarity s_a and state
-// context similarity s_z; counter: how often its behavior was evaluated.
+// context similarity s_z; counter: how often its behavior was evaluated; its behavior b (19
+// values in control::Param order, empty if unknown); chosen: the configurator applies it.
 struct CaseRankRow {
   int case_id = 0;
   double s_c = 0.0, s_a = 0.0, s_z = 0.0;
   int counter = 0;
+  std::vector<double> behavior;
+  bool chosen = false;
 };
 
 // An experience as shown: behavior b (19), state context z, performance p, in the order of the
@@ -42,7 +46,7 @@ class KnowledgePanel : public QWidget {
   // Names and units of z and p (b comes from control::paramInfo()).
   void setFeatures(const std::vector<FeatureSpec>& context,
                    const std::vector<FeatureSpec>& performance);
-  void setLibraryPath(const QString& path);
+  void setLibraryPath(const QString& path);  // also the details toggle's tooltip
   void setKnowledgeBaseId(const QString& id);
   // Display only (no signal).
   void setRecording(bool on);
@@ -53,10 +57,22 @@ class KnowledgePanel : public QWidget {
   // Mean number of evaluations per behavior in the knowledge base.
   void setEvaluationsPerBehavior(double mean);
   void setLastExperience(const ExperienceView& e);
-  // Shows the first topN() rows (ranked best first by the caller).
+  // Shows the first topN() rows (ranked best first by the caller): similarities, count, then
+  // one column per behavior parameter; the chosen case (row.chosen, or setChosenCase) is marked
+  // with a star and highlighted.
   void setCaseRanking(const std::vector<CaseRankRow>& rows);
+  // Marks the case the configurator chose (-1: none beyond the rows' own flags).
+  void setChosenCase(int case_id);
+  int chosenCase() const { return chosen_case_; }
+  // The table row marked as chosen (-1: none).
+  int chosenRow() const;
   void setTopN(int n);
   int topN() const { return top_n_; }
+
+  // The collapsible section with library, knowledge base id, evaluations, merge and export
+  // (collapsed at first; the library path is also the toggle's tooltip).
+  void setDetailsVisible(bool visible);
+  bool detailsVisible() const;
 
   ModelSlicePlot* modelSlice() const { return slice_; }
   QTableWidget* rankingTable() const { return ranking_; }
@@ -77,6 +93,9 @@ class KnowledgePanel : public QWidget {
   std::vector<FeatureSpec> context_, performance_;
   std::vector<CaseRankRow> ranking_rows_;
   int top_n_ = 10;
+  int chosen_case_ = -1;
+  QWidget* details_ = nullptr;
+  QToolButton* details_toggle_ = nullptr;
   QLabel* library_ = nullptr;
   QLabel* kb_id_ = nullptr;
   QPushButton* record_ = nullptr;

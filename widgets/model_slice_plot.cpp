@@ -7,7 +7,13 @@
 #include <qwt_plot_intervalcurve.h>
 #include <qwt_symbol.h>
 
+#include <QComboBox>
+#include <QHBoxLayout>
+#include <QLabel>
 #include <algorithm>
+#include <cmath>
+
+#include "widgets/input_safety.h"
 
 namespace ebba::widgets {
 
@@ -17,7 +23,40 @@ ModelSlicePlot::ModelSlicePlot(QWidget* parent) : QwtPlot(parent) {
   canvas->setPaintAttribute(QwtPlotCanvas::BackingStore, true);
   canvas->setPalette(QColor("#fcfcfc"));
   setCanvas(canvas);
-  setMinimumSize(200, 140);
+  setMinimumSize(260, 240);
+
+  // The selectors sit above the plot, in a strip the plot layout leaves free.
+  selectors_ = new QWidget(this);
+  auto* bar = new QHBoxLayout(selectors_);
+  bar->setContentsMargins(4, 2, 4, 2);
+  bar->setSpacing(4);
+  parameter_ = new QComboBox;
+  parameter_->setObjectName("sliceParameter");
+  parameter_->setToolTip(tr("Behavior parameter along the slice (x); the others stay as applied"));
+  feature_ = new QComboBox;
+  feature_->setObjectName("sliceFeature");
+  feature_->setToolTip(tr("Performance feature predicted by the model (y)"));
+  for (QComboBox* c : {parameter_, feature_}) {
+    c->setSizeAdjustPolicy(QComboBox::AdjustToContents);
+    guardComboKeys(c);
+  }
+  bar->addWidget(new QLabel(tr("x")));
+  bar->addWidget(parameter_, 1);
+  bar->addWidget(new QLabel(tr("y")));
+  bar->addWidget(feature_, 1);
+  connect(parameter_, QOverload<int>::of(&QComboBox::activated), this, [this](int i) {
+    emit parameterChanged(i);
+    emit selectionChanged(i, feature());
+  });
+  connect(feature_, QOverload<int>::of(&QComboBox::activated), this, [this](int i) {
+    emit featureChanged(i);
+    emit selectionChanged(parameter(), i);
+  });
+  setContentsMargins(0, selectors_->sizeHint().height() + 2, 0, 0);
+  hint_ = new QLabel(tr("no experiences near the slice"), canvas);
+  hint_->setObjectName("sliceNoObservations");
+  hint_->setStyleSheet("QLabel { color: #888; background: transparent; }");
+  hint_->move(6, 4);
   QFont f = axisFont(QwtPlot::xBottom);
   f.setPointSizeF(f.pointSizeF() * 0.85);
   setAxisFont(QwtPlot::xBottom, f);
@@ -37,8 +76,10 @@ ModelSlicePlot::ModelSlicePlot(QWidget* parent) : QwtPlot(parent) {
   points_ = new QwtPlotCurve(tr("experiences"));
   points_->setStyle(QwtPlotCurve::NoCurve);
   points_->setSymbol(
-      new QwtSymbol(QwtSymbol::Ellipse, QColor("#d62728"), QPen(Qt::NoPen), QSize(5, 5)));
+      new QwtSymbol(QwtSymbol::Ellipse, QColor("#d62728"), QPen(Qt::white, 1.0), QSize(8, 8)));
+  points_->setZ(mean_->z() + 1);  // the experiences over the mean line
   points_->attach(this);
+  points_->setItemAttribute(QwtPlotItem::Legend, false);  // listed once there are points
   insertLegend(new QwtLegend, QwtPlot::BottomLegend);
   setToolTip(tr("Model slice: predicted mean with its uncertainty band"));
 }
@@ -68,15 +109,69 @@ void ModelSlicePlot::setObservations(const std::vector<double>& x, const std::ve
   const size_t n = std::min(x.size(), y.size());
   QVector<QPointF> p;
   p.reserve(static_cast<int>(n));
-  for (size_t i = 0; i < n; ++i) p.append(QPointF(x[i], y[i]));
+  for (size_t i = 0; i < n; ++i) {
+    if (std::isfinite(x[i]) && std::isfinite(y[i])) p.append(QPointF(x[i], y[i]));
+  }
   points_->setSamples(p);
+  points_->setItemAttribute(QwtPlotItem::Legend, !p.isEmpty());
+  points_->setTitle(tr("experiences (%1)").arg(p.size()));
+  hint_->setVisible(p.isEmpty());
+  hint_->adjustSize();
   replot();
+}
+
+int ModelSlicePlot::observationCount() const {
+  return static_cast<int>(points_->dataSize());
+}
+
+void ModelSlicePlot::setParameters(const std::vector<FeatureSpec>& parameters, int current) {
+  const QSignalBlocker block(parameter_);
+  parameter_->clear();
+  for (const auto& p : parameters) parameter_->addItem(labelOf(p));
+  if (current >= 0 && current < parameter_->count()) parameter_->setCurrentIndex(current);
+  placeSelectors();
+}
+
+void ModelSlicePlot::setFeatures(const std::vector<FeatureSpec>& features, int current) {
+  const QSignalBlocker block(feature_);
+  feature_->clear();
+  for (const auto& f : features) feature_->addItem(labelOf(f));
+  if (current >= 0 && current < feature_->count()) feature_->setCurrentIndex(current);
+  placeSelectors();
+}
+
+void ModelSlicePlot::setSelection(int parameter, int feature) {
+  const QSignalBlocker b1(parameter_);
+  const QSignalBlocker b2(feature_);
+  if (parameter >= 0 && parameter < parameter_->count()) parameter_->setCurrentIndex(parameter);
+  if (feature >= 0 && feature < feature_->count()) feature_->setCurrentIndex(feature);
+}
+
+int ModelSlicePlot::parameter() const {
+  return parameter_->currentIndex();
+}
+
+int ModelSlicePlot::feature() const {
+  return feature_->currentIndex();
+}
+
+void ModelSlicePlot::resizeEvent(QResizeEvent* event) {
+  QwtPlot::resizeEvent(event);
+  placeSelectors();
+}
+
+void ModelSlicePlot::placeSelectors() {
+  const int h = selectors_->sizeHint().height();
+  selectors_->setGeometry(0, 0, width(), h);
+  if (contentsMargins().top() != h + 2) setContentsMargins(0, h + 2, 0, 0);
 }
 
 void ModelSlicePlot::clearSlice() {
   mean_->setSamples(QVector<QPointF>());
   band_->setSamples(QVector<QwtIntervalSample>());
   points_->setSamples(QVector<QPointF>());
+  points_->setItemAttribute(QwtPlotItem::Legend, false);
+  hint_->setVisible(true);
   replot();
 }
 

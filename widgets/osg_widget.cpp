@@ -1,9 +1,13 @@
 #include "widgets/osg_widget.h"
 
+#include <QFileInfo>
 #include <QMouseEvent>
+#include <QTimer>
 #include <QWheelEvent>
 #include <chrono>
 #include <cmath>
+#include <map>
+#include <osg/BlendFunc>
 #include <osg/Camera>
 #include <osg/Geode>
 #include <osg/Geometry>
@@ -12,7 +16,9 @@
 #include <osg/MatrixTransform>
 #include <osg/PolygonOffset>
 #include <osg/ShapeDrawable>
+#include <osg/TriangleIndexFunctor>
 #include <osgGA/OrbitManipulator>
+#include <osgText/Font>
 #include <osgText/Text>
 #include <osgViewer/Viewer>
 
@@ -98,7 +104,104 @@ osg::ref_ptr<osg::Geode> makeGroundGrid(const sim::Shape& plane) {
   return geode;
 }
 
+// Static terrain shapes (boxes, bricks, pallets, stones...) merged into one triangle batch per
+// ground tile: a few hundred bricks become a few draw calls with one state, and the camera still
+// culls the tiles it cannot see (each tile has its own bounding sphere).
+constexpr double kTileSize = 3.0;  // m
+
+struct TriangleCollector {
+  std::vector<unsigned>* out = nullptr;
+  unsigned offset = 0;
+  void operator()(unsigned a, unsigned b, unsigned c) {
+    out->push_back(offset + a);
+    out->push_back(offset + b);
+    out->push_back(offset + c);
+  }
+};
+
+struct TerrainTile {
+  osg::ref_ptr<osg::Vec3Array> vertices = new osg::Vec3Array;
+  osg::ref_ptr<osg::Vec3Array> normals = new osg::Vec3Array;
+  osg::ref_ptr<osg::Vec4Array> colours = new osg::Vec4Array;
+  std::vector<unsigned> indices;
+};
+
+// Appends the tessellated shape, posed in the world, to the tile. False if it has no triangles.
+bool appendShape(const sim::Shape& s, TerrainTile& tile) {
+  osg::ref_ptr<osg::Drawable> d = makeDrawable(s);
+  auto* g = dynamic_cast<osg::Geometry*>(d.get());
+  if (!g) return false;
+  auto* v = dynamic_cast<osg::Vec3Array*>(g->getVertexArray());
+  auto* n = dynamic_cast<osg::Vec3Array*>(g->getNormalArray());
+  if (!v || v->empty()) return false;
+  const osg::Matrixd m = toMatrix(s.position, s.orientation);
+  const osg::Quat rotation = m.getRotate();
+  const bool per_vertex_normals = n && n->size() == v->size();
+  const unsigned offset = static_cast<unsigned>(tile.vertices->size());
+  const osg::Vec4 colour = toVec4(s.color);
+  for (size_t i = 0; i < v->size(); ++i) {
+    tile.vertices->push_back((*v)[i] * m);
+    tile.normals->push_back(per_vertex_normals ? rotation * (*n)[i] : osg::Vec3(0, 0, 1));
+    tile.colours->push_back(colour);
+  }
+  osg::TriangleIndexFunctor<TriangleCollector> collect;
+  collect.out = &tile.indices;
+  collect.offset = offset;
+  g->accept(collect);
+  return true;
+}
+
+osg::ref_ptr<osg::Geode> tileGeode(TerrainTile& tile) {
+  osg::ref_ptr<osg::Geometry> g = new osg::Geometry;
+  g->setUseDisplayList(false);
+  g->setUseVertexBufferObjects(true);
+  g->setVertexArray(tile.vertices);
+  g->setNormalArray(tile.normals, osg::Array::BIND_PER_VERTEX);
+  g->setColorArray(tile.colours, osg::Array::BIND_PER_VERTEX);
+  g->addPrimitiveSet(
+      new osg::DrawElementsUInt(GL_TRIANGLES, tile.indices.begin(), tile.indices.end()));
+  osg::ref_ptr<osg::Geode> geode = new osg::Geode;
+  geode->addDrawable(g);
+  return geode;
+}
+
+// The vector fonts tried for the overlay, in order (fonts-dejavu-core, then fonts found via
+// OSG's own search path); OSG's built-in bitmap font is the last resort.
+const char* const kFontCandidates[] = {
+    "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf",
+    "/usr/share/fonts/truetype/liberation/LiberationSans-Regular.ttf",
+    "/usr/share/fonts/truetype/freefont/FreeSans.ttf",
+    "DejaVuSans.ttf",
+};
+
+osg::ref_ptr<osgText::Font> loadOverlayFont(QString* file) {
+  for (const char* f : kFontCandidates) {
+    if (f[0] == '/' && !QFileInfo::exists(f)) continue;
+    osg::ref_ptr<osgText::Font> font = osgText::readRefFontFile(f);
+    if (font) {
+      if (file) *file = f;
+      return font;
+    }
+  }
+  if (file) file->clear();
+  return nullptr;
+}
+
+double nowSeconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
 }  // namespace
+
+QString OsgWidget::overlayFontFile() {
+  static const QString file = [] {
+    QString f;
+    loadOverlayFont(&f);
+    return f;
+  }();
+  return file;
+}
 
 OsgWidget::OsgWidget(QWidget* parent) : QOpenGLWidget(parent), camera_mode_(CameraMode::Follow) {
   setFocusPolicy(Qt::StrongFocus);
@@ -130,34 +233,89 @@ void OsgWidget::initializeGL() {
   terrain_group_ = new osg::Group;
   robot_group_ = new osg::Group;
   path_group_ = new osg::Group;
-  contacts_geode_ = new osg::Geode;
+  contacts_group_ = new osg::Group;
   root_->addChild(terrain_group_);
   root_->addChild(path_group_);
   root_->addChild(robot_group_);
-  root_->addChild(contacts_geode_);
-  contacts_geode_->getOrCreateStateSet()->setMode(GL_LIGHTING, osg::StateAttribute::OFF);
+  root_->addChild(contacts_group_);
+  contacts_group_->getOrCreateStateSet()->setMode(GL_LIGHTING, osg::StateAttribute::OFF);
 
-  // Overlay: a HUD camera with one text line in the top-left corner.
+  // Contact markers: one shared sphere under pooled transforms; the support polygon and the COM
+  // disc are single nodes updated in place.
+  {
+    osg::ref_ptr<osg::ShapeDrawable> sphere =
+        new osg::ShapeDrawable(new osg::Sphere(osg::Vec3(), 0.012f));
+    sphere->setColor(osg::Vec4(0.9f, 0.1f, 0.1f, 1.0f));
+    contact_sphere_ = new osg::Geode;
+    contact_sphere_->addDrawable(sphere);
+    polygon_ = new osg::Geometry;
+    polygon_->setDataVariance(osg::Object::DYNAMIC);
+    polygon_->setUseDisplayList(false);
+    polygon_->setUseVertexBufferObjects(true);
+    polygon_vertices_ = new osg::Vec3Array;
+    polygon_vertices_->reserve(32);
+    polygon_->setVertexArray(polygon_vertices_);
+    osg::ref_ptr<osg::Vec4Array> c = new osg::Vec4Array;
+    c->push_back(osg::Vec4(0.1f, 0.75f, 0.2f, 1.0f));
+    polygon_->setColorArray(c, osg::Array::BIND_OVERALL);
+    polygon_draw_ = new osg::DrawArrays(GL_LINE_LOOP, 0, 0);
+    polygon_->addPrimitiveSet(polygon_draw_);
+    polygon_->getOrCreateStateSet()->setAttributeAndModes(new osg::LineWidth(2.5f));
+    osg::ref_ptr<osg::Geode> polygon_geode = new osg::Geode;
+    polygon_geode->addDrawable(polygon_);
+    contacts_group_->addChild(polygon_geode);
+    osg::ref_ptr<osg::ShapeDrawable> com =
+        new osg::ShapeDrawable(new osg::Cylinder(osg::Vec3(), 0.025f, 0.004f));
+    com->setColor(osg::Vec4(0.1f, 0.3f, 0.95f, 1.0f));
+    osg::ref_ptr<osg::Geode> com_geode = new osg::Geode;
+    com_geode->addDrawable(com);
+    com_node_ = new osg::MatrixTransform;
+    com_node_->setDataVariance(osg::Object::DYNAMIC);
+    com_node_->addChild(com_geode);
+    contacts_group_->addChild(com_node_);
+  }
+
+  // Overlay: a HUD camera with the status lines top left (white on a translucent dark box, in
+  // a vector font, wrapped to the view) and a badge top right (recording).
   hud_ = new osg::Camera;
   hud_->setReferenceFrame(osg::Transform::ABSOLUTE_RF);
   hud_->setClearMask(GL_DEPTH_BUFFER_BIT);
   hud_->setRenderOrder(osg::Camera::POST_RENDER);
   hud_->setAllowEventFocus(false);
-  hud_->setProjectionMatrixAsOrtho2D(0, width() * dpr, 0, height() * dpr);
   hud_->setViewMatrix(osg::Matrix::identity());
-  overlay_ = new osgText::Text;
-  overlay_->setCharacterSize(static_cast<float>(15 * dpr));
-  overlay_->setColor(osg::Vec4(1.0f, 1.0f, 1.0f, 1.0f));
-  overlay_->setBackdropType(osgText::Text::OUTLINE);
-  overlay_->setBackdropColor(osg::Vec4(0.05f, 0.05f, 0.08f, 1.0f));
-  overlay_->setDataVariance(osg::Object::DYNAMIC);
-  overlay_->setPosition(osg::Vec3(10 * dpr, (height() - 22) * dpr, 0));
-  overlay_->setText(overlay_text_.toStdString());
+  font_ = loadOverlayFont(nullptr);
+  auto makeText = [this, dpr](const osg::Vec4& colour, osgText::Text::AlignmentType align) {
+    osg::ref_ptr<osgText::Text> t = new osgText::Text;
+    if (font_) t->setFont(font_);
+    const float size = static_cast<float>(15 * dpr);
+    t->setFontResolution(static_cast<unsigned>(std::lround(size * 2)),
+                         static_cast<unsigned>(std::lround(size * 2)));
+    t->setCharacterSize(size);
+    t->setLineSpacing(0.2f);
+    t->setColor(colour);
+    t->setAlignment(align);
+    t->setDrawMode(osgText::Text::TEXT | osgText::Text::FILLEDBOUNDINGBOX);
+    t->setBoundingBoxColor(osg::Vec4(0.05f, 0.06f, 0.09f, 0.62f));
+    t->setBoundingBoxMargin(static_cast<float>(5 * dpr));
+    t->setDataVariance(osg::Object::DYNAMIC);
+    return t;
+  };
+  overlay_ = makeText(osg::Vec4(1.0f, 1.0f, 1.0f, 1.0f), osgText::Text::LEFT_TOP);
+  badge_ = makeText(osg::Vec4(1.0f, 0.35f, 0.3f, 1.0f), osgText::Text::RIGHT_TOP);
   osg::ref_ptr<osg::Geode> hudGeode = new osg::Geode;
   hudGeode->addDrawable(overlay_);
-  hudGeode->getOrCreateStateSet()->setMode(GL_LIGHTING, osg::StateAttribute::OFF);
+  hudGeode->addDrawable(badge_);
+  osg::StateSet* hs = hudGeode->getOrCreateStateSet();
+  hs->setMode(GL_LIGHTING, osg::StateAttribute::OFF);
+  hs->setMode(GL_DEPTH_TEST, osg::StateAttribute::OFF);
+  hs->setMode(GL_BLEND, osg::StateAttribute::ON);
+  hs->setAttributeAndModes(new osg::BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA));
+  hs->setRenderingHint(osg::StateSet::TRANSPARENT_BIN);
   hud_->addChild(hudGeode);
   root_->addChild(hud_);
+  layoutHud(static_cast<int>(width() * dpr), static_cast<int>(height() * dpr));
+  overlay_dirty_ = true;
+  applyOverlay();
 
   viewer_->setSceneData(root_);
   manipulator_ = new osgGA::OrbitManipulator;
@@ -175,8 +333,29 @@ void OsgWidget::resizeGL(int w, int h) {
   viewer_->getCamera()->setViewport(0, 0, pw, ph);
   viewer_->getCamera()->setProjectionMatrixAsPerspective(40.0, static_cast<double>(w) / h, 0.05,
                                                          200.0);
+  layoutHud(pw, ph);
+}
+
+void OsgWidget::layoutHud(int pw, int ph) {
+  const qreal dpr = devicePixelRatioF();
+  const float margin = static_cast<float>(10 * dpr);
   hud_->setProjectionMatrixAsOrtho2D(0, pw, 0, ph);
-  overlay_->setPosition(osg::Vec3(10 * dpr, ph - 22 * dpr, 0));
+  overlay_->setPosition(osg::Vec3(margin, ph - margin, 0));
+  badge_->setPosition(osg::Vec3(pw - margin, ph - margin, 0));
+  // Wrap long lines inside the view (never clipped at the right edge).
+  overlay_->setMaximumWidth(std::max(60.0f, pw - 2 * margin - 4 * margin));
+}
+
+void OsgWidget::applyOverlay() {
+  if (!overlay_) return;
+  overlay_->setText(overlay_text_.toStdString(), osgText::String::ENCODING_UTF8);
+  overlay_->setNodeMask(overlay_text_.isEmpty() ? 0 : ~0u);
+  badge_->setText(badge_text_.toStdString(), osgText::String::ENCODING_UTF8);
+  badge_->setColor(badge_alert_ ? osg::Vec4(1.0f, 0.35f, 0.3f, 1.0f)
+                                : osg::Vec4(0.85f, 0.85f, 0.85f, 1.0f));
+  badge_->setNodeMask(badge_text_.isEmpty() ? 0 : ~0u);
+  overlay_dirty_ = false;
+  overlay_applied_s_ = nowSeconds();
 }
 
 void OsgWidget::setSnapshot(std::shared_ptr<const sim::Snapshot> snapshot) {
@@ -185,9 +364,29 @@ void OsgWidget::setSnapshot(std::shared_ptr<const sim::Snapshot> snapshot) {
 }
 
 void OsgWidget::setOverlayText(const QString& text) {
+  if (text == overlay_text_) return;
   overlay_text_ = text;
-  if (overlay_) overlay_->setText(text.toStdString());
+  overlayChanged();
+}
+
+void OsgWidget::setOverlayBadge(const QString& text, bool alert) {
+  if (text == badge_text_ && alert == badge_alert_) return;
+  badge_text_ = text;
+  badge_alert_ = alert;
+  overlayChanged();
+}
+
+void OsgWidget::overlayChanged() {
+  overlay_dirty_ = true;
   update();
+  // Throttled in paintGL: make sure a last change is drawn even if nothing else repaints.
+  if (!overlay_repaint_pending_) {
+    overlay_repaint_pending_ = true;
+    QTimer::singleShot(120, this, [this] {
+      overlay_repaint_pending_ = false;
+      if (overlay_dirty_) update();
+    });
+  }
 }
 
 void OsgWidget::setCameraMode(CameraMode mode) {
@@ -198,7 +397,17 @@ void OsgWidget::setCameraMode(CameraMode mode) {
 
 void OsgWidget::buildTerrain(const sim::Snapshot& s) {
   terrain_group_->removeChildren(0, terrain_group_->getNumChildren());
+  terrain_batches_ = 0;
+  std::map<std::pair<int, int>, TerrainTile> tiles;
   for (const sim::Shape& shape : *s.terrain) {
+    const bool own_node =
+        shape.kind == sim::ShapeKind::Plane || shape.kind == sim::ShapeKind::HeightField;
+    if (!own_node) {
+      const std::pair<int, int> key(static_cast<int>(std::floor(shape.position.x() / kTileSize)),
+                                    static_cast<int>(std::floor(shape.position.y() / kTileSize)));
+      if (appendShape(shape, tiles[key])) continue;
+    }
+    ++terrain_batches_;
     osg::ref_ptr<osg::MatrixTransform> t = new osg::MatrixTransform;
     t->setMatrix(toMatrix(shape.position, shape.orientation));
     osg::ref_ptr<osg::Geode> geode = new osg::Geode;
@@ -206,6 +415,11 @@ void OsgWidget::buildTerrain(const sim::Snapshot& s) {
     t->addChild(geode);
     if (shape.kind == sim::ShapeKind::Plane) t->addChild(makeGroundGrid(shape));
     terrain_group_->addChild(t);
+  }
+  for (auto& [key, tile] : tiles) {
+    if (tile.indices.empty()) continue;
+    terrain_group_->addChild(tileGeode(tile));
+    ++terrain_batches_;
   }
   terrain_built_ = s.terrain;
 }
@@ -250,31 +464,38 @@ void OsgWidget::updateRobot(const sim::Snapshot& s) {
 }
 
 void OsgWidget::updateContacts(const sim::Snapshot& s) {
-  contacts_geode_->removeDrawables(0, contacts_geode_->getNumDrawables());
-  for (const auto& p : s.contact_points) {
-    osg::ref_ptr<osg::ShapeDrawable> d =
-        new osg::ShapeDrawable(new osg::Sphere(osg::Vec3(p.x(), p.y(), p.z()), 0.012f));
-    d->setColor(osg::Vec4(0.9f, 0.1f, 0.1f, 1.0f));
-    contacts_geode_->addDrawable(d);
+  // Red dots at the foot contacts: pooled transforms over one sphere, grown only when more
+  // contacts than ever before are shown.
+  const size_t n = s.contact_points.size();
+  while (contact_nodes_.size() < n) {
+    osg::ref_ptr<osg::MatrixTransform> t = new osg::MatrixTransform;
+    t->setDataVariance(osg::Object::DYNAMIC);
+    t->addChild(contact_sphere_);
+    contacts_group_->addChild(t);
+    contact_nodes_.push_back(t);
+  }
+  for (size_t i = 0; i < contact_nodes_.size(); ++i) {
+    if (i < n) {
+      const auto& p = s.contact_points[i];
+      contact_nodes_[i]->setMatrix(osg::Matrixd::translate(p.x(), p.y(), p.z()));
+      contact_nodes_[i]->setNodeMask(~0u);
+    } else {
+      contact_nodes_[i]->setNodeMask(0);
+    }
   }
   // Support polygon (green outline) and the projected centre of mass (blue disc): the static
-  // stability at a glance (the COM inside the polygon).
-  if (s.support_polygon.size() >= 2) {
-    osg::ref_ptr<osg::Geometry> g = new osg::Geometry;
-    osg::ref_ptr<osg::Vec3Array> v = new osg::Vec3Array;
-    for (const auto& p : s.support_polygon) v->push_back(osg::Vec3(p.x(), p.y(), p.z()));
-    g->setVertexArray(v);
-    osg::ref_ptr<osg::Vec4Array> c = new osg::Vec4Array;
-    c->push_back(osg::Vec4(0.1f, 0.75f, 0.2f, 1.0f));
-    g->setColorArray(c, osg::Array::BIND_OVERALL);
-    g->addPrimitiveSet(new osg::DrawArrays(GL_LINE_LOOP, 0, static_cast<int>(v->size())));
-    g->getOrCreateStateSet()->setAttributeAndModes(new osg::LineWidth(2.5f));
-    contacts_geode_->addDrawable(g);
+  // stability at a glance (the COM inside the polygon). Updated in place.
+  const size_t m = s.support_polygon.size() >= 2 ? s.support_polygon.size() : 0;
+  polygon_vertices_->resize(m);
+  for (size_t i = 0; i < m; ++i) {
+    const auto& p = s.support_polygon[i];
+    (*polygon_vertices_)[i].set(p.x(), p.y(), p.z());
   }
-  osg::ref_ptr<osg::ShapeDrawable> com = new osg::ShapeDrawable(new osg::Cylinder(
-      osg::Vec3(s.com_ground.x(), s.com_ground.y(), s.com_ground.z()), 0.025f, 0.004f));
-  com->setColor(osg::Vec4(0.1f, 0.3f, 0.95f, 1.0f));
-  contacts_geode_->addDrawable(com);
+  polygon_draw_->setCount(static_cast<GLsizei>(m));
+  polygon_vertices_->dirty();
+  polygon_->dirtyBound();
+  com_node_->setMatrix(osg::Matrixd::translate(s.com_ground.x(), s.com_ground.y(),
+                                               s.com_ground.z()));
 }
 
 void OsgWidget::updateCamera(const sim::Snapshot& s) {
@@ -310,9 +531,19 @@ void OsgWidget::paintGL() {
     updateContacts(s);
     updateCamera(s);
   }
+  if (overlay_dirty_ && nowSeconds() - overlay_applied_s_ >= 0.1) applyOverlay();
   viewer_->frame();
   ++frames_;
-  render_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const auto t1 = std::chrono::steady_clock::now();
+  render_s_ += std::chrono::duration<double>(t1 - t0).count();
+  const double now = std::chrono::duration<double>(t1.time_since_epoch()).count();
+  if (fps_since_s_ <= 0.0) fps_since_s_ = now;
+  ++fps_frames_;
+  if (now - fps_since_s_ >= 1.0) {
+    fps_ = fps_frames_ / (now - fps_since_s_);
+    fps_frames_ = 0;
+    fps_since_s_ = now;
+  }
 }
 
 int OsgWidget::buttonOf(Qt::MouseButton b) {

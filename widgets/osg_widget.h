@@ -1,16 +1,22 @@
 // OsgWidget: OpenSceneGraph in a QOpenGLWidget (single-threaded embedded viewer, scene made
 // after initializeGL, devicePixelRatio honoured). It turns snapshots into an OSG scene: the
-// static terrain once, the robot's shapes as transforms updated per frame, path and contacts.
+// static terrain once (merged per ground tile, so the camera culls tiles and draws few
+// batches), the robot's shapes as transforms updated per frame, path and contacts from pooled
+// nodes (no allocation per frame), and a HUD overlay in a vector font.
 #pragma once
 
 #include <QOpenGLWidget>
+#include <QStringList>
 #include <memory>
+#include <osg/Array>
 #include <osg/ref_ptr>
 #include <vector>
 
 #include "sim/snapshot.h"
 
 namespace osg {
+class DrawArrays;
+class Geometry;
 class Group;
 class MatrixTransform;
 class Geode;
@@ -24,6 +30,7 @@ namespace osgGA {
 class OrbitManipulator;
 }
 namespace osgText {
+class Font;
 class Text;
 }
 
@@ -37,7 +44,17 @@ class OsgWidget : public QOpenGLWidget {
   ~OsgWidget() override;
 
   void setSnapshot(std::shared_ptr<const sim::Snapshot> snapshot);
+  // The overlay's lines (top left, on a dark box, wrapped to the view's width) and a badge (top
+  // right, e.g. the recording dot); applied at most every 100 ms, so that a clock in the text
+  // does not re-layout the glyphs every frame.
   void setOverlayText(const QString& text);
+  void setOverlayBadge(const QString& text, bool alert);
+  // Frames per second over the last second (0 before the first second).
+  double measuredFps() const { return fps_; }
+  // The font file the overlay uses (empty: OSG's built-in bitmap font, no TrueType found).
+  static QString overlayFontFile();
+  // Terrain drawables after merging (for tests and statistics).
+  int terrainBatches() const { return terrain_batches_; }
   void setCameraMode(CameraMode mode);
   CameraMode cameraMode() const { return camera_mode_; }
   int framesRendered() const { return frames_; }
@@ -59,6 +76,9 @@ class OsgWidget : public QOpenGLWidget {
   void updateRobot(const sim::Snapshot& s);
   void updateContacts(const sim::Snapshot& s);
   void updateCamera(const sim::Snapshot& s);
+  void applyOverlay();
+  void overlayChanged();
+  void layoutHud(int pw, int ph);
   static int buttonOf(Qt::MouseButton b);
 
   osg::ref_ptr<osgViewer::Viewer> viewer_;
@@ -68,9 +88,27 @@ class OsgWidget : public QOpenGLWidget {
   osg::ref_ptr<osg::Group> terrain_group_;
   osg::ref_ptr<osg::Group> robot_group_;
   osg::ref_ptr<osg::Group> path_group_;
-  osg::ref_ptr<osg::Geode> contacts_geode_;
+  osg::ref_ptr<osg::Group> contacts_group_;
+  // Pooled contact markers (one shared sphere), the support polygon and the COM disc.
+  osg::ref_ptr<osg::Geode> contact_sphere_;
+  std::vector<osg::ref_ptr<osg::MatrixTransform>> contact_nodes_;
+  osg::ref_ptr<osg::Geometry> polygon_;
+  osg::ref_ptr<osg::Vec3Array> polygon_vertices_;
+  osg::ref_ptr<osg::DrawArrays> polygon_draw_;
+  osg::ref_ptr<osg::MatrixTransform> com_node_;
   osg::ref_ptr<osg::Camera> hud_;
+  osg::ref_ptr<osgText::Font> font_;
   osg::ref_ptr<osgText::Text> overlay_;
+  osg::ref_ptr<osgText::Text> badge_;
+  QString badge_text_;
+  bool badge_alert_ = false;
+  bool overlay_dirty_ = false;
+  bool overlay_repaint_pending_ = false;
+  double overlay_applied_s_ = -1.0;
+  int terrain_batches_ = 0;
+  double fps_ = 0.0;
+  int fps_frames_ = 0;
+  double fps_since_s_ = 0.0;
   std::vector<osg::ref_ptr<osg::MatrixTransform>> robot_nodes_;
   std::shared_ptr<const sim::Snapshot> snapshot_;
   std::shared_ptr<const std::vector<sim::Shape>> terrain_built_;

@@ -10,6 +10,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "widgets/input_safety.h"
+
 namespace ebba::widgets {
 
 namespace {
@@ -31,16 +33,20 @@ bool sameWeights(const Weights& a, const Weights& b) {
 std::vector<PrioritizationPreset> PrioritizationPanel::builtinPresets() {
   // Table 5.2: w_vel = [0.8, 0.2, 1.0], w_posture = [0, 0], w_ssm = 0.1, w_dsa = 0, w_pow = 0,
   // w_epd = 0.1, w_vibe = 0.1. Thesis 5.3.3 derives the efficiency and stability weightings by
-  // raising w_epd resp. w_ssm to 1.0; the vibration weighting does the same for w_vibe.
+  // raising w_epd resp. w_ssm to 1.0; the vibration weighting does the same for w_vibe, and the
+  // accuracy weighting of 7.2 (acc_prio) keeps only the velocity weights (w_ssm = w_epd =
+  // w_vibe = 0). The same table as adaptation::Prioritization::preset (a GUI test compares).
   const Weights path = {0.8, 0.2, 1.0, 0.0, 0.0, 0.1, 0.0, 0.0, 0.1, 0.1};
-  Weights efficiency = path, stability = path, vibration = path;
+  Weights efficiency = path, stability = path, vibration = path, accuracy = path;
   efficiency[8] = 1.0;
   stability[5] = 1.0;
   vibration[9] = 1.0;
+  accuracy[5] = accuracy[8] = accuracy[9] = 0.0;
   return {{"path_following", path},
           {"efficiency", efficiency},
           {"stability", stability},
-          {"vibration", vibration}};
+          {"vibration", vibration},
+          {"accuracy", accuracy}};
 }
 
 PrioritizationPanel::PrioritizationPanel(const std::vector<FeatureSpec>& features, QWidget* parent)
@@ -96,6 +102,9 @@ PrioritizationPanel::PrioritizationPanel(const std::vector<FeatureSpec>& feature
   setPresets(builtinPresets());
   weights_ = builtinPresets().front().weights;
   refresh();
+  // The wheel over a weight while scrolling never changes the configurator's ranking.
+  guardWheel(this);
+  guardComboKeys(combo_);
 }
 
 void PrioritizationPanel::setFeatures(const std::vector<FeatureSpec>& features) {

@@ -1,6 +1,6 @@
 // PrioritizationPanel: the ten performance weights w (thesis 3.6) the behavior configurator
-// ranks behaviors with, edited live or chosen from presets (Table 5.2 "path_following" and the
-// efficiency / stability / vibration variants of thesis 5.3.3).
+// ranks behaviors with, edited live or chosen from presets (Table 5.2 "path_following", the
+// efficiency / stability / vibration variants of thesis 5.3.3 and the accuracy one of 7.2).
 #pragma once
 
 #include <QString>
@@ -30,7 +30,7 @@ class PrioritizationPanel : public QWidget {
                                QWidget* parent = nullptr);
 
   // The built-in presets: path_following (Table 5.2), efficiency (w_epd = 1), stability
-  // (w_ssm = 1), vibration (w_vibration = 1).
+  // (w_ssm = 1), vibration (w_vibration = 1), accuracy (w_ssm = w_epd = w_vibration = 0).
   static std::vector<PrioritizationPreset> builtinPresets();
 
   void setFeatures(const std::vector<FeatureSpec>& features);

@@ -8,6 +8,8 @@
 #include <QToolButton>
 #include <cmath>
 
+#include "widgets/input_safety.h"
+
 namespace ebba::widgets {
 
 namespace {
@@ -107,6 +109,12 @@ RunControl::RunControl(QWidget* parent) : QWidget(parent) {
   path->addWidget(reset_);
   path->addStretch(1);
   form->addRow(tr("Path"), path);
+
+  // Nothing here may change on a stray key or wheel turn: the combos change through their
+  // popups only (their keys go on to the window, which drives with them), and a click never
+  // leaves a button focused for the drive's Space to press it again.
+  for (QComboBox* c : {mode_, robot_, track_, speed_}) guardComboKeys(c);
+  tabFocusOnlyButtons(this);
 }
 
 void RunControl::setMode(Mode mode) {

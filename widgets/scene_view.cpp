@@ -49,11 +49,66 @@ void SceneView::setSnapshot(std::shared_ptr<const sim::Snapshot> snapshot) {
 }
 
 void SceneView::setOverlayText(const QString& text) {
-  if (gl_) gl_->setOverlayText(text);
+  have_status_ = false;
+  overlay_lines_ = text.split('\n');
+  overlay_badge_.clear();
+  if (gl_) {
+    gl_->setOverlayText(text);
+    gl_->setOverlayBadge({}, false);
+  }
+}
+
+QString SceneView::formatBadge(const OverlayStatus& s) {
+  return s.recording ? tr("● REC  %1 stored").arg(s.stored)
+                     : tr("○ not recording  %1 stored").arg(s.stored);
+}
+
+QStringList SceneView::formatOverlay(const OverlayStatus& s, CameraMode camera,
+                                     double measured_fps) {
+  auto factor = [](double f) {
+    return f <= 0.0 ? tr("as fast as possible") : QStringLiteral("× %1").arg(f, 0, 'f', 2);
+  };
+  QStringList lines;
+  QString first = tr("t %1 s").arg(s.time_s, 0, 'f', 2);
+  if (!s.mode.isEmpty()) first += tr("   mode: %1").arg(s.mode);
+  if (s.paused) first += tr("   PAUSED");
+  lines << first;
+  lines << tr("speed: requested %1, achieved %2")
+               .arg(factor(s.requested_speed),
+                    std::isfinite(s.achieved_speed) ? QStringLiteral("× %1").arg(
+                                                          s.achieved_speed, 0, 'f', 2)
+                                                    : tr("–"));
+  const char* names[] = {"follow", "orbit", "top"};
+  const double fps = std::isfinite(s.fps) ? s.fps : measured_fps;
+  lines << tr("%1 fps   camera: %2 (F/O/T)")
+               .arg(fps, 0, 'f', 0)
+               .arg(names[static_cast<int>(camera)]);
+  lines << s.notes;
+  return lines;
+}
+
+void SceneView::setOverlayStatus(const OverlayStatus& status) {
+  status_ = status;
+  have_status_ = true;
+  overlay_lines_ = formatOverlay(status, cameraMode(), measuredFps());
+  overlay_badge_ = formatBadge(status);
+  if (gl_) {
+    gl_->setOverlayText(overlay_lines_.join('\n'));
+    gl_->setOverlayBadge(overlay_badge_, status.recording);
+  }
+}
+
+double SceneView::measuredFps() const {
+  return gl_ ? gl_->measuredFps() : 0.0;
+}
+
+QString SceneView::overlayFontFile() {
+  return OsgWidget::overlayFontFile();
 }
 
 void SceneView::setCameraMode(CameraMode mode) {
   if (gl_) gl_->setCameraMode(mode);
+  if (have_status_) setOverlayStatus(status_);
 }
 
 CameraMode SceneView::cameraMode() const {

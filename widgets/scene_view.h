@@ -3,7 +3,9 @@
 // works either way.
 #pragma once
 
+#include <QStringList>
 #include <QWidget>
+#include <cmath>
 #include <memory>
 
 #include "sim/snapshot.h"
@@ -16,6 +18,19 @@ class OsgWidget;
 
 enum class CameraMode { Follow, Orbit, Top };
 
+// What the 3D view's overlay says (the window fills it at display rate; the view formats it).
+struct OverlayStatus {
+  double time_s = 0.0;
+  double requested_speed = 1.0;  // simulated per real second asked for; 0: as fast as possible
+  double achieved_speed = NAN;   // measured real-time factor (NaN: unknown)
+  bool paused = false;
+  QString mode;                  // e.g. "manual", "autonomous case-based"
+  bool recording = false;
+  long long stored = 0;          // experiences stored in this session
+  double fps = NAN;              // frames per second; NaN: the view's own measurement
+  QStringList notes;             // further lines (e.g. the configurator's note)
+};
+
 class SceneView : public QWidget {
   Q_OBJECT
  public:
@@ -24,7 +39,21 @@ class SceneView : public QWidget {
 
   // Shows this snapshot at the next repaint; cheap, callable at any rate.
   void setSnapshot(std::shared_ptr<const sim::Snapshot> snapshot);
+  // Free overlay text; "\n" separates lines (wrapped to the view, never clipped).
   void setOverlayText(const QString& text);
+  // The standard overlay: time, mode and pause; requested and achieved speed; fps and camera;
+  // the notes; and a badge top right with the recording dot and the stored count.
+  void setOverlayStatus(const OverlayStatus& status);
+  // The overlay as shown (lines top left, the badge) — also without a 3D view.
+  QStringList overlayLines() const { return overlay_lines_; }
+  QString overlayBadge() const { return overlay_badge_; }
+  static QStringList formatOverlay(const OverlayStatus& status, CameraMode camera,
+                                   double measured_fps);
+  static QString formatBadge(const OverlayStatus& status);
+  // Frames per second of the 3D view over the last second (0 without GL).
+  double measuredFps() const;
+  // The TrueType font of the overlay (empty: the built-in bitmap font; no vector font found).
+  static QString overlayFontFile();
   void setCameraMode(CameraMode mode);
   CameraMode cameraMode() const;
   bool hasGl() const { return gl_ != nullptr; }
@@ -38,6 +67,10 @@ class SceneView : public QWidget {
  private:
   OsgWidget* gl_ = nullptr;
   QLabel* notice_ = nullptr;
+  QStringList overlay_lines_;
+  QString overlay_badge_;
+  OverlayStatus status_;
+  bool have_status_ = false;
 };
 
 }  // namespace ebba::widgets

@@ -380,7 +380,15 @@ TEST(Panels, KnowledgePanelRankingRowsAndSignals) {
   KnowledgePanel panel;
   panel.setTopN(3);
   std::vector<CaseRankRow> rows;
-  for (int i = 0; i < 5; ++i) rows.push_back({100 + i, 0.95 - 0.1 * i, 0.9, 0.8, i + 1});
+  for (int i = 0; i < 5; ++i) {
+    CaseRankRow row;
+    row.case_id = 100 + i;
+    row.s_c = 0.95 - 0.1 * i;
+    row.s_a = 0.9;
+    row.s_z = 0.8;
+    row.counter = i + 1;
+    rows.push_back(row);
+  }
   panel.setCaseRanking(rows);
   QTableWidget* table = panel.rankingTable();
   ASSERT_EQ(table->rowCount(), 3);
