@@ -51,7 +51,7 @@ BehaviorPanel::BehaviorPanel(QWidget* parent) : QWidget(parent) {
   qRegisterMetaType<control::Behavior>();
   setObjectName("behaviorPanel");
   auto* layout = new QVBoxLayout(this);
-  layout->setContentsMargins(4, 4, 4, 4);
+  layout->setContentsMargins(2, 4, 2, 4);
   layout->setSpacing(4);
   layout->addWidget(buildToolbar());
 
@@ -89,14 +89,21 @@ BehaviorPanel::BehaviorPanel(QWidget* parent) : QWidget(parent) {
   // their min / max labels (the limits stay in the tooltips), so the panel fits a side dock of
   // a 1024 px window.
   const int bar = scroll->verticalScrollBar()->sizeHint().width() + 4;
-  wide_width_ = body->minimumSizeHint().width() + bar;
   for (Row& r : rows_) {
     r.min->setVisible(false);
     r.max->setVisible(false);
   }
-  for (QLayout* l : body->findChildren<QLayout*>()) l->invalidate();
+  int narrow = 0;
+  for (QGroupBox* group : body->findChildren<QGroupBox*>()) {
+    group->layout()->invalidate();
+    group->updateGeometry();  // drops the body layout's cached size of the group
+    narrow = std::max(narrow, group->minimumSizeHint().width());
+  }
   body->layout()->invalidate();
-  scroll->setMinimumWidth(body->minimumSizeHint().width() + bar);
+  narrow += bar;
+  // Each row's min and max label with the grid spacing before it.
+  wide_width_ = narrow + 2 * (rows_[0].min->minimumWidth() + 4);
+  scroll->setMinimumWidth(narrow);
   scroll_ = scroll;
   scroll->installEventFilter(this);
   layout->addWidget(scroll, 1);
@@ -111,10 +118,15 @@ BehaviorPanel::BehaviorPanel(QWidget* parent) : QWidget(parent) {
 }
 
 QWidget* BehaviorPanel::buildToolbar() {
+  // Two rows (presets and reset-all; the selection's targets), so that the panel fits a narrow
+  // side dock.
   auto* bar = new QWidget;
-  auto* h = new QHBoxLayout(bar);
-  h->setContentsMargins(0, 0, 0, 0);
+  auto* rows = new QVBoxLayout(bar);
+  rows->setContentsMargins(0, 0, 0, 0);
+  rows->setSpacing(0);
+  auto* h = new QHBoxLayout;
   h->setSpacing(2);
+  rows->addLayout(h);
   auto button = [&](const QString& text, const QString& tip, const char* name) {
     auto* b = new QToolButton;
     b->setText(text);
@@ -128,7 +140,18 @@ QWidget* BehaviorPanel::buildToolbar() {
   connect(load_, &QToolButton::clicked, this, &BehaviorPanel::onLoadPreset);
   auto* save = button(tr("Save…"), tr("Save the shown behavior as a preset (YAML)"), "presetSave");
   connect(save, &QToolButton::clicked, this, &BehaviorPanel::onSavePreset);
-  h->addSpacing(12);
+  h->addStretch(1);
+  auto* all = button(tr("All defaults"), tr("Reset every parameter to its default"), "allDefault");
+  connect(all, &QToolButton::clicked, this, [this] {
+    std::vector<int> every(control::kBehaviorSize);
+    for (int i = 0; i < control::kBehaviorSize; ++i) every[i] = i;
+    apply(every, Target::Default);
+  });
+  edit_buttons_.push_back(all);
+
+  h = new QHBoxLayout;
+  h->setSpacing(2);
+  rows->addLayout(h);
   h->addWidget(new QLabel(tr("Selected:")));
   const std::array<std::pair<Target, const char*>, 3> targets = {
       {{Target::Default, "default"}, {Target::Min, "min"}, {Target::Max, "max"}}};
@@ -139,13 +162,6 @@ QWidget* BehaviorPanel::buildToolbar() {
     edit_buttons_.push_back(b);
   }
   h->addStretch(1);
-  auto* all = button(tr("All defaults"), tr("Reset every parameter to its default"), "allDefault");
-  connect(all, &QToolButton::clicked, this, [this] {
-    std::vector<int> every(control::kBehaviorSize);
-    for (int i = 0; i < control::kBehaviorSize; ++i) every[i] = i;
-    apply(every, Target::Default);
-  });
-  edit_buttons_.push_back(all);
   return bar;
 }
 
@@ -153,8 +169,8 @@ QWidget* BehaviorPanel::buildGroup(const QString& title, const std::vector<Param
   auto* box = new QGroupBox(title);
   box->setObjectName("group_" + title.toLower());
   auto* grid = new QGridLayout(box);
-  grid->setContentsMargins(6, 4, 6, 4);
-  grid->setHorizontalSpacing(6);
+  grid->setContentsMargins(4, 4, 4, 4);
+  grid->setHorizontalSpacing(4);
   grid->setVerticalSpacing(2);
   grid->setColumnStretch(2, 1);
   int line = 0;
@@ -190,7 +206,7 @@ void BehaviorPanel::buildRow(QGridLayout* grid, int line, int i) {
   r.slider->setObjectName("slider_" + name);
   r.slider->setRange(0, kSliderSteps);
   r.slider->setPageStep(kSliderSteps / 10);
-  r.slider->setMinimumWidth(50);
+  r.slider->setMinimumWidth(32);
   connect(r.slider, &QSlider::valueChanged, this, [this, i](int pos) {
     Row& row = rows_[i];
     const double v = fromSlider(i, pos);

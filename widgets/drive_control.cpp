@@ -7,13 +7,13 @@
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QEvent>
-#include <QLineEdit>
-#include <QPlainTextEdit>
-#include <QTextEdit>
 #include <QFormLayout>
 #include <QKeyEvent>
 #include <QLabel>
+#include <QLineEdit>
+#include <QPlainTextEdit>
 #include <QPushButton>
+#include <QTextEdit>
 #include <QVBoxLayout>
 #include <algorithm>
 #include <cmath>
@@ -195,8 +195,7 @@ void DriveControl::routeKeysFrom(QWidget* window) {
       auto* key = static_cast<QKeyEvent*>(event);
       // A held key's release is always the drive's, wherever the focus went meanwhile.
       const bool release_of_held = event->type() == QEvent::KeyRelease && isHeld(key->key());
-      if (!release_of_held && focusNeedsKey(QApplication::focusWidget(), key->key()))
-        return false;
+      if (!release_of_held && focusNeedsKey(QApplication::focusWidget(), key->key())) return false;
       return handleKey(key);
     });
     qApp->installEventFilter(router_);
@@ -205,8 +204,7 @@ void DriveControl::routeKeysFrom(QWidget* window) {
 }
 
 bool DriveControl::handleKey(QKeyEvent* key) {
-  if (!key || (key->type() != QEvent::KeyPress && key->type() != QEvent::KeyRelease))
-    return false;
+  if (!key || (key->type() != QEvent::KeyPress && key->type() != QEvent::KeyRelease)) return false;
   if (key->modifiers() & (Qt::ControlModifier | Qt::AltModifier)) return false;
   const bool pressed = key->type() == QEvent::KeyPress;
   if (key->key() == Qt::Key_Space) {

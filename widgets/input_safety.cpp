@@ -8,6 +8,7 @@
 #include <QEvent>
 #include <QKeyEvent>
 #include <QPainter>
+#include <QScrollBar>
 #include <QWheelEvent>
 
 namespace ebba::widgets {
@@ -95,8 +96,9 @@ void guardWheel(QWidget* root) {
   QList<QWidget*> all = root->findChildren<QWidget*>();
   all.prepend(root);
   for (QWidget* w : all) {
-    if (qobject_cast<QAbstractSlider*>(w) || qobject_cast<QAbstractSpinBox*>(w) ||
-        qobject_cast<QComboBox*>(w)) {
+    // Scroll bars keep the wheel: scrolling is what it is for there.
+    if ((qobject_cast<QAbstractSlider*>(w) && !qobject_cast<QScrollBar*>(w)) ||
+        qobject_cast<QAbstractSpinBox*>(w) || qobject_cast<QComboBox*>(w)) {
       guardOne(w);
     }
   }
@@ -130,8 +132,7 @@ FocusHighlight::FocusHighlight(QWidget* window) : QWidget(window) {
   setAttribute(Qt::WA_NoSystemBackground);
   setFocusPolicy(Qt::NoFocus);
   hide();
-  connect(qApp, &QApplication::focusChanged, this,
-          [this](QWidget*, QWidget* now) { follow(now); });
+  connect(qApp, &QApplication::focusChanged, this, [this](QWidget*, QWidget* now) { follow(now); });
   follow(QApplication::focusWidget());
 }
 

@@ -13,7 +13,9 @@
 #include <QToolButton>
 #include <QTreeWidget>
 #include <QVBoxLayout>
+
 #include <algorithm>
+#include "widgets/scroll_body.h"
 
 #include "control/behavior.h"
 #include "widgets/model_slice_plot.h"
@@ -32,7 +34,7 @@ constexpr int kRankFixedColumns = 5;  // case, s_c, s_a, s_z, count; then the be
 
 KnowledgePanel::KnowledgePanel(QWidget* parent) : QWidget(parent) {
   setObjectName("knowledgePanel");
-  auto* layout = new QVBoxLayout(this);
+  auto* layout = new QVBoxLayout(scrollBody(this));
   layout->setContentsMargins(4, 4, 4, 4);
   layout->setSpacing(4);
 
@@ -175,6 +177,7 @@ KnowledgePanel::KnowledgePanel(QWidget* parent) : QWidget(parent) {
   showRecording(false);
   setLastExperience({});
   setDetailsVisible(false);
+  fitScrollBody(this, 160);
 }
 
 void KnowledgePanel::setDetailsVisible(bool visible) {
@@ -284,9 +287,10 @@ void KnowledgePanel::setCaseRanking(const std::vector<CaseRankRow>& rows) {
   for (int r = 0; r < n; ++r) {
     const CaseRankRow& c = rows[r];
     const bool is_chosen = r == chosen;
-    QStringList cells = {(is_chosen ? QStringLiteral("★ ") : QString()) + QString::number(c.case_id),
-                         QString::number(c.s_c, 'f', 3), QString::number(c.s_a, 'f', 3),
-                         QString::number(c.s_z, 'f', 3), QString::number(c.counter)};
+    QStringList cells = {
+        (is_chosen ? QStringLiteral("★ ") : QString()) + QString::number(c.case_id),
+        QString::number(c.s_c, 'f', 3), QString::number(c.s_a, 'f', 3),
+        QString::number(c.s_z, 'f', 3), QString::number(c.counter)};
     for (int i = 0; i < control::kBehaviorSize; ++i) {
       cells << (i < static_cast<int>(c.behavior.size()) ? number(c.behavior[i]) : QString("–"));
     }

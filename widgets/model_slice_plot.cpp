@@ -23,7 +23,7 @@ ModelSlicePlot::ModelSlicePlot(QWidget* parent) : QwtPlot(parent) {
   canvas->setPaintAttribute(QwtPlotCanvas::BackingStore, true);
   canvas->setPalette(QColor("#fcfcfc"));
   setCanvas(canvas);
-  setMinimumSize(260, 240);
+  setMinimumSize(240, 160);
 
   // The selectors sit above the plot, in a strip the plot layout leaves free.
   selectors_ = new QWidget(this);

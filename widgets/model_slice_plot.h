@@ -51,6 +51,10 @@ class ModelSlicePlot : public QwtPlot {
   void parameterChanged(int parameter);
   void featureChanged(int feature);
 
+ public:
+  // Larger than a plain QwtPlot: the slice is read, not glanced at.
+  QSize sizeHint() const override { return {440, 320}; }
+
  protected:
   void resizeEvent(QResizeEvent* event) override;
 

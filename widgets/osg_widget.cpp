@@ -188,8 +188,7 @@ osg::ref_ptr<osgText::Font> loadOverlayFont(QString* file) {
 }
 
 double nowSeconds() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
-      .count();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
 }  // namespace
@@ -272,6 +271,7 @@ void OsgWidget::initializeGL() {
     com_node_ = new osg::MatrixTransform;
     com_node_->setDataVariance(osg::Object::DYNAMIC);
     com_node_->addChild(com_geode);
+    com_node_->setNodeMask(0);  // shown with the first snapshot
     contacts_group_->addChild(com_node_);
   }
 
@@ -295,7 +295,7 @@ void OsgWidget::initializeGL() {
     t->setColor(colour);
     t->setAlignment(align);
     t->setDrawMode(osgText::Text::TEXT | osgText::Text::FILLEDBOUNDINGBOX);
-    t->setBoundingBoxColor(osg::Vec4(0.05f, 0.06f, 0.09f, 0.62f));
+    t->setBoundingBoxColor(osg::Vec4(0.05f, 0.06f, 0.09f, 0.7f));
     t->setBoundingBoxMargin(static_cast<float>(5 * dpr));
     t->setDataVariance(osg::Object::DYNAMIC);
     return t;
@@ -494,8 +494,9 @@ void OsgWidget::updateContacts(const sim::Snapshot& s) {
   polygon_draw_->setCount(static_cast<GLsizei>(m));
   polygon_vertices_->dirty();
   polygon_->dirtyBound();
-  com_node_->setMatrix(osg::Matrixd::translate(s.com_ground.x(), s.com_ground.y(),
-                                               s.com_ground.z()));
+  com_node_->setNodeMask(~0u);
+  com_node_->setMatrix(
+      osg::Matrixd::translate(s.com_ground.x(), s.com_ground.y(), s.com_ground.z()));
 }
 
 void OsgWidget::updateCamera(const sim::Snapshot& s) {

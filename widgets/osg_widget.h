@@ -32,7 +32,7 @@ class OrbitManipulator;
 namespace osgText {
 class Font;
 class Text;
-}
+}  // namespace osgText
 
 namespace ebba::widgets {
 

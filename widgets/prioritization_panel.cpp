@@ -7,8 +7,10 @@
 #include <QLabel>
 #include <QSlider>
 #include <QVBoxLayout>
+
 #include <algorithm>
 #include <cmath>
+#include "widgets/scroll_body.h"
 
 #include "widgets/input_safety.h"
 
@@ -53,7 +55,7 @@ PrioritizationPanel::PrioritizationPanel(const std::vector<FeatureSpec>& feature
     : QWidget(parent) {
   qRegisterMetaType<Weights>();
   setObjectName("prioritizationPanel");
-  auto* layout = new QVBoxLayout(this);
+  auto* layout = new QVBoxLayout(scrollBody(this));
   layout->setContentsMargins(4, 4, 4, 4);
 
   auto* form = new QFormLayout;
@@ -105,6 +107,7 @@ PrioritizationPanel::PrioritizationPanel(const std::vector<FeatureSpec>& feature
   // The wheel over a weight while scrolling never changes the configurator's ranking.
   guardWheel(this);
   guardComboKeys(combo_);
+  fitScrollBody(this, 140);
 }
 
 void PrioritizationPanel::setFeatures(const std::vector<FeatureSpec>& features) {

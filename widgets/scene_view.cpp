@@ -75,14 +75,13 @@ QStringList SceneView::formatOverlay(const OverlayStatus& s, CameraMode camera,
   lines << first;
   lines << tr("speed: requested %1, achieved %2")
                .arg(factor(s.requested_speed),
-                    std::isfinite(s.achieved_speed) ? QStringLiteral("× %1").arg(
-                                                          s.achieved_speed, 0, 'f', 2)
-                                                    : tr("–"));
+                    std::isfinite(s.achieved_speed)
+                        ? QStringLiteral("× %1").arg(s.achieved_speed, 0, 'f', 2)
+                        : tr("–"));
   const char* names[] = {"follow", "orbit", "top"};
   const double fps = std::isfinite(s.fps) ? s.fps : measured_fps;
-  lines << tr("%1 fps   camera: %2 (F/O/T)")
-               .arg(fps, 0, 'f', 0)
-               .arg(names[static_cast<int>(camera)]);
+  lines
+      << tr("%1 fps   camera: %2 (F/O/T)").arg(fps, 0, 'f', 0).arg(names[static_cast<int>(camera)]);
   lines << s.notes;
   return lines;
 }

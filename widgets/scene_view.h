@@ -24,11 +24,11 @@ struct OverlayStatus {
   double requested_speed = 1.0;  // simulated per real second asked for; 0: as fast as possible
   double achieved_speed = NAN;   // measured real-time factor (NaN: unknown)
   bool paused = false;
-  QString mode;                  // e.g. "manual", "autonomous case-based"
+  QString mode;  // e.g. "manual", "autonomous case-based"
   bool recording = false;
-  long long stored = 0;          // experiences stored in this session
-  double fps = NAN;              // frames per second; NaN: the view's own measurement
-  QStringList notes;             // further lines (e.g. the configurator's note)
+  long long stored = 0;  // experiences stored in this session
+  double fps = NAN;      // frames per second; NaN: the view's own measurement
+  QStringList notes;     // further lines (e.g. the configurator's note)
 };
 
 class SceneView : public QWidget {

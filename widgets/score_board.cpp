@@ -9,8 +9,10 @@
 #include <QTableWidget>
 #include <QTextBrowser>
 #include <QVBoxLayout>
+
 #include <algorithm>
 #include <cmath>
+#include "widgets/scroll_body.h"
 
 namespace ebba::widgets {
 
@@ -53,7 +55,7 @@ QTableWidgetItem* numberItem(double v, const QString& text) {
 
 ScoreBoard::ScoreBoard(QWidget* parent) : QWidget(parent) {
   setObjectName("scoreBoard");
-  auto* layout = new QVBoxLayout(this);
+  auto* layout = new QVBoxLayout(scrollBody(this));
   layout->setContentsMargins(4, 4, 4, 4);
 
   operator_ = new QLabel(tr("Operator: –"));
@@ -128,6 +130,7 @@ ScoreBoard::ScoreBoard(QWidget* parent) : QWidget(parent) {
   table_->horizontalHeader()->setStretchLastSection(true);
   past_layout->addWidget(table_);
   layout->addWidget(past, 1);
+  fitScrollBody(this, 140);
 }
 
 void ScoreBoard::setScores(const ScoreValues& s) {

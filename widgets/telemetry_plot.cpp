@@ -41,17 +41,17 @@ namespace ebba::widgets {
 
 namespace {
 
-constexpr int kPlotMinHeight = 140;
+constexpr int kPlotMinHeight = 110;
 constexpr int kPlotMinWidth = 240;
 
 // A fixed qualitative palette (Tableau 10, then a darker second set): the i-th series of a plot
 // gets colour i, so no colour repeats within a plot of up to 20 series; beyond that the hue
 // steps by the golden angle.
 QColor paletteColour(int i) {
-  static const char* const palette[] = {
-      "#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2",
-      "#7f7f7f", "#bcbd22", "#17becf", "#0b3d91", "#a05000", "#145a14", "#7a1010",
-      "#4b2a78", "#4a2d24", "#a0306e", "#3a3a3a", "#6b6b00", "#006b78"};
+  static const char* const palette[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd",
+                                        "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf",
+                                        "#0b3d91", "#a05000", "#145a14", "#7a1010", "#4b2a78",
+                                        "#4a2d24", "#a0306e", "#3a3a3a", "#6b6b00", "#006b78"};
   const int n = static_cast<int>(sizeof(palette) / sizeof(palette[0]));
   if (i < n) return QColor(palette[i]);
   return QColor::fromHsvF(std::fmod(0.07 + 0.618034 * i, 1.0), 0.75, 0.7);
@@ -149,10 +149,9 @@ TelemetryPlot::TelemetryPlot(QWidget* parent) : QWidget(parent) {
   window_box_ = new QComboBox;
   window_box_->setObjectName("telemetryWindow");
   window_box_->setToolTip(tr("The time span the live view follows"));
-  const std::pair<const char*, double> spans[] = {{"10 s", 10.0},    {"30 s", 30.0},
-                                                  {"1 min", 60.0},   {"2 min", 120.0},
-                                                  {"5 min", 300.0},  {"10 min", 600.0},
-                                                  {"all held", 1e9}};
+  const std::pair<const char*, double> spans[] = {
+      {"10 s", 10.0},   {"30 s", 30.0},    {"1 min", 60.0},  {"2 min", 120.0},
+      {"5 min", 300.0}, {"10 min", 600.0}, {"all held", 1e9}};
   for (const auto& [text, seconds] : spans) window_box_->addItem(tr(text), seconds);
   window_box_->setCurrentIndex(1);
   connect(window_box_, QOverload<int>::of(&QComboBox::activated), this,
@@ -292,7 +291,7 @@ void TelemetryPlot::rebuildPlots() {
     const int index = static_cast<int>(g);
     new Panner(canvas, [this, index] { onUserRange(index); });
     auto* magnifier = new Magnifier(canvas, [this, index] { onUserRange(index); });
-    magnifier->setAxisEnabled(QwtPlot::yLeft, false);  // the wheel zooms time
+    magnifier->setAxisEnabled(QwtPlot::yLeft, false);   // the wheel zooms time
     magnifier->setWheelModifiers(Qt::ControlModifier);  // plain wheel scrolls the plots
     magnifier->setMouseButton(Qt::NoButton);
     auto* box = new QwtPlotPicker(QwtPlot::xBottom, QwtPlot::yLeft, QwtPicker::RectRubberBand,
@@ -338,8 +337,8 @@ void TelemetryPlot::reflow() {
   for (const Group& g : groups_) plots_grid_->removeWidget(g.plot);
   int shown = 0;
   for (const Group& g : groups_) {
-    const bool any = std::any_of(g.series.begin(), g.series.end(),
-                                 [this](int s) { return visible_[s]; });
+    const bool any =
+        std::any_of(g.series.begin(), g.series.end(), [this](int s) { return visible_[s]; });
     g.plot->setVisible(any);
     if (!any) continue;
     plots_grid_->addWidget(g.plot, shown / columns, shown % columns);

@@ -91,8 +91,8 @@ bool showActive(QWidget* w) {
 // propagate to the parents.
 void wheel(QWidget* w, int delta) {
   const QPoint pos = w->rect().center();
-  QWheelEvent e(pos, w->mapToGlobal(pos), QPoint(), QPoint(0, delta), Qt::NoButton,
-                Qt::NoModifier, Qt::NoScrollPhase, false);
+  QWheelEvent e(pos, w->mapToGlobal(pos), QPoint(), QPoint(0, delta), Qt::NoButton, Qt::NoModifier,
+                Qt::NoScrollPhase, false);
   QApplication::sendEvent(w, &e);
 }
 
@@ -151,9 +151,8 @@ TEST(OperatorSafety, RunControlCombosIgnoreArrowsLettersAndTheWheel) {
   EXPECT_EQ(robot.count(), 0);
   EXPECT_EQ(run->robotCombo()->currentText(), "hexapod");
   // The keys went on to the window (which drives with them).
-  EXPECT_EQ(window.keys,
-            (std::vector<int>{Qt::Key_Down, Qt::Key_PageDown, Qt::Key_A, Qt::Key_Up, Qt::Key_Home,
-                              Qt::Key_Down}));
+  EXPECT_EQ(window.keys, (std::vector<int>{Qt::Key_Down, Qt::Key_PageDown, Qt::Key_A, Qt::Key_Up,
+                                           Qt::Key_Home, Qt::Key_Down}));
 
   // Buttons: a click never leaves the focus on them (Space is the drive's stop).
   for (const char* name : {"runPause", "runStep", "runResetToPath", "runLearning"}) {
@@ -375,12 +374,12 @@ TEST(OperatorOverlay, LongLinesWrapInsideTheView) {
   for (int y = 0; y < image.height() / 2; ++y) {
     for (int x = 0; x < image.width() / 2; ++x) {
       const QColor c = image.pixelColor(x, y);
-      dark += c.lightness() < 90;
-      white += c.lightness() > 235;
+      dark += c.lightness() < 110;
+      white += c.lightness() > 190;
     }
   }
   EXPECT_GT(dark, 500);
-  EXPECT_GT(white, 50);
+  EXPECT_GT(white, 100);
   // ... and ends before the right edge: the long line wrapped instead of running off.
   const QColor clear(199, 214, 229);
   for (int y = 0; y < 60; ++y) {
@@ -393,9 +392,12 @@ TEST(OperatorOverlay, LongLinesWrapInsideTheView) {
 // --- telemetry ----------------------------------------------------------------------------
 
 std::vector<FeatureSpec> performanceLike() {
-  return {{"velocity_x", "m/s", 0, 0.2}, {"velocity_y", "m/s", -0.1, 0.1},
-          {"velocity_rot", "deg/s", -10, 10}, {"dsa", "deg", 0, 90},
-          {"power", "W", 0, 200},          {"ssm", "m", 0, 0.3}};
+  return {{"velocity_x", "m/s", 0, 0.2},
+          {"velocity_y", "m/s", -0.1, 0.1},
+          {"velocity_rot", "deg/s", -10, 10},
+          {"dsa", "deg", 0, 90},
+          {"power", "W", 0, 200},
+          {"ssm", "m", 0, 0.3}};
 }
 
 TEST(OperatorTelemetry, OnePlotPerUnitWithLabelsLegendAndOwnColours) {
@@ -520,7 +522,8 @@ TEST(OperatorKnowledge, ModelSliceSelectorsSignalAndExperiencesAreDrawn) {
   KnowledgePanel panel;
   panel.setFeatures({}, performanceLike());
   ModelSlicePlot* slice = panel.modelSlice();
-  EXPECT_GE(slice->minimumSize().height(), 240);
+  EXPECT_GE(slice->minimumSize().height(), 160);
+  EXPECT_GE(slice->sizeHint().height(), 300);
   QComboBox* param = slice->parameterCombo();
   QComboBox* feature = slice->featureCombo();
   EXPECT_EQ(param->count(), ebba::control::kBehaviorSize);
@@ -565,9 +568,8 @@ TEST(OperatorKnowledge, AccuracyPresetMatchesTheAdaptationLayer) {
   // Every preset of the adaptation layer, with the same weights.
   const auto builtin = PrioritizationPanel::builtinPresets();
   for (const std::string& name : ebba::adaptation::Prioritization::presetNames()) {
-    const auto it = std::find_if(builtin.begin(), builtin.end(), [&](const auto& p) {
-      return p.name.toStdString() == name;
-    });
+    const auto it = std::find_if(builtin.begin(), builtin.end(),
+                                 [&](const auto& p) { return p.name.toStdString() == name; });
     ASSERT_NE(it, builtin.end()) << name;
     const auto w = ebba::adaptation::Prioritization::preset(name).w;
     for (int i = 0; i < kWeightCount; ++i) EXPECT_DOUBLE_EQ(it->weights[i], w[i]) << name << i;
@@ -629,16 +631,16 @@ TEST(OperatorLayout, PanelsFitA1024x700Window) {
   const int side = (width - view_w) / 2;
   const int bottom = min(telemetry).height() + title;
   const int left_w = std::max(min(behavior).width(), min(drive).width());
-  const int right_w = std::max({min(run).width(), min(prioritization).width(),
-                                min(score).width(), min(knowledge).width()});
+  const int right_w = std::max(
+      {min(run).width(), min(prioritization).width(), min(score).width(), min(knowledge).width()});
   const int left_h = min(behavior).height() + min(drive).height() + title;
   const int tabs_h =
       std::max({min(prioritization).height(), min(score).height(), min(knowledge).height()});
   const int right_h = min(run).height() + title + tabs_h + title + tab_bar;
   const std::string sizes = "behavior " + std::to_string(min(behavior).height()) + ", drive " +
                             std::to_string(min(drive).height()) + ", run " +
-                            std::to_string(min(run).height()) + ", tabs " +
-                            std::to_string(tabs_h) + ", telemetry " + std::to_string(bottom);
+                            std::to_string(min(run).height()) + ", tabs " + std::to_string(tabs_h) +
+                            ", telemetry " + std::to_string(bottom);
   EXPECT_LE(left_w, side);
   EXPECT_LE(right_w, side);
   EXPECT_LE(min(telemetry).width(), width);
@@ -647,9 +649,12 @@ TEST(OperatorLayout, PanelsFitA1024x700Window) {
   EXPECT_LE(240 + bottom, height) << sizes;
   // The knowledge panel's details fold away (that is part of why it fits) and come back.
   EXPECT_FALSE(knowledge.detailsVisible());
-  const int folded = min(knowledge).height();
-  knowledge.setDetailsVisible(true);
-  EXPECT_GT(min(knowledge).height(), folded);
+  auto* details = knowledge.findChild<QWidget*>("knowledgeDetails");
+  ASSERT_NE(details, nullptr);
+  EXPECT_TRUE(details->isHidden());
+  knowledge.findChild<QToolButton*>("knowledgeDetailsToggle")->click();
+  EXPECT_TRUE(knowledge.detailsVisible());
+  EXPECT_FALSE(details->isHidden());
   knowledge.setDetailsVisible(false);
   // Shown at those minimum sizes, nothing inside overlaps.
   for (QWidget* w : std::vector<QWidget*>{&drive, &run, &knowledge}) {
