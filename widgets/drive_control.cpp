@@ -14,6 +14,7 @@
 #include <QPlainTextEdit>
 #include <QPushButton>
 #include <QTextEdit>
+#include <QToolButton>
 #include <QVBoxLayout>
 #include <algorithm>
 #include <cmath>
@@ -122,17 +123,36 @@ DriveControl::DriveControl(QWidget* parent) : QWidget(parent) {
     s->setValue(value);
     s->setSuffix(" " + unit);
     s->setToolTip(tip);
-    connect(s, QOverload<double>::of(&QDoubleSpinBox::valueChanged), this,
-            [this](double) { recompute(); });
+    connect(s, QOverload<double>::of(&QDoubleSpinBox::valueChanged), this, [this](double) {
+      recompute();
+      showLimits();
+    });
     return s;
   };
   // Defaults after the thesis' trajectory follower (5.3.1): up to 0.15 m/s and 10 deg/s.
   max_vx_ = spin("driveMaxVx", 2.0, 0.15, 0.01, "m/s", tr("forward speed at full deflection"));
   max_vy_ = spin("driveMaxVy", 2.0, 0.10, 0.01, "m/s", tr("lateral speed at full deflection"));
   max_vrot_ = spin("driveMaxVrot", 180.0, 10.0, 1.0, "deg/s", tr("turn rate at full deflection"));
-  form->addRow(tr("Max. vx"), max_vx_);
-  form->addRow(tr("Max. vy"), max_vy_);
-  form->addRow(tr("Max. vrot"), max_vrot_);
+  // The limits fold away (a settings section; the toggle shows their values), so that the drive
+  // control leaves the behavior panel room in a short window.
+  limits_toggle_ = new QToolButton;
+  limits_toggle_->setObjectName("driveLimitsToggle");
+  limits_toggle_->setCheckable(true);
+  limits_toggle_->setAutoRaise(true);
+  limits_toggle_->setToolButtonStyle(Qt::ToolButtonTextBesideIcon);
+  limits_toggle_->setFocusPolicy(Qt::TabFocus);
+  limits_toggle_->setToolTip(tr("Speeds at full deflection of keys and stick"));
+  connect(limits_toggle_, &QToolButton::toggled, this, &DriveControl::setLimitsVisible);
+  layout->addWidget(limits_toggle_);
+  limits_ = new QWidget;
+  limits_->setObjectName("driveLimits");
+  auto* limits_form = new QFormLayout(limits_);
+  limits_form->setContentsMargins(0, 0, 0, 0);
+  limits_form->setVerticalSpacing(3);
+  limits_form->addRow(tr("Max. vx"), max_vx_);
+  limits_form->addRow(tr("Max. vy"), max_vy_);
+  limits_form->addRow(tr("Max. vrot"), max_vrot_);
+  layout->addWidget(limits_);
   command_ = new QLabel;
   command_->setObjectName("driveCommand");
   command_->setToolTip(tr("The velocity command being sent"));
@@ -164,6 +184,7 @@ DriveControl::DriveControl(QWidget* parent) : QWidget(parent) {
   attachTo(this);
   setCommand(0.0, 0.0, 0.0);
   setupGamepad();
+  setLimitsVisible(false);
   guardWheel(this);
   connect(qApp, &QApplication::focusChanged, this, [this] { updateArmed(); });
   connect(qApp, &QGuiApplication::applicationStateChanged, this, [this] { updateArmed(); });
@@ -252,6 +273,28 @@ void DriveControl::updateArmed() {
     armed_ = armed;
     emit armedChanged(armed_);
   }
+}
+
+void DriveControl::setLimitsVisible(bool visible) {
+  limits_->setVisible(visible);
+  const QSignalBlocker block(limits_toggle_);
+  limits_toggle_->setChecked(visible);
+  limits_toggle_->setArrowType(visible ? Qt::DownArrow : Qt::RightArrow);
+  showLimits();
+  layout()->invalidate();
+  updateGeometry();
+}
+
+bool DriveControl::limitsVisible() const {
+  return !limits_->isHidden();
+}
+
+void DriveControl::showLimits() {
+  if (!limits_toggle_) return;
+  limits_toggle_->setText(tr("Limits %1 · %2 m/s · %3 deg/s")
+                              .arg(max_vx_->value(), 0, 'f', 2)
+                              .arg(max_vy_->value(), 0, 'f', 2)
+                              .arg(max_vrot_->value(), 0, 'f', 0));
 }
 
 void DriveControl::setMaxima(double vx, double vy, double vrot) {

@@ -13,6 +13,7 @@ class QDoubleSpinBox;
 class QKeyEvent;
 class QLabel;
 class QGamepad;
+class QToolButton;
 
 namespace ebba::widgets {
 
@@ -47,6 +48,10 @@ class DriveControl : public QWidget {
   // does not need them, or an attached target has the focus.
   bool isArmed() const { return armed_; }
 
+  // The folding section with the maxima (folded at first; its toggle shows their values).
+  void setLimitsVisible(bool visible);
+  bool limitsVisible() const;
+
   // Command at full deflection.
   void setMaxima(double vx_mps, double vy_mps, double vrot_dps);
   double maxVx() const;
@@ -78,6 +83,7 @@ class DriveControl : public QWidget {
   void recompute();
   void setCommand(double vx, double vy, double vrot);
   void setupGamepad();
+  void showLimits();
 
   std::set<int> held_;  // driving directions held (see handleKey)
   double vx_ = 0.0, vy_ = 0.0, vrot_ = 0.0;
@@ -88,6 +94,8 @@ class DriveControl : public QWidget {
   QLabel* command_ = nullptr;
   QLabel* gamepad_ = nullptr;
   QLabel* armed_label_ = nullptr;
+  QWidget* limits_ = nullptr;
+  QToolButton* limits_toggle_ = nullptr;
   QObject* router_ = nullptr;  // the application-wide key filter of routeKeysFrom
   QPointer<QWidget> routed_window_;
   std::vector<QPointer<QWidget>> targets_;

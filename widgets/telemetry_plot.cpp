@@ -11,6 +11,7 @@
 #include <qwt_plot_picker.h>
 #include <qwt_plot_renderer.h>
 #include <qwt_scale_widget.h>
+#include <qwt_text.h>
 
 #include <QCheckBox>
 #include <QComboBox>
@@ -258,7 +259,11 @@ void TelemetryPlot::rebuildPlots() {
     plot->setAutoReplot(false);
     plot->setAxisFont(QwtPlot::xBottom, axis_font);
     plot->setAxisFont(QwtPlot::yLeft, axis_font);
-    plot->setAxisTitle(QwtPlot::xBottom, tr("t [s]"));
+    QwtText x_title(tr("t [s]"));
+    x_title.setFont(axis_font);
+    plot->setAxisTitle(QwtPlot::xBottom, x_title);
+    plot->setAxisMaxMajor(QwtPlot::yLeft, 4);  // readable ticks on a short plot
+    plot->setAxisMaxMajor(QwtPlot::xBottom, 6);
     plot->setMinimumSize(kPlotMinWidth, kPlotMinHeight);
     auto* grid = new QwtPlotGrid;
     grid->setMajorPen(QColor("#dddddd"), 0, Qt::DotLine);
@@ -275,7 +280,7 @@ void TelemetryPlot::rebuildPlots() {
     }
     // The legend inside the canvas: on screen, and in every PNG the renderer makes.
     auto* legend = new QwtPlotLegendItem;
-    legend->setAlignment(Qt::AlignTop | Qt::AlignLeft);
+    legend->setAlignment(Qt::AlignTop | Qt::AlignRight);
     legend->setMaxColumns(group.series.size() > 4 ? 3 : 2);
     legend->setBackgroundMode(QwtPlotLegendItem::LegendBackground);
     legend->setBackgroundBrush(QColor(255, 255, 255, 210));
@@ -315,15 +320,18 @@ void TelemetryPlot::rebuildPlots() {
 }
 
 void TelemetryPlot::updateAxisTitles() {
+  // Small, plain titles: the unit (the legend names the series), short enough for a short plot.
+  QFont title_font = font();
+  title_font.setPointSizeF(title_font.pointSizeF() * 0.85);
   for (Group& g : groups_) {
-    QString title;
+    QString text;
     if (normalized_) {
-      title = tr("normalized [0..1]");
-    } else if (g.series.size() == 1) {
-      title = labelOf(specs_[g.series.front()]);
+      text = tr("normalized");
     } else {
-      title = QStringLiteral("[%1]").arg(g.unit);
+      text = QStringLiteral("[%1]").arg(g.unit);
     }
+    QwtText title(text);
+    title.setFont(title_font);
     g.plot->setAxisTitle(QwtPlot::yLeft, title);
   }
 }

@@ -408,7 +408,7 @@ TEST(OperatorTelemetry, OnePlotPerUnitWithLabelsLegendAndOwnColours) {
   EXPECT_NE(plot.groupOf(0), plot.groupOf(4));
   EXPECT_EQ(plot.unitOf(plot.groupOf(4)), "W");
   EXPECT_TRUE(plot.unitPlot(plot.groupOf(0))->axisTitle(QwtPlot::yLeft).text().contains("m/s"));
-  EXPECT_EQ(plot.unitPlot(plot.groupOf(4))->axisTitle(QwtPlot::yLeft).text(), "power [W]");
+  EXPECT_EQ(plot.unitPlot(plot.groupOf(4))->axisTitle(QwtPlot::yLeft).text(), "[W]");
   for (int g = 0; g < plot.plotCount(); ++g) {
     EXPECT_EQ(plot.unitPlot(g)->itemList(QwtPlotItem::Rtti_PlotLegend).size(), 1) << g;
   }
@@ -656,6 +656,15 @@ TEST(OperatorLayout, PanelsFitA1024x700Window) {
   EXPECT_TRUE(knowledge.detailsVisible());
   EXPECT_FALSE(details->isHidden());
   knowledge.setDetailsVisible(false);
+  // So do the drive control's limits; the toggle shows them meanwhile.
+  EXPECT_FALSE(drive.limitsVisible());
+  auto* limits = drive.findChild<QToolButton*>("driveLimitsToggle");
+  ASSERT_NE(limits, nullptr);
+  drive.setMaxima(0.25, 0.1, 12.0);
+  EXPECT_TRUE(limits->text().contains("0.25")) << limits->text().toStdString();
+  limits->click();
+  EXPECT_TRUE(drive.limitsVisible());
+  drive.setLimitsVisible(false);
   // Shown at those minimum sizes, nothing inside overlaps.
   for (QWidget* w : std::vector<QWidget*>{&drive, &run, &knowledge}) {
     w->resize(min(*w));
