@@ -31,6 +31,11 @@ class InputGuard : public QObject {
   bool eventFilter(QObject* watched, QEvent* event) override {
     auto* w = qobject_cast<QWidget*>(watched);
     if (!w) return false;
+    if (event->type() == QEvent::Show) {
+      // Wherever a guarded panel is shown (the station, a floating dock), focus is visible.
+      FocusHighlight::install(w->window());
+      return false;
+    }
     if (event->type() == QEvent::Wheel) {
       if (w->property(kNoWheel).toBool() || !w->hasFocus()) {
         passToParents(w, static_cast<QWheelEvent*>(event));

@@ -24,7 +24,8 @@ void guardComboKeys(QWidget* combo);
 void tabFocusOnlyButtons(QWidget* root);
 
 // A focus frame: a 2 px outline drawn over whichever widget in window has the keyboard focus
-// (a transparent child of the window, raised above the others; it ignores the mouse).
+// (a transparent child of the window, raised above the others; it ignores the mouse). Every
+// window that shows a guarded widget (guardWheel, guardComboKeys) gets one by itself.
 class FocusHighlight : public QWidget {
   Q_OBJECT
  public:

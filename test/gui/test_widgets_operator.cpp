@@ -316,6 +316,14 @@ TEST(OperatorSafety, FocusFrameFollowsTheFocus) {
   EXPECT_FALSE(frame->geometry().intersects(a_rect.adjusted(4, 4, -4, -4)));
   b->clearFocus();
   EXPECT_FALSE(frame->isVisible());
+
+  // A window showing a panel gets its frame without asking.
+  QWidget station;
+  auto* l = new QVBoxLayout(&station);
+  l->addWidget(new RunControl);
+  station.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&station));
+  EXPECT_NE(station.findChild<FocusHighlight*>("focusHighlight"), nullptr);
 }
 
 // --- overlay ------------------------------------------------------------------------------
@@ -672,7 +680,8 @@ TEST(OperatorLayout, PanelsFitA1024x700Window) {
     ASSERT_TRUE(QTest::qWaitForWindowExposed(w));
     std::vector<QRect> rects;
     for (QWidget* c : w->findChildren<QWidget*>(QString(), Qt::FindDirectChildrenOnly)) {
-      if (c->isVisible() && !c->isWindow()) rects.push_back(c->geometry());
+      if (c->isVisible() && !c->isWindow() && c->objectName() != "focusHighlight")
+        rects.push_back(c->geometry());
     }
     for (size_t i = 0; i < rects.size(); ++i) {
       for (size_t j = i + 1; j < rects.size(); ++j) {
