@@ -97,6 +97,10 @@ void SceneView::setOverlayStatus(const OverlayStatus& status) {
   }
 }
 
+int SceneView::terrainBatches() const {
+  return gl_ ? gl_->terrainBatches() : 0;
+}
+
 double SceneView::measuredFps() const {
   return gl_ ? gl_->measuredFps() : 0.0;
 }

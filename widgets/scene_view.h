@@ -50,6 +50,8 @@ class SceneView : public QWidget {
   static QStringList formatOverlay(const OverlayStatus& status, CameraMode camera,
                                    double measured_fps);
   static QString formatBadge(const OverlayStatus& status);
+  // Draw batches of the static terrain (shapes merged per ground tile; 0 without GL).
+  int terrainBatches() const;
   // Frames per second of the 3D view over the last second (0 without GL).
   double measuredFps() const;
   // The TrueType font of the overlay (empty: the built-in bitmap font; no vector font found).

@@ -397,6 +397,50 @@ TEST(OperatorOverlay, LongLinesWrapInsideTheView) {
   }
 }
 
+TEST(OperatorOverlay, BrickFieldIsDrawnInAFewBatches) {
+  if (!SceneView::openGlAvailable()) GTEST_SKIP() << "no OpenGL here";
+  // A DRC-like brick field: 16 x 16 red bricks of 0.39 m, plus a ground plane.
+  auto terrain = std::make_shared<std::vector<ebba::sim::Shape>>();
+  ebba::sim::Shape ground;
+  ground.kind = ebba::sim::ShapeKind::Plane;
+  ground.size = {20, 20, 0};
+  terrain->push_back(ground);
+  for (int i = 0; i < 16; ++i) {
+    for (int j = 0; j < 16; ++j) {
+      ebba::sim::Shape brick;
+      brick.kind = ebba::sim::ShapeKind::Box;
+      brick.size = {0.39, 0.39, 0.1 + 0.01 * ((i + j) % 3)};
+      brick.position = {-3.0 + 0.4 * i, -3.0 + 0.4 * j, 0.05};
+      brick.color = {0.85f, 0.1f, 0.1f, 1.0f};
+      terrain->push_back(brick);
+    }
+  }
+  auto snapshot = std::make_shared<ebba::sim::Snapshot>();
+  snapshot->terrain = terrain;
+  snapshot->base_position = {0, 0, 0.2};
+  snapshot->contact_points = {{0.1, 0.1, 0.1}, {-0.1, 0.1, 0.1}, {0.1, -0.1, 0.1}};
+  snapshot->support_polygon = snapshot->contact_points;
+  SceneView view;
+  view.resize(400, 300);
+  view.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&view));
+  view.setSnapshot(snapshot);
+  QImage image;
+  QTRY_VERIFY_WITH_TIMEOUT(view.framesRendered() > 1, 3000);
+  image = view.grabView().convertToFormat(QImage::Format_RGB32);
+  // 256 bricks in 3 m tiles: a handful of batches (plus the ground), not 257.
+  EXPECT_GE(view.terrainBatches(), 2);
+  EXPECT_LE(view.terrainBatches(), 10);
+  int red = 0;
+  for (int y = 0; y < image.height(); ++y) {
+    for (int x = 0; x < image.width(); ++x) {
+      const QColor c = image.pixelColor(x, y);
+      red += c.red() > 100 && c.green() < 70 && c.blue() < 70;
+    }
+  }
+  EXPECT_GT(red, image.width() * image.height() / 10) << "the merged bricks are drawn";
+}
+
 // --- telemetry ----------------------------------------------------------------------------
 
 std::vector<FeatureSpec> performanceLike() {
