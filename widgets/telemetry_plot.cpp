@@ -305,11 +305,11 @@ void TelemetryPlot::rebuildPlots() {
     box->setMousePattern(QwtEventPattern::MouseSelect1, Qt::RightButton);
     box->setRubberBandPen(QColor("#444444"));
     connect(box, QOverload<const QRectF&>::of(&QwtPlotPicker::selected), this,
-            [this, plot, index](const QRectF& r) {
+            [this, plot](const QRectF& box_rect) {
+              const QRectF r = box_rect.normalized();
               if (r.width() <= 0.0 || r.height() <= 0.0) return;
               plot->setAxisScale(QwtPlot::yLeft, r.top(), r.bottom());
               setTimeRange(r.left(), r.right());
-              (void)index;
             });
     new Readout(canvas, [this, index](double t) { return readoutAt(index, t); });
     group.plot = plot;
