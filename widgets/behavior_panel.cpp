@@ -2,6 +2,7 @@
 
 #include <QCheckBox>
 #include <QDoubleSpinBox>
+#include <QEvent>
 #include <QFile>
 #include <QFileDialog>
 #include <QFileInfo>
@@ -20,6 +21,8 @@
 #include <algorithm>
 #include <cmath>
 #include <exception>
+
+#include "widgets/input_safety.h"
 
 namespace ebba::widgets {
 
@@ -48,7 +51,7 @@ BehaviorPanel::BehaviorPanel(QWidget* parent) : QWidget(parent) {
   qRegisterMetaType<control::Behavior>();
   setObjectName("behaviorPanel");
   auto* layout = new QVBoxLayout(this);
-  layout->setContentsMargins(4, 4, 4, 4);
+  layout->setContentsMargins(2, 4, 2, 4);
   layout->setSpacing(4);
   layout->addWidget(buildToolbar());
 
@@ -82,9 +85,27 @@ BehaviorPanel::BehaviorPanel(QWidget* parent) : QWidget(parent) {
   scroll->setWidgetResizable(true);
   scroll->setFrameShape(QFrame::NoFrame);
   scroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
-  // No horizontal scrolling: the rows (with their buttons) always fit.
-  scroll->setMinimumWidth(body->minimumSizeHint().width() +
-                          scroll->verticalScrollBar()->sizeHint().width() + 4);
+  // No horizontal scrolling: the rows (with their buttons) always fit. Narrow, the rows drop
+  // their min / max labels (the limits stay in the tooltips), so the panel fits a side dock of
+  // a 1024 px window.
+  const int bar = scroll->verticalScrollBar()->sizeHint().width() + 4;
+  for (Row& r : rows_) {
+    r.min->setVisible(false);
+    r.max->setVisible(false);
+  }
+  int narrow = 0;
+  for (QGroupBox* group : body->findChildren<QGroupBox*>()) {
+    group->layout()->invalidate();
+    group->updateGeometry();  // drops the body layout's cached size of the group
+    narrow = std::max(narrow, group->minimumSizeHint().width());
+  }
+  body->layout()->invalidate();
+  narrow += bar;
+  // Each row's min and max label with the grid spacing before it.
+  wide_width_ = narrow + 2 * (rows_[0].min->minimumWidth() + 4);
+  scroll->setMinimumWidth(narrow);
+  scroll_ = scroll;
+  scroll->installEventFilter(this);
   layout->addWidget(scroll, 1);
 
   status_ = new QLabel;
@@ -92,13 +113,20 @@ BehaviorPanel::BehaviorPanel(QWidget* parent) : QWidget(parent) {
   layout->addWidget(status_);
   setEnabled(false);
   status_->setText(tr("No robot loaded."));
+  // Scrolling the panel with the wheel never edits (and sends) a parameter.
+  guardWheel(this);
 }
 
 QWidget* BehaviorPanel::buildToolbar() {
+  // Two rows (presets and reset-all; the selection's targets), so that the panel fits a narrow
+  // side dock.
   auto* bar = new QWidget;
-  auto* h = new QHBoxLayout(bar);
-  h->setContentsMargins(0, 0, 0, 0);
+  auto* rows = new QVBoxLayout(bar);
+  rows->setContentsMargins(0, 0, 0, 0);
+  rows->setSpacing(0);
+  auto* h = new QHBoxLayout;
   h->setSpacing(2);
+  rows->addLayout(h);
   auto button = [&](const QString& text, const QString& tip, const char* name) {
     auto* b = new QToolButton;
     b->setText(text);
@@ -112,7 +140,18 @@ QWidget* BehaviorPanel::buildToolbar() {
   connect(load_, &QToolButton::clicked, this, &BehaviorPanel::onLoadPreset);
   auto* save = button(tr("Save…"), tr("Save the shown behavior as a preset (YAML)"), "presetSave");
   connect(save, &QToolButton::clicked, this, &BehaviorPanel::onSavePreset);
-  h->addSpacing(12);
+  h->addStretch(1);
+  auto* all = button(tr("All defaults"), tr("Reset every parameter to its default"), "allDefault");
+  connect(all, &QToolButton::clicked, this, [this] {
+    std::vector<int> every(control::kBehaviorSize);
+    for (int i = 0; i < control::kBehaviorSize; ++i) every[i] = i;
+    apply(every, Target::Default);
+  });
+  edit_buttons_.push_back(all);
+
+  h = new QHBoxLayout;
+  h->setSpacing(2);
+  rows->addLayout(h);
   h->addWidget(new QLabel(tr("Selected:")));
   const std::array<std::pair<Target, const char*>, 3> targets = {
       {{Target::Default, "default"}, {Target::Min, "min"}, {Target::Max, "max"}}};
@@ -123,13 +162,6 @@ QWidget* BehaviorPanel::buildToolbar() {
     edit_buttons_.push_back(b);
   }
   h->addStretch(1);
-  auto* all = button(tr("All defaults"), tr("Reset every parameter to its default"), "allDefault");
-  connect(all, &QToolButton::clicked, this, [this] {
-    std::vector<int> every(control::kBehaviorSize);
-    for (int i = 0; i < control::kBehaviorSize; ++i) every[i] = i;
-    apply(every, Target::Default);
-  });
-  edit_buttons_.push_back(all);
   return bar;
 }
 
@@ -137,8 +169,8 @@ QWidget* BehaviorPanel::buildGroup(const QString& title, const std::vector<Param
   auto* box = new QGroupBox(title);
   box->setObjectName("group_" + title.toLower());
   auto* grid = new QGridLayout(box);
-  grid->setContentsMargins(6, 4, 6, 4);
-  grid->setHorizontalSpacing(6);
+  grid->setContentsMargins(4, 4, 4, 4);
+  grid->setHorizontalSpacing(4);
   grid->setVerticalSpacing(2);
   grid->setColumnStretch(2, 1);
   int line = 0;
@@ -174,7 +206,7 @@ void BehaviorPanel::buildRow(QGridLayout* grid, int line, int i) {
   r.slider->setObjectName("slider_" + name);
   r.slider->setRange(0, kSliderSteps);
   r.slider->setPageStep(kSliderSteps / 10);
-  r.slider->setMinimumWidth(80);
+  r.slider->setMinimumWidth(32);
   connect(r.slider, &QSlider::valueChanged, this, [this, i](int pos) {
     Row& row = rows_[i];
     const double v = fromSlider(i, pos);
@@ -216,6 +248,17 @@ void BehaviorPanel::buildRow(QGridLayout* grid, int line, int i) {
   grid->addWidget(r.spin, line, 4);
   grid->addWidget(r.unit, line, 5);
   grid->addWidget(r.reset, line, 6);
+}
+
+bool BehaviorPanel::eventFilter(QObject* watched, QEvent* event) {
+  if (watched == scroll_ && event->type() == QEvent::Resize) {
+    const bool wide = scroll_->width() >= wide_width_;
+    for (Row& r : rows_) {
+      r.min->setVisible(wide);
+      r.max->setVisible(wide);
+    }
+  }
+  return QWidget::eventFilter(watched, event);
 }
 
 void BehaviorPanel::showRowMenu(int i, const QPoint& global_pos) {
