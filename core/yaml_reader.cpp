@@ -3,33 +3,100 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <set>
 #include <sstream>
 
+#include "core/number_text.h"
+
 namespace ebba {
+namespace {
+
+// A YAML file larger than this is refused before parsing: EBBA's YAML files are a few kB.
+constexpr std::streamoff kMaxYamlBytes = 16 << 20;
+// Budget of nodes visited by the duplicate-key check (aliases may share subtrees, so the walk
+// is bounded instead of trusting the document's shape).
+constexpr long kMaxYamlNodeVisits = 1000000;
+
+int lineOf(const YAML::Mark& m) {
+  return m.line >= 0 ? m.line + 1 : 0;
+}
+
+// yaml-cpp keeps both entries of a repeated key and node[key] returns the first: the second
+// value would be dropped without a word. Refuse it, naming the line of the repeat.
+void checkDuplicateKeys(const YAML::Node& n, const std::string& name, const std::string& path,
+                        long& budget, int depth) {
+  if (--budget < 0) throw InputError(name, 0, "the document has too many nodes");
+  if (depth > 200) throw InputError(name, lineOf(n.Mark()), "the document nests too deeply");
+  if (n.IsMap()) {
+    std::set<std::string> seen;
+    for (const auto& kv : n) {
+      const std::string k = kv.first.IsScalar() ? kv.first.Scalar() : std::string("<complex key>");
+      const std::string p = path.empty() ? k : path + "." + k;
+      if (!seen.insert(k).second) {
+        throw InputError(name, lineOf(kv.first.Mark()),
+                         "field '" + p + "' is given twice (the second value would be ignored)");
+      }
+      checkDuplicateKeys(kv.second, name, p, budget, depth + 1);
+    }
+  } else if (n.IsSequence()) {
+    size_t i = 0;
+    for (const auto& e : n) {
+      checkDuplicateKeys(e, name, path + "[" + std::to_string(i++) + "]", budget, depth + 1);
+    }
+  }
+}
+
+// The one parser entry: the whole text must be exactly one YAML document. yaml-cpp's Load reads
+// the first document and silently drops the rest, and a line dedented below the first line's
+// indentation (or a '---') starts a new document: a file's tail would be ignored.
+YAML::Node parseOne(const std::string& text, const std::string& name, bool allowEmpty) {
+  std::vector<YAML::Node> docs;
+  try {
+    docs = YAML::LoadAll(text);
+  } catch (const YAML::Exception& e) {
+    throw InputError(name, lineOf(e.mark), "YAML syntax: " + e.msg);
+  }
+  if (docs.size() > 1) {
+    throw InputError(name, lineOf(docs[1].Mark()),
+                     "the file goes on after its YAML document ends here (a line indented less "
+                     "than the first line, or a '---' / '...' document marker); one document "
+                     "per file");
+  }
+  if (docs.empty() || !docs[0].IsDefined() || docs[0].IsNull()) {
+    if (allowEmpty) return YAML::Node();
+    throw InputError(name, 0, "the file is empty");
+  }
+  long budget = kMaxYamlNodeVisits;
+  checkDuplicateKeys(docs[0], name, "", budget, 0);
+  return docs[0];
+}
+
+}  // namespace
 
 YamlNode::YamlNode(YAML::Node node, std::string file, std::string path)
     : node_(std::move(node)), file_(std::move(file)), path_(std::move(path)) {}
 
 YamlNode YamlNode::loadFile(const std::string& file) {
-  std::ifstream in(file);
+  std::ifstream in(file, std::ios::binary);
   if (!in) throw InputError(file, 0, "cannot open file");
+  in.seekg(0, std::ios::end);
+  const std::streamoff bytes = in.tellg();
+  if (bytes > kMaxYamlBytes) {
+    throw InputError(file, 0,
+                     "the file has " + std::to_string(bytes) +
+                         " bytes, more than a YAML file of "
+                         "EBBA may have (" +
+                         std::to_string(kMaxYamlBytes) + ")");
+  }
+  in.seekg(0, std::ios::beg);
   std::stringstream ss;
   ss << in.rdbuf();
-  try {
-    YAML::Node n = YAML::Load(ss.str());
-    if (!n.IsDefined() || n.IsNull()) throw InputError(file, 0, "the file is empty");
-    return YamlNode(n, file, "");
-  } catch (const YAML::Exception& e) {
-    throw InputError(file, e.mark.line >= 0 ? e.mark.line + 1 : 0, "YAML syntax: " + e.msg);
-  }
+  if (in.bad()) throw InputError(file, 0, "cannot read file");
+  return YamlNode(parseOne(ss.str(), file, false), file, "");
 }
 
 YamlNode YamlNode::loadString(const std::string& text, const std::string& name) {
-  try {
-    return YamlNode(YAML::Load(text), name, "");
-  } catch (const YAML::Exception& e) {
-    throw InputError(name, e.mark.line >= 0 ? e.mark.line + 1 : 0, "YAML syntax: " + e.msg);
-  }
+  return YamlNode(parseOne(text, name, true), name, "");
 }
 
 int YamlNode::line() const {
@@ -71,17 +138,11 @@ size_t YamlNode::size() const {
 double YamlNode::asDouble() const {
   if (!node_.IsScalar()) fail("expected a number");
   const std::string s = node_.Scalar();
-  try {
-    size_t used = 0;
-    const double v = std::stod(s, &used);
-    if (used != s.size()) fail("'" + s + "' is not a number");
-    if (!std::isfinite(v)) fail("'" + s + "' is not a finite number");
-    return v;
-  } catch (const std::invalid_argument&) {
-    fail("'" + s + "' is not a number");
-  } catch (const std::out_of_range&) {
-    fail("'" + s + "' is out of range");
-  }
+  // Locale-independent: under LANG=de_DE the C locale's strtod would stop at the '.'.
+  const auto v = parseDouble(s);
+  if (!v) fail("'" + s + "' is not a number");
+  if (!std::isfinite(*v)) fail("'" + s + "' is not a finite number");
+  return *v;
 }
 
 int YamlNode::asInt() const {

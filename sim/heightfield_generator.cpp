@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "core/input_error.h"
+#include "core/number_text.h"
 
 namespace ebba::sim {
 
@@ -123,15 +124,21 @@ void readHeightCsv(const std::string& file, int& nx, int& ny, std::vector<double
       const auto b = cell.find_first_not_of(" \t\r");
       const auto e = cell.find_last_not_of(" \t\r");
       const std::string v = b == std::string::npos ? "" : cell.substr(b, e - b + 1);
-      try {
-        size_t used = 0;
-        const double h = std::stod(v, &used);
-        if (used != v.size() || !std::isfinite(h)) throw std::invalid_argument(v);
-        heights.push_back(h);
-      } catch (const std::exception&) {
+      const auto h = parseDouble(v);  // locale-independent
+      if (!h || !std::isfinite(*h)) {
         throw InputError(file, line_no,
                          "column " + std::to_string(count + 1) + ": '" + v + "' is not a number");
       }
+      if (std::fabs(*h) > 100.0) {
+        throw InputError(file, line_no,
+                         "column " + std::to_string(count + 1) + ": height " + v +
+                             " m is outside [-100, 100] m");
+      }
+      // The same bound as a generated heightfield (resources/tracks/README.md, "Limits").
+      if (heights.size() >= 4000000) {
+        throw InputError(file, line_no, "more than 4 million heights");
+      }
+      heights.push_back(*h);
       ++count;
     }
     if (ny == 0) nx = count;

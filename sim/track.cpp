@@ -6,6 +6,7 @@
 #include <random>
 #include <sstream>
 
+#include "core/number_text.h"
 #include "sim/heightfield_generator.h"
 
 namespace ebba::sim {
@@ -14,29 +15,63 @@ namespace {
 
 const double kDeg = M_PI / 180.0;
 
+// Hard limits (resources/tracks/README.md, "Limits"): a track is built into ODE geometry, and
+// ODE asserts (aborts the process) on sizes it cannot normalize (a ramp of length 1e19), so
+// every size, coordinate and count is bounded here, with the field named.
+constexpr double kMaxCoordinate = 1000.0;  // m, |x|, |y|, |z| of every position and bound
+constexpr double kMaxLength = 1000.0;      // m, every length, width, size, spacing
+constexpr double kMaxHeight = 100.0;       // m, every height, rise, amplitude, base, ramp top
+constexpr double kMaxAngle = 360.0;        // deg, |yaw|, |pitch|, |roll|
+constexpr double kMinResolution = 0.005;   // m, heightfield sample spacing
+constexpr double kMaxMu = 100.0;           // friction coefficient
+constexpr size_t kMaxElements = 10000;
+constexpr size_t kMaxPathPoints = 100000;
+
 std::string fmt(double v) {
-  std::ostringstream ss;
-  ss << v;
-  return ss.str();
+  return formatDouble(v, 6);  // locale-independent
 }
 
 // ---- Field helpers: each names the field (with its line) when the value is wrong. ----
 
-double positive(const YamlNode& n, const std::string& key) {
+double positive(const YamlNode& n, const std::string& key, double max = kMaxLength) {
   const YamlNode v = n[key];
   const double d = v.asDouble();
   if (d <= 0.0) v.fail("must be positive, got " + fmt(d));
+  if (d > max) v.fail("must be at most " + fmt(max) + ", got " + fmt(d));
   return d;
 }
-double positiveOr(const YamlNode& n, const std::string& key, double def) {
-  return n.has(key) ? positive(n, key) : def;
+double positiveOr(const YamlNode& n, const std::string& key, double def, double max = kMaxLength) {
+  return n.has(key) ? positive(n, key, max) : def;
 }
-double nonNegativeOr(const YamlNode& n, const std::string& key, double def) {
+double nonNegativeOr(const YamlNode& n, const std::string& key, double def,
+                     double max = kMaxLength) {
   if (!n.has(key)) return def;
   const YamlNode v = n[key];
   const double d = v.asDouble();
   if (d < 0.0) v.fail("must not be negative, got " + fmt(d));
+  if (d > max) v.fail("must be at most " + fmt(max) + ", got " + fmt(d));
   return d;
+}
+double angleOr(const YamlNode& n, const std::string& key) {
+  if (!n.has(key)) return 0.0;
+  const YamlNode v = n[key];
+  const double d = v.asDouble();
+  if (std::fabs(d) > kMaxAngle) v.fail("must be within [-360, 360] degrees, got " + fmt(d));
+  return d;
+}
+double heightOr(const YamlNode& n, const std::string& key, double def) {
+  if (!n.has(key)) return def;
+  const YamlNode v = n[key];
+  const double d = v.asDouble();
+  if (std::fabs(d) > kMaxHeight) v.fail("must be within [-100, 100] m, got " + fmt(d));
+  return d;
+}
+void coordinates(const YamlNode& v, const double* a, int count) {
+  for (int i = 0; i < count; ++i) {
+    if (std::fabs(a[i]) > kMaxCoordinate) {
+      v.fail("coordinates must be within [-1000, 1000] m, got " + fmt(a[i]));
+    }
+  }
 }
 double rangedOr(const YamlNode& n, const std::string& key, double def, double lo, double hi) {
   if (!n.has(key)) return def;
@@ -55,10 +90,12 @@ int countOf(const YamlNode& n, const std::string& key, int def, bool required) {
 }
 Eigen::Vector2d vec2(const YamlNode& n, const std::string& key) {
   const auto a = n[key].asArray<2>();
+  coordinates(n[key], a.data(), 2);
   return {a[0], a[1]};
 }
 Eigen::Vector3d vec3(const YamlNode& n, const std::string& key) {
   const auto a = n[key].asArray<3>();
+  coordinates(n[key], a.data(), 3);
   return {a[0], a[1], a[2]};
 }
 std::uint32_t seedOf(const YamlNode& n) {
@@ -85,9 +122,10 @@ BoxElement parseBox(const YamlNode& n) {
   b.center = vec3(n, "center");
   b.size = vec3(n, "size");
   if ((b.size.array() <= 0.0).any()) n["size"].fail("all sizes must be positive");
-  b.yaw_deg = n.get("yaw_deg", 0.0);
-  b.pitch_deg = n.get("pitch_deg", 0.0);
-  b.roll_deg = n.get("roll_deg", 0.0);
+  if ((b.size.array() > kMaxLength).any()) n["size"].fail("sizes must be at most 1000 m");
+  b.yaw_deg = angleOr(n, "yaw_deg");
+  b.pitch_deg = angleOr(n, "pitch_deg");
+  b.roll_deg = angleOr(n, "roll_deg");
   return b;
 }
 
@@ -96,13 +134,16 @@ RampElement parseRamp(const YamlNode& n) {
       with({"start", "yaw_deg", "angle_deg", "length", "width", "plateau", "descent_angle_deg"}));
   RampElement r;
   r.start = vec2(n, "start");
-  r.yaw_deg = n.get("yaw_deg", 0.0);
+  r.yaw_deg = angleOr(n, "yaw_deg");
   r.angle_deg = positive(n, "angle_deg");
   if (r.angle_deg > 60.0) n["angle_deg"].fail("must be at most 60, got " + fmt(r.angle_deg));
   r.length = positive(n, "length");
   r.width = positive(n, "width");
   r.plateau = nonNegativeOr(n, "plateau", 0.0);
   r.descent_angle_deg = rangedOr(n, "descent_angle_deg", 0.0, 0.0, 60.0);
+  if (r.topHeight() > kMaxHeight) {
+    n["length"].fail("the ramp would rise " + fmt(r.topHeight()) + " m, more than 100 m");
+  }
   return r;
 }
 
@@ -110,8 +151,8 @@ StepElement parseStep(const YamlNode& n) {
   n.requireKnownKeys(with({"start", "yaw_deg", "height", "length", "width"}));
   StepElement s;
   s.start = vec2(n, "start");
-  s.yaw_deg = n.get("yaw_deg", 0.0);
-  s.height = positive(n, "height");
+  s.yaw_deg = angleOr(n, "yaw_deg");
+  s.height = positive(n, "height", kMaxHeight);
   s.length = positive(n, "length");
   s.width = positive(n, "width");
   return s;
@@ -121,12 +162,18 @@ StairsElement parseStairs(const YamlNode& n) {
   n.requireKnownKeys(with({"start", "yaw_deg", "count", "rise", "run", "width", "top", "descend"}));
   StairsElement s;
   s.start = vec2(n, "start");
-  s.yaw_deg = n.get("yaw_deg", 0.0);
+  s.yaw_deg = angleOr(n, "yaw_deg");
   s.count = countOf(n, "count", 1, true);
-  s.rise = positive(n, "rise");
+  s.rise = positive(n, "rise", kMaxHeight);
   s.run = positive(n, "run");
   s.width = positive(n, "width");
   s.top = nonNegativeOr(n, "top", 0.0);
+  if (s.count * s.rise > kMaxHeight) {
+    n["count"].fail("the stairs would rise " + fmt(s.count * s.rise) + " m, more than 100 m");
+  }
+  if (s.count * s.run > kMaxLength) {
+    n["count"].fail("the stairs would be " + fmt(s.count * s.run) + " m long, more than 1000 m");
+  }
   s.descend = n.get("descend", false);
   return s;
 }
@@ -136,12 +183,15 @@ RailsElement parseRails(const YamlNode& n) {
       {"start", "yaw_deg", "length", "count", "spacing", "rail_width", "height", "orientation"}));
   RailsElement r;
   r.start = vec2(n, "start");
-  r.yaw_deg = n.get("yaw_deg", 0.0);
+  r.yaw_deg = angleOr(n, "yaw_deg");
   r.length = positive(n, "length");
   r.count = countOf(n, "count", 2, false);
   r.spacing = positiveOr(n, "spacing", 0.5);
   r.rail_width = positiveOr(n, "rail_width", 0.07);
-  r.height = positive(n, "height");
+  r.height = positive(n, "height", kMaxHeight);
+  if (r.count * r.spacing > kMaxLength) {
+    n["count"].fail("the rails would span " + fmt(r.count * r.spacing) + " m, more than 1000 m");
+  }
   const std::string o = n.get("orientation", "across");
   if (o == "across") {
     r.orientation = RailOrientation::Across;
@@ -161,7 +211,7 @@ SteppingFieldElement parseSteppingField(const YamlNode& n) {
                            "seed", "incline_deg", "base"}));
   SteppingFieldElement f;
   f.center = vec2(n, "center");
-  f.yaw_deg = n.get("yaw_deg", 0.0);
+  f.yaw_deg = angleOr(n, "yaw_deg");
   const YamlNode cells = n["cells"];
   const auto c = cells.asArray<2>();
   if (c[0] < 1 || c[1] < 1 || c[0] != std::floor(c[0]) || c[1] != std::floor(c[1]) ||
@@ -175,20 +225,23 @@ SteppingFieldElement parseSteppingField(const YamlNode& n) {
   if (n.has("heights") == n.has("height")) {
     n.fail("a stepping_field needs either 'heights: [min, max]' (random) or 'height' (fixed)");
   }
+  if (std::max(f.nx, f.ny) * (f.cell_size + f.gap) > kMaxLength) {
+    cells.fail("the field would be more than 1000 m wide");
+  }
   if (n.has("height")) {
-    f.min_height = f.max_height = positive(n, "height");
+    f.min_height = f.max_height = positive(n, "height", kMaxHeight);
   } else {
     const YamlNode h = n["heights"];
     const auto mm = h.asArray<2>();
-    if (mm[0] < 0.0 || mm[1] <= 0.0 || mm[1] < mm[0]) {
-      h.fail("must be [min, max] with 0 <= min <= max and max > 0");
+    if (mm[0] < 0.0 || mm[1] <= 0.0 || mm[1] < mm[0] || mm[1] > kMaxHeight) {
+      h.fail("must be [min, max] with 0 <= min <= max, max > 0 and at most 100 m");
     }
     f.min_height = mm[0];
     f.max_height = mm[1];
   }
   f.seed = seedOf(n);
   f.incline_deg = rangedOr(n, "incline_deg", 0.0, -45.0, 45.0);
-  f.base = nonNegativeOr(n, "base", 0.0);
+  f.base = nonNegativeOr(n, "base", 0.0, kMaxHeight);
   return f;
 }
 
@@ -210,10 +263,10 @@ HeightfieldElement parseHeightfield(const YamlNode& n) {
     n["kind"].fail("unknown heightfield kind '" + kind + "' (known: hill, noise, gravel, file)");
   }
   h.center = vec2(n, "center");
-  h.yaw_deg = n.get("yaw_deg", 0.0);
+  h.yaw_deg = angleOr(n, "yaw_deg");
   h.size = vec2(n, "size");
   if ((h.size.array() <= 0.0).any()) n["size"].fail("all sizes must be positive");
-  h.base = n.get("base", 0.0);
+  h.base = heightOr(n, "base", 0.0);
   if (h.kind == HeightfieldKind::File) {
     const std::string f = n["file"].asString();
     std::filesystem::path p(f);
@@ -221,9 +274,15 @@ HeightfieldElement parseHeightfield(const YamlNode& n) {
     h.file = p.string();
   } else {
     h.resolution = positiveOr(n, "resolution", 0.05);
+    if (h.resolution < kMinResolution) {
+      n["resolution"].fail("must be at least 0.005 m, got " + fmt(h.resolution));
+    }
     const double samples = (h.size.x() / h.resolution + 1) * (h.size.y() / h.resolution + 1);
-    if (samples > 4e6) n["resolution"].fail("too fine: more than 4 million samples");
-    h.amplitude = positive(n, "amplitude");
+    if (samples > 4e6) {
+      (n.has("resolution") ? n["resolution"] : n["size"])
+          .fail("too fine: more than 4 million samples");
+    }
+    h.amplitude = positive(n, "amplitude", kMaxHeight);
     if (h.kind == HeightfieldKind::Hill) {
       h.sigma = positiveOr(n, "sigma", std::min(h.size.x(), h.size.y()) / 6.0);
     } else {
@@ -251,7 +310,7 @@ TrackElement parseElement(const YamlNode& n) {
   e.name = n.get("name", "");
   if (n.has("mu")) {
     const double mu = n["mu"].asDouble();
-    if (mu < 0.0) n["mu"].fail("must not be negative, got " + fmt(mu));
+    if (mu < 0.0 || mu > kMaxMu) n["mu"].fail("must be within [0, 100], got " + fmt(mu));
     e.mu = mu;
   }
   if (n.has("color")) {
@@ -357,12 +416,14 @@ TrackSpec loadTrack(const YamlNode& root) {
   start.requireKnownKeys({"x", "y", "yaw_deg"});
   t.start.x = start["x"].asDouble();
   t.start.y = start["y"].asDouble();
-  t.start.yaw_deg = start.get("yaw_deg", 0.0);
+  t.start.yaw_deg = angleOr(start, "yaw_deg");
 
   const YamlNode bounds = root["bounds"];
   bounds.requireKnownKeys({"x", "y"});
   const auto bx = bounds["x"].asArray<2>();
   const auto by = bounds["y"].asArray<2>();
+  coordinates(bounds["x"], bx.data(), 2);
+  coordinates(bounds["y"], by.data(), 2);
   if (bx[0] >= bx[1]) bounds["x"].fail("must be [min, max] with min < max");
   if (by[0] >= by[1]) bounds["y"].fail("must be [min, max] with min < max");
   t.bounds = {bx[0], bx[1], by[0], by[1]};
@@ -373,6 +434,7 @@ TrackSpec loadTrack(const YamlNode& root) {
   if (path.size() < 2) {
     path.fail("the path needs at least 2 points, got " + std::to_string(path.size()));
   }
+  if (path.size() > kMaxPathPoints) path.fail("the path has more than 100000 points");
   for (size_t i = 0; i < path.size(); ++i) {
     const YamlNode p = path.at(i);
     const auto xy = p.asArray<2>();
@@ -386,14 +448,15 @@ TrackSpec loadTrack(const YamlNode& root) {
   if (root.has("ground")) {
     const YamlNode g = root["ground"];
     g.requireKnownKeys({"mu", "soft_erp", "soft_cfm"});
-    t.ground.mu = nonNegativeOr(g, "mu", 1.0);
+    t.ground.mu = nonNegativeOr(g, "mu", 1.0, kMaxMu);
     t.ground.soft_erp = rangedOr(g, "soft_erp", 0.2, 0.0, 1.0);
-    t.ground.soft_cfm = nonNegativeOr(g, "soft_cfm", 1e-5);
+    t.ground.soft_cfm = rangedOr(g, "soft_cfm", 1e-5, 0.0, 1.0);
   }
 
   if (root.has("elements")) {
     const YamlNode elements = root["elements"];
     if (!elements.isSequence()) elements.fail("expected a list of elements");
+    if (elements.size() > kMaxElements) elements.fail("more than 10000 elements");
     for (size_t i = 0; i < elements.size(); ++i) t.elements.push_back(parseElement(elements.at(i)));
   }
   if (root.has("scoring")) t.scoring = parseScoring(root["scoring"]);

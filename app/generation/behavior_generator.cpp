@@ -1,4 +1,5 @@
 #include "app/generation/behavior_generator.h"
+#include "core/number_text.h"
 
 #include <algorithm>
 #include <cmath>
@@ -32,9 +33,7 @@ std::string hashHex(const std::string& text) {
 namespace {
 
 std::string fmt(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", v);
-  return buf;
+  return formatDouble(v, 6);  // "%g" without the locale (LANG=de_DE would write "0,5")
 }
 
 void requireInLimits(const YamlNode& n, const BehaviorSchema& schema, int index, double v) {

@@ -1,4 +1,5 @@
 #include "app/generation/scenario_generator.h"
+#include "core/number_text.h"
 
 #include <algorithm>
 #include <cmath>
@@ -10,9 +11,7 @@ namespace ebba::app {
 namespace {
 
 std::string fmt(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", v);
-  return buf;
+  return formatDouble(v, 6);  // "%g" without the locale (LANG=de_DE would write "0,5")
 }
 
 struct SceneFrame {

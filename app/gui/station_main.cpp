@@ -7,6 +7,7 @@
 #include <QSettings>
 #include <QTimer>
 #include <algorithm>
+#include <clocale>
 #include <cstdio>
 #include <iostream>
 
@@ -18,6 +19,12 @@
 int main(int argc, char** argv) {
   QApplication::setAttribute(Qt::AA_ShareOpenGLContexts);
   QApplication app(argc, argv);
+  // QApplication calls setlocale(LC_ALL, "") from LANG: under de_DE the C library's number
+  // parsing and printing would use ',' as the decimal point. EBBA's files always use '.', and
+  // its parsers are locale-independent (core/number_text.h); numbers in C-library calls of the
+  // libraries below (ODE, OSG, SQLite, yaml-cpp) must not change with LANG either, so the
+  // numeric category goes back to "C". Messages, dates and text keep the user's locale.
+  std::setlocale(LC_NUMERIC, "C");
   QApplication::setApplicationName("ebba-station");
   QApplication::setOrganizationName("EBBA");
 

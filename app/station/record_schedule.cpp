@@ -32,8 +32,13 @@ RecordSchedule RecordSchedule::load(const std::string& file,
     y.fail("drive: velocity needs a velocity: [vx, vy, vrot]");
   s.max_velocity = y.get("max_velocity", s.max_velocity);
   s.duration_s = y.get("duration_s", s.duration_s);
-  if (!(s.duration_s > 0.0)) y["duration_s"].fail("must be > 0");
-  if (!(s.max_velocity > 0.0)) y["max_velocity"].fail("must be > 0");
+  // A day of simulated recording at most: a typo like 1e12 would otherwise run "forever".
+  if (!(s.duration_s > 0.0) || s.duration_s > 86400.0) {
+    y["duration_s"].fail("must be in (0, 86400] s");
+  }
+  if (!(s.max_velocity > 0.0) || s.max_velocity > 1.0) {
+    y["max_velocity"].fail("must be in (0, 1] m/s");
+  }
   if (y.has("changes")) {
     const YamlNode list = y["changes"];
     if (!list.isSequence()) list.fail("expected a list of changes");
