@@ -1,11 +1,11 @@
 #include "adaptation/csv_matrix.h"
 
-#include <cerrno>
-#include <cstdlib>
+#include <cmath>
 #include <fstream>
 #include <vector>
 
 #include "core/input_error.h"
+#include "core/number_text.h"
 
 namespace ebba::adaptation {
 
@@ -22,26 +22,24 @@ Eigen::MatrixXd CsvMatrix::load(const std::string& path, int expected_columns) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.find_first_not_of(" \t") == std::string::npos) continue;
     long count = 0;
-    const char* p = line.c_str();
+    size_t start = 0;
     while (true) {
-      const char* start = p;
-      while (*p == ' ' || *p == '\t') ++p;
-      char* end = nullptr;
-      errno = 0;
-      const double v = std::strtod(p, &end);
-      const char* q = end;
-      while (*q == ' ' || *q == '\t') ++q;
-      if (end == p || (*q != ',' && *q != '\0') || errno == ERANGE) {
-        const char* stop = start;
-        while (*stop && *stop != ',') ++stop;
-        throw InputError(path, line_no,
-                         "column " + std::to_string(count + 1) + ": '" + std::string(start, stop) +
-                             "' is not a number");
+      const size_t comma = line.find(',', start);
+      const size_t stop = comma == std::string::npos ? line.size() : comma;
+      std::string cell = line.substr(start, stop - start);
+      const size_t b = cell.find_first_not_of(" \t"), e = cell.find_last_not_of(" \t");
+      cell = b == std::string::npos ? std::string() : cell.substr(b, e - b + 1);
+      // Locale-independent (strtod would read "0.5" as 0 under LANG=de_DE in the station).
+      const auto v = parseDouble(cell);
+      if (!v || !std::isfinite(*v)) {
+        throw InputError(
+            path, line_no,
+            "column " + std::to_string(count + 1) + ": '" + cell + "' is not a number");
       }
-      values.push_back(v);
+      values.push_back(*v);
       ++count;
-      if (*q == '\0') break;
-      p = q + 1;
+      if (comma == std::string::npos) break;
+      start = comma + 1;
     }
     if (cols < 0) cols = count;
     if (count != cols)

@@ -2,9 +2,12 @@
 
 #include <fstream>
 #include <istream>
+#include <iterator>
 #include <ostream>
+#include <sstream>
 
 #include "adaptation/round_trip.h"
+#include "core/checksum.h"
 #include "core/input_error.h"
 
 namespace ebba::adaptation {
@@ -101,11 +104,37 @@ void writeExperienceCsv(std::ostream& out, const std::vector<Experience>& es) {
   }
 }
 
-std::vector<CsvExperience> readExperienceCsv(std::istream& in, const std::string& name) {
+const char* const kChecksumLine = "# EBBA experiences; crc64 of the lines below: ";
+
+std::vector<CsvExperience> readExperienceCsv(std::istream& stream, const std::string& name) {
+  std::string text((std::istreambuf_iterator<char>(stream)), std::istreambuf_iterator<char>());
+  // An exported file's first line holds the CRC-64 of the rest (exportExperienceCsv): a file
+  // damaged or cut short after export is refused. Files without that line (written by hand or
+  // by a spreadsheet) are read as they are.
+  int first = 1;  // file line of the CSV header
+  const std::string key = kChecksumLine;
+  if (text.compare(0, key.size(), key) == 0) {
+    const size_t eol = text.find('\n');
+    std::string hex =
+        text.substr(key.size(), eol == std::string::npos ? std::string::npos : eol - key.size());
+    if (!hex.empty() && hex.back() == '\r') hex.pop_back();
+    const auto stored = parseCrc64Hex(hex);
+    if (!stored) throw InputError(name, 1, "malformed checksum '" + hex + "'");
+    const std::string_view body =
+        eol == std::string::npos ? std::string_view() : std::string_view(text).substr(eol + 1);
+    if (*stored != crc64(body)) {
+      throw InputError(name, 1,
+                       "checksum mismatch: the file was changed or cut short after export (to "
+                       "import a file you edited on purpose, delete this first line)");
+    }
+    text = std::string(body);
+    first = 2;
+  }
+  std::istringstream in(text);
   std::vector<CsvExperience> rows;
   std::string line, why;
   std::vector<std::string> f;
-  int lineNo = 0;
+  int lineNo = first - 1;
   bool blank_seen = false;
   const auto& header = experienceCsvHeader();
   while (std::getline(in, line)) {
@@ -117,19 +146,19 @@ std::vector<CsvExperience> readExperienceCsv(std::istream& in, const std::string
     }
     if (blank_seen) throw InputError(name, lineNo - 1, "empty line inside the data");
     if (!splitCsvLine(line, &f, &why)) throw InputError(name, lineNo, why);
-    if (lineNo == 1) {
+    if (lineNo == first) {
       for (size_t i = 0; i < header.size(); ++i) {
         if (i >= f.size()) {
-          throw InputError(name, 1, "header: missing column '" + header[i] + "'");
+          throw InputError(name, first, "header: missing column '" + header[i] + "'");
         }
         if (f[i] != header[i]) {
-          throw InputError(name, 1,
+          throw InputError(name, first,
                            "header: column " + std::to_string(i + 1) + " is '" + f[i] +
                                "', expected '" + header[i] + "'");
         }
       }
       if (f.size() > header.size()) {
-        throw InputError(name, 1, "header: unexpected column '" + f[header.size()] + "'");
+        throw InputError(name, first, "header: unexpected column '" + f[header.size()] + "'");
       }
       continue;
     }
@@ -168,16 +197,19 @@ std::vector<CsvExperience> readExperienceCsv(std::istream& in, const std::string
     for (int i = 0; i < kPerformanceSize; ++i) number(c++, &e.p[i], true);
     rows.push_back(row);
   }
-  if (lineNo == 0) throw InputError(name, 0, "empty file (no header)");
+  if (lineNo < first) throw InputError(name, 0, "empty file (no header)");
   return rows;
 }
 
 std::int64_t exportExperienceCsv(const BehaviorLibrary& library, const ExperienceFilter& f,
                                  const std::string& path) {
   const auto es = library.experiences(f);
+  std::ostringstream body;
+  writeExperienceCsv(body, es);
+  const std::string text = body.str();
   std::ofstream out(path, std::ios::binary);
   if (!out) throw InputError(path, 0, "cannot write the CSV file");
-  writeExperienceCsv(out, es);
+  out << kChecksumLine << crc64Hex(crc64(text)) << '\n' << text;
   out.close();
   if (!out) throw InputError(path, 0, "writing the CSV file failed");
   return static_cast<std::int64_t>(es.size());
@@ -191,14 +223,13 @@ std::int64_t importExperienceCsv(BehaviorLibrary& library, const std::string& pa
   es.reserve(rows.size());
   for (const auto& r : rows) {
     try {
-      library.validate(r.experience);
+      library.validateImported(r.experience);
     } catch (const InputError& err) {
       throw InputError(path, r.line, err.reason());
     }
     es.push_back(r.experience);
   }
-  library.storeAll(es);
-  return static_cast<std::int64_t>(es.size());
+  return library.storeNew(es);
 }
 
 }  // namespace ebba::adaptation

@@ -31,8 +31,10 @@ std::vector<CsvExperience> readExperienceCsv(std::istream& in, const std::string
 std::int64_t exportExperienceCsv(const BehaviorLibrary& library, const ExperienceFilter& f,
                                  const std::string& path);
 // Imports a CSV file all-or-nothing: every row is parsed and validated against the library
-// (robot, declared setups, ...) before one transaction stores them; the first bad row is an
-// InputError with the file and line, and then nothing is imported. Returns the row count.
+// (robot, declared setups, behavior limits, ...) before one transaction stores them; the first
+// bad row is an InputError with the file and line, and then nothing is imported. Rows already
+// in the library (experienceIdentity) are skipped, so importing twice adds nothing the second
+// time. Returns the number of rows added.
 std::int64_t importExperienceCsv(BehaviorLibrary& library, const std::string& path);
 
 }  // namespace ebba::adaptation

@@ -11,8 +11,10 @@
 #include <tuple>
 
 #include "adaptation/knowledge_base_impl.h"
+#include "adaptation/round_trip.h"
 #include "adaptation/sqlite_statement.h"
 #include "core/input_error.h"
+#include "core/number_text.h"
 
 namespace ebba::adaptation {
 
@@ -175,6 +177,22 @@ BehaviorLibrary BehaviorLibrary::create(const std::string& path, const LibraryCo
   return open(path, config.robot);
 }
 
+namespace {
+// Every table and view an EBBA library has (schemaSql); a file without one is not a library.
+const char* const kLibraryObjects[] = {
+    "meta",      "setups",   "actions",     "motion_controllers", "knowledge_bases",
+    "behaviors", "sessions", "experiences", "experience_rows"};
+}  // namespace
+
+WrongRobotError::WrongRobotError(const std::string& file, const std::string& library_robot,
+                                 const std::string& expected_robot)
+    : InputError(file, 0,
+                 "the library is for robot '" + library_robot + "', not '" + expected_robot +
+                     "': choose a library of " + expected_robot +
+                     " or create one (ebba kb create --robot " + expected_robot + ")"),
+      library_robot_(library_robot),
+      expected_robot_(expected_robot) {}
+
 BehaviorLibrary BehaviorLibrary::open(const std::string& path, const std::string& expected_robot) {
   if (!fs::is_regular_file(path)) throw InputError(path, 0, "no such behavior library file");
   auto impl = std::make_unique<Impl>();
@@ -183,31 +201,66 @@ BehaviorLibrary BehaviorLibrary::open(const std::string& path, const std::string
     throw InputError(path, 0, std::string("cannot open: ") + sqlite3_errmsg(impl->db));
   }
   sqlite3_busy_timeout(impl->db, 5000);  // a recorder and a CLI may share the file
-  std::string version;
+  // SQLite's own errors (a damaged page, a missing table) are std::runtime_errors that quote
+  // SQL; for a file a user handed us they become one InputError that names the file.
+  const auto damaged = [&](const std::string& what) {
+    return InputError(path, 0,
+                      "not an EBBA behavior library, or a damaged one: " + what +
+                          " (restore the file from a backup, or recover its rows with "
+                          "sqlite3 .recover)");
+  };
   try {
-    version = impl->meta(kSchemaVersionKey);
-  } catch (const std::runtime_error& e) {
-    throw InputError(
-        path, 0, std::string("not an EBBA behavior library (") + sqlite3_errmsg(impl->db) + ")");
+    {
+      // quick_check reads every page (O(N), without the index cross-checks of
+      // integrity_check): damage is found at open, not in the middle of a merge.
+      SqliteStatement qc(impl->db, "PRAGMA quick_check", path);
+      std::string report;
+      int lines = 0;
+      while (qc.step() && lines++ < 3) report += (report.empty() ? "" : "; ") + qc.getText(0);
+      if (report != "ok") throw damaged("the file is damaged (SQLite quick_check: " + report + ")");
+    }
+    SqliteStatement obj(impl->db, "SELECT 1 FROM sqlite_master WHERE name = ?", path);
+    for (const char* name : kLibraryObjects) {
+      obj.reset();
+      obj.bind(1, std::string(name));
+      if (!obj.step()) throw damaged(std::string("its table '") + name + "' is missing");
+    }
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::runtime_error&) {
+    // sqlite3_errmsg: "file is not a database", "database disk image is malformed", ...
+    throw damaged(sqlite3_errmsg(impl->db));
   }
-  if (version.empty()) throw InputError(path, 0, "not an EBBA behavior library (no version)");
-  if (std::stoi(version) > kSchemaVersion) {
-    throw InputError(path, 0,
-                     "library schema version " + version + " is newer than this program's (" +
-                         std::to_string(kSchemaVersion) + "); update EBBA to open it");
+  try {
+    const std::string version = impl->meta(kSchemaVersionKey);
+    if (version.empty()) throw damaged("no schema_version in its meta table");
+    const auto v = parseInteger(version);
+    if (!v || *v < 1) throw damaged("schema_version '" + version + "' is not a version number");
+    if (*v > kSchemaVersion) {
+      throw InputError(path, 0,
+                       "library schema version " + version + " is newer than this program's (" +
+                           std::to_string(kSchemaVersion) + "); update EBBA to open it");
+    }
+    const std::string robot = impl->meta("robot");
+    if (!expected_robot.empty() && robot != expected_robot) {
+      throw WrongRobotError(path, robot, expected_robot);
+    }
+    impl->exec("PRAGMA journal_mode = WAL; PRAGMA synchronous = FULL; PRAGMA foreign_keys = ON");
+    impl->config = LibraryConfig::fromYaml(
+        YamlNode::loadString(impl->meta("config"), path + " (stored config)"), nullptr);
+    if (impl->config.robot != robot) {
+      throw damaged("its configuration is for robot '" + impl->config.robot +
+                    "', its meta table says '" + robot + "'");
+    }
+    impl->loadNames("setups", &impl->setup_ids);
+    impl->loadNames("actions", &impl->action_ids);
+    impl->loadNames("motion_controllers", &impl->mc_ids);
+    impl->prepare();
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::runtime_error&) {
+    throw damaged(sqlite3_errmsg(impl->db));
   }
-  const std::string robot = impl->meta("robot");
-  if (!expected_robot.empty() && robot != expected_robot) {
-    throw InputError(path, 0,
-                     "the library is for robot '" + robot + "', not '" + expected_robot + "'");
-  }
-  impl->exec("PRAGMA journal_mode = WAL; PRAGMA synchronous = FULL; PRAGMA foreign_keys = ON");
-  impl->config = LibraryConfig::fromYaml(
-      YamlNode::loadString(impl->meta("config"), path + " (stored config)"), nullptr);
-  impl->loadNames("setups", &impl->setup_ids);
-  impl->loadNames("actions", &impl->action_ids);
-  impl->loadNames("motion_controllers", &impl->mc_ids);
-  impl->prepare();
   return BehaviorLibrary(std::move(impl));
 }
 
@@ -280,30 +333,131 @@ void BehaviorLibrary::storeAll(const std::vector<Experience>& es) {
   });
 }
 
-// ---- merge and checks ------------------------------------------------------------------------
-
-std::int64_t BehaviorLibrary::mergeFrom(const std::string& other_path) {
-  std::error_code ec;
-  if (fs::equivalent(other_path, impl_->path, ec)) {
-    throw InputError(other_path, 0, "cannot merge a library into itself");
-  }
-  const BehaviorLibrary other = open(other_path, robot());
-  ExperienceFilter all;
-  all.all_setups = true;
-  const std::vector<Experience> es = other.experiences(all);
-  for (const auto& e : es) {
-    try {
-      validate(e);
-    } catch (const InputError& err) {
-      throw InputError(other_path, 0,
-                       "experience " + std::to_string(e.id) + " cannot be merged into " +
-                           impl_->path + ": " + err.reason());
+void BehaviorLibrary::validateImported(const Experience& e) const {
+  validate(e);
+  const control::BehaviorSchema& schema = impl_->config.behavior;
+  for (int i = 0; i < kBehaviorSize; ++i) {
+    const auto& l = schema.limits(i);
+    if (e.b[i] < l.min || e.b[i] > l.max) {
+      throw InputError(std::string("behavior parameter ") + paramInfo()[i].name + " = " +
+                       roundTrip(e.b[i]) + " is outside the library's limits [" + roundTrip(l.min) +
+                       ", " + roundTrip(l.max) + "]");
     }
   }
+}
+
+// ---- identity, merge and checks --------------------------------------------------------------
+
+namespace {
+void appendBits(std::string* s, double v) {
+  if (std::isnan(v)) {
+    *s += "nan,";
+    return;
+  }
+  *s += roundTrip(v);  // exact bits; -0 -> 0
+  *s += ',';
+}
+void appendText(std::string* s, const std::string& t) {
+  *s += std::to_string(t.size());  // length-prefixed: no separator can be faked by a name
+  *s += ':';
+  *s += t;
+}
+}  // namespace
+
+std::string experienceIdentity(const Experience& e, const std::string& robot) {
+  std::string s;
+  appendText(&s, e.robot.empty() ? robot : e.robot);
+  appendText(&s, e.setup);
+  appendText(&s, e.operator_name);
+  appendText(&s, e.session);
+  appendText(&s, e.wall_time);
+  s += '|';
+  appendBits(&s, e.sim_time);
+  for (int i = 0; i < kBehaviorSize; ++i) appendBits(&s, e.b[i]);
+  for (double v : e.z) appendBits(&s, v);
+  for (double v : e.p) appendBits(&s, v);
+  return s;
+}
+
+namespace {
+std::set<std::string> identitiesOf(const BehaviorLibrary& lib) {
+  ExperienceFilter all;
+  all.all_setups = true;
+  std::set<std::string> ids;
+  for (const auto& e : lib.experiences(all)) ids.insert(experienceIdentity(e, lib.robot()));
+  return ids;
+}
+}  // namespace
+
+std::int64_t BehaviorLibrary::storeNew(const std::vector<Experience>& es) {
+  for (size_t i = 0; i < es.size(); ++i) {
+    try {
+      validateImported(es[i]);
+    } catch (const InputError& err) {
+      throw InputError("experience " + std::to_string(i) + ": " + err.reason());
+    }
+  }
+  std::set<std::string> present = identitiesOf(*this);
+  std::int64_t added = 0;
   impl_->transaction([&] {
-    for (const auto& e : es) impl_->insert(e);
+    for (const auto& e : es) {
+      // An empty wall time is "now" on store: never the same as one already present.
+      if (!e.wall_time.empty() && !present.insert(experienceIdentity(e, robot())).second) continue;
+      impl_->insert(e);
+      ++added;
+    }
   });
-  return static_cast<std::int64_t>(es.size());
+  return added;
+}
+
+BehaviorLibrary::MergeCounts BehaviorLibrary::mergeFrom(
+    const std::vector<std::string>& other_paths) {
+  // Read and check every source before the one write transaction: all or nothing.
+  std::vector<std::vector<Experience>> sources;
+  for (const auto& other_path : other_paths) {
+    std::error_code ec;
+    if (fs::equivalent(other_path, impl_->path, ec)) {
+      throw InputError(other_path, 0, "cannot merge a library into itself");
+    }
+    const BehaviorLibrary other = open(other_path, robot());
+    ExperienceFilter all;
+    all.all_setups = true;
+    std::vector<Experience> es = other.experiences(all);
+    for (const auto& e : es) {
+      try {
+        validateImported(e);
+      } catch (const InputError& err) {
+        throw InputError(other_path, 0,
+                         "experience " + std::to_string(e.id) + " cannot be merged into " +
+                             impl_->path + ": " + err.reason());
+      }
+    }
+    sources.push_back(std::move(es));
+  }
+  std::set<std::string> present = identitiesOf(*this);
+  MergeCounts counts;
+  impl_->transaction([&] {
+    for (const auto& es : sources) {
+      std::int64_t added = 0, skipped = 0;
+      for (const auto& e : es) {
+        if (!present.insert(experienceIdentity(e, robot())).second) {
+          ++skipped;
+          continue;
+        }
+        impl_->insert(e);
+        ++added;
+      }
+      counts.added.push_back(added);
+      counts.skipped.push_back(skipped);
+      counts.total_added += added;
+      counts.total_skipped += skipped;
+    }
+  });
+  return counts;
+}
+
+std::int64_t BehaviorLibrary::mergeFrom(const std::string& other_path) {
+  return mergeFrom(std::vector<std::string>{other_path}).total_added;
 }
 
 }  // namespace ebba::adaptation

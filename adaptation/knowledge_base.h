@@ -11,6 +11,7 @@
 
 #include "adaptation/experience.h"
 #include "adaptation/library_config.h"
+#include "core/input_error.h"
 
 namespace ebba::adaptation {
 
@@ -51,6 +52,24 @@ struct KnowledgeBaseStats {
   double hours = 0.0;            // sum of evaluation cycle durations / 3600
 };
 
+// The content that makes two experiences the same piece of knowledge, whatever file or row id
+// they have: behavior b, context z, performance p, setup, robot, operator, session and time
+// (wall time and simulated time), as exact bits (-0 = 0, every NaN alike). Merge and import skip
+// an experience whose identity is already in the library (resources/libraries/README.md).
+std::string experienceIdentity(const Experience& e, const std::string& robot);
+
+// Opening another robot's library: its own type, so a front end can offer what to do.
+class WrongRobotError : public InputError {
+ public:
+  WrongRobotError(const std::string& file, const std::string& library_robot,
+                  const std::string& expected_robot);
+  const std::string& libraryRobot() const { return library_robot_; }
+  const std::string& expectedRobot() const { return expected_robot_; }
+
+ private:
+  std::string library_robot_, expected_robot_;
+};
+
 class BehaviorLibrary {
  public:
   // Bumped when the table layout changes; a file with a newer version is refused.
@@ -61,7 +80,8 @@ class BehaviorLibrary {
   static BehaviorLibrary create(const std::string& path, const LibraryConfig& config,
                                 const std::string& config_source = "");
   // Opens an existing file. Errors (InputError naming the file): missing file, not SQLite, not
-  // an EBBA library, a newer schema version, or another robot than `expected_robot` (if given).
+  // an EBBA library (a table missing), damaged pages (PRAGMA quick_check), a malformed or newer
+  // schema version, or another robot than `expected_robot` (if given: WrongRobotError).
   static BehaviorLibrary open(const std::string& path, const std::string& expected_robot = "");
 
   BehaviorLibrary(BehaviorLibrary&&) noexcept;
@@ -76,6 +96,9 @@ class BehaviorLibrary {
   // action or motion controller the configuration does not declare, a non-finite behavior
   // value or time, a malformed label, name or wall time.
   void validate(const Experience& e) const;
+  // validate() and, for data that comes from elsewhere (CSV import, merge), every behavior value
+  // inside the library's behavior limits (the robot's, unless the configuration narrows them).
+  void validateImported(const Experience& e) const;
   // Stores one experience in its own transaction and returns its id. Repeated evaluations of
   // one behavior share its behavior row. An empty robot or wall time is filled in (now).
   std::int64_t store(const Experience& e);
@@ -95,11 +118,23 @@ class BehaviorLibrary {
   // One row per knowledge base matching `f`.
   std::vector<KnowledgeBaseStats> statsPerKnowledgeBase(const ExperienceFilter& f) const;
 
-  // Adds every experience of another library file of the same robot (thesis 4.4.2: operator
-  // knowledge bases merged into SSM_In, SSM_Full), in one transaction. Behaviors are
-  // deduplicated; operator, session and knowledge base of each experience are kept, so the
-  // experience count adds up. Returns the number of experiences added.
+  // Adds every experience of other library files of the same robot (thesis 4.4.2: operator
+  // knowledge bases merged into SSM_In, SSM_Full), all sources in ONE transaction: every source
+  // is opened and every experience validated before anything is written, so a bad source leaves
+  // this library as it was. Idempotent: an experience already present (same
+  // experienceIdentity, here or earlier in the sources) is not stored again, so a retried merge
+  // adds nothing. Behaviors are deduplicated; operator, session and knowledge base of each
+  // experience are kept.
+  struct MergeCounts {
+    std::vector<std::int64_t> added, skipped;  // per source, in order
+    std::int64_t total_added = 0, total_skipped = 0;
+  };
+  MergeCounts mergeFrom(const std::vector<std::string>& other_paths);
+  // One source; returns the number of experiences added.
   std::int64_t mergeFrom(const std::string& other_path);
+  // Stores the experiences that are not present yet (by experienceIdentity) in one transaction
+  // after validateImported() on all; returns how many were added.
+  std::int64_t storeNew(const std::vector<Experience>& es);
 
   // "ok" or SQLite's description of the damage.
   std::string integrityCheck() const;

@@ -48,7 +48,14 @@ std::vector<Experience> BehaviorLibrary::experiences(const ExperienceFilter& f) 
   SqliteStatement s(impl_->db, sql, impl_->path);
   for (size_t i = 0; i < binds.size(); ++i) s.bind(static_cast<int>(i + 1), binds[i]);
   std::vector<Experience> out;
-  while (s.step()) out.push_back(readRow(s));
+  while (s.step()) {
+    try {
+      out.push_back(readRow(s));
+    } catch (const InputError& err) {
+      throw InputError(impl_->path, 0,
+                       "experience " + std::to_string(s.getInt(0)) + ": " + err.reason());
+    }
+  }
   return out;
 }
 

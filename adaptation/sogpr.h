@@ -103,6 +103,9 @@ class Sogpr {
   // Versioned binary file; throws ebba::InputError naming the file on any problem.
   void save(const std::string& path) const;
   static Sogpr load(const std::string& path);
+  // The same file format in memory (`name` is used in error messages).
+  std::string toBytes() const;
+  static Sogpr fromBytes(const std::string& bytes, const std::string& name);
 
  private:
   void rawSqDist(const Eigen::Ref<const Eigen::VectorXd>& x) const;

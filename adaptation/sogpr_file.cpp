@@ -1,14 +1,20 @@
 // Save and load of Sogpr (declared in sogpr.h): a versioned little-endian binary file.
 //   "EBBASGPR" | uint32 version | dimensions | options | hyperparameters | prior mean |
-//   stamps | X (D x n) | Y (n x A) | statistics | "ENDSGPR" + NUL
+//   stamps | X (D x n) | Y (n x A) | statistics | "ENDSGPR" + NUL | uint64 CRC-64
+// The CRC-64 (core/checksum.h) covers every byte before it. Loading checks, in this order: the
+// magic and version, every size against a hard limit (kMax*), the file's length against the
+// length those sizes imply (before anything is allocated), the checksum, then the values.
 // Only the kernel elements are stored; K and K^-1 are rebuilt by Cholesky on load, so a loaded
 // model is exact to working precision.
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <fstream>
 #include <limits>
+#include <sstream>
 
 #include "adaptation/sogpr.h"
+#include "core/checksum.h"
 #include "core/input_error.h"
 
 namespace ebba::adaptation {
@@ -17,59 +23,88 @@ namespace {
 
 constexpr char kMagic[8] = {'E', 'B', 'B', 'A', 'S', 'G', 'P', 'R'};
 constexpr char kEnd[8] = {'E', 'N', 'D', 'S', 'G', 'P', 'R', '\0'};
-constexpr std::uint32_t kVersion = 1;
+constexpr std::uint32_t kVersion = 2;  // 2: CRC-64 at the end
+}  // namespace
+
+// Hard limits on what a model file may declare (the constructor allocates M x M matrices).
+constexpr int kMaxSogprDim = 1024;
+constexpr int kMaxSogprBudget = 5000;
+
+namespace {
 
 class Writer {
  public:
-  explicit Writer(std::ofstream& out) : out_(out) {}
   template <typename T>
   void put(T v) {
-    out_.write(reinterpret_cast<const char*>(&v), sizeof(T));
+    out_.append(reinterpret_cast<const char*>(&v), sizeof(T));
   }
   void putArray(const double* p, std::size_t n) {
-    out_.write(reinterpret_cast<const char*>(p), static_cast<std::streamsize>(n * sizeof(double)));
+    out_.append(reinterpret_cast<const char*>(p), n * sizeof(double));
   }
+  void putRaw(const char* p, std::size_t n) { out_.append(p, n); }
+  std::string& bytes() { return out_; }
 
  private:
-  std::ofstream& out_;
+  std::string out_;
 };
 
+// Reads from a byte buffer; every read is bounds-checked ("truncated").
 class Reader {
  public:
-  Reader(std::ifstream& in, const std::string& path) : in_(in), path_(path) {}
+  Reader(const std::string& bytes, const std::string& path) : b_(bytes), path_(path) {}
   template <typename T>
   T get() {
     T v{};
-    in_.read(reinterpret_cast<char*>(&v), sizeof(T));
-    if (!in_) truncated();
+    need(sizeof(T));
+    std::memcpy(&v, b_.data() + pos_, sizeof(T));
+    pos_ += sizeof(T);
     return v;
   }
   void getArray(double* p, std::size_t n) {
-    in_.read(reinterpret_cast<char*>(p), static_cast<std::streamsize>(n * sizeof(double)));
-    if (!in_) truncated();
+    if (n > (b_.size() - pos_) / sizeof(double)) truncated();
+    std::memcpy(p, b_.data() + pos_, n * sizeof(double));
+    pos_ += n * sizeof(double);
+  }
+  void getRaw(char* p, std::size_t n) {
+    need(n);
+    std::memcpy(p, b_.data() + pos_, n);
+    pos_ += n;
   }
   int getInt(int lo, int hi, const char* what) {
     const std::int32_t v = get<std::int32_t>();
-    if (v < lo || v > hi)
-      throw InputError(path_, 0, std::string("corrupt SOGPR file: bad ") + what);
+    if (v < lo || v > hi) {
+      fail(std::string("bad ") + what + " " + std::to_string(v) + " (must be " +
+           std::to_string(lo) + " to " + std::to_string(hi) + ")");
+    }
     return v;
+  }
+  double getFinite(const char* what) {
+    const double v = get<double>();
+    if (!std::isfinite(v)) fail(std::string("non-finite ") + what);
+    return v;
+  }
+  std::size_t position() const { return pos_; }
+  void need(std::size_t n) const {
+    if (n > b_.size() - pos_) truncated();
   }
   [[noreturn]] void truncated() const {
     throw InputError(path_, 0, "truncated SOGPR file (ends before the model is complete)");
   }
+  [[noreturn]] void fail(const std::string& why) const {
+    throw InputError(path_, 0, "corrupt SOGPR file: " + why);
+  }
 
  private:
-  std::ifstream& in_;
+  const std::string& b_;
   const std::string& path_;
+  std::size_t pos_ = 0;
 };
 
 }  // namespace
 
-void Sogpr::save(const std::string& path) const {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) throw InputError(path, 0, "cannot open for writing");
-  Writer w(out);
-  out.write(kMagic, sizeof(kMagic));
+std::string Sogpr::toBytes() const {
+  Writer w;
+  w.putRaw(kMagic, sizeof(kMagic));
   w.put<std::uint32_t>(kVersion);
   w.put<std::int32_t>(d_);
   w.put<std::int32_t>(a_);
@@ -109,18 +144,40 @@ void Sogpr::save(const std::string& path) const {
                       stats_.refactorizations, stats_.residual_checks, stats_.jitter_factorizations,
                       stats_.hyper_optimizations})
     w.put<std::int64_t>(v);
-  out.write(kEnd, sizeof(kEnd));
-  out.flush();
+  w.putRaw(kEnd, sizeof(kEnd));
+  w.put<std::uint64_t>(crc64(w.bytes()));
+  return std::move(w.bytes());
+}
+
+void Sogpr::save(const std::string& path) const {
+  const std::string bytes = toBytes();
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  if (!out) throw InputError(path, 0, "cannot open for writing");
+  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  out.close();
   if (!out) throw InputError(path, 0, "write failed");
 }
 
 Sogpr Sogpr::load(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, 0, "cannot open SOGPR model file");
-  Reader r(in, path);
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  // The largest file the limits allow is well below this; refuse before reading it in.
+  if (size < 0 || size > (std::streamoff(1) << 31)) {
+    throw InputError(path, 0, "not a SOGPR model file (larger than 2 GiB)");
+  }
+  in.seekg(0, std::ios::beg);
+  std::string bytes(static_cast<std::size_t>(size), '\0');
+  in.read(bytes.data(), size);
+  if (!in) throw InputError(path, 0, "cannot read SOGPR model file");
+  return fromBytes(bytes, path);
+}
+
+Sogpr Sogpr::fromBytes(const std::string& bytes, const std::string& path) {
+  Reader r(bytes, path);
   char magic[8];
-  in.read(magic, sizeof(magic));
-  if (!in) r.truncated();
+  r.getRaw(magic, sizeof(magic));
   if (std::memcmp(magic, kMagic, sizeof(magic)) != 0)
     throw InputError(path, 0, "not a SOGPR model file (bad magic)");
   const std::uint32_t version = r.get<std::uint32_t>();
@@ -128,37 +185,52 @@ Sogpr Sogpr::load(const std::string& path) {
     throw InputError(path, 0,
                      "SOGPR model file version " + std::to_string(version) +
                          " is not supported (this build reads version " + std::to_string(kVersion) +
-                         ")");
-  const int d = r.getInt(1, 1 << 20, "input dimension");
-  const int a = r.getInt(1, 1 << 20, "output dimension");
-  const int m = r.getInt(1, 1 << 20, "budget");
+                         "; train the model again with `ebba model train`)");
+  const int d = r.getInt(1, kMaxSogprDim, "input dimension");
+  const int a = r.getInt(1, kMaxSogprDim, "output dimension");
+  const int m = r.getInt(1, kMaxSogprBudget, "budget");
   const int n = r.getInt(0, m, "size");
   SogprOptions o;
   o.budget = m;
-  o.delta_min = r.get<double>();
-  o.alpha_mem = r.get<double>();
+  o.delta_min = r.getFinite("delta_min");
+  o.alpha_mem = r.getFinite("alpha_mem");
   o.replacement = static_cast<ReplacementType>(r.getInt(0, 1, "replacement type"));
   o.importance = static_cast<ImportanceType>(r.getInt(0, 1, "importance type"));
   o.adapt_delta = r.getInt(0, 1, "flag") != 0;
   o.optimize_hyper_when_full = r.getInt(0, 1, "flag") != 0;
   o.sherman_morrison = r.getInt(0, 1, "flag") != 0;
-  o.check_interval = r.get<std::int32_t>();
-  o.refactor_interval = r.get<std::int32_t>();
-  o.residual_tolerance = r.get<double>();
-  o.alpha_refresh_interval = r.get<std::int32_t>();
+  o.check_interval = r.getInt(0, std::numeric_limits<int>::max(), "check interval");
+  o.refactor_interval = r.getInt(0, std::numeric_limits<int>::max(), "refactor interval");
+  o.residual_tolerance = r.getFinite("residual tolerance");
+  o.alpha_refresh_interval = r.getInt(0, std::numeric_limits<int>::max(), "alpha interval");
   HyperOptOptions& h = o.hyper_opt;
-  h.max_iterations = r.get<std::int32_t>();
+  h.max_iterations = r.getInt(0, 1000000, "hyperparameter iterations");
   for (double* v : {&h.initial_step, &h.tolerance, &h.min_noise_std, &h.max_noise_std,
                     &h.min_lengthscale, &h.max_lengthscale, &h.min_signal_std, &h.max_signal_std})
-    *v = r.get<double>();
-  const double delta_now = r.get<double>();
+    *v = r.getFinite("hyperparameter option");
+  const double delta_now = r.getFinite("delta");
   const bool hyper_done = r.getInt(0, 1, "flag") != 0;
   const std::int64_t clock = r.get<std::int64_t>();
   GpHyperparameters hp;
-  hp.signal_std = r.get<double>();
-  hp.noise_std = r.get<double>();
+  hp.signal_std = r.getFinite("signal std");
+  hp.noise_std = r.getFinite("noise std");
   const int nl = r.getInt(1, d, "lengthscale count");
-  if (nl != 1 && nl != d) throw InputError(path, 0, "corrupt SOGPR file: bad lengthscale count");
+  if (nl != 1 && nl != d) r.fail("bad lengthscale count");
+  // Every size is known now: the file must be exactly as long as they say, checked before
+  // anything of that size is allocated.
+  const std::uint64_t rest = 8ull * static_cast<std::uint64_t>(nl + a + n) +
+                             8ull * static_cast<std::uint64_t>(d + a) * n + 8ull * 8 +
+                             sizeof(kEnd) + sizeof(std::uint64_t);
+  const std::uint64_t used = r.position();
+  if (bytes.size() < used + rest) r.truncated();
+  if (bytes.size() > used + rest) r.fail("trailing bytes after the model");
+  std::uint64_t stored = 0;
+  std::memcpy(&stored, bytes.data() + bytes.size() - sizeof stored, sizeof stored);
+  if (stored != crc64(std::string_view(bytes.data(), bytes.size() - sizeof stored))) {
+    throw InputError(path, 0,
+                     "corrupt SOGPR file: checksum mismatch (the file was changed or damaged "
+                     "after it was written)");
+  }
   hp.lengthscales.resize(nl);
   r.getArray(hp.lengthscales.data(), nl);
   Eigen::VectorXd prior(a);
@@ -168,17 +240,17 @@ Sogpr Sogpr::load(const std::string& path) {
   Eigen::MatrixXd x(d, n), y(n, a);
   r.getArray(x.data(), x.size());
   r.getArray(y.data(), y.size());
+  if (!hp.lengthscales.allFinite() || !prior.allFinite() || !x.allFinite() || !y.allFinite()) {
+    r.fail("non-finite values in the model");
+  }
   SogprStats st;
   for (long long* v :
        {&st.samples, &st.sample_learning, &st.augmented, &st.replaced, &st.refactorizations,
         &st.residual_checks, &st.jitter_factorizations, &st.hyper_optimizations})
     *v = r.get<std::int64_t>();
   char end[8];
-  in.read(end, sizeof(end));
-  if (!in) r.truncated();
-  if (std::memcmp(end, kEnd, sizeof(end)) != 0)
-    throw InputError(path, 0, "corrupt SOGPR file: bad end marker");
-
+  r.getRaw(end, sizeof(end));
+  if (std::memcmp(end, kEnd, sizeof(end)) != 0) r.fail("bad end marker");
   Sogpr s = [&] {
     try {
       return Sogpr(d, a, o, hp);

@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <utility>
 
+#include "core/input_error.h"
+
 namespace ebba::adaptation {
 
 void sqliteFail(sqlite3* db, const std::string& file, const std::string& what) {
@@ -86,7 +88,17 @@ bool SqliteStatement::isNull(int col) const {
 }
 
 double SqliteStatement::getDouble(int col) const {
-  if (isNull(col)) return std::numeric_limits<double>::quiet_NaN();
+  const int type = sqlite3_column_type(stmt_, col);
+  if (type == SQLITE_NULL) return std::numeric_limits<double>::quiet_NaN();
+  if (type == SQLITE_TEXT || type == SQLITE_BLOB) {
+    // sqlite3_column_double would read 'abc' (edited in by hand, or a damaged row) as 0.
+    const char* name = sqlite3_column_name(stmt_, col);
+    std::string text = type == SQLITE_TEXT ? getText(col) : std::string("<binary data>");
+    if (text.size() > 40) text = text.substr(0, 40) + "...";
+    throw InputError(file_, 0,
+                     std::string("column '") + (name ? name : "?") + "' holds '" + text +
+                         "', not a number (a library cell edited outside EBBA?)");
+  }
   return sqlite3_column_double(stmt_, col);
 }
 

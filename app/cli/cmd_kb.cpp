@@ -180,7 +180,7 @@ int kbStats(Args& args) {
 
 int kbList(Args& args) {
   const std::string path = args.required("library");
-  const long long limit = args.integer("limit", 20);
+  const long long limit = args.integer("limit", 20, 0, 1000000000LL);
   if (limit < 0) throw InputError("kb list: --limit must be >= 0");
   const BehaviorLibrary lib = BehaviorLibrary::open(path);
   ExperienceFilter f = readFilter(args, &lib);
@@ -212,21 +212,37 @@ int kbMerge(Args& args) {
   args.finish();
   const auto from = args.positional();
   if (from.empty()) throw InputError("kb merge: name at least one library to merge FROM");
+  // All or nothing over every source: a library created here is removed again when the merge
+  // fails, and an existing one is left as it was (one transaction, BehaviorLibrary::mergeFrom).
+  bool created = false;
   if (!std::filesystem::exists(into)) {
     const BehaviorLibrary first = BehaviorLibrary::open(from.front());
     BehaviorLibrary::create(into, first.config(), first.metaValue("config_source"));
+    created = true;
+  }
+  BehaviorLibrary::MergeCounts counts;
+  std::int64_t n_total = 0;
+  try {
+    BehaviorLibrary lib = BehaviorLibrary::open(into);
+    counts = lib.mergeFrom(from);
+    ExperienceFilter all;
+    all.all_setups = true;
+    n_total = lib.experienceCount(all);
+  } catch (...) {
+    if (created) {
+      std::error_code ec;
+      for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(into + suffix, ec);
+    }
+    throw;
+  }
+  if (created)
     std::cout << "created " << into << " with the configuration of " << from.front() << "\n";
+  for (size_t i = 0; i < from.size(); ++i) {
+    std::cout << "merged " << counts.added[i] << " experiences from " << from[i];
+    if (counts.skipped[i] > 0) std::cout << " (" << counts.skipped[i] << " already present)";
+    std::cout << "\n";
   }
-  BehaviorLibrary lib = BehaviorLibrary::open(into);
-  std::int64_t total = 0;
-  for (const auto& f : from) {
-    const std::int64_t n = lib.mergeFrom(f);
-    total += n;
-    std::cout << "merged " << n << " experiences from " << f << "\n";
-  }
-  ExperienceFilter all;
-  all.all_setups = true;
-  std::cout << into << ": " << lib.experienceCount(all) << " experiences (" << total << " added)\n";
+  std::cout << into << ": " << n_total << " experiences (" << counts.total_added << " added)\n";
   return 0;
 }
 

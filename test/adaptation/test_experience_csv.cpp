@@ -13,6 +13,7 @@
 
 #include "adaptation/experience_csv.h"
 #include "adaptation/knowledge_base.h"
+#include "adaptation/round_trip.h"
 #include "core/input_error.h"
 #include "kb_test_util.h"
 
@@ -47,7 +48,7 @@ void fillAwkward(BehaviorLibrary* lib) {
   control::Behavior b = hexapodConfig().behavior.defaults();
   for (int i = 0; i < 6; ++i) {
     b[Param::t_cycle] = 2.0 + i / 3.0;
-    b[Param::step_length_x] = 0.1 * i - 0.2;
+    b[Param::step_length_x] = 0.08 * i - 0.2;  // within the limits [-0.25, 0.25]
     Experience e = sampleExperience(i, b);
     e.z[0] = std::sqrt(2.0) * i;
     e.p[int(PerformanceFeature::power)] = 1e-300 + i;
@@ -126,13 +127,22 @@ TEST(ExperienceCsv, MalformedRowNamesItsLineAndImportsNothing) {
   };
   const std::string good =
       "hexapod,sim,walk,cpg,manual,op1,op1,s1,indoor,2024-05-01T12:00:00.000Z,2,2";
-  std::string tail;
-  for (int i = 0; i < 19 + 4 + 10; ++i) tail += ",0.5";
+  // The 19 behavior values (the defaults: an import checks the limits), then 14 features.
+  std::vector<std::string> values;
+  const control::Behavior def = hexapodConfig().behavior.defaults();
+  for (int i = 0; i < 19; ++i) values.push_back(roundTrip(def[i]));
+  for (int i = 0; i < 4 + 10; ++i) values.push_back("0.5");
+  auto tailFrom = [&](size_t first) {
+    std::string t;
+    for (size_t i = first; i < values.size(); ++i) t += "," + values[i];
+    return t;
+  };
+  const std::string tail = tailFrom(0);
   const std::vector<Case> cases = {
-      {good + tail, ""},                                                     // control
-      {good + ",0.5,abc" + tail.substr(8), "'abc' is not a finite number"},  // bad number
-      {good + tail.substr(4), "expected 45 fields, found 44"},               // short row
-      {"hexapod,moon" + good.substr(11) + tail, "unknown setup 'moon'"},     // validation
+      {good + tail, ""},                                                  // control
+      {good + ",0.5,abc" + tailFrom(2), "'abc' is not a finite number"},  // bad number
+      {good + tailFrom(1), "expected 45 fields, found 44"},               // short row
+      {"hexapod,moon" + good.substr(11) + tail, "unknown setup 'moon'"},  // validation
       {"hexapod,sim,walk,cpg,sometimes" + good.substr(26) + tail, "selection must be"},
       {good + tail + ",\"open", "unterminated quoted field"},
   };

@@ -86,11 +86,11 @@ TEST(SogprFile, OtherVersionIsAClearError) {
   const std::string p = tempPath("version.sogpr");
   trainedModel(100).save(p);
   std::string bytes = readAll(p);
-  bytes[8] = 2;  // version field follows the 8-byte magic
+  bytes[8] = 7;  // version field follows the 8-byte magic
   writeAll(p, bytes);
   const std::string msg = inputErrorOf([&] { Sogpr::load(p); });
   EXPECT_NE(msg.find(p), std::string::npos) << msg;
-  EXPECT_NE(msg.find("version 2"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("version 7"), std::string::npos) << msg;
   std::remove(p.c_str());
 }
 
