@@ -1,8 +1,12 @@
 #include "app/cli/cli.h"
 
+#include <cerrno>
 #include <cmath>
+#include <cstring>
+#include <fstream>
 
 #include "core/input_error.h"
+#include "core/number_text.h"
 
 namespace ebba::app {
 
@@ -75,27 +79,40 @@ std::string Args::required(const std::string& name) {
 double Args::num(const std::string& name, double def) {
   if (!has(name)) return def;
   const std::string s = str(name, "");
-  try {
-    size_t used = 0;
-    const double v = std::stod(s, &used);
-    if (used != s.size() || !std::isfinite(v)) throw std::invalid_argument(s);
-    return v;
-  } catch (const std::exception&) {
+  const auto v = parseDouble(s);
+  if (!v || !std::isfinite(*v)) {
     throw InputError(command_ + ": option --" + name + ": '" + s + "' is not a number");
   }
+  return *v;
+}
+
+double Args::num(const std::string& name, double def, double min, double max) {
+  if (!has(name)) return def;
+  const double v = num(name, def);
+  if (v < min || v > max) {
+    throw InputError(command_ + ": option --" + name + ": " + formatDouble(v) +
+                     " is out of range (" + formatDouble(min) + " to " + formatDouble(max) + ")");
+  }
+  return v;
+}
+
+long long Args::integer(const std::string& name, long long def, long long min, long long max) {
+  if (!has(name)) return def;
+  const long long v = integer(name, def);
+  if (v < min || v > max) {
+    throw InputError(command_ + ": option --" + name + ": " + std::to_string(v) +
+                     " is out of range (" + std::to_string(min) + " to " + std::to_string(max) +
+                     ")");
+  }
+  return v;
 }
 
 long long Args::integer(const std::string& name, long long def) {
   if (!has(name)) return def;
   const std::string s = str(name, "");
-  try {
-    size_t used = 0;
-    const long long v = std::stoll(s, &used);
-    if (used != s.size()) throw std::invalid_argument(s);
-    return v;
-  } catch (const std::exception&) {
-    throw InputError(command_ + ": option --" + name + ": '" + s + "' is not an integer");
-  }
+  const auto v = parseInteger(s);
+  if (!v) throw InputError(command_ + ": option --" + name + ": '" + s + "' is not an integer");
+  return *v;
 }
 
 std::vector<double> Args::nums(const std::string& name, size_t expected) {
@@ -106,14 +123,11 @@ std::vector<double> Args::nums(const std::string& name, size_t expected) {
     const size_t comma = s.find(',', start);
     const std::string part =
         s.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-    try {
-      size_t used = 0;
-      const double v = std::stod(part, &used);
-      if (used != part.size() || !std::isfinite(v)) throw std::invalid_argument(part);
-      out.push_back(v);
-    } catch (const std::exception&) {
+    const auto v = parseDouble(part);
+    if (!v || !std::isfinite(*v)) {
       throw InputError(command_ + ": option --" + name + ": '" + part + "' is not a number");
     }
+    out.push_back(*v);
     if (comma == std::string::npos) break;
     start = comma + 1;
   }
@@ -127,6 +141,21 @@ std::vector<double> Args::nums(const std::string& name, size_t expected) {
 void Args::finish() const {
   for (const auto& [k, used] : used_) {
     if (!used) throw InputError(command_ + ": unknown option --" + k);
+  }
+}
+
+void writeReportFile(const std::string& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  if (!out)
+    throw InputError(path, 0, std::string("cannot write the report: ") + std::strerror(errno));
+  out << text;
+  if (!text.empty() && text.back() != '\n') out << '\n';
+  // The data may sit in the stream's buffer until close: only then does a full disk show.
+  out.close();
+  if (!out) {
+    throw InputError(path, 0,
+                     std::string("writing the report failed: ") +
+                         (errno ? std::strerror(errno) : "the stream is in error"));
   }
 }
 

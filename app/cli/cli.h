@@ -41,6 +41,10 @@ class Args {
   std::string required(const std::string& name);
   double num(const std::string& name, double def);
   long long integer(const std::string& name, long long def);
+  // Range-checked: a value outside [min, max] is an InputError naming the option and the range
+  // (the default is not checked: it is the program's own).
+  double num(const std::string& name, double def, double min, double max);
+  long long integer(const std::string& name, long long def, long long min, long long max);
   std::vector<double> nums(const std::string& name, size_t expected);  // "a,b,c"
   std::vector<std::string> positional() const { return positional_; }
   // Call after reading every option: any option not consumed is an error.
@@ -52,6 +56,10 @@ class Args {
   std::map<std::string, bool> used_;
   std::vector<std::string> positional_;
 };
+
+// Writes a report (JSON text) to `path` and checks the stream after closing it, so a full disk
+// or /dev/full is an InputError naming the file instead of a report that silently is not there.
+void writeReportFile(const std::string& path, const std::string& text);
 
 }  // namespace ebba::app
 

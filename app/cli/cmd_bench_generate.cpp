@@ -38,7 +38,7 @@ void removeLibrary(const std::string& lib) {
 
 int benchGenerate(const std::vector<std::string>& argv) {
   Args args(argv, "bench generate");
-  const double seconds = args.num("seconds", 20.0);
+  const double seconds = args.num("seconds", 20.0, 0.1, 3600.0);
   const bool json = args.flag("json");
   args.finish();
   const fs::path dir =

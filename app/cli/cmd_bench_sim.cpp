@@ -29,7 +29,7 @@ double usPerStep(sim::Simulation& s, long long steps, bool bare) {
 
 int benchSim(const std::vector<std::string>& argv) {
   Args args(argv, "bench sim");
-  const double seconds = args.num("seconds", 5.0);
+  const double seconds = args.num("seconds", 5.0, 0.01, 3600.0);
   const bool json = args.flag("json");
   args.finish();
   const long long steps = static_cast<long long>(seconds / 0.001);

@@ -13,7 +13,7 @@ namespace {
 
 int benchWalk(const std::vector<std::string>& argv) {
   Args args(argv, "bench walk");
-  const double seconds = args.num("seconds", 10.0);
+  const double seconds = args.num("seconds", 10.0, 0.1, 3600.0);
   const std::string track = args.str("track", "flat");
   const bool json = args.flag("json");
   args.finish();

@@ -13,6 +13,7 @@
 #include "adaptation/case_based_configurator.h"
 #include "app/cli/cli.h"
 #include "core/input_error.h"
+#include "core/number_text.h"
 
 namespace ebba::app {
 namespace {
@@ -75,15 +76,12 @@ std::vector<std::pair<int, double>> parseAssignments(const std::string& text, co
       if (j == i)
         throw InputError(std::string("cbr rank: --") + option + ": '" + name + "' given twice");
     }
-    double v = 0.0;
-    try {
-      std::size_t used = 0;
-      v = std::stod(value, &used);
-      if (used != value.size()) throw std::invalid_argument(value);
-    } catch (const std::exception&) {
+    const auto parsed = parseDouble(value);
+    if (!parsed) {
       throw InputError(std::string("cbr rank: --") + option + ": " + name + ": '" + value +
                        "' is not a number");
     }
+    const double v = *parsed;
     if (!std::isfinite(v)) {
       throw InputError(std::string("cbr rank: --") + option + ": " + name + " must be finite");
     }
@@ -191,11 +189,12 @@ int cbrRank(Args& args) {
   }
   const Prioritization prio = Prioritization::presetOrFile(args.str("prio", "path_following"));
   CaseBasedConfiguratorOptions opt;
-  opt.k = static_cast<int>(args.integer("k", 3));
-  const long long top = args.integer("top", 10);
-  const long long bins = args.integer("bins", 10);
-  opt.case_base.max_counter = static_cast<int>(args.integer("max-counter", 0));
-  opt.case_base.min_evaluations = static_cast<int>(args.integer("min-evaluations", 1));
+  opt.k = static_cast<int>(args.integer("k", 3, 1, 100000));
+  const long long top = args.integer("top", 10, 0, 1000000000LL);
+  const long long bins = args.integer("bins", 10, 1, 65535);
+  opt.case_base.max_counter = static_cast<int>(args.integer("max-counter", 0, 0, 1000000000LL));
+  opt.case_base.min_evaluations =
+      static_cast<int>(args.integer("min-evaluations", 1, 1, 1000000000LL));
   const bool as_json = args.flag("json");
   args.finish();
   if (opt.k < 1) throw InputError("cbr rank: --k must be >= 1");

@@ -32,13 +32,13 @@ int cmdKbGenerate(const std::vector<std::string>& argv) {
   o.grid_file = args.required("grid");
   o.scenarios_file = args.required("scenarios");
   o.library = args.required("library");
-  o.jobs = static_cast<int>(args.integer("jobs", 1));
-  const long long seed = args.integer("seed", 0);
+  o.jobs = static_cast<int>(args.integer("jobs", 1, 1, 256));
+  const long long seed = args.integer("seed", 0, 0, (1LL << 53));
   if (seed < 0) throw InputError("kb generate: --seed must be >= 0");
   o.seed = static_cast<std::uint64_t>(seed);
   o.label = args.str("label", "auto");
   o.setup = args.str("setup", "sim");
-  o.max_pairs = args.integer("max-pairs", 0);
+  o.max_pairs = args.integer("max-pairs", 0, 0, 1000000000LL);
   if (o.max_pairs < 0) throw InputError("kb generate: --max-pairs must be >= 0");
   o.progress = !args.flag("quiet");
   args.finish();

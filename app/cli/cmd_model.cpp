@@ -15,6 +15,7 @@
 #include "adaptation/performance_model.h"
 #include "app/cli/cli.h"
 #include "core/input_error.h"
+#include "core/number_text.h"
 
 namespace ebba::app {
 namespace {
@@ -63,15 +64,12 @@ std::vector<std::pair<int, double>> namedValues(const std::string& text, const s
     const std::string name = item.substr(0, eq);
     const int i = index(name);
     if (i < 0) throw InputError("--" + opt + ": '" + name + "' is not a " + kind);
-    try {
-      std::size_t used = 0;
-      const double v = std::stod(item.substr(eq + 1), &used);
-      if (used != item.size() - eq - 1 || !std::isfinite(v)) throw std::invalid_argument("");
-      out.emplace_back(i, v);
-    } catch (const std::exception&) {
+    const auto v = parseDouble(item.substr(eq + 1));
+    if (!v || !std::isfinite(*v)) {
       throw InputError("--" + opt + ": '" + item.substr(eq + 1) + "' is not a number (" + name +
                        ")");
     }
+    out.emplace_back(i, *v);
   }
   return out;
 }
@@ -123,9 +121,9 @@ int modelTrain(Args& args) {
   f.action = args.str("action", "walk");
   f.motion_controller = args.str("controller", "");
   PerformanceModelOptions o;
-  o.sogpr.budget = static_cast<int>(args.integer("budget", o.sogpr.budget));
-  o.sogpr.delta_min = args.num("delta-min", o.sogpr.delta_min);
-  o.sogpr.alpha_mem = args.num("alpha-mem", o.sogpr.alpha_mem);
+  o.sogpr.budget = static_cast<int>(args.integer("budget", o.sogpr.budget, 1, 5000));
+  o.sogpr.delta_min = args.num("delta-min", o.sogpr.delta_min, 0.0, 1e6);
+  o.sogpr.alpha_mem = args.num("alpha-mem", o.sogpr.alpha_mem, 0.0, 1.0);
   const std::string repl = args.str("replacement", "window");
   if (repl != "window" && repl != "importance")
     throw InputError("model train: --replacement must be window or importance");
@@ -138,9 +136,9 @@ int modelTrain(Args& args) {
   o.sogpr.adapt_delta = args.flag("adapt-delta");
   o.ard = args.flag("ard");
   o.optimize_hyper = !args.flag("no-hyper");
-  o.hyper.signal_std = args.num("signal-std", o.hyper.signal_std);
-  o.hyper.noise_std = args.num("noise-std", o.hyper.noise_std);
-  o.hyper.lengthscales.setConstant(1, args.num("lengthscale", o.hyper.lengthscales(0)));
+  o.hyper.signal_std = args.num("signal-std", o.hyper.signal_std, 1e-9, 1e9);
+  o.hyper.noise_std = args.num("noise-std", o.hyper.noise_std, 1e-9, 1e9);
+  o.hyper.lengthscales.setConstant(1, args.num("lengthscale", o.hyper.lengthscales(0), 1e-9, 1e9));
   const bool as_json = args.flag("json");
   args.finish();
   if (o.sogpr.budget < 1) throw InputError("model train: --budget must be >= 1");
@@ -211,7 +209,7 @@ int modelSlice(Args& args) {
   const std::string name = args.required("param");
   const int param = control::paramIndex(name);
   if (param < 0) throw InputError("model slice: --param: '" + name + "' is no behavior parameter");
-  const long long steps = args.integer("steps", 50);
+  const long long steps = args.integer("steps", 50, 2, 100000);
   if (steps < 2 || steps > 100000) throw InputError("model slice: --steps must be in [2, 100000]");
   const control::Behavior b = readBehavior(args, model.config());
   const Context z = readContext(args);
@@ -236,6 +234,7 @@ int modelSlice(Args& args) {
     os << "\n";
   }
   if (!out.empty()) {
+    file.close();  // a full disk shows only when the buffer is flushed
     if (!file) throw InputError(out, 0, "write failed");
     std::cout << "wrote " << rows.size() << " rows to " << out << "\n";
   }
@@ -285,14 +284,14 @@ int modelSolve(Args& args) {
   if (opt != "cmaes" && opt != "pso")
     throw InputError("model solve: --optimizer must be cmaes or pso, not '" + opt + "'");
   o.optimizer = opt == "cmaes" ? ConfiguratorOptimizer::Cmaes : ConfiguratorOptimizer::Pso;
-  o.max_seconds = args.num("budget-s", 1.0);
-  o.max_evaluations = args.integer("max-evals", o.max_evaluations);
+  o.max_seconds = args.num("budget-s", 1.0, 0.0, 86400.0);
+  o.max_evaluations = args.integer("max-evals", o.max_evaluations, 0, 1000000000LL);
   o.use_uncertainty = !args.flag("no-uncertainty");
   const std::string err = args.str("error", "squared");
   if (err != "squared" && err != "absolute")
     throw InputError("model solve: --error must be squared or absolute");
   o.error = err == "squared" ? ErrorFunction::Squared : ErrorFunction::Absolute;
-  o.seed = static_cast<std::uint64_t>(args.integer("seed", 1));
+  o.seed = static_cast<std::uint64_t>(args.integer("seed", 1, 0, (1LL << 53)));
   const std::string out = args.str("out", "");
   const bool as_json = args.flag("json");
   args.finish();
@@ -301,9 +300,7 @@ int modelSolve(Args& args) {
 
   const ConfiguratorResult r = ModelBasedConfigurator(model, o).solve(action, commanded, z, w);
   if (!out.empty()) {
-    std::ofstream f(out);
-    f << model.config().behavior.toPresetYaml(r.behavior);
-    if (!f) throw InputError(out, 0, "cannot write the behavior preset");
+    writeReportFile(out, model.config().behavior.toPresetYaml(r.behavior));
   }
   if (as_json) {
     json b = json::object();

@@ -47,19 +47,19 @@ int runRegress(const std::vector<std::string>& argv) {
   } else {
     throw ebba::InputError("regress: --model must be sogpr or exact, not '" + model + "'");
   }
-  o.folds = static_cast<int>(args.integer("folds", 5));
-  o.only_fold = static_cast<int>(args.integer("fold", -1));
-  o.seed = static_cast<std::uint64_t>(args.integer("seed", 0));
-  o.hyper.signal_std = args.num("signal-std", o.hyper.signal_std);
-  o.hyper.noise_std = args.num("noise-std", o.hyper.noise_std);
-  o.hyper.lengthscales.setConstant(1, args.num("lengthscale", 1.0));
+  o.folds = static_cast<int>(args.integer("folds", 5, 2, 1000));
+  o.only_fold = static_cast<int>(args.integer("fold", -1, -1, 999));
+  o.seed = static_cast<std::uint64_t>(args.integer("seed", 0, 0, (1LL << 53)));
+  o.hyper.signal_std = args.num("signal-std", o.hyper.signal_std, 1e-9, 1e9);
+  o.hyper.noise_std = args.num("noise-std", o.hyper.noise_std, 1e-9, 1e9);
+  o.hyper.lengthscales.setConstant(1, args.num("lengthscale", 1.0, 1e-9, 1e9));
   o.ard = args.flag("ard");
   o.optimize_hyper = args.flag("optimize-hyper");
-  o.hyper_opt.max_iterations = static_cast<int>(args.integer("hyper-iterations", 60));
-  o.hyper_subset = static_cast<int>(args.integer("hyper-subset", 500));
-  o.sogpr.budget = static_cast<int>(args.integer("budget", 200));
-  o.sogpr.delta_min = args.num("delta-min", 0.3);
-  o.sogpr.alpha_mem = args.num("alpha-mem", 0.9);
+  o.hyper_opt.max_iterations = static_cast<int>(args.integer("hyper-iterations", 60, 0, 100000));
+  o.hyper_subset = static_cast<int>(args.integer("hyper-subset", 500, 1, 10000000));
+  o.sogpr.budget = static_cast<int>(args.integer("budget", 200, 1, 5000));
+  o.sogpr.delta_min = args.num("delta-min", 0.3, 0.0, 1e6);
+  o.sogpr.alpha_mem = args.num("alpha-mem", 0.9, 0.0, 1.0);
   const std::string repl = args.str("replacement", "window");
   if (repl == "window") {
     o.sogpr.replacement = ReplacementType::SlidingWindow;
@@ -77,9 +77,9 @@ int runRegress(const std::vector<std::string>& argv) {
     throw ebba::InputError("regress: --importance must be distance or variance");
   }
   o.sogpr.adapt_delta = args.flag("adapt-delta");
-  o.sogpr.check_interval = static_cast<int>(args.integer("check-interval", 8));
-  o.sogpr.refactor_interval = static_cast<int>(args.integer("refactor-interval", 0));
-  o.max_train = static_cast<int>(args.integer("max-train", 0));
+  o.sogpr.check_interval = static_cast<int>(args.integer("check-interval", 8, 1, 1000000));
+  o.sogpr.refactor_interval = static_cast<int>(args.integer("refactor-interval", 0, 0, 1000000));
+  o.max_train = static_cast<int>(args.integer("max-train", 0, 0, 1000000000LL));
   o.predict_variance = !args.flag("no-variance");
   args.finish();
 

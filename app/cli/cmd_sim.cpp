@@ -4,6 +4,7 @@
 
 #include "app/cli/cli.h"
 #include "app/station/scenario.h"
+#include "control/behavior.h"
 #include "core/input_error.h"
 #include "sim/simulation.h"
 
@@ -14,17 +15,16 @@ int cmdSim(const std::vector<std::string>& argv) {
   Args args(argv, "sim");
   const std::string robot = args.required("robot");
   const std::string track = args.required("track");
-  const double duration = args.num("duration", 5.0);
-  const long long seed = args.integer("seed", 0);
-  const double step = args.num("step", 0.001);
-  const long long iterations = args.integer("iterations", 40);
+  const double duration = args.num("duration", 5.0, 0.001, 86400.0);
+  const long long seed = args.integer("seed", 0, 0, (1LL << 53));
+  const double step = args.num("step", 0.001, 1e-5, 0.01);
+  const long long iterations = args.integer("iterations", 40, 1, 1000);
   args.finish();
-  if (!(duration > 0.0) || duration > 1e6)
-    throw InputError("sim: --duration must be in (0, 1e6] s");
-  if (!(step > 0.0) || step > 0.01) throw InputError("sim: --step must be in (0, 0.01] s");
-  if (iterations < 1 || iterations > 1000) throw InputError("sim: --iterations must be 1..1000");
 
   const Scenario sc = loadScenario(robot, track);
+  // The stand needs no behavior, but a robot whose behavior section is missing or invalid is
+  // not a valid robot: say so here rather than on the first walk.
+  control::BehaviorSchema::fromRobot(*sc.robot);
   sim::SimulationOptions opt;
   opt.seed = static_cast<uint64_t>(seed);
   opt.physics.step_s = step;

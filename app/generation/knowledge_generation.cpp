@@ -74,6 +74,8 @@ struct Worker {
   pid_t pid = -1;
   int to_worker = -1, from_worker = -1;
   bool busy = false;
+  std::int64_t unit = -1;  // the pair it is evaluating while busy
+  bool died = false;       // ended without reporting its pair
 };
 
 // The worker's loop: units from `in`, a report per unit to `out`; never returns.
@@ -310,7 +312,13 @@ GenerationSummary KnowledgeGeneration::run() {
   auto feed = [&](Worker& w) {
     const std::int64_t u = next < todo ? pending[next++] : kQuit;
     w.busy = u != kQuit && writeAll(w.to_worker, &u, sizeof u);
+    w.unit = w.busy ? u : -1;
     if (u == kQuit) writeAll(w.to_worker, &u, sizeof u);
+    // A worker that cannot take its pair (it is gone): the pair goes back to the queue end.
+    if (u != kQuit && !w.busy) {
+      --next;
+      w.died = true;
+    }
   };
   for (auto& w : workers) feed(w);
 
@@ -351,7 +359,18 @@ GenerationSummary KnowledgeGeneration::run() {
       Worker& w = *owners[i];
       Report r{};
       if (!readAll(w.from_worker, &r, sizeof r)) {
-        w.busy = false;  // the worker ended (stopped or crashed): its pair stays undone
+        // The worker ended without its report (killed, crashed): its pair stays undone and is
+        // a failed pair of this run, unless the run is being stopped anyway.
+        w.busy = false;
+        if (!g_stop) {
+          w.died = true;
+          ++sum.pairs_failed;
+          ++finished;
+          std::fprintf(stderr, "kb generate: worker %d ended while evaluating pair %lld\n",
+                       static_cast<int>(w.pid), static_cast<long long>(w.unit));
+          // Its pair is undone; the others go on. With every worker gone, the rest of the
+          // queue is failed below.
+        }
         continue;
       }
       ++finished;
@@ -390,6 +409,16 @@ GenerationSummary KnowledgeGeneration::run() {
     ::close(w.from_worker);
   }
   if (g_stop) sum.interrupted = true;
+  if (!sum.interrupted) {
+    // Pairs of this run that never got a report (every worker died before them) are failed
+    // too: a run that did not do its queue must not look complete.
+    const size_t accounted = sum.pairs_done + sum.pairs_failed;
+    if (accounted < todo) {
+      std::fprintf(stderr, "kb generate: %zu pairs were not evaluated (no worker left)\n",
+                   todo - accounted);
+      sum.pairs_failed += todo - accounted;
+    }
+  }
   ::sigaction(SIGINT, &old_int, nullptr);
   ::sigaction(SIGTERM, &old_term, nullptr);
   ::close(lock);

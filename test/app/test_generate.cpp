@@ -10,17 +10,20 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <set>
+#include <sstream>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "adaptation/knowledge_base.h"
 #include "app/generation/behavior_generator.h"
-#include "app/station/experience_recorder.h"
 #include "app/generation/knowledge_generation.h"
-#include "app/station/scenario.h"
 #include "app/generation/scenario_generator.h"
+#include "app/station/experience_recorder.h"
+#include "app/station/scenario.h"
 #include "core/input_error.h"
 #include "core/resources.h"
 
@@ -289,7 +292,11 @@ std::map<std::string, int> perSession(const std::string& lib) {
 void waitForPairs(const std::string& lib, size_t pairs, pid_t pid) {
   const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(90);
   while (std::chrono::steady_clock::now() < until) {
-    if (perSession(lib).size() >= pairs) return;
+    try {
+      if (perSession(lib).size() >= pairs) return;
+    } catch (const InputError&) {
+      // The run is still creating the library (its schema is not committed yet).
+    }
     int status = 0;
     if (::waitpid(pid, &status, WNOHANG) == pid) return;
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
@@ -366,4 +373,62 @@ TEST(Generate, InterruptedAndResumedRunStoresWhatAnUninterruptedRunStores) {
   EXPECT_NE(readText(logC).find("generated 0 experiences in 0 pairs"), std::string::npos)
       << readText(logC);
   EXPECT_EQ(perSession(libB), nB);
+}
+
+namespace {
+
+// The worker processes of `parent` (children whose command is the ebba binary).
+std::vector<pid_t> childrenOf(pid_t parent) {
+  std::vector<pid_t> kids;
+  for (const auto& entry : fs::directory_iterator("/proc")) {
+    const std::string name = entry.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream stat(entry.path() / "stat");
+    std::string text((std::istreambuf_iterator<char>(stat)), {});
+    const auto close = text.rfind(')');
+    if (close == std::string::npos) continue;
+    std::istringstream rest(text.substr(close + 2));
+    char state = 0;
+    pid_t ppid = 0;
+    rest >> state >> ppid;
+    if (ppid == parent) kids.push_back(static_cast<pid_t>(std::stol(name)));
+  }
+  return kids;
+}
+
+}  // namespace
+
+TEST(Generate, AKilledWorkerMakesItsPairFailedAndTheRunExitNonZero) {
+  const std::string gridFile =
+      writeFile("ebba_gen_kill_grid.yaml",
+                "parameters:\n  t_cycle: {values: [2, 2.25, 2.5, 2.75, 3, 3.25]}\n"
+                "velocity: [0.05, 0, 0]\nevaluation_s: 4\nwarmup_cycles: 0\n");
+  const std::string scenes =
+      writeFile("ebba_gen_kill_scenes.yaml", "length: 4\nscenarios:\n  - {kind: flat}\n");
+  const std::string lib = freshLibrary("ebba_gen_kill.ebba");
+  const std::string log = (fs::temp_directory_path() / "ebba_gen_kill.log").string();
+  const std::string args = "--robot quadruped --grid " + gridFile + " --scenarios " + scenes +
+                           " --jobs 2 --library " + lib;
+  const pid_t pid = startCli(args, log);
+  waitForPairs(lib, 1, pid);
+  std::vector<pid_t> workers;
+  for (int i = 0; i < 50 && workers.empty(); ++i) {
+    workers = childrenOf(pid);
+    if (workers.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ASSERT_FALSE(workers.empty()) << readText(log);
+  ::kill(workers.front(), SIGKILL);
+  EXPECT_EQ(waitExit(pid), 4) << readText(log);
+  const std::string out = readText(log);
+  EXPECT_NE(out.find("ended while evaluating pair"), std::string::npos) << out;
+  EXPECT_EQ(out.find(", 0 failed)"), std::string::npos) << out;
+  EXPECT_LT(perSession(lib).size() + 0u, 6u);
+  // The failed pair is not done: a rerun evaluates it and completes the grid.
+  EXPECT_EQ(waitExit(startCli(args, log)), 0) << readText(log);
+  size_t sidecar = 0;
+  {
+    std::ifstream in(lib + ".generate-done");
+    for (std::string l; std::getline(in, l);) ++sidecar;
+  }
+  EXPECT_EQ(perSession(lib).size() + sidecar, 6u) << readText(log);
 }
