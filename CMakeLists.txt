@@ -15,6 +15,21 @@ endif()
 
 add_compile_options(-Wall -Wextra)
 option(EBBA_WERROR "Treat warnings as errors" OFF)
+# ./ebba.sh test --asan and ./ebba.sh fuzz: AddressSanitizer + UBSan (build-asan). With
+# EBBA_FUZZ (clang only) the code is also instrumented for libFuzzer and ebba_fuzz is built.
+option(EBBA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(EBBA_FUZZ "Build the libFuzzer driver test/fuzz (needs clang)" OFF)
+if(EBBA_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(EBBA_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "EBBA_FUZZ needs clang (CXX=clang++-14)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 if(EBBA_WERROR)
   add_compile_options(-Werror)
 endif()

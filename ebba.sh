@@ -2,7 +2,12 @@
 # EBBA set-up and entry point.
 #   ./ebba.sh              install what is missing, build, start the operator station
 #                          (with no display: say so and run a short headless demo)
-#   ./ebba.sh test         the same set-up, then every test (GUI tests under xvfb-run)
+#   ./ebba.sh test         the same set-up, then every test (GUI tests under xvfb-run), and
+#                          the GUI tests and CLI round trips once more under LANG=de_DE.UTF-8
+#   ./ebba.sh test --asan  every headless test in an AddressSanitizer + UBSan build (build-asan)
+#   ./ebba.sh fuzz [TARGET] [--seconds N]
+#                          libFuzzer on every parser (or one), N s each (default 600), in
+#                          build-asan; new inputs are merged into test/fuzz/corpus/TARGET
 #   ./ebba.sh build        set-up and build only
 #   ./ebba.sh help         this text
 # Extra arguments after the command go to ebba-station (default) or ctest (test).
@@ -20,6 +25,7 @@ PACKAGES=(
   libyaml-cpp-dev libsqlite3-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   xvfb xauth
+  locales clang-14 libclang-rt-14-dev
 )
 
 log() { printf '[ebba] %s\n' "$*" >&2; }
@@ -69,15 +75,112 @@ build() {
   fi
 }
 
+# The comma-decimal locale the locale step runs under (Debian ships only C and C.UTF-8).
+ensure_locale() {
+  if ! locale -a 2>/dev/null | grep -qi '^de_DE\.utf-\?8$'; then
+    log "generating the de_DE.UTF-8 locale (localedef)"
+    localedef -i de_DE -f UTF-8 de_DE.UTF-8 >/dev/null 2>&1 ||
+      { log "localedef failed: install the locales package"; return 1; }
+  fi
+}
+
+# The sanitizer build (clang: ASan + UBSan, instrumented for libFuzzer too, so one build
+# serves `test --asan` and `fuzz`).
+ASAN_DIR="${EBBA_ASAN_BUILD_DIR:-$ROOT/build-asan}"
+build_asan() {
+  if [ ! -f "$ASAN_DIR/CMakeCache.txt" ]; then
+    log "configuring the sanitizer build in $ASAN_DIR (clang-14, ASan + UBSan)"
+    mkdir -p "$ASAN_DIR"
+    local launcher=()
+    command -v ccache >/dev/null 2>&1 && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+    if ! CXX=clang++-14 CC=clang-14 cmake -S "$ROOT" -B "$ASAN_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+        -DEBBA_SANITIZE=ON -DEBBA_FUZZ=ON "${launcher[@]}" >"$ASAN_DIR/configure.log" 2>&1; then
+      cat "$ASAN_DIR/configure.log" >&2
+      rm -f "$ASAN_DIR/CMakeCache.txt"
+      log "configure failed"; exit 1
+    fi
+  fi
+  log "building the sanitizer build (${JOBS} jobs${1:+, target $1})"
+  if ! cmake --build "$ASAN_DIR" -j "$JOBS" ${1:+--target "$1"} >"$ASAN_DIR/build.log" 2>&1; then
+    grep -E -A5 'error|Error' "$ASAN_DIR/build.log" | head -80 >&2 || tail -50 "$ASAN_DIR/build.log" >&2
+    log "sanitizer build failed (full log: $ASAN_DIR/build.log)"; exit 1
+  fi
+}
+
+export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=0:abort_on_error=1:strict_string_checks=1}"
+export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
+
+run_asan_tests() {
+  local t0=$SECONDS rc=0
+  log "running headless tests under AddressSanitizer + UBSan"
+  (cd "$ASAN_DIR" && ctest --output-on-failure -j "$JOBS" -LE gui "$@") || rc=1
+  log "sanitizer tests took $((SECONDS - t0)) s"
+  if [ $rc -ne 0 ]; then log "SANITIZER TESTS FAILED"; else log "all sanitizer tests passed"; fi
+  return $rc
+}
+
+run_fuzz() {
+  local only="" seconds=600
+  while [ $# -gt 0 ]; do
+    case "$1" in
+      --seconds) seconds="$2"; shift 2 ;;
+      --seconds=*) seconds="${1#*=}"; shift ;;
+      -*) log "fuzz: unknown option $1"; exit 2 ;;
+      *) only="$1"; shift ;;
+    esac
+  done
+  build_asan ebba_fuzz
+  local fuzz="$ASAN_DIR/test/fuzz/ebba_fuzz" corpus="$ROOT/test/fuzz/corpus" rc=0 t
+  local targets
+  targets=$(ls "$corpus")
+  if [ -n "$only" ]; then
+    [ -d "$corpus/$only" ] || { log "fuzz: unknown target '$only' (known: $(echo $targets))"; exit 2; }
+    targets="$only"
+  fi
+  for t in $targets; do
+    local work="$ASAN_DIR/fuzz/$t" found="$ASAN_DIR/fuzz/$t-artifacts"
+    mkdir -p "$work" "$found"
+    log "fuzz $t for ${seconds} s (corpus $corpus/$t, new inputs in $work, crashers in $found)"
+    # The repo's corpus seeds the run; -max_len keeps inputs small.
+    EBBA_FUZZ_TARGET="$t" "$fuzz" -max_total_time="$seconds" -max_len=8192 -timeout=20 \
+      -rss_limit_mb=4096 -print_final_stats=1 -artifact_prefix="$found/" "$work" "$corpus/$t" \
+      >"$ASAN_DIR/fuzz/$t.log" 2>&1 || rc=1
+    grep -E '^stat::number_of_executed_units|^#[0-9]+ *DONE' "$ASAN_DIR/fuzz/$t.log" | tail -2 >&2 || true
+    # Keep what adds coverage (small, minimized by libFuzzer's merge) and every crasher.
+    EBBA_FUZZ_TARGET="$t" "$fuzz" -merge=1 -max_len=8192 "$corpus/$t" "$work" \
+      >>"$ASAN_DIR/fuzz/$t.log" 2>&1 || true
+    if ls "$found"/* >/dev/null 2>&1; then
+      log "fuzz $t: CRASHERS in $found (copied into the corpus; see $ASAN_DIR/fuzz/$t.log)"
+      cp "$found"/* "$corpus/$t/"
+      rc=1
+    fi
+  done
+  return $rc
+}
+
+# Once more under a comma-decimal locale: the station's GUI tests (QApplication takes LC_ALL
+# from LANG) and the CLI round trips (kb export/import, sim) must give the same numbers.
+run_locale_tests() {
+  local xvfb=(xvfb-run -a -s "-screen 0 1280x1024x24")
+  ensure_locale || return 1
+  log "running the GUI tests and CLI round trips under LANG=de_DE.UTF-8"
+  (cd "$BUILD_DIR" && LANG=de_DE.UTF-8 LC_ALL=de_DE.UTF-8 "${xvfb[@]}" \
+    ctest --output-on-failure -L gui) || return 1
+  (cd "$BUILD_DIR" && LANG=de_DE.UTF-8 LC_ALL=de_DE.UTF-8 \
+    ctest --output-on-failure -R 'ReliabilityCli|Cli\.|Reliability\.') || return 1
+}
+
 have_display() { [ -n "${DISPLAY:-}" ] || [ -n "${WAYLAND_DISPLAY:-}" ]; }
 
 run_tests() {
   local xvfb=(xvfb-run -a -s "-screen 0 1280x1024x24")
   local rc=0
+  ensure_locale || rc=1
   log "running headless tests"
   (cd "$BUILD_DIR" && ctest --output-on-failure -j "$JOBS" -LE gui "$@") || rc=1
   log "running GUI tests under xvfb-run"
   (cd "$BUILD_DIR" && "${xvfb[@]}" ctest --output-on-failure -L gui "$@") || rc=1
+  [ $# -eq 0 ] && { run_locale_tests || rc=1; }
   if [ $rc -ne 0 ]; then log "TESTS FAILED"; else log "all tests passed"; fi
   return $rc
 }
@@ -85,9 +188,17 @@ run_tests() {
 cmd="${1:-run}"
 [ $# -gt 0 ] && shift
 case "$cmd" in
-  help|-h|--help) sed -n '2,9p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+  help|-h|--help) sed -n '2,14p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
   build) install_missing; build ;;
-  test) install_missing; build; run_tests "$@" ;;
+  test)
+    install_missing
+    if [ "${1:-}" = "--asan" ]; then
+      shift; build_asan; run_asan_tests "$@"
+    else
+      build; run_tests "$@"
+    fi
+    ;;
+  fuzz) install_missing; run_fuzz "$@" ;;
   run)
     install_missing; build
     if have_display; then

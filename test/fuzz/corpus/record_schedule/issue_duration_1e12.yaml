@@ -1,0 +1,1 @@
+duration_s: 1e12

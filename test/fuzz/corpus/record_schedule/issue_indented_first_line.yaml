@@ -1,0 +1,2 @@
+  drive: velocity
+velocity: [0.1, 0, 0]

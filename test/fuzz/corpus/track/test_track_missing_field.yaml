@@ -1,0 +1,9 @@
+name: missing field
+start: {x: 0, y: 0}
+bounds: {x: [-1, 5], y: [-1, 1]}
+path: [[0, 0], [4, 0]]
+elements:
+  - type: ramp
+    start: [1, 0]
+    angle_deg: 15
+    width: 1.2
