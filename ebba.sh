@@ -8,7 +8,7 @@
 #   ./ebba.sh fuzz [TARGET] [--seconds N]
 #                          libFuzzer on every parser (or one), N s each (default 600), in
 #                          build-asan; new inputs are merged into test/fuzz/corpus/TARGET
-#   ./ebba.sh build        set-up and build only
+#   ./ebba.sh build [--asan]  set-up and build only (--asan: the sanitizer build)
 #   ./ebba.sh help         this text
 # Extra arguments after the command go to ebba-station (default) or ctest (test).
 set -euo pipefail
@@ -100,8 +100,12 @@ build_asan() {
       log "configure failed"; exit 1
     fi
   fi
-  log "building the sanitizer build (${JOBS} jobs${1:+, target $1})"
-  if ! cmake --build "$ASAN_DIR" -j "$JOBS" ${1:+--target "$1"} >"$ASAN_DIR/build.log" 2>&1; then
+  # Only what the headless tests and the fuzzer need (not the Qt GUI and the benchmarks).
+  local targets=("$@")
+  [ ${#targets[@]} -eq 0 ] &&
+    targets=(ebba test_sim test_control test_adaptation test_app test_fuzz_replay ebba_fuzz)
+  log "building the sanitizer build (${JOBS} jobs, ${targets[*]})"
+  if ! cmake --build "$ASAN_DIR" -j "$JOBS" --target "${targets[@]}" >"$ASAN_DIR/build.log" 2>&1; then
     grep -E -A5 'error|Error' "$ASAN_DIR/build.log" | head -80 >&2 || tail -50 "$ASAN_DIR/build.log" >&2
     log "sanitizer build failed (full log: $ASAN_DIR/build.log)"; exit 1
   fi
@@ -189,7 +193,10 @@ cmd="${1:-run}"
 [ $# -gt 0 ] && shift
 case "$cmd" in
   help|-h|--help) sed -n '2,14p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
-  build) install_missing; build ;;
+  build)
+    install_missing
+    if [ "${1:-}" = "--asan" ]; then build_asan; else build; fi
+    ;;
   test)
     install_missing
     if [ "${1:-}" = "--asan" ]; then

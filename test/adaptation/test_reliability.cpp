@@ -14,7 +14,9 @@
 #include "adaptation/csv_matrix.h"
 #include "adaptation/experience_csv.h"
 #include "adaptation/knowledge_base.h"
+#include "adaptation/performance_model.h"
 #include "adaptation/sogpr.h"
+#include "core/checksum.h"
 #include "core/input_error.h"
 #include "core/number_text.h"
 #include "core/yaml_reader.h"
@@ -280,6 +282,40 @@ TEST(Reliability, EveryBitFlipOfASogprFileIsRefused) {
     }
   }
   EXPECT_EQ(refused, total);
+}
+
+TEST(Reliability, EveryByteChangeOfAPerformanceModelIsRefused) {
+  // The model the fuzz corpus ships (ebba model train on 30 hexapod experiences).
+  const std::string shipped =
+      std::string(EBBA_FUZZ_CORPUS_DIR) + "/performance_model/model30.pmodel";
+  const std::string good = readAll(shipped);
+  ASSERT_GT(good.size(), 1000u);
+  EXPECT_NO_THROW(PerformanceModel::load(shipped, "hexapod"));
+  TempDir dir;
+  const std::string p = dir.file("m.pmodel");
+  int refused = 0, total = 0;
+  for (size_t i = 0; i < good.size(); i += 11) {
+    std::string bad = good;
+    bad[i] = static_cast<char>(bad[i] ^ 0x10);
+    writeAll(p, bad);
+    ++total;
+    try {
+      PerformanceModel::load(p);
+    } catch (const InputError& e) {
+      ++refused;
+      EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_EQ(refused, total);
+  // A byte count far beyond the file, with a valid checksum (a crafted file): refused before
+  // allocating, naming the block.
+  std::string body = good.substr(0, good.rfind("checksum crc64 "));
+  const size_t at = body.find("\nconfig ");
+  ASSERT_NE(at, std::string::npos);
+  body.replace(at + 8, body.find('\n', at + 1) - at - 8, "999999999999");
+  writeAll(p, body + "checksum crc64 " + crc64Hex(crc64(body)) + "\n");
+  const std::string msg = inputErrorOf([&] { PerformanceModel::load(p); });
+  EXPECT_NE(msg.find("the config block says 999999999999 bytes"), std::string::npos) << msg;
 }
 
 TEST(Reliability, HugeSizeFieldsAreRefusedBeforeAllocating) {
