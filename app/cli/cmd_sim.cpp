@@ -22,9 +22,15 @@ int cmdSim(const std::vector<std::string>& argv) {
   args.finish();
 
   const Scenario sc = loadScenario(robot, track);
-  // The stand needs no behavior, but a robot whose behavior section is missing or invalid is
-  // not a valid robot: say so here rather than on the first walk.
-  control::BehaviorSchema::fromRobot(*sc.robot);
+  // The stand needs no behavior, so a robot folder without one (an arm, a physics test rig) is
+  // simulated, with a warning that it cannot walk; an invalid behavior section (a NaN limit) is
+  // an error here rather than on the first walk.
+  if (sc.robot->extra.count("behavior")) {
+    control::BehaviorSchema::fromRobot(*sc.robot);
+  } else {
+    std::cerr << "sim: warning: " << sc.robot->yaml_file
+              << " has no 'behavior' section: the robot can stand here but not walk\n";
+  }
   sim::SimulationOptions opt;
   opt.seed = static_cast<uint64_t>(seed);
   opt.physics.step_s = step;

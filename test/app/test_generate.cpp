@@ -53,8 +53,19 @@ int errorLine(F f, std::string* message = nullptr) {
   return -1;
 }
 
+// A folder of this test process: the fixed names below never meet those of a test run of
+// another checkout on the same machine (two runs deleting each other's libraries).
+fs::path tmpDir() {
+  static const fs::path dir = [] {
+    const fs::path d = fs::temp_directory_path() / ("ebba_test_gen_" + std::to_string(::getpid()));
+    fs::create_directories(d);
+    return d;
+  }();
+  return dir;
+}
+
 std::string writeFile(const std::string& name, const std::string& text) {
-  const fs::path p = fs::temp_directory_path() / name;
+  const fs::path p = tmpDir() / name;
   std::ofstream(p) << text;
   return p.string();
 }
@@ -65,7 +76,7 @@ std::string readText(const std::string& file) {
 }
 
 std::string freshLibrary(const std::string& name) {
-  const std::string p = (fs::temp_directory_path() / name).string();
+  const std::string p = (tmpDir() / name).string();
   for (const char* s : {"", "-wal", "-shm", ".generate-done", ".generate-lock"}) fs::remove(p + s);
   return p;
 }
@@ -320,8 +331,8 @@ TEST(Generate, InterruptedAndResumedRunStoresWhatAnUninterruptedRunStores) {
   const std::string libA = freshLibrary("ebba_gen_a.ebba"), libB = freshLibrary("ebba_gen_b.ebba");
   const std::string common =
       "--robot quadruped --grid " + gridFile + " --scenarios " + scenes + " --jobs 2 --seed 3 ";
-  const std::string logA = (fs::temp_directory_path() / "ebba_gen_a.log").string();
-  const std::string logB = (fs::temp_directory_path() / "ebba_gen_b.log").string();
+  const std::string logA = (tmpDir() / "ebba_gen_a.log").string();
+  const std::string logB = (tmpDir() / "ebba_gen_b.log").string();
 
   // Interrupted twice: SIGKILL of the whole process group (a crash), then SIGTERM (clean stop).
   pid_t b = startCli(common + "--library " + libB, logB);
@@ -368,7 +379,7 @@ TEST(Generate, InterruptedAndResumedRunStoresWhatAnUninterruptedRunStores) {
   for (const auto& s : sideA) EXPECT_EQ(nA.count(s), 0u) << s;
 
   // A run over a complete library evaluates nothing.
-  const std::string logC = (fs::temp_directory_path() / "ebba_gen_c.log").string();
+  const std::string logC = (tmpDir() / "ebba_gen_c.log").string();
   ASSERT_EQ(waitExit(startCli(common + "--library " + libB, logC)), 0);
   EXPECT_NE(readText(logC).find("generated 0 experiences in 0 pairs"), std::string::npos)
       << readText(logC);
@@ -406,7 +417,7 @@ TEST(Generate, AKilledWorkerMakesItsPairFailedAndTheRunExitNonZero) {
   const std::string scenes =
       writeFile("ebba_gen_kill_scenes.yaml", "length: 4\nscenarios:\n  - {kind: flat}\n");
   const std::string lib = freshLibrary("ebba_gen_kill.ebba");
-  const std::string log = (fs::temp_directory_path() / "ebba_gen_kill.log").string();
+  const std::string log = (tmpDir() / "ebba_gen_kill.log").string();
   const std::string args = "--robot quadruped --grid " + gridFile + " --scenarios " + scenes +
                            " --jobs 2 --library " + lib;
   const pid_t pid = startCli(args, log);

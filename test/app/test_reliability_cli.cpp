@@ -160,9 +160,12 @@ TEST(ReliabilityCli, SimRefusesARobotWithABadBehaviorSection) {
                               "\n");
     std::ofstream(robot + "/robot.yaml", std::ios::trunc) << text;
   }
+  // Without a behavior section the robot can still stand (ebba sim), but not silently.
   r = run("sim --robot " + robot + " --track flat --duration 0.1");
-  EXPECT_EQ(r.status, 2) << r.out;
-  EXPECT_NE(r.out.find("missing field 'behavior'"), std::string::npos) << r.out;
+  EXPECT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("has no 'behavior' section: the robot can stand here but not walk"),
+            std::string::npos)
+      << r.out;
 }
 
 TEST(ReliabilityCli, RampOfLength1e19IsAnErrorNotAnOdeAbort) {

@@ -129,8 +129,8 @@ TEST(Panels, BehaviorEnterInSpinBoxEmits) {
   QSignalSpy spy(&panel, &BehaviorPanel::behaviorEdited);
   QDoubleSpinBox* spin = panel.spinBox(kCycle);
   spin->selectAll();
-  QTest::keyClicks(spin, "2.5");
-  EXPECT_EQ(spy.count(), 0);  // typing alone does not send
+  QTest::keyClicks(spin, spin->locale().toString(2.5));  // "2,5" under LANG=de_DE
+  EXPECT_EQ(spy.count(), 0);                             // typing alone does not send
   QTest::keyClick(spin, Qt::Key_Return);
   ASSERT_EQ(spy.count(), 1);
   EXPECT_DOUBLE_EQ(lastBehavior(spy)[Param::t_cycle], 2.5);
@@ -277,7 +277,7 @@ TEST(Panels, PrioritizationPresetEmitsTable52) {
   // A live edit emits and turns the combo to "custom".
   QDoubleSpinBox* ssm = panel.spinBox(5);
   ssm->selectAll();
-  QTest::keyClicks(ssm, "0.5");
+  QTest::keyClicks(ssm, ssm->locale().toString(0.5));
   QTest::keyClick(ssm, Qt::Key_Return);
   ASSERT_EQ(spy.count(), 3);
   EXPECT_DOUBLE_EQ(spy.last().at(0).value<Weights>()[5], 0.5);
