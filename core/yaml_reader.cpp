@@ -1,5 +1,7 @@
 #include "core/yaml_reader.h"
 
+#include <yaml-cpp/eventhandler.h>
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -46,21 +48,48 @@ void checkDuplicateKeys(const YAML::Node& n, const std::string& name, const std:
   }
 }
 
+// Counts the documents of a text (stops at the second): only the document boundaries matter.
+struct DocumentCounter : YAML::EventHandler {
+  int documents = 0;
+  YAML::Mark second;
+  void OnDocumentStart(const YAML::Mark& m) override {
+    if (++documents == 2) second = m;
+  }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+};
+
 // The one parser entry: the whole text must be exactly one YAML document. yaml-cpp's Load reads
 // the first document and silently drops the rest, and a line dedented below the first line's
-// indentation (or a '---') starts a new document: a file's tail would be ignored.
+// indentation (or a '---') starts a new document: a file's tail would be ignored. The documents
+// are counted by a parser that stops at the second one: yaml-cpp's LoadAll never ends on a text
+// that starts with ',' (it yields empty documents forever; found by fuzzing).
 YAML::Node parseOne(const std::string& text, const std::string& name, bool allowEmpty) {
   std::vector<YAML::Node> docs;
   try {
-    docs = YAML::LoadAll(text);
+    std::istringstream in(text);
+    YAML::Parser parser(in);
+    DocumentCounter counter;
+    while (counter.documents < 2 && parser.HandleNextDocument(counter)) {
+    }
+    if (counter.documents > 1) {
+      throw InputError(name, lineOf(counter.second),
+                       "the file goes on after its YAML document ends here (a line indented less "
+                       "than the first line, or a '---' / '...' document marker); one document "
+                       "per file");
+    }
+    if (counter.documents == 1) docs.push_back(YAML::Load(text));
   } catch (const YAML::Exception& e) {
     throw InputError(name, lineOf(e.mark), "YAML syntax: " + e.msg);
-  }
-  if (docs.size() > 1) {
-    throw InputError(name, lineOf(docs[1].Mark()),
-                     "the file goes on after its YAML document ends here (a line indented less "
-                     "than the first line, or a '---' / '...' document marker); one document "
-                     "per file");
   }
   if (docs.empty() || !docs[0].IsDefined() || docs[0].IsNull()) {
     if (allowEmpty) return YAML::Node();

@@ -38,10 +38,15 @@ TEST(YamlStructure, ADedentBelowTheFirstLineIsAnErrorNotTheEnd) {
 }
 
 TEST(YamlStructure, ASecondDocumentIsAnError) {
-  for (const char* text : {"a: 1\n---\nb: 2\n", "a: 1\n...\nb: 2\n"}) {
+  // The line of the second document: its '---', or its first line after a '...'.
+  const std::vector<std::pair<const char*, int>> cases = {{"a: 1\n---\nb: 2\n", 2},
+                                                          {"a: 1\n...\nb: 2\n", 3}};
+  for (const auto& [text, line] : cases) {
     const InputError e = errorOf([&] { YamlNode::loadString(text, "s.yaml"); });
-    EXPECT_EQ(e.line(), 3) << text;
+    EXPECT_EQ(e.line(), line) << text;
   }
+  // A text that starts with ',' made yaml-cpp's LoadAll loop forever (found by fuzzing).
+  EXPECT_THROW(YamlNode::loadString(",,,\n# x\n", "c.yaml"), InputError);
   // A leading '---' (one document) and comments around it are fine.
   EXPECT_EQ(YamlNode::loadString("# c\n---\na: 1\n# end\n", "ok.yaml")["a"].asInt(), 1);
 }
