@@ -23,6 +23,17 @@ int lineOf(const YAML::Mark& m) {
   return m.line >= 0 ? m.line + 1 : 0;
 }
 
+// A map key as text; a list or a map used as a key (`[a, b]: 1`) is no field name (as<string>
+// would throw YAML::BadConversion, which is no InputError; found by fuzzing).
+std::string keyText(const YAML::Node& key, const std::string& file, const std::string& path) {
+  if (!key.IsScalar()) {
+    throw InputError(file, lineOf(key.Mark()),
+                     (path.empty() ? std::string() : "field '" + path + "': ") +
+                         "a map key must be a name, not a list or a map");
+  }
+  return key.Scalar();
+}
+
 // yaml-cpp keeps both entries of a repeated key and node[key] returns the first: the second
 // value would be dropped without a word. Refuse it, naming the line of the repeat.
 void checkDuplicateKeys(const YAML::Node& n, const std::string& name, const std::string& path,
@@ -223,7 +234,7 @@ std::string YamlNode::get(const std::string& key, const std::string& def) const 
 std::vector<std::string> YamlNode::keys() const {
   std::vector<std::string> k;
   if (!node_.IsMap()) return k;
-  for (const auto& kv : node_) k.push_back(kv.first.as<std::string>());
+  for (const auto& kv : node_) k.push_back(keyText(kv.first, file_, path_));
   return k;
 }
 
@@ -234,7 +245,7 @@ void YamlNode::requireKnownKeys(std::initializer_list<const char*> allowed) cons
 void YamlNode::requireKnownKeys(const std::vector<std::string>& allowed) const {
   if (!node_.IsMap()) fail("expected a map");
   for (const auto& kv : node_) {
-    const std::string k = kv.first.as<std::string>();
+    const std::string k = keyText(kv.first, file_, path_);
     if (std::find(allowed.begin(), allowed.end(), k) == allowed.end()) {
       std::string list;
       for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;

@@ -60,6 +60,14 @@ TEST(YamlStructure, ARepeatedKeyIsAnErrorAtTheRepeat) {
   EXPECT_NE(std::string(e.what()).find("outer.list[0].x"), std::string::npos) << e.what();
 }
 
+TEST(YamlStructure, AListAsAKeyIsAnInputError) {
+  // Found by fuzzing the track parser: yaml-cpp's BadConversion escaped as a crash.
+  const InputError e =
+      errorOf([] { YamlNode::loadString("a: 1\n[x, y]: 2\n", "k.yaml").requireKnownKeys({"a"}); });
+  EXPECT_EQ(e.line(), 2);
+  EXPECT_NE(std::string(e.what()).find("a map key must be a name"), std::string::npos) << e.what();
+}
+
 TEST(YamlStructure, AliasBombsAreBounded) {
   // Each level doubles the nodes a walk would visit: 2^40 without a bound.
   std::string text = "a0: &a0 [1, 1]\n";
