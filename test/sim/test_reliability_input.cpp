@@ -41,9 +41,9 @@ TEST(YamlStructure, ASecondDocumentIsAnError) {
   // The line of the second document: its '---', or its first line after a '...'.
   const std::vector<std::pair<const char*, int>> cases = {{"a: 1\n---\nb: 2\n", 2},
                                                           {"a: 1\n...\nb: 2\n", 3}};
-  for (const auto& [text, line] : cases) {
-    const InputError e = errorOf([&] { YamlNode::loadString(text, "s.yaml"); });
-    EXPECT_EQ(e.line(), line) << text;
+  for (const auto& c : cases) {
+    const InputError e = errorOf([&] { YamlNode::loadString(c.first, "s.yaml"); });
+    EXPECT_EQ(e.line(), c.second) << c.first;
   }
   // A text that starts with ',' made yaml-cpp's LoadAll loop forever (found by fuzzing).
   EXPECT_THROW(YamlNode::loadString(",,,\n# x\n", "c.yaml"), InputError);
