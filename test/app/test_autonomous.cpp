@@ -1,6 +1,7 @@
 // The autonomous mode (thesis 5.3): a knowledge base recorded by scripted operators lets the
 // case-based configurator drive the hexapod over the DRC track; the run is scored (5.3.1).
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -14,6 +15,17 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// A folder of this test process: the fixed names below never meet those of a concurrent test
+// run of another checkout (which would add its experiences to these libraries).
+fs::path tmpDir() {
+  static const fs::path dir = [] {
+    const fs::path d = fs::temp_directory_path() / ("ebba_test_auto_" + std::to_string(::getpid()));
+    fs::create_directories(d);
+    return d;
+  }();
+  return dir;
+}
+
 int sh(const std::string& cmd) {
   return std::system(cmd.c_str());
 }
@@ -21,7 +33,7 @@ int sh(const std::string& cmd) {
 }  // namespace
 
 TEST(Autonomous, CaseBasedRunOverDrcFromOperatorKnowledge) {
-  const std::string lib = (fs::temp_directory_path() / "ebba_auto_ops.ebba").string();
+  const std::string lib = (tmpDir() / "ebba_auto_ops.ebba").string();
   for (const char* ext : {"", "-wal", "-shm"}) fs::remove(lib + ext);
   const std::string cli = EBBA_CLI;
   const std::string res = ebba::resourceRoot();
@@ -31,7 +43,7 @@ TEST(Autonomous, CaseBasedRunOverDrcFromOperatorKnowledge) {
   ASSERT_EQ(sh(cli + " record --robot hexapod --track drc --library " + lib +
                " --operator op2 --schedule " + res + "/schedules/drc_operator.yaml > /dev/null"),
             0);
-  const std::string report = (fs::temp_directory_path() / "ebba_auto_run.json").string();
+  const std::string report = (tmpDir() / "ebba_auto_run.json").string();
   ASSERT_EQ(sh(cli + " run --robot hexapod --track drc --mode cbr --library " + lib +
                " --seed 1 --max-time 300 --report " + report + " > /dev/null"),
             0);
@@ -55,7 +67,7 @@ TEST(Autonomous, CaseBasedRunOverDrcFromOperatorKnowledge) {
 // Learning (thesis 5.3.4): from a knowledge base of flat ground only, repeated autonomous runs
 // with --learn over a step need fewer new context evaluations and get faster.
 TEST(Autonomous, LearningOverAnObstacleNeedsFewerNewContextsAndGetsFaster) {
-  const std::string lib = (fs::temp_directory_path() / "ebba_auto_learn.ebba").string();
+  const std::string lib = (tmpDir() / "ebba_auto_learn.ebba").string();
   for (const char* ext : {"", "-wal", "-shm"}) fs::remove(lib + ext);
   const std::string cli = EBBA_CLI;
   ASSERT_EQ(sh(cli + " record --robot hexapod --track flat --library " + lib +
@@ -68,7 +80,7 @@ TEST(Autonomous, LearningOverAnObstacleNeedsFewerNewContextsAndGetsFaster) {
   std::vector<double> times;
   for (int run = 1; run <= 5; ++run) {
     const std::string report =
-        (fs::temp_directory_path() / ("ebba_learn_" + std::to_string(run) + ".json")).string();
+        (tmpDir() / ("ebba_learn_" + std::to_string(run) + ".json")).string();
     ASSERT_EQ(sh(cli + " run --robot hexapod --track " + track + " --mode cbr --library " + lib +
                  " --learn --max-time 200 --seed " + std::to_string(run) + " --report " + report +
                  " > /dev/null"),
@@ -90,7 +102,7 @@ TEST(Autonomous, LearningOverAnObstacleNeedsFewerNewContextsAndGetsFaster) {
 // Model-based mode (thesis 7.1): the quadruped follows a velocity step profile on flat ground
 // with a SOGPR model trained from an automatically generated knowledge base.
 TEST(Autonomous, ModelBasedQuadrupedFollowsAVelocityProfile) {
-  const std::string lib = (fs::temp_directory_path() / "ebba_auto_model.ebba").string();
+  const std::string lib = (tmpDir() / "ebba_auto_model.ebba").string();
   for (const char* ext : {"", "-wal", "-shm", ".generate-done", ".generate-lock"}) {
     fs::remove(lib + ext);
   }
@@ -100,7 +112,7 @@ TEST(Autonomous, ModelBasedQuadrupedFollowsAVelocityProfile) {
                "/quadruped_small_grid.yaml --scenarios " + ebba::resourceRoot() +
                "/generation/flat.yaml --library " + lib + " --jobs 2 > /dev/null 2>&1"),
             0);
-  const std::string report = (fs::temp_directory_path() / "ebba_model_run.json").string();
+  const std::string report = (tmpDir() / "ebba_model_run.json").string();
   ASSERT_EQ(sh(cli + " run --robot quadruped --track flat --mode model --library " + lib +
                " --profile " + ebba::resourceRoot() + "/profiles/velocity_steps.yaml --report " +
                report + " > /dev/null"),
