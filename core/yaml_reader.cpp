@@ -1,35 +1,142 @@
 #include "core/yaml_reader.h"
 
+#include <yaml-cpp/eventhandler.h>
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <set>
 #include <sstream>
 
+#include "core/number_text.h"
+
 namespace ebba {
+namespace {
+
+// A YAML file larger than this is refused before parsing: EBBA's YAML files are a few kB.
+constexpr std::streamoff kMaxYamlBytes = 16 << 20;
+// Budget of nodes visited by the duplicate-key check (aliases may share subtrees, so the walk
+// is bounded instead of trusting the document's shape).
+constexpr long kMaxYamlNodeVisits = 1000000;
+
+int lineOf(const YAML::Mark& m) {
+  return m.line >= 0 ? m.line + 1 : 0;
+}
+
+// A map key as text; a list or a map used as a key (`[a, b]: 1`) is no field name (as<string>
+// would throw YAML::BadConversion, which is no InputError; found by fuzzing).
+std::string keyText(const YAML::Node& key, const std::string& file, const std::string& path) {
+  if (!key.IsScalar()) {
+    throw InputError(file, lineOf(key.Mark()),
+                     (path.empty() ? std::string() : "field '" + path + "': ") +
+                         "a map key must be a name, not a list or a map");
+  }
+  return key.Scalar();
+}
+
+// yaml-cpp keeps both entries of a repeated key and node[key] returns the first: the second
+// value would be dropped without a word. Refuse it, naming the line of the repeat.
+void checkDuplicateKeys(const YAML::Node& n, const std::string& name, const std::string& path,
+                        long& budget, int depth) {
+  if (--budget < 0) throw InputError(name, 0, "the document has too many nodes");
+  if (depth > 200) throw InputError(name, lineOf(n.Mark()), "the document nests too deeply");
+  if (n.IsMap()) {
+    std::set<std::string> seen;
+    for (const auto& kv : n) {
+      const std::string k = kv.first.IsScalar() ? kv.first.Scalar() : std::string("<complex key>");
+      const std::string p = path.empty() ? k : path + "." + k;
+      if (!seen.insert(k).second) {
+        throw InputError(name, lineOf(kv.first.Mark()),
+                         "field '" + p + "' is given twice (the second value would be ignored)");
+      }
+      checkDuplicateKeys(kv.second, name, p, budget, depth + 1);
+    }
+  } else if (n.IsSequence()) {
+    size_t i = 0;
+    for (const auto& e : n) {
+      checkDuplicateKeys(e, name, path + "[" + std::to_string(i++) + "]", budget, depth + 1);
+    }
+  }
+}
+
+// Counts the documents of a text (stops at the second): only the document boundaries matter.
+struct DocumentCounter : YAML::EventHandler {
+  int documents = 0;
+  YAML::Mark second;
+  void OnDocumentStart(const YAML::Mark& m) override {
+    if (++documents == 2) second = m;
+  }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+};
+
+// The one parser entry: the whole text must be exactly one YAML document. yaml-cpp's Load reads
+// the first document and silently drops the rest, and a line dedented below the first line's
+// indentation (or a '---') starts a new document: a file's tail would be ignored. The documents
+// are counted by a parser that stops at the second one: yaml-cpp's LoadAll never ends on a text
+// that starts with ',' (it yields empty documents forever; found by fuzzing).
+YAML::Node parseOne(const std::string& text, const std::string& name, bool allowEmpty) {
+  std::vector<YAML::Node> docs;
+  try {
+    std::istringstream in(text);
+    YAML::Parser parser(in);
+    DocumentCounter counter;
+    while (counter.documents < 2 && parser.HandleNextDocument(counter)) {
+    }
+    if (counter.documents > 1) {
+      throw InputError(name, lineOf(counter.second),
+                       "the file goes on after its YAML document ends here (a line indented less "
+                       "than the first line, or a '---' / '...' document marker); one document "
+                       "per file");
+    }
+    if (counter.documents == 1) docs.push_back(YAML::Load(text));
+  } catch (const YAML::Exception& e) {
+    throw InputError(name, lineOf(e.mark), "YAML syntax: " + e.msg);
+  }
+  if (docs.empty() || !docs[0].IsDefined() || docs[0].IsNull()) {
+    if (allowEmpty) return YAML::Node();
+    throw InputError(name, 0, "the file is empty");
+  }
+  long budget = kMaxYamlNodeVisits;
+  checkDuplicateKeys(docs[0], name, "", budget, 0);
+  return docs[0];
+}
+
+}  // namespace
 
 YamlNode::YamlNode(YAML::Node node, std::string file, std::string path)
     : node_(std::move(node)), file_(std::move(file)), path_(std::move(path)) {}
 
 YamlNode YamlNode::loadFile(const std::string& file) {
-  std::ifstream in(file);
+  std::ifstream in(file, std::ios::binary);
   if (!in) throw InputError(file, 0, "cannot open file");
+  in.seekg(0, std::ios::end);
+  const std::streamoff bytes = in.tellg();
+  if (bytes > kMaxYamlBytes) {
+    throw InputError(file, 0,
+                     "the file has " + std::to_string(bytes) +
+                         " bytes, more than a YAML file of "
+                         "EBBA may have (" +
+                         std::to_string(kMaxYamlBytes) + ")");
+  }
+  in.seekg(0, std::ios::beg);
   std::stringstream ss;
   ss << in.rdbuf();
-  try {
-    YAML::Node n = YAML::Load(ss.str());
-    if (!n.IsDefined() || n.IsNull()) throw InputError(file, 0, "the file is empty");
-    return YamlNode(n, file, "");
-  } catch (const YAML::Exception& e) {
-    throw InputError(file, e.mark.line >= 0 ? e.mark.line + 1 : 0, "YAML syntax: " + e.msg);
-  }
+  if (in.bad()) throw InputError(file, 0, "cannot read file");
+  return YamlNode(parseOne(ss.str(), file, false), file, "");
 }
 
 YamlNode YamlNode::loadString(const std::string& text, const std::string& name) {
-  try {
-    return YamlNode(YAML::Load(text), name, "");
-  } catch (const YAML::Exception& e) {
-    throw InputError(name, e.mark.line >= 0 ? e.mark.line + 1 : 0, "YAML syntax: " + e.msg);
-  }
+  return YamlNode(parseOne(text, name, true), name, "");
 }
 
 int YamlNode::line() const {
@@ -71,17 +178,11 @@ size_t YamlNode::size() const {
 double YamlNode::asDouble() const {
   if (!node_.IsScalar()) fail("expected a number");
   const std::string s = node_.Scalar();
-  try {
-    size_t used = 0;
-    const double v = std::stod(s, &used);
-    if (used != s.size()) fail("'" + s + "' is not a number");
-    if (!std::isfinite(v)) fail("'" + s + "' is not a finite number");
-    return v;
-  } catch (const std::invalid_argument&) {
-    fail("'" + s + "' is not a number");
-  } catch (const std::out_of_range&) {
-    fail("'" + s + "' is out of range");
-  }
+  // Locale-independent: under LANG=de_DE the C locale's strtod would stop at the '.'.
+  const auto v = parseDouble(s);
+  if (!v) fail("'" + s + "' is not a number");
+  if (!std::isfinite(*v)) fail("'" + s + "' is not a finite number");
+  return *v;
 }
 
 int YamlNode::asInt() const {
@@ -133,7 +234,7 @@ std::string YamlNode::get(const std::string& key, const std::string& def) const 
 std::vector<std::string> YamlNode::keys() const {
   std::vector<std::string> k;
   if (!node_.IsMap()) return k;
-  for (const auto& kv : node_) k.push_back(kv.first.as<std::string>());
+  for (const auto& kv : node_) k.push_back(keyText(kv.first, file_, path_));
   return k;
 }
 
@@ -144,7 +245,7 @@ void YamlNode::requireKnownKeys(std::initializer_list<const char*> allowed) cons
 void YamlNode::requireKnownKeys(const std::vector<std::string>& allowed) const {
   if (!node_.IsMap()) fail("expected a map");
   for (const auto& kv : node_) {
-    const std::string k = kv.first.as<std::string>();
+    const std::string k = keyText(kv.first, file_, path_);
     if (std::find(allowed.begin(), allowed.end(), k) == allowed.end()) {
       std::string list;
       for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
