@@ -71,6 +71,7 @@ LegChain::LegChain(const RobotDescription& robot, int leg) : leg_(leg) {
     throw std::invalid_argument(what + "not all of its joints lie between the base and the foot");
   }
   tip_ = pending.translation();
+  const Eigen::Isometry3d foot_in_last_joint = pending;
   dof_ = static_cast<int>(joint_index_.size());
 
   lower_.resize(dof_);
@@ -90,6 +91,9 @@ LegChain::LegChain(const RobotDescription& robot, int leg) : leg_(leg) {
   for (const CollisionSpec& c : robot.links[spec.foot_link].collisions) {
     if (c.kind == CollisionKind::Sphere) {
       foot_radius_ = c.size.x();
+      // The foot point is the sphere's centre, which URDFs may put off the link origin
+      // (ANYmal's foot frame is at the contact point).
+      tip_ = foot_in_last_joint * c.origin.translation();
       break;
     }
   }

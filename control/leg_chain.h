@@ -73,9 +73,9 @@ class LegChain {
   // Radius of the foot link's first sphere collision (0 if it has none).
   double footRadius() const { return foot_radius_; }
 
-  // The foot point for leg angles q (size dof): the origin of the foot link, i.e. the centre of
-  // the foot sphere, in the robot base frame. The point that touches the ground is the bottom of
-  // that sphere, footRadius() below it along the ground normal.
+  // The foot point for leg angles q (size dof): the centre of the foot link's first sphere
+  // collision (the link's origin if it has none), in the robot base frame. The point that touches
+  // the ground is the bottom of that sphere, footRadius() below it along the ground normal.
   Eigen::Vector3d footPosition(const Eigen::Ref<const Eigen::VectorXd>& q) const;
   // Geometric position Jacobian d footPosition / d q (3 x dof), analytic: column i is
   // axis_i x (foot - origin_i) in the base frame.

@@ -5,5 +5,9 @@
 file(GLOB EBBA_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(ebba_core STATIC ${EBBA_CORE_SOURCES})
 target_include_directories(ebba_core PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(ebba_core PUBLIC yaml-cpp Eigen3::Eigen PkgConfig::URDFDOM)
+# TinyXML 2.6 is urdfdom 3.0's own XML parser in Debian 12; the URDF loader checks the XML with
+# it (line numbers, nesting depth) before urdfdom sees it.
+pkg_check_modules(TINYXML REQUIRED IMPORTED_TARGET tinyxml)
+target_link_libraries(ebba_core PUBLIC yaml-cpp Eigen3::Eigen PkgConfig::URDFDOM
+                      PRIVATE PkgConfig::TINYXML)
 target_compile_definitions(ebba_core PRIVATE EBBA_RESOURCE_DIR="${EBBA_RESOURCE_DIR}")

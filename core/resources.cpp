@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
+#include <mutex>
 
 #include "core/input_error.h"
 
@@ -34,6 +35,39 @@ std::vector<std::string> shippedRobots() {
   }
   std::sort(names.begin(), names.end());
   return names;
+}
+
+namespace {
+std::mutex package_mutex;
+std::vector<std::string>& explicitPackagePath() {
+  static std::vector<std::string> dirs;
+  return dirs;
+}
+}  // namespace
+
+void setRobotPackagePath(const std::vector<std::string>& dirs) {
+  std::lock_guard<std::mutex> lock(package_mutex);
+  explicitPackagePath() = dirs;
+}
+
+std::vector<std::string> robotPackagePath() {
+  std::vector<std::string> dirs;
+  {
+    std::lock_guard<std::mutex> lock(package_mutex);
+    dirs = explicitPackagePath();
+  }
+  if (const char* env = std::getenv("ROS_PACKAGE_PATH"); env && *env) {
+    std::string s = env;
+    size_t start = 0;
+    while (start <= s.size()) {
+      const size_t colon = s.find(':', start);
+      const std::string d = s.substr(start, colon == std::string::npos ? colon : colon - start);
+      if (!d.empty()) dirs.push_back(d);
+      if (colon == std::string::npos) break;
+      start = colon + 1;
+    }
+  }
+  return dirs;
 }
 
 std::vector<std::string> shippedTracks() {

@@ -13,6 +13,11 @@ std::string resolveRobotDir(const std::string& nameOrPath);
 // A track file: a shipped track's name ("drc") or a path to a YAML file.
 std::string resolveTrackFile(const std::string& nameOrPath);
 std::vector<std::string> shippedRobots();
+
+// Where package:// URIs of URDF meshes are looked up (ROS convention): the folders set with
+// setRobotPackagePath (the CLI's --package-path), then those of $ROS_PACKAGE_PATH (':'-separated).
+void setRobotPackagePath(const std::vector<std::string>& dirs);
+std::vector<std::string> robotPackagePath();
 std::vector<std::string> shippedTracks();
 
 }  // namespace ebba

@@ -24,12 +24,26 @@ struct CollisionSpec {
   Eigen::Vector4f rgba{0.6f, 0.6f, 0.65f, 1.0f};             // from the URDF visual, if any
 };
 
+// What a link looks like in the 3D view (URDF <visual>); the simulator never reads it.
+enum class VisualKind { Box, Sphere, Cylinder, Capsule, Mesh };
+
+struct VisualSpec {
+  VisualKind kind = VisualKind::Box;
+  Eigen::Vector3d size = Eigen::Vector3d::Zero();            // as CollisionSpec::size; Mesh: unused
+  Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  // in the link frame
+  std::optional<Eigen::Vector4f> rgba;                       // URDF material colour, if any
+  std::string mesh_file;  // Mesh: absolute path, package:// and file:// resolved at load time
+  Eigen::Vector3d mesh_scale = Eigen::Vector3d::Ones();
+};
+
 struct LinkSpec {
   std::string name;
+  int line = 0;  // of its <link> element in the URDF, for error messages
   double mass = 0.0;
   Eigen::Vector3d com = Eigen::Vector3d::Zero();      // in the link frame
   Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();  // about the COM, link-frame axes
   std::vector<CollisionSpec> collisions;
+  std::vector<VisualSpec> visuals;
   int parent_joint = -1;  // -1 for the root link
   std::vector<int> child_joints;
 };
@@ -38,6 +52,7 @@ enum class JointKind { Revolute, Continuous, Fixed };
 
 struct JointSpec {
   std::string name;
+  int line = 0;  // of its <joint> element in the URDF
   JointKind kind = JointKind::Fixed;
   int parent_link = -1, child_link = -1;
   Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  // child frame in parent frame at q=0
@@ -106,7 +121,11 @@ struct RobotDescription {
 };
 
 // Loads robot.yaml and its URDF from a robot folder. Throws InputError naming the file, the
-// line or field, and the reason.
+// line or field, and the reason. Mesh URIs resolve through robotPackagePath() (core/resources.h).
 RobotDescription loadRobotDescription(const std::string& dir);
+
+// Reads only a URDF file into links and joints (base_link = the root, no legs), as
+// loadRobotDescription does; `ebba robot init` starts from this. See core/urdf_loader.h.
+RobotDescription loadUrdfDescription(const std::string& urdf_file);
 
 }  // namespace ebba

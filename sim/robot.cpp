@@ -141,9 +141,10 @@ Robot::Robot(World& world, const RobotDescription& desc, int robot_index, uint64
       info.surface.soft_erp = c.soft_erp;
       info.surface.soft_cfm = c.soft_cfm;
       world_.registerGeom(g, info);
-      geoms_.push_back({g, bi, cs});
+      geoms_.push_back({g, bi, static_cast<int>(l), cs});
     }
   }
+  buildVisuals();
 
   // Driven joints become hinges. ODE measures a hinge angle as body1 relative to body2, so the
   // child is body1: then the ODE angle and rate are the URDF joint angle and rate. The zero
@@ -176,6 +177,48 @@ Robot::Robot(World& world, const RobotDescription& desc, int robot_index, uint64
   sensors_.joint_torque.assign(na, 0.0);
   sensors_.foot_force.assign(desc_.legs.size(), Eigen::Vector3d::Zero());
   setPose(Eigen::Isometry3d::Identity(), desc_.stand_pose);
+}
+
+void Robot::buildVisuals() {
+  const size_t nl = desc_.links.size();
+  link_drawn_by_visuals_.assign(nl, false);
+  for (size_t l = 0; l < nl; ++l) {
+    const auto& vis = desc_.links[l].visuals;
+    const bool hasMesh = std::any_of(
+        vis.begin(), vis.end(), [](const VisualSpec& v) { return v.kind == VisualKind::Mesh; });
+    if (!hasMesh) continue;
+    link_drawn_by_visuals_[l] = true;
+    for (const VisualSpec& v : vis) {
+      Visual out;
+      out.body = link_body_[l];
+      out.in_body = link_in_body_[l] * v.origin;
+      Shape& s = out.shape;
+      s.size = v.size;
+      s.body = out.body;
+      switch (v.kind) {
+        case VisualKind::Box:
+          s.kind = ShapeKind::Box;
+          break;
+        case VisualKind::Sphere:
+          s.kind = ShapeKind::Sphere;
+          break;
+        case VisualKind::Cylinder:
+          s.kind = ShapeKind::Cylinder;
+          break;
+        case VisualKind::Capsule:
+          s.kind = ShapeKind::Capsule;
+          break;
+        case VisualKind::Mesh:
+          s.kind = ShapeKind::Mesh;
+          s.mesh_file = std::make_shared<const std::string>(v.mesh_file);
+          s.mesh_scale = v.mesh_scale;
+          s.mesh_colored = v.rgba.has_value();
+          break;
+      }
+      if (v.rgba) s.color = {(*v.rgba)[0], (*v.rgba)[1], (*v.rgba)[2], (*v.rgba)[3]};
+      visuals_.push_back(std::move(out));
+    }
+  }
 }
 
 void Robot::setPose(const Eigen::Isometry3d& base, const std::vector<double>& q) {
@@ -337,6 +380,7 @@ std::vector<double> Robot::trueJointPositions() const {
 
 void Robot::appendShapes(std::vector<Shape>& out) const {
   for (const Geom& g : geoms_) {
+    if (link_drawn_by_visuals_[g.link]) continue;
     Shape s;
     switch (g.spec.kind) {
       case CollisionKind::Box:
@@ -360,6 +404,13 @@ void Robot::appendShapes(std::vector<Shape>& out) const {
     s.orientation = Eigen::Quaterniond(q[0], q[1], q[2], q[3]);
     s.color = {g.spec.rgba[0], g.spec.rgba[1], g.spec.rgba[2], g.spec.rgba[3]};
     s.body = g.body;
+    out.push_back(std::move(s));
+  }
+  for (const Visual& v : visuals_) {
+    Shape s = v.shape;
+    const Eigen::Isometry3d t = bodyPose(v.body) * v.in_body;
+    s.position = t.translation();
+    s.orientation = Eigen::Quaterniond(t.linear());
     out.push_back(std::move(s));
   }
 }

@@ -78,6 +78,8 @@ class Robot {
   // Whether any leg segment other than a foot touches the terrain (shin on an edge).
   bool legSegmentTouches() const { return leg_contact_; }
 
+  // What the 3D view draws: the collision shapes, except for links with a mesh visual, which
+  // show their URDF visuals instead (meshes with the URDF's scale and colour).
   void appendShapes(std::vector<Shape>& out) const;
   double totalMass() const { return total_mass_; }
   int bodyCount() const { return static_cast<int>(bodies_.size()); }
@@ -96,7 +98,14 @@ class Robot {
   struct Geom {
     dGeomID id = nullptr;
     int body = -1;
+    int link = -1;
     CollisionSpec spec;
+  };
+  // A URDF visual drawn instead of its link's collision shapes (links with mesh visuals).
+  struct Visual {
+    int body = -1;
+    Eigen::Isometry3d in_body = Eigen::Isometry3d::Identity();
+    Shape shape;  // kind, size, colour and mesh; the pose is filled per snapshot
   };
   struct Servo {
     dJointID id = nullptr;
@@ -107,6 +116,7 @@ class Robot {
   };
 
   Eigen::Isometry3d bodyPose(int b) const;
+  void buildVisuals();
   double noise(double sigma);
 
   World& world_;
@@ -116,6 +126,8 @@ class Robot {
   std::vector<int> link_body_;                   // link -> body
   std::vector<Eigen::Isometry3d> link_in_body_;  // link frame in its body frame
   std::vector<Geom> geoms_;
+  std::vector<Visual> visuals_;
+  std::vector<bool> link_drawn_by_visuals_;
   std::vector<Servo> servos_;  // one per actuated joint, same order
   std::vector<double> targets_;
   SensorReadings sensors_;

@@ -4,6 +4,7 @@
 
 #include <Eigen/Geometry>
 #include <memory>
+#include <string>
 #include <vector>
 
 namespace ebba::sim {
@@ -20,7 +21,7 @@ struct HeightFieldData {
   double height(int ix, int iy) const { return z[static_cast<size_t>(iy) * nx + ix]; }
 };
 
-enum class ShapeKind { Box, Sphere, Cylinder, Capsule, Plane, HeightField };
+enum class ShapeKind { Box, Sphere, Cylinder, Capsule, Plane, HeightField, Mesh };
 
 struct Shape {
   ShapeKind kind = ShapeKind::Box;
@@ -31,6 +32,11 @@ struct Shape {
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();
   Color color;
   std::shared_ptr<const HeightFieldData> heightfield;  // HeightField only
+  // Mesh only: the mesh file (absolute path; any format the viewer reads, e.g. dae, stl, obj,
+  // ply), its scale per axis, and whether `color` applies (false: the file's own materials).
+  std::shared_ptr<const std::string> mesh_file;
+  Eigen::Vector3d mesh_scale = Eigen::Vector3d::Ones();
+  bool mesh_colored = true;
   int body = -1;  // robot body index for dynamic shapes, -1 for static terrain
 };
 

@@ -52,6 +52,9 @@ osg::ref_ptr<osg::Drawable> makeDrawable(const sim::Shape& s) {
     case sim::ShapeKind::Plane:
       shape = new osg::Box(osg::Vec3(0, 0, -0.01f), s.size.x(), s.size.y(), 0.02f);
       break;
+    case sim::ShapeKind::Mesh:  // drawn by MeshCache, never here
+      shape = new osg::Box(osg::Vec3(), 0.0f);
+      break;
     case sim::ShapeKind::HeightField: {
       const sim::HeightFieldData& d = *s.heightfield;
       osg::ref_ptr<osg::HeightField> hf = new osg::HeightField;
@@ -237,9 +240,13 @@ void OsgWidget::updateRobot(const sim::Snapshot& s) {
     for (const sim::Shape& shape : s.robot) {
       osg::ref_ptr<osg::MatrixTransform> t = new osg::MatrixTransform;
       t->setDataVariance(osg::Object::DYNAMIC);
-      osg::ref_ptr<osg::Geode> geode = new osg::Geode;
-      geode->addDrawable(makeDrawable(shape));
-      t->addChild(geode);
+      if (shape.kind == sim::ShapeKind::Mesh) {
+        t->addChild(meshes_.node(shape));
+      } else {
+        osg::ref_ptr<osg::Geode> geode = new osg::Geode;
+        geode->addDrawable(makeDrawable(shape));
+        t->addChild(geode);
+      }
       robot_group_->addChild(t);
       robot_nodes_.push_back(t);
     }

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "sim/snapshot.h"
+#include "widgets/mesh_cache.h"
 
 namespace osg {
 class Group;
@@ -72,6 +73,7 @@ class OsgWidget : public QOpenGLWidget {
   osg::ref_ptr<osg::Camera> hud_;
   osg::ref_ptr<osgText::Text> overlay_;
   std::vector<osg::ref_ptr<osg::MatrixTransform>> robot_nodes_;
+  MeshCache meshes_;  // URDF mesh visuals, loaded once per file
   std::shared_ptr<const sim::Snapshot> snapshot_;
   std::shared_ptr<const std::vector<sim::Shape>> terrain_built_;
   const void* path_built_ = nullptr;

@@ -25,6 +25,37 @@ BenchRegistrar::BenchRegistrar(const std::string& name, const std::string& summa
   benchRegistry()[name] = CommandInfo{name, summary, "ebba bench " + name, std::move(fn)};
 }
 
+std::vector<std::string> takePackagePath(std::vector<std::string>& args) {
+  std::vector<std::string> dirs, rest;
+  auto addList = [&](const std::string& v) {
+    size_t start = 0;
+    while (start <= v.size()) {
+      const size_t colon = v.find(':', start);
+      const std::string d = v.substr(start, colon == std::string::npos ? colon : colon - start);
+      if (!d.empty()) dirs.push_back(d);
+      if (colon == std::string::npos) break;
+      start = colon + 1;
+    }
+  };
+  for (size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    if (a == "--package-path") {
+      if (i + 1 >= args.size() || args[i + 1].rfind("--", 0) == 0 || args[i + 1].empty()) {
+        throw InputError("option --package-path needs a folder (DIR[:DIR...])");
+      }
+      addList(args[++i]);
+    } else if (a.rfind("--package-path=", 0) == 0) {
+      const std::string v = a.substr(15);
+      if (v.empty()) throw InputError("option --package-path needs a folder (DIR[:DIR...])");
+      addList(v);
+    } else {
+      rest.push_back(a);
+    }
+  }
+  args = rest;
+  return dirs;
+}
+
 Args::Args(const std::vector<std::string>& args, const std::string& command) : command_(command) {
   for (size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];

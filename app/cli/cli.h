@@ -31,6 +31,11 @@ struct BenchRegistrar {
   BenchRegistrar(const std::string& name, const std::string& summary, CommandFn fn);
 };
 
+// The option every command shares: `--package-path DIR[:DIR...]` (repeatable) names the folders
+// where package:// URIs of URDF meshes are found, before $ROS_PACKAGE_PATH. Removes the
+// options from args and returns the folders in order; throws InputError for a missing value.
+std::vector<std::string> takePackagePath(std::vector<std::string>& args);
+
 // Simple argument access for commands: --key value, --flag; throws InputError naming the option.
 class Args {
  public:

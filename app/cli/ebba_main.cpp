@@ -5,6 +5,7 @@
 
 #include "app/cli/cli.h"
 #include "core/input_error.h"
+#include "core/resources.h"
 
 namespace {
 
@@ -13,7 +14,9 @@ void printHelp() {
   for (const auto& [name, info] : ebba::app::commandRegistry()) {
     std::printf("  %-10s %s\n", name.c_str(), info.summary.c_str());
   }
-  std::cout << "\n`ebba help COMMAND` shows a command's options.\n";
+  std::cout << "\n`ebba help COMMAND` shows a command's options. Every command also takes\n"
+               "--package-path DIR[:DIR...]: where package:// URIs of URDF meshes are found\n"
+               "(before $ROS_PACKAGE_PATH).\n";
 }
 
 }  // namespace
@@ -36,6 +39,12 @@ int main(int argc, char** argv) {
     return 2;
   }
   std::vector<std::string> rest(args.begin() + 1, args.end());
+  try {
+    ebba::setRobotPackagePath(ebba::app::takePackagePath(rest));
+  } catch (const ebba::InputError& e) {
+    std::cerr << "ebba " << args[0] << ": error: " << e.what() << "\n";
+    return 2;
+  }
   for (const auto& a : rest) {
     if (a == "--help" || a == "-h") {
       std::cout << it->second.usage << "\n";

@@ -116,10 +116,16 @@ TEST_F(BadRobot, StandPoseOutsideLimits) {
   EXPECT_NE(e.find("outside the joint limits"), std::string::npos) << e;
 }
 
+// A massless link is merged with the links fixed to it (as in Gazebo and PyBullet); only a
+// moving rigid body without any mass is an error.
 TEST_F(BadRobot, MovingLinkWithoutMass) {
   replace(urdf_, "<mass value=\"0.5\"/>", "<mass value=\"0.0\"/>");
+  EXPECT_EQ(load(), "");  // the arm's foot, fixed to it, carries 0.1 kg
+  replace(urdf_, "<mass value=\"0.1\"/>", "<mass value=\"0.0\"/>");
   const std::string e = load();
-  EXPECT_NE(e.find("has no mass"), std::string::npos) << e;
+  EXPECT_NE(e.find("robot.urdf:"), std::string::npos) << e;
+  EXPECT_NE(e.find("link 'arm' is moved by joint 'shoulder' but has no mass"), std::string::npos)
+      << e;
 }
 
 TEST_F(BadRobot, UnphysicalInertia) {

@@ -1,0 +1,113 @@
+// Bring your own robot: public URDFs of real legged robots, as published in their ROS
+// description packages (test/sim/data/robots/public), are set up by `ebba robot init`'s library
+// alone, stand still and walk at the commanded velocity of eq. 3.9 without a fall.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "app/station/station.h"
+#include "app/station/walk_stats.h"
+#include "control/robot_setup.h"
+#include "control/velocity_helper.h"
+#include "core/robot_description.h"
+
+using namespace ebba;
+using namespace ebba::app;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kPublic = std::string(EBBA_TEST_DATA_DIR) + "/robots/public/";
+
+struct PublicRobot {
+  const char* name;
+  const char* urdf;  // below kPublic
+};
+
+const PublicRobot kRobots[] = {
+    {"go1", "go1_description/urdf/go1.urdf"},
+    {"a1", "a1_description/urdf/a1.urdf"},
+    {"anymal_b", "anymal_b_simple_description/urdf/anymal.urdf"},
+};
+
+// A robot folder made of the URDF by robot init's library, in a fresh temporary folder.
+std::string initRobot(const PublicRobot& r) {
+  const fs::path dir = fs::temp_directory_path() /
+                       ("ebba_own_" + std::string(r.name) + "_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  RobotDescription d = loadUrdfDescription(kPublic + r.urdf);
+  d.name = r.name;
+  const control::RobotSetup setup = control::setupRobot(d);
+  std::ofstream(dir / "robot.yaml") << control::robotYaml(setup, fs::absolute(kPublic + r.urdf));
+  return dir.string();
+}
+
+class OwnRobot : public ::testing::TestWithParam<PublicRobot> {
+ protected:
+  void SetUp() override { dir_ = initRobot(GetParam()); }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string dir_;
+};
+
+}  // namespace
+
+// robot init finds four legs front to rear, left before right, with a stand pose, and every
+// reachability check of `robot check` passes.
+TEST_P(OwnRobot, InitFindsTheLegsAndPassesTheChecks) {
+  const RobotDescription r = loadRobotDescription(dir_);
+  ASSERT_EQ(r.legs.size(), 4u);
+  const std::vector<std::string> names = {"fl", "fr", "rl", "rr"};
+  const control::RobotKinematics kin(r);
+  const auto feet = kin.footPositions(r.stand_pose);
+  for (size_t i = 0; i < 4; ++i) {
+    EXPECT_EQ(r.legs[i].name, names[i]);
+    EXPECT_EQ(r.legs[i].joints.size(), 3u);
+    EXPECT_EQ(feet[i].x() > 0.0, i < 2) << r.legs[i].name;
+    EXPECT_EQ(feet[i].y() > 0.0, i % 2 == 0) << r.legs[i].name;
+  }
+  for (const auto& c : control::checkReachability(r, control::BehaviorSchema::fromRobot(r))) {
+    EXPECT_TRUE(c.ok) << c.what << ": leg " << c.worst_leg << " misses by " << c.worst_error_m;
+  }
+}
+
+// Standing 5 s on flat ground: the body neither sinks nor tips.
+TEST_P(OwnRobot, StandsFiveSecondsWithoutSinkingOrTipping) {
+  Station st(loadScenario(dir_, "flat"));
+  const double height = st.scenario().robot->stand_height;
+  st.run(0.5);
+  const double z0 = st.status().base.position.z();
+  st.run(4.5);
+  const auto& s = st.status();
+  EXPECT_EQ(s.falls, 0);
+  EXPECT_NEAR(s.base.position.z(), z0, 0.005);
+  EXPECT_NEAR(s.base.position.z(), height, 0.02);
+  const Eigen::Vector3d rpy = s.base.rpy() * 180.0 / M_PI;
+  EXPECT_LT(std::fabs(rpy.x()), 1.0);
+  EXPECT_LT(std::fabs(rpy.y()), 1.0);
+}
+
+// Walking forward at 0.05 m/s with robot init's defaults: within 20 % of eq. 3.9, no fall.
+TEST_P(OwnRobot, WalksAtTheCommandedVelocity) {
+  Station st(loadScenario(dir_, "flat"));
+  const control::VelocityCommand v{0.05, 0.0, 0.0};
+  st.setVelocity(v);
+  WalkStats stats(st, false);
+  for (int i = 0; i < 25000; ++i) {
+    ASSERT_TRUE(st.step());
+    if (i % st.controlEvery() == 0) stats.sample(st);
+  }
+  const control::VelocityCommand theo =
+      control::theoreticalVelocity(st.controller().appliedBehavior());
+  EXPECT_NEAR(theo.vx, 0.05, 1e-9);
+  EXPECT_EQ(st.status().falls, 0);
+  EXPECT_NEAR(stats.meanVelocity().x(), theo.vx, 0.2 * theo.vx);
+  EXPECT_LT(std::fabs(stats.meanVelocity().y()), 0.02);
+}
+
+INSTANTIATE_TEST_SUITE_P(PublicUrdfs, OwnRobot, ::testing::ValuesIn(kRobots),
+                         [](const ::testing::TestParamInfo<PublicRobot>& i) {
+                           return std::string(i.param.name);
+                         });
