@@ -641,15 +641,15 @@ RobotSetup setupRobot(const RobotDescription& urdf, const RobotSetupOptions& opt
   set(Param::t_down, 0.02, std::min(0.3, maxSwing), 0.15 * maxSwing, "as t_lift");
   set(Param::t_shift, 0.05, 0.8, 0.45 * maxSwing, "45 % of the longest swing of eq. 3.8");
   // Cycle time: the reference robots' (hexapod tripod 2 s at 0.53 m legs, quadruped walk 4 s at
-  // 0.44 m) scaled by the square root of the leg length (equal Froude number), and never so
-  // short that a full stride in the shift phase needs more than 30 % of the slowest joint's
+  // 0.44 m) scaled by the square root of the leg length (equal Froude number); the shortest
+  // cycle still carries a full step through the shift phase at 60 % of the slowest joint's
   // speed at the leg's length.
   const double tRef = tripod ? 2.0 * std::sqrt(legLen / 0.53) : 4.0 * std::sqrt(legLen / 0.44);
   const double tShift = 0.45 * maxSwing;
-  const double tMin = std::max(0.5 * tRef, 2 * stepX / (tShift * 0.3 * minOmega * legLen));
+  const double tMin = std::max(0.5 * tRef, stepX / (tShift * 0.6 * minOmega * legLen));
   set(Param::t_cycle, tMin, std::max(2.0 * tRef, tMin), std::max(tRef, tMin),
       "the reference gait's cycle scaled by sqrt(leg length " + fmt(legLen, 3) +
-          " m); min: a full stride within 30 % of the slowest joint's speed");
+          " m); min: a full step in the shift phase at 60 % of the slowest joint's speed");
 
   // Drives and power (thesis 3.4). Without data sheets: electronics 1.5 W per kg of robot (the
   // reference robots' 35 W / 23 kg and 40 W / 28 kg); copper losses such that a drive at its

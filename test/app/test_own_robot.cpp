@@ -11,6 +11,7 @@
 #include "app/station/walk_stats.h"
 #include "control/robot_setup.h"
 #include "control/velocity_helper.h"
+#include "core/resources.h"
 #include "core/robot_description.h"
 
 using namespace ebba;
@@ -33,21 +34,21 @@ const PublicRobot kRobots[] = {
 };
 
 // A robot folder made of the URDF by robot init's library, in a fresh temporary folder.
-std::string initRobot(const PublicRobot& r) {
-  const fs::path dir = fs::temp_directory_path() /
-                       ("ebba_own_" + std::string(r.name) + "_" + std::to_string(::getpid()));
+std::string initRobot(const std::string& name, const std::string& urdf) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("ebba_own_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
-  RobotDescription d = loadUrdfDescription(kPublic + r.urdf);
-  d.name = r.name;
+  RobotDescription d = loadUrdfDescription(urdf);
+  d.name = name;
   const control::RobotSetup setup = control::setupRobot(d);
-  std::ofstream(dir / "robot.yaml") << control::robotYaml(setup, fs::absolute(kPublic + r.urdf));
+  std::ofstream(dir / "robot.yaml") << control::robotYaml(setup, fs::absolute(urdf));
   return dir.string();
 }
 
 class OwnRobot : public ::testing::TestWithParam<PublicRobot> {
  protected:
-  void SetUp() override { dir_ = initRobot(GetParam()); }
+  void SetUp() override { dir_ = initRobot(GetParam().name, kPublic + GetParam().urdf); }
   void TearDown() override { fs::remove_all(dir_); }
   std::string dir_;
 };
@@ -111,3 +112,25 @@ INSTANTIATE_TEST_SUITE_P(PublicUrdfs, OwnRobot, ::testing::ValuesIn(kRobots),
                          [](const ::testing::TestParamInfo<PublicRobot>& i) {
                            return std::string(i.param.name);
                          });
+
+// Six legs: robot init of the shipped hexapod's URDF alone finds the three rows (fl, fr, ml, mr,
+// rl, rr), chooses the tripod and walks at the commanded velocity.
+TEST(OwnRobotHexapod, InitFromTheUrdfAloneWalksTheTripod) {
+  const std::string dir = initRobot("hexapod_init", resourceRoot() + "/robots/hexapod/robot.urdf");
+  const RobotDescription r = loadRobotDescription(dir);
+  const std::vector<std::string> names = {"fl", "fr", "ml", "mr", "rl", "rr"};
+  ASSERT_EQ(r.legs.size(), names.size());
+  for (size_t i = 0; i < names.size(); ++i) EXPECT_EQ(r.legs[i].name, names[i]);
+  const control::BehaviorSchema schema = control::BehaviorSchema::fromRobot(r);
+  EXPECT_EQ(schema.limits(control::Param::phase_shift).def, 0.0);
+  Station st(loadScenario(dir, "flat"));
+  st.setVelocity({0.05, 0.0, 0.0});
+  WalkStats stats(st, false);
+  for (int i = 0; i < 20000; ++i) {
+    ASSERT_TRUE(st.step());
+    if (i % st.controlEvery() == 0) stats.sample(st);
+  }
+  EXPECT_EQ(st.status().falls, 0);
+  EXPECT_NEAR(stats.meanVelocity().x(), 0.05, 0.2 * 0.05);
+  fs::remove_all(dir);
+}
