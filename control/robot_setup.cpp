@@ -1,6 +1,7 @@
 #include "control/robot_setup.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <functional>
 #include <iomanip>
@@ -684,6 +685,28 @@ RobotSetup setupRobot(const RobotDescription& urdf, const RobotSetupOptions& opt
   return out;
 }
 
+namespace {
+// A name as a YAML scalar: plain when it is a plain word, else double-quoted (URDF names may
+// hold spaces, colons or quotes).
+std::string yamlScalar(const std::string& v) {
+  const bool plain = !v.empty() &&
+                     std::all_of(v.begin(), v.end(),
+                                 [](char c) {
+                                   return std::isalnum(static_cast<unsigned char>(c)) || c == '_' ||
+                                          c == '-' || c == '.' || c == '/';
+                                 }) &&
+                     !std::isdigit(static_cast<unsigned char>(v[0])) && v[0] != '-' && v[0] != '.';
+  std::string lower = v;
+  for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  const bool keyword = lower == "true" || lower == "false" || lower == "yes" || lower == "no" ||
+                       lower == "on" || lower == "off" || lower == "null";
+  if (plain && !keyword) return v;
+  std::string q = "\"";
+  for (char c : v) q += (c == '"' || c == '\\') ? std::string("\\") + c : std::string(1, c);
+  return q + "\"";
+}
+}  // namespace
+
 std::string robotYaml(const RobotSetup& s, const std::string& urdf_ref) {
   const RobotDescription& r = s.robot;
   std::ostringstream y;
@@ -691,26 +714,29 @@ std::string robotYaml(const RobotSetup& s, const std::string& urdf_ref) {
     << ". Every value is derived from the URDF;\n"
     << "# the comments say how. Edit freely: `ebba robot check --robot DIR` checks the result.\n";
   for (const auto& note : s.notes) y << "# note: " << note << "\n";
-  y << "name: " << r.name << "\n";
-  y << "description: \"" << r.name << ": " << r.legs.size() << " legs, " << r.actuated.size()
-    << " driven joints, " << fmt(r.totalMass(), 4) << " kg (from " << urdf_ref << ")\"\n";
-  y << "urdf: " << urdf_ref << "\n";
-  y << "base_link: " << r.links[0].name << "          # the URDF's root link\n";
+  y << "name: " << yamlScalar(r.name) << "\n";
+  y << "description: "
+    << yamlScalar(r.name + ": " + std::to_string(r.legs.size()) + " legs, " +
+                  std::to_string(r.actuated.size()) + " driven joints, " + fmt(r.totalMass(), 4) +
+                  " kg (from " + urdf_ref + ")")
+    << "\n";
+  y << "urdf: " << yamlScalar(urdf_ref) << "\n";
+  y << "base_link: " << yamlScalar(r.links[0].name) << "          # the URDF's root link\n";
   y << "legs:                      # chains from the body to a foot that reaches the ground;\n"
     << "                           # order = leg index: front to rear, left before right\n";
   for (const auto& leg : r.legs) {
     y << "  - name: " << leg.name << "\n    joints: [";
     for (size_t k = 0; k < leg.joints.size(); ++k) {
-      y << (k ? ", " : "") << r.joints[leg.joints[k]].name;
+      y << (k ? ", " : "") << yamlScalar(r.joints[leg.joints[k]].name);
     }
-    y << "]\n    foot_link: " << r.links[leg.foot_link].name
+    y << "]\n    foot_link: " << yamlScalar(r.links[leg.foot_link].name)
       << "        # the chain's end link with a sphere collision\n";
   }
   y << "stand_pose:                # IK of every leg: feet at z = -stand_height + foot radius,\n"
     << "                           # nearest the URDF zero pose, knees pointing inward\n";
   for (size_t a = 0; a < r.actuated.size(); ++a) {
-    y << "  " << r.joints[r.actuated[a]].name << ": " << std::setprecision(6) << std::fixed
-      << r.stand_pose[a] << std::defaultfloat << "\n";
+    y << "  " << yamlScalar(r.joints[r.actuated[a]].name) << ": " << std::setprecision(6)
+      << std::fixed << r.stand_pose[a] << std::defaultfloat << "\n";
   }
   auto why = [&](const std::string& key) {
     for (const auto& d : s.derived) {

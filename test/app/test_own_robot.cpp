@@ -27,6 +27,10 @@ struct PublicRobot {
   const char* urdf;  // below kPublic
 };
 
+void PrintTo(const PublicRobot& r, std::ostream* os) {
+  *os << r.name;
+}
+
 const PublicRobot kRobots[] = {
     {"go1", "go1_description/urdf/go1.urdf"},
     {"a1", "a1_description/urdf/a1.urdf"},
