@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "sim/snapshot.h"
+#include "widgets/mesh_cache.h"
 
 namespace osg {
 class DrawArrays;
@@ -110,6 +111,7 @@ class OsgWidget : public QOpenGLWidget {
   int fps_frames_ = 0;
   double fps_since_s_ = 0.0;
   std::vector<osg::ref_ptr<osg::MatrixTransform>> robot_nodes_;
+  MeshCache meshes_;  // URDF mesh visuals, loaded once per file
   std::shared_ptr<const sim::Snapshot> snapshot_;
   std::shared_ptr<const std::vector<sim::Shape>> terrain_built_;
   const void* path_built_ = nullptr;
