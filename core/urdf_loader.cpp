@@ -18,6 +18,7 @@
 #include <stdexcept>
 
 #include "core/input_error.h"
+#include "core/number_text.h"
 
 namespace fs = std::filesystem;
 
@@ -100,14 +101,14 @@ void checkDepth(const std::string& xml, const std::string& file) {
   }
 }
 
-// Strict number parsing for attribute values: the whole text, finite.
+// Strict number parsing for attribute values: the whole text (surrounding white space
+// allowed), finite, and independent of the locale (a URDF says 0.5 on a German desktop too).
 std::optional<double> number(const std::string& s) {
-  const char* b = s.c_str();
-  char* e = nullptr;
-  const double v = std::strtod(b, &e);
-  if (e == b) return std::nullopt;
-  while (*e == ' ' || *e == '\t' || *e == '\n' || *e == '\r') ++e;
-  if (*e != '\0' || !std::isfinite(v)) return std::nullopt;
+  const size_t b = s.find_first_not_of(" \t\n\r");
+  if (b == std::string::npos) return std::nullopt;
+  const size_t e = s.find_last_not_of(" \t\n\r");
+  const std::optional<double> v = parseDouble(std::string_view(s).substr(b, e - b + 1));
+  if (!v || !std::isfinite(*v)) return std::nullopt;
   return v;
 }
 

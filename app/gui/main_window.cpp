@@ -183,6 +183,8 @@ void MainWindow::buildDocks() {
   behavior_->setPresetDirectory(QString::fromStdString(resourceRoot() + "/behaviors"));
   drive_ = new widgets::DriveControl(this);
   drive_->attachTo(view_);
+  // Drive keys work window-wide, except while a text field is being edited.
+  drive_->routeKeysFrom(this);
   auto* left = new QWidget(this);
   auto* ll = new QVBoxLayout(left);
   ll->setContentsMargins(0, 0, 0, 0);
@@ -204,6 +206,14 @@ void MainWindow::buildDocks() {
   knowledge_ = new widgets::KnowledgePanel(this);
   knowledge_->setFeatures(contextSpecs(), performanceSpecs());
   knowledge_->setLibraryPath(QString::fromStdString(library_path_));
+  // The model slice's axes are the Session's to compute (thesis fig. 7.3).
+  knowledge_->modelSlice()->setParameters(behaviorSpecs(schema),
+                                          static_cast<int>(control::Param::t_cycle));
+  knowledge_->modelSlice()->setFeatures(performanceSpecs(), 0);
+  connect(knowledge_->modelSlice(), &widgets::ModelSlicePlot::selectionChanged, this,
+          [this](int param, int feature) {
+            session_->post(command::SetSliceAxes{param, feature});
+          });
   knowledge_->setOperatorName(QString::fromStdString(session_->options().recorder.operator_name));
   QDockWidget* knowledgeDock =
       dock(knowledge_, tr("Knowledge"), "knowledgeDock", Qt::RightDockWidgetArea);
@@ -322,11 +332,17 @@ std::array<double, 10> MainWindow::configuratorWeights() const {
 void MainWindow::refresh() {
   auto snap = station().snapshot();
   view_->setSnapshot(snap);
-  view_->setOverlayText(QString("t = %1 s   real-time factor %2   %3   mode: %4")
-                            .arg(snap->time_s, 0, 'f', 2)
-                            .arg(runner_->realTimeFactor(), 0, 'f', 2)
-                            .arg(runner_->paused() ? "PAUSED" : "running")
-                            .arg(modeLabel(session_->view()->mode)));
+  const auto v = session_->view();
+  widgets::OverlayStatus o;
+  o.time_s = snap->time_s;
+  o.requested_speed = runner_->speed();
+  o.achieved_speed = runner_->realTimeFactor();
+  o.paused = runner_->paused();
+  o.mode = modeLabel(v->mode);
+  o.recording = v->recording;
+  o.stored = v->recorded;
+  if (!v->decision.note.empty()) o.notes << QString::fromStdString(v->decision.note);
+  view_->setOverlayStatus(o);
   emit refreshed(snap->time_s);
 }
 
@@ -366,6 +382,8 @@ void MainWindow::refreshPanels() {
     row.s_a = c.s_a;
     row.s_z = c.s_z;
     row.counter = c.counter;
+    row.behavior.assign(c.behavior.values.begin(), c.behavior.values.end());
+    row.chosen = c.merged;
     ranking.push_back(row);
   }
   knowledge_->setCaseRanking(ranking);

@@ -48,6 +48,18 @@ void writeAll(const std::string& p, const std::string& s) {
   std::ofstream(p, std::ios::binary | std::ios::trunc) << s;
 }
 
+// One integer a query returns (its first column of its first row).
+long long sqlInteger(const std::string& path, const std::string& query) {
+  sqlite3* db = nullptr;
+  sqlite3_open(path.c_str(), &db);
+  sqlite3_stmt* st = nullptr;
+  sqlite3_prepare_v2(db, query.c_str(), -1, &st, nullptr);
+  const long long v = sqlite3_step(st) == SQLITE_ROW ? sqlite3_column_int64(st, 0) : -1;
+  sqlite3_finalize(st);
+  sqlite3_close(db);
+  return v;
+}
+
 void sql(const std::string& path, const std::string& statement) {
   sqlite3* db = nullptr;
   ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
@@ -217,11 +229,17 @@ TEST(Reliability, MissingTableMalformedVersionAndCorruptPagesAreClearErrors) {
   EXPECT_NE(msg.find("schema_version 'abc' is not a version number"), std::string::npos) << msg;
   EXPECT_EQ(msg.find("stoi"), std::string::npos) << msg;
 
-  // Overwrite the middle of the last page (a B-tree page of the experiences): damage that only
-  // reading the pages finds.
+  // Overwrite the header of the experiences' B-tree page: damage that only reading the pages
+  // finds (the schema and meta pages are intact).
+  writeAll(p, good);
+  const long long page =
+      sqlInteger(p, "SELECT rootpage FROM sqlite_master WHERE name = 'experiences'");
+  const long long pageSize = sqlInteger(p, "PRAGMA page_size");
+  ASSERT_GT(page, 1);
   std::string bad = good;
-  ASSERT_GT(bad.size(), 8192u);
-  for (size_t i = bad.size() - 3000; i < bad.size() - 1000; ++i) bad[i] = '\x5a';
+  const size_t start = static_cast<size_t>((page - 1) * pageSize);
+  ASSERT_LT(start + 16, bad.size());
+  for (size_t i = start; i < start + 16; ++i) bad[i] = '\x5a';
   writeAll(p, bad);
   std::remove((p + "-wal").c_str());
   std::remove((p + "-shm").c_str());
