@@ -187,7 +187,10 @@ void AutonomousMode::onControl(Station& st) {
       d.applied = d.behavior;
       break;
     case VelocitySource::Eq39:
-      d.applied = control::behaviorForVelocity(d.behavior, cmd, schema);
+      // The Station keeps the step lengths on the command through eq. 3.9, also when the
+      // follower changes the command before the next inference.
+      st.setBehavior(d.behavior);
+      d.applied = st.controller().commandedBehavior();
       break;
     case VelocitySource::Hybrid: {
       d.velocity_ratio = velocityRatio(d.behavior, d.expected);
@@ -198,7 +201,7 @@ void AutonomousMode::onControl(Station& st) {
       break;
     }
   }
-  st.controller().setBehavior(d.applied);
+  if (options_.velocity_source != VelocitySource::Eq39) st.controller().setBehavior(d.applied);
   last_ = d.applied;
   decision_ = std::move(d);
   ++inferences_;

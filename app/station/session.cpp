@@ -151,7 +151,10 @@ void Session::setMode(Mode m) {
   if (model_) model_->setEnabled(m == Mode::ModelBased);
   closeRun();  // each mode is scored as its own run
   mode_ = m;
-  station_->setConfiguratorDrives(isAutonomous(m));
+  // With eq. 3.9 the Station sets the step lengths for each command itself; with the other
+  // sources the configurator's choice stands until it infers again.
+  station_->setConfiguratorDrives(isAutonomous(m) &&
+                                  options_.autonomous.velocity_source != VelocitySource::Eq39);
 }
 
 void Session::closeRun() {
