@@ -1,6 +1,8 @@
 // The headless CLI as a user runs it: JSON on stdout, clear errors and exit codes.
 #include <gtest/gtest.h>
 
+#include "cli_run.h"
+
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -12,23 +14,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-  int status = -1;
-  std::string out;  // stdout and stderr together
-};
+using Result = CliResult;
 
 Result run(const std::string& args, bool with_stderr = true) {
-  const std::string cmd =
-      std::string(EBBA_CLI) + " " + args + (with_stderr ? " 2>&1" : " 2>/dev/null");
-  Result r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf{};
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  const int st = pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
+  return runCli(args, with_stderr);
 }
 
 std::string tempFile(const std::string& name, const std::string& text) {

@@ -2,6 +2,8 @@
 // give exit status 2 and a message naming the file and line, never a crash.
 #include <gtest/gtest.h>
 
+#include "cli_run.h"
+
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -12,22 +14,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-  int status = -1;
-  std::string out;
-};
+using Result = CliResult;
 
 Result run(const std::string& args) {
-  const std::string cmd = std::string(EBBA_CLI) + " " + args + " 2>&1";
-  Result r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf{};
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  const int st = pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
+  return runCli(args);
 }
 
 const std::string kPublic = std::string(EBBA_TEST_DATA_DIR) + "/robots/public/";
