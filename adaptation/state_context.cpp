@@ -64,9 +64,12 @@ Plane fitPlane(const ElevationMap& map) {
 }  // namespace
 
 double obstacleHeight(const ElevationMap& map, double min_diff, double motion_direction) {
-  // The neighbour in the motion direction: rows run along x, columns along y.
-  const int dr = static_cast<int>(std::lround(std::cos(motion_direction)));
-  const int dc = static_cast<int>(std::lround(std::sin(motion_direction)));
+  // The neighbour in the motion direction (Algorithm 1, getNeighbor): of the 8 neighbours the
+  // one whose direction is nearest, i.e. the motion direction rounded to a multiple of 45 deg.
+  // Rows run along x, columns along y.
+  const double octant = std::round(motion_direction / (M_PI / 4.0)) * (M_PI / 4.0);
+  const int dr = static_cast<int>(std::lround(std::cos(octant)));
+  const int dc = static_cast<int>(std::lround(std::sin(octant)));
   bool any = false;
   double obstacle_height = 0.0;  // Algorithm 1, line 1
   for (int r = 0; r < map.rows; ++r) {

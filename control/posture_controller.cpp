@@ -59,14 +59,48 @@ void PostureController::updateStability(double dt, double t_cycle, double scale,
   com_offset_ = from_ + (to_ - from_) * smoothstep(u);
 }
 
+void PostureController::updateGravity(double dt, double rate, double max_shift,
+                                      const Eigen::Vector3d& com,
+                                      const std::vector<Eigen::Vector3d>& feet_in_contact,
+                                      const Eigen::Vector3d& gravity,
+                                      const Eigen::Matrix3d& robot_in_loco) {
+  if (feet_in_contact.size() < 3 || !(rate > 0.0)) return;
+  // Support plane z = a x + b y + c through the contact feet (least squares, robot frame: the
+  // body is roughly parallel to it, so the fit is well conditioned).
+  Eigen::Matrix3d ata = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d atb = Eigen::Vector3d::Zero();
+  for (const auto& f : feet_in_contact) {
+    const Eigen::Vector3d row(f.x(), f.y(), 1.0);
+    ata += row * row.transpose();
+    atb += row * f.z();
+  }
+  if (std::fabs(ata.determinant()) < 1e-9) return;
+  const Eigen::Vector3d abc = ata.ldlt().solve(atb);
+  const Eigen::Vector3d n = Eigen::Vector3d(-abc.x(), -abc.y(), 1.0).normalized();
+  const double h = n.dot(com - Eigen::Vector3d(0.0, 0.0, abc.z()));  // COM height over the plane
+  const double ng = n.dot(gravity);
+  if (!(h > 0.0) || !(ng < -0.2)) return;  // beneath the plane or tilted beyond 78 deg: hold
+  const Eigen::Vector3d alongNormal = com - h * n;
+  const Eigen::Vector3d alongGravity = com - (h / ng) * gravity;
+  const Eigen::Vector3d e = robot_in_loco * (alongGravity - alongNormal);
+  gravity_error_ = e.head<2>();
+  // The error does not depend on the correction (both projections move with the body), so the
+  // loop is a low-pass filter of -e: no overshoot, and contact noise is smoothed out.
+  const double k = std::min(1.0, rate * dt);
+  gravity_offset_ += k * (-gravity_error_ - gravity_offset_);
+  const double norm = gravity_offset_.norm();
+  if (norm > max_shift && norm > 0.0) gravity_offset_ *= max_shift / norm;
+}
+
 Eigen::Isometry3d PostureController::robotPose(const Behavior& b,
                                                const Eigen::Vector3d& com_in_robot) const {
   const Eigen::Matrix3d r = (Eigen::AngleAxisd(b[Param::body_rot_yaw], Eigen::Vector3d::UnitZ()) *
                              Eigen::AngleAxisd(b[Param::body_rot_pitch], Eigen::Vector3d::UnitY()) *
                              Eigen::AngleAxisd(b[Param::body_rot_roll], Eigen::Vector3d::UnitX()))
                                 .toRotationMatrix();
-  const Eigen::Vector3d comTarget(b[Param::body_shift_x] + com_offset_.x(),
-                                  b[Param::body_shift_y] + com_offset_.y(), 0.0);
+  const Eigen::Vector3d comTarget(b[Param::body_shift_x] + com_offset_.x() + gravity_offset_.x(),
+                                  b[Param::body_shift_y] + com_offset_.y() + gravity_offset_.y(),
+                                  0.0);
   // T_loco_robot = T_loco_com * T_robot_com^-1 (eq. 3.4).
   Eigen::Vector3d p = comTarget - r * com_in_robot;
   p.z() = b[Param::body_shift_z];

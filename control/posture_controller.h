@@ -1,7 +1,8 @@
 // PostureController (thesis 3.3.3): the posture compositor (basic stance from step_base_x/y
 // plus per-limb offsets; body shift and rotation, eq. 3.4 with the COM of eq. 3.5) and the
 // stability controller (a smooth COM trajectory toward the centre of the coming support
-// polygon, scaled by com_cpg_scale, a quarter cycle ahead of the limbs).
+// polygon, scaled by com_cpg_scale, a quarter cycle ahead of the limbs; and the feedback that
+// keeps the COM projected along gravity over the target, which shifts the body uphill).
 #pragma once
 
 #include <Eigen/Geometry>
@@ -35,19 +36,38 @@ class PostureController {
   Eigen::Vector2d comOffset() const { return com_offset_; }
   void resetStability() {
     com_offset_.setZero();
+    gravity_offset_.setZero();
     transition_ = false;
   }
 
+  // Stability controller, feedback on the gravity-projected COM (3.3.3: "controlling the error
+  // between actual COM projection and the target point automatically introduces a body shift
+  // when walking in inclines"). `com`, `feet_in_contact` and `gravity` are measured in the
+  // robot frame (kinematic COM of eq. 3.5, the feet of the stance legs with contact, the unit
+  // gravity direction from the IMU); `robot_in_loco` turns robot-frame vectors into the
+  // LocoFrame. The COM target is where the COM projects along the support plane's normal; the
+  // error is the gravity projection's distance from it, which on an incline points downhill by
+  // the COM height times the tangent of the slope. A first-order loop at `rate` (1/s) moves the
+  // body against it, by at most `max_shift` (m). Fewer than three feet: no plane, it holds.
+  void updateGravity(double dt, double rate, double max_shift, const Eigen::Vector3d& com,
+                     const std::vector<Eigen::Vector3d>& feet_in_contact,
+                     const Eigen::Vector3d& gravity, const Eigen::Matrix3d& robot_in_loco);
+  Eigen::Vector2d gravityOffset() const { return gravity_offset_; }
+  // The latest measured error: gravity projection minus normal projection (LocoFrame, m).
+  Eigen::Vector2d gravityError() const { return gravity_error_; }
+
   // Eq. 3.4: LocoFrame -> RobotFrame for the behavior, the COM offset and the measured COM in
   // the robot frame (eq. 3.5). Horizontally the COM is placed at the body shift plus the
-  // stability offset; vertically body_shift_z is the height of the robot frame itself, so that
-  // the default behavior reproduces the stand pose.
+  // stability offset and the gravity offset; vertically body_shift_z is the height of the robot
+  // frame itself, so that the default behavior reproduces the stand pose.
   Eigen::Isometry3d robotPose(const Behavior& b, const Eigen::Vector3d& com_in_robot) const;
 
  private:
   std::vector<Eigen::Vector2d> offsets_;
   std::vector<int> sx_, sy_;
   Eigen::Vector2d com_offset_ = Eigen::Vector2d::Zero();
+  Eigen::Vector2d gravity_offset_ = Eigen::Vector2d::Zero();
+  Eigen::Vector2d gravity_error_ = Eigen::Vector2d::Zero();
   // The spline of the current transition.
   bool transition_ = false;
   Eigen::Vector2d from_ = Eigen::Vector2d::Zero(), to_ = Eigen::Vector2d::Zero();

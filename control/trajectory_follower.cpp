@@ -65,6 +65,10 @@ double TrajectoryFollower::headingAt(double s) const {
   return 0.0;
 }
 
+double TrajectoryFollower::effectiveHeadingGain() const {
+  return hold_s_ > 0.0 ? std::min(options_.heading_gain, 1.0 / hold_s_) : options_.heading_gain;
+}
+
 VelocityCommand TrajectoryFollower::command(const Eigen::Vector2d& position, double yaw) {
   VelocityCommand cmd;
   const PathProgress pr = project(position);
@@ -78,7 +82,7 @@ VelocityCommand TrajectoryFollower::command(const Eigen::Vector2d& position, dou
   const Eigen::Vector2d d = target - position;
   const double err = wrap(std::atan2(d.y(), d.x()) - yaw);
   const double maxRot = options_.max_velocity_rot_deg * M_PI / 180.0;
-  cmd.vrot = std::clamp(options_.heading_gain * err, -maxRot, maxRot);
+  cmd.vrot = std::clamp(effectiveHeadingGain() * err, -maxRot, maxRot);
   const double stop = options_.stop_heading_deg * M_PI / 180.0;
   cmd.vx = options_.max_velocity_x * std::clamp(1.0 - std::fabs(err) / stop, 0.0, 1.0);
   cmd.vy = 0.0;

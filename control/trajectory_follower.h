@@ -40,6 +40,12 @@ class TrajectoryFollower {
   double headingAt(double s) const;
   const FollowerOptions& options() const { return options_; }
   void setMaxVelocity(double vx) { options_.max_velocity_x = vx; }
+  // How long the user keeps each command before it takes a new one (s; a zero-order hold, e.g.
+  // until the behavior interpolator has blended the last one in). The heading loop through such
+  // a hold overshoots for heading_gain * hold > 1 and oscillates with growing amplitude (up to
+  // the rate limit) beyond 2, so the gain is lowered to 1 / hold where needed. 0: no hold.
+  void setCommandHold(double seconds) { hold_s_ = seconds; }
+  double effectiveHeadingGain() const;
 
  private:
   std::vector<Eigen::Vector2d> path_;
@@ -48,6 +54,7 @@ class TrajectoryFollower {
   FollowerOptions options_;
   bool done_ = false;
   double progress_ = 0.0;  // furthest arc length reached, to avoid jumping back at crossings
+  double hold_s_ = 0.0;
 };
 
 }  // namespace ebba::control

@@ -84,6 +84,7 @@ void WalkingController::setEdrEnabled(bool on) {
   options_.edr = on;
   EdrParams p;
   p.enabled = on;
+  p.max_stretch = options_.edr_max_stretch;
   for (auto& l : limbs_) l.setEdr(p);
 }
 
@@ -215,6 +216,17 @@ const std::vector<double>& WalkingController::update(const ControlInput& in) {
 
   // Eq. 3.4/3.5 and the frame transforms of eq. 3.1, then inverse kinematics.
   const Eigen::Vector3d com = kin_.centerOfMass(in.joint_position);
+  if (options_.gravity_com_rate > 0.0 && static_cast<int>(in.joint_position.size()) == kin_.dof()) {
+    std::vector<Eigen::Vector3d> support;
+    for (int l = 0; l < n; ++l) {
+      if (limbs_[l].inStance() && status_[l].contact) {
+        support.push_back(kin_.footPosition(l, in.joint_position));
+      }
+    }
+    const Eigen::Vector3d gravity = in.orientation.conjugate() * Eigen::Vector3d(0.0, 0.0, -1.0);
+    posture_->updateGravity(dt, options_.gravity_com_rate, options_.gravity_com_max, com, support,
+                            gravity, loco_robot_.linear());
+  }
   loco_robot_ = posture_->robotPose(b, com);
   Eigen::Isometry3d transform = loco_robot_;
   if (options_.attitude_gain > 0.0) {

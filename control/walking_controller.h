@@ -37,6 +37,14 @@ struct ControllerOptions {
   // corrects: 0 is the open-loop posture, 1 expresses the foot targets in the measured body
   // attitude (the legs on the low side extend, which rights the body).
   double attitude_gain = 0.25;
+  // Stability controller's feedback on the gravity-projected COM (3.3.3): rate of the loop
+  // (1/s, 0 switches it off) and the largest body shift it may command (m).
+  double gravity_com_rate = 1.0;
+  double gravity_com_max = 0.1;
+  // EDR (3.3.4): how far a leg without support is stretched below the nominal ground (m). The
+  // thesis stretches "as long as no kinematic boundaries are violated": beyond the leg's reach
+  // the inverse kinematics holds the leg straight, so this only bounds the body drop.
+  double edr_max_stretch = 0.2;
 };
 
 struct LegStatus {
@@ -82,6 +90,10 @@ class WalkingController {
   bool swingLimited() const { return swing_limited_; }
   // Measured inclination error of eq. 3.10 (roll, pitch; rad).
   Eigen::Vector2d inclinationError() const { return incl_err_; }
+  // The stability controller's COM offsets (LocoFrame, m): the gait's support-polygon
+  // trajectory and the gravity feedback that shifts the body uphill on an incline.
+  Eigen::Vector2d comOffset() const { return posture_->comOffset(); }
+  Eigen::Vector2d gravityOffset() const { return posture_->gravityOffset(); }
   Eigen::Isometry3d locoToRobot() const { return loco_robot_; }
   const std::vector<double>& jointTargets() const { return q_target_; }
 

@@ -23,6 +23,13 @@ EvaluationPipeline::EvaluationPipeline(const RobotDescription& robot,
   context_options_.max_step_height = schema.limits(control::Param::step_length_z).max;
 }
 
+double EvaluationPipeline::motionDirection(double vx, double vy) {
+  // Standing or turning on the spot has no direction of motion: the robot's front is where it
+  // will walk next (the thesis' default, forward).
+  if (std::hypot(vx, vy) < 1e-4) return 0.0;
+  return std::atan2(vy, vx);
+}
+
 void EvaluationPipeline::reset() {
   evaluator_.reset();
   cycle_context_.reset();
@@ -73,17 +80,22 @@ void EvaluationPipeline::update(double time_s, double dt, const sim::SensorReadi
     next_context_time_ = time_s + options_.context_period_s;
     const control::Behavior& b = controller.appliedBehavior();
     const double yaw = base.rpy().z();
-    const Eigen::Vector2d heading(std::cos(yaw), std::sin(yaw));
     const double length = b[control::Param::step_base_x] + 2.0 * options_.roi_margin_m;
     const double width = b[control::Param::step_base_y] + 2.0 * options_.roi_margin_m;
     const Eigen::Vector2d here = base.position.head<2>();
+    // Algorithm 1 looks for the step the robot walks into: its neighbour relation follows the
+    // direction of the commanded motion in the heading frame (backwards, sideways), and the
+    // region ahead lies in that direction too.
+    const control::VelocityCommand v = control::theoreticalVelocity(b);
+    context_options_.motion_direction = motionDirection(v.vx, v.vy);
+    const double dir = yaw + context_options_.motion_direction;
+    const Eigen::Vector2d towards(std::cos(dir), std::sin(dir));
     live_z_ =
         adaptation::estimateContext(sampleMap(terrain, here, yaw, length, width), context_options_);
     cycle_context_.addContext(live_z_.toArray());
-    const control::VelocityCommand v = control::theoreticalVelocity(b);
     const double ahead = std::max(0.25, std::hypot(v.vx, v.vy) * b[control::Param::t_cycle]);
     const adaptation::ContextValues z = adaptation::estimateContext(
-        sampleMap(terrain, here + ahead * heading, yaw, length, width), context_options_);
+        sampleMap(terrain, here + ahead * towards, yaw, length, width), context_options_);
     ahead_.add(time_s, z);
   }
 

@@ -47,6 +47,9 @@ class EvaluationPipeline {
   // The smoothed context of the region the robot walks into during the next cycle: the
   // configurator's input.
   adaptation::ContextValues contextAhead() const { return ahead_.value(); }
+  // The direction of motion (rad, heading frame: 0 forward, pi/2 left) of a commanded velocity,
+  // along which Algorithm 1 takes its neighbours; 0 when the robot does not translate.
+  static double motionDirection(double vx, double vy);
   long long cyclesEvaluated() const { return cycles_; }
   long long cyclesDiscarded() const { return discarded_; }
   void reset();

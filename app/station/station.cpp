@@ -82,15 +82,16 @@ void Station::controlStep() {
   status_.base = sim_->robot().groundTruth();
   if (status_.following) {
     const double yaw = status_.base.rpy().z();
+    const double hold =
+        options_.follow_hold_cycles * controller_->appliedBehavior()[control::Param::t_cycle] +
+        options_.control.blend_time_s;
+    follower_->setCommandHold(hold);  // commands are held this long: keeps the heading loop stable
     control::VelocityCommand c = follower_->command(status_.base.position.head<2>(), yaw);
     status_.path_done = follower_->done();
     // Quantized so that the behavior only changes when the command really does.
     const double qv = options_.follow_vx_step, qr = options_.follow_vrot_step_deg * M_PI / 180.0;
     c.vx = std::round(c.vx / qv) * qv;
     c.vrot = std::round(c.vrot / qr) * qr;
-    const double hold =
-        options_.follow_hold_cycles * controller_->appliedBehavior()[control::Param::t_cycle] +
-        options_.control.blend_time_s;
     const bool stopping = c.vx == 0.0 && c.vrot == 0.0;
     if ((c.vx != applied_velocity_.vx || c.vrot != applied_velocity_.vrot ||
          c.vy != applied_velocity_.vy) &&

@@ -97,6 +97,37 @@ TEST(StateContext, StepAheadGivesObstacleHeight) {
   EXPECT_NEAR(estimateContext(side, raw).obstacle_height, -0.1, 1e-12);
 }
 
+// Algorithm 1 compares each patch with its neighbour in the direction of motion (thesis 3.5):
+// walking backwards the robot sees the step behind it, walking sideways the one beside it, and a
+// diagonal motion takes the diagonal neighbour nearest to it.
+TEST(StateContext, ObstacleHeightIsTakenInTheDirectionOfMotion) {
+  ContextOptions o;
+  o.obstacle_frame = ObstacleFrame::Gravity;
+  // A 0.1 m platform behind the robot (x < -0.2): ahead it is a step down, behind a step up.
+  const ElevationMap behind = makeMap([](double x, double) { return x < -0.2 ? 0.1 : 0.0; });
+  o.motion_direction = 0.0;
+  EXPECT_NEAR(estimateContext(behind, o).obstacle_height, -0.1, 1e-12);
+  o.motion_direction = M_PI;
+  EXPECT_NEAR(estimateContext(behind, o).obstacle_height, 0.1, 1e-12);
+  o.motion_direction = -M_PI;  // the same direction
+  EXPECT_NEAR(estimateContext(behind, o).obstacle_height, 0.1, 1e-12);
+  // A platform to the right (y < -0.1): walking right climbs it, walking left leaves it.
+  const ElevationMap right = makeMap([](double, double y) { return y < -0.1 ? 0.08 : 0.0; });
+  o.motion_direction = -M_PI / 2;
+  EXPECT_NEAR(estimateContext(right, o).obstacle_height, 0.08, 1e-12);
+  o.motion_direction = M_PI / 2;
+  EXPECT_NEAR(estimateContext(right, o).obstacle_height, -0.08, 1e-12);
+  o.motion_direction = 0.0;
+  EXPECT_NEAR(estimateContext(right, o).obstacle_height, 0.0, 1e-12);
+  // Moving at 25 deg (nearer 45 than 0) the neighbour is the diagonal one, which crosses a
+  // platform on the left; the straight-ahead neighbour would not.
+  const ElevationMap left = makeMap([](double, double y) { return y > 0.1 ? 0.05 : 0.0; });
+  EXPECT_NEAR(obstacleHeight(left, 0.02, 25.0 * kDeg), 0.05, 1e-12);
+  EXPECT_NEAR(obstacleHeight(left, 0.02, 20.0 * kDeg), 0.0, 1e-12);
+  EXPECT_NEAR(obstacleHeight(left, 0.02, 160.0 * kDeg), 0.0, 1e-12);
+  EXPECT_NEAR(obstacleHeight(left, 0.02, 155.0 * kDeg), 0.05, 1e-12);
+}
+
 TEST(StateContext, AlgorithmOnePrefersPositiveSteps) {
   // One row along x: down 0.15 m, then up 0.03 m (a pit): the positive step wins although it is
   // smaller, and a difference below min_diff counts as none.

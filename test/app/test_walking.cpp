@@ -146,6 +146,24 @@ TEST(Walking, HexapodClimbsTheDrcRampAndStep) {
   EXPECT_GT(r.x, 6.5);
 }
 
+// The indoor preset crosses the indoor course's steepest obstacles without a fall (thesis
+// 4.4.1): the 35 deg ramp up (the stability controller shifts the body uphill, 3.3.3) with its
+// 20 deg descent, and the 20 deg ramp with its 35 deg descent (the EDR stretches the front legs
+// down the incline before the body moves over the edge, 3.3.4).
+TEST(Walking, HexapodIndoorPresetClimbsThe35DegRamp) {
+  const WalkResult r =
+      walk("hexapod", kTestTracks + "indoor_ramp35.yaml", "hexapod_indoor.yaml", nullptr, 90.0);
+  EXPECT_EQ(r.falls, 0);
+  EXPECT_TRUE(r.done);
+}
+
+TEST(Walking, HexapodIndoorPresetDescendsThe35DegRamp) {
+  const WalkResult r =
+      walk("hexapod", kTestTracks + "indoor_descent35.yaml", "hexapod_indoor.yaml", nullptr, 100.0);
+  EXPECT_EQ(r.falls, 0);
+  EXPECT_TRUE(r.done);
+}
+
 // On a stepping field the EDR reflexes lower the RMS of body roll and pitch.
 TEST(Walking, EdrReflexSteadiesTheBodyOnASteppingField) {
   const control::VelocityCommand v{0.08, 0.0, 0.0};
@@ -192,4 +210,32 @@ TEST(Walking, LeavingTheBoundsIsAFailureAndSetsTheRobotBack) {
   free.run(12.0);
   EXPECT_EQ(free.status().failures, 0);
   EXPECT_GT(free.status().base.position.x(), 0.7);
+}
+
+// Algorithm 1 in the direction of motion (thesis 3.5): walking backwards towards a 0.1 m
+// platform behind it, the hexapod's context ahead (the configurator's input) holds the step up
+// behind it; walking forwards away from it, there is no obstacle ahead.
+TEST(Walking, ContextAheadLooksInTheDirectionOfMotion) {
+  const std::string track =
+      (std::filesystem::temp_directory_path() / "ebba_step_behind.yaml").string();
+  {
+    std::ofstream f(track);
+    f << "name: step_behind\nstart: {x: 0, y: 0, yaw_deg: 0}\nbounds: {x: [-3, 3], y: [-2, 2]}\n"
+         "path: [[0, 0], [2, 0]]\nelements:\n"
+         "  - {type: step, start: [-0.5, 0], yaw_deg: 180, height: 0.1, length: 1.0, "
+         "width: 1.6}\n";
+  }
+  for (const double vx : {-0.05, 0.05}) {
+    Station st(loadScenario("hexapod", track));
+    st.setVelocity({vx, 0.0, 0.0});
+    st.run(3.0);
+    EXPECT_EQ(st.status().falls, 0);
+    EXPECT_NEAR(st.evaluation().motionDirection(vx, 0.0), vx < 0.0 ? M_PI : 0.0, 1e-12);
+    const double h = st.evaluation().contextAhead().obstacle_height;
+    if (vx < 0.0) {
+      EXPECT_NEAR(h, 0.1, 0.02) << "walking backwards";
+    } else {
+      EXPECT_NEAR(h, 0.0, 0.01) << "walking forwards";
+    }
+  }
 }
