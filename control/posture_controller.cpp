@@ -83,7 +83,13 @@ void PostureController::updateGravity(double dt, double rate, double max_shift,
   const Eigen::Vector3d alongNormal = com - h * n;
   const Eigen::Vector3d alongGravity = com - (h / ng) * gravity;
   const Eigen::Vector3d e = robot_in_loco * (alongGravity - alongNormal);
-  gravity_error_ = e.head<2>();
+  // Level ground measures a tilt of a degree or two while walking (the body rocks, feet sink in
+  // and slip): below kDeadband no correction, full correction from twice that on, so that the
+  // gait on flat ground stays the gait without this loop.
+  constexpr double kDeadband = 3.0 * M_PI / 180.0;
+  const double tilt = std::acos(std::clamp(-ng, -1.0, 1.0));
+  const double share = std::clamp((tilt - kDeadband) / kDeadband, 0.0, 1.0);
+  gravity_error_ = share * e.head<2>();
   // The error does not depend on the correction (both projections move with the body), so the
   // loop is a low-pass filter of -e: no overshoot, and contact noise is smoothed out.
   const double k = std::min(1.0, rate * dt);

@@ -49,6 +49,7 @@ class PostureController {
   // error is the gravity projection's distance from it, which on an incline points downhill by
   // the COM height times the tangent of the slope. A first-order loop at `rate` (1/s) moves the
   // body against it, by at most `max_shift` (m). Fewer than three feet: no plane, it holds.
+  // Tilts below 3 deg count as level ground (walking noise); the error is phased in up to 6 deg.
   void updateGravity(double dt, double rate, double max_shift, const Eigen::Vector3d& com,
                      const std::vector<Eigen::Vector3d>& feet_in_contact,
                      const Eigen::Vector3d& gravity, const Eigen::Matrix3d& robot_in_loco);

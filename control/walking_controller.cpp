@@ -85,6 +85,7 @@ void WalkingController::setEdrEnabled(bool on) {
   EdrParams p;
   p.enabled = on;
   p.max_stretch = options_.edr_max_stretch;
+  p.stretch_speed = options_.edr_stretch_speed;
   for (auto& l : limbs_) l.setEdr(p);
 }
 

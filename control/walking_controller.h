@@ -45,6 +45,7 @@ struct ControllerOptions {
   // thesis stretches "as long as no kinematic boundaries are violated": beyond the leg's reach
   // the inverse kinematics holds the leg straight, so this only bounds the body drop.
   double edr_max_stretch = 0.2;
+  double edr_stretch_speed = 0.15;  // m/s a leg without support is stretched
 };
 
 struct LegStatus {

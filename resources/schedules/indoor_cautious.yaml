@@ -1,5 +1,5 @@
 # A cautious, high-stepping scripted operator on the indoor course (hexapod): the climbing
-# behavior from the start, with the highest steps (0.2 m) and a slow cycle over every obstacle,
+# behavior from the start, with the highest steps (0.2 m), the 3 s cycle over every obstacle,
 # and a slower walk (0.06 m/s). Path positions (arc length, m) of the course: ramp 20/35 at
 # 1.0-3.1, boards and pallets 4.0-7.0, step 7.2-8.0, left turn at 9.0, stepping field 10.5-12.0,
 # ramp 35/20 13.0-14.8, end 15.8.
@@ -9,13 +9,13 @@ duration_s: 900
 changes:
   - at_s: 0
     preset: ../behaviors/hexapod_indoor.yaml
-  - at_path_m: 0.4    # the 20 deg ramp and its 35 deg descent: highest steps, slowest cycle
-    behavior: {step_length_z: 0.2, t_cycle: 3.0}
-  - at_path_m: 3.3    # boards, pallets and the step: high steps, a little faster
-    behavior: {step_length_z: 0.18, t_cycle: 2.5}
+  - at_path_m: 0.4    # the 20 deg ramp and its 35 deg descent: highest steps
+    behavior: {step_length_z: 0.2}
+  - at_path_m: 3.3    # boards, pallets and the step: high steps
+    behavior: {step_length_z: 0.18}
   - at_path_m: 8.4    # flat ground and the turn: lower steps
     behavior: {step_length_z: 0.12}
-  - at_path_m: 10.0   # the random stepping field: high steps, slow
-    behavior: {step_length_z: 0.2, t_cycle: 3.0}
+  - at_path_m: 10.0   # the random stepping field: highest steps
+    behavior: {step_length_z: 0.2}
   - at_path_m: 12.4   # the 35 deg ramp with its 20 deg descent
-    behavior: {step_length_z: 0.2, t_cycle: 3.0}
+    behavior: {step_length_z: 0.2}

@@ -164,6 +164,14 @@ TEST(Walking, HexapodIndoorPresetDescendsThe35DegRamp) {
   EXPECT_TRUE(r.done);
 }
 
+// The quadruped's DRC preset climbs the DRC track's 0.1 m step and down again without a fall.
+TEST(Walking, QuadrupedDrcPresetCrossesTheDrcStep) {
+  const WalkResult r =
+      walk("quadruped", kTestTracks + "drc_step.yaml", "quadruped_drc.yaml", nullptr, 100.0);
+  EXPECT_EQ(r.falls, 0);
+  EXPECT_TRUE(r.done);
+}
+
 // On a stepping field the EDR reflexes lower the RMS of body roll and pitch.
 TEST(Walking, EdrReflexSteadiesTheBodyOnASteppingField) {
   const control::VelocityCommand v{0.08, 0.0, 0.0};

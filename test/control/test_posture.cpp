@@ -51,6 +51,13 @@ TEST(StabilityController, LevelGroundNeedsNoGravityShift) {
   PostureController pc = makeController();
   const Eigen::Vector2d o = settle(pc, gravityInRobot(0.0, 0.0), 5.0);
   EXPECT_NEAR(o.norm(), 0.0, 1e-12);
+  // A tilt of 2 deg is walking noise on level ground: no shift either.
+  PostureController rocking = makeController();
+  EXPECT_NEAR(settle(rocking, gravityInRobot(1.0 * kDeg, -2.0 * kDeg), 5.0).norm(), 0.0, 1e-12);
+  // From 3 to 6 deg the shift is phased in: at 4.5 deg half of h tan(4.5 deg).
+  PostureController gentle = makeController();
+  EXPECT_NEAR(settle(gentle, gravityInRobot(0.0, -4.5 * kDeg), 10.0).x(),
+              0.5 * 0.2 * std::tan(4.5 * kDeg), 1e-4);
 }
 
 TEST(StabilityController, OnAnInclineTheBodyShiftsUphill) {
@@ -81,7 +88,8 @@ TEST(StabilityController, GravityShiftIsSmoothLimitedAndHoldsWithoutAPlane) {
   // Limited to max_shift.
   EXPECT_NEAR(settle(pc, g, 10.0, 1.0, 0.1).norm(), 0.1, 1e-9);
   // Two feet in contact span no plane: the offset holds.
-  const std::vector<Eigen::Vector3d> two(stance().begin(), stance().begin() + 2);
+  const std::vector<Eigen::Vector3d> all = stance();
+  const std::vector<Eigen::Vector3d> two(all.begin(), all.begin() + 2);
   const Eigen::Vector2d before = pc.gravityOffset();
   EXPECT_EQ(settle(pc, gravityInRobot(0.0, 0.0), 2.0, 1.0, 0.1, two), before);
   // The stability reset clears it.
