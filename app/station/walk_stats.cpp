@@ -1,6 +1,7 @@
 #include "app/station/walk_stats.h"
 
 #include <cmath>
+#include <limits>
 
 namespace ebba::app {
 
@@ -11,6 +12,7 @@ WalkStats::WalkStats(const Station& station, bool follow_path) : follow_(follow_
   const sim::BaseState s = station.status().base;
   start_xy_ = last_xy_ = s.position.head<2>();
   last_yaw_ = s.rpy().z();
+  seen_experiences_ = station.experiencesEvaluated();
 }
 
 void WalkStats::sample(const Station& station) {
@@ -44,6 +46,41 @@ void WalkStats::sample(const Station& station) {
     dev_sum_ += station.follower().project(xy).distance;
     ++dev_n_;
   }
+  const double dt = station.options().control.period_s;
+  const double power = station.evaluation().instantPower();
+  if (std::isfinite(power)) {
+    energy_j_ += power * dt;
+    energy_time_ += dt;
+  }
+  if (station.experiencesEvaluated() != seen_experiences_ && station.lastExperience()) {
+    seen_experiences_ = station.experiencesEvaluated();
+    const auto& p = station.lastExperience()->p;
+    if (std::isfinite(p[7])) {
+      cycle_power_sum_ += p[7];
+      ++cycle_power_n_;
+    }
+    if (std::isfinite(p[8])) {
+      cycle_epd_sum_ += p[8];
+      ++cycle_epd_n_;
+    }
+  }
+}
+
+double WalkStats::meanPowerW() const {
+  return energy_time_ > 0.0 ? energy_j_ / energy_time_ : std::numeric_limits<double>::quiet_NaN();
+}
+
+double WalkStats::whPerM() const {
+  return distance_ >= 0.01 ? energyWh() / distance_ : std::numeric_limits<double>::quiet_NaN();
+}
+
+double WalkStats::cyclePowerW() const {
+  return cycle_power_n_ ? cycle_power_sum_ / cycle_power_n_
+                        : std::numeric_limits<double>::quiet_NaN();
+}
+
+double WalkStats::cycleEpdWhPerM() const {
+  return cycle_epd_n_ ? cycle_epd_sum_ / cycle_epd_n_ : std::numeric_limits<double>::quiet_NaN();
 }
 
 Eigen::Vector3d WalkStats::meanVelocity() const {
@@ -82,6 +119,14 @@ nlohmann::json WalkStats::report(const Station& station) const {
       {"base_end", poseJson(s)},
       {"completed_cycles", station.controller().completedCycles()},
   };
+  auto numberOrNull = [](double v) {
+    return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+  };
+  j["energy"] = {{"energy_wh", energyWh()},
+                 {"mean_power_w", numberOrNull(meanPowerW())},
+                 {"wh_per_m", numberOrNull(whPerM())},
+                 {"cycle_power_w", numberOrNull(cyclePowerW())},
+                 {"cycle_epd_wh_per_m", numberOrNull(cycleEpdWhPerM())}};
   if (follow_) {
     j["path_deviation_mean_m"] = meanPathDeviation();
     j["path_done"] = station.status().path_done;

@@ -1,6 +1,7 @@
 // WalkStats: what a walk achieved, from ground truth: distance, mean velocity in the heading
 // frame against the theoretical velocity of eq. 3.9, heading drift, path deviation, body
-// attitude, falls. Shared by `ebba walk` and the tests.
+// attitude, falls, and what it cost (the evaluation's power feature, eq. 3.14: energy, mean power,
+// energy per metre walked). Shared by `ebba walk` and the tests.
 #pragma once
 
 #include <Eigen/Core>
@@ -27,6 +28,15 @@ class WalkStats {
   double headingDriftDeg(const Station& station) const;
   double meanPathDeviation() const { return dev_n_ ? dev_sum_ / dev_n_ : 0.0; }
   double rmsRollPitchDeg() const;
+  // Energy of the evaluation's power feature over the whole walk (Wh), its mean power (W), and
+  // the energy per metre of the way the base took (Wh/m; NaN below 1 cm).
+  double energyWh() const { return energy_j_ / 3600.0; }
+  double meanPowerW() const;
+  double whPerM() const;
+  // Mean of the power (W) and epd (Wh/m) features of the step cycles evaluated during the walk
+  // (NaN: none).
+  double cyclePowerW() const;
+  double cycleEpdWhPerM() const;
 
  private:
   bool follow_;
@@ -41,6 +51,10 @@ class WalkStats {
   long dev_n_ = 0;
   double rp2_sum_ = 0.0;
   long rp_n_ = 0;
+  double energy_j_ = 0.0, energy_time_ = 0.0;
+  long long seen_experiences_ = 0;
+  double cycle_power_sum_ = 0.0, cycle_epd_sum_ = 0.0;
+  long cycle_power_n_ = 0, cycle_epd_n_ = 0;
 };
 
 }  // namespace ebba::app
