@@ -37,11 +37,27 @@
 // cycle by the averaged values over the entire step cycle (6.3) and names the maximum only for
 // obstacle_height (4.3). The minimum is kept in CycleStatistics for scoring.
 //
-// power (eq. 3.14): sum over joints of max(0, tau dq) (mechanical output power; drives that do
-// not regenerate dissipate negative work in the drive, so braking neither draws nor returns
-// supply energy, and |tau dq| would count it as consumption) plus copper losses c tau^2, plus
-// the electronics baseline (RobotDescription::power). Cycle value: energy / duration, i.e. the
-// time-weighted mean.
+// power (eq. 3.14: "the overall power needed by all joints as well as all sensor and processing
+// units"): what the supply delivers, modelled per joint as a brushless DC motor with a harmonic
+// drive and its own joint electronics, as SpaceClimber's and Charlie's joints are (thesis 3.2:
+// motor, FPGA, position, velocity and current sensors per joint), with the drive class of
+// RobotDescription::power (datasheet values; the robots' figures and sources are in
+// resources/robots/README.md). Per joint, at output torque tau and speed dq:
+//  * joint electronics e: the FPGA controller, the motor driver's quiescent draw, encoders and
+//    current sensing, constant whether the joint moves or not;
+//  * mechanical power max(0, tau dq) / eta: the motor supplies the output power and the gear's
+//    load-dependent losses (efficiency eta). Drives that do not regenerate dissipate negative
+//    work in the drive, so braking neither draws nor returns supply energy (|tau dq| would
+//    count it as consumption, tau dq would refund it);
+//  * copper losses R I^2 with the motor current I = tau / (k_t N eta): holding a load costs
+//    current through the gear ratio N even at rest (k_t torque constant, R terminal
+//    resistance);
+//  * no-load losses tau_0 N |dq|: the motor's and the harmonic drive's no-load running torque
+//    tau_0 (bearing and iron losses, flexing the wave generator), at the motor speed N |dq|.
+// Plus the central electronics (computer, IMU, laser scanner, force sensors, communication). The
+// thesis names the consequence (7.2): very slow walking is inefficient because of the power
+// needed just to hold the posture and feed the electronics. Cycle value: energy / duration, i.e.
+// the time-weighted mean.
 //
 // epd (eq. 3.15): power * t_period / (average arc length) per step; the average arc length is
 // the mean over the feet in contact of the horizontal displacement each foot makes relative to
@@ -121,18 +137,46 @@ void PerformanceEvaluator::reset() {
   prev_contact_.clear();
 }
 
-double PerformanceEvaluator::power(const EvaluationSample& s) const {
-  double p = power_spec_.electronics_w;
-  const size_t n = std::min(s.tau.size(), s.dq.size());
+double PowerTerms::total() const {
+  return electronics_w + drive_electronics_w + mechanical_w + copper_w + friction_w;
+}
+
+PowerTerms& PowerTerms::operator+=(const PowerTerms& o) {
+  electronics_w += o.electronics_w;
+  drive_electronics_w += o.drive_electronics_w;
+  mechanical_w += o.mechanical_w;
+  copper_w += o.copper_w;
+  friction_w += o.friction_w;
+  return *this;
+}
+
+PowerTerms& PowerTerms::operator*=(double k) {
+  electronics_w *= k;
+  drive_electronics_w *= k;
+  mechanical_w *= k;
+  copper_w *= k;
+  friction_w *= k;
+  return *this;
+}
+
+PowerTerms PerformanceEvaluator::powerTerms(const EvaluationSample& s) const {
+  PowerTerms t;
+  t.electronics_w = power_spec_.electronics_w;
+  const size_t n = std::min(s.tau.size(), power_spec_.drive_of_joint.size());
   for (size_t j = 0; j < n; ++j) {
+    const int d = power_spec_.drive_of_joint[j];
+    if (d < 0) continue;
+    const DriveSpec& drive = power_spec_.drives[static_cast<size_t>(d)];
     const double tau = s.tau[j];
-    p += std::max(0.0, tau * s.dq[j]) + power_spec_.copper_loss_w_per_nm2 * tau * tau;
+    // A torque without a velocity reading still costs the electronics and the copper losses.
+    const double dq = j < s.dq.size() ? s.dq[j] : 0.0;
+    t.drive_electronics_w += drive.electronics_w;
+    t.mechanical_w += std::max(0.0, tau * dq) / drive.gear_efficiency;
+    const double current = tau / drive.outputTorquePerAmp();
+    t.copper_w += drive.resistance_ohm * current * current;
+    t.friction_w += drive.no_load_torque_nm * drive.gear_ratio * std::fabs(dq);
   }
-  // A torque without a velocity reading still costs copper losses.
-  for (size_t j = n; j < s.tau.size(); ++j) {
-    p += power_spec_.copper_loss_w_per_nm2 * s.tau[j] * s.tau[j];
-  }
-  return p;
+  return t;
 }
 
 void PerformanceEvaluator::add(const EvaluationSample& s) {

@@ -42,6 +42,19 @@ struct CycleStatistics {
   double ssm_min = 0.0, dsa_min_deg = 0.0, power_max = 0.0;  // extremes over the cycle
 };
 
+// The terms of the power model (eq. 3.14) for one sample, W. What a real joint of a brushless DC
+// motor with a harmonic drive draws, summed over the joints (see the .cpp for each term's source).
+struct PowerTerms {
+  double electronics_w = 0.0;        // central electronics (constant)
+  double drive_electronics_w = 0.0;  // joint controllers and drivers (constant per joint)
+  double mechanical_w = 0.0;         // positive mechanical power through the gear
+  double copper_w = 0.0;             // I^2 R of the motor current
+  double friction_w = 0.0;           // no-load running losses of motor and gear
+  double total() const;
+  PowerTerms& operator+=(const PowerTerms& o);
+  PowerTerms& operator*=(double k);  // e.g. by dt: the energies of the terms (J)
+};
+
 struct PerformanceOptions {
   // Heading change per step: w * (gyro about gravity, trapezoidal) + (1 - w) * (difference of
   // the IMU orientation's yaw). Both are IMU measurements; the gyro is smooth, the orientation
@@ -73,9 +86,11 @@ class PerformanceEvaluator {
   // Forgets everything, including the previous sample (e.g. after a robot reset).
   void reset();
 
-  // The power model (eq. 3.14): sum over joints of max(0, tau * dq) + c * tau^2, plus the
-  // electronics baseline (W).
-  double power(const EvaluationSample& s) const;
+  // The power model (eq. 3.14), W: the central electronics plus, per joint with drive class d,
+  //   e_d + max(0, tau dq) / eta_d + R_d (tau / (k_t,d N_d eta_d))^2 + tau_0,d N_d |dq|
+  // (joint electronics, mechanical power through the gear, copper losses, no-load losses).
+  double power(const EvaluationSample& s) const { return powerTerms(s).total(); }
+  PowerTerms powerTerms(const EvaluationSample& s) const;
 
  private:
   struct Accumulator {

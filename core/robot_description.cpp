@@ -302,6 +302,72 @@ double nonNegative(const YamlNode& parent, const std::string& key, double def) {
   return v;
 }
 
+double positive(const YamlNode& parent, const std::string& key) {
+  const double v = parent[key].asDouble();
+  if (!(v > 0.0)) parent[key].fail("must be > 0");
+  return v;
+}
+
+// [value scoring 100 %, value scoring 0 %] of thesis 5.3.1.
+std::array<double, 2> scoreLimits(const YamlNode& n) {
+  const auto a = n.asArray<2>();
+  if (a[0] == a[1]) n.fail("the two limits must differ (the values scoring 100 % and 0 %)");
+  if (a[0] < 0.0 || a[1] < 0.0) n.fail("limits must not be negative");
+  return a;
+}
+
+// The power model of eq. 3.14: the central electronics and one drive class per driven joint.
+void readPower(const YamlNode& p, RobotDescription& r) {
+  if (p.has("copper_loss_w_per_nm2")) {
+    p["copper_loss_w_per_nm2"].fail(
+        "replaced by 'power.drives' (per drive class: torque_constant_nm_per_a, resistance_ohm, "
+        "gear_ratio, gear_efficiency, ...; see resources/robots/README.md)");
+  }
+  p.requireKnownKeys({"electronics_w", "drives"});
+  r.power.electronics_w = nonNegative(p, "electronics_w", 0.0);
+  r.power.drive_of_joint.assign(r.actuated.size(), -1);
+  if (!p.has("drives")) return;
+  const YamlNode ds = p["drives"];
+  if (!ds.isMap() || ds.size() == 0) ds.fail("expected a map of drive class name to its fields");
+  for (const auto& name : ds.keys()) {
+    const YamlNode d = ds[name];
+    d.requireKnownKeys({"joints", "electronics_w", "torque_constant_nm_per_a", "resistance_ohm",
+                        "gear_ratio", "gear_efficiency", "no_load_torque_nm"});
+    DriveSpec drive;
+    drive.name = name;
+    drive.electronics_w = nonNegative(d, "electronics_w", 0.0);
+    drive.torque_constant_nm_per_a = positive(d, "torque_constant_nm_per_a");
+    drive.resistance_ohm = nonNegative(d, "resistance_ohm", 0.0);
+    drive.gear_ratio = positive(d, "gear_ratio");
+    drive.gear_efficiency = positive(d, "gear_efficiency");
+    if (drive.gear_efficiency > 1.0) d["gear_efficiency"].fail("must be in (0, 1]");
+    drive.no_load_torque_nm = nonNegative(d, "no_load_torque_nm", 0.0);
+    const int index = static_cast<int>(r.power.drives.size());
+    const YamlNode js = d["joints"];
+    if (!js.isSequence() || js.size() == 0) js.fail("expected a list of driven joint names");
+    for (size_t k = 0; k < js.size(); ++k) {
+      const std::string jn = js.at(k).asString();
+      const int ji = r.findJoint(jn);
+      if (ji < 0 || !r.joints[ji].actuated()) {
+        js.at(k).fail("no driven joint '" + jn + "' in " + r.urdf_file);
+      }
+      int& slot = r.power.drive_of_joint[r.actuatedIndex(ji)];
+      if (slot >= 0) {
+        const std::string other =
+            slot == index ? name : r.power.drives[static_cast<size_t>(slot)].name;
+        js.at(k).fail("joint '" + jn + "' already has the drive '" + other + "'");
+      }
+      slot = index;
+    }
+    r.power.drives.push_back(drive);
+  }
+  for (size_t i = 0; i < r.actuated.size(); ++i) {
+    if (r.power.drive_of_joint[i] < 0) {
+      ds.fail("driven joint '" + r.joints[r.actuated[i]].name + "' has no drive class");
+    }
+  }
+}
+
 }  // namespace
 
 RobotDescription loadRobotDescription(const std::string& dir) {
@@ -310,7 +376,7 @@ RobotDescription loadRobotDescription(const std::string& dir) {
   r.yaml_file = (fs::path(dir) / "robot.yaml").string();
   const YamlNode y = YamlNode::loadFile(r.yaml_file);
   y.requireKnownKeys({"name", "description", "urdf", "base_link", "legs", "stand_pose",
-                      "stand_height", "servo", "power", "sensors", "contact", "tip_over",
+                      "stand_height", "servo", "power", "scoring", "sensors", "contact", "tip_over",
                       "behavior", "features", "library"});
   r.name = y["name"].asString();
   r.description = y.get("description", "");
@@ -388,11 +454,13 @@ RobotDescription loadRobotDescription(const std::string& dir) {
     r.servo.position_gain = s.get("position_gain", r.servo.position_gain);
     if (r.servo.position_gain <= 0.0) s["position_gain"].fail("must be > 0");
   }
-  if (y.has("power")) {
-    const YamlNode p = y["power"];
-    p.requireKnownKeys({"electronics_w", "copper_loss_w_per_nm2"});
-    r.power.electronics_w = nonNegative(p, "electronics_w", 0.0);
-    r.power.copper_loss_w_per_nm2 = nonNegative(p, "copper_loss_w_per_nm2", 0.0);
+  if (y.has("power")) readPower(y["power"], r);
+  if (y.has("scoring")) {
+    const YamlNode s = y["scoring"];
+    s.requireKnownKeys({"efficiency_wh_per_m", "power_w"});
+    if (s.has("efficiency_wh_per_m"))
+      r.scoring.efficiency_wh_per_m = scoreLimits(s["efficiency_wh_per_m"]);
+    if (s.has("power_w")) r.scoring.power_w = scoreLimits(s["power_w"]);
   }
   if (y.has("sensors")) {
     const YamlNode s = y["sensors"];

@@ -1,9 +1,11 @@
 // RobotDescription: a robot as read from its folder (URDF for links, joints, masses, shapes and
-// limits; robot.yaml for what URDF cannot say: legs, stand pose, servo, power, sensor noise).
+// limits; robot.yaml for what URDF cannot say: legs, stand pose, servo, power, scoring limits,
+// sensor noise).
 // Plain data shared by the simulator (dynamics) and the control (kinematics).
 #pragma once
 
 #include <Eigen/Geometry>
+#include <array>
 #include <map>
 #include <optional>
 #include <string>
@@ -60,9 +62,34 @@ struct ServoSpec {
   double position_gain = 40.0;  // 1/s: commanded velocity = gain * position error
 };
 
+// One class of joint drive (brushless DC motor + harmonic drive + joint electronics), in the
+// terms of its datasheets; the power model of eq. 3.14 evaluates it per joint (see
+// adaptation/performance_evaluator.h).
+struct DriveSpec {
+  std::string name;
+  double electronics_w = 0.0;             // per joint: joint controller, driver, sensors (W)
+  double torque_constant_nm_per_a = 1.0;  // k_t of the motor
+  double resistance_ohm = 0.0;            // terminal resistance R of the winding
+  double gear_ratio = 1.0;                // N
+  double gear_efficiency = 1.0;           // eta in (0, 1]
+  double no_load_torque_nm = 0.0;  // at the motor shaft: motor and gear no-load running torque
+  // Output torque per ampere of motor current, k_t N eta: I = tau / (k_t N eta).
+  double outputTorquePerAmp() const {
+    return torque_constant_nm_per_a * gear_ratio * gear_efficiency;
+  }
+};
+
 struct PowerSpec {
-  double electronics_w = 0.0;          // constant baseline (W)
-  double copper_loss_w_per_nm2 = 0.0;  // copper losses per joint: coefficient * torque^2
+  double electronics_w = 0.0;       // central electronics: computer, sensors, communication (W)
+  std::vector<DriveSpec> drives;    // the drive classes
+  std::vector<int> drive_of_joint;  // per actuated joint: index into drives, -1 for none
+};
+
+// What a run of this robot is scored against (thesis 5.3.1), each [value scoring 100 %, value
+// scoring 0 %]: the energy a robot spends per metre is its own, not the track's.
+struct RobotScoringSpec {
+  std::optional<std::array<double, 2>> efficiency_wh_per_m;  // specific energy
+  std::optional<std::array<double, 2>> power_w;              // mean power (the power variant)
 };
 
 struct SensorNoiseSpec {  // standard deviations of additive Gaussian noise
@@ -91,6 +118,7 @@ struct RobotDescription {
   double stand_height = 0.0;       // body origin above ground in the stand pose (m)
   ServoSpec servo;
   PowerSpec power;
+  RobotScoringSpec scoring;
   SensorNoiseSpec noise;
   ContactSpec foot_contact, body_contact;
   double max_roll_deg = 50.0, max_pitch_deg = 50.0;

@@ -293,17 +293,18 @@ std::array<double, 2> limits(const YamlNode& n) {
 }
 
 ScoringLimits parseScoring(const YamlNode& n) {
-  n.requireKnownKeys({"accuracy_m", "stability_dsa_deg", "power_w", "efficiency_wh_per_m"});
+  // The energy a robot spends per metre (and its mean power) is the robot's, not the track's: a
+  // table of robot names here silently gave an unlisted robot another robot's limits.
+  for (const char* moved : {"efficiency_wh_per_m", "power_w"}) {
+    if (n.has(moved)) {
+      n[moved].fail(std::string("efficiency limits belong to the robot: set 'scoring: ") + moved +
+                    ": [100 %, 0 %]' in the robot's robot.yaml (resources/robots/README.md)");
+    }
+  }
+  n.requireKnownKeys({"accuracy_m", "stability_dsa_deg"});
   ScoringLimits s;
   if (n.has("accuracy_m")) s.accuracy_m = limits(n["accuracy_m"]);
   if (n.has("stability_dsa_deg")) s.stability_dsa_deg = limits(n["stability_dsa_deg"]);
-  if (n.has("power_w")) s.power_w = limits(n["power_w"]);
-  if (n.has("efficiency_wh_per_m")) {
-    const YamlNode e = n["efficiency_wh_per_m"];
-    if (!e.isMap()) e.fail("expected a map of robot name to [best, worst]");
-    // Keys are robot names (any robot may be added), so they are not checked against a list.
-    for (const auto& robot : e.keys()) s.efficiency_wh_per_m[robot] = limits(e[robot]);
-  }
   return s;
 }
 

@@ -36,15 +36,12 @@ struct GroundSpec {
   double soft_cfm = 1e-5;
 };
 
-// Normalization limits of the run scores (thesis 5.3.1), each as [value scoring 100%, value
-// scoring 0%]; values in between score linearly.
+// Normalization limits of the run scores (thesis 5.3.1) that belong to the track, each as
+// [value scoring 100%, value scoring 0%]; values in between score linearly. The efficiency
+// limits (energy per metre, mean power) belong to the robot: RobotDescription::scoring.
 struct ScoringLimits {
   std::array<double, 2> accuracy_m{0.1, 0.5};          // mean distance to the path
   std::array<double, 2> stability_dsa_deg{30.0, 0.0};  // mean dynamic stability angle
-  std::array<double, 2> power_w{150.0, 300.0};         // mean power (alternative efficiency)
-  // Specific energy per metre of path, per robot name.
-  std::map<std::string, std::array<double, 2>> efficiency_wh_per_m{{"hexapod", {0.7, 1.4}},
-                                                                   {"quadruped", {0.6, 1.2}}};
 
   // Score in [0, 1] of `value` between limits [best, worst] (either order).
   static double normalize(double value, const std::array<double, 2>& best_worst);

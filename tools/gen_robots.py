@@ -265,8 +265,6 @@ def build_hexapod():
                     "pitch), point feet, 23 kg, body 0.50 x 0.30 m",
         stand_height=p["stand_height"],
         position_gain=40.0,
-        electronics_w=35.0,
-        copper_loss=0.03,
         tip_over=(50, 50),
         # The 19 behavior parameters (thesis Appendix) as (min, max, default). Chosen for this
         # model: step_base_x/y from the stand pose (front-rear and left-right foot distance),
@@ -397,8 +395,6 @@ def build_quadruped():
                     "ankle pitch), point feet, 28 kg, body 0.65 x 0.25 m, no spine joint",
         stand_height=p["stand_height"],
         position_gain=40.0,
-        electronics_w=40.0,
-        copper_loss=0.03,
         tip_over=(45, 45),
         # The 19 behavior parameters as (min, max, default): thesis Table 7.1 (Charlie) where it
         # gives them, except step_length_z (0.1-0.4 m there; this model's legs are 0.44 m long,
@@ -437,6 +433,154 @@ def quadruped_leg_ik(leg, hip, left, front, target):
     a1, k = two_link_ik(-aw, ax, l1, l2, elbow_up=not front)
     q_ankle = -(a1 + k)
     return {leg + "_hip_abad": q_abad, leg + "_hip_pitch": a1, leg + "_knee": k, leg + "_ankle": q_ankle}
+
+
+# ----------------------------------------------------------------------------------------------
+# Power model (thesis 3.4, eq. 3.14) and scoring limits (thesis 5.3.1)
+# ----------------------------------------------------------------------------------------------
+#
+# Per joint: a brushless DC motor with a harmonic drive and its own joint electronics (thesis 3.2:
+# SpaceClimber's joints each have a motor, an FPGA and position, velocity and current sensors;
+# Charlie's 39 DOF are locally position controlled the same way). The C++ evaluator
+# (adaptation/performance_evaluator.cpp) computes, per joint with output torque tau and speed w,
+#   e + max(0, tau w) / eta + R (tau / (k_t N eta))^2 + tau_0 N |w|
+# plus the central electronics. The drive classes follow the effort limits of the URDF: the
+# values are those of the datasheet class named in `source` (frameless BLDC motors of 38 and
+# 50 mm and harmonic drive component sets of size 14, 17 and 20 at ratio 100, as DFKI's joints
+# of that era use); `note` says where a value is an estimate.
+
+# Motor classes (frameless BLDC, 48 V windings; datasheet class values at 25 C): torque
+# constant k_t (N m/A), terminal resistance R (ohm), peak torque (N m).
+MOTORS = {
+    "M30": dict(k_t=0.025, r=1.9, peak=0.30, text="30 mm frameless BLDC (k_t 0.025 N m/A, R 1.9 ohm)"),
+    "M38S": dict(k_t=0.04, r=1.8, peak=0.50, text="38 mm frameless BLDC, short stack (k_t 0.04 N m/A, R 1.8 ohm)"),
+    "M38L": dict(k_t=0.08, r=2.8, peak=0.90, text="38 mm frameless BLDC, long stack (k_t 0.08 N m/A, R 2.8 ohm)"),
+    "M50": dict(k_t=0.07, r=1.2, peak=1.30, text="50 mm frameless BLDC (k_t 0.07 N m/A, R 1.2 ohm)"),
+}
+# Harmonic drive component sets, ratio 100: repeated peak torque (N m) and no-load running torque
+# at the input (N m, at about 1000 rpm, motor bearings and iron losses included).
+GEARS = {
+    "HD14": dict(peak=28.0, no_load=0.015, text="size-14 harmonic drive 100:1"),
+    "HD17": dict(peak=54.0, no_load=0.025, text="size-17 harmonic drive 100:1"),
+    "HD20": dict(peak=82.0, no_load=0.035, text="size-20 harmonic drive 100:1"),
+}
+# The two uncertain factors of the datasheet values, both calibrated against SpaceClimber's figures
+# (thesis 5.3.1: its standard efficiency 0.7 Wh/m, walking at 150 to 300 W) within their
+# physical ranges: the gear efficiency at partial load (harmonic drives reach 70-80 % at rated
+# torque; the joints of a walking robot run at 10-30 % of it and at low speed, where the
+# catalogs' efficiency correction gives 40-60 %) and the winding temperature (the terminal
+# resistance is given at 25 C; copper's +0.39 %/K makes it 20 % higher at 75 C).
+GEAR_EFFICIENCY = 0.50
+GEAR_EFFICIENCY_RATED = 0.75  # at the peak torque (only for the check that a drive is strong enough)
+GEAR_RATIO = 100
+WINDING_TEMPERATURE_C = 75.0
+COPPER_TEMPERATURE_COEFFICIENT = 0.00393  # 1/K
+JOINT_ELECTRONICS_W = 2.0  # FPGA joint controller, driver quiescent draw, encoders, current sensing
+
+
+def hot_resistance(r25):
+    return r25 * (1.0 + COPPER_TEMPERATURE_COEFFICIENT * (WINDING_TEMPERATURE_C - 25.0))
+
+
+def drive(motor, gear):
+    m, g = MOTORS[motor], GEARS[gear]
+    return dict(electronics_w=JOINT_ELECTRONICS_W, torque_constant_nm_per_a=m["k_t"],
+                resistance_ohm=round(hot_resistance(m["r"]), 4),
+                gear_ratio=GEAR_RATIO, gear_efficiency=GEAR_EFFICIENCY, no_load_torque_nm=g["no_load"],
+                source="%s, %s" % (m["text"], g["text"]),
+                peak_nm=min(m["peak"] * GEAR_RATIO * GEAR_EFFICIENCY_RATED, g["peak"]))
+
+
+# Per robot: the central electronics and one drive class per joint type (name, joint suffixes,
+# drive), each chosen to reach the joint's effort limit of the URDF (checked below).
+POWER = {
+    "hexapod": dict(
+        electronics_w=40.0,
+        electronics_note="embedded computer ~15 W, laser scanner with its sweeping servo ~10 W, camera, IMU, "
+                         "six leg force-torque sensors, communication, DC/DC conversion losses",
+        drives=[("coxa", ("coxa",), drive("M38S", "HD14")), ("femur", ("femur",), drive("M38L", "HD17")),
+                ("tibia", ("tibia",), drive("M38L", "HD17")), ("tarsus", ("tarsus",), drive("M30", "HD14"))],
+    ),
+    "quadruped": dict(
+        electronics_w=45.0,
+        electronics_note="two embedded computers, head cameras, IMU, force-torque sensors in wrists and "
+                         "ankles, communication, DC/DC conversion losses",
+        drives=[("hip_abad", ("hip_abad",), drive("M38L", "HD17")), ("hip_pitch", ("hip_pitch",), drive("M50", "HD20")),
+                ("knee", ("knee",), drive("M50", "HD20")), ("ankle", ("ankle",), drive("M38S", "HD14"))],
+    ),
+}
+
+# Thesis 5.3.1: SpaceClimber's specific energy, 100 % below 0.7 Wh/m and 0 % above 1.4 Wh/m, and
+# the power variant, 150 W (100 %) to 300 W (0 %). The thesis gives neither for Charlie: the
+# quadruped's efficiency limits put this model's default walk (0.05 m/s on flat) where the
+# hexapod's default tripod lies in its limits, 20 % above the 100 % end (an estimate), and it
+# has no power variant.
+SCORING = {
+    "hexapod": dict(efficiency_wh_per_m=(0.7, 1.4), power_w=(150, 300)),
+    "quadruped": dict(efficiency_wh_per_m=(1.15, 2.3)),
+}
+
+SCORING_NOTE = {
+    "hexapod": "These are SpaceClimber's: 0.7 Wh/m is its standard efficiency.",
+    "quadruped": "The thesis gives none for Charlie: these put this model's default walk (0.05 m/s) 20 % "
+                 "above the 100 % end, where the hexapod's default tripod lies in its limits (an estimate); "
+                 "no power variant.",
+}
+
+
+def normalize(value, best_worst):
+    """Score in [0, 1] between [value scoring 100 %, value scoring 0 %] (as the C++ RunScorer)."""
+    best, worst = best_worst
+    return min(1.0, max(0.0, (value - worst) / (best - worst)))
+
+
+def drive_joints(rb, suffixes):
+    return [j for leg in rb.legs for j in leg["joints"] if any(j.endswith("_" + s) for s in suffixes)]
+
+
+def copper_coefficient(d):
+    """W per (N m)^2 of output torque: R / (k_t N eta)^2."""
+    return d["resistance_ohm"] / (d["torque_constant_nm_per_a"] * d["gear_ratio"] * d["gear_efficiency"]) ** 2
+
+
+def drive_of(rb, joint):
+    for name, suffixes, d in POWER[rb.name]["drives"]:
+        if joint in drive_joints(rb, suffixes):
+            return name, d
+    raise KeyError(joint)
+
+
+def static_power(rb, taus):
+    """Power model at rest (w = 0) with the given joint torques: electronics and copper losses."""
+    pw = POWER[rb.name]
+    p = pw["electronics_w"]
+    for leg in rb.legs:
+        for jn in leg["joints"]:
+            _, d = drive_of(rb, jn)
+            p += d["electronics_w"] + copper_coefficient(d) * taus.get(jn, 0.0) ** 2
+    return p
+
+
+def power_yaml(rb):
+    pw, sc = POWER[rb.name], SCORING[rb.name]
+    o = ["power:                     # thesis 3.4, eq. 3.14; sources: resources/robots/README.md",
+         "  electronics_w: %s        # central electronics (W)" % fy(pw["electronics_w"]),
+         "  drives:                   # per drive class: its joints and datasheet values"]
+    for name, suffixes, d in pw["drives"]:
+        o += ["    %s:" % name,
+              "      joints: [%s]" % ", ".join(drive_joints(rb, suffixes)),
+              "      electronics_w: %s          # joint controller, driver, sensors (W)" % fy(d["electronics_w"]),
+              "      torque_constant_nm_per_a: %s  # k_t" % fy(d["torque_constant_nm_per_a"]),
+              "      resistance_ohm: %s         # terminal resistance R" % fy(d["resistance_ohm"]),
+              "      gear_ratio: %s            # N" % fy(d["gear_ratio"]),
+              "      gear_efficiency: %s       # eta" % fy(d["gear_efficiency"]),
+              "      no_load_torque_nm: %s     # motor + gear no-load running torque at the motor" % fy(
+                  d["no_load_torque_nm"])]
+    o += ["scoring:                   # thesis 5.3.1: [value scoring 100 %, value scoring 0 %]",
+          "  efficiency_wh_per_m: [%s, %s]" % tuple(fy(v) for v in sc["efficiency_wh_per_m"])]
+    if "power_w" in sc:
+        o.append("  power_w: [%s, %s]" % tuple(fy(v) for v in sc["power_w"]))
+    return o
 
 
 # ----------------------------------------------------------------------------------------------
@@ -610,10 +754,9 @@ def yaml_text(rb):
     o += ["stand_height: %s         # body origin height above ground in the stand pose (m)" % fy(e["stand_height"]),
           "servo:",
           "  position_gain: %s      # 1/s" % fy(e["position_gain"]),
-          "power:",
-          "  electronics_w: %s      # constant baseline of the electronics (W)" % fy(e["electronics_w"]),
-          "  copper_loss_w_per_nm2: %s  # W / (N m)^2 per joint, R / k_t^2 at the output" % fy(e["copper_loss"]),
-          "sensors:                   # standard deviation of additive Gaussian noise (0 = exact)",
+          ]
+    o += power_yaml(rb)
+    o += ["sensors:                   # standard deviation of additive Gaussian noise (0 = exact)",
           "  joint_position_rad: 0.0005",
           "  joint_velocity_rad_s: 0.005",
           "  joint_torque_nm: 0.05",
@@ -658,8 +801,8 @@ def analyse(rb):
     else:
         reduced_name, reduced = "trot (2 feet: fl, rr)", ["fl", "rr"]
     tau_red = static_torques(rb, q, reduced)
-    power_stand = rb.yaml_extra["electronics_w"] + rb.yaml_extra["copper_loss"] * sum(t * t for t in tau_all.values())
-    power_red = rb.yaml_extra["electronics_w"] + rb.yaml_extra["copper_loss"] * sum(t * t for t in tau_red.values())
+    power_stand = static_power(rb, tau_all)
+    power_red = static_power(rb, tau_red)
     max_ratio = max(abs(t) / rb.joint(jn).effort for jn, t in tau_all.items())
     return dict(q=q, feet=feet, errors=errors, com=com, hull=hull, ssm=ssm, tau_all=tau_all,
                 tau_red=tau_red, reduced_name=reduced_name, power_stand=power_stand,
@@ -777,6 +920,17 @@ def check_robot(rb, a, udir):
         problems.append("static torque ratio %.3f above %.2f" % (a["max_ratio"], TORQUE_RATIO_LIMIT))
     if a["ssm"] < 0.1:
         problems.append("stand pose static stability margin %.3f m too small" % a["ssm"])
+    # Every joint has a drive class of the power model, strong enough for its effort limit.
+    for leg in rb.legs:
+        for jn in leg["joints"]:
+            try:
+                _, d = drive_of(rb, jn)
+            except KeyError:
+                problems.append("%s: no drive class in POWER" % jn)
+                continue
+            if d["peak_nm"] < 0.9 * rb.joint(jn).effort:
+                problems.append("%s: drive peak %.1f N m below 90 %% of the effort limit %.1f N m"
+                                % (jn, d["peak_nm"], rb.joint(jn).effort))
     urdf = os.path.join(udir, "robot.urdf")
     p, total = check_urdf_file(urdf, rb, rb.total_mass())
     problems += p
@@ -867,15 +1021,89 @@ def robot_section(rb, a, title, intro, conventions):
     out.append(md_table(["joint", "all feet (N m)", a["reduced_name"] + " (N m)", "effort (N m)",
                          "ratio (all feet)"], rows))
     out += ["", "Maximum ratio **%.3f**." % a["max_ratio"], ""]
-    out += ["### Power, sensors, contacts", ""]
-    out.append("Power model (thesis 3.4): P = %.0f W electronics + %.3f W/(N m)^2 x sum of tau^2 over the joints. "
-               "Standing (all feet): %.1f W; %s: %.1f W (static part only; walking adds the dynamic torques)."
-               % (e["electronics_w"], e["copper_loss"], a["power_stand"], a["reduced_name"], a["power_red"]))
-    out.append("")
+    out += power_section_md(rb, a)
+    out += ["### Sensors, contacts", ""]
     out.append("Sensor noise, contact parameters and the tip-over limits (roll/pitch %d/%d deg) are listed in "
                "`%s/robot.yaml`." % (e["tip_over"][0], e["tip_over"][1], rb.name))
     out.append("")
     return "\n".join(out)
+
+
+# Figures measured with the C++ power model: `ebba walk --robot R --track flat --velocity V
+# --duration 60 [--behavior FILE]` (its `energy` block; seed 0). They cannot be computed here:
+# rerun the commands and update this table when the power model, the drives or the locomotion
+# change. Rows: (behavior, behavior file or None, velocity command, measured dict).
+MEASURED = {
+    "hexapod": [
+        ('standing', None, '0,0,0', {'mean_power_w': 148.9, 'wh_per_m': None, 'velocity': 0.0, 'terms_w': {'copper': 51.8, 'drive_electronics': 48.0, 'electronics': 40.0, 'friction': 3.2, 'mechanical': 5.9}, 'before_power_w': 45.0, 'before_wh_per_m': None}),
+        ('default tripod', None, '0.1,0,0', {'mean_power_w': 298.3, 'wh_per_m': 0.825, 'velocity': 0.1, 'terms_w': {'copper': 171.4, 'drive_electronics': 48.0, 'electronics': 40.0, 'friction': 18.1, 'mechanical': 20.8}, 'before_power_w': 64.4, 'before_wh_per_m': 0.178}),
+        ('`hexapod_climb.yaml` (ripple, shipped)', 'hexapod_climb.yaml', '0.1,0,0', {'mean_power_w': 306.1, 'wh_per_m': 0.85, 'velocity': 0.1, 'terms_w': {'copper': 164.4, 'drive_electronics': 48.0, 'electronics': 40.0, 'friction': 25.1, 'mechanical': 28.7}, 'before_power_w': 69.0, 'before_wh_per_m': 0.19}),
+        ('`hexapod_cautious.yaml` (slow wave gait)', 'hexapod_cautious.yaml', '0.05,0,0', {'mean_power_w': 212.6, 'wh_per_m': 1.187, 'velocity': 0.05, 'terms_w': {'copper': 101.0, 'drive_electronics': 48.0, 'electronics': 40.0, 'friction': 11.8, 'mechanical': 11.9}, 'before_power_w': 51.7, 'before_wh_per_m': 0.283}),
+        ('`hexapod_fast.yaml` (1.2 s tripod)', 'hexapod_fast.yaml', '0.15,0,0', {'mean_power_w': 348.1, 'wh_per_m': 0.642, 'velocity': 0.151, 'terms_w': {'copper': 203.6, 'drive_electronics': 48.0, 'electronics': 40.0, 'friction': 27.4, 'mechanical': 29.1}, 'before_power_w': 70.6, 'before_wh_per_m': 0.13}),
+    ],
+    "quadruped": [
+        ('standing', None, '0,0,0', {'mean_power_w': 90.4, 'wh_per_m': None, 'velocity': 0.0, 'terms_w': {'copper': 12.3, 'drive_electronics': 32.0, 'electronics': 45.0, 'friction': 0.6, 'mechanical': 0.5}, 'before_power_w': 43.0, 'before_wh_per_m': None}),
+        ('default single-leg walk', None, '0.05,0,0', {'mean_power_w': 255.0, 'wh_per_m': 1.377, 'velocity': 0.051, 'terms_w': {'copper': 109.2, 'drive_electronics': 32.0, 'electronics': 45.0, 'friction': 26.6, 'mechanical': 42.2}, 'before_power_w': 83.6, 'before_wh_per_m': 0.143}),
+        ('`quadruped_trot.yaml` (shipped)', 'quadruped_trot.yaml', '0.1,0,0', {'mean_power_w': 390.5, 'wh_per_m': 0.924, 'velocity': 0.117, 'terms_w': {'copper': 217.0, 'drive_electronics': 32.0, 'electronics': 45.0, 'friction': 36.5, 'mechanical': 60.1}, 'before_power_w': 113.5, 'before_wh_per_m': 0.15}),
+    ],
+}
+MEASURED_NOTE = ("`energy` of `ebba walk --robot R --track flat --velocity V --duration 60 [--behavior "
+                 "resources/behaviors/FILE]`, Wh/m per metre of net displacement; the former model, 35 W (hexapod) "
+                 "or 40 W (quadruped) + 0.03 W/(N m)^2 x tau^2 + positive tau w, measured the same way, for "
+                 "comparison")
+
+
+def power_section_md(rb, a):
+    pw, sc = POWER[rb.name], SCORING[rb.name]
+    out = ["### Power model (thesis 3.4, eq. 3.14)", ""]
+    out.append("P = %s W central electronics (%s) + per joint: joint electronics e + max(0, tau w) / eta "
+               "+ R (tau / (k_t N eta))^2 + tau_0 N |w|. Drive classes:" % (fy(pw["electronics_w"]),
+                                                                          pw["electronics_note"]))
+    out.append("")
+    rows = []
+    for name, suffixes, d in pw["drives"]:
+        rows.append(["`%s`" % name, ", ".join("`*_%s`" % x for x in suffixes), fy(d["electronics_w"]),
+                     fy(d["torque_constant_nm_per_a"]), fy(d["resistance_ohm"]), fy(d["gear_ratio"]),
+                     fy(d["gear_efficiency"]), fy(d["no_load_torque_nm"]), "%.4f" % copper_coefficient(d),
+                     "%.0f" % d["peak_nm"], d["source"]])
+    out.append(md_table(["class", "joints", "e (W)", "k_t (N m/A)", "R (ohm, hot)", "N", "eta", "tau_0 (N m)",
+                         "R/(k_t N eta)^2 (W/(N m)^2)", "peak (N m)", "datasheet class"], rows))
+    out += ["", "R is the datasheet's 25 C terminal resistance raised to a winding temperature of %.0f C "
+            "(+%.0f %%), eta = %.2f the harmonic drive's efficiency at the partial load and low speed of walking "
+            "(catalog: 70-80 %% at rated torque, 40-60 %% at 10-30 %% of it); these two factors are the calibrated "
+            "ones (above). Peak: the drive's peak output torque (motor peak x N x 0.75, at most the gear's "
+            "repeated peak), checked against the URDF effort limit." % (
+                WINDING_TEMPERATURE_C, 100 * (hot_resistance(1.0) - 1.0), GEAR_EFFICIENCY)]
+    n = sum(len(l["joints"]) for l in rb.legs)
+    base = pw["electronics_w"] + sum(d["electronics_w"] * len(drive_joints(rb, sx)) for _, sx, d in pw["drives"])
+    out += ["", "Constant part (electronics of the body and of the %d joints): %.1f W. At rest in the stand pose "
+            "(static torques above, copper losses only): all feet %.1f W, %s %.1f W." % (
+                n, base, a["power_stand"], a["reduced_name"], a["power_red"]), ""]
+    rows = []
+    for behavior, path, vel, m in MEASURED[rb.name]:
+        t = m["terms_w"]
+        whpm = m.get("wh_per_m")
+        eff = "-" if whpm is None else "%.0f %%" % (100 * normalize(whpm, sc["efficiency_wh_per_m"]))
+        before = "%.0f W" % m["before_power_w"]
+        if m.get("before_wh_per_m") is not None:
+            before += ", %.2f Wh/m" % m["before_wh_per_m"]
+        rows.append([behavior, "`%s`" % vel, "%.3f" % m["velocity"], "%.0f" % m["mean_power_w"],
+                     "-" if whpm is None else "%.2f" % whpm, eff,
+                     "%.0f / %.0f / %.0f / %.0f / %.0f" % (t["electronics"], t["drive_electronics"], t["mechanical"],
+                                                         t["copper"], t["friction"]), before])
+    if rows:
+        out.append("Measured on `flat` (60 s from standing, seed 0; %s):" % MEASURED_NOTE)
+        out.append("")
+        out.append(md_table(["behavior", "--velocity", "velocity (m/s)", "mean power (W)", "Wh/m",
+                             "efficiency score", "electronics / joint electronics / mechanical / copper / no-load (W)",
+                             "former model"], rows))
+        out.append("")
+    text = "Scoring limits (`scoring`, thesis 5.3.1): efficiency 100 %% at %s Wh/m or less, 0 %% at %s Wh/m or more" % (
+        fy(sc["efficiency_wh_per_m"][0]), fy(sc["efficiency_wh_per_m"][1]))
+    if "power_w" in sc:
+        text += "; power variant %s W (100 %%) to %s W (0 %%)" % (fy(sc["power_w"][0]), fy(sc["power_w"][1]))
+    out += [text + ". " + SCORING_NOTE[rb.name], ""]
+    return out
 
 
 HEX_INTRO = (
@@ -951,13 +1179,45 @@ Common conventions:
   everywhere (gait generator, plots): front to rear, left before right.
 * Joint limits: `effort` is the drive's peak output torque, `velocity` its maximum output speed. The
   static torques needed to hold the stand pose stay below 40 % of the effort limit (tables below).
-* Power model (thesis 3.4 `power` feature): P = `electronics_w` + `copper_loss_w_per_nm2` x sum over
-  joints of tau^2. The coefficient is R / k_t^2 referred to the gearbox output: for a BLDC drive with
-  k_t ~ 0.1 N m/A, ~1 ohm phase resistance and a 100:1 harmonic drive (~75 % efficient) it is about
-  0.02 W/(N m)^2; 0.03 is used to include driver losses. The electronics baseline covers the joint
-  controllers, the main computer and the sensors. For the hexapod this gives about 50 W standing, the lower
-  end of SpaceClimber's power normalisation range in the thesis' Table 5.1 (50 .. 450 W); walking (150 ..
-  300 W in the thesis' efficiency score) adds the dynamic joint torques and the mechanical work.
+* Power model (thesis 3.4, the `power` feature of eq. 3.14: "the overall power needed by all joints as
+  well as all sensor and processing units"), in `robot.yaml` `power`: the central electronics plus, per
+  joint, the drive class it belongs to, a brushless DC motor on a harmonic drive with its own joint
+  electronics, as SpaceClimber's and Charlie's joints are built (thesis 3.2). Per joint at output torque
+  tau and speed w: joint electronics `e` + mechanical power through the gear max(0, tau w) / eta (braking
+  is dissipated in the drive, not regenerated) + copper losses R I^2 with I = tau / (k_t N eta) + no-load
+  losses tau_0 N |w|. The values are datasheet-class figures of the motor and gear sizes that reach the
+  joint's effort limit (the script checks it); two uncertain factors, the gear efficiency at partial load
+  and the winding temperature, are calibrated against SpaceClimber's figures in the thesis (5.3.1: walking
+  at 150 to 300 W, 0.7 Wh/m its standard efficiency) within their physical ranges. Figures per behavior:
+  the robots' sections below.
+* Scoring limits (thesis 5.3.1), in `robot.yaml` `scoring`: the energy a robot spends per metre is the
+  robot's, so its efficiency limits live here, not in the track files (a track that sets them is an error
+  saying so). A robot without `scoring.efficiency_wh_per_m` loads and walks, but a run of it cannot be
+  scored: `ebba run`, `ebba record` and the station stop with an error naming its `robot.yaml` and the
+  field.
+
+### `robot.yaml`: `power` and `scoring`
+
+```yaml
+power:
+  electronics_w: 40.0              # central electronics (W), default 0
+  drives:                          # drive classes by name; every driven joint in exactly one
+    femur:
+      joints: [fl_femur, fr_femur]  # driven joints of the URDF
+      electronics_w: 2.0            # per joint: joint controller, driver, sensors (W), default 0
+      torque_constant_nm_per_a: 0.08  # k_t (> 0, required)
+      resistance_ohm: 3.35          # terminal resistance R at winding temperature (>= 0, default 0)
+      gear_ratio: 100               # N (> 0, required)
+      gear_efficiency: 0.5          # eta in (0, 1] (required)
+      no_load_torque_nm: 0.025      # motor + gear no-load running torque at the motor (>= 0, default 0)
+scoring:
+  efficiency_wh_per_m: [0.7, 1.4]  # [Wh/m scoring 100 %, Wh/m scoring 0 %]; needed to score a run
+  power_w: [150, 300]              # optional: the power variant [W scoring 100 %, W scoring 0 %]
+```
+
+Without a `power` section the robot spends nothing (test robots). Errors name the file, the line and the
+field, e.g. `robot.yaml:57: field 'power.drives': driven joint 'fl_coxa' has no drive class`; the former
+`copper_loss_w_per_nm2` is rejected with a pointer to `power.drives`.
 
 """
     return head + "\n".join(sections)

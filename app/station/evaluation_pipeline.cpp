@@ -63,7 +63,8 @@ void EvaluationPipeline::update(double time_s, double dt, const sim::SensorReadi
     sample_.contact[l] = controller.legs()[l].contact;
   }
   evaluator_.add(sample_);
-  instant_power_ = evaluator_.power(sample_);
+  instant_terms_ = evaluator_.powerTerms(sample_);
+  instant_power_ = instant_terms_.total();
   // Live values: the running evaluation cycle so far (a single sample is mostly sensor noise).
   live_p_ = evaluator_.cycleSoFar();
 

@@ -43,6 +43,8 @@ class EvaluationPipeline {
   const adaptation::ContextValues& liveContext() const { return live_z_; }
   // Power (W) and force-angle margin (deg) of the latest sample, for scoring.
   double instantPower() const { return instant_power_; }
+  // The terms of that power (eq. 3.14), for telemetry and the calibration figures.
+  const adaptation::PowerTerms& instantPowerTerms() const { return instant_terms_; }
   double instantDsa() const { return live_p_.dsa; }
   // The smoothed context of the region the robot walks into during the next cycle: the
   // configurator's input.
@@ -65,6 +67,7 @@ class EvaluationPipeline {
   adaptation::ContextValues live_z_;
   std::optional<adaptation::Experience> pending_;
   double instant_power_ = 0.0;
+  adaptation::PowerTerms instant_terms_;
   double next_context_time_ = 0.0;
   double cycle_start_time_ = 0.0;
   long long last_cycle_count_ = 0;

@@ -1,48 +1,109 @@
 #include "app/station/run_scorer.h"
 
 #include <cmath>
+#include <limits>
+
+#include "core/input_error.h"
 
 namespace ebba::app {
 
-nlohmann::json RunScores::json() const {
-  return {{"accuracy", accuracy}, {"efficiency", efficiency}, {"stability", stability},
-          {"failures", failures}, {"completed", completed},   {"overall", overall},
-          {"progress", progress}};
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+nlohmann::json numberOrNull(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
 }
 
+}  // namespace
+
+nlohmann::json RunScores::json() const {
+  return {{"accuracy", accuracy},
+          {"efficiency", efficiency},
+          {"stability", stability},
+          {"failures", failures},
+          {"completed", completed},
+          {"overall", overall},
+          {"progress", progress},
+          {"failure_penalty_points", failure_penalty_points},
+          {"energy_wh", energy_wh},
+          {"wh_per_m", numberOrNull(wh_per_m)},
+          {"mean_power_w", numberOrNull(mean_power_w)},
+          {"efficiency_power",
+           efficiency_power ? nlohmann::json(*efficiency_power) : nlohmann::json(nullptr)}};
+}
+
+RunLimits runLimits(const sim::TrackSpec& track, const RobotDescription& robot) {
+  RunLimits l;
+  l.accuracy_m = track.scoring.accuracy_m;
+  l.stability_dsa_deg = track.scoring.stability_dsa_deg;
+  if (!robot.scoring.efficiency_wh_per_m) {
+    throw InputError(robot.yaml_file, 0,
+                     "field 'scoring.efficiency_wh_per_m': missing; a run of robot '" + robot.name +
+                         "' cannot be scored without its efficiency limits [Wh/m scoring 100 %, "
+                         "Wh/m scoring 0 %] (thesis 5.3.1)");
+  }
+  l.efficiency_wh_per_m = *robot.scoring.efficiency_wh_per_m;
+  l.power_w = robot.scoring.power_w;
+  return l;
+}
+
+RunScorer::RunScorer(const RunLimits& limits, double path_length_m)
+    : limits_(limits), path_length_(std::max(1e-6, path_length_m)) {}
+
 RunScorer::RunScorer(const Station& station)
-    : limits_(station.scenario().track->scoring), failures_at_start_(station.status().failures) {
-  auto it = limits_.efficiency_wh_per_m.find(station.scenario().robot->name);
-  if (it != limits_.efficiency_wh_per_m.end()) efficiency_limits_ = it->second;
-  path_length_ = std::max(1e-6, station.follower().length());
+    : RunScorer(runLimits(*station.scenario().track, *station.scenario().robot),
+                station.follower().length()) {
+  failures_at_start_ = station.status().failures;
+  seen_experiences_ = station.experiencesEvaluated();
 }
 
 void RunScorer::sample(const Station& station) {
-  const double dt = station.options().control.period_s;
+  RunSample s;
+  s.time_s = station.time();
+  s.dt = station.options().control.period_s;
   const control::PathProgress p =
       station.follower().project(station.status().base.position.head<2>());
-  acc_sum_ += sim::ScoringLimits::normalize(p.distance, limits_.accuracy_m);
-  ++n_;
+  s.distance_to_path_m = p.distance;
+  s.path_s_m = p.s;
+  s.power_w = station.evaluation().instantPower();
   // Stability: the mean dsa of the evaluated step cycles (thesis 5.3.1: the average dsa).
   if (station.experiencesEvaluated() != seen_experiences_ && station.lastExperience()) {
     seen_experiences_ = station.experiencesEvaluated();
-    const double dsa = station.lastExperience()->p[6];
-    if (std::isfinite(dsa)) {
-      dsa_sum_ += dsa;
+    s.cycle_dsa_deg = station.lastExperience()->p[6];
+  }
+  s.failures = station.status().failures - failures_at_start_;
+  s.path_done = station.status().path_done;
+  const control::VelocityCommand& c = station.status().command;
+  s.commanded = c.vx != 0.0 || c.vy != 0.0 || c.vrot != 0.0;
+  sample(s);
+}
+
+void RunScorer::sample(const RunSample& s) {
+  progress_m_ = std::max(progress_m_, s.path_s_m);
+  // 5.3.1 scores the traversal from start to finish: the samples before the robot sets off (an
+  // idle station, an operator still tuning at the start) and after it arrived are no part of
+  // it, so standing at the start on the path scores neither accuracy nor energy.
+  const bool under_way = !completed_ && (s.commanded || progress_m_ >= kMinProgressM);
+  if (under_way) {
+    acc_sum_ += sim::ScoringLimits::normalize(s.distance_to_path_m, limits_.accuracy_m);
+    ++n_;
+    if (std::isfinite(s.power_w) && s.dt > 0.0) {
+      energy_wh_ += s.power_w * s.dt / 3600.0;
+      active_s_ += s.dt;
+    }
+    if (s.cycle_dsa_deg && std::isfinite(*s.cycle_dsa_deg)) {
+      dsa_sum_ += *s.cycle_dsa_deg;
       ++dsa_n_;
     }
   }
-  const double power = station.evaluation().instantPower();
-  if (std::isfinite(power)) energy_wh_ += power * dt / 3600.0;
-  progress_m_ = std::max(progress_m_, p.s);
-  completed_ = completed_ || station.status().path_done;
-  failures_ = station.status().failures - failures_at_start_;
-  if (progress_m_ >= next_trace_m_) {
+  completed_ = completed_ || s.path_done;
+  failures_ = s.failures;
+  if (progress_m_ >= next_trace_m_ && (under_way || completed_)) {
     next_trace_m_ += 0.5;
-    const RunScores s = scores();
-    nlohmann::json row = s.json();
+    nlohmann::json row = scores().json();
     row["s_m"] = progress_m_;
-    row["t_s"] = station.time();
+    row["t_s"] = s.time_s;
     trace_.push_back(row);
   }
 }
@@ -50,19 +111,31 @@ void RunScorer::sample(const Station& station) {
 RunScores RunScorer::scores() const {
   RunScores s;
   s.accuracy = n_ ? 100.0 * acc_sum_ / n_ : 0.0;
-  const double whPerM = progress_m_ > 0.05 ? energy_wh_ / progress_m_ : efficiency_limits_[1];
-  s.efficiency = 100.0 * sim::ScoringLimits::normalize(whPerM, efficiency_limits_);
+  // Specific energy (5.3.1): the energy of the run over the distance of the path covered.
+  s.energy_wh = energy_wh_;
+  s.wh_per_m = progress_m_ >= kMinProgressM ? energy_wh_ / progress_m_ : kNaN;
+  s.efficiency = std::isfinite(s.wh_per_m) ? 100.0 * sim::ScoringLimits::normalize(
+                                                         s.wh_per_m, limits_.efficiency_wh_per_m)
+                                           : 0.0;
+  s.mean_power_w = active_s_ > 0.0 ? energy_wh_ * 3600.0 / active_s_ : kNaN;
+  if (limits_.power_w) {
+    s.efficiency_power =
+        std::isfinite(s.mean_power_w)
+            ? 100.0 * sim::ScoringLimits::normalize(s.mean_power_w, *limits_.power_w)
+            : 0.0;
+  }
   s.stability =
       dsa_n_ ? 100.0 * sim::ScoringLimits::normalize(dsa_sum_ / dsa_n_, limits_.stability_dsa_deg)
              : 0.0;
   s.failures = failures_;
   s.completed = completed_;
   s.progress = std::min(1.0, progress_m_ / path_length_);
-  // The overall score: the mean of accuracy, efficiency, stability and completion (percent of
-  // the path), less 10 points per failure.
+  s.failure_penalty_points = kFailurePenaltyPoints;
+  // The overall score: the equally weighted mean of accuracy, efficiency, stability and
+  // completion (percent of the path; 100 % once completed), less the failure penalty.
   s.overall =
       (s.accuracy + s.efficiency + s.stability + 100.0 * (completed_ ? 1.0 : s.progress)) / 4.0;
-  s.overall = std::max(0.0, s.overall - 10.0 * failures_);
+  s.overall = std::max(0.0, s.overall - kFailurePenaltyPoints * failures_);
   return s;
 }
 

@@ -51,6 +51,9 @@ void WalkStats::sample(const Station& station) {
   if (std::isfinite(power)) {
     energy_j_ += power * dt;
     energy_time_ += dt;
+    adaptation::PowerTerms t = station.evaluation().instantPowerTerms();
+    t *= dt;
+    terms_j_ += t;
   }
   if (station.experiencesEvaluated() != seen_experiences_ && station.lastExperience()) {
     seen_experiences_ = station.experiencesEvaluated();
@@ -71,7 +74,8 @@ double WalkStats::meanPowerW() const {
 }
 
 double WalkStats::whPerM() const {
-  return distance_ >= 0.01 ? energyWh() / distance_ : std::numeric_limits<double>::quiet_NaN();
+  // Per metre of displacement (a robot swaying on the spot covers a way but no distance).
+  return distance() >= 0.1 ? energyWh() / distance() : std::numeric_limits<double>::quiet_NaN();
 }
 
 double WalkStats::cyclePowerW() const {
@@ -127,6 +131,15 @@ nlohmann::json WalkStats::report(const Station& station) const {
                  {"wh_per_m", numberOrNull(whPerM())},
                  {"cycle_power_w", numberOrNull(cyclePowerW())},
                  {"cycle_epd_wh_per_m", numberOrNull(cycleEpdWhPerM())}};
+  if (energy_time_ > 0.0) {
+    // Mean power of each term of the model (W).
+    const double T = energy_time_;
+    j["energy"]["terms_w"] = {{"electronics", terms_j_.electronics_w / T},
+                              {"drive_electronics", terms_j_.drive_electronics_w / T},
+                              {"mechanical", terms_j_.mechanical_w / T},
+                              {"copper", terms_j_.copper_w / T},
+                              {"friction", terms_j_.friction_w / T}};
+  }
   if (follow_) {
     j["path_deviation_mean_m"] = meanPathDeviation();
     j["path_done"] = station.status().path_done;

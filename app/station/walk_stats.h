@@ -29,7 +29,7 @@ class WalkStats {
   double meanPathDeviation() const { return dev_n_ ? dev_sum_ / dev_n_ : 0.0; }
   double rmsRollPitchDeg() const;
   // Energy of the evaluation's power feature over the whole walk (Wh), its mean power (W), and
-  // the energy per metre of the way the base took (Wh/m; NaN below 1 cm).
+  // the energy per metre of displacement from the start (Wh/m; NaN below 0.1 m).
   double energyWh() const { return energy_j_ / 3600.0; }
   double meanPowerW() const;
   double whPerM() const;
@@ -52,6 +52,7 @@ class WalkStats {
   double rp2_sum_ = 0.0;
   long rp_n_ = 0;
   double energy_j_ = 0.0, energy_time_ = 0.0;
+  adaptation::PowerTerms terms_j_;  // energy per term of the power model (J)
   long long seen_experiences_ = 0;
   double cycle_power_sum_ = 0.0, cycle_epd_sum_ = 0.0;
   long cycle_power_n_ = 0, cycle_epd_n_ = 0;

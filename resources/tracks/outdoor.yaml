@@ -45,5 +45,3 @@ elements:
 scoring:
   accuracy_m: [0.1, 0.5]
   stability_dsa_deg: [30, 0]
-  power_w: [150, 300]
-  efficiency_wh_per_m: {hexapod: [0.7, 1.4], quadruped: [0.6, 1.2]}

@@ -16,10 +16,27 @@ namespace {
 constexpr double kG = 9.81;
 constexpr double kDeg = M_PI / 180.0;
 
-RobotDescription powerRobot(double electronics = 35.0, double copper = 0.03) {
+// A drive class with round numbers: I = tau / (k_t N eta) = tau / 2.5 A, no-load torque at the
+// output tau_0 N = 1 N m.
+DriveSpec roundDrive() {
+  DriveSpec d;
+  d.name = "round";
+  d.electronics_w = 2.0;
+  d.torque_constant_nm_per_a = 0.05;
+  d.resistance_ohm = 2.0;
+  d.gear_ratio = 100.0;
+  d.gear_efficiency = 0.5;
+  d.no_load_torque_nm = 0.01;
+  return d;
+}
+
+// The central electronics and `joints` joints with roundDrive() (none: the power is the
+// electronics alone, whatever the joints do).
+RobotDescription powerRobot(double electronics = 35.0, int joints = 0) {
   RobotDescription d;
   d.power.electronics_w = electronics;
-  d.power.copper_loss_w_per_nm2 = copper;
+  d.power.drives = {roundDrive()};
+  d.power.drive_of_joint.assign(static_cast<size_t>(joints), 0);
   d.legs.resize(6);
   return d;
 }
@@ -330,33 +347,79 @@ TEST(PerformanceEvaluator, VibrationOfAnOscillatingBody) {
   EXPECT_NEAR(run(0.3, true), 0.0, 1e-15);  // a commanded body rotation is not vibration
 }
 
-TEST(PerformanceEvaluator, PowerModel) {
-  PerformanceEvaluator ev(powerRobot(35.0, 0.03));
+// Each term of eq. 3.14's model against a hand computation, with two drive classes.
+TEST(PerformanceEvaluator, PowerModelTermsByHand) {
+  RobotDescription robot = powerRobot(35.0, 5);
+  DriveSpec b;  // I = tau / (0.1 * 50 * 0.8) = tau / 4 A, tau_0 N = 0.02 * 50 = 1 N m
+  b.name = "b";
+  b.electronics_w = 1.0;
+  b.torque_constant_nm_per_a = 0.1;
+  b.resistance_ohm = 1.0;
+  b.gear_ratio = 50.0;
+  b.gear_efficiency = 0.8;
+  b.no_load_torque_nm = 0.02;
+  robot.power.drives.push_back(b);
+  robot.power.drive_of_joint = {0, 0, 1, 1, -1};  // the last joint has no drive
+  const PerformanceEvaluator ev(robot);
   EvaluationSample s;
-  s.tau = {2.0, -2.0, 0.0};
-  s.dq = {1.0, 1.0, 5.0};
-  // Joint 0 does positive work (2 W), joint 1 brakes (0 W mechanical); copper 0.03 * 4 each.
-  EXPECT_NEAR(ev.power(s), 35.0 + 2.0 + 2 * 0.12, 1e-12);
+  s.tau = {5.0, -5.0, 8.0, 0.0, 100.0};
+  s.dq = {2.0, 2.0, 0.0, -3.0, 1.0};
+  const PowerTerms t = ev.powerTerms(s);
+  EXPECT_NEAR(t.electronics_w, 35.0, 1e-12);
+  EXPECT_NEAR(t.drive_electronics_w, 2.0 + 2.0 + 1.0 + 1.0, 1e-12);
+  // Joint 0 works: 5 N m * 2 rad/s through eta 0.5; joint 1 brakes and draws nothing for it.
+  EXPECT_NEAR(t.mechanical_w, 10.0 / 0.5, 1e-12);
+  // I^2 R: joints 0 and 1 (2 A, 2 ohm) 8 W each, joint 2 (2 A, 1 ohm) 4 W, holding at rest.
+  EXPECT_NEAR(t.copper_w, 8.0 + 8.0 + 4.0, 1e-12);
+  // tau_0 N |dq|: 1 N m * 2, 1 N m * 2, 0, 1 N m * 3.
+  EXPECT_NEAR(t.friction_w, 2.0 + 2.0 + 0.0 + 3.0, 1e-12);
+  EXPECT_NEAR(ev.power(s), 35.0 + 6.0 + 20.0 + 20.0 + 7.0, 1e-12);
+  // A torque without a velocity reading costs the electronics and copper losses only.
+  s.dq.resize(1);
+  const PowerTerms u = ev.powerTerms(s);
+  EXPECT_NEAR(u.mechanical_w, 20.0, 1e-12);
+  EXPECT_NEAR(u.friction_w, 2.0, 1e-12);
+  EXPECT_NEAR(u.copper_w, 20.0, 1e-12);
+  // A robot without a power model spends nothing.
+  EXPECT_EQ(PerformanceEvaluator(RobotDescription{}).power(s), 0.0);
+}
+
+TEST(PerformanceEvaluator, PowerGrowsWithTorqueAndIsATimeWeightedMean) {
+  PerformanceEvaluator ev(powerRobot(35.0, 3));
+  EvaluationSample s;
   double last = 0.0;
   for (double tau : {0.0, 1.0, 2.0, 4.0, 8.0}) {
     s.tau.assign(3, tau);
     s.dq.assign(3, 0.0);
     const double p = ev.power(s);
-    EXPECT_GE(p, 35.0);
+    EXPECT_GE(p, 35.0 + 3 * 2.0);
     EXPECT_GT(p, last);
     last = p;
   }
-  // The cycle's power is the time-weighted mean.
+  // The cycle's power is the time-weighted mean: 2 s at rest, then 6 s holding 10 N m (I = 4 A,
+  // copper 32 W) on one joint.
   SyntheticRobot robot = hexagon(0.4);
   robot.joints = 1;
+  PerformanceEvaluator one(powerRobot(35.0, 1));
   for (int k = 0; k < 4; ++k) {
     EvaluationSample t =
         robot.sample(k, 1.0, {0, 0, 0.2}, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero());
     t.dt = k < 2 ? 1.0 : 3.0;
     t.tau = {k < 2 ? 0.0 : 10.0};
-    ev.add(t);
+    one.add(t);
   }
-  EXPECT_NEAR(ev.finishCycle().power, 35.0 + 0.03 * 100.0 * 6.0 / 8.0, 1e-9);
+  EXPECT_NEAR(one.finishCycle().power, 35.0 + 2.0 + 32.0 * 6.0 / 8.0, 1e-9);
+}
+
+// The shipped robots' models: every driven joint has a drive, and standing costs more than the
+// electronics (holding the body costs copper losses).
+TEST(PerformanceEvaluator, ShippedRobotsHaveADrivePerJoint) {
+  for (const char* name : {"hexapod", "quadruped"}) {
+    const RobotDescription robot = loadRobotDescription(resolveRobotDir(name));
+    ASSERT_EQ(robot.power.drive_of_joint.size(), robot.actuated.size()) << name;
+    for (int d : robot.power.drive_of_joint) EXPECT_GE(d, 0) << name;
+    ASSERT_TRUE(robot.scoring.efficiency_wh_per_m.has_value()) << name;
+  }
 }
 
 TEST(PerformanceEvaluator, HexapodStandPoseFromKinematics) {
@@ -385,7 +448,7 @@ TEST(PerformanceEvaluator, HexapodStandPoseFromKinematics) {
   EXPECT_NEAR(p.body_height, robot.stand_height, 0.03);  // the YAML's stand height
   EXPECT_GT(p.ssm, 0.05);
   EXPECT_GT(p.dsa, 0.0);
-  EXPECT_GT(p.power, robot.power.electronics_w);
+  EXPECT_GT(p.power, robot.power.electronics_w);  // plus the joints' electronics and copper
 }
 
 TEST(EvaluationSample, ContactFromTheSupportingForceAlongWorldUp) {

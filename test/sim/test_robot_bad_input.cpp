@@ -164,3 +164,101 @@ TEST(RobotLookup, MissingFolderAndMissingYaml) {
   }
   fs::remove_all(empty);
 }
+
+// ---- power model and scoring limits (robot.yaml `power`, `scoring`) ----
+
+namespace {
+const char* kArmPower =
+    "power:\n"
+    "  electronics_w: 10.0\n"
+    "  drives:\n"
+    "    shoulder_drive:\n"
+    "      joints: [shoulder]\n"
+    "      electronics_w: 2.0\n"
+    "      torque_constant_nm_per_a: 0.05\n"
+    "      resistance_ohm: 2.0\n"
+    "      gear_ratio: 100\n"
+    "      gear_efficiency: 0.5\n"
+    "      no_load_torque_nm: 0.01\n"
+    "scoring:\n"
+    "  efficiency_wh_per_m: [0.7, 1.4]\n";
+}  // namespace
+
+TEST_F(BadRobot, PowerAndScoringSectionsLoad) {
+  yaml_ += kArmPower;
+  write();
+  const RobotDescription r = loadRobotDescription(dir_.string());
+  EXPECT_DOUBLE_EQ(r.power.electronics_w, 10.0);
+  ASSERT_EQ(r.power.drives.size(), 1u);
+  EXPECT_EQ(r.power.drives[0].name, "shoulder_drive");
+  EXPECT_DOUBLE_EQ(r.power.drives[0].outputTorquePerAmp(), 2.5);
+  ASSERT_EQ(r.power.drive_of_joint, std::vector<int>{0});
+  ASSERT_TRUE(r.scoring.efficiency_wh_per_m.has_value());
+  EXPECT_DOUBLE_EQ((*r.scoring.efficiency_wh_per_m)[1], 1.4);
+  EXPECT_FALSE(r.scoring.power_w.has_value());
+}
+
+TEST_F(BadRobot, PowerErrorsNameTheField) {
+  struct Case {
+    std::string from, to, expect;
+  };
+  const std::vector<Case> cases = {
+      {"      joints: [shoulder]\n", "      joints: [elbow]\n", "no driven joint 'elbow'"},
+      {"      joints: [shoulder]\n", "      joints: [foot_fixed]\n",
+       "no driven joint 'foot_fixed'"},
+      {"      gear_efficiency: 0.5\n", "      gear_efficiency: 1.5\n",
+       "'power.drives.shoulder_drive.gear_efficiency'"},
+      {"      gear_ratio: 100\n", "      gear_ratio: 0\n", "must be > 0"},
+      {"      resistance_ohm: 2.0\n", "      resistance_ohm: -1\n", "must be >= 0"},
+      {"      torque_constant_nm_per_a: 0.05\n", "", "torque_constant_nm_per_a"},
+      {"      joints: [shoulder]\n", "      joints: []\n", "expected a list of driven joint names"},
+      {"  electronics_w: 10.0\n", "  electronics_w: 10.0\n  copper_loss_w_per_nm2: 0.03\n",
+       "replaced by 'power.drives'"},
+      {"  efficiency_wh_per_m: [0.7, 1.4]\n", "  efficiency_wh_per_m: [0.7, 0.7]\n",
+       "the two limits must differ"},
+      {"  efficiency_wh_per_m: [0.7, 1.4]\n", "  efficiency_wh_per_m: [0.7]\n",
+       "scoring.efficiency_wh_per_m"},
+      {"  efficiency_wh_per_m: [0.7, 1.4]\n",
+       "  efficiency_wh_per_m: [0.7, 1.4]\n  power: [1, 2]\n", "unknown field 'scoring.power'"},
+  };
+  const std::string base = yaml_;
+  for (const auto& c : cases) {
+    yaml_ = base + kArmPower;
+    replace(yaml_, c.from, c.to);
+    const std::string e = load();
+    EXPECT_NE(e.find("robot.yaml:"), std::string::npos) << c.to << " -> " << e;
+    EXPECT_NE(e.find(c.expect), std::string::npos) << c.to << " -> " << e;
+  }
+}
+
+TEST_F(BadRobot, AJointInTwoDrivesIsAnError) {
+  yaml_ += kArmPower;
+  replace(yaml_, "      joints: [shoulder]\n", "      joints: [shoulder, shoulder]\n");
+  const std::string e = load();
+  EXPECT_NE(e.find("already has the drive 'shoulder_drive'"), std::string::npos) << e;
+}
+
+// Every driven joint needs a drive class: a joint left out would silently cost nothing.
+TEST(RobotPower, AJointWithoutADriveIsAnError) {
+  const fs::path src = resolveRobotDir("hexapod");
+  const fs::path dir = fs::temp_directory_path() / "ebba_hexapod_nodrive";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  fs::copy_file(src / "robot.urdf", dir / "robot.urdf");
+  std::string yaml = slurp((src / "robot.yaml").string());
+  const std::string from = "joints: [fl_coxa, fr_coxa, ";  // the coxa drive class
+  const auto at = yaml.find(from);
+  ASSERT_NE(at, std::string::npos);
+  yaml.replace(at, from.size(), "joints: [");
+  std::ofstream(dir / "robot.yaml") << yaml;
+  try {
+    loadRobotDescription(dir.string());
+    ADD_FAILURE() << "loaded";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("driven joint 'fl_coxa' has no drive class"),
+              std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("power.drives"), std::string::npos) << e.what();
+  }
+  fs::remove_all(dir);
+}

@@ -126,14 +126,12 @@ TEST(Track, IndoorAndOutdoorHaveTheirObstacles) {
 TEST(Track, DefaultsAndScoringLimits) {
   const TrackSpec t = loadTrack(YamlNode::loadString(
       "name: d\nstart: {x: 0, y: 0}\nbounds: {x: [-1, 5], y: [-1, 1]}\npath: [[0, 0], [4, 0]]\n"
-      "scoring: {accuracy_m: [0.05, 0.4], efficiency_wh_per_m: {quadruped: [0.5, 1.1]}}\n",
+      "scoring: {accuracy_m: [0.05, 0.4]}\n",
       "defaults.yaml"));
   EXPECT_DOUBLE_EQ(t.ground.mu, 1.0);
   EXPECT_DOUBLE_EQ(t.start.yaw_deg, 0.0);
   EXPECT_DOUBLE_EQ(t.scoring.accuracy_m[0], 0.05);
   EXPECT_DOUBLE_EQ(t.scoring.stability_dsa_deg[0], 30.0);
-  EXPECT_DOUBLE_EQ(t.scoring.efficiency_wh_per_m.at("hexapod")[1], 1.4);
-  EXPECT_DOUBLE_EQ(t.scoring.efficiency_wh_per_m.at("quadruped")[0], 0.5);
   EXPECT_DOUBLE_EQ(t.pathLength(), 4.0);
   // Thesis 5.3.1: 100% at <= 0.1 m, 0% at >= 0.5 m; dsa 30 deg = 100%, 0 deg = 0%.
   const ScoringLimits s;
@@ -141,7 +139,25 @@ TEST(Track, DefaultsAndScoringLimits) {
   EXPECT_DOUBLE_EQ(ScoringLimits::normalize(0.3, s.accuracy_m), 0.5);
   EXPECT_DOUBLE_EQ(ScoringLimits::normalize(0.7, s.accuracy_m), 0.0);
   EXPECT_DOUBLE_EQ(ScoringLimits::normalize(15.0, s.stability_dsa_deg), 0.5);
-  EXPECT_DOUBLE_EQ(ScoringLimits::normalize(1.05, s.efficiency_wh_per_m.at("hexapod")), 0.5);
+  EXPECT_DOUBLE_EQ(ScoringLimits::normalize(1.05, {0.7, 1.4}), 0.5);
+}
+
+// The efficiency limits moved to the robot (robot.yaml `scoring`): a track that still sets them
+// is an error naming the line and where they belong now, not a table silently used.
+TEST(Track, EfficiencyLimitsInATrackAreAnErrorNamingTheRobotFile) {
+  for (const char* key : {"efficiency_wh_per_m: {hexapod: [0.7, 1.4]}", "power_w: [150, 300]"}) {
+    try {
+      loadTrack(YamlNode::loadString(
+          std::string("name: d\nstart: {x: 0, y: 0}\nbounds: {x: [-1, 5], y: [-1, 1]}\n"
+                      "path: [[0, 0], [4, 0]]\nscoring:\n  accuracy_m: [0.1, 0.5]\n  ") +
+              key + "\n",
+          "old.yaml"));
+      ADD_FAILURE() << "no error for " << key;
+    } catch (const InputError& e) {
+      EXPECT_CONTAINS(e.what(), "old.yaml:7");
+      EXPECT_CONTAINS(e.what(), "robot.yaml");
+    }
+  }
 }
 
 TEST(Track, SteppingFieldHeightsAreSeeded) {

@@ -51,9 +51,44 @@ stand_pose:                # joint name -> angle (rad); all feet on z = -stand_h
 stand_height: 0.22         # body origin height above ground in the stand pose (m)
 servo:
   position_gain: 40.0      # 1/s
-power:
-  electronics_w: 35.0      # constant baseline of the electronics (W)
-  copper_loss_w_per_nm2: 0.03  # W / (N m)^2 per joint, R / k_t^2 at the output
+power:                     # thesis 3.4, eq. 3.14; sources: resources/robots/README.md
+  electronics_w: 40.0        # central electronics (W)
+  drives:                   # per drive class: its joints and datasheet values
+    coxa:
+      joints: [fl_coxa, fr_coxa, ml_coxa, mr_coxa, rl_coxa, rr_coxa]
+      electronics_w: 2.0          # joint controller, driver, sensors (W)
+      torque_constant_nm_per_a: 0.04  # k_t
+      resistance_ohm: 2.1537         # terminal resistance R
+      gear_ratio: 100.0            # N
+      gear_efficiency: 0.5       # eta
+      no_load_torque_nm: 0.015     # motor + gear no-load running torque at the motor
+    femur:
+      joints: [fl_femur, fr_femur, ml_femur, mr_femur, rl_femur, rr_femur]
+      electronics_w: 2.0          # joint controller, driver, sensors (W)
+      torque_constant_nm_per_a: 0.08  # k_t
+      resistance_ohm: 3.3502         # terminal resistance R
+      gear_ratio: 100.0            # N
+      gear_efficiency: 0.5       # eta
+      no_load_torque_nm: 0.025     # motor + gear no-load running torque at the motor
+    tibia:
+      joints: [fl_tibia, fr_tibia, ml_tibia, mr_tibia, rl_tibia, rr_tibia]
+      electronics_w: 2.0          # joint controller, driver, sensors (W)
+      torque_constant_nm_per_a: 0.08  # k_t
+      resistance_ohm: 3.3502         # terminal resistance R
+      gear_ratio: 100.0            # N
+      gear_efficiency: 0.5       # eta
+      no_load_torque_nm: 0.025     # motor + gear no-load running torque at the motor
+    tarsus:
+      joints: [fl_tarsus, fr_tarsus, ml_tarsus, mr_tarsus, rl_tarsus, rr_tarsus]
+      electronics_w: 2.0          # joint controller, driver, sensors (W)
+      torque_constant_nm_per_a: 0.025  # k_t
+      resistance_ohm: 2.2733         # terminal resistance R
+      gear_ratio: 100.0            # N
+      gear_efficiency: 0.5       # eta
+      no_load_torque_nm: 0.015     # motor + gear no-load running torque at the motor
+scoring:                   # thesis 5.3.1: [value scoring 100 %, value scoring 0 %]
+  efficiency_wh_per_m: [0.7, 1.4]
+  power_w: [150.0, 300.0]
 sensors:                   # standard deviation of additive Gaussian noise (0 = exact)
   joint_position_rad: 0.0005
   joint_velocity_rad_s: 0.005

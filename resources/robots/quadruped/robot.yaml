@@ -37,9 +37,43 @@ stand_pose:                # joint name -> angle (rad); all feet on z = -stand_h
 stand_height: 0.42         # body origin height above ground in the stand pose (m)
 servo:
   position_gain: 40.0      # 1/s
-power:
-  electronics_w: 40.0      # constant baseline of the electronics (W)
-  copper_loss_w_per_nm2: 0.03  # W / (N m)^2 per joint, R / k_t^2 at the output
+power:                     # thesis 3.4, eq. 3.14; sources: resources/robots/README.md
+  electronics_w: 45.0        # central electronics (W)
+  drives:                   # per drive class: its joints and datasheet values
+    hip_abad:
+      joints: [fl_hip_abad, fr_hip_abad, rl_hip_abad, rr_hip_abad]
+      electronics_w: 2.0          # joint controller, driver, sensors (W)
+      torque_constant_nm_per_a: 0.08  # k_t
+      resistance_ohm: 3.3502         # terminal resistance R
+      gear_ratio: 100.0            # N
+      gear_efficiency: 0.5       # eta
+      no_load_torque_nm: 0.025     # motor + gear no-load running torque at the motor
+    hip_pitch:
+      joints: [fl_hip_pitch, fr_hip_pitch, rl_hip_pitch, rr_hip_pitch]
+      electronics_w: 2.0          # joint controller, driver, sensors (W)
+      torque_constant_nm_per_a: 0.07  # k_t
+      resistance_ohm: 1.4358         # terminal resistance R
+      gear_ratio: 100.0            # N
+      gear_efficiency: 0.5       # eta
+      no_load_torque_nm: 0.035     # motor + gear no-load running torque at the motor
+    knee:
+      joints: [fl_knee, fr_knee, rl_knee, rr_knee]
+      electronics_w: 2.0          # joint controller, driver, sensors (W)
+      torque_constant_nm_per_a: 0.07  # k_t
+      resistance_ohm: 1.4358         # terminal resistance R
+      gear_ratio: 100.0            # N
+      gear_efficiency: 0.5       # eta
+      no_load_torque_nm: 0.035     # motor + gear no-load running torque at the motor
+    ankle:
+      joints: [fl_ankle, fr_ankle, rl_ankle, rr_ankle]
+      electronics_w: 2.0          # joint controller, driver, sensors (W)
+      torque_constant_nm_per_a: 0.04  # k_t
+      resistance_ohm: 2.1537         # terminal resistance R
+      gear_ratio: 100.0            # N
+      gear_efficiency: 0.5       # eta
+      no_load_torque_nm: 0.015     # motor + gear no-load running torque at the motor
+scoring:                   # thesis 5.3.1: [value scoring 100 %, value scoring 0 %]
+  efficiency_wh_per_m: [1.15, 2.3]
 sensors:                   # standard deviation of additive Gaussian noise (0 = exact)
   joint_position_rad: 0.0005
   joint_velocity_rad_s: 0.005
