@@ -11,16 +11,17 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <set>
 #include <string>
 #include <thread>
 
 #include "adaptation/knowledge_base.h"
 #include "app/generation/behavior_generator.h"
-#include "app/station/experience_recorder.h"
 #include "app/generation/knowledge_generation.h"
-#include "app/station/scenario.h"
 #include "app/generation/scenario_generator.h"
+#include "app/station/experience_recorder.h"
+#include "app/station/scenario.h"
 #include "core/input_error.h"
 #include "core/resources.h"
 
@@ -278,7 +279,16 @@ int waitExit(pid_t pid) {
 std::map<std::string, int> perSession(const std::string& lib) {
   std::map<std::string, int> n;
   if (!fs::exists(lib)) return n;
-  const auto l = adaptation::BehaviorLibrary::open(lib);
+  // The generator may have created the file but not yet committed its schema (the creating
+  // transaction's fsync takes long on a busy disk): polled then, the library is still empty.
+  std::optional<adaptation::BehaviorLibrary> opened;
+  try {
+    opened.emplace(adaptation::BehaviorLibrary::open(lib));
+  } catch (const InputError& e) {
+    if (std::string(e.what()).find("no such table: meta") == std::string::npos) throw;
+    return n;
+  }
+  const auto& l = *opened;
   adaptation::ExperienceFilter f;
   f.setup = "sim";
   for (const auto& e : l.experiences(f)) ++n[e.session];
