@@ -12,6 +12,7 @@
 #include <fstream>
 #include <iterator>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <string>
@@ -292,7 +293,16 @@ int waitExit(pid_t pid) {
 std::map<std::string, int> perSession(const std::string& lib) {
   std::map<std::string, int> n;
   if (!fs::exists(lib)) return n;
-  const auto l = adaptation::BehaviorLibrary::open(lib);
+  // The generator may have created the file but not yet committed its schema (the creating
+  // transaction's fsync takes long on a busy disk): polled then, the library is still empty.
+  std::optional<adaptation::BehaviorLibrary> opened;
+  try {
+    opened.emplace(adaptation::BehaviorLibrary::open(lib));
+  } catch (const InputError& e) {
+    if (std::string(e.what()).find("no such table: meta") == std::string::npos) throw;
+    return n;
+  }
+  const auto& l = *opened;
   adaptation::ExperienceFilter f;
   f.setup = "sim";
   for (const auto& e : l.experiences(f)) ++n[e.session];
