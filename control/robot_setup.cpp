@@ -474,11 +474,11 @@ RobotSetup setupRobot(const RobotDescription& urdf, const RobotSetupOptions& opt
     }
     st.base_y = (nl && nr) ? l / nl - rr / nr : 0.0;
   }
-  double legLen = 0.0, minOmega = 1e9, omegaPerTau = 0.0;
+  double legLen = 0.0, minOmega = 1e9;
+  std::vector<std::array<double, 2>> driveLimits;  // [effort, velocity] per drive class
   for (size_t i = 0; i < n; ++i) legLen += len[i] / n;
   for (int a : r.actuated) {
     minOmega = std::min(minOmega, r.joints[a].velocity);
-    omegaPerTau += r.joints[a].velocity / r.joints[a].effort / na;
   }
   double minRowGap = 1e9;
   for (int rr = 0; rr + 1 < rows; ++rr) {
@@ -652,19 +652,57 @@ RobotSetup setupRobot(const RobotDescription& urdf, const RobotSetupOptions& opt
       "the reference gait's cycle scaled by sqrt(leg length " + fmt(legLen, 3) +
           " m); min: a full step in the shift phase at 60 % of the slowest joint's speed");
 
-  // Drives and power (thesis 3.4). Without data sheets: electronics 1.5 W per kg of robot (the
-  // reference robots' 35 W / 23 kg and 40 W / 28 kg); copper losses such that a drive at its
-  // peak torque loses 37.5 % of its peak mechanical power tau_max * omega_max, as the
-  // reference drives (0.03 W/(N m)^2 at 50 N m and 4 rad/s).
+  // Drives and power (thesis 3.4, eq. 3.14, the drive model of resources/robots/README.md).
+  // Without data sheets every distinct pair of URDF effort and velocity limits is one drive
+  // class sized as the reference robots' drives (a frameless BLDC motor on a 100:1 harmonic
+  // drive): the URDF effort is the drive's peak, motor peak x N x 0.75 at 10 A motor current;
+  // the copper losses at that peak, through the walking efficiency eta = 0.5, are 15 W per N m
+  // of peak torque (the reference drives: 10 - 32 W/(N m)); the no-load torque is 4 % of the
+  // motor's peak (reference 3 - 5 %); 2 W joint electronics; central electronics 1.5 W per kg of
+  // robot (the reference robots' 40 W / 23 kg and 45 W / 28 kg).
   const double mass = r.totalMass();
-  out.electronics_w = 1.5 * mass;
-  out.copper_loss_w_per_nm2 = 0.375 * omegaPerTau;
+  r.power = PowerSpec{};
+  r.power.electronics_w = 1.5 * mass;
+  r.power.drive_of_joint.assign(r.actuated.size(), -1);
+  for (size_t a = 0; a < r.actuated.size(); ++a) {
+    const JointSpec& j = r.joints[r.actuated[a]];
+    int cls = -1;
+    for (size_t c = 0; c < driveLimits.size(); ++c) {
+      if (driveLimits[c][0] == j.effort && driveLimits[c][1] == j.velocity)
+        cls = static_cast<int>(c);
+    }
+    if (cls < 0) {
+      cls = static_cast<int>(r.power.drives.size());
+      driveLimits.push_back({j.effort, j.velocity});
+      DriveSpec d;
+      d.name = "drive_" + std::to_string(cls + 1);
+      d.gear_ratio = 100.0;
+      d.gear_efficiency = 0.5;
+      d.electronics_w = 2.0;
+      const double motorPeak = j.effort / (d.gear_ratio * 0.75);
+      d.torque_constant_nm_per_a = motorPeak / 10.0;
+      const double copperPerNm2 = 15.0 / j.effort;  // W/(N m)^2: 15 W per N m at the peak
+      d.resistance_ohm = copperPerNm2 * d.outputTorquePerAmp() * d.outputTorquePerAmp();
+      d.no_load_torque_nm = 0.04 * motorPeak;
+      r.power.drives.push_back(d);
+    }
+    r.power.drive_of_joint[a] = cls;
+  }
   out.derived.push_back({"power.electronics_w", "1.5 W per kg of robot (" + fmt(mass, 4) +
                                                     " kg), as the reference robots"});
   out.derived.push_back(
-      {"power.copper_loss_w_per_nm2",
-       "a drive at peak torque loses 37.5 % of tau_max * omega_max (mean over the joints' URDF "
-       "effort and velocity limits), as the reference drives"});
+      {"power.drives",
+       "one class per distinct URDF effort and velocity limit, sized as the reference drives: "
+       "the effort is the peak (motor peak x N x 0.75 at 10 A), copper losses at the peak 15 W "
+       "per N m, no-load torque 4 % of the motor's peak, 2 W electronics per joint"});
+  // Scoring limits (thesis 5.3.1), scaled by mass from the reference hexapod's (23 kg: 0.7 - 1.4
+  // Wh/m, 150 - 300 W): 0.03 - 0.06 Wh/m and 6.5 - 13 W per kg.
+  r.scoring.efficiency_wh_per_m = std::array<double, 2>{0.03 * mass, 0.06 * mass};
+  r.scoring.power_w = std::array<double, 2>{6.5 * mass, 13.0 * mass};
+  out.derived.push_back({"scoring",
+                         "the reference hexapod's limits (23 kg: 0.7 - 1.4 Wh/m, 150 - 300 W) "
+                         "scaled by the mass, " +
+                             fmt(mass, 4) + " kg"});
   out.derived.push_back({"stand_height", heightWhy});
 
   // Static torques in the stand pose (weight shared by the feet): a note if a joint needs more
@@ -746,10 +784,33 @@ std::string robotYaml(const RobotSetup& s, const std::string& urdf_ref) {
   };
   y << "stand_height: " << fmt(r.stand_height, 5) << "        # m: " << why("stand_height") << "\n";
   y << "servo:\n  position_gain: 40.0      # 1/s, the reference drives' position loop\n";
-  y << "power:\n  electronics_w: " << fmt(s.electronics_w, 4)
-    << "        # W: " << why("power.electronics_w")
-    << "\n  copper_loss_w_per_nm2: " << fmt(s.copper_loss_w_per_nm2, 4)
-    << "  # W/(N m)^2: " << why("power.copper_loss_w_per_nm2") << "\n";
+  y << "power:                     # thesis 3.4, eq. 3.14 (resources/robots/README.md)\n"
+    << "  electronics_w: " << fmt(r.power.electronics_w, 4)
+    << "        # W: " << why("power.electronics_w") << "\n"
+    << "  drives:                   # " << why("power.drives") << "\n";
+  for (size_t c = 0; c < r.power.drives.size(); ++c) {
+    const DriveSpec& d = r.power.drives[c];
+    y << "    " << d.name << ":\n      joints: [";
+    bool first = true;
+    for (size_t a = 0; a < r.actuated.size(); ++a) {
+      if (r.power.drive_of_joint[a] != static_cast<int>(c)) continue;
+      y << (first ? "" : ", ") << yamlScalar(r.joints[r.actuated[a]].name);
+      first = false;
+    }
+    y << "]\n      electronics_w: " << fmt(d.electronics_w, 4)
+      << "\n      torque_constant_nm_per_a: " << fmt(d.torque_constant_nm_per_a, 6)
+      << "\n      resistance_ohm: " << fmt(d.resistance_ohm, 6)
+      << "\n      gear_ratio: " << fmt(d.gear_ratio, 4)
+      << "\n      gear_efficiency: " << fmt(d.gear_efficiency, 4)
+      << "\n      no_load_torque_nm: " << fmt(d.no_load_torque_nm, 6) << "\n";
+  }
+  if (r.scoring.efficiency_wh_per_m && r.scoring.power_w) {
+    const auto& e = *r.scoring.efficiency_wh_per_m;
+    const auto& p = *r.scoring.power_w;
+    y << "scoring:                   # thesis 5.3.1: [value scoring 100 %, value scoring 0 %]; "
+      << why("scoring") << "\n  efficiency_wh_per_m: [" << fmt(e[0], 4) << ", " << fmt(e[1], 4)
+      << "]\n  power_w: [" << fmt(p[0], 4) << ", " << fmt(p[1], 4) << "]\n";
+  }
   y << "sensors:                   # noise of the reference robots' sensors (0 = exact)\n"
     << "  joint_position_rad: 0.0005\n  joint_velocity_rad_s: 0.005\n  joint_torque_nm: 0.05\n"
     << "  foot_force_n: 0.5\n  imu_orientation_deg: 0.2\n  imu_gyro_rad_s: 0.002\n"

@@ -28,10 +28,11 @@ struct DerivedValue {
 };
 
 struct RobotSetup {
-  RobotDescription robot;  // the URDF's links and joints with legs, stand pose and stand height
+  // The URDF's links and joints with legs, stand pose and stand height, and the derived power
+  // model (robot.power: one drive class per distinct effort and velocity limit) and scoring limits.
+  RobotDescription robot;
   std::array<ParamLimits, kBehaviorSize> behavior{};
   std::array<std::string, kBehaviorSize> behavior_why{};
-  double electronics_w = 0.0, copper_loss_w_per_nm2 = 0.0;
   double max_tilt_deg = 45.0;
   std::vector<std::string> notes;  // what was found and skipped (printed, and in the YAML header)
   std::vector<DerivedValue> derived;
