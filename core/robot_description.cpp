@@ -284,14 +284,21 @@ void loadUrdf(const std::string& file, RobotDescription& r) {
 }
 
 ContactSpec readContact(const YamlNode& n) {
-  n.requireKnownKeys({"mu", "soft_erp", "soft_cfm"});
+  // ERP and CFM are per-step quantities: a file giving them would change its meaning with the
+  // physics step, so it is told what to give instead.
+  for (const char* old : {"soft_erp", "soft_cfm"}) {
+    if (n.has(old)) {
+      n[old].fail("is a per-step value; give stiffness (N/m) and damping (N s/m) instead");
+    }
+  }
+  n.requireKnownKeys({"mu", "stiffness", "damping"});
   ContactSpec c;
   c.mu = n.get("mu", c.mu);
-  c.soft_erp = n.get("soft_erp", c.soft_erp);
-  c.soft_cfm = n.get("soft_cfm", c.soft_cfm);
+  c.stiffness = n.get("stiffness", c.stiffness);
+  c.damping = n.get("damping", c.damping);
   if (c.mu < 0.0) n["mu"].fail("friction must be >= 0");
-  if (c.soft_erp <= 0.0 || c.soft_erp > 1.0) n["soft_erp"].fail("must be in (0, 1]");
-  if (c.soft_cfm < 0.0) n["soft_cfm"].fail("must be >= 0");
+  if (!(c.stiffness > 0.0)) n["stiffness"].fail("must be > 0 (N/m)");
+  if (!(c.damping >= 0.0)) n["damping"].fail("must be >= 0 (N s/m)");
   return c;
 }
 

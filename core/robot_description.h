@@ -75,8 +75,13 @@ struct SensorNoiseSpec {  // standard deviations of additive Gaussian noise
   double imu_accel_m_s2 = 0.0;
 };
 
+// Contact of a robot geometry with the terrain: friction and the normal softness as a
+// spring-damper (the simulation turns it into ERP and CFM for its step). The defaults give
+// ERP 0.2 and CFM 1e-5 at a 1 ms step.
 struct ContactSpec {
-  double mu = 1.0, soft_erp = 0.2, soft_cfm = 1e-5;
+  double mu = 1.0;
+  double stiffness = 2e7;  // N/m
+  double damping = 8e4;    // N s/m
 };
 
 struct RobotDescription {

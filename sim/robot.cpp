@@ -22,6 +22,10 @@ Eigen::Vector3d vec(const dReal* v) {
   return {v[0], v[1], v[2]};
 }
 
+// The drive's velocity loop as a damper of 1e6 N m s/rad: ODE's default motor CFM at the 1 ms
+// step the robots were tuned with, now fixed whatever the step.
+constexpr double kServoCfm = 1e-6;
+
 double wrapAngle(double a) {
   return std::atan2(std::sin(a), std::cos(a));
 }
@@ -138,8 +142,7 @@ Robot::Robot(World& world, const RobotDescription& desc, int robot_index, uint64
       info.foot = foot_of_link[l];
       const ContactSpec& c = info.foot >= 0 ? desc_.foot_contact : desc_.body_contact;
       info.surface.mu = c.mu;
-      info.surface.soft_erp = c.soft_erp;
-      info.surface.soft_cfm = c.soft_cfm;
+      info.surface.softness = {c.stiffness, c.damping};
       world_.registerGeom(g, info);
       geoms_.push_back({g, bi, cs});
     }
@@ -166,6 +169,9 @@ Robot::Robot(World& world, const RobotDescription& desc, int robot_index, uint64
       dJointSetHingeParam(s.id, dParamHiStop, js.upper);
     }
     dJointSetHingeParam(s.id, dParamFMax, js.effort);
+    // The motor row is a velocity constraint: its CFM is 1 / damping of the velocity loop
+    // (N m s/rad), the same at every step, unlike the position rows' (see World).
+    dJointSetHingeParam(s.id, dParamCFM, kServoCfm);
     servos_.push_back(s);
   }
   for (auto& s : servos_) dJointSetFeedback(s.id, &s.feedback);
@@ -220,7 +226,12 @@ void Robot::setJointTargets(const std::vector<double>& q) {
 }
 
 void Robot::applyServos() {
-  const double gain = desc_.servo.position_gain;
+  // The drive's position loop is the first-order lag dq/dt = g (q* - q), g = position_gain. The
+  // velocity command that closes the fraction 1 - exp(-g h) of the error over a step h samples
+  // it exactly, whatever the step; forward Euler (g (q* - q)) would close g h of it, a decay
+  // rate -ln(1 - g h) / h that grows with the step.
+  const double h = world_.params().step_s;
+  const double gain = -std::expm1(-desc_.servo.position_gain * h) / h;
   for (size_t i = 0; i < servos_.size(); ++i) {
     const Servo& s = servos_[i];
     const JointSpec& js = desc_.joints[s.joint];

@@ -43,8 +43,7 @@ void rayCallback(void* data, dGeomID a, dGeomID b) {
 SurfaceParams surfaceOf(const GroundSpec& g, const std::optional<double>& mu) {
   SurfaceParams s;
   s.mu = mu ? *mu : g.mu;
-  s.soft_erp = g.soft_erp;
-  s.soft_cfm = g.soft_cfm;
+  s.softness = {g.stiffness, g.damping};
   return s;
 }
 

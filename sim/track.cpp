@@ -385,10 +385,16 @@ TrackSpec loadTrack(const YamlNode& root) {
 
   if (root.has("ground")) {
     const YamlNode g = root["ground"];
-    g.requireKnownKeys({"mu", "soft_erp", "soft_cfm"});
+    // ERP and CFM would change their meaning with the physics step.
+    for (const char* old : {"soft_erp", "soft_cfm"}) {
+      if (g.has(old)) {
+        g[old].fail("is a per-step value; give stiffness (N/m) and damping (N s/m) instead");
+      }
+    }
+    g.requireKnownKeys({"mu", "stiffness", "damping"});
     t.ground.mu = nonNegativeOr(g, "mu", 1.0);
-    t.ground.soft_erp = rangedOr(g, "soft_erp", 0.2, 0.0, 1.0);
-    t.ground.soft_cfm = nonNegativeOr(g, "soft_cfm", 1e-5);
+    t.ground.stiffness = positiveOr(g, "stiffness", t.ground.stiffness);
+    t.ground.damping = nonNegativeOr(g, "damping", t.ground.damping);
   }
 
   if (root.has("elements")) {

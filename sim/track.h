@@ -30,10 +30,11 @@ struct TrackBounds {
 };
 
 // Contact parameters of the ground plane; elements use them too unless they set their own mu.
+// The normal softness is a spring-damper (ERP 0.2 and CFM 1e-5 at a 1 ms step by default).
 struct GroundSpec {
   double mu = 1.0;
-  double soft_erp = 0.2;
-  double soft_cfm = 1e-5;
+  double stiffness = 2e7;  // N/m
+  double damping = 8e4;    // N s/m
 };
 
 // Normalization limits of the run scores (thesis 5.3.1), each as [value scoring 100%, value

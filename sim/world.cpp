@@ -26,8 +26,9 @@ World::World(const PhysicsParams& params) : params_(params) {
   dRandSetSeed(0);
   world_ = dWorldCreate();
   dWorldSetGravity(world_, params_.gravity.x(), params_.gravity.y(), params_.gravity.z());
-  dWorldSetERP(world_, params_.erp);
-  dWorldSetCFM(world_, params_.cfm);
+  // Joints created later copy these for their stops; hinge rows read them at every step.
+  dWorldSetERP(world_, params_.joint.erp(params_.step_s));
+  dWorldSetCFM(world_, params_.joint.cfm(params_.step_s));
   dWorldSetQuickStepNumIterations(world_, params_.iterations);
   dWorldSetContactSurfaceLayer(world_, 0.0005);
   dWorldSetContactMaxCorrectingVel(world_, 1.0);
@@ -75,8 +76,10 @@ void World::collide(dGeomID a, dGeomID b, bool record) {
   dContact c{};
   c.surface.mode = dContactSoftERP | dContactSoftCFM | dContactApprox1;
   c.surface.mu = std::min(ia->surface.mu, ib->surface.mu);
-  c.surface.soft_erp = std::min(ia->surface.soft_erp, ib->surface.soft_erp);
-  c.surface.soft_cfm = std::max(ia->surface.soft_cfm, ib->surface.soft_cfm);
+  double erp = 0.0, cfm = 0.0;
+  contactErpCfm(ia->surface, ib->surface, erp, cfm);
+  c.surface.soft_erp = erp;
+  c.surface.soft_cfm = cfm;
   const double bounce = std::max(ia->surface.bounce, ib->surface.bounce);
   if (bounce > 0.0) {
     c.surface.mode |= dContactBounce;
@@ -109,6 +112,22 @@ void World::collide(dGeomID a, dGeomID b, bool record) {
   }
 }
 
+void World::contactErpCfm(const SurfaceParams& a, const SurfaceParams& b, double& erp,
+                          double& cfm) const {
+  const Softness s{std::min(a.softness.stiffness, b.softness.stiffness),
+                   std::min(a.softness.damping, b.softness.damping)};
+  erp = s.erp(params_.step_s);
+  cfm = s.cfm(params_.step_s);
+}
+
+void World::integrate() {
+  if (params_.stepper == Stepper::Exact) {
+    dWorldStep(world_, params_.step_s);
+  } else {
+    dWorldQuickStep(world_, params_.step_s);
+  }
+}
+
 bool World::checkBodies() const {
   for (dBodyID b : bodies_) {
     const dReal* p = dBodyGetPosition(b);
@@ -130,7 +149,7 @@ bool World::step() {
   last_max_penetration_ = 0.0;
   dSpaceCollide2(reinterpret_cast<dGeomID>(robot_space_), reinterpret_cast<dGeomID>(terrain_space_),
                  this, &World::nearCallback);
-  dWorldQuickStep(world_, params_.step_s);
+  integrate();
   dJointGroupEmpty(contact_group_);
   // Note: feedback stays valid after emptying the group; ODE wrote it during the step.
   time_ += params_.step_s;
@@ -142,7 +161,7 @@ bool World::step() {
 void World::stepBare() {
   dSpaceCollide2(reinterpret_cast<dGeomID>(robot_space_), reinterpret_cast<dGeomID>(terrain_space_),
                  this, &World::nearCallbackBare);
-  dWorldQuickStep(world_, params_.step_s);
+  integrate();
   dJointGroupEmpty(contact_group_);
   time_ += params_.step_s;
   ++steps_;

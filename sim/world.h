@@ -1,6 +1,8 @@
-// World: an ODE world with a fixed step, quickstep, and per-geometry contact parameters.
-// Owns the collision spaces (static terrain, robots) and the contact handling; terrain and
-// robots register their geometries here and get contact feedback back after each step.
+// World: an ODE world with a fixed step, quickstep (or the exact LCP stepper as a reference),
+// and per-geometry contact parameters. Owns the collision spaces (static terrain, robots) and
+// the contact handling; terrain and robots register their geometries here and get contact
+// feedback back after each step. Every softness is physical (stiffness and damping) and turned
+// into ODE's per-step ERP and CFM for the step in use, so that a smaller step converges.
 #pragma once
 
 #include <ode/ode.h>
@@ -11,11 +13,27 @@
 
 namespace ebba::sim {
 
+// A constraint's softness as an implicit spring-damper (ODE manual, "Joint error and the ERP",
+// "Soft constraint and CFM"): ERP = h k / (h k + c), CFM = 1 / (h k + c) for a step h.
+struct Softness {
+  double stiffness = 0.0;  // k: N/m (N m/rad for angular rows)
+  double damping = 0.0;    // c: N s/m (N m s/rad)
+  double erp(double h) const { return h * stiffness / (h * stiffness + damping); }
+  double cfm(double h) const { return 1.0 / (h * stiffness + damping); }
+};
+
+enum class Stepper {
+  QuickStep,  // iterative (dWorldQuickStep, `iterations` sweeps): the fast default
+  Exact,      // direct LCP (dWorldStep): the converged reference of fidelity studies
+};
+
 struct PhysicsParams {
   double step_s = 0.001;  // fixed physics step
   int iterations = 40;    // quickstep iterations
-  double erp = 0.2;       // global error reduction
-  double cfm = 1e-6;      // global constraint force mixing
+  Stepper stepper = Stepper::QuickStep;
+  // Softness of every joint constraint (hinge rows and joint stops). The values give ERP 0.2
+  // and CFM 1e-6 at a 1 ms step, ODE's defaults that the robots were tuned with.
+  Softness joint{2e8, 8e5};
   Eigen::Vector3d gravity{0.0, 0.0, -9.81};
   int max_contacts = 4;  // contact points per geometry pair
   // Divergence guard: a body faster than these is treated as exploded physics.
@@ -23,12 +41,12 @@ struct PhysicsParams {
   double max_angular_speed = 500.0;  // rad/s
 };
 
-// Contact parameters of one geometry; a contact uses the smaller friction and the softer
-// (larger cfm, smaller erp) of the two geometries involved.
+// Contact parameters of one geometry; a contact uses the smaller friction and the smaller
+// stiffness and damping of the two geometries involved. The default normal softness gives
+// ERP 0.2 and CFM 1e-5 at a 1 ms step.
 struct SurfaceParams {
   double mu = 1.0;
-  double soft_erp = 0.2;
-  double soft_cfm = 1e-5;
+  Softness softness{2e7, 8e4};
   double bounce = 0.0;
 };
 
@@ -78,6 +96,10 @@ class World {
   // the bare ODE baseline for benchmarks.
   void stepBare();
 
+  // The ERP and CFM of a contact between two surfaces at this world's step.
+  void contactErpCfm(const SurfaceParams& a, const SurfaceParams& b, double& erp,
+                     double& cfm) const;
+
   double time() const { return time_; }
   long long stepCount() const { return steps_; }
   bool diverged() const { return diverged_; }
@@ -89,6 +111,7 @@ class World {
   static void nearCallbackBare(void* data, dGeomID a, dGeomID b);
   void collide(dGeomID a, dGeomID b, bool record);
   bool checkBodies() const;
+  void integrate();
 
   PhysicsParams params_;
   dWorldID world_ = nullptr;

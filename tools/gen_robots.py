@@ -37,6 +37,11 @@ G = 9.81
 ROOT = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
 OUT_DIR = os.path.join(ROOT, "resources", "robots")
 TORQUE_RATIO_LIMIT = 0.40
+# Contact softness of feet and body against the terrain (spring-damper, ODE manual's
+# ERP = h k / (h k + c), CFM = 1 / (h k + c)): ERP 0.2 and CFM 1e-5 at the 1 ms step the gaits
+# were tuned with: a few micrometres of static sinkage under the robots' weight, overdamped.
+CONTACT_STIFFNESS = 2.0e7  # N/m
+CONTACT_DAMPING = 8.0e4  # N s/m
 
 # ----------------------------------------------------------------------------------------------
 # Small linear algebra (3x3 matrices as nested lists, vectors as lists)
@@ -621,9 +626,9 @@ def yaml_text(rb):
           "  imu_orientation_deg: 0.2",
           "  imu_gyro_rad_s: 0.002",
           "  imu_accel_m_s2: 0.02",
-          "contact:",
-          "  foot: {mu: 1.0, soft_erp: 0.2, soft_cfm: 1.0e-5}",
-          "  body: {mu: 0.5, soft_erp: 0.2, soft_cfm: 1.0e-5}",
+          "contact:                   # normal softness as a spring-damper: stiffness N/m, damping N s/m",
+          "  foot: {mu: 1.0, stiffness: %s, damping: %s}" % (fy(CONTACT_STIFFNESS), fy(CONTACT_DAMPING)),
+          "  body: {mu: 0.5, stiffness: %s, damping: %s}" % (fy(CONTACT_STIFFNESS), fy(CONTACT_DAMPING)),
           "tip_over:",
           "  max_roll_deg: %d" % e["tip_over"][0],
           "  max_pitch_deg: %d" % e["tip_over"][1],

@@ -72,6 +72,33 @@ TEST(Robot, ServoTracksStepTarget) {
   EXPECT_LT(r.sensors().joint_torque[0], 0.0);
 }
 
+// Below the speed limit the servo is the first-order lag dq/dt = g (q* - q): q(t) = q* (1 -
+// exp(-g t)) at every physics step (forward Euler of old is 1.1 % of the target off at 2 ms). The
+// exact stepper solves the motor row fully, so that only the servo law is measured.
+TEST(Robot, ServoResponseDoesNotDependOnTheStep) {
+  const RobotDescription d = loadRobotDescription(kArm);
+  // A small step target: the arm reaches the commanded rate within the first physics step even
+  // at 0.25 ms (inertia 0.024 kg m^2 x 0.2 rad/s / 0.25 ms = 19 N m, below the 30 N m effort).
+  const double g = d.servo.position_gain, target = 0.005, t = 0.05;
+  for (const double step : {0.00025, 0.0005, 0.001, 0.002}) {
+    PhysicsParams p;
+    p.step_s = step;
+    p.stepper = Stepper::Exact;
+    World w(p);
+    addGround(w);
+    Robot r(w, d, 0, 1);
+    r.setPose(Eigen::Isometry3d::Identity(), {0.0});
+    r.setJointTargets({target});
+    const int n = static_cast<int>(std::lround(t / step));
+    for (int i = 0; i < n; ++i) {
+      r.applyServos();
+      ASSERT_TRUE(w.step());
+    }
+    const double q = r.trueJointPositions()[0];
+    EXPECT_NEAR(q, target * (1.0 - std::exp(-g * t)), 0.002 * target) << "step " << step;
+  }
+}
+
 TEST(Robot, TargetsAreClampedToJointLimits) {
   const RobotDescription d = loadRobotDescription(kArm);
   World w;

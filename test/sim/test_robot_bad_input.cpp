@@ -104,6 +104,34 @@ TEST_F(BadRobot, WrongTypeField) {
   EXPECT_NE(e.find("not a number"), std::string::npos) << e;
 }
 
+TEST_F(BadRobot, PerStepContactParametersAreRejectedWithTheirReplacement) {
+  replace(yaml_, "position_gain: 40.0", "position_gain: 40.0\ncontact:\n  foot: {soft_erp: 0.2}");
+  const std::string e = load();
+  EXPECT_NE(e.find("contact.foot.soft_erp"), std::string::npos) << e;
+  EXPECT_NE(e.find("stiffness"), std::string::npos) << e;
+}
+
+TEST_F(BadRobot, ContactStiffnessMustBePositive) {
+  replace(yaml_, "position_gain: 40.0",
+          "position_gain: 40.0\ncontact:\n  body: {stiffness: 0, damping: 10}");
+  const std::string e = load();
+  EXPECT_NE(e.find("contact.body.stiffness"), std::string::npos) << e;
+  replace(yaml_, "stiffness: 0, damping: 10", "stiffness: 1e6, damping: -1");
+  const std::string e2 = load();
+  EXPECT_NE(e2.find("contact.body.damping"), std::string::npos) << e2;
+}
+
+TEST_F(BadRobot, ContactSoftnessIsRead) {
+  replace(yaml_, "position_gain: 40.0",
+          "position_gain: 40.0\ncontact:\n  foot: {mu: 0.7, stiffness: 3.0e6, damping: 2.0e3}");
+  write();
+  const RobotDescription d = loadRobotDescription(dir_.string());
+  EXPECT_DOUBLE_EQ(d.foot_contact.mu, 0.7);
+  EXPECT_DOUBLE_EQ(d.foot_contact.stiffness, 3.0e6);
+  EXPECT_DOUBLE_EQ(d.foot_contact.damping, 2.0e3);
+  EXPECT_DOUBLE_EQ(d.body_contact.stiffness, ContactSpec{}.stiffness);
+}
+
 TEST_F(BadRobot, LegNamesUnknownJoint) {
   replace(yaml_, "joints: [shoulder]", "joints: [elbow]");
   const std::string e = load();

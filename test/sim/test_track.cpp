@@ -254,6 +254,10 @@ TEST(TrackErrors, InlineValidation) {
                   "expected an integer");
   EXPECT_CONTAINS(reason("scoring: {accuracy_m: [0.1, 0.1]}\n"), "must differ");
   EXPECT_CONTAINS(reason("ground: {friction: 0.5}\n"), "unknown field 'ground.friction'");
+  EXPECT_CONTAINS(reason("ground: {soft_cfm: 1e-5}\n"), "per-step value; give stiffness");
+  EXPECT_CONTAINS(reason("ground: {stiffness: -1}\n"), "ground.stiffness");
+  EXPECT_CONTAINS(reason("ground: {damping: -1}\n"), "ground.damping");
+  EXPECT_EQ(reason("ground: {mu: 0.8, stiffness: 1e6, damping: 1e3}\n"), "no error");
   EXPECT_CONTAINS(reason("elements:\n  - {type: box, center: [9, 0, 0], size: [1, 1, 1]}\n"
                          "start2: 1\n"),
                   "unknown field 'start2'");

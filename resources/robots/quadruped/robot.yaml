@@ -48,9 +48,9 @@ sensors:                   # standard deviation of additive Gaussian noise (0 = 
   imu_orientation_deg: 0.2
   imu_gyro_rad_s: 0.002
   imu_accel_m_s2: 0.02
-contact:
-  foot: {mu: 1.0, soft_erp: 0.2, soft_cfm: 1.0e-5}
-  body: {mu: 0.5, soft_erp: 0.2, soft_cfm: 1.0e-5}
+contact:                   # normal softness as a spring-damper: stiffness N/m, damping N s/m
+  foot: {mu: 1.0, stiffness: 20000000.0, damping: 80000.0}
+  body: {mu: 0.5, stiffness: 20000000.0, damping: 80000.0}
 tip_over:
   max_roll_deg: 45
   max_pitch_deg: 45
