@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "app/cli/cli.h"
+#include "app/cli/physics_args.h"
 #include "app/generation/knowledge_generation.h"
 #include "core/input_error.h"
 
@@ -15,6 +16,7 @@ const char* kUsage =
     "ebba kb generate --robot R --grid FILE.yaml --scenarios FILE.yaml --library FILE\n"
     "                 [--jobs N=1] [--seed N=0] [--label L=auto] [--setup S=sim]\n"
     "                 [--max-pairs N (0: all)] [--quiet]\n"
+    "                 [--step S] [--iterations N] [--stepper quickstep|exact] (physics)\n"
     "  Evaluates every behavior of the grid (parameters, values per parameter, noise) in every\n"
     "  scene of the scenarios file (flat, slope, step, rough, gravel, blocks) for evaluation_s of\n"
     "  walking each, and stores the experiences (selection auto, operator 'generator', one\n"
@@ -41,6 +43,7 @@ int cmdKbGenerate(const std::vector<std::string>& argv) {
   o.max_pairs = args.integer("max-pairs", 0);
   if (o.max_pairs < 0) throw InputError("kb generate: --max-pairs must be >= 0");
   o.progress = !args.flag("quiet");
+  o.physics = physicsArgs(args, "kb generate");
   args.finish();
   if (!args.positional().empty()) {
     throw InputError("kb generate: unexpected argument '" + args.positional().front() + "'");

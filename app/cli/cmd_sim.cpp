@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "app/cli/cli.h"
+#include "app/cli/physics_args.h"
 #include "app/station/scenario.h"
 #include "core/input_error.h"
 #include "sim/simulation.h"
@@ -16,19 +17,16 @@ int cmdSim(const std::vector<std::string>& argv) {
   const std::string track = args.required("track");
   const double duration = args.num("duration", 5.0);
   const long long seed = args.integer("seed", 0);
-  const double step = args.num("step", 0.001);
-  const long long iterations = args.integer("iterations", 40);
+  const sim::PhysicsParams physics = physicsArgs(args, "sim");
+  const double step = physics.step_s;
   args.finish();
   if (!(duration > 0.0) || duration > 1e6)
     throw InputError("sim: --duration must be in (0, 1e6] s");
-  if (!(step > 0.0) || step > 0.01) throw InputError("sim: --step must be in (0, 0.01] s");
-  if (iterations < 1 || iterations > 1000) throw InputError("sim: --iterations must be 1..1000");
 
   const Scenario sc = loadScenario(robot, track);
   sim::SimulationOptions opt;
   opt.seed = static_cast<uint64_t>(seed);
-  opt.physics.step_s = step;
-  opt.physics.iterations = static_cast<int>(iterations);
+  opt.physics = physics;
   sim::Simulation simulation(sc.robot, sc.track, opt);
   const sim::BaseState start = simulation.robot().groundTruth();
   const auto t0 = std::chrono::steady_clock::now();
@@ -43,6 +41,8 @@ int cmdSim(const std::vector<std::string>& argv) {
       {"wall_time_s", wall},
       {"real_time_factor", wall > 0.0 ? simulation.time() / wall : 0.0},
       {"physics_step_s", step},
+      {"iterations", physics.iterations},
+      {"stepper", stepperName(physics.stepper)},
       {"base_start", poseJson(start)},
       {"base_end", poseJson(end)},
       {"max_penetration_m", simulation.maxPenetration()},
@@ -60,12 +60,15 @@ int cmdSim(const std::vector<std::string>& argv) {
 
 }  // namespace
 
-EBBA_COMMAND("sim", "the robot holds its stand pose on a track; prints JSON",
-             "ebba sim --robot R --track T [--duration S=5] [--seed N=0] [--step S=0.001] "
-             "[--iterations N=40]\n"
-             "  R: a shipped robot (hexapod, quadruped) or a robot folder; T: a shipped track\n"
-             "  (flat, drc, indoor, outdoor) or a track YAML file. Exit status 3 if the physics\n"
-             "  diverged.",
-             cmdSim);
+EBBA_COMMAND(
+    "sim", "the robot holds its stand pose on a track; prints JSON",
+    "ebba sim --robot R --track T [--duration S=5] [--seed N=0]\n"
+    "         " +
+        physicsUsage() +
+        "\n"
+        "  R: a shipped robot (hexapod, quadruped) or a robot folder; T: a shipped track\n"
+        "  (flat, drc, indoor, outdoor) or a track YAML file. Exit status 3 if the physics\n"
+        "  diverged.",
+    cmdSim);
 
 }  // namespace ebba::app

@@ -183,6 +183,7 @@ PairResult KnowledgeGeneration::evaluate(const WorkUnit& unit,
   sc.track = scenes_.track(unit.scene);
   StationOptions opt;
   opt.sim.seed = options_.seed;
+  opt.sim.physics = options_.physics;
   Station st(sc, opt);
   PairResult res;
   int skip = generator_.grid().warmup_cycles;

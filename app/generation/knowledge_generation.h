@@ -12,8 +12,9 @@
 #include "adaptation/experience.h"
 #include "adaptation/knowledge_base.h"
 #include "app/generation/behavior_generator.h"
-#include "app/station/scenario.h"
 #include "app/generation/scenario_generator.h"
+#include "app/station/scenario.h"
+#include "sim/world.h"
 
 namespace ebba::app {
 
@@ -29,7 +30,8 @@ struct GenerationOptions {
   std::string operator_name = "generator";
   bool progress = true;  // progress and time left on stderr
   double progress_period_s = 1.0;
-  long long max_pairs = 0;  // stop after this many pairs of this run (0: all); tests, benchmarks
+  long long max_pairs = 0;     // stop after this many pairs of this run (0: all); tests, benchmarks
+  sim::PhysicsParams physics;  // step, solver and iterations of every evaluation
 };
 
 // One evaluation: behavior `behavior` in scene `scene`. The key is its session name in the

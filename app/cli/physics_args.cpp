@@ -1,0 +1,41 @@
+#include "app/cli/physics_args.h"
+
+#include <cstdio>
+
+#include "core/input_error.h"
+
+namespace ebba::app {
+
+sim::PhysicsParams physicsArgs(Args& args, const std::string& command) {
+  sim::PhysicsParams p;
+  p.step_s = args.num("step", p.step_s);
+  const long long iterations = args.integer("iterations", p.iterations);
+  const std::string stepper = args.str("stepper", stepperName(p.stepper));
+  if (!(p.step_s > 0.0) || p.step_s > 0.01)
+    throw InputError(command + ": --step must be in (0, 0.01] s");
+  if (iterations < 1 || iterations > 1000)
+    throw InputError(command + ": --iterations must be 1..1000");
+  p.iterations = static_cast<int>(iterations);
+  if (stepper == "quickstep") {
+    p.stepper = sim::Stepper::QuickStep;
+  } else if (stepper == "exact") {
+    p.stepper = sim::Stepper::Exact;
+  } else {
+    throw InputError(command + ": --stepper must be quickstep or exact, got '" + stepper + "'");
+  }
+  return p;
+}
+
+std::string physicsUsage() {
+  const sim::PhysicsParams p;
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "[--step S=%g] [--iterations N=%d] [--stepper quickstep|exact]",
+                p.step_s, p.iterations);
+  return buf;
+}
+
+std::string stepperName(sim::Stepper s) {
+  return s == sim::Stepper::Exact ? "exact" : "quickstep";
+}
+
+}  // namespace ebba::app

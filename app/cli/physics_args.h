@@ -1,0 +1,22 @@
+// The physics options every command that simulates accepts: --step, --iterations, --stepper.
+// Their defaults are sim::PhysicsParams' own, so that a command states only what it changes.
+#pragma once
+
+#include <string>
+
+#include "app/cli/cli.h"
+#include "sim/world.h"
+
+namespace ebba::app {
+
+// Reads --step S (s), --iterations N (quickstep) and --stepper quickstep|exact; throws
+// InputError naming the option when a value is out of range.
+sim::PhysicsParams physicsArgs(Args& args, const std::string& command);
+
+// The usage line of those options, with the current defaults.
+std::string physicsUsage();
+
+// "quickstep" or "exact".
+std::string stepperName(sim::Stepper s);
+
+}  // namespace ebba::app
