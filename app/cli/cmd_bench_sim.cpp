@@ -1,20 +1,28 @@
-// ebba bench sim: microseconds per physics step of the full simulation step (servos, collision,
-// integration, contact feedback, sensors) against a bare ODE loop over the same world
-// (motor update, collision, quickstep only), for each robot on flat and outdoor.
-#include <chrono>
+// ebba bench sim: CPU microseconds per physics step of the full simulation step (servos,
+// collision, integration, contact feedback, sensors) against a bare ODE loop over the same
+// world (motor update, collision, integration only), for each robot on flat and outdoor. The
+// robot stands (the physics of holding a pose). The sides run interleaved, --reps times each;
+// the ratio is taken per repetition and reported as median [min, max].
 #include <cstdio>
 #include <iostream>
 
+#include "app/cli/bench_stats.h"
 #include "app/cli/cli.h"
+#include "app/cli/physics_args.h"
 #include "app/station/scenario.h"
-#include "core/resources.h"
+#include "core/input_error.h"
 #include "sim/simulation.h"
 
 namespace ebba::app {
 namespace {
 
-double usPerStep(sim::Simulation& s, long long steps, bool bare) {
-  const auto t0 = std::chrono::steady_clock::now();
+double usPerStep(const Scenario& sc, const sim::PhysicsParams& p, double seconds, bool bare) {
+  sim::SimulationOptions opt;
+  opt.physics = p;
+  sim::Simulation s(sc.robot, sc.track, opt);
+  s.run(0.5);  // settle on the ground first
+  const long long steps = std::max(1LL, std::llround(seconds / p.step_s));
+  const double c0 = threadCpuSeconds();
   for (long long i = 0; i < steps; ++i) {
     if (bare) {
       s.robot().applyServos();
@@ -23,45 +31,50 @@ double usPerStep(sim::Simulation& s, long long steps, bool bare) {
       s.step();
     }
   }
-  return std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count() /
-         static_cast<double>(steps);
+  return (threadCpuSeconds() - c0) * 1e6 / static_cast<double>(steps);
 }
 
 int benchSim(const std::vector<std::string>& argv) {
   Args args(argv, "bench sim");
   const double seconds = args.num("seconds", 5.0);
+  const long long reps = args.integer("reps", 5);
+  const sim::PhysicsParams physics = physicsArgs(args, "bench sim");
   const bool json = args.flag("json");
   args.finish();
-  const long long steps = static_cast<long long>(seconds / 0.001);
+  if (!(seconds > 0.0) || seconds > 1e4)
+    throw InputError("bench sim: --seconds must be in (0, 1e4]");
+  if (reps < 1 || reps > 1000) throw InputError("bench sim: --reps must be 1..1000");
   nlohmann::json rows = nlohmann::json::array();
   if (!json) {
-    std::printf("%-10s %-8s %12s %12s %8s %10s\n", "robot", "track", "full_us", "bare_us", "ratio",
-                "rt_factor");
+    std::printf(
+        "physics: step %g s, %s, %d iterations; CPU time, %lld interleaved repetitions, "
+        "median [min, max]\n",
+        physics.step_s, stepperName(physics.stepper).c_str(), physics.iterations, reps);
+    std::printf("%-10s %-8s %24s %24s %22s %14s\n", "robot", "track", "full_us", "bare_us", "ratio",
+                "sim_s/cpu_s");
   }
   for (const std::string robot : {"hexapod", "quadruped"}) {
     for (const std::string track : {"flat", "outdoor"}) {
       const Scenario sc = loadScenario(robot, track);
-      double full = 0.0, bare = 0.0;
-      {
-        sim::Simulation s(sc.robot, sc.track);
-        s.run(0.5);  // settle on the ground first
-        full = usPerStep(s, steps, false);
-      }
-      {
-        sim::Simulation s(sc.robot, sc.track);
-        s.run(0.5);
-        bare = usPerStep(s, steps, true);
-      }
-      const double rtf = 1000.0 / full;
+      const AbResult r = interleaved(
+          static_cast<int>(reps), [&] { return usPerStep(sc, physics, seconds, false); },
+          [&] { return usPerStep(sc, physics, seconds, true); });
+      const Spread full = r.aSpread(), bare = r.bSpread(), ratio = r.ratioSpread();
+      const double rtf = physics.step_s * 1e6 / full.median;
       rows.push_back({{"robot", robot},
                       {"track", track},
-                      {"full_us_per_step", full},
-                      {"bare_us_per_step", bare},
-                      {"ratio", full / bare},
-                      {"real_time_factor", rtf}});
+                      {"step_s", physics.step_s},
+                      {"iterations", physics.iterations},
+                      {"stepper", stepperName(physics.stepper)},
+                      {"full_us_per_step", spreadJson(full)},
+                      {"bare_us_per_step", spreadJson(bare)},
+                      {"ratio", spreadJson(ratio)},
+                      {"sim_s_per_cpu_s", rtf}});
       if (!json) {
-        std::printf("%-10s %-8s %12.2f %12.2f %8.3f %10.1f\n", robot.c_str(), track.c_str(), full,
-                    bare, full / bare, rtf);
+        std::printf("%-10s %-8s %24s %24s %22s %14.1f\n", robot.c_str(), track.c_str(),
+                    spreadText(full, 2).c_str(), spreadText(bare, 2).c_str(),
+                    spreadText(ratio, 3).c_str(), rtf);
+        std::fflush(stdout);
       }
     }
   }
@@ -72,8 +85,9 @@ int benchSim(const std::vector<std::string>& argv) {
 }  // namespace
 
 EBBA_BENCH("sim",
-           "us per physics step vs a bare ODE loop, both robots on flat and outdoor "
-           "[--seconds S=5] [--json]",
+           "CPU us per physics step vs a bare ODE loop, both robots standing on flat and outdoor, "
+           "interleaved [--seconds S=5] [--reps N=5] [--step S] [--iterations N] "
+           "[--stepper quickstep|exact] [--json]",
            benchSim);
 
 }  // namespace ebba::app

@@ -1,62 +1,120 @@
-// ebba bench walk: the real-time factor of a full Station step (physics, control every 10 ms,
-// self-evaluation) while walking, against the bare physics step of the same world (motor
-// update, collision, quickstep), for both robots on flat.
-#include <chrono>
+// ebba bench walk: the CPU cost of a full Station step while walking (physics, control every
+// 10 ms, self-evaluation) against the bare physics step of the same walk. A first, untimed walk
+// records the joint targets the walking controller produced at every physics step; the bare
+// side replays them (target update, motor update, collision, integration only), so both sides
+// simulate the same motion: the final body states are compared bit for bit and reported. The
+// sides run interleaved, --reps times each, for both robots; ratios per repetition, median
+// [min, max].
 #include <cstdio>
 #include <iostream>
 
+#include "app/cli/bench_stats.h"
 #include "app/cli/cli.h"
+#include "app/cli/physics_args.h"
 #include "app/station/station.h"
+#include "core/input_error.h"
 
 namespace ebba::app {
 namespace {
+
+constexpr double kWarmupS = 2.0;  // walking already when the timing starts
+
+struct Walk {
+  Scenario scenario;
+  StationOptions options;
+  control::VelocityCommand velocity;
+  long long steps = 0;
+  std::vector<std::vector<double>> targets;  // per timed physics step
+  uint64_t station_hash = 0, bare_hash = 0;
+};
+
+std::unique_ptr<Station> startWalking(const Walk& w) {
+  auto st = std::make_unique<Station>(w.scenario, w.options);
+  st->setVelocity(w.velocity);
+  st->run(kWarmupS);
+  return st;
+}
+
+double stationUs(Walk& w) {
+  auto st = startWalking(w);
+  const double c0 = threadCpuSeconds();
+  for (long long i = 0; i < w.steps; ++i) st->step();
+  const double us = (threadCpuSeconds() - c0) * 1e6 / static_cast<double>(w.steps);
+  w.station_hash = st->simulation().stateHash();
+  return us;
+}
+
+double bareUs(Walk& w) {
+  auto st = startWalking(w);
+  sim::Simulation& s = st->simulation();
+  const double c0 = threadCpuSeconds();
+  for (long long i = 0; i < w.steps; ++i) {
+    s.robot().setJointTargets(w.targets[static_cast<size_t>(i)]);
+    s.robot().applyServos();
+    s.world().stepBare();
+  }
+  const double us = (threadCpuSeconds() - c0) * 1e6 / static_cast<double>(w.steps);
+  w.bare_hash = s.stateHash();
+  return us;
+}
 
 int benchWalk(const std::vector<std::string>& argv) {
   Args args(argv, "bench walk");
   const double seconds = args.num("seconds", 10.0);
   const std::string track = args.str("track", "flat");
+  const long long reps = args.integer("reps", 5);
+  const sim::PhysicsParams physics = physicsArgs(args, "bench walk");
   const bool json = args.flag("json");
   args.finish();
+  if (!(seconds > 0.0) || seconds > 1e4)
+    throw InputError("bench walk: --seconds must be in (0, 1e4]");
+  if (reps < 1 || reps > 1000) throw InputError("bench walk: --reps must be 1..1000");
   nlohmann::json rows = nlohmann::json::array();
   if (!json) {
-    std::printf("%-10s %-8s %14s %14s %8s %10s %10s\n", "robot", "track", "station_us", "bare_us",
-                "ratio", "rtf_full", "rtf_bare");
+    std::printf(
+        "physics: step %g s, %s, %d iterations; CPU time, %lld interleaved repetitions, "
+        "median [min, max]\n",
+        physics.step_s, stepperName(physics.stepper).c_str(), physics.iterations, reps);
+    std::printf("%-10s %-8s %24s %24s %22s %12s %10s %6s\n", "robot", "track", "station_us",
+                "bare_us", "ratio", "rtf_station", "rtf_bare", "same");
   }
-  using Clock = std::chrono::steady_clock;
   for (const std::string robot : {"hexapod", "quadruped"}) {
-    const Scenario sc = loadScenario(robot, track);
-    const long long steps = static_cast<long long>(seconds / 0.001);
-    double full = 0.0, bare = 0.0;
+    Walk w;
+    w.scenario = loadScenario(robot, track);
+    w.options.sim.physics = physics;
+    w.velocity = {robot == "hexapod" ? 0.1 : 0.05, 0.0, 0.0};
+    w.steps = std::max(1LL, std::llround(seconds / physics.step_s));
     {
-      Station st(sc);
-      st.setVelocity({robot == "hexapod" ? 0.1 : 0.05, 0.0, 0.0});
-      st.run(2.0);  // walking already
-      const auto t0 = Clock::now();
-      for (long long i = 0; i < steps; ++i) st.step();
-      full = std::chrono::duration<double, std::micro>(Clock::now() - t0).count() / steps;
-    }
-    {
-      Station st(sc);
-      st.setVelocity({robot == "hexapod" ? 0.1 : 0.05, 0.0, 0.0});
-      st.run(2.0);
-      auto& s = st.simulation();
-      const auto t0 = Clock::now();
-      for (long long i = 0; i < steps; ++i) {
-        s.robot().applyServos();
-        s.world().stepBare();
+      // The recording walk: the targets in force during each physics step.
+      auto st = startWalking(w);
+      w.targets.reserve(static_cast<size_t>(w.steps));
+      for (long long i = 0; i < w.steps; ++i) {
+        st->step();
+        w.targets.push_back(st->simulation().robot().jointTargets());
       }
-      bare = std::chrono::duration<double, std::micro>(Clock::now() - t0).count() / steps;
     }
+    const AbResult r = interleaved(
+        static_cast<int>(reps), [&] { return stationUs(w); }, [&] { return bareUs(w); });
+    const bool same = w.station_hash == w.bare_hash;
+    const Spread full = r.aSpread(), bare = r.bSpread(), ratio = r.ratioSpread();
+    const double stepUs = physics.step_s * 1e6;
     rows.push_back({{"robot", robot},
                     {"track", track},
-                    {"station_us_per_step", full},
-                    {"bare_us_per_step", bare},
-                    {"ratio", full / bare},
-                    {"real_time_factor_station", 1000.0 / full},
-                    {"real_time_factor_bare", 1000.0 / bare}});
+                    {"step_s", physics.step_s},
+                    {"iterations", physics.iterations},
+                    {"stepper", stepperName(physics.stepper)},
+                    {"station_us_per_step", spreadJson(full)},
+                    {"bare_us_per_step", spreadJson(bare)},
+                    {"ratio", spreadJson(ratio)},
+                    {"real_time_factor_station", stepUs / full.median},
+                    {"real_time_factor_bare", stepUs / bare.median},
+                    {"same_motion", same}});
     if (!json) {
-      std::printf("%-10s %-8s %14.2f %14.2f %8.3f %10.1f %10.1f\n", robot.c_str(), track.c_str(),
-                  full, bare, full / bare, 1000.0 / full, 1000.0 / bare);
+      std::printf("%-10s %-8s %24s %24s %22s %12.1f %10.1f %6s\n", robot.c_str(), track.c_str(),
+                  spreadText(full, 2).c_str(), spreadText(bare, 2).c_str(),
+                  spreadText(ratio, 3).c_str(), stepUs / full.median, stepUs / bare.median,
+                  same ? "yes" : "NO");
+      std::fflush(stdout);
     }
   }
   if (json) std::cout << rows.dump(2) << std::endl;
@@ -66,8 +124,9 @@ int benchWalk(const std::vector<std::string>& argv) {
 }  // namespace
 
 EBBA_BENCH("walk",
-           "real-time factor of a full station step vs the bare physics step, both robots "
-           "walking [--seconds S=10] [--track T=flat] [--json]",
+           "CPU cost of a full station step vs the bare physics replaying the same joint "
+           "targets, both robots walking, interleaved [--seconds S=10] [--track T=flat] "
+           "[--reps N=5] [--step S] [--iterations N] [--stepper quickstep|exact] [--json]",
            benchWalk);
 
 }  // namespace ebba::app
