@@ -22,10 +22,6 @@ Eigen::Vector3d vec(const dReal* v) {
   return {v[0], v[1], v[2]};
 }
 
-// The drive's velocity loop as a damper of 1e6 N m s/rad: ODE's default motor CFM at the 1 ms
-// step the robots were tuned with, now fixed whatever the step.
-constexpr double kServoCfm = 1e-6;
-
 double wrapAngle(double a) {
   return std::atan2(std::sin(a), std::cos(a));
 }
@@ -171,7 +167,7 @@ Robot::Robot(World& world, const RobotDescription& desc, int robot_index, uint64
     dJointSetHingeParam(s.id, dParamFMax, js.effort);
     // The motor row is a velocity constraint: its CFM is 1 / damping of the velocity loop
     // (N m s/rad), the same at every step, unlike the position rows' (see World).
-    dJointSetHingeParam(s.id, dParamCFM, kServoCfm);
+    dJointSetHingeParam(s.id, dParamCFM, 1.0 / world_.params().servo_damping);
     servos_.push_back(s);
   }
   for (auto& s : servos_) dJointSetFeedback(s.id, &s.feedback);

@@ -34,6 +34,9 @@ struct PhysicsParams {
   // Softness of every joint constraint (hinge rows and joint stops). The values give ERP 0.2
   // and CFM 1e-6 at a 1 ms step, ODE's defaults that the robots were tuned with.
   Softness joint{2e8, 8e5};
+  // The drives' velocity loop as a damper (N m s/rad): a servo's motor row is a velocity
+  // constraint, whose CFM is 1 / damping at every step.
+  double servo_damping = 1e6;
   Eigen::Vector3d gravity{0.0, 0.0, -9.81};
   int max_contacts = 4;  // contact points per geometry pair
   // Divergence guard: a body faster than these is treated as exploded physics.

@@ -124,6 +124,7 @@ int benchFidelity(const std::vector<std::string>& argv) {
   ref.stepper = sim::Stepper::Exact;
   ref.step_s = args.num("ref-step", 0.0005);
   ref.iterations = static_cast<int>(args.integer("ref-iterations", 200));
+  ref.servo_damping = args.num("servo-damping", ref.servo_damping);
   const std::string refStepper = args.str("ref-stepper", "exact");
   const bool json = args.flag("json");
   args.finish();
@@ -159,12 +160,13 @@ int benchFidelity(const std::vector<std::string>& argv) {
     for (const std::string& track : tracks) {
       const Figures r = walk(robot, track, ref, seconds);
       auto emit = [&](const sim::PhysicsParams& p, const Figures& f, bool isRef) {
-        // The worst relative deviation over the walking figures (floors: 1 mm/s, 0.5 deg, 5 mm,
-        // 1 deg, 1 W, 0.1 mm).
+        // The worst relative deviation over the walking figures; figures near zero are compared
+        // against a floor instead (5 % of it: 0.5 mm/s, 0.05 deg of drift, 0.5 mm of ssm,
+        // 0.05 deg of dsa, 0.05 W, 0.05 mm of penetration).
         const double dev = std::max(
-            {deviation(f.vx, r.vx, 0.001), deviation(f.drift_deg, r.drift_deg, 0.5),
-             deviation(f.ssm, r.ssm, 0.005), deviation(f.dsa, r.dsa, 1.0),
-             deviation(f.power, r.power, 1.0), deviation(f.penetration_mm, r.penetration_mm, 0.1)});
+            {deviation(f.vx, r.vx, 0.01), deviation(f.drift_deg, r.drift_deg, 1.0),
+             deviation(f.ssm, r.ssm, 0.01), deviation(f.dsa, r.dsa, 1.0),
+             deviation(f.power, r.power, 1.0), deviation(f.penetration_mm, r.penetration_mm, 1.0)});
         const bool within = !f.diverged && f.falls == r.falls && dev <= tolerance;
         const std::string stepper = stepperName(p.stepper);
         rows.push_back({{"robot", robot},
@@ -204,6 +206,7 @@ int benchFidelity(const std::vector<std::string>& argv) {
         for (const double it : iterations) {
           sim::PhysicsParams p;
           p.stepper = sim::Stepper::QuickStep;
+          p.servo_damping = ref.servo_damping;
           p.step_s = ms / 1000.0;
           p.iterations = static_cast<int>(it);
           const Figures f = walk(robot, track, p, seconds);

@@ -11,6 +11,9 @@ sim::PhysicsParams physicsArgs(Args& args, const std::string& command) {
   p.step_s = args.num("step", p.step_s);
   const long long iterations = args.integer("iterations", p.iterations);
   const std::string stepper = args.str("stepper", stepperName(p.stepper));
+  p.servo_damping = args.num("servo-damping", p.servo_damping);
+  if (!(p.servo_damping > 0.0))
+    throw InputError(command + ": --servo-damping must be > 0 (N m s/rad)");
   if (!(p.step_s > 0.0) || p.step_s > 0.01)
     throw InputError(command + ": --step must be in (0, 0.01] s");
   if (iterations < 1 || iterations > 1000)
@@ -29,8 +32,10 @@ sim::PhysicsParams physicsArgs(Args& args, const std::string& command) {
 std::string physicsUsage() {
   const sim::PhysicsParams p;
   char buf[160];
-  std::snprintf(buf, sizeof buf, "[--step S=%g] [--iterations N=%d] [--stepper quickstep|exact]",
-                p.step_s, p.iterations);
+  std::snprintf(buf, sizeof buf,
+                "[--step S=%g] [--iterations N=%d] [--stepper quickstep|exact] "
+                "[--servo-damping D=%g]",
+                p.step_s, p.iterations, p.servo_damping);
   return buf;
 }
 

@@ -1,4 +1,5 @@
-// The physics options every command that simulates accepts: --step, --iterations, --stepper.
+// The physics options every command that simulates accepts: --step, --iterations, --stepper,
+// --servo-damping.
 // Their defaults are sim::PhysicsParams' own, so that a command states only what it changes.
 #pragma once
 
@@ -9,8 +10,9 @@
 
 namespace ebba::app {
 
-// Reads --step S (s), --iterations N (quickstep) and --stepper quickstep|exact; throws
-// InputError naming the option when a value is out of range.
+// Reads --step S (s), --iterations N (quickstep), --stepper quickstep|exact and
+// --servo-damping D (N m s/rad); throws InputError naming the option when a value is out of
+// range.
 sim::PhysicsParams physicsArgs(Args& args, const std::string& command);
 
 // The usage line of those options, with the current defaults.
