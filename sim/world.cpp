@@ -30,6 +30,7 @@ World::World(const PhysicsParams& params) : params_(params) {
   dWorldSetERP(world_, params_.joint.erp(params_.step_s));
   dWorldSetCFM(world_, params_.joint.cfm(params_.step_s));
   dWorldSetQuickStepNumIterations(world_, params_.iterations);
+  dWorldSetQuickStepW(world_, params_.sor_w);
   dWorldSetContactSurfaceLayer(world_, 0.0005);
   dWorldSetContactMaxCorrectingVel(world_, 1.0);
   dWorldSetAutoDisableFlag(world_, 0);

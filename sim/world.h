@@ -30,6 +30,7 @@ enum class Stepper {
 struct PhysicsParams {
   double step_s = 0.001;  // fixed physics step
   int iterations = 40;    // quickstep iterations
+  double sor_w = 1.3;     // quickstep's successive over-relaxation factor (ODE's default)
   Stepper stepper = Stepper::QuickStep;
   // Softness of every joint constraint (hinge rows and joint stops). The values give ERP 0.2
   // and CFM 1e-6 at a 1 ms step, ODE's defaults that the robots were tuned with.

@@ -4,9 +4,12 @@
 // velocity with their default behavior (thesis 3.3.3, eq. 3.9 gives the expected velocity);
 // the figures are those of `ebba walk` plus the cycle means of ssm, dsa and power (eq. 3.13,
 // 3.14) and the deepest contact penetration. A setting is "within" when every figure is
-// within --tolerance of the reference (relative, with a small absolute floor for figures near
-// zero) and the falls are equal.
+// within --tolerance of the reference (relative, with an absolute floor for figures near zero),
+// or within the reference's own repeatability where that is larger (the exact stepper at half
+// the reference step: a chaotic figure such as the quadruped's heading drift moves more than
+// 5 % between two converged runs), and the falls are equal.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -125,6 +128,7 @@ int benchFidelity(const std::vector<std::string>& argv) {
   ref.step_s = args.num("ref-step", 0.0005);
   ref.iterations = static_cast<int>(args.integer("ref-iterations", 200));
   ref.servo_damping = args.num("servo-damping", ref.servo_damping);
+  const double sor = args.num("sor", ref.sor_w);
   const std::string refStepper = args.str("ref-stepper", "exact");
   const bool json = args.flag("json");
   args.finish();
@@ -149,9 +153,9 @@ int benchFidelity(const std::vector<std::string>& argv) {
 
   nlohmann::json rows = nlohmann::json::array();
   if (!json) {
-    std::printf("%-9s %-5s %-9s %6s %5s %8s %7s %8s %7s %6s %7s %5s %7s %9s %6s %5s\n", "robot",
+    std::printf("%-9s %-5s %-9s %6s %5s %8s %7s %8s %7s %6s %7s %5s %7s %9s %7s %5s\n", "robot",
                 "track", "stepper", "step", "iter", "vx", "vx/3.9", "drift", "ssm", "dsa", "power",
-                "falls", "pen_mm", "cpu/sim_s", "dev%", "ok");
+                "falls", "pen_mm", "cpu/sim_s", "dev/tol", "ok");
   }
   // Settings within the tolerance for every robot and track: the candidates for the default.
   std::map<std::pair<double, int>, bool> allWithin;
@@ -159,15 +163,28 @@ int benchFidelity(const std::vector<std::string>& argv) {
   for (const std::string& robot : robots) {
     for (const std::string& track : tracks) {
       const Figures r = walk(robot, track, ref, seconds);
+      // The reference's own repeatability: the exact stepper at half its step. A figure that
+      // moves more than the tolerance between the two (a chaotic heading drift) is allowed
+      // that much.
+      sim::PhysicsParams half = ref;
+      half.step_s = ref.step_s / 2.0;
+      const Figures r2 = walk(robot, track, half, seconds);
+      auto deviations = [&](const Figures& f) {
+        // Figures near zero are compared against a floor instead (1 cm/s, 1 deg of drift, 1 cm
+        // of ssm, 1 deg of dsa, 1 W, 1 mm of penetration).
+        return std::array<double, 6>{
+            deviation(f.vx, r.vx, 0.01),      deviation(f.drift_deg, r.drift_deg, 1.0),
+            deviation(f.ssm, r.ssm, 0.01),    deviation(f.dsa, r.dsa, 1.0),
+            deviation(f.power, r.power, 1.0), deviation(f.penetration_mm, r.penetration_mm, 1.0)};
+      };
+      std::array<double, 6> allowed = deviations(r2);
+      for (double& a : allowed) a = std::max(a, tolerance);
       auto emit = [&](const sim::PhysicsParams& p, const Figures& f, bool isRef) {
-        // The worst relative deviation over the walking figures; figures near zero are compared
-        // against a floor instead (5 % of it: 0.5 mm/s, 0.05 deg of drift, 0.5 mm of ssm,
-        // 0.05 deg of dsa, 0.05 W, 0.05 mm of penetration).
-        const double dev = std::max(
-            {deviation(f.vx, r.vx, 0.01), deviation(f.drift_deg, r.drift_deg, 1.0),
-             deviation(f.ssm, r.ssm, 0.01), deviation(f.dsa, r.dsa, 1.0),
-             deviation(f.power, r.power, 1.0), deviation(f.penetration_mm, r.penetration_mm, 1.0)});
-        const bool within = !f.diverged && f.falls == r.falls && dev <= tolerance;
+        // The worst deviation over the walking figures as a fraction of what it is allowed.
+        const std::array<double, 6> d = deviations(f);
+        double dev = 0.0;
+        for (size_t i = 0; i < d.size(); ++i) dev = std::max(dev, d[i] / allowed[i]);
+        const bool within = !f.diverged && f.falls == r.falls && dev <= 1.0;
         const std::string stepper = stepperName(p.stepper);
         rows.push_back({{"robot", robot},
                         {"track", track},
@@ -187,26 +204,28 @@ int benchFidelity(const std::vector<std::string>& argv) {
                         {"cycles", f.cycles},
                         {"diverged", f.diverged},
                         {"cpu_s_per_sim_s", f.cpu_per_sim_s},
-                        {"max_deviation", dev},
+                        {"deviation_over_allowed", dev},
                         {"within_tolerance", within}});
         if (!json) {
           std::printf(
               "%-9s %-5s %-9s %6.2f %5d %8.4f %7.3f %8.2f %7.4f %6.2f %7.1f %5d %7.2f %9.4f "
-              "%6.1f %5s\n",
+              "%7.2f %5s\n",
               robot.c_str(), track.c_str(), stepper.c_str(), p.step_s * 1000.0,
               p.stepper == sim::Stepper::Exact ? 0 : p.iterations, f.vx, f.vx_ratio, f.drift_deg,
-              f.ssm, f.dsa, f.power, f.falls, f.penetration_mm, f.cpu_per_sim_s, dev * 100.0,
+              f.ssm, f.dsa, f.power, f.falls, f.penetration_mm, f.cpu_per_sim_s, dev,
               isRef ? "ref" : (within ? "yes" : "no"));
           std::fflush(stdout);
         }
         return within;
       };
       emit(ref, r, true);
+      emit(half, r2, true);
       for (const double ms : steps_ms) {
         for (const double it : iterations) {
           sim::PhysicsParams p;
           p.stepper = sim::Stepper::QuickStep;
           p.servo_damping = ref.servo_damping;
+          p.sor_w = sor;
           p.step_s = ms / 1000.0;
           p.iterations = static_cast<int>(it);
           const Figures f = walk(robot, track, p, seconds);

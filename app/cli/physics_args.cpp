@@ -12,6 +12,8 @@ sim::PhysicsParams physicsArgs(Args& args, const std::string& command) {
   const long long iterations = args.integer("iterations", p.iterations);
   const std::string stepper = args.str("stepper", stepperName(p.stepper));
   p.servo_damping = args.num("servo-damping", p.servo_damping);
+  p.sor_w = args.num("sor", p.sor_w);
+  if (!(p.sor_w > 0.0) || p.sor_w >= 2.0) throw InputError(command + ": --sor must be in (0, 2)");
   if (!(p.servo_damping > 0.0))
     throw InputError(command + ": --servo-damping must be > 0 (N m s/rad)");
   if (!(p.step_s > 0.0) || p.step_s > 0.01)
@@ -34,8 +36,8 @@ std::string physicsUsage() {
   char buf[160];
   std::snprintf(buf, sizeof buf,
                 "[--step S=%g] [--iterations N=%d] [--stepper quickstep|exact] "
-                "[--servo-damping D=%g]",
-                p.step_s, p.iterations, p.servo_damping);
+                "[--servo-damping D=%g] [--sor W=%g]",
+                p.step_s, p.iterations, p.servo_damping, p.sor_w);
   return buf;
 }
 
