@@ -41,7 +41,7 @@ WalkResult walk(const std::string& robot, const std::string& track, const std::s
     st.setFollowPath(true);
   }
   WalkStats stats(st, v == nullptr);
-  const long long steps = std::llround(seconds / 0.001);
+  const long long steps = std::llround(seconds / st.simulation().world().params().step_s);
   for (long long i = 0; i < steps; ++i) {
     EXPECT_TRUE(st.step());
     if (i % st.controlEvery() == 0) stats.sample(st);
@@ -85,7 +85,8 @@ TEST(Walking, HexapodWaveGaitWalks) {
   st.setBehavior(b);
   st.setVelocity(v);
   WalkStats stats(st, false);
-  for (int i = 0; i < 20000; ++i) {
+  const long long steps = std::llround(20.0 / st.simulation().world().params().step_s);
+  for (long long i = 0; i < steps; ++i) {
     ASSERT_TRUE(st.step());
     if (i % st.controlEvery() == 0) stats.sample(st);
   }
@@ -176,7 +177,8 @@ TEST(Walking, LeavingTheBoundsIsAFailureAndSetsTheRobotBack) {
   Station st(loadScenario("hexapod", track));
   st.setVelocity({0.1, 0.0, 0.0});
   double maxX = 0.0;
-  for (int i = 0; i < 15000 && st.status().failures == 0; ++i) {
+  const long long steps = std::llround(15.0 / st.simulation().world().params().step_s);
+  for (long long i = 0; i < steps && st.status().failures == 0; ++i) {
     ASSERT_TRUE(st.step());
     maxX = std::max(maxX, st.status().base.position.x());
   }
