@@ -47,7 +47,11 @@ row() {
     printf -- '- machine: %s\n' "$(machine)"
     printf -- '- date: %s .. %s; load average at the end: %s\n' "$start" "$end" \
       "$(cut -d' ' -f1-3 /proc/loadavg)"
-    printf -- '- command: `%s`\n\n' "$*"
+  local shown="$*"
+  shown="${shown/#sim_summary/ebba sim}"    # the summaries print a subset of the JSON
+  shown="${shown/#walk_summary/ebba walk}"
+  shown="${shown//"$ROOT/"/}"
+  printf -- '- command: `%s`\n\n' "$shown"
     printf '```\n%s\n```\n\n' "$out"
   } >>"$PART"
   printf '[measure] %s done\n' "$title" >&2
