@@ -63,7 +63,9 @@ TEST(Robot, ServoTracksStepTarget) {
     }
   }
   EXPECT_NEAR(r.sensors().joint_position[0], 0.8, 0.005);
-  EXPECT_LE(maxRate, 3.0 * 1.02);
+  // The drive's speed limit, exceeded only by what the load does against the compliant
+  // velocity loop (gravity torque / servo_damping, and its transient).
+  EXPECT_LE(maxRate, 3.0 * 1.04);
   // Holding the arm (0.5 kg at 0.15 m, 0.1 kg at 0.3 m) against gravity at 0.8 rad: the
   // sensed drive torque equals the static gravity torque.
   const double expected = 9.81 * (0.5 * 0.15 + 0.1 * 0.3) * std::cos(0.8);
@@ -84,6 +86,9 @@ TEST(Robot, ServoResponseDoesNotDependOnTheStep) {
     PhysicsParams p;
     p.step_s = step;
     p.stepper = Stepper::Exact;
+    // A rigid velocity loop: the compliant default adds the gravity load's velocity error
+    // (torque / servo_damping), which is not the position law under test.
+    p.servo_damping = 1e6;
     World w(p);
     addGround(w);
     Robot r(w, d, 0, 1);
