@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -54,6 +55,11 @@ GenerateRun generateOnce(GenerationOptions o) {
   KnowledgeGeneration gen(o);
   const double c0 = cpuSeconds();
   const GenerationSummary s = gen.run();
+  if (s.interrupted) {  // a cut-short run is no repetition
+    removeLibrary(o.library);
+    std::fprintf(stderr, "bench generate: interrupted\n");
+    std::exit(130);
+  }
   GenerateRun r;
   r.cpu_s = cpuSeconds() - c0;
   r.wall_s = s.wall_s;
