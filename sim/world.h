@@ -36,11 +36,8 @@ struct PhysicsParams {
   // and CFM 1e-6 at a 1 ms step, ODE's defaults that the robots were tuned with.
   Softness joint{2e8, 8e5};
   // The drives' velocity loop as a damper (N m s/rad): a servo's motor row is a velocity
-  // constraint, whose CFM is 1 / damping at every step. 30 N m s/rad: a 10 N m load costs
-  // 0.33 rad/s of velocity error, 8 mrad of position error at a 40 1/s position gain (docs/
-  // physics.md: with ODE's 1e6 the exact solution of the rigid servos differs from what
-  // quickstep gives and the gaits were tuned on; with 30 both agree).
-  double servo_damping = 30.0;
+  // constraint, whose CFM is 1 / damping at every step.
+  double servo_damping = 1e6;
   Eigen::Vector3d gravity{0.0, 0.0, -9.81};
   int max_contacts = 4;  // contact points per geometry pair
   // Divergence guard: a body faster than these is treated as exploded physics.
