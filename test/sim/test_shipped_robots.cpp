@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 #include <memory>
 
 #include "core/resources.h"
@@ -62,8 +63,11 @@ TEST(ShippedRobots, SimulatedMassEqualsUrdfSum) {
 }
 
 // Each robot holds its stand pose on flat ground for 10 s: the servos carry the weight, the
-// body neither sinks nor tilts (base height drift under 1 cm).
+// body neither sinks nor tilts (base height drift under 1 cm). The README's claims (Measured
+// figures, standing) at their precision: height to 0.1 mm, level within 0.01 deg, penetration
+// 0.5 mm (ODE's 0.5 mm surface layer plus the contact spring's few micrometres).
 TEST(ShippedRobots, HoldStandPoseOnFlatFor10s) {
+  const std::map<std::string, double> height{{"hexapod", 0.2187}, {"quadruped", 0.4194}};
   for (const char* name : {"hexapod", "quadruped"}) {
     const auto d = robot(name);
     Simulation s(d, track("flat"));
@@ -72,10 +76,11 @@ TEST(ShippedRobots, HoldStandPoseOnFlatFor10s) {
     ASSERT_TRUE(s.run(10.0)) << name << " diverged";
     const BaseState end = s.robot().groundTruth();
     EXPECT_LT(std::fabs(end.position.z() - start.position.z()), 0.01) << name;
-    EXPECT_NEAR(end.position.z(), d->stand_height, 0.02) << name;
+    EXPECT_NEAR(end.position.z(), height.at(name), 1e-4) << name;
+    EXPECT_NEAR(end.position.z(), d->stand_height, 0.005) << name;
     EXPECT_LT((end.position - start.position).head<2>().norm(), 0.01) << name;
-    const Eigen::Vector3d rpy = end.rpy();
-    EXPECT_LT(std::fabs(rpy.x()), 0.01) << name;
+    const Eigen::Vector3d rpy = end.rpy() * 180.0 / M_PI;
+    EXPECT_LT(std::fabs(rpy.x()), 0.01) << name;  // deg
     EXPECT_LT(std::fabs(rpy.y()), 0.01) << name;
     EXPECT_FALSE(s.robot().bodyTouchesGround()) << name;
     // All feet on the ground and together they carry the weight.
@@ -85,7 +90,8 @@ TEST(ShippedRobots, HoldStandPoseOnFlatFor10s) {
       fz += f.z();
     }
     EXPECT_NEAR(fz, d->totalMass() * 9.81, 0.05 * d->totalMass() * 9.81) << name;
-    EXPECT_LT(s.maxPenetration(), 0.005) << name;
+    EXPECT_LT(s.maxPenetration(), 0.00053) << name;
+    EXPECT_GT(s.maxPenetration(), 0.0005) << name;  // resting on the surface layer
   }
 }
 
