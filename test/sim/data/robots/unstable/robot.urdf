@@ -1,5 +1,6 @@
 <?xml version="1.0"?>
-<!-- Test robot that makes ODE diverge: a 50 kg arm with a near-zero inertia on a 1e5 N m drive. -->
+<!-- Test robot that makes ODE diverge: a 50 kg arm with a near-zero inertia on a 1e5 N m drive
+     and a joint damping of 1e6 N m s/rad, applied as an explicit torque (unstable at any step). -->
 <robot name="arm">
   <link name="body">
     <inertial>
@@ -26,6 +27,7 @@
     <origin xyz="0.25 0 0.3"/>
     <axis xyz="0 1 0"/>
     <limit lower="-2.0" upper="2.0" effort="100000" velocity="10000"/>
+    <dynamics damping="1000000"/>
   </joint>
   <joint name="foot_fixed" type="fixed">
     <parent link="arm"/><child link="foot"/>
