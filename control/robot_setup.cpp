@@ -815,9 +815,10 @@ std::string robotYaml(const RobotSetup& s, const std::string& urdf_ref) {
     << "  joint_position_rad: 0.0005\n  joint_velocity_rad_s: 0.005\n  joint_torque_nm: 0.05\n"
     << "  foot_force_n: 0.5\n  imu_orientation_deg: 0.2\n  imu_gyro_rad_s: 0.002\n"
     << "  imu_accel_m_s2: 0.02\n";
-  y << "contact:                   # rubber feet on ground; the body slides\n"
-    << "  foot: {mu: 1.0, soft_erp: 0.2, soft_cfm: 1.0e-5}\n"
-    << "  body: {mu: 0.5, soft_erp: 0.2, soft_cfm: 1.0e-5}\n";
+  y << "contact:                   # rubber feet on ground, the body slides; normal softness as a\n"
+    << "                           # spring-damper (N/m, N s/m), the reference robots'\n"
+    << "  foot: {mu: 1.0, stiffness: 20000000.0, damping: 80000.0}\n"
+    << "  body: {mu: 0.5, stiffness: 20000000.0, damping: 80000.0}\n";
   y << "tip_over:                  # a fall: body roll or pitch beyond these\n"
     << "  max_roll_deg: " << fmt(s.max_tilt_deg) << "\n  max_pitch_deg: " << fmt(s.max_tilt_deg)
     << "\n";

@@ -24,6 +24,8 @@ constexpr double kMaxHeight = 100.0;       // m, every height, rise, amplitude, 
 constexpr double kMaxAngle = 360.0;        // deg, |yaw|, |pitch|, |roll|
 constexpr double kMinResolution = 0.005;   // m, heightfield sample spacing
 constexpr double kMaxMu = 100.0;           // friction coefficient
+constexpr double kMaxStiffness = 1e10;     // N/m, ground contact (steel on steel is ~1e9)
+constexpr double kMaxDamping = 1e8;        // N s/m, ground contact
 constexpr size_t kMaxElements = 10000;
 constexpr size_t kMaxPathPoints = 100000;
 
@@ -448,10 +450,16 @@ TrackSpec loadTrack(const YamlNode& root) {
 
   if (root.has("ground")) {
     const YamlNode g = root["ground"];
-    g.requireKnownKeys({"mu", "soft_erp", "soft_cfm"});
+    // ERP and CFM would change their meaning with the physics step.
+    for (const char* old : {"soft_erp", "soft_cfm"}) {
+      if (g.has(old)) {
+        g[old].fail("is a per-step value; give stiffness (N/m) and damping (N s/m) instead");
+      }
+    }
+    g.requireKnownKeys({"mu", "stiffness", "damping"});
     t.ground.mu = nonNegativeOr(g, "mu", 1.0, kMaxMu);
-    t.ground.soft_erp = rangedOr(g, "soft_erp", 0.2, 0.0, 1.0);
-    t.ground.soft_cfm = rangedOr(g, "soft_cfm", 1e-5, 0.0, 1.0);
+    t.ground.stiffness = positiveOr(g, "stiffness", t.ground.stiffness, kMaxStiffness);
+    t.ground.damping = nonNegativeOr(g, "damping", t.ground.damping, kMaxDamping);
   }
 
   if (root.has("elements")) {

@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "app/cli/cli.h"
+#include "app/cli/physics_args.h"
 #include "app/station/scenario.h"
 #include "control/behavior.h"
 #include "core/input_error.h"
@@ -17,8 +18,8 @@ int cmdSim(const std::vector<std::string>& argv) {
   const std::string track = args.required("track");
   const double duration = args.num("duration", 5.0, 0.001, 86400.0);
   const long long seed = args.integer("seed", 0, 0, (1LL << 53));
-  const double step = args.num("step", 0.001, 1e-5, 0.01);
-  const long long iterations = args.integer("iterations", 40, 1, 1000);
+  const sim::PhysicsParams physics = physicsArgs(args, "sim");
+  const double step = physics.step_s;
   args.finish();
 
   const Scenario sc = loadScenario(robot, track);
@@ -33,8 +34,7 @@ int cmdSim(const std::vector<std::string>& argv) {
   }
   sim::SimulationOptions opt;
   opt.seed = static_cast<uint64_t>(seed);
-  opt.physics.step_s = step;
-  opt.physics.iterations = static_cast<int>(iterations);
+  opt.physics = physics;
   sim::Simulation simulation(sc.robot, sc.track, opt);
   const sim::BaseState start = simulation.robot().groundTruth();
   const auto t0 = std::chrono::steady_clock::now();
@@ -49,6 +49,8 @@ int cmdSim(const std::vector<std::string>& argv) {
       {"wall_time_s", wall},
       {"real_time_factor", wall > 0.0 ? simulation.time() / wall : 0.0},
       {"physics_step_s", step},
+      {"iterations", physics.iterations},
+      {"stepper", stepperName(physics.stepper)},
       {"base_start", poseJson(start)},
       {"base_end", poseJson(end)},
       {"max_penetration_m", simulation.maxPenetration()},
@@ -66,12 +68,15 @@ int cmdSim(const std::vector<std::string>& argv) {
 
 }  // namespace
 
-EBBA_COMMAND("sim", "the robot holds its stand pose on a track; prints JSON",
-             "ebba sim --robot R --track T [--duration S=5] [--seed N=0] [--step S=0.001] "
-             "[--iterations N=40]\n"
-             "  R: a shipped robot (hexapod, quadruped) or a robot folder; T: a shipped track\n"
-             "  (flat, drc, indoor, outdoor) or a track YAML file. Exit status 3 if the physics\n"
-             "  diverged.",
-             cmdSim);
+EBBA_COMMAND(
+    "sim", "the robot holds its stand pose on a track; prints JSON",
+    "ebba sim --robot R --track T [--duration S=5] [--seed N=0]\n"
+    "         " +
+        physicsUsage() +
+        "\n"
+        "  R: a shipped robot (hexapod, quadruped) or a robot folder; T: a shipped track\n"
+        "  (flat, drc, indoor, outdoor) or a track YAML file. Exit status 3 if the physics\n"
+        "  diverged.",
+    cmdSim);
 
 }  // namespace ebba::app

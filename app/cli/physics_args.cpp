@@ -1,0 +1,48 @@
+#include "app/cli/physics_args.h"
+
+#include <cstdio>
+
+#include "core/input_error.h"
+
+namespace ebba::app {
+
+sim::PhysicsParams physicsArgs(Args& args, const std::string& command) {
+  sim::PhysicsParams p;
+  p.step_s = args.num("step", p.step_s, 1e-5, 0.01);
+  const long long iterations = args.integer("iterations", p.iterations, 1, 1000);
+  const std::string stepper = args.str("stepper", stepperName(p.stepper));
+  p.servo_damping = args.num("servo-damping", p.servo_damping);
+  p.sor_w = args.num("sor", p.sor_w);
+  if (!(p.sor_w > 0.0) || p.sor_w >= 2.0) throw InputError(command + ": --sor must be in (0, 2)");
+  if (!(p.servo_damping > 0.0))
+    throw InputError(command + ": --servo-damping must be > 0 (N m s/rad)");
+  if (!(p.step_s > 0.0) || p.step_s > 0.01)
+    throw InputError(command + ": --step must be in (0, 0.01] s");
+  if (iterations < 1 || iterations > 1000)
+    throw InputError(command + ": --iterations must be 1..1000");
+  p.iterations = static_cast<int>(iterations);
+  if (stepper == "quickstep") {
+    p.stepper = sim::Stepper::QuickStep;
+  } else if (stepper == "exact") {
+    p.stepper = sim::Stepper::Exact;
+  } else {
+    throw InputError(command + ": --stepper must be quickstep or exact, got '" + stepper + "'");
+  }
+  return p;
+}
+
+std::string physicsUsage() {
+  const sim::PhysicsParams p;
+  char buf[160];
+  std::snprintf(buf, sizeof buf,
+                "[--step S=%g] [--iterations N=%d] [--stepper quickstep|exact] "
+                "[--servo-damping D=%g] [--sor W=%g]",
+                p.step_s, p.iterations, p.servo_damping, p.sor_w);
+  return buf;
+}
+
+std::string stepperName(sim::Stepper s) {
+  return s == sim::Stepper::Exact ? "exact" : "quickstep";
+}
+
+}  // namespace ebba::app
