@@ -40,7 +40,7 @@ RecordRequest parse(const std::vector<std::string>& argv) {
   so.library = args.required("library");
   so.recorder.operator_name = args.required("operator");
   r.schedule = args.required("schedule");
-  so.station.sim.seed = static_cast<uint64_t>(args.integer("seed", 0));
+  so.station.sim.seed = static_cast<uint64_t>(args.integer("seed", 0, 0, (1LL << 53)));
   so.recorder.setup = args.str("setup", "sim");
   so.recorder.label = args.str("label", "");
   so.recorder.session = args.str("session", "");

@@ -30,7 +30,7 @@ RunRequest parse(const std::vector<std::string>& argv) {
   so.library = args.required("library");
   so.create_library = false;
   AutonomousOptions& ao = so.autonomous;
-  ao.k = static_cast<int>(args.integer("k", 3));
+  ao.k = static_cast<int>(args.integer("k", 3, 1, 50));
   ao.learn = args.flag("learn");
   ao.wait_for_evaluation = args.flag("wait-for-evaluation");
   ao.setup = args.str("setup", "sim");
@@ -44,14 +44,13 @@ RunRequest parse(const std::vector<std::string>& argv) {
   so.prioritization = adaptation::Prioritization::presetOrFile(args.str("prio", "path_following"));
   r.profile = args.str("profile", "");
   so.model_file = args.str("model", "");
-  r.seed = args.integer("seed", 0);
+  r.seed = args.integer("seed", 0, 0, (1LL << 53));
   r.report = args.str("report", "");
-  r.max_time = args.num("max-time", 600.0);
-  so.station.follow.max_velocity_x = args.num("max-velocity", 0.1);
+  r.max_time = args.num("max-time", 600.0, 1.0, 86400.0);
+  so.station.follow.max_velocity_x = args.num("max-velocity", 0.1, 0.01, 1.0);
   so.recorder.operator_name = args.str("operator", "autonomous");
   args.finish();
   if (!isAutonomous(so.mode)) throw InputError("run: --mode must be cbr or model");
-  if (ao.k < 1 || ao.k > 50) throw InputError("run: --k must be 1..50");
   so.station.sim.seed = static_cast<uint64_t>(r.seed);
   // With learning, the run's experiences are also stored in the library.
   so.recording = ao.learn;

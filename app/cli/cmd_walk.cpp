@@ -34,17 +34,19 @@ WalkRequest parse(const std::vector<std::string>& argv) {
   const std::vector<double> v =
       hasVelocity ? args.nums("velocity", 3) : std::vector<double>{0, 0, 0};
   r.velocity = {v[0], v[1], deg2rad(v[2])};
-  r.duration = args.num("duration", 30.0);
-  r.seed = args.integer("seed", 0);
+  r.duration = args.num("duration", 30.0, 0.001, 86400.0);
+  r.seed = args.integer("seed", 0, 0, (1LL << 53));
   r.report = args.str("report", "");
   r.edr = !args.flag("no-edr");
   StationOptions& so = r.session.station;
-  so.follow.max_velocity_x = args.num("max-velocity", 0.1);
+  so.follow.max_velocity_x = args.num("max-velocity", 0.1, 0.01, 1.0);
   args.finish();
   if (r.follow == hasVelocity)
     throw InputError("walk: give exactly one of --velocity and --follow-path");
-  if (!(r.duration > 0.0) || r.duration > 1e5)
-    throw InputError("walk: --duration must be in (0, 1e5] s");
+  // A velocity command beyond any walking robot's reach is a typo, not a request.
+  if (!(std::fabs(v[0]) <= 1.0) || !(std::fabs(v[1]) <= 1.0) || !(std::fabs(v[2]) <= 180.0))
+    throw InputError(
+        "walk: --velocity: |vx|, |vy| must be at most 1 m/s and |vrot| at most 180 deg/s");
   so.sim.seed = static_cast<uint64_t>(r.seed);
   so.control.edr = r.edr;
   so.reset_on_failure = false;  // report where and how often it fell, without help

@@ -13,6 +13,9 @@ VelocityProfile VelocityProfile::load(const std::string& file) {
   y.requireKnownKeys({"steps", "correction_m", "heading_correction", "duration_s"});
   VelocityProfile p;
   p.correction_m = y.get("correction_m", p.correction_m);
+  // Eq. 7.1 divides by the correction distance.
+  if (!(p.correction_m > 0.0) || p.correction_m > 1000.0)
+    y["correction_m"].fail("must be in (0, 1000] m");
   p.correct = y.get("heading_correction", p.correct);
   const YamlNode s = y["steps"];
   if (!s.isSequence() || s.size() == 0) s.fail("expected a non-empty list of steps");
@@ -20,10 +23,16 @@ VelocityProfile VelocityProfile::load(const std::string& file) {
     const YamlNode e = s.at(i);
     e.requireKnownKeys({"at_s", "velocity"});
     const auto v = e["velocity"].asDoubles(3);
-    p.steps.push_back({e["at_s"].asDouble(), {v[0], v[1], deg2rad(v[2])}});
+    const double at = e["at_s"].asDouble();
+    if (!(at >= 0.0) || at > 86400.0) e["at_s"].fail("must be in [0, 86400] s");
+    if (!(std::fabs(v[0]) <= 1.0) || !(std::fabs(v[1]) <= 1.0) || !(std::fabs(v[2]) <= 180.0))
+      e["velocity"].fail("|vx|, |vy| must be at most 1 m/s and |vrot| at most 180 deg/s");
+    p.steps.push_back({at, {v[0], v[1], deg2rad(v[2])}});
     if (i > 0 && p.steps[i].at_s <= p.steps[i - 1].at_s) e["at_s"].fail("times must increase");
   }
   p.duration_s = y.get("duration_s", p.steps.back().at_s + 10.0);
+  if (!(p.duration_s > p.steps.back().at_s) || p.duration_s > 86400.0)
+    y["duration_s"].fail("must be after the last step's at_s and at most 86400 s");
   return p;
 }
 

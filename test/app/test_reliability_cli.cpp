@@ -120,6 +120,17 @@ TEST(ReliabilityCli, OutOfRangeOptionsAreErrorsNamingTheOption) {
       {"kb generate --robot quadruped --grid g --scenarios s --library l --jobs 0",
        "--jobs: 0 is out of range"},
       {"kb list --library x.ebba --limit -3", "--limit: -3 is out of range"},
+      {"run --robot hexapod --track flat --library x.ebba --max-time 0", "--max-time: 0 is out"},
+      {"run --robot hexapod --track flat --library x.ebba --max-velocity 5",
+       "--max-velocity: 5 is out of range"},
+      {"run --robot hexapod --track flat --library x.ebba --k 0", "--k: 0 is out of range"},
+      {"run --robot hexapod --track flat --library x.ebba --seed -1", "--seed: -1 is out"},
+      {"walk --robot hexapod --track flat --follow-path --duration 0", "--duration: 0 is out"},
+      {"walk --robot hexapod --track flat --velocity 3,0,0", "--velocity: |vx|, |vy|"},
+      {"walk --robot hexapod --track flat --velocity 0,0,500", "at most 180 deg/s"},
+      {"record --robot hexapod --track flat --library x.ebba --operator o --schedule s.yaml "
+       "--seed -2",
+       "--seed: -2 is out of range"},
   };
   for (const auto& c : cases) {
     const Result r = run(c.args);
