@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # EBBA set-up and entry point.
 #   ./ebba.sh              install what is missing, build, start the operator station
-#                          (with no display: say so and run a short headless demo)
+#                          (with no display: say so and run the headless demo)
+#   ./ebba.sh demo         the headless demo: an autonomous traversal of the drc course from
+#                          the shipped demo knowledge base, live scores, a station screenshot
 #   ./ebba.sh test         the same set-up, then every test (GUI tests under xvfb-run), and
 #                          the GUI tests and CLI round trips once more under LANG=de_DE.UTF-8
 #   ./ebba.sh test --asan  every headless test in an AddressSanitizer + UBSan build (build-asan)
@@ -195,10 +197,42 @@ run_tests() {
   return $rc
 }
 
+# The headless demo: the hexapod crosses the DRC course autonomously (case-based, thesis 5.3)
+# from the shipped demo knowledge base (two scripted operators, kept as text and imported on
+# first use), with live scores; where xvfb-run exists, a screenshot of the station at the end.
+run_demo() {
+  local dir="${EBBA_DEMO_DIR:-$BUILD_DIR/demo}" ebba="$BUILD_DIR/app/ebba"
+  local lib="$dir/demo_hexapod.ebba" csv="$ROOT/resources/libraries/demo_hexapod.csv"
+  mkdir -p "$dir"
+  if [ ! -f "$lib" ]; then
+    log "importing the demo knowledge base $csv into $lib"
+    rm -f "$lib.part" "$lib.part-wal" "$lib.part-shm"
+    "$ebba" kb create --robot hexapod --library "$lib.part" >/dev/null &&
+      "$ebba" kb import --library "$lib.part" --csv "$csv" >/dev/null &&
+      mv "$lib.part" "$lib" || { log "could not import the demo knowledge base"; exit 1; }
+  fi
+  log "the hexapod crosses the drc course (ramps, pallets, bricks, stepping field) by itself:"
+  log "the case-based configurator chooses its behavior from $lib; scores every 20 s:"
+  "$ebba" run --robot hexapod --track drc --mode cbr --library "$lib" --seed 1 --live 20 \
+    --report "$dir/demo_report.json" || exit $?
+  log "the whole report (scores, score trace, behaviors chosen): $dir/demo_report.json"
+  if command -v xvfb-run >/dev/null 2>&1; then
+    log "rendering the station in autonomous mode offscreen (20 s of the same course)..."
+    if xvfb-run -a -s "-screen 0 1280x800x24" "$BUILD_DIR/app/ebba-station" --robot hexapod \
+      --track drc --library "$lib" --mode cbr --speed 0 --screenshot "$dir/station.png" \
+      --quit-after 20 >"$dir/station.log" 2>&1; then
+      log "a screenshot of the station: $dir/station.png"
+    else
+      log "the station could not render offscreen (log: $dir/station.log)"
+    fi
+  fi
+  log "on a desktop, ./ebba.sh starts the station; --library $lib lets you try autonomous mode"
+}
+
 cmd="${1:-run}"
 [ $# -gt 0 ] && shift
 case "$cmd" in
-  help|-h|--help) sed -n '2,14p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+  help|-h|--help) sed -n '2,16p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
   build)
     install_missing
     if [ "${1:-}" = "--asan" ]; then build_asan; else build; fi
@@ -212,14 +246,14 @@ case "$cmd" in
     fi
     ;;
   fuzz) install_missing; run_fuzz "$@" ;;
+  demo) install_missing; build; run_demo ;;
   run)
     install_missing; build
     if have_display; then
       exec "$BUILD_DIR/app/ebba-station" "$@"
     else
       log "no display found (DISPLAY and WAYLAND_DISPLAY are unset): running a headless demo instead"
-      log "the hexapod stands on the flat track for 5 s; start the station on a desktop with ./ebba.sh"
-      exec "$BUILD_DIR/app/ebba" sim --robot hexapod --track flat --duration 5
+      run_demo
     fi
     ;;
   *)

@@ -35,6 +35,9 @@ const char* kUsage =
     "  import --library FILE --csv FILE.csv     all rows or none\n"
     "  generate --robot R --grid FILE.yaml --scenarios FILE.yaml --library FILE [--jobs N]\n"
     "      automated behavior evaluation (ebba help 'kb generate'; resources/generation/)\n"
+    "  standard --robot R --library FILE [--scale quick|full] [--jobs N]\n"
+    "      the robot's standard knowledge base: its scripted operators' recordings and a grid\n"
+    "      over obstacle scenes (ebba help 'kb standard'; resources/standard/)\n"
     "filters: --setup S | --all-setups (setups never mix: without either, the one setup in\n"
     "  the library), --action A, --controller C, --operator O, --session S, --track T,\n"
     "  --label L, --selection manual|auto\n"
@@ -317,6 +320,7 @@ int cmdKb(const std::vector<std::string>& argv) {
   }
   const std::string sub = argv[0];
   if (sub == "generate") return commandRegistry()["kb generate"].run({++argv.begin(), argv.end()});
+  if (sub == "standard") return commandRegistry()["kb standard"].run({++argv.begin(), argv.end()});
   Args args(std::vector<std::string>(argv.begin() + 1, argv.end()), "kb " + sub);
   if (sub != "merge" && !args.positional().empty()) {
     throw InputError("kb " + sub + ": unexpected argument '" + args.positional().front() + "'");
@@ -328,12 +332,14 @@ int cmdKb(const std::vector<std::string>& argv) {
   if (sub == "export") return kbExport(args);
   if (sub == "import") return kbImport(args);
   throw InputError("kb: unknown subcommand '" + sub +
-                   "' (create, stats, list, merge, export, import, generate)");
+                   "' (create, stats, list, merge, export, import, generate, standard)");
 }
 
 }  // namespace
 
-EBBA_COMMAND("kb", "behavior library files: create, stats, list, merge, export, import, generate",
+EBBA_COMMAND("kb",
+             "behavior library files: create, stats, list, merge, export, import, generate, "
+             "standard",
              kUsage, cmdKb);
 
 }  // namespace ebba::app

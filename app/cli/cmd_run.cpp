@@ -17,6 +17,7 @@ struct RunRequest {
   std::string robot, track, profile, report;
   long long seed = 0;
   double max_time = 600.0;
+  double live_s = 0.0;  // > 0: one line of the current scores to stderr every live_s sim seconds
   SessionOptions session;
 };
 
@@ -47,6 +48,7 @@ RunRequest parse(const std::vector<std::string>& argv) {
   r.seed = args.integer("seed", 0, 0, (1LL << 53));
   r.report = args.str("report", "");
   r.max_time = args.num("max-time", 600.0, 1.0, 86400.0);
+  r.live_s = args.num("live", 0.0, 0.0, 86400.0);
   so.station.follow.max_velocity_x = args.num("max-velocity", 0.1, 0.01, 1.0);
   so.recorder.operator_name = args.str("operator", "autonomous");
   args.finish();
@@ -88,9 +90,20 @@ nlohmann::json compute(const RunRequest& r, bool& diverged) {
     behaviors.push_back({{"t_s", s.station().time()}, {"behavior", behaviorJson(b)}});
   };
   const auto t0 = std::chrono::steady_clock::now();
+  double nextLive = r.live_s;
   const Session::DriveResult res = session.drive(endTime, !useProfile, [&](Session& s) {
     logBehavior(s);
     if (profile) profile->update(s.station());
+    if (r.live_s > 0.0 && s.station().time() >= nextLive) {
+      nextLive += r.live_s;
+      const auto v = s.view();  // the scores as published; the time is the station's own
+      std::fprintf(stderr,
+                   "t %6.1f s  path %3.0f %%  accuracy %5.1f %%  efficiency %5.1f %%  stability "
+                   "%5.1f %%  failures %d  overall %5.1f %%\n",
+                   s.station().time(), 100.0 * v->scores.progress, v->scores.accuracy,
+                   v->scores.efficiency, v->scores.stability, v->scores.failures,
+                   v->scores.overall);
+    }
   });
   logBehavior(session);
   diverged = res.diverged;
@@ -150,9 +163,10 @@ EBBA_COMMAND(
     "         [--profile FILE.yaml] [--seed N] [--report out.json] [--max-time S=600]\n"
     "         [--max-velocity VX=0.1] [--setup sim] [--operator NAME]\n"
     "         [--optimizer cmaes|pso] [--no-uncertainty]\n"
-    "         [--velocity-source experience|eq39|hybrid]\n"
+    "         [--velocity-source experience|eq39|hybrid] [--live S]\n"
     "  PRESET: path_following (Table 5.2), efficiency, stability, vibration, accuracy.\n"
-    "  A profile: steps: [{at_s, velocity: [vx, vy, vrot_deg_s]}], correction_m (eq. 7.1).",
+    "  A profile: steps: [{at_s, velocity: [vx, vy, vrot_deg_s]}], correction_m (eq. 7.1).\n"
+    "  --live S: the current scores on stderr every S seconds of simulated time.",
     cmdRun);
 
 }  // namespace ebba::app

@@ -75,10 +75,13 @@ void expandEntry(const YamlNode& e, const SceneFrame& frame0, std::vector<Genera
   f.mu = e.get("mu", 1.0);
   if (!(f.mu > 0.0)) e["mu"].fail("mu must be positive");
   const double run = f.length - f.approach;
-  auto add = [&](const std::string& name, const std::string& description,
+  // A scene of other friction is another scene: its name says so ("flat-mu0.4").
+  const std::string muTag = f.mu != 1.0 ? "-mu" + fmt(f.mu) : "";
+  auto add = [&](const std::string& base, const std::string& description,
                  const std::string& elements) {
-    out->push_back(
-        {name, kind, trackHead(name, description, f) + "elements:\n" + elements, e.line()});
+    const std::string name = base + muTag;
+    const std::string text = description + (muTag.empty() ? "" : ", friction " + fmt(f.mu));
+    out->push_back({name, kind, trackHead(name, text, f) + "elements:\n" + elements, e.line()});
   };
   std::ostringstream el;
   if (kind == "flat") {
@@ -99,6 +102,22 @@ void expandEntry(const YamlNode& e, const SceneFrame& frame0, std::vector<Genera
       s << "  - {type: step, start: [" << fmt(f.approach) << ", 0], height: " << fmt(h)
         << ", length: " << fmt(run) << ", width: " << fmt(f.width) << "}\n";
       add("step" + fmt(h), "generated: a " + fmt(h) + " m step ahead", s.str());
+    }
+  } else if (kind == "cross_slope") {
+    // Ground that falls to the side of the walking direction (slope_y of the context, 3.5): a
+    // plane rolled by the angle under the whole scene, the robot starting on it. Its lower edge
+    // stays 2 cm above the ground plane, so the robot only ever touches the rolled plane.
+    e.requireKnownKeys({"kind", "mu", "angles_deg"});
+    for (double a : readPositiveList(e, "angles_deg", 30.0, "a cross-slope angle (deg)")) {
+      const double r = a * M_PI / 180.0;
+      const double top = 0.5 * f.width * std::tan(r) + 0.02;  // top surface on the path
+      const double thick = 2.0 * top + 0.1;
+      const double zc = top - 0.5 * thick / std::cos(r);
+      std::ostringstream s;
+      s << "  - {type: box, center: [" << fmt(0.5 * (f.length - 2.0)) << ", 0, " << fmt(zc)
+        << "], size: [" << fmt(f.length + 2.0) << ", " << fmt(f.width / std::cos(r) + 0.2) << ", "
+        << fmt(thick) << "], roll_deg: " << fmt(a) << "}\n";
+      add("cross" + fmt(a), "generated: a " + fmt(a) + " deg cross slope", s.str());
     }
   } else if (kind == "rough" || kind == "gravel") {
     e.requireKnownKeys({"kind", "mu", "approach", "amplitude", "feature_size", "seeds"});
@@ -141,7 +160,7 @@ void expandEntry(const YamlNode& e, const SceneFrame& frame0, std::vector<Genera
     }
   } else {
     e["kind"].fail("unknown scenario kind '" + kind +
-                   "' (flat, slope, step, rough, gravel, blocks)");
+                   "' (flat, slope, cross_slope, step, rough, gravel, blocks)");
   }
 }
 

@@ -199,6 +199,56 @@ TEST(GenerateScenarios, ShippedScenesExpandToValidNamedTracks) {
   }
 }
 
+// The standard knowledge bases' scenes (resources/generation/obstacles.yaml): one obstacle per
+// scene, other friction named as such, and a cross slope the hexapod stands and walks on.
+TEST(GenerateScenarios, ObstacleScenesIncludeCrossSlopesAndLowFriction) {
+  const ScenarioGenerator s =
+      ScenarioGenerator::load(resourceRoot() + "/generation/obstacles.yaml");
+  std::vector<std::string> names;
+  for (const auto& sc : s.scenes()) names.push_back(sc.name);
+  const std::vector<std::string> expected = {"flat",
+                                             "slope5",
+                                             "slope10",
+                                             "slope15",
+                                             "slope20",
+                                             "slope25",
+                                             "slope30",
+                                             "slope35",
+                                             "step0.05",
+                                             "step0.1",
+                                             "step0.15",
+                                             "blocks0.02-0.1-s1",
+                                             "blocks0.02-0.1-s2",
+                                             "cross10",
+                                             "cross20",
+                                             "rough0.05-s1",
+                                             "flat-mu0.4",
+                                             "slope10-mu0.5"};
+  EXPECT_EQ(names, expected);
+  const auto lowMu = s.track(16);
+  EXPECT_DOUBLE_EQ(lowMu->ground.mu, 0.4);
+  const auto cross = s.track(14);
+  ASSERT_EQ(cross->elements.size(), 1u);
+  const auto& box = std::get<sim::BoxElement>(cross->elements[0].shape);
+  EXPECT_DOUBLE_EQ(box.roll_deg, 20.0);
+  // The robot starts on the rolled plane and walks along it without a fall.
+  const std::string file =
+      (fs::temp_directory_path() / ("ebba_cross20_" + std::to_string(::getpid()) + ".yaml"))
+          .string();
+  std::ofstream(file, std::ios::trunc) << s.scenes()[14].track_yaml;
+  const std::string report = file + ".json";
+  ASSERT_EQ(std::system((std::string(EBBA_CLI) + " walk --robot hexapod --track " + file +
+                         " --velocity 0.08,0,0 --duration 12 --report " + report + " > /dev/null")
+                            .c_str()),
+            0);
+  std::ifstream in(report);
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["falls"].get<int>(), 0) << j.dump();
+  EXPECT_GT(j["distance_m"].get<double>(), 0.5) << j.dump();
+  fs::remove(file);
+  fs::remove(report);
+}
+
 TEST(GenerateScenarios, MistakesNameTheFileAndLine) {
   auto load = [](const std::string& text) {
     return ScenarioGenerator::fromYaml(YamlNode::loadString(text, "scenes.yaml"));

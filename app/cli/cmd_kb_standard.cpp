@@ -1,0 +1,310 @@
+// `ebba kb standard`: a robot's standard knowledge base, built from exactly the recipe in
+// resources/standard/<robot>.yaml: the scripted operators' recordings on the thesis' courses
+// (4.4.1; the operator knowledge bases of 5.3) and the automated evaluation of a behavior grid
+// over obstacle scenes (4.4.2, Figure 4.7). Resumable: a recording that finished is not
+// recorded again, and the generation skips its pairs done.
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <sstream>
+
+#include "adaptation/knowledge_base.h"
+#include "adaptation/library_config.h"
+#include "app/cli/cli.h"
+#include "app/generation/knowledge_generation.h"
+#include "core/input_error.h"
+#include "core/resources.h"
+#include "core/yaml_reader.h"
+
+namespace ebba::app {
+namespace {
+
+namespace fs = std::filesystem;
+using adaptation::BehaviorLibrary;
+using adaptation::LibraryConfig;
+
+const char* kUsage =
+    "ebba kb standard --robot R --library FILE [--scale quick|full] [--jobs N=1] [--seed N=0]\n"
+    "                 [--recipe FILE.yaml]\n"
+    "  Builds the robot's standard knowledge base from resources/standard/R.yaml (or --recipe):\n"
+    "  every scripted operator of the recipe records on its course, then the recipe's grid for\n"
+    "  the scale (quick: at most 20 minutes on 2 cores; full: thesis-sized) is evaluated over\n"
+    "  its obstacle scenes, all into FILE (created if missing). Progress goes to stderr. Run it\n"
+    "  again after an interruption: finished recordings and generated pairs are kept.";
+
+struct Recording {
+  std::string operator_name, track, schedule;
+  long long seed = 0;
+};
+
+struct Recipe {
+  std::string file, description;
+  std::vector<Recording> recordings;
+  std::string scenarios;
+  std::map<std::string, std::string> grids;  // scale -> grid file
+};
+
+// Paths in a recipe are relative to its folder (as a schedule's preset paths are).
+std::string relativeTo(const std::string& file, const std::string& path) {
+  const fs::path p(path);
+  return p.is_absolute() ? path : (fs::path(file).parent_path() / p).lexically_normal().string();
+}
+
+Recipe loadRecipe(const std::string& file) {
+  const YamlNode y = YamlNode::loadFile(file);
+  y.requireKnownKeys({"description", "recordings", "generation"});
+  Recipe r;
+  r.file = file;
+  r.description = y.get("description", std::string());
+  const YamlNode recs = y["recordings"];
+  if (!recs.isSequence() || recs.size() == 0) recs.fail("expected a non-empty list of recordings");
+  for (size_t i = 0; i < recs.size(); ++i) {
+    const YamlNode e = recs.at(i);
+    e.requireKnownKeys({"operator", "track", "schedule", "seed"});
+    Recording rec;
+    rec.operator_name = e["operator"].asString();
+    rec.track = e["track"].asString();
+    rec.schedule = relativeTo(file, e["schedule"].asString());
+    rec.seed = e.get("seed", 0);
+    if (rec.seed < 0) e["seed"].fail("must be >= 0");
+    if (!fs::exists(rec.schedule)) e["schedule"].fail("no such file: " + rec.schedule);
+    for (const auto& o : r.recordings) {
+      if (o.operator_name == rec.operator_name) e["operator"].fail("operator named twice");
+    }
+    r.recordings.push_back(rec);
+  }
+  const YamlNode g = y["generation"];
+  g.requireKnownKeys({"scenarios", "grid"});
+  r.scenarios = relativeTo(file, g["scenarios"].asString());
+  if (!fs::exists(r.scenarios)) g["scenarios"].fail("no such file: " + r.scenarios);
+  const YamlNode grid = g["grid"];
+  grid.requireKnownKeys({"quick", "full"});
+  for (const char* scale : {"quick", "full"}) {
+    const std::string f = relativeTo(file, grid[scale].asString());
+    if (!fs::exists(f)) grid[scale].fail("no such file: " + f);
+    r.grids[scale] = f;
+  }
+  return r;
+}
+
+volatile std::sig_atomic_t g_stop = 0;
+void onSignal(int) {
+  g_stop = 1;
+}
+
+// The last line of a recording's log that starts with `prefix` (the summary `ebba record` prints).
+std::string lastLine(const std::string& log, const std::string& prefix) {
+  std::ifstream in(log);
+  std::string line, found;
+  while (std::getline(in, line)) {
+    if (line.rfind(prefix, 0) == 0) found = line;
+  }
+  return found;
+}
+
+struct Child {
+  pid_t pid = -1;
+  size_t index = 0;
+  std::chrono::steady_clock::time_point started;
+};
+
+// Records recipe entry `i` in a forked child: `ebba record` into its own library, its output in
+// the log. A recording's library is complete once the child exits 0 (then `.done` is written);
+// anything else is removed and recorded again on the next run.
+pid_t startRecording(const std::string& robot, const Recording& rec, const std::string& lib,
+                     const std::string& log) {
+  std::fflush(stdout);
+  std::fflush(stderr);
+  const pid_t pid = ::fork();
+  if (pid < 0) throw std::runtime_error("kb standard: fork failed");
+  if (pid > 0) return pid;
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+  const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (fd >= 0) {
+    ::dup2(fd, STDOUT_FILENO);
+    ::dup2(fd, STDERR_FILENO);
+    ::close(fd);
+  }
+  int rc = 1;
+  try {
+    rc = commandRegistry()["record"].run(
+        {"--robot", robot, "--track", rec.track, "--library", lib, "--operator", rec.operator_name,
+         "--schedule", rec.schedule, "--seed", std::to_string(rec.seed), "--label", "standard"});
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "record: error: %s\n", e.what());
+    rc = 2;
+  }
+  std::fflush(stdout);
+  std::fflush(stderr);
+  ::_exit(rc);
+}
+
+void removeLibrary(const std::string& lib) {
+  std::error_code ec;
+  for (const char* s : {"", "-wal", "-shm"}) fs::remove(lib + s, ec);
+}
+
+int cmdKbStandard(const std::vector<std::string>& argv) {
+  Args args(argv, "kb standard");
+  const std::string robot = args.required("robot");
+  const std::string library = args.required("library");
+  const std::string scale = args.str("scale", "quick");
+  const int jobs = static_cast<int>(args.integer("jobs", 1, 1, 256));
+  const long long seed = args.integer("seed", 0, 0, (1LL << 53));
+  const std::string robotName = fs::path(resolveRobotDir(robot)).filename().string();
+  std::string recipeFile = args.str("recipe", "");
+  args.finish();
+  if (scale != "quick" && scale != "full")
+    throw InputError("kb standard: --scale must be quick or full, got '" + scale + "'");
+  if (recipeFile.empty()) {
+    recipeFile = resourceRoot() + "/standard/" + robotName + ".yaml";
+    if (!fs::exists(recipeFile)) {
+      throw InputError("kb standard: no standard recipe for robot '" + robotName + "' (" +
+                       recipeFile + "); give one with --recipe FILE.yaml");
+    }
+  }
+  const Recipe recipe = loadRecipe(recipeFile);
+  const auto t0 = std::chrono::steady_clock::now();
+  auto elapsed = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+
+  // The library: another robot's is refused before anything runs.
+  if (fs::exists(library)) {
+    BehaviorLibrary::open(library, robotName);
+  } else {
+    const std::string configFile = LibraryConfig::shippedFile(robotName);
+    std::ifstream in(configFile);
+    std::stringstream text;
+    text << in.rdbuf();
+    BehaviorLibrary::create(library, LibraryConfig::loadFile(configFile), text.str());
+  }
+
+  // 1. The recordings, up to `jobs` at a time, each into its own library under LIB.standard/.
+  const fs::path work = library + ".standard";
+  fs::create_directories(work);
+  std::vector<std::string> libs(recipe.recordings.size());
+  std::vector<size_t> todo;
+  for (size_t i = 0; i < recipe.recordings.size(); ++i) {
+    char name[32];
+    std::snprintf(name, sizeof name, "%02zu_", i + 1);
+    libs[i] = (work / (name + recipe.recordings[i].operator_name + ".ebba")).string();
+    if (fs::exists(libs[i] + ".done")) {
+      std::fprintf(stderr, "kb standard: recording %zu/%zu (%s on %s) was done before\n", i + 1,
+                   libs.size(), recipe.recordings[i].operator_name.c_str(),
+                   recipe.recordings[i].track.c_str());
+    } else {
+      removeLibrary(libs[i]);
+      todo.push_back(i);
+    }
+  }
+  struct sigaction sa {};
+  sa.sa_handler = onSignal;
+  sigemptyset(&sa.sa_mask);
+  struct sigaction oldInt {
+  }, oldTerm{};
+  sigaction(SIGINT, &sa, &oldInt);
+  sigaction(SIGTERM, &sa, &oldTerm);
+  std::vector<Child> running;
+  size_t next = 0, failed = 0;
+  while ((next < todo.size() && !g_stop) || !running.empty()) {
+    while (!g_stop && next < todo.size() && running.size() < static_cast<size_t>(jobs)) {
+      const size_t i = todo[next++];
+      const Recording& rec = recipe.recordings[i];
+      std::fprintf(stderr, "kb standard: recording %zu/%zu: %s on %s (%s) ...\n", i + 1,
+                   libs.size(), rec.operator_name.c_str(), rec.track.c_str(),
+                   fs::path(rec.schedule).filename().c_str());
+      running.push_back({startRecording(robot, rec, libs[i], libs[i] + ".log"), i,
+                         std::chrono::steady_clock::now()});
+    }
+    int status = 0;
+    const pid_t pid = ::waitpid(-1, &status, 0);
+    if (pid < 0) {
+      if (errno == EINTR) continue;
+      break;
+    }
+    for (auto it = running.begin(); it != running.end(); ++it) {
+      if (it->pid != pid) continue;
+      const size_t i = it->index;
+      const double s =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - it->started).count();
+      const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+      if (ok) {
+        std::ofstream(libs[i] + ".done") << lastLine(libs[i] + ".log", "recorded") << "\n";
+        std::fprintf(stderr, "kb standard: recording %zu/%zu done in %.0f s: %s\n", i + 1,
+                     libs.size(), s, lastLine(libs[i] + ".log", "recorded").c_str());
+      } else {
+        ++failed;
+        removeLibrary(libs[i]);
+        std::fprintf(stderr, "kb standard: recording %zu/%zu (%s) failed (log: %s.log): %s\n",
+                     i + 1, libs.size(), recipe.recordings[i].operator_name.c_str(),
+                     libs[i].c_str(), lastLine(libs[i] + ".log", "record").c_str());
+      }
+      running.erase(it);
+      break;
+    }
+  }
+  sigaction(SIGINT, &oldInt, nullptr);
+  sigaction(SIGTERM, &oldTerm, nullptr);
+  if (g_stop) {
+    std::fprintf(stderr, "kb standard: interrupted; run the same command again to continue\n");
+    return 130;
+  }
+  if (failed > 0) {
+    std::fprintf(stderr, "kb standard: %zu recording(s) failed; nothing merged\n", failed);
+    return 4;
+  }
+
+  // 2. The recordings into the library: one transaction; a repeated merge adds nothing twice.
+  {
+    BehaviorLibrary lib = BehaviorLibrary::open(library, robotName);
+    const auto counts = lib.mergeFrom(libs);
+    std::fprintf(stderr, "kb standard: merged %lld recorded experiences into %s\n",
+                 static_cast<long long>(counts.total_added), library.c_str());
+  }
+
+  // 3. The generation over the obstacle scenes (resumable by itself).
+  GenerationOptions o;
+  o.robot = robot;
+  o.grid_file = recipe.grids.at(scale);
+  o.scenarios_file = recipe.scenarios;
+  o.library = library;
+  o.jobs = jobs;
+  o.seed = static_cast<std::uint64_t>(seed);
+  o.label = "standard";
+  KnowledgeGeneration gen(o);
+  std::fprintf(stderr, "kb standard: generating %zu behaviors x %zu scenes (%s, %s)\n",
+               gen.behaviors().count(), gen.scenes().count(),
+               fs::path(o.grid_file).filename().c_str(),
+               fs::path(o.scenarios_file).filename().c_str());
+  const GenerationSummary s = gen.run();
+  if (s.interrupted) {
+    std::fprintf(stderr, "kb standard: interrupted; run the same command again to continue\n");
+    return 130;
+  }
+  adaptation::ExperienceFilter all;
+  all.all_setups = true;
+  const long long total = BehaviorLibrary::open(library, robotName).experienceCount(all);
+  std::printf(
+      "standard knowledge base (%s, %s): %zu recordings, %lld generated experiences in %zu "
+      "pairs (%zu without experience, %zu failed); %lld experiences in %s; %.0f s\n",
+      robotName.c_str(), scale.c_str(), recipe.recordings.size(), s.experiences, s.pairs_done,
+      s.pairs_empty, s.pairs_failed, total, library.c_str(), elapsed());
+  return s.pairs_failed > 0 ? 4 : 0;
+}
+
+}  // namespace
+
+EBBA_COMMAND("kb standard", "a robot's standard knowledge base: recordings and generation", kUsage,
+             cmdKbStandard);
+
+}  // namespace ebba::app

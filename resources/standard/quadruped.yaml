@@ -1,0 +1,11 @@
+# The quadruped's standard knowledge base (`ebba kb standard --robot quadruped`): the scripted
+# DRC operator (4.4.1) and the automated evaluation (4.4.2) of Table 7.1's parameters over the
+# obstacle scenes; the full scale is Table 7.1's grid (3^8 behaviors, the size of CSA_Walk).
+description: quadruped operator on drc and a grid over obstacle scenes
+recordings:
+  - {operator: drc_quadruped, track: drc, schedule: ../schedules/drc_quadruped.yaml, seed: 1}
+generation:
+  scenarios: ../generation/obstacles.yaml
+  grid:
+    quick: ../generation/quadruped_standard_quick.yaml  # 16 behaviors x 18 scenes
+    full: ../generation/quadruped_walk_grid.yaml        # 6561 behaviors x 18 scenes

@@ -1,0 +1,92 @@
+// `ebba kb standard` (the standard knowledge bases): recordings and generation of a recipe land
+// in one library, a second run adds nothing, and a bad recipe names its file and line.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "cli_run.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kData = std::string(EBBA_TEST_DATA_DIR) + "/../../app/data/standard";
+
+fs::path freshDir(const std::string& name) {
+  const fs::path d =
+      fs::temp_directory_path() / ("ebba_test_standard_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+// Experiences of the library (of one operator, if given).
+long long experiences(const std::string& lib, const std::string& op = "") {
+  const CliResult r = runCli(
+      "kb stats --library " + lib + (op.empty() ? "" : " --operator " + op) + " --json", false);
+  EXPECT_EQ(r.status, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  long long n = 0;
+  for (const auto& t : j["totals"]) n += t["experiences"].get<long long>();
+  return n;
+}
+
+}  // namespace
+
+TEST(KbStandard, RecordsAndGeneratesIntoOneLibraryAndResumesWithoutDuplicates) {
+  const fs::path d = freshDir("run");
+  const std::string lib = (d / "std.ebba").string();
+  const std::string cmd = "kb standard --robot hexapod --library " + lib + " --recipe " + kData +
+                          "/recipe.yaml --jobs 2";
+  const CliResult first = runCli(cmd);
+  ASSERT_EQ(first.status, 0) << first.out;
+  EXPECT_NE(first.out.find("recording 2/2 done"), std::string::npos) << first.out;
+  // Both operators' recordings and the generation (operator "generator") are in the library.
+  const long long total = experiences(lib);
+  const long long opA = experiences(lib, "short_a"), opB = experiences(lib, "short_b");
+  const long long generated = experiences(lib, "generator");
+  EXPECT_GT(opA, 0);
+  EXPECT_GT(opB, 0);
+  EXPECT_GT(generated, 0);
+  EXPECT_EQ(opA + opB + generated, total);
+  // Again: every recording was done before, every pair too; nothing is stored twice.
+  const CliResult second = runCli(cmd);
+  ASSERT_EQ(second.status, 0) << second.out;
+  EXPECT_NE(second.out.find("recording 1/2 (short_a on flat) was done before"), std::string::npos)
+      << second.out;
+  EXPECT_EQ(experiences(lib), total);
+  fs::remove_all(d);
+}
+
+TEST(KbStandard, BadRecipesAndLibrariesAreErrors) {
+  const fs::path d = freshDir("bad");
+  const std::string recipe = (d / "recipe.yaml").string();
+  std::ofstream(recipe) << "recordings:\n"
+                           "  - {operator: a, track: flat, schedule: "
+                        << kData << "/short_schedule.yaml}\n"
+                        << "  - {operator: b, track: flat, schedule: missing.yaml}\n"
+                        << "generation: {scenarios: " << kData
+                        << "/scenes.yaml, grid: {quick: " << kData << "/grid.yaml, full: " << kData
+                        << "/grid.yaml}}\n";
+  CliResult r = runCli("kb standard --robot hexapod --library " + (d / "x.ebba").string() +
+                       " --recipe " + recipe);
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find(recipe + ":3"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("missing.yaml"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(d / "x.ebba"));  // nothing created for a recipe that cannot run
+  // A library of the other robot is refused before anything runs.
+  const std::string quad = (d / "quad.ebba").string();
+  ASSERT_EQ(runCli("kb create --robot quadruped --library " + quad).status, 0);
+  r = runCli("kb standard --robot hexapod --library " + quad + " --recipe " + kData +
+             "/recipe.yaml");
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find("quadruped"), std::string::npos) << r.out;
+  r = runCli("kb standard --robot hexapod --library " + quad + " --scale huge");
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find("--scale"), std::string::npos) << r.out;
+  fs::remove_all(d);
+}
