@@ -216,6 +216,7 @@ int cmdKbStandard(const std::vector<std::string>& argv) {
   sigaction(SIGTERM, &sa, &oldTerm);
   std::vector<Child> running;
   size_t next = 0, failed = 0;
+  bool forwarded = false;
   while ((next < todo.size() && !g_stop) || !running.empty()) {
     while (!g_stop && next < todo.size() && running.size() < static_cast<size_t>(jobs)) {
       const size_t i = todo[next++];
@@ -229,8 +230,14 @@ int cmdKbStandard(const std::vector<std::string>& argv) {
     int status = 0;
     const pid_t pid = ::waitpid(-1, &status, 0);
     if (pid < 0) {
-      if (errno == EINTR) continue;
-      break;
+      if (errno != EINTR) break;
+      // A SIGTERM to this process alone reaches the recordings too (Ctrl-C reaches the whole
+      // process group by itself); their libraries are removed below and recorded again.
+      if (g_stop && !forwarded) {
+        for (const Child& c : running) ::kill(c.pid, SIGTERM);
+        forwarded = true;
+      }
+      continue;
     }
     for (auto it = running.begin(); it != running.end(); ++it) {
       if (it->pid != pid) continue;
