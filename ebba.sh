@@ -211,7 +211,7 @@ run_demo() {
       "$ebba" kb import --library "$lib.part" --csv "$csv" >/dev/null &&
       mv "$lib.part" "$lib" || { log "could not import the demo knowledge base"; exit 1; }
   fi
-  log "the hexapod crosses the drc course (ramps, pallets, bricks, stepping field) by itself:"
+  log "the hexapod crosses the drc course (a 15 deg ramp, a step, two brick fields) by itself:"
   log "the case-based configurator chooses its behavior from $lib; scores every 20 s:"
   "$ebba" run --robot hexapod --track drc --mode cbr --library "$lib" --seed 1 --live 20 \
     --report "$dir/demo_report.json" || exit $?
