@@ -69,15 +69,21 @@ QStringList SceneView::formatOverlay(const OverlayStatus& s, CameraMode camera,
     return f <= 0.0 ? tr("as fast as possible") : QStringLiteral("× %1").arg(f, 0, 'f', 2);
   };
   QStringList lines;
-  QString first = tr("t %1 s").arg(s.time_s, 0, 'f', 2);
+  // Paused, the operator steps by 10 ms or one cycle: the time shows to the millisecond.
+  QString first = tr("t %1 s").arg(s.time_s, 0, 'f', s.paused ? 3 : 2);
   if (!s.mode.isEmpty()) first += tr("   mode: %1").arg(s.mode);
   if (s.paused) first += tr("   PAUSED");
   lines << first;
-  lines << tr("speed: requested %1, achieved %2")
-               .arg(factor(s.requested_speed),
-                    std::isfinite(s.achieved_speed)
-                        ? QStringLiteral("× %1").arg(s.achieved_speed, 0, 'f', 2)
-                        : tr("–"));
+  // Paused, nothing is achieved: the measured factor would read 0.
+  if (s.paused) {
+    lines << tr("speed: requested %1").arg(factor(s.requested_speed));
+  } else {
+    lines << tr("speed: requested %1, achieved %2")
+                 .arg(factor(s.requested_speed),
+                      std::isfinite(s.achieved_speed)
+                          ? QStringLiteral("× %1").arg(s.achieved_speed, 0, 'f', 2)
+                          : tr("–"));
+  }
   const char* names[] = {"follow", "orbit", "top"};
   const double fps = std::isfinite(s.fps) ? s.fps : measured_fps;
   lines

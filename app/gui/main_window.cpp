@@ -1,11 +1,14 @@
 #include "app/gui/main_window.h"
 
+#include <QAction>
 #include <QCloseEvent>
 #include <QDateTime>
 #include <QDir>
 #include <QDockWidget>
 #include <QKeyEvent>
+#include <QMenuBar>
 #include <QMessageBox>
+#include <QPushButton>
 #include <QSettings>
 #include <QStandardPaths>
 #include <QStatusBar>
@@ -13,6 +16,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <iostream>
 
 #include "adaptation/experience_csv.h"
 #include "adaptation/features.h"
@@ -129,8 +133,11 @@ MainWindow::MainWindow(const StationWindowOptions& options, QWidget* parent)
   library_path_ = options_.library.empty() ? defaultLibrary(scenario.robot->name).toStdString()
                                            : options_.library;
   SessionOptions so;
-  so.library = library_path_;
   so.recorder.operator_name = options_.operator_name.empty() ? "operator" : options_.operator_name;
+  // A library that cannot hold this robot's experiences is refused now, not at the first
+  // experience: the Session then runs without one and the window says so.
+  library_error_ = checkLibrary(library_path_, scenario.robot->name, so.recorder);
+  so.library = library_error_.empty() ? library_path_ : std::string();
   so.autonomous.velocity_source = options_.velocity_source;
   session_ = std::make_unique<Session>(scenario, so);
   runner_ = std::make_unique<StationRunner>(session_->station());
@@ -142,9 +149,21 @@ MainWindow::MainWindow(const StationWindowOptions& options, QWidget* parent)
   view_->setObjectName("sceneView");
   setCentralWidget(view_);
   buildDocks();
+  buildMenus();
   statusBar()->showMessage(
       tr("W/S A/D Q/E or arrows: drive   Space: stop   F/O/T: follow, orbit, top view   "
-         "P: pause"));
+         "P: pause   . / ,: step 10 ms / one cycle"));
+  if (!library_error_.empty()) {
+    knowledge_->recordButton()->setEnabled(false);
+    knowledge_->recordButton()->setToolTip(
+        tr("Nothing can be recorded: %1").arg(QString::fromStdString(library_error_)));
+    // Once the window is up (the dialog belongs on top of it).
+    const QString text =
+        tr("The behavior library cannot be used, so nothing will be recorded and the autonomous "
+           "modes are off:\n\n%1")
+            .arg(QString::fromStdString(library_error_));
+    QTimer::singleShot(0, this, [this, text] { showError(tr("Behavior library"), text); });
+  }
   view_->setSnapshot(station().snapshot());
 
   const std::unique_ptr<QSettings> settingsFile = openSettings();
@@ -167,6 +186,47 @@ MainWindow::MainWindow(const StationWindowOptions& options, QWidget* parent)
 
 MainWindow::~MainWindow() {
   runner_->stop();
+  // The simulation thread is gone: this thread owns the Session now. The run so far joins the
+  // library's run history, as a mode change would close it.
+  try {
+    session_->apply(command::NewRun{});
+  } catch (const std::exception& e) {
+    std::cerr << "ebba-station: error: " << e.what() << "\n";
+  }
+}
+
+std::string MainWindow::checkLibrary(const std::string& path, const std::string& robot,
+                                     const RecorderOptions& tags) {
+  namespace fs = std::filesystem;
+  try {
+    if (path.empty()) return "no library file given";
+    std::error_code ec;
+    const fs::path file(path);
+    if (fs::is_directory(file, ec)) return path + ": is a folder, not a library file";
+    if (!fs::exists(file, ec)) {
+      const fs::path dir = file.parent_path().empty() ? fs::path(".") : file.parent_path();
+      if (!fs::is_directory(dir, ec)) {
+        return path + ": the folder " + dir.string() + " does not exist";
+      }
+    }
+    const adaptation::BehaviorLibrary lib = ExperienceRecorder::openOrCreate(path, robot);
+    const adaptation::LibraryConfig& c = lib.config();
+    auto declared = [](const auto& list, const std::string& name) {
+      return std::any_of(list.begin(), list.end(), [&](const auto& x) { return x.name == name; });
+    };
+    if (!declared(c.setups, tags.setup)) {
+      return path + ": the library declares no setup '" + tags.setup + "'";
+    }
+    if (!declared(c.actions, tags.action)) {
+      return path + ": the library declares no action '" + tags.action + "'";
+    }
+    if (!declared(c.motion_controllers, tags.motion_controller)) {
+      return path + ": the library declares no motion controller '" + tags.motion_controller + "'";
+    }
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return {};
 }
 
 void MainWindow::buildDocks() {
@@ -236,23 +296,26 @@ void MainWindow::buildDocks() {
           });
   connect(drive_, &widgets::DriveControl::stopRequested, this,
           [this] { session_->post(command::Stop{}); });
-  connect(run_, &widgets::RunControl::pauseToggled, this,
-          [this](bool p) { runner_->setPaused(p); });
+  connect(run_, &widgets::RunControl::pauseToggled, this, [this](bool p) { setPaused(p); });
   connect(run_, &widgets::RunControl::stepRequested, this, [this] { runner_->singleStep(); });
   connect(run_, &widgets::RunControl::speedChanged, this,
           [this](double f) { runner_->setSpeed(f); });
   connect(run_, &widgets::RunControl::resetToPathRequested, this,
           [this] { session_->post(command::ResetToPath{}); });
   connect(run_, &widgets::RunControl::followPathToggled, this,
-          [this](bool on) { session_->post(command::FollowPath{on}); });
+          [this](bool on) { setFollowPath(on); });
   connect(run_, &widgets::RunControl::modeChanged, this,
           [this](widgets::RunControl::Mode m) { setMode(fromWidget(m)); });
   connect(run_, &widgets::RunControl::learningToggled, this,
           [this](bool on) { session_->post(command::SetLearning{on}); });
   auto restart = [this](const QString& robot, const QString& track) {
-    QMessageBox::information(
-        this, tr("Robot and track"),
-        tr("Start the station again to use %1 on %2; the choice is kept.").arg(robot, track));
+    auto* box = new QMessageBox(
+        QMessageBox::Information, tr("Robot and track"),
+        tr("Start the station again to use %1 on %2; the choice is kept.").arg(robot, track),
+        QMessageBox::Ok, this);
+    box->setAttribute(Qt::WA_DeleteOnClose);
+    box->setModal(false);
+    box->show();
     const std::unique_ptr<QSettings> s = openSettings();
     s->setValue("station/robot", robot);
     s->setValue("station/track", track);
@@ -278,6 +341,10 @@ void MainWindow::buildDocks() {
             session_->post(command::SetOperator{n.toStdString()});
           });
   connect(knowledge_, &widgets::KnowledgePanel::exportRequested, this, [this](const QString& f) {
+    if (!library_error_.empty()) {
+      showError(tr("Export"), QString::fromStdString(library_error_));
+      return;
+    }
     try {
       auto lib = ExperienceRecorder::openOrCreate(library_path_, session_->view()->robot);
       adaptation::ExperienceFilter filter;
@@ -285,29 +352,162 @@ void MainWindow::buildDocks() {
       const auto n = adaptation::exportExperienceCsv(lib, filter, f.toStdString());
       statusBar()->showMessage(tr("exported %1 experiences to %2").arg(n).arg(f), 5000);
     } catch (const std::exception& e) {
-      QMessageBox::warning(this, tr("Export"), QString::fromStdString(e.what()));
+      showError(tr("Export"), QString::fromStdString(e.what()));
     }
   });
   connect(knowledge_, &widgets::KnowledgePanel::mergeRequested, this, [this](const QString& f) {
+    if (!library_error_.empty()) {
+      showError(tr("Merge"), QString::fromStdString(library_error_));
+      return;
+    }
     try {
       auto lib = ExperienceRecorder::openOrCreate(library_path_, session_->view()->robot);
       const auto n = lib.mergeFrom(f.toStdString());
       statusBar()->showMessage(tr("merged %1 experiences from %2").arg(n).arg(f), 5000);
     } catch (const std::exception& e) {
-      QMessageBox::warning(this, tr("Merge"), QString::fromStdString(e.what()));
+      showError(tr("Merge"), QString::fromStdString(e.what()));
     }
   });
 }
 
+void MainWindow::buildMenus() {
+  QMenu* file = menuBar()->addMenu(tr("&File"));
+  quit_action_ = file->addAction(tr("&Quit"));
+  quit_action_->setObjectName("actionQuit");
+  quit_action_->setShortcut(QKeySequence::Quit);
+  quit_action_->setShortcutContext(Qt::ApplicationShortcut);
+  connect(quit_action_, &QAction::triggered, this, &QWidget::close);
+
+  // One pause action for the menu, the key P and the run control's button: they cannot
+  // disagree about whether the simulation runs.
+  QMenu* sim = menuBar()->addMenu(tr("&Simulation"));
+  pause_action_ = sim->addAction(tr("&Pause"));
+  pause_action_->setObjectName("actionPause");
+  pause_action_->setCheckable(true);
+  pause_action_->setShortcut(QKeySequence(Qt::Key_P));
+  connect(pause_action_, &QAction::toggled, this, [this](bool p) {
+    runner_->setPaused(p);
+    run_->setPaused(p);
+  });
+  step_10ms_action_ = sim->addAction(tr("Step &10 ms"));
+  step_10ms_action_->setObjectName("actionStep10ms");
+  step_10ms_action_->setShortcut(QKeySequence(Qt::Key_Period));
+  step_10ms_action_->setToolTip(tr("Pause and advance 10 ms of simulated time"));
+  connect(step_10ms_action_, &QAction::triggered, this, [this] { stepBy(0.010); });
+  step_cycle_action_ = sim->addAction(tr("Step one &cycle"));
+  step_cycle_action_->setObjectName("actionStepCycle");
+  step_cycle_action_->setShortcut(QKeySequence(Qt::Key_Comma));
+  step_cycle_action_->setToolTip(tr("Pause and advance one gait cycle (t_cycle)"));
+  connect(step_cycle_action_, &QAction::triggered, this, [this] { stepCycle(); });
+  sim->addSeparator();
+  restart_action_ = sim->addAction(tr("&Restart run"));
+  restart_action_->setObjectName("actionRestartRun");
+  restart_action_->setShortcut(QKeySequence(Qt::CTRL + Qt::Key_R));
+  restart_action_->setToolTip(tr("The robot back to the track's start and the scores reset"));
+  connect(restart_action_, &QAction::triggered, this, [this] { restartRun(); });
+
+  QMenu* view = menuBar()->addMenu(tr("&View"));
+  for (QDockWidget* d : findChildren<QDockWidget*>()) view->addAction(d->toggleViewAction());
+}
+
+void MainWindow::showError(const QString& title, const QString& text) {
+  std::cerr << "ebba-station: error: " << text.toStdString() << "\n";
+  statusBar()->showMessage(QString(text).replace('\n', ' '), 10000);
+  ++errors_shown_;
+  if (error_box_ && error_box_->isVisible()) {
+    // Errors in a row (e.g. every experience failing to store) update the one dialog.
+    ++errors_in_box_;
+    error_box_->setWindowTitle(title);
+    error_box_->setText(text);
+    error_box_->setInformativeText(
+        tr("%1 errors since this dialog opened; the latest is shown.").arg(errors_in_box_));
+    return;
+  }
+  errors_in_box_ = 1;
+  auto* box = new QMessageBox(QMessageBox::Warning, title, text, QMessageBox::Ok, this);
+  box->setObjectName("ebbaErrorDialog");
+  box->setAttribute(Qt::WA_DeleteOnClose);
+  // Non-modal: the station keeps running (and a test keeps going) while it is open.
+  box->setModal(false);
+  box->show();
+  error_box_ = box;
+}
+
 void MainWindow::setRecording(bool on) {
+  if (on && !library_error_.empty()) {
+    knowledge_->setRecording(false);
+    statusBar()->showMessage(
+        tr("Nothing can be recorded: %1").arg(QString::fromStdString(library_error_)), 10000);
+    return;
+  }
+  if (on) {
+    // The file may have changed since the window opened (replaced, moved, another robot's).
+    const std::string why =
+        checkLibrary(library_path_, session_->view()->robot, session_->options().recorder);
+    if (!why.empty()) {
+      knowledge_->setRecording(false);
+      showError(tr("Recording"),
+                tr("Recording cannot start:\n\n%1").arg(QString::fromStdString(why)));
+      return;
+    }
+  }
+  pending_recording_ = on;
+  knowledge_->setRecording(on);
   session_->post(command::SetRecording{on});
 }
 
 void MainWindow::setMode(Mode mode) {
+  if (isAutonomous(mode) && !library_error_.empty()) {
+    run_->setMode(toWidget(mode_));
+    showError(tr("Autonomous mode"),
+              tr("The %1 mode needs a behavior library; the station stays in %2 mode:\n\n%3")
+                  .arg(modeLabel(mode), modeLabel(mode_), QString::fromStdString(library_error_)));
+    return;
+  }
   mode_ = mode;
+  pending_mode_ = mode;
   behavior_->setReadOnly(isAutonomous(mode));
   run_->setMode(toWidget(mode));
   session_->post(command::SetMode{mode});
+  if (isAutonomous(mode)) {
+    // An autonomous mode is the configurator driving along the path (thesis 5.3.1): it follows
+    // the path if the mode could be switched on (it stays manual otherwise, with the error).
+    Session* session = session_.get();
+    station().post([session, mode](Station& st) {
+      if (session->mode() == mode) st.setFollowPath(true);
+    });
+    run_->setFollowPath(true);
+    statusBar()->showMessage(tr("%1 mode: following the path").arg(modeLabel(mode)), 5000);
+  }
+}
+
+void MainWindow::setFollowPath(bool on) {
+  run_->setFollowPath(on);
+  session_->post(command::FollowPath{on});
+}
+
+void MainWindow::setPaused(bool paused) {
+  pause_action_->setChecked(paused);  // toggles the runner and the run control's button
+}
+
+void MainWindow::stepBy(double seconds) {
+  setPaused(true);
+  runner_->singleStep(seconds);
+}
+
+void MainWindow::stepCycle() {
+  const auto st = station().state();
+  stepBy(st ? st->applied[control::Param::t_cycle] : 1.0);
+}
+
+void MainWindow::restartRun() {
+  // The run so far is closed (and kept if it got anywhere) where the robot is; then the robot
+  // stands at the start, and the new run's scorer counts from there.
+  session_->post(command::NewRun{});
+  station().post([](Station& st) { st.restartAtStart(); });
+  // Commands apply at a step boundary: while paused, one physics step shows the restart.
+  if (runner_->paused()) runner_->singleStep();
+  statusBar()->showMessage(tr("Run restarted at the start of the track"), 5000);
 }
 
 std::unique_ptr<QSettings> MainWindow::openSettings() const {
@@ -338,6 +538,8 @@ void MainWindow::refresh() {
   o.requested_speed = runner_->speed();
   o.achieved_speed = runner_->realTimeFactor();
   o.paused = runner_->paused();
+  // The runner pauses by itself too (a time limit, a failed step): the action follows it.
+  if (pause_action_->isChecked() != o.paused) pause_action_->setChecked(o.paused);
   o.mode = modeLabel(v->mode);
   o.recording = v->recording;
   o.stored = v->recorded;
@@ -402,13 +604,42 @@ void MainWindow::refreshPanels() {
     e.p.assign(st->last_experience->p.begin(), st->last_experience->p.end());
     knowledge_->setLastExperience(e);
   }
-  if (v->error_count > errors_seen_) {
+  const bool failed = v->error_count > errors_seen_;
+  if (failed) {
+    const long long n = v->error_count - errors_seen_;
     errors_seen_ = v->error_count;
-    statusBar()->showMessage(QString::fromStdString(v->error), 8000);
+    // One dialog for what arrived since the last look, with the latest message.
+    QString text = QString::fromStdString(v->error);
+    if (n > 1) text += tr("\n\n(%1 errors since the last one shown)").arg(n);
+    showError(tr("Station"), text);
+  }
+  // What the operator chose shows until the Session has it, or has refused it.
+  if (pending_recording_ && (failed || *pending_recording_ == v->recording)) {
+    pending_recording_.reset();
+  }
+  if (!pending_recording_ && knowledge_->isRecording() != v->recording) {
+    knowledge_->setRecording(v->recording);
+  }
+  if (pending_mode_ && (failed || *pending_mode_ == v->mode)) pending_mode_.reset();
+  if (!pending_mode_ && mode_ != v->mode) {
+    mode_ = v->mode;
+    behavior_->setReadOnly(isAutonomous(mode_));
+    run_->setMode(toWidget(mode_));
+  }
+  if (v->recording && !pending_recording_ && !std::filesystem::exists(library_path_)) {
+    // Experiences stored into a file that is no longer there would be lost with it.
+    setRecording(false);
+    showError(tr("Recording"),
+              tr("The library file %1 is gone (moved or deleted): recording is off. The %2 "
+                 "experiences stored this session went into that file.")
+                  .arg(QString::fromStdString(library_path_))
+                  .arg(v->recorded));
   }
   const std::string runnerError = runner_->lastError();
-  if (!runnerError.empty()) {
-    statusBar()->showMessage(tr("simulation stopped: %1").arg(QString::fromStdString(runnerError)));
+  if (!runnerError.empty() && runnerError != runner_error_seen_) {
+    runner_error_seen_ = runnerError;
+    showError(tr("Simulation stopped"),
+              tr("The simulation stopped: %1").arg(QString::fromStdString(runnerError)));
   }
 }
 
@@ -438,9 +669,6 @@ void MainWindow::keyPressEvent(QKeyEvent* e) {
       break;
     case Qt::Key_T:
       view_->setCameraMode(widgets::CameraMode::Top);
-      break;
-    case Qt::Key_P:
-      runner_->setPaused(!runner_->paused());
       break;
     default:
       QMainWindow::keyPressEvent(e);

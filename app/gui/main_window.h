@@ -3,14 +3,21 @@
 // knowledge base and telemetry. It renders the Station's latest snapshot and the Session's
 // published view, and turns what the user does into Session commands; the simulation runs in
 // the StationRunner's worker thread and the GUI never waits for it. It computes nothing the
-// Session computes. Layout, robot, track and operator persist (QSettings).
+// Session computes. Layout, robot, track and operator persist (QSettings). The behavior library
+// is checked before anything runs: one that cannot be used is refused with a dialog, and the
+// station then runs without one (nothing can be recorded, no autonomous mode) instead of
+// losing what the operator believes is being recorded. Every error is shown once, in a dialog
+// and on stderr.
 #pragma once
 
 #include <QMainWindow>
+#include <QMessageBox>
+#include <QPointer>
 #include <QSettings>
 #include <QTimer>
 #include <memory>
 #include <mutex>
+#include <optional>
 
 #include "app/station/session.h"
 #include "app/station/station_runner.h"
@@ -25,6 +32,8 @@ class KnowledgePanel;
 class RunControl;
 class DriveControl;
 }  // namespace ebba::widgets
+
+class QAction;
 
 namespace ebba::app {
 
@@ -55,6 +64,26 @@ class MainWindow : public QMainWindow {
   widgets::KnowledgePanel* knowledgePanel() const { return knowledge_; }
   widgets::RunControl* runControl() const { return run_; }
   const std::string& libraryPath() const { return library_path_; }
+  // Why the library cannot be used (empty: it can); checked when the window opens.
+  const std::string& libraryError() const { return library_error_; }
+  bool canRecord() const { return library_error_.empty(); }
+  // Checks that `path` can hold experiences of `robot` recorded with these tags: the folder
+  // exists, the file is (or can be created as) an EBBA library of that robot, and its
+  // configuration declares the setup, action and motion controller. Returns the reason it
+  // cannot (naming the file), or an empty string. Creates a missing library.
+  static std::string checkLibrary(const std::string& path, const std::string& robot,
+                                  const RecorderOptions& tags);
+
+  // The menu's actions (shared by the menu bar, the run control and the keyboard).
+  QAction* pauseAction() const { return pause_action_; }
+  QAction* step10msAction() const { return step_10ms_action_; }
+  QAction* stepCycleAction() const { return step_cycle_action_; }
+  QAction* restartRunAction() const { return restart_action_; }
+  QAction* quitAction() const { return quit_action_; }
+  // The error dialog shown last (null once closed): non-modal, so nothing waits for it.
+  QMessageBox* errorDialog() const { return error_box_; }
+  // Errors shown so far (dialogs opened or updated).
+  int errorsShown() const { return errors_shown_; }
 
   // From the Session's latest view (thread-safe).
   long long experiencesRecorded() const;
@@ -63,7 +92,21 @@ class MainWindow : public QMainWindow {
 
   // User actions, posted to the Session.
   void setRecording(bool on);
+  // An autonomous mode also starts path following; without a library it is refused (a dialog
+  // says why) and the mode stays.
   void setMode(Mode mode);
+  void setFollowPath(bool on);
+  void setPaused(bool paused);
+  // Advances the simulation by `seconds` of simulated time (pauses it first if it runs).
+  void stepBy(double seconds);
+  // Advances by one gait cycle of the behavior that runs (its t_cycle).
+  void stepCycle();
+  // The robot back at the track's start, standing, and a new run scored from there (the run so
+  // far is closed as a mode change would close it).
+  void restartRun();
+  // Shows an error: stderr, the status bar and one non-modal dialog (a dialog already open is
+  // updated with the latest error rather than another one opened).
+  void showError(const QString& title, const QString& text);
 
  signals:
   // Emitted from the GUI thread after each refresh with the simulated time shown.
@@ -78,6 +121,7 @@ class MainWindow : public QMainWindow {
 
  private:
   void buildDocks();
+  void buildMenus();
   void keyPressEvent(QKeyEvent* e) override;
   void saveSettings();
   std::unique_ptr<QSettings> openSettings() const;
@@ -86,6 +130,7 @@ class MainWindow : public QMainWindow {
   std::unique_ptr<Session> session_;
   std::unique_ptr<StationRunner> runner_;
   std::string library_path_;
+  std::string library_error_;
   widgets::SceneView* view_ = nullptr;
   widgets::BehaviorPanel* behavior_ = nullptr;
   widgets::PrioritizationPanel* prio_ = nullptr;
@@ -99,7 +144,20 @@ class MainWindow : public QMainWindow {
   size_t runs_seen_ = 0;       // finished runs of the Session already shown and stored
   long long errors_seen_ = 0;  // Session errors already shown
   std::vector<widgets::RunRecord> past_runs_;
+  std::string runner_error_seen_;
   Mode mode_ = Mode::Manual;
+  // A command posted but not yet seen in the Session's view: the panels keep showing the
+  // operator's choice until the view has it, or an error says it failed.
+  std::optional<bool> pending_recording_;
+  std::optional<Mode> pending_mode_;
+  QAction* pause_action_ = nullptr;
+  QAction* step_10ms_action_ = nullptr;
+  QAction* step_cycle_action_ = nullptr;
+  QAction* restart_action_ = nullptr;
+  QAction* quit_action_ = nullptr;
+  QPointer<QMessageBox> error_box_;
+  int errors_in_box_ = 0;
+  int errors_shown_ = 0;
 };
 
 }  // namespace ebba::app

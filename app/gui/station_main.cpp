@@ -1,12 +1,18 @@
 // ebba-station: the operator station (Qt GUI).
+#include <fcntl.h>
+#include <signal.h>
+#include <unistd.h>
+
 #include <QApplication>
 #include <QCommandLineParser>
 #include <QDir>
 #include <QElapsedTimer>
 #include <QFileInfo>
 #include <QSettings>
+#include <QSocketNotifier>
 #include <QTimer>
 #include <algorithm>
+#include <cerrno>
 #include <clocale>
 #include <cstdio>
 #include <iostream>
@@ -16,7 +22,37 @@
 #include "widgets/run_control.h"
 #include "widgets/scene_view.h"
 
+namespace {
+
+// SIGTERM and SIGINT close the window as Quit would (settings saved, the run closed, the
+// library closed after its last experience): the handler only writes the signal's number into
+// a pipe (async-signal-safe); the event loop reads it.
+int g_signal_pipe[2] = {-1, -1};
+
+void onTerminationSignal(int sig) {
+  const unsigned char c = static_cast<unsigned char>(sig);
+  const int saved = errno;
+  [[maybe_unused]] const ssize_t n = ::write(g_signal_pipe[1], &c, 1);
+  errno = saved;
+}
+
+bool installTerminationHandlers() {
+  if (::pipe2(g_signal_pipe, O_CLOEXEC | O_NONBLOCK) != 0) return false;
+  struct sigaction sa {};
+  sa.sa_handler = onTerminationSignal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESTART;
+  return ::sigaction(SIGTERM, &sa, nullptr) == 0 && ::sigaction(SIGINT, &sa, nullptr) == 0;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
+  // Before anything else, so that a signal during start-up also ends cleanly.
+  if (!installTerminationHandlers()) {
+    std::perror("ebba-station: error: cannot install the SIGTERM/SIGINT handlers");
+    return 1;
+  }
   QApplication::setAttribute(Qt::AA_ShareOpenGLContexts);
   QApplication app(argc, argv);
   // QApplication calls setlocale(LC_ALL, "") from LANG: under de_DE the C library's number
@@ -39,6 +75,10 @@ int main(int argc, char** argv) {
   QCommandLineOption libraryOpt("library", "Behavior library file to record into and adapt from.",
                                 "FILE");
   QCommandLineOption operatorOpt("operator", "Operator name for recordings and scores.", "NAME");
+  QCommandLineOption recordOpt("record",
+                               "Record from the start (refused, exit status 2, if the library "
+                               "cannot hold experiences).");
+  QCommandLineOption followOpt("follow-path", "Follow the track's path from the start.");
   QCommandLineOption modeOpt("mode",
                              "Start in this mode: manual, cbr (autonomous case-based) or model "
                              "(autonomous model-based); autonomous modes follow the path.",
@@ -56,8 +96,8 @@ int main(int argc, char** argv) {
                               "simulation's real-time factor.");
   QCommandLineOption speedOpt("speed", "Simulation speed: multiple of real time, 0 = max.", "X",
                               "1");
-  parser.addOptions({robotOpt, trackOpt, libraryOpt, operatorOpt, modeOpt, velocityOpt, shotOpt,
-                     quitOpt, speedOpt, statsOpt});
+  parser.addOptions({robotOpt, trackOpt, libraryOpt, operatorOpt, recordOpt, followOpt, modeOpt,
+                     velocityOpt, shotOpt, quitOpt, speedOpt, statsOpt});
   parser.process(app);
 
   bool ok = true;
@@ -119,13 +159,30 @@ int main(int argc, char** argv) {
     std::cerr << "ebba-station: error: " << e.what() << "\n";
     return 1;
   }
+  if (parser.isSet(recordOpt) && !window->canRecord()) {
+    // Asked to record and nothing could be stored: a batch job must not run for nothing.
+    std::cerr << "ebba-station: error: --record: " << window->libraryError() << "\n";
+    return 2;
+  }
   window->resize(1280, 800);
   window->show();
-  if (ebba::app::isAutonomous(mode)) {
-    window->setMode(mode);
-    window->session().post(ebba::app::command::FollowPath{true});
-    window->runControl()->setFollowPath(true);
-  }
+  if (parser.isSet(recordOpt)) window->setRecording(true);
+  // An autonomous mode follows the path by itself.
+  if (ebba::app::isAutonomous(mode)) window->setMode(mode);
+  if (parser.isSet(followOpt)) window->setFollowPath(true);
+
+  QSocketNotifier signalNotifier(g_signal_pipe[0], QSocketNotifier::Read);
+  QObject::connect(&signalNotifier, &QSocketNotifier::activated, window.get(), [&window] {
+    unsigned char c = 0;
+    while (::read(g_signal_pipe[0], &c, 1) == 1) {
+    }
+    static bool closing = false;
+    if (closing) return;
+    closing = true;
+    std::cerr << "ebba-station: " << (c == SIGINT ? "SIGINT" : "SIGTERM") << ": closing\n";
+    window->close();
+    QApplication::quit();
+  });
 
   if (quitAfter >= 0.0) {
     window->runner().pauseAt(quitAfter);

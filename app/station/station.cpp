@@ -78,6 +78,24 @@ void Station::resetToNearestPathPoint() {
   belly_time_ = 0.0;
 }
 
+void Station::restartAtStart() {
+  sim_->placeRobotAtStart();
+  // The follower remembers how far along the path it got: a new one starts from the beginning.
+  follower_ = std::make_unique<control::TrajectoryFollower>(scenario_.track->path, options_.follow);
+  follow_changed_at_ = -1e9;
+  controller_->reset();
+  evaluation_->reset();
+  input_.joint_position = scenario_.robot->stand_pose;
+  was_tipped_ = false;
+  belly_time_ = 0.0;
+  status_.base = sim_->robot().groundTruth();
+  status_.path_done = false;
+  status_.tipped = false;
+  // Standing at the start: the next follower command (or the operator's) sets it walking.
+  setVelocity({});
+  publishSnapshot();
+}
+
 bool Station::checkTipOver() {
   const sim::BaseState& b = status_.base;
   const Eigen::Vector3d rpy = b.rpy() * rad2deg(1.0);

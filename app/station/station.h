@@ -96,6 +96,9 @@ class Station {
   void stop();
   // Sets the robot back, standing, at the path point closest to it (after a failure).
   void resetToNearestPathPoint();
+  // Sets the robot back, standing, at the track's start, with the path's progress cleared: the
+  // start of a new attempt at the track (path following stays as it was).
+  void restartAtStart();
 
   double time() const { return sim_->time(); }
   bool diverged() const { return sim_->diverged(); }

@@ -342,10 +342,18 @@ TEST(OperatorOverlay, StatusLinesSpeedFpsCameraAndRecording) {
   s.notes << "case 4 of 12";
   view.setOverlayStatus(s);
   const QString text = view.overlayLines().join('\n');
-  EXPECT_TRUE(text.contains("t 12.35 s")) << text.toStdString();
+  // Paused: the time to the millisecond, no achieved speed (it would read 0).
+  EXPECT_TRUE(text.contains("t 12.345 s")) << text.toStdString();
   EXPECT_TRUE(text.contains("PAUSED"));
   EXPECT_TRUE(text.contains("requested × 2.00")) << text.toStdString();
-  EXPECT_TRUE(text.contains("achieved × 1.93")) << text.toStdString();
+  EXPECT_FALSE(text.contains("achieved")) << text.toStdString();
+  s.paused = false;
+  view.setOverlayStatus(s);
+  const QString running = view.overlayLines().join('\n');
+  EXPECT_TRUE(running.contains("t 12.35 s")) << running.toStdString();
+  EXPECT_FALSE(running.contains("PAUSED"));
+  EXPECT_TRUE(running.contains("achieved × 1.93")) << running.toStdString();
+  s.paused = true;
   EXPECT_TRUE(text.contains("58 fps")) << text.toStdString();
   EXPECT_TRUE(text.contains("camera: follow"));
   EXPECT_EQ(view.overlayLines().last(), "case 4 of 12");

@@ -1,0 +1,416 @@
+// The station window's trust and control surface (under xvfb-run): a library that cannot be
+// used is refused with a dialog, errors are shown once, pause and step from the menu, the key
+// and the run control's button agree, a restarted run starts at the track's start, an
+// autonomous mode follows the path, and SIGTERM ends ebba-station cleanly with every
+// experience kept.
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <QApplication>
+#include <QDockWidget>
+#include <QElapsedTimer>
+#include <QMenu>
+#include <QMenuBar>
+#include <QMessageBox>
+#include <QProcess>
+#include <QPushButton>
+#include <QTest>
+#include <QToolButton>
+#include <cmath>
+#include <filesystem>
+#include <functional>
+
+#include "adaptation/knowledge_base.h"
+#include "app/gui/main_window.h"
+#include "app/station/experience_recorder.h"
+#include "widgets/knowledge_panel.h"
+#include "widgets/run_control.h"
+#include "widgets/scene_view.h"
+
+using namespace ebba;
+using ebba::app::MainWindow;
+using ebba::app::StationWindowOptions;
+namespace fs = std::filesystem;
+
+namespace {
+
+bool waitUntil(const std::function<bool()>& cond, int timeout_ms = 60000) {
+  QElapsedTimer t;
+  t.start();
+  while (!cond()) {
+    if (t.elapsed() > timeout_ms) return false;
+    QTest::qWait(20);
+  }
+  return true;
+}
+
+std::string tempPath(const std::string& name) {
+  return (fs::temp_directory_path() / name).string();
+}
+
+void removeLibrary(const std::string& path) {
+  for (const char* ext : {"", "-wal", "-shm"}) fs::remove(path + ext);
+}
+
+StationWindowOptions options(const std::string& tag) {
+  StationWindowOptions o;
+  o.robot = "hexapod";
+  o.track = "flat";
+  o.speed = 0.0;
+  o.library = tempPath("ebba_menu_" + tag + ".ebba");
+  removeLibrary(o.library);
+  o.settings_file = tempPath("ebba_menu_" + tag + ".ini");
+  fs::remove(o.settings_file);
+  o.operator_name = "tester";
+  return o;
+}
+
+// The visible message boxes (the station's dialogs are top-level windows of their own).
+std::vector<QMessageBox*> visibleDialogs() {
+  std::vector<QMessageBox*> v;
+  for (QWidget* w : QApplication::topLevelWidgets()) {
+    if (auto* b = qobject_cast<QMessageBox*>(w); b && b->isVisible()) v.push_back(b);
+  }
+  return v;
+}
+
+QString dialogText(QMessageBox* b) {
+  return b->text() + "\n" + b->informativeText();
+}
+
+QMenu* menuNamed(MainWindow& w, const QString& title) {
+  for (QAction* a : w.menuBar()->actions()) {
+    if (a->menu() && a->text().remove('&') == title) return a->menu();
+  }
+  return nullptr;
+}
+
+long long simExperiences(const adaptation::BehaviorLibrary& lib, const std::string& op = "") {
+  adaptation::ExperienceFilter f;
+  f.setup = "sim";
+  f.operator_name = op;
+  return lib.experienceCount(f);
+}
+
+bool showAndActivate(MainWindow& w) {
+  w.show();
+  if (!QTest::qWaitForWindowExposed(&w)) return false;
+  w.activateWindow();
+  return QTest::qWaitForWindowActive(&w);
+}
+
+double snapshotTime(MainWindow& w) {
+  return w.station().snapshot()->time_s;
+}
+
+// Pauses and waits until the simulation has come to rest (the snapshot stops changing).
+bool pauseAndSettle(MainWindow& w) {
+  w.setPaused(true);
+  if (!waitUntil([&] { return w.runner().paused(); })) return false;
+  double t = -1.0;
+  return waitUntil([&] {
+    const double now = snapshotTime(w);
+    const bool still = now == t;
+    t = now;
+    QTest::qWait(100);
+    return still;
+  });
+}
+
+}  // namespace
+
+// --- the library is checked before anything is recorded ------------------------------------
+
+TEST(StationLibrary, AMissingFolderIsRefusedWithADialogNamingTheFile) {
+  StationWindowOptions o = options("nofolder");
+  o.library = "/nonexistent/dir/x.ebba";
+  MainWindow w(o);
+  w.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&w));
+  EXPECT_FALSE(w.canRecord());
+  EXPECT_NE(w.libraryError().find("/nonexistent/dir/x.ebba"), std::string::npos);
+  ASSERT_TRUE(waitUntil([] { return !visibleDialogs().empty(); }, 5000));
+  const auto dialogs = visibleDialogs();
+  ASSERT_EQ(dialogs.size(), 1u);
+  EXPECT_TRUE(dialogText(dialogs[0]).contains("/nonexistent/dir/x.ebba"))
+      << dialogText(dialogs[0]).toStdString();
+  EXPECT_FALSE(dialogs[0]->isModal());  // the station (and this test) keep running
+  // Nothing can be stored: the record toggle is off, disabled, and says why.
+  QPushButton* record = w.knowledgePanel()->recordButton();
+  EXPECT_FALSE(record->isEnabled());
+  EXPECT_TRUE(record->toolTip().contains("Nothing can be recorded"))
+      << record->toolTip().toStdString();
+  EXPECT_TRUE(record->toolTip().contains("/nonexistent/dir")) << record->toolTip().toStdString();
+  w.setRecording(true);
+  EXPECT_FALSE(w.knowledgePanel()->isRecording());
+  EXPECT_FALSE(w.session().view()->recording);
+  EXPECT_FALSE(fs::exists("/nonexistent/dir/x.ebba"));
+}
+
+TEST(StationLibrary, AnotherRobotsLibraryIsRefused) {
+  StationWindowOptions o = options("otherrobot");
+  ebba::app::ExperienceRecorder::openOrCreate(o.library, "hexapod");  // a hexapod library
+  o.robot = "quadruped";
+  MainWindow w(o);
+  w.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&w));
+  EXPECT_FALSE(w.canRecord());
+  ASSERT_TRUE(waitUntil([] { return !visibleDialogs().empty(); }, 5000));
+  const QString text = dialogText(visibleDialogs()[0]);
+  EXPECT_TRUE(text.contains(QString::fromStdString(o.library))) << text.toStdString();
+  EXPECT_TRUE(text.contains("hexapod")) << text.toStdString();
+  EXPECT_TRUE(text.contains("quadruped")) << text.toStdString();
+  EXPECT_FALSE(w.knowledgePanel()->recordButton()->isEnabled());
+  // An autonomous mode needs the library too: refused, the station stays manual.
+  emit w.runControl()->modeChanged(widgets::RunControl::Mode::AutonomousCaseBased);
+  EXPECT_EQ(w.runControl()->mode(), widgets::RunControl::Mode::Manual);
+  QTest::qWait(300);
+  EXPECT_EQ(w.session().view()->mode, app::Mode::Manual);
+  EXPECT_GE(w.errorsShown(), 2);
+  EXPECT_EQ(visibleDialogs().size(), 1u);  // the open dialog shows the latest error
+  EXPECT_TRUE(dialogText(visibleDialogs()[0]).contains("needs a behavior library"));
+  // The hexapod's library is untouched: still the hexapod's, without experiences.
+  const auto lib = adaptation::BehaviorLibrary::open(o.library, "hexapod");
+  EXPECT_EQ(simExperiences(lib), 0);
+}
+
+TEST(StationLibrary, AGoodLibraryCanRecord) {
+  MainWindow w(options("good"));
+  w.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&w));
+  EXPECT_TRUE(w.canRecord()) << w.libraryError();
+  EXPECT_TRUE(w.knowledgePanel()->recordButton()->isEnabled());
+  QTest::qWait(200);
+  EXPECT_TRUE(visibleDialogs().empty());
+  w.knowledgePanel()->recordButton()->click();
+  ASSERT_TRUE(waitUntil([&] { return w.session().view()->recording; }));
+  EXPECT_TRUE(w.knowledgePanel()->isRecording());
+}
+
+TEST(StationLibrary, ErrorsInARowShowOneDialog) {
+  MainWindow w(options("errors"));
+  w.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&w));
+  // Three failing commands (an empty operator name is refused by the Session).
+  for (int i = 0; i < 3; ++i) w.session().post(app::command::SetOperator{""});
+  ASSERT_TRUE(waitUntil([&] { return w.session().view()->error_count >= 3; }));
+  ASSERT_TRUE(waitUntil([] { return !visibleDialogs().empty(); }, 5000));
+  QTest::qWait(300);
+  const auto dialogs = visibleDialogs();
+  ASSERT_EQ(dialogs.size(), 1u);
+  EXPECT_TRUE(dialogText(dialogs[0]).contains("operator")) << dialogText(dialogs[0]).toStdString();
+  // A new error later, while it is open, updates it rather than opening another.
+  const int shown = w.errorsShown();
+  w.session().post(app::command::SetSliceAxes{99, 0});
+  ASSERT_TRUE(waitUntil([&] { return w.errorsShown() > shown; }));
+  EXPECT_EQ(visibleDialogs().size(), 1u);
+  EXPECT_TRUE(visibleDialogs()[0]->text().contains("no behavior parameter 99"));
+  // Closed, the next error opens a dialog again.
+  visibleDialogs()[0]->accept();
+  ASSERT_TRUE(waitUntil([] { return visibleDialogs().empty(); }, 5000));
+  w.session().post(app::command::SetOperator{""});
+  ASSERT_TRUE(waitUntil([] { return visibleDialogs().size() == 1; }, 5000));
+}
+
+// --- pause, step, restart and the menus ----------------------------------------------------
+
+TEST(StationMenu, PauseKeyButtonAndMenuAgree) {
+  MainWindow w(options("pause"));
+  ASSERT_TRUE(showAndActivate(w));
+  QAction* pause = w.pauseAction();
+  auto* button = w.runControl()->findChild<QToolButton*>("runPause");
+  ASSERT_NE(button, nullptr);
+  QMenu* sim = menuNamed(w, "Simulation");
+  ASSERT_NE(sim, nullptr);
+  ASSERT_TRUE(sim->actions().contains(pause));
+  auto agree = [&](bool paused) {
+    return pause->isChecked() == paused && w.runner().paused() == paused &&
+           w.runControl()->isPaused() == paused && button->isChecked() == paused;
+  };
+  ASSERT_TRUE(agree(false));
+  QTest::keyClick(&w, Qt::Key_P);  // the key
+  EXPECT_TRUE(agree(true));
+  button->click();  // the run control's button
+  EXPECT_TRUE(agree(false));
+  pause->trigger();  // the menu
+  EXPECT_TRUE(agree(true));
+  QTest::keyClick(&w, Qt::Key_P);
+  EXPECT_TRUE(agree(false));
+  // The runner pausing by itself (a time limit) shows in all three.
+  const double t = snapshotTime(w) + 0.2;
+  w.runner().pauseAt(t);
+  ASSERT_TRUE(waitUntil([&] { return agree(true); }));
+  EXPECT_GE(w.station().time(), t - 1e-9);
+  // The overlay says so, with the time to the millisecond.
+  ASSERT_TRUE(
+      waitUntil([&] { return w.sceneView()->overlayLines().join(' ').contains("PAUSED"); }));
+  EXPECT_FALSE(w.sceneView()->overlayLines().join(' ').contains("achieved"));
+}
+
+TEST(StationMenu, StepTenMillisecondsAndOneCycle) {
+  MainWindow w(options("step"));
+  ASSERT_TRUE(showAndActivate(w));
+  ASSERT_TRUE(waitUntil([&] { return snapshotTime(w) > 0.2; }));
+  ASSERT_TRUE(pauseAndSettle(w));
+  const double t0 = snapshotTime(w);
+  w.step10msAction()->trigger();
+  ASSERT_TRUE(waitUntil([&] { return snapshotTime(w) > t0; }));
+  QTest::qWait(200);
+  EXPECT_NEAR(snapshotTime(w), t0 + 0.010, 1e-9);
+  EXPECT_TRUE(w.runner().paused());
+  // The key "." does the same.
+  const double t1 = snapshotTime(w);
+  QTest::keyClick(&w, Qt::Key_Period);
+  ASSERT_TRUE(waitUntil([&] { return snapshotTime(w) > t1; }));
+  QTest::qWait(200);
+  EXPECT_NEAR(snapshotTime(w), t1 + 0.010, 1e-9);
+  // One gait cycle: t_cycle of the behavior that runs (to the physics step).
+  const double cycle = w.station().state()->applied[control::Param::t_cycle];
+  const double dt = w.station().simulation().world().params().step_s;
+  const double t2 = snapshotTime(w);
+  QTest::keyClick(&w, Qt::Key_Comma);
+  ASSERT_TRUE(waitUntil([&] { return snapshotTime(w) > t2 + cycle - dt; }));
+  QTest::qWait(200);
+  EXPECT_NEAR(snapshotTime(w), t2 + cycle, dt / 2 + 1e-9);
+  EXPECT_TRUE(w.runner().paused());
+  // Running, a step pauses first.
+  w.setPaused(false);
+  ASSERT_TRUE(waitUntil([&] { return snapshotTime(w) > t2 + cycle + 0.1; }));
+  w.step10msAction()->trigger();
+  EXPECT_TRUE(w.pauseAction()->isChecked());
+  EXPECT_TRUE(w.runner().paused());
+}
+
+TEST(StationMenu, RestartRunPutsTheRobotBackAtTheStart) {
+  MainWindow w(options("restart"));
+  ASSERT_TRUE(showAndActivate(w));
+  w.setFollowPath(true);
+  ASSERT_TRUE(
+      waitUntil([&] { return w.station().state()->status.base.position.x() > 0.3; }, 180000));
+  ASSERT_TRUE(waitUntil([&] { return w.session().view()->scores.progress > 0.0; }));
+  const long long run = w.session().view()->run_index;
+  const auto& start = w.station().scenario().track->start;
+  w.restartRunAction()->trigger();
+  ASSERT_TRUE(waitUntil([&] { return w.session().view()->run_index == run + 1; }));
+  ASSERT_TRUE(waitUntil([&] {
+    const auto p = w.station().state()->status.base.position;
+    return std::hypot(p.x() - start.x, p.y() - start.y) < 0.05;
+  }));
+  // A new run from the start: scored from zero; the one before was closed and kept.
+  EXPECT_LT(w.session().view()->scores.progress, 0.02);
+  EXPECT_FALSE(w.station().state()->status.path_done);
+  ASSERT_EQ(w.session().view()->finished_runs.size(), 1u);
+  EXPECT_GT(w.session().view()->finished_runs[0].scores.progress, 0.0);
+  // Still following: the robot sets off along the path again.
+  ASSERT_TRUE(waitUntil(
+      [&] { return w.station().state()->status.base.position.x() > start.x + 0.1; }, 180000));
+  // Restart while paused shows at once.
+  ASSERT_TRUE(pauseAndSettle(w));
+  w.restartRunAction()->trigger();
+  ASSERT_TRUE(waitUntil([&] {
+    const auto p = w.station().state()->status.base.position;
+    return std::hypot(p.x() - start.x, p.y() - start.y) < 0.05;
+  }));
+  EXPECT_TRUE(w.runner().paused());
+}
+
+TEST(StationMenu, MenusHoldQuitTheSimulationAndTheDocks) {
+  const StationWindowOptions o = options("menus");
+  MainWindow w(o);
+  w.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&w));
+  QMenu* file = menuNamed(w, "File");
+  QMenu* sim = menuNamed(w, "Simulation");
+  QMenu* view = menuNamed(w, "View");
+  ASSERT_TRUE(file && sim && view);
+  EXPECT_TRUE(file->actions().contains(w.quitAction()));
+  EXPECT_EQ(w.quitAction()->shortcut(), QKeySequence(QKeySequence::Quit));
+  for (QAction* a :
+       {w.pauseAction(), w.step10msAction(), w.stepCycleAction(), w.restartRunAction()}) {
+    EXPECT_TRUE(sim->actions().contains(a)) << a->text().toStdString();
+    EXPECT_FALSE(a->shortcut().isEmpty()) << a->text().toStdString();
+  }
+  // Every dock can be shown and hidden from the View menu.
+  const auto docks = w.findChildren<QDockWidget*>();
+  ASSERT_EQ(docks.size(), 6);
+  for (QDockWidget* d : docks) {
+    EXPECT_TRUE(view->actions().contains(d->toggleViewAction())) << d->objectName().toStdString();
+  }
+  QDockWidget* telemetry = w.findChild<QDockWidget*>("telemetryDock");
+  ASSERT_TRUE(telemetry->isVisible());
+  telemetry->toggleViewAction()->trigger();
+  EXPECT_FALSE(telemetry->isVisible());
+  // Quit closes the window (and saves the layout).
+  w.quitAction()->trigger();
+  EXPECT_FALSE(w.isVisible());
+  EXPECT_TRUE(fs::exists(o.settings_file));
+}
+
+// --- an autonomous mode drives along the path ----------------------------------------------
+
+TEST(StationMode, ChoosingAnAutonomousModeFollowsThePath) {
+  MainWindow w(options("auto"));
+  ASSERT_TRUE(showAndActivate(w));
+  ASSERT_FALSE(w.station().state()->status.following);
+  w.runControl()->setMode(widgets::RunControl::Mode::AutonomousCaseBased);
+  emit w.runControl()->modeChanged(widgets::RunControl::Mode::AutonomousCaseBased);
+  ASSERT_TRUE(waitUntil([&] { return w.session().view()->mode == app::Mode::CaseBased; }));
+  ASSERT_TRUE(waitUntil([&] { return w.station().state()->status.following; }));
+  // The configurator drives along the path: the robot gets along it (the path leaves the
+  // start along +x).
+  ASSERT_TRUE(waitUntil([&] { return w.session().view()->scores.progress > 0.05; }, 180000))
+      << "progress " << w.session().view()->scores.progress;
+  EXPECT_GT(w.station().state()->status.base.position.x(), 0.15);
+  EXPECT_TRUE(visibleDialogs().empty());
+}
+
+// --- SIGTERM ends ebba-station cleanly -----------------------------------------------------
+
+TEST(StationSignals, SigtermWhileRecordingKeepsEveryExperience) {
+  const std::string library = tempPath("ebba_menu_sigterm.ebba");
+  removeLibrary(library);
+  const fs::path config = fs::temp_directory_path() / "ebba_menu_sigterm_config";
+  fs::remove_all(config);
+  QProcess p;
+  QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+  env.insert("EBBA_NO_GL", "1");  // the 3D view is not what this is about
+  env.insert("XDG_CONFIG_HOME", QString::fromStdString(config.string()));  // not the user's
+  p.setProcessEnvironment(env);
+  p.start(EBBA_STATION,
+          {"--robot", "hexapod", "--track", "flat", "--library", QString::fromStdString(library),
+           "--record", "--follow-path", "--speed", "0", "--operator", "sigterm"});
+  ASSERT_TRUE(p.waitForStarted(10000));
+  // Wait until experiences are stored (the library is WAL: reading does not disturb it).
+  long long seen = 0;
+  ASSERT_TRUE(waitUntil(
+      [&] {
+        if (p.state() != QProcess::Running) return true;
+        if (!fs::exists(library)) return false;
+        try {
+          seen = simExperiences(adaptation::BehaviorLibrary::open(library, "hexapod"));
+        } catch (const std::exception&) {
+          return false;  // still being created
+        }
+        QTest::qWait(300);
+        return seen >= 3;
+      },
+      240000));
+  ASSERT_EQ(p.state(), QProcess::Running) << p.readAllStandardError().toStdString();
+  ASSERT_EQ(::kill(static_cast<pid_t>(p.processId()), SIGTERM), 0);
+  ASSERT_TRUE(p.waitForFinished(60000));
+  const std::string err = p.readAllStandardError().toStdString();
+  EXPECT_EQ(p.exitStatus(), QProcess::NormalExit) << err;
+  EXPECT_EQ(p.exitCode(), 0) << err;
+  EXPECT_NE(err.find("SIGTERM: closing"), std::string::npos) << err;
+  // Every experience seen before the signal is there, and the file opens as a library.
+  const auto lib = adaptation::BehaviorLibrary::open(library, "hexapod");
+  EXPECT_GE(simExperiences(lib, "sigterm"), seen);
+  EXPECT_GT(seen, 0);
+  // The window's close path ran: the run so far joined the history, the settings were saved.
+  ASSERT_EQ(lib.runs().size(), 1u);
+  EXPECT_EQ(lib.runs()[0].operator_name, "sigterm");
+  EXPECT_GT(lib.runs()[0].progress, 0.0);
+  EXPECT_TRUE(fs::exists(config / "EBBA" / "ebba-station.conf"));
+  // No write-ahead log left behind: the library was closed.
+  EXPECT_FALSE(fs::exists(library + "-wal") && fs::file_size(library + "-wal") > 0);
+}
