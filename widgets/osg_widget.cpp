@@ -344,9 +344,31 @@ void OsgWidget::layoutHud(int pw, int ph) {
   const float margin = static_cast<float>(10 * dpr);
   hud_->setProjectionMatrixAsOrtho2D(0, pw, 0, ph);
   overlay_->setPosition(osg::Vec3(margin, ph - margin, 0));
-  badge_->setPosition(osg::Vec3(pw - margin, ph - margin, 0));
+  hud_pw_ = pw;
+  hud_ph_ = ph;
   // Wrap long lines inside the view (never clipped at the right edge).
   overlay_->setMaximumWidth(std::max(60.0f, pw - 2 * margin - 4 * margin));
+  placeBadge();
+}
+
+void OsgWidget::placeBadge() {
+  // Top right beside the status lines where both fit; in a narrow view the badge moves to the
+  // bottom right, so that it never covers a status line (e.g. PAUSED).
+  const qreal dpr = devicePixelRatioF();
+  const float margin = static_cast<float>(10 * dpr), box = badge_->getBoundingBoxMargin();
+  auto width = [](const osgText::Text& t) {
+    const osg::BoundingBox b = t.computeBoundingBox();
+    return b.valid() ? b.xMax() - b.xMin() : 0.0f;
+  };
+  const float lines = overlay_text_.isEmpty() ? 0.0f : width(*overlay_) + 2 * box;
+  const float badge = width(*badge_) + 2 * box;
+  if (margin + lines + margin + badge + margin <= hud_pw_) {
+    badge_->setAlignment(osgText::Text::RIGHT_TOP);
+    badge_->setPosition(osg::Vec3(hud_pw_ - margin, hud_ph_ - margin, 0));
+  } else {
+    badge_->setAlignment(osgText::Text::RIGHT_BOTTOM);
+    badge_->setPosition(osg::Vec3(hud_pw_ - margin, margin, 0));
+  }
 }
 
 void OsgWidget::applyOverlay() {
@@ -357,6 +379,7 @@ void OsgWidget::applyOverlay() {
   badge_->setColor(badge_alert_ ? osg::Vec4(1.0f, 0.35f, 0.3f, 1.0f)
                                 : osg::Vec4(0.85f, 0.85f, 0.85f, 1.0f));
   badge_->setNodeMask(badge_text_.isEmpty() ? 0 : ~0u);
+  placeBadge();
   overlay_dirty_ = false;
   overlay_applied_s_ = nowSeconds();
 }

@@ -80,6 +80,7 @@ class OsgWidget : public QOpenGLWidget {
   void applyOverlay();
   void overlayChanged();
   void layoutHud(int pw, int ph);
+  void placeBadge();
   static int buttonOf(Qt::MouseButton b);
 
   osg::ref_ptr<osgViewer::Viewer> viewer_;
@@ -103,6 +104,7 @@ class OsgWidget : public QOpenGLWidget {
   osg::ref_ptr<osgText::Text> badge_;
   QString badge_text_;
   bool badge_alert_ = false;
+  int hud_pw_ = 0, hud_ph_ = 0;  // the HUD's size in pixels
   bool overlay_dirty_ = false;
   bool overlay_repaint_pending_ = false;
   double overlay_applied_s_ = -1.0;
