@@ -8,6 +8,7 @@
 #include <QDir>
 #include <QElapsedTimer>
 #include <QFileInfo>
+#include <QMessageBox>
 #include <QSettings>
 #include <QSocketNotifier>
 #include <QTimer>
@@ -43,6 +44,18 @@ bool installTerminationHandlers() {
   sigemptyset(&sa.sa_mask);
   sa.sa_flags = SA_RESTART;
   return ::sigaction(SIGTERM, &sa, nullptr) == 0 && ::sigaction(SIGINT, &sa, nullptr) == 0;
+}
+
+// A start-up error: stderr, and for an operator who started the station from a desktop (no
+// terminal to read) a dialog; a batch run (--quit-after) never waits for one.
+int refuseToStart(const std::string& message, int status, bool interactive) {
+  std::cerr << "ebba-station: error: " << message << "\n";
+  if (interactive) {
+    QMessageBox::critical(
+        nullptr, QObject::tr("EBBA operator station"),
+        QObject::tr("The station cannot start:\n\n%1").arg(QString::fromStdString(message)));
+  }
+  return status;
 }
 
 }  // namespace
@@ -109,11 +122,9 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
+  const bool interactive = quitAfter < 0.0;
   const double speed = parser.value(speedOpt).toDouble(&ok);
-  if (!ok || speed < 0.0) {
-    std::cerr << "ebba-station: error: --speed needs a number >= 0\n";
-    return 2;
-  }
+  if (!ok || speed < 0.0) return refuseToStart("--speed needs a number >= 0", 2, interactive);
   const QString shot = parser.value(shotOpt);
   ebba::app::Mode mode = ebba::app::Mode::Manual;
   ebba::app::VelocitySource velocitySource{};
@@ -121,8 +132,7 @@ int main(int argc, char** argv) {
     mode = ebba::app::parseMode(parser.value(modeOpt).toStdString());
     velocitySource = ebba::app::parseVelocitySource(parser.value(velocityOpt).toStdString());
   } catch (const ebba::InputError& e) {
-    std::cerr << "ebba-station: error: " << e.what() << "\n";
-    return 2;
+    return refuseToStart(e.what(), 2, interactive);
   }
   if (!shot.isEmpty() && quitAfter < 0.0) {
     std::cerr << "ebba-station: error: --screenshot needs --quit-after S\n";
@@ -153,16 +163,13 @@ int main(int argc, char** argv) {
   try {
     window = std::make_unique<ebba::app::MainWindow>(opts);
   } catch (const ebba::InputError& e) {
-    std::cerr << "ebba-station: error: " << e.what() << "\n";
-    return 2;
+    return refuseToStart(e.what(), 2, interactive);
   } catch (const std::exception& e) {
-    std::cerr << "ebba-station: error: " << e.what() << "\n";
-    return 1;
+    return refuseToStart(e.what(), 1, interactive);
   }
   if (parser.isSet(recordOpt) && !window->canRecord()) {
-    // Asked to record and nothing could be stored: a batch job must not run for nothing.
-    std::cerr << "ebba-station: error: --record: " << window->libraryError() << "\n";
-    return 2;
+    // Asked to record and nothing could be stored: the station must not run for nothing.
+    return refuseToStart("--record: " + window->libraryError(), 2, interactive);
   }
   window->resize(1280, 800);
   window->show();

@@ -1,5 +1,7 @@
 #include "app/station/experience_recorder.h"
 
+#include <sys/stat.h>
+
 #include <cctype>
 #include <filesystem>
 
@@ -26,6 +28,16 @@ ExperienceRecorder::ExperienceRecorder(const std::string& robot, const RecorderO
     }
   }
   library_ = std::make_unique<adaptation::BehaviorLibrary>(openOrCreate(options_.library, robot));
+  struct stat st {};
+  if (::stat(options_.library.c_str(), &st) == 0) {
+    device_ = st.st_dev;
+    inode_ = st.st_ino;
+  }
+}
+
+bool ExperienceRecorder::stillAtPath() const {
+  struct stat st {};
+  return ::stat(options_.library.c_str(), &st) == 0 && st.st_dev == device_ && st.st_ino == inode_;
 }
 
 adaptation::Experience ExperienceRecorder::store(const adaptation::Experience& in) {

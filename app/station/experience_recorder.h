@@ -32,6 +32,9 @@ class ExperienceRecorder {
   adaptation::BehaviorLibrary& library() { return *library_; }
   const adaptation::BehaviorLibrary& library() const { return *library_; }
   const RecorderOptions& options() const { return options_; }
+  // Whether the file at options().library is still the one this recorder opened (false once it
+  // was moved, deleted or replaced: what it stores would not be found at the path).
+  bool stillAtPath() const;
 
   // Opens `path`, or creates it from the robot's shipped library configuration.
   static adaptation::BehaviorLibrary openOrCreate(const std::string& path,
@@ -41,6 +44,7 @@ class ExperienceRecorder {
   RecorderOptions options_;
   std::unique_ptr<adaptation::BehaviorLibrary> library_;
   long long stored_ = 0;
+  unsigned long long device_ = 0, inode_ = 0;  // the file opened
 };
 
 }  // namespace ebba::app

@@ -109,6 +109,11 @@ void Session::apply(const SessionCommand& c) {
 }
 
 void Session::setRecording(bool on) {
+  if (on && recorder_ && !recorder_->stillAtPath()) {
+    // The file was moved, deleted or replaced since: the open recorder would go on writing into
+    // a file that is not at the path. A new recorder stores into the library at the path.
+    recorder_.reset();
+  }
   if (on && !recorder_) {
     if (options_.library.empty()) throw InputError("recording: no library is open");
     RecorderOptions ro = options_.recorder;

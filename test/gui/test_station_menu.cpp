@@ -414,3 +414,28 @@ TEST(StationSignals, SigtermWhileRecordingKeepsEveryExperience) {
   // No write-ahead log left behind: the library was closed.
   EXPECT_FALSE(fs::exists(library + "-wal") && fs::file_size(library + "-wal") > 0);
 }
+
+TEST(StationLibrary, ALibraryFileThatDisappearsStopsTheRecording) {
+  MainWindow w(options("vanish"));
+  ASSERT_TRUE(showAndActivate(w));
+  w.setRecording(true);
+  w.setFollowPath(true);
+  ASSERT_TRUE(waitUntil([&] { return w.experiencesRecorded() > 0; }, 180000));
+  removeLibrary(w.libraryPath());
+  ASSERT_TRUE(waitUntil([&] { return !w.session().view()->recording; }));
+  EXPECT_FALSE(w.knowledgePanel()->isRecording());
+  ASSERT_TRUE(waitUntil([] { return !visibleDialogs().empty(); }, 5000));
+  const QString text = dialogText(visibleDialogs()[0]);
+  EXPECT_TRUE(text.contains(QString::fromStdString(w.libraryPath()))) << text.toStdString();
+  EXPECT_TRUE(text.contains("gone")) << text.toStdString();
+  // Recording again stores into a new library at the path, not into the vanished file.
+  w.knowledgePanel()->recordButton()->click();
+  ASSERT_TRUE(waitUntil([&] { return w.session().view()->recording; }));
+  EXPECT_TRUE(fs::exists(w.libraryPath()));
+  ASSERT_TRUE(waitUntil(
+      [&] { return simExperiences(adaptation::BehaviorLibrary::open(w.libraryPath())) > 0; },
+      180000));
+  // What the window counts is in the file (the view lags the file by up to one view period).
+  EXPECT_LE(w.experiencesRecorded(),
+            simExperiences(adaptation::BehaviorLibrary::open(w.libraryPath())));
+}
