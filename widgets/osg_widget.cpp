@@ -362,7 +362,8 @@ void OsgWidget::placeBadge() {
   };
   const float lines = overlay_text_.isEmpty() ? 0.0f : width(*overlay_) + 2 * box;
   const float badge = width(*badge_) + 2 * box;
-  if (margin + lines + margin + badge + margin <= hud_pw_) {
+  badge_beside_lines_ = margin + lines + margin + badge + margin <= hud_pw_;
+  if (badge_beside_lines_) {
     badge_->setAlignment(osgText::Text::RIGHT_TOP);
     badge_->setPosition(osg::Vec3(hud_pw_ - margin, hud_ph_ - margin, 0));
   } else {

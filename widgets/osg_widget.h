@@ -56,6 +56,9 @@ class OsgWidget : public QOpenGLWidget {
   static QString overlayFontFile();
   // Terrain drawables after merging (for tests and statistics).
   int terrainBatches() const { return terrain_batches_; }
+  // Whether the badge sits top right beside the status lines (false: bottom right, the view
+  // being too narrow for both).
+  bool badgeBesideLines() const { return badge_beside_lines_; }
   void setCameraMode(CameraMode mode);
   CameraMode cameraMode() const { return camera_mode_; }
   int framesRendered() const { return frames_; }
@@ -105,6 +108,7 @@ class OsgWidget : public QOpenGLWidget {
   QString badge_text_;
   bool badge_alert_ = false;
   int hud_pw_ = 0, hud_ph_ = 0;  // the HUD's size in pixels
+  bool badge_beside_lines_ = true;
   bool overlay_dirty_ = false;
   bool overlay_repaint_pending_ = false;
   double overlay_applied_s_ = -1.0;

@@ -107,6 +107,10 @@ int SceneView::terrainBatches() const {
   return gl_ ? gl_->terrainBatches() : 0;
 }
 
+bool SceneView::badgeBesideLines() const {
+  return gl_ ? gl_->badgeBesideLines() : true;
+}
+
 double SceneView::measuredFps() const {
   return gl_ ? gl_->measuredFps() : 0.0;
 }

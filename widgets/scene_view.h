@@ -52,6 +52,9 @@ class SceneView : public QWidget {
   static QString formatBadge(const OverlayStatus& status);
   // Draw batches of the static terrain (shapes merged per ground tile; 0 without GL).
   int terrainBatches() const;
+  // The recording badge top right beside the status lines (false: moved to the bottom right,
+  // where it covers none of them; without GL: true).
+  bool badgeBesideLines() const;
   // Frames per second of the 3D view over the last second (0 without GL).
   double measuredFps() const;
   // The TrueType font of the overlay (empty: the built-in bitmap font; no vector font found).

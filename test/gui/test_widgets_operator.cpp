@@ -405,6 +405,49 @@ TEST(OperatorOverlay, LongLinesWrapInsideTheView) {
   }
 }
 
+TEST(OperatorOverlay, TheRecordingBadgeNeverCoversAStatusLine) {
+  if (!SceneView::openGlAvailable()) GTEST_SKIP() << "no OpenGL here";
+  OverlayStatus s;
+  s.time_s = 25.0;
+  s.mode = "autonomous case-based";
+  s.paused = true;
+  s.recording = true;
+  s.stored = 311;
+  auto reddish = [](const QImage& img, const QRect& r) {
+    int n = 0;
+    for (int y = r.top(); y <= r.bottom(); ++y) {
+      for (int x = r.left(); x <= r.right(); ++x) {
+        const QColor c = img.pixelColor(x, y);
+        n += c.red() > 180 && c.green() < 140 && c.blue() < 140;
+      }
+    }
+    return n;
+  };
+  for (const int width : {440, 1200}) {
+    SceneView view;
+    view.resize(width, 400);
+    view.show();
+    ASSERT_TRUE(QTest::qWaitForWindowExposed(&view));
+    view.setOverlayStatus(s);
+    QTRY_VERIFY_WITH_TIMEOUT(view.framesRendered() > 1, 3000);
+    QTest::qWait(250);  // the overlay is applied at most every 100 ms
+    const QImage img = view.grabView().convertToFormat(QImage::Format_RGB32);
+    ASSERT_FALSE(img.isNull());
+    const int w = img.width(), h = img.height();
+    const QRect topRight(w - 200, 0, 200, 50), bottomRight(w - 200, h - 50, 200, 50);
+    if (width == 440) {
+      // The lines reach across a narrow view: the badge (red, recording) goes to the bottom.
+      EXPECT_FALSE(view.badgeBesideLines());
+      EXPECT_GT(reddish(img, bottomRight), 20);
+      EXPECT_EQ(reddish(img, topRight), 0);
+    } else {
+      EXPECT_TRUE(view.badgeBesideLines());
+      EXPECT_GT(reddish(img, topRight), 20);
+      EXPECT_EQ(reddish(img, bottomRight), 0);
+    }
+  }
+}
+
 TEST(OperatorOverlay, BrickFieldIsDrawnInAFewBatches) {
   if (!SceneView::openGlAvailable()) GTEST_SKIP() << "no OpenGL here";
   // A DRC-like brick field: 16 x 16 red bricks of 0.39 m, plus a ground plane.
