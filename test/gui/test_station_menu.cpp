@@ -18,6 +18,7 @@
 #include <QToolButton>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 
 #include "adaptation/knowledge_base.h"
@@ -438,4 +439,40 @@ TEST(StationLibrary, ALibraryFileThatDisappearsStopsTheRecording) {
   // What the window counts is in the file (the view lags the file by up to one view period).
   EXPECT_LE(w.experiencesRecorded(),
             simExperiences(adaptation::BehaviorLibrary::open(w.libraryPath())));
+}
+
+TEST(StationSignals, SigintAtStartUpEndsCleanly) {
+  const fs::path config = fs::temp_directory_path() / "ebba_menu_sigint_config";
+  fs::remove_all(config);
+  const std::string library = tempPath("ebba_menu_sigint.ebba");
+  removeLibrary(library);
+  QProcess p;
+  QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+  env.insert("EBBA_NO_GL", "1");
+  env.insert("XDG_CONFIG_HOME", QString::fromStdString(config.string()));
+  p.setProcessEnvironment(env);
+  p.start(EBBA_STATION, {"--library", QString::fromStdString(library), "--speed", "0"});
+  ASSERT_TRUE(p.waitForStarted(10000));
+  // Whenever it arrives once the handler is in place (here: while the window may still be
+  // opening), Ctrl+C closes the window. The handler is there when the kernel lists SIGINT as
+  // caught (/proc/PID/status, SigCgt).
+  ASSERT_TRUE(waitUntil(
+      [&] {
+        std::ifstream status("/proc/" + std::to_string(p.processId()) + "/status");
+        for (std::string line; std::getline(status, line);) {
+          if (line.rfind("SigCgt:", 0) == 0) {
+            return ((std::stoull(line.substr(7), nullptr, 16) >> (SIGINT - 1)) & 1ULL) != 0;
+          }
+        }
+        return false;
+      },
+      30000));
+  ASSERT_EQ(::kill(static_cast<pid_t>(p.processId()), SIGINT), 0);
+  ASSERT_TRUE(p.waitForFinished(60000));
+  const std::string err = p.readAllStandardError().toStdString();
+  EXPECT_EQ(p.exitStatus(), QProcess::NormalExit) << err;
+  EXPECT_EQ(p.exitCode(), 0) << err;
+  EXPECT_NE(err.find("SIGINT: closing"), std::string::npos) << err;
+  EXPECT_TRUE(fs::exists(config / "EBBA" / "ebba-station.conf"));
+  EXPECT_NO_THROW(adaptation::BehaviorLibrary::open(library, "hexapod"));
 }
