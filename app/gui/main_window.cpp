@@ -139,7 +139,12 @@ MainWindow::MainWindow(const StationWindowOptions& options, QWidget* parent)
   library_error_ = checkLibrary(library_path_, scenario.robot->name, so.recorder);
   so.library = library_error_.empty() ? library_path_ : std::string();
   so.autonomous.velocity_source = options_.velocity_source;
+  // The start mode is the Session's from its first step: no run of another mode before it.
+  const bool startAutonomous = isAutonomous(options_.mode) && library_error_.empty();
+  if (startAutonomous) so.mode = options_.mode;
   session_ = std::make_unique<Session>(scenario, so);
+  mode_ = session_->mode();
+  if (startAutonomous) session_->station().setFollowPath(true);
   runner_ = std::make_unique<StationRunner>(session_->station());
   runner_->setSpeed(options_.speed);
   setWindowTitle(QString("EBBA operator station - %1 on %2")
@@ -163,6 +168,12 @@ MainWindow::MainWindow(const StationWindowOptions& options, QWidget* parent)
            "modes are off:\n\n%1")
             .arg(QString::fromStdString(library_error_));
     QTimer::singleShot(0, this, [this, text] { showError(tr("Behavior library"), text); });
+  }
+  behavior_->setReadOnly(isAutonomous(mode_));
+  run_->setMode(toWidget(mode_));
+  run_->setFollowPath(startAutonomous);
+  if (isAutonomous(options_.mode) && !startAutonomous) {
+    QTimer::singleShot(0, this, [this] { setMode(options_.mode); });  // says why not
   }
   view_->setSnapshot(station().snapshot());
 

@@ -45,6 +45,9 @@ struct StationWindowOptions {
   bool gl = true;
   double speed = 1.0;  // 0 = as fast as possible
   VelocitySource velocity_source = AutonomousOptions{}.velocity_source;
+  // The mode to start in; an autonomous one follows the path from the start (refused with a
+  // dialog, and manual, without a usable library).
+  Mode mode = Mode::Manual;
   std::string settings_file;  // QSettings file (tests); empty: the user's settings
 };
 

@@ -155,6 +155,7 @@ int main(int argc, char** argv) {
           : settings.value("station/operator", "operator").toString().toStdString();
   opts.library = parser.value(libraryOpt).toStdString();
   opts.velocity_source = velocitySource;
+  opts.mode = mode;
   opts.gl = qEnvironmentVariableIntValue("EBBA_NO_GL") == 0;
   // A screenshot run is a batch job: simulate as fast as possible up to the requested time.
   opts.speed = shot.isEmpty() ? speed : 0.0;
@@ -174,8 +175,6 @@ int main(int argc, char** argv) {
   window->resize(1280, 800);
   window->show();
   if (parser.isSet(recordOpt)) window->setRecording(true);
-  // An autonomous mode follows the path by itself.
-  if (ebba::app::isAutonomous(mode)) window->setMode(mode);
   if (parser.isSet(followOpt)) window->setFollowPath(true);
 
   QSocketNotifier signalNotifier(g_signal_pipe[0], QSocketNotifier::Read);

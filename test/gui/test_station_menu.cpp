@@ -24,6 +24,7 @@
 #include "adaptation/knowledge_base.h"
 #include "app/gui/main_window.h"
 #include "app/station/experience_recorder.h"
+#include "widgets/behavior_panel.h"
 #include "widgets/knowledge_panel.h"
 #include "widgets/run_control.h"
 #include "widgets/scene_view.h"
@@ -363,6 +364,36 @@ TEST(StationMode, ChoosingAnAutonomousModeFollowsThePath) {
       << "progress " << w.session().view()->scores.progress;
   EXPECT_GT(w.station().state()->status.base.position.x(), 0.15);
   EXPECT_TRUE(visibleDialogs().empty());
+}
+
+TEST(StationMode, StartingInAnAutonomousModeFollowsThePathFromTheStart) {
+  StationWindowOptions o = options("automode");
+  o.mode = app::Mode::CaseBased;
+  MainWindow w(o);
+  ASSERT_TRUE(showAndActivate(w));
+  EXPECT_EQ(w.session().view()->mode, app::Mode::CaseBased);
+  EXPECT_EQ(w.runControl()->mode(), widgets::RunControl::Mode::AutonomousCaseBased);
+  EXPECT_TRUE(w.behaviorPanel()->isReadOnly());
+  ASSERT_TRUE(waitUntil([&] { return w.station().state()->status.following; }));
+  ASSERT_TRUE(waitUntil([&] { return w.session().view()->scores.progress > 0.02; }, 180000));
+  // No manual run before it: the mode was the Session's from the first step.
+  EXPECT_TRUE(w.session().view()->finished_runs.empty());
+}
+
+TEST(StationMode, StartingAutonomousWithoutALibraryStaysManualAndSaysWhy) {
+  StationWindowOptions o = options("automode_nolib");
+  o.library = "/nonexistent/dir/x.ebba";
+  o.mode = app::Mode::ModelBased;
+  MainWindow w(o);
+  w.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&w));
+  ASSERT_TRUE(waitUntil([&] { return w.errorsShown() >= 2; }, 5000));
+  EXPECT_EQ(w.session().view()->mode, app::Mode::Manual);
+  EXPECT_EQ(w.runControl()->mode(), widgets::RunControl::Mode::Manual);
+  EXPECT_FALSE(w.station().state()->status.following);
+  ASSERT_EQ(visibleDialogs().size(), 1u);
+  EXPECT_TRUE(dialogText(visibleDialogs()[0]).contains("model-based mode needs a behavior library"))
+      << dialogText(visibleDialogs()[0]).toStdString();
 }
 
 // --- SIGTERM ends ebba-station cleanly -----------------------------------------------------
