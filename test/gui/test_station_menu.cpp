@@ -8,7 +8,9 @@
 
 #include <QApplication>
 #include <QDockWidget>
+#include <QDoubleSpinBox>
 #include <QElapsedTimer>
+#include <QLineEdit>
 #include <QMenu>
 #include <QMenuBar>
 #include <QMessageBox>
@@ -238,6 +240,30 @@ TEST(StationMenu, PauseKeyButtonAndMenuAgree) {
   EXPECT_TRUE(agree(true));
   QTest::keyClick(&w, Qt::Key_P);
   EXPECT_TRUE(agree(false));
+  // Typing is not a shortcut: "p" in the operator's name, "." in a number.
+  QLineEdit* name = w.knowledgePanel()->operatorEdit();
+  name->setFocus();
+  ASSERT_TRUE(waitUntil([&] { return name->hasFocus(); }, 5000));
+  QTest::keyClicks(name, "pp");
+  EXPECT_TRUE(name->text().endsWith("pp")) << name->text().toStdString();
+  EXPECT_TRUE(agree(false));
+  auto* spin = w.behaviorPanel()->findChild<QDoubleSpinBox*>();
+  ASSERT_NE(spin, nullptr);
+  spin->setFocus();
+  ASSERT_TRUE(waitUntil([&] { return spin->hasFocus(); }, 5000));
+  const double before = snapshotTime(w);
+  w.setPaused(true);
+  ASSERT_TRUE(waitUntil([&] { return w.runner().paused(); }));
+  QTest::qWait(100);
+  const double pausedAt = snapshotTime(w);
+  spin->selectAll();
+  QTest::keyClicks(spin, "2.5");
+  QTest::qWait(200);
+  EXPECT_EQ(snapshotTime(w), pausedAt) << "'.' in a spin box stepped the simulation";
+  EXPECT_GE(pausedAt, before);
+  w.setFocus();
+  w.setPaused(false);
+  ASSERT_TRUE(agree(false));
   // The runner pausing by itself (a time limit) shows in all three.
   const double t = snapshotTime(w) + 0.2;
   w.runner().pauseAt(t);
