@@ -533,3 +533,21 @@ TEST(StationSignals, SigintAtStartUpEndsCleanly) {
   EXPECT_TRUE(fs::exists(config / "EBBA" / "ebba-station.conf"));
   EXPECT_NO_THROW(adaptation::BehaviorLibrary::open(library, "hexapod"));
 }
+
+TEST(StationStartUp, RecordIntoALibraryThatCannotBeUsedIsRefused) {
+  QProcess p;
+  QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+  env.insert("EBBA_NO_GL", "1");
+  env.insert("XDG_CONFIG_HOME",
+             QString::fromStdString((fs::temp_directory_path() / "ebba_menu_refuse").string()));
+  p.setProcessEnvironment(env);
+  p.start(EBBA_STATION, {"--library", "/nonexistent/dir/x.ebba", "--record", "--quit-after", "1"});
+  ASSERT_TRUE(p.waitForFinished(60000));
+  const std::string err = p.readAllStandardError().toStdString();
+  EXPECT_EQ(p.exitStatus(), QProcess::NormalExit) << err;
+  EXPECT_EQ(p.exitCode(), 2) << err;
+  EXPECT_NE(
+      err.find("--record: /nonexistent/dir/x.ebba: the folder /nonexistent/dir does not exist"),
+      std::string::npos)
+      << err;
+}
