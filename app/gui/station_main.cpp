@@ -1,12 +1,19 @@
 // ebba-station: the operator station (Qt GUI).
+#include <fcntl.h>
+#include <signal.h>
+#include <unistd.h>
+
 #include <QApplication>
 #include <QCommandLineParser>
 #include <QDir>
 #include <QElapsedTimer>
 #include <QFileInfo>
+#include <QMessageBox>
 #include <QSettings>
+#include <QSocketNotifier>
 #include <QTimer>
 #include <algorithm>
+#include <cerrno>
 #include <clocale>
 #include <cstdio>
 #include <iostream>
@@ -16,7 +23,49 @@
 #include "widgets/run_control.h"
 #include "widgets/scene_view.h"
 
+namespace {
+
+// SIGTERM and SIGINT close the window as Quit would (settings saved, the run closed, the
+// library closed after its last experience): the handler only writes the signal's number into
+// a pipe (async-signal-safe); the event loop reads it.
+int g_signal_pipe[2] = {-1, -1};
+
+void onTerminationSignal(int sig) {
+  const unsigned char c = static_cast<unsigned char>(sig);
+  const int saved = errno;
+  [[maybe_unused]] const ssize_t n = ::write(g_signal_pipe[1], &c, 1);
+  errno = saved;
+}
+
+bool installTerminationHandlers() {
+  if (::pipe2(g_signal_pipe, O_CLOEXEC | O_NONBLOCK) != 0) return false;
+  struct sigaction sa {};
+  sa.sa_handler = onTerminationSignal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESTART;
+  return ::sigaction(SIGTERM, &sa, nullptr) == 0 && ::sigaction(SIGINT, &sa, nullptr) == 0;
+}
+
+// A start-up error: stderr, and for an operator who started the station from a desktop (no
+// terminal to read) a dialog; a batch run (--quit-after) never waits for one.
+int refuseToStart(const std::string& message, int status, bool interactive) {
+  std::cerr << "ebba-station: error: " << message << "\n";
+  if (interactive) {
+    QMessageBox::critical(
+        nullptr, QObject::tr("EBBA operator station"),
+        QObject::tr("The station cannot start:\n\n%1").arg(QString::fromStdString(message)));
+  }
+  return status;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
+  // Before anything else, so that a signal during start-up also ends cleanly.
+  if (!installTerminationHandlers()) {
+    std::perror("ebba-station: error: cannot install the SIGTERM/SIGINT handlers");
+    return 1;
+  }
   QApplication::setAttribute(Qt::AA_ShareOpenGLContexts);
   QApplication app(argc, argv);
   // QApplication calls setlocale(LC_ALL, "") from LANG: under de_DE the C library's number
@@ -39,6 +88,10 @@ int main(int argc, char** argv) {
   QCommandLineOption libraryOpt("library", "Behavior library file to record into and adapt from.",
                                 "FILE");
   QCommandLineOption operatorOpt("operator", "Operator name for recordings and scores.", "NAME");
+  QCommandLineOption recordOpt("record",
+                               "Record from the start (refused, exit status 2, if the library "
+                               "cannot hold experiences).");
+  QCommandLineOption followOpt("follow-path", "Follow the track's path from the start.");
   QCommandLineOption modeOpt("mode",
                              "Start in this mode: manual, cbr (autonomous case-based) or model "
                              "(autonomous model-based); autonomous modes follow the path.",
@@ -56,8 +109,8 @@ int main(int argc, char** argv) {
                               "simulation's real-time factor.");
   QCommandLineOption speedOpt("speed", "Simulation speed: multiple of real time, 0 = max.", "X",
                               "1");
-  parser.addOptions({robotOpt, trackOpt, libraryOpt, operatorOpt, modeOpt, velocityOpt, shotOpt,
-                     quitOpt, speedOpt, statsOpt});
+  parser.addOptions({robotOpt, trackOpt, libraryOpt, operatorOpt, recordOpt, followOpt, modeOpt,
+                     velocityOpt, shotOpt, quitOpt, speedOpt, statsOpt});
   parser.process(app);
 
   bool ok = true;
@@ -69,11 +122,9 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
+  const bool interactive = quitAfter < 0.0;
   const double speed = parser.value(speedOpt).toDouble(&ok);
-  if (!ok || speed < 0.0) {
-    std::cerr << "ebba-station: error: --speed needs a number >= 0\n";
-    return 2;
-  }
+  if (!ok || speed < 0.0) return refuseToStart("--speed needs a number >= 0", 2, interactive);
   const QString shot = parser.value(shotOpt);
   ebba::app::Mode mode = ebba::app::Mode::Manual;
   ebba::app::VelocitySource velocitySource{};
@@ -81,8 +132,7 @@ int main(int argc, char** argv) {
     mode = ebba::app::parseMode(parser.value(modeOpt).toStdString());
     velocitySource = ebba::app::parseVelocitySource(parser.value(velocityOpt).toStdString());
   } catch (const ebba::InputError& e) {
-    std::cerr << "ebba-station: error: " << e.what() << "\n";
-    return 2;
+    return refuseToStart(e.what(), 2, interactive);
   }
   if (!shot.isEmpty() && quitAfter < 0.0) {
     std::cerr << "ebba-station: error: --screenshot needs --quit-after S\n";
@@ -105,6 +155,7 @@ int main(int argc, char** argv) {
           : settings.value("station/operator", "operator").toString().toStdString();
   opts.library = parser.value(libraryOpt).toStdString();
   opts.velocity_source = velocitySource;
+  opts.mode = mode;
   opts.gl = qEnvironmentVariableIntValue("EBBA_NO_GL") == 0;
   // A screenshot run is a batch job: simulate as fast as possible up to the requested time.
   opts.speed = shot.isEmpty() ? speed : 0.0;
@@ -113,19 +164,31 @@ int main(int argc, char** argv) {
   try {
     window = std::make_unique<ebba::app::MainWindow>(opts);
   } catch (const ebba::InputError& e) {
-    std::cerr << "ebba-station: error: " << e.what() << "\n";
-    return 2;
+    return refuseToStart(e.what(), 2, interactive);
   } catch (const std::exception& e) {
-    std::cerr << "ebba-station: error: " << e.what() << "\n";
-    return 1;
+    return refuseToStart(e.what(), 1, interactive);
+  }
+  if (parser.isSet(recordOpt) && !window->canRecord()) {
+    // Asked to record and nothing could be stored: the station must not run for nothing.
+    return refuseToStart("--record: " + window->libraryError(), 2, interactive);
   }
   window->resize(1280, 800);
   window->show();
-  if (ebba::app::isAutonomous(mode)) {
-    window->setMode(mode);
-    window->session().post(ebba::app::command::FollowPath{true});
-    window->runControl()->setFollowPath(true);
-  }
+  if (parser.isSet(recordOpt)) window->setRecording(true);
+  if (parser.isSet(followOpt)) window->setFollowPath(true);
+
+  QSocketNotifier signalNotifier(g_signal_pipe[0], QSocketNotifier::Read);
+  QObject::connect(&signalNotifier, &QSocketNotifier::activated, window.get(), [&window] {
+    unsigned char c = 0;
+    while (::read(g_signal_pipe[0], &c, 1) == 1) {
+    }
+    static bool closing = false;
+    if (closing) return;
+    closing = true;
+    std::cerr << "ebba-station: " << (c == SIGINT ? "SIGINT" : "SIGTERM") << ": closing\n";
+    window->close();
+    QApplication::quit();
+  });
 
   if (quitAfter >= 0.0) {
     window->runner().pauseAt(quitAfter);
