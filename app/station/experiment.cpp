@@ -1,0 +1,602 @@
+#include "app/station/experiment.h"
+
+#include <poll.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <deque>
+#include <filesystem>
+#include <iostream>
+#include <limits>
+#include <map>
+#include <sstream>
+
+#include "adaptation/case_base.h"
+#include "adaptation/knowledge_base.h"
+#include "app/station/session.h"
+#include "core/input_error.h"
+#include "core/resources.h"
+
+namespace ebba::app {
+
+namespace {
+
+volatile std::sig_atomic_t g_stop = 0;
+extern "C" void onExperimentStop(int) {
+  g_stop = 1;
+}
+
+std::string hms(double s) {
+  if (!std::isfinite(s) || s < 0) return "-";
+  const long long t = static_cast<long long>(s + 0.5);
+  char buf[32];
+  if (t >= 3600) {
+    std::snprintf(buf, sizeof buf, "%lld:%02lld:%02lld", t / 3600, t / 60 % 60, t % 60);
+  } else {
+    std::snprintf(buf, sizeof buf, "%lld:%02lld", t / 60, t % 60);
+  }
+  return buf;
+}
+
+bool writeAll(int fd, const std::string& s) {
+  const char* p = s.data();
+  size_t n = s.size();
+  while (n > 0) {
+    const ssize_t w = ::write(fd, p, n);
+    if (w < 0 && errno == EINTR) continue;
+    if (w <= 0) return false;
+    p += w;
+    n -= static_cast<size_t>(w);
+  }
+  return true;
+}
+
+// A running worker: one process per run, its result (JSON) read from a pipe until EOF.
+struct Worker {
+  pid_t pid = -1;
+  int fd = -1;
+  size_t entry = 0;
+  int seed = 1;
+  std::string out;
+};
+
+double percentOr(double v) {
+  return std::isfinite(v) ? v : 0.0;
+}
+
+}  // namespace
+
+const char* kindName(ExperimentKind k) {
+  switch (k) {
+    case ExperimentKind::Default:
+      return "default";
+    case ExperimentKind::Preset:
+      return "preset";
+    case ExperimentKind::Library:
+      return "library";
+    case ExperimentKind::Cbr:
+      return "cbr";
+    case ExperimentKind::Model:
+      return "model";
+  }
+  return "?";
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+nlohmann::json ExperimentRunResult::json() const {
+  nlohmann::json j = {{"seed", seed},
+                      {"completed", completed},
+                      {"failures", failures},
+                      {"traversal_time_s", traversal_time_s},
+                      {"scores",
+                       {{"accuracy", scores.accuracy},
+                        {"efficiency", scores.efficiency},
+                        {"stability", scores.stability},
+                        {"failures", scores.failures},
+                        {"completed", scores.completed},
+                        {"overall", scores.overall}}}};
+  if (!ok) j["error"] = error;
+  return j;
+}
+
+ExperimentRunResult ExperimentRunResult::fromJson(const nlohmann::json& j) {
+  ExperimentRunResult r;
+  r.seed = j.at("seed").get<int>();
+  r.ok = !j.contains("error");
+  if (!r.ok) r.error = j.at("error").get<std::string>();
+  r.completed = j.at("completed").get<bool>();
+  r.failures = j.at("failures").get<int>();
+  r.traversal_time_s = j.at("traversal_time_s").get<double>();
+  const nlohmann::json& s = j.at("scores");
+  r.scores.accuracy = s.at("accuracy").get<double>();
+  r.scores.efficiency = s.at("efficiency").get<double>();
+  r.scores.stability = s.at("stability").get<double>();
+  r.scores.failures = s.at("failures").get<int>();
+  r.scores.completed = s.at("completed").get<bool>();
+  r.scores.overall = s.at("overall").get<double>();
+  return r;
+}
+
+FixedVsAdaptive::FixedVsAdaptive(const ExperimentOptions& options) : options_(options) {
+  const std::string cmd = "experiment fixed-vs-adaptive: ";
+  if (options_.seeds < 1 || options_.seeds > 100) throw InputError(cmd + "--seeds must be 1..100");
+  if (options_.jobs < 1 || options_.jobs > 256) throw InputError(cmd + "--jobs must be 1..256");
+  if (!(options_.max_time_s > 0.0) || options_.max_time_s > 86400.0) {
+    throw InputError(cmd + "--max-time must be in (0, 86400] s");
+  }
+  scenario_ = loadScenario(options_.robot, options_.track);
+  const std::string robot = scenario_.robot->name;
+  if (options_.library.empty()) throw InputError(cmd + "--library: no file given");
+  if (!std::filesystem::exists(options_.library)) {
+    throw InputError(options_.library, 0, "--library: no such file");
+  }
+
+  // The library's cases (thesis 5.1: one case per behavior) with how often each was evaluated,
+  // from the setup the configurators use. Opened and closed here: no SQLite connection may
+  // cross the workers' fork.
+  std::vector<ExperimentEntry> library;
+  {
+    const adaptation::BehaviorLibrary lib =
+        adaptation::BehaviorLibrary::open(options_.library, robot);
+    adaptation::ExperienceFilter f;
+    f.setup = AutonomousOptions{}.setup;
+    const adaptation::CaseBase cb = adaptation::CaseBase::build(lib.config(), lib.experiences(f),
+                                                                adaptation::CaseBaseOptions{});
+    library_cases_ = cb.caseCount();
+    std::vector<std::int32_t> order(cb.caseCount());
+    for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<std::int32_t>(i);
+    // The most evaluated first; equal counts keep the order the cases were retained in.
+    std::stable_sort(order.begin(), order.end(), [&](std::int32_t a, std::int32_t b) {
+      return cb.at(a).evaluations > cb.at(b).evaluations;
+    });
+    if (order.size() > static_cast<size_t>(options_.screen_cases)) {
+      order.resize(static_cast<size_t>(options_.screen_cases));
+    }
+    for (std::int32_t i : order) {
+      ExperimentEntry e;
+      e.kind = ExperimentKind::Library;
+      e.case_index = i;
+      e.evaluations = cb.at(i).evaluations;
+      e.behavior = cb.at(i).b;
+      e.name = "case " + std::to_string(i);
+      library.push_back(std::move(e));
+    }
+  }
+
+  // The robot's behavior schema (defaults, limits, presets), as its controller has it.
+  const control::BehaviorSchema schema = control::BehaviorSchema::fromRobot(*scenario_.robot);
+  ExperimentEntry def;
+  def.name = "default";
+  def.kind = ExperimentKind::Default;
+  def.behavior = schema.defaults();
+  entries_.push_back(def);
+
+  std::vector<std::filesystem::path> presets;
+  const std::filesystem::path dir = std::filesystem::path(resourceRoot()) / "behaviors";
+  std::error_code ec;
+  for (const auto& it : std::filesystem::directory_iterator(dir, ec)) {
+    const std::string file = it.path().filename().string();
+    if (it.path().extension() == ".yaml" && file.rfind(robot + "_", 0) == 0) {
+      presets.push_back(it.path());
+    }
+  }
+  std::sort(presets.begin(), presets.end());
+  for (const auto& p : presets) {
+    ExperimentEntry e;
+    e.name = p.stem().string();
+    e.kind = ExperimentKind::Preset;
+    e.behavior = schema.loadPreset(p.string());
+    entries_.push_back(std::move(e));
+  }
+  for (auto& e : library) {
+    e.behavior = schema.clamp(e.behavior);
+    entries_.push_back(std::move(e));
+  }
+  ExperimentEntry cbr;
+  cbr.name = "cbr";
+  cbr.kind = ExperimentKind::Cbr;
+  entries_.push_back(cbr);
+  ExperimentEntry model;
+  model.name = "model";
+  model.kind = ExperimentKind::Model;
+  entries_.push_back(model);
+}
+
+ExperimentRunResult FixedVsAdaptive::runOne(size_t index, int seed) const {
+  const ExperimentEntry& entry = entries_.at(index);
+  ExperimentRunResult r;
+  r.entry = index;
+  r.seed = seed;
+  // The options of `ebba run` for every kind, so that the scores compare: a failure sets the
+  // robot back to the path (5.3.1), runs are not stored in the library, nothing is learned.
+  SessionOptions so;
+  so.station.sim.seed = static_cast<std::uint64_t>(seed);
+  so.station.follow.max_velocity_x = options_.max_velocity;
+  so.create_library = false;
+  so.store_runs = false;
+  so.recording = false;
+  so.autonomous.learn = false;
+  if (!isFixed(entry.kind)) {
+    so.library = options_.library;
+    so.mode = entry.kind == ExperimentKind::Cbr ? Mode::CaseBased : Mode::ModelBased;
+  }
+  Session session(scenario_, so);
+  Station& station = session.station();
+  if (isFixed(entry.kind)) {
+    // As `ebba walk --behavior`: applied at once, no blend for the first step.
+    station.controller().setBehaviorImmediately(entry.behavior);
+    session.apply(command::SetBehavior{entry.behavior});
+  }
+  session.apply(command::FollowPath{true});
+  const Session::DriveResult res = session.drive(options_.max_time_s, true);
+  const RunScores s = session.scorer().scores();
+  r.scores = s;
+  r.completed = s.completed;
+  r.failures = s.failures;
+  r.traversal_time_s = station.time();
+  r.ok = !res.diverged;
+  if (res.diverged) {
+    r.error = "the physics diverged at t = " + std::to_string(station.time()) + " s";
+  }
+  return r;
+}
+
+ExperimentOutcome FixedVsAdaptive::run() const {
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  const int N = options_.seeds;
+  ExperimentOutcome out;
+
+  // The queue: library cases at seed 1 first (their result decides which run on), then every
+  // other entry at every seed.
+  std::deque<std::pair<size_t, int>> queue;
+  size_t screened = 0;
+  for (size_t i = 0; i < entries_.size(); ++i) {
+    if (entries_[i].kind == ExperimentKind::Library) {
+      queue.emplace_back(i, 1);
+      ++screened;
+    }
+  }
+  for (size_t i = 0; i < entries_.size(); ++i) {
+    if (entries_[i].kind == ExperimentKind::Library) continue;
+    for (int s = 1; s <= N; ++s) queue.emplace_back(i, s);
+  }
+  const size_t keep = std::min(screened, static_cast<size_t>(options_.keep_cases));
+  size_t total = queue.size() + keep * static_cast<size_t>(N - 1);
+  std::map<std::pair<size_t, int>, ExperimentRunResult> results;
+  bool selected = screened == 0;
+
+  g_stop = 0;
+  struct sigaction sa {
+  }, old_int{}, old_term{};
+  sa.sa_handler = onExperimentStop;
+  sigemptyset(&sa.sa_mask);
+  ::sigaction(SIGINT, &sa, &old_int);
+  ::sigaction(SIGTERM, &sa, &old_term);
+
+  std::vector<Worker> workers;
+  size_t finished = 0;
+  auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
+  auto start = [&](size_t entry, int seed) {
+    int fds[2];
+    if (::pipe(fds) != 0) throw InputError(std::string("experiment: pipe: ") + strerror(errno));
+    std::cerr.flush();
+    std::fflush(nullptr);
+    const pid_t pid = ::fork();
+    if (pid < 0) throw InputError(std::string("experiment: fork: ") + strerror(errno));
+    if (pid == 0) {
+      ::close(fds[0]);
+      std::signal(SIGINT, SIG_DFL);
+      std::signal(SIGTERM, SIG_DFL);
+      ::prctl(PR_SET_PDEATHSIG, SIGTERM);  // the parent died: stop too
+      ExperimentRunResult r;
+      r.entry = entry;
+      r.seed = seed;
+      try {
+        r = runOne(entry, seed);
+      } catch (const std::exception& e) {
+        r.ok = false;
+        r.error = e.what();
+      }
+      const bool ok = writeAll(fds[1], r.json().dump());
+      ::close(fds[1]);
+      std::cerr.flush();
+      ::_exit(ok ? 0 : 1);
+    }
+    ::close(fds[1]);
+    workers.push_back({pid, fds[0], entry, seed, {}});
+  };
+  auto report = [&](const ExperimentRunResult& r) {
+    ++finished;
+    if (!options_.progress) return;
+    const ExperimentEntry& e = entries_[r.entry];
+    const double el = elapsed();
+    const double left = el / static_cast<double>(finished) * static_cast<double>(total - finished);
+    if (r.ok) {
+      std::fprintf(stderr,
+                   "experiment: %zu/%zu %s %s seed %d: overall %.1f %%, %s, %d failures, %.1f s "
+                   "simulated; %s elapsed, %s left\n",
+                   finished, total, kindName(e.kind), e.name.c_str(), r.seed, r.scores.overall,
+                   r.completed ? "completed" : "not completed", r.failures, r.traversal_time_s,
+                   hms(el).c_str(), hms(left).c_str());
+    } else {
+      std::fprintf(stderr, "experiment: %zu/%zu %s %s seed %d: FAILED (%s); %s elapsed, %s left\n",
+                   finished, total, kindName(e.kind), e.name.c_str(), r.seed, r.error.c_str(),
+                   hms(el).c_str(), hms(left).c_str());
+    }
+  };
+  // Selection (once every library case ran at seed 1): the best by overall score, ties to the
+  // more evaluated case (entry order); their other seeds join the queue.
+  auto select = [&] {
+    std::vector<size_t> ok;
+    for (size_t i = 0; i < entries_.size(); ++i) {
+      if (entries_[i].kind != ExperimentKind::Library) continue;
+      const auto it = results.find({i, 1});
+      if (it != results.end() && it->second.ok) ok.push_back(i);
+    }
+    std::stable_sort(ok.begin(), ok.end(), [&](size_t a, size_t b) {
+      return results.at({a, 1}).scores.overall > results.at({b, 1}).scores.overall;
+    });
+    if (ok.size() > keep) ok.resize(keep);
+    std::sort(ok.begin(), ok.end());
+    out.selected = ok;
+    total = total - keep * static_cast<size_t>(N - 1) + ok.size() * static_cast<size_t>(N - 1);
+    for (size_t i : ok) {
+      for (int s = 2; s <= N; ++s) queue.emplace_back(i, s);
+    }
+    selected = true;
+  };
+  auto screeningDone = [&] {
+    size_t n = 0;
+    for (const auto& [key, r] : results) {
+      if (entries_[key.first].kind == ExperimentKind::Library && key.second == 1) ++n;
+    }
+    return n == screened;
+  };
+
+  while (true) {
+    if (!selected && screeningDone()) select();
+    while (!g_stop && !queue.empty() && workers.size() < static_cast<size_t>(options_.jobs)) {
+      const auto [entry, seed] = queue.front();
+      queue.pop_front();
+      start(entry, seed);
+    }
+    if (workers.empty()) break;
+    if (g_stop) break;
+    std::vector<pollfd> fds;
+    for (const auto& w : workers) fds.push_back({w.fd, POLLIN, 0});
+    const int n = ::poll(fds.data(), fds.size(), 200);
+    if (n < 0 && errno != EINTR) break;
+    std::vector<Worker> running;
+    for (size_t i = 0; i < workers.size(); ++i) {
+      Worker& w = workers[i];
+      bool eof = false;
+      if (n > 0 && (fds[i].revents & (POLLIN | POLLHUP | POLLERR))) {
+        char buf[4096];
+        const ssize_t got = ::read(w.fd, buf, sizeof buf);
+        if (got > 0) {
+          w.out.append(buf, static_cast<size_t>(got));
+        } else if (got == 0 || errno != EINTR) {
+          eof = true;
+        }
+      }
+      if (!eof) {
+        running.push_back(std::move(w));
+        continue;
+      }
+      ::close(w.fd);
+      int status = 0;
+      while (::waitpid(w.pid, &status, 0) < 0 && errno == EINTR) {
+      }
+      ExperimentRunResult r;
+      r.entry = w.entry;
+      r.seed = w.seed;
+      try {
+        r = ExperimentRunResult::fromJson(nlohmann::json::parse(w.out));
+        r.entry = w.entry;
+      } catch (const std::exception&) {
+        // No whole report: the worker was killed or crashed. A failed run, not a lost one.
+        r.ok = false;
+        r.error =
+            WIFSIGNALED(status)
+                ? std::string("the worker was killed by signal ") + std::to_string(WTERMSIG(status))
+                : "the worker ended without a result (status " +
+                      std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) + ")";
+      }
+      if (g_stop) continue;  // the interrupt ended it: neither a result nor a failure
+      results[{r.entry, r.seed}] = r;
+      report(r);
+    }
+    workers = std::move(running);
+  }
+  if (g_stop) {
+    out.interrupted = true;
+    for (auto& w : workers) ::kill(w.pid, SIGTERM);
+    for (auto& w : workers) {
+      int status = 0;
+      while (::waitpid(w.pid, &status, 0) < 0 && errno == EINTR) {
+      }
+      ::close(w.fd);
+    }
+  }
+  ::sigaction(SIGINT, &old_int, nullptr);
+  ::sigaction(SIGTERM, &old_term, nullptr);
+
+  std::vector<bool> inSummary(entries_.size(), false);
+  for (size_t i = 0; i < entries_.size(); ++i) {
+    inSummary[i] = entries_[i].kind != ExperimentKind::Library;
+  }
+  for (size_t i : out.selected) inSummary[i] = true;
+  for (const auto& [key, r] : results) {
+    if (!r.ok) ++out.failed;
+    if (entries_[key.first].kind == ExperimentKind::Library && key.second == 1) {
+      out.screening.push_back(r);
+    }
+    if (inSummary[key.first]) out.runs.push_back(r);
+  }
+  out.wall_s = elapsed();
+  return out;
+}
+
+namespace {
+
+// The per-behavior statistics of the summary.
+struct Group {
+  size_t entry = 0;
+  std::vector<double> overall, time;
+  int completed = 0, failures = 0, failed = 0;
+  double overall_median() const { return median(overall); }
+  bool completedAll(int seeds) const { return completed == seeds; }
+};
+
+std::vector<Group> groups(const ExperimentOutcome& o) {
+  std::vector<Group> g;
+  std::map<size_t, size_t> at;
+  for (const auto& r : o.runs) {
+    if (!at.count(r.entry)) {
+      at[r.entry] = g.size();
+      g.push_back({});
+      g.back().entry = r.entry;
+    }
+    Group& x = g[at[r.entry]];
+    if (!r.ok) {
+      ++x.failed;
+      continue;
+    }
+    x.overall.push_back(r.scores.overall);
+    x.time.push_back(r.traversal_time_s);
+    x.completed += r.completed ? 1 : 0;
+    x.failures += r.failures;
+  }
+  return g;
+}
+
+nlohmann::json numberOrNull(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
+
+}  // namespace
+
+nlohmann::json FixedVsAdaptive::summary(const ExperimentOutcome& o) const {
+  nlohmann::json runs = nlohmann::json::array(), failed = nlohmann::json::array();
+  for (const auto& r : o.runs) {
+    nlohmann::json j = r.json();
+    j["name"] = entries_[r.entry].name;
+    j["kind"] = kindName(entries_[r.entry].kind);
+    (r.ok ? runs : failed).push_back(std::move(j));
+  }
+  nlohmann::json screening = nlohmann::json::array();
+  for (const auto& r : o.screening) {
+    const ExperimentEntry& e = entries_[r.entry];
+    nlohmann::json behavior;
+    for (int i = 0; i < control::kBehaviorSize; ++i) {
+      behavior[control::paramInfo()[i].name] = e.behavior[i];
+    }
+    screening.push_back(
+        {{"name", e.name},
+         {"case", e.case_index},
+         {"evaluations", e.evaluations},
+         {"overall", r.ok ? nlohmann::json(r.scores.overall) : nlohmann::json(nullptr)},
+         {"completed", r.completed},
+         {"selected", std::count(o.selected.begin(), o.selected.end(), r.entry) > 0},
+         {"behavior", behavior}});
+  }
+  const std::vector<Group> gs = groups(o);
+  const Group* best = nullptr;
+  for (const Group& g : gs) {
+    if (!isFixed(entries_[g.entry].kind) || g.overall.empty()) continue;
+    // Highest median overall; a tie goes to the one that completed every seed, then to the
+    // earlier entry (default, presets, library).
+    if (!best || g.overall_median() > best->overall_median() ||
+        (g.overall_median() == best->overall_median() && g.completedAll(options_.seeds) &&
+         !best->completedAll(options_.seeds))) {
+      best = &g;
+    }
+  }
+  nlohmann::json j = {{"robot", scenario_.robot->name},
+                      {"track", scenario_.track->name},
+                      {"library", options_.library},
+                      {"seeds", options_.seeds},
+                      {"max_time_s", options_.max_time_s},
+                      {"library_cases", library_cases_},
+                      {"runs", runs},
+                      {"failed_runs", failed},
+                      {"library_screening", screening}};
+  j["best_fixed"] = best ? nlohmann::json{{"name", entries_[best->entry].name},
+                                          {"kind", kindName(entries_[best->entry].kind)},
+                                          {"overall_median", best->overall_median()},
+                                          {"completed_all", best->completedAll(options_.seeds)}}
+                         : nlohmann::json(nullptr);
+  for (const Group& g : gs) {
+    const ExperimentKind k = entries_[g.entry].kind;
+    if (isFixed(k)) continue;
+    j[kindName(k)] = {{"overall_median", numberOrNull(g.overall_median())},
+                      {"completed_all", g.completedAll(options_.seeds)},
+                      {"failures_total", g.failures}};
+  }
+  return j;
+}
+
+std::string FixedVsAdaptive::markdown(const ExperimentOutcome& o) const {
+  std::ostringstream s;
+  s.imbue(std::locale::classic());
+  char buf[512];
+  const int N = options_.seeds;
+  s << "# Fixed vs adaptive: " << scenario_.robot->name << " on " << scenario_.track->name
+    << "\n\n";
+  s << "Seeds 1.." << N << ", at most " << options_.max_time_s << " s simulated per run; library "
+    << options_.library << " (" << library_cases_
+    << " cases). Scores: thesis 5.3.1 (overall in %).\n\n";
+  s << "| kind | name | median overall | [min, max] | completed | failures | median time (s) |\n";
+  s << "|---|---|---|---|---|---|---|\n";
+  for (const Group& g : groups(o)) {
+    const ExperimentEntry& e = entries_[g.entry];
+    if (g.overall.empty()) {
+      std::snprintf(buf, sizeof buf, "| %s | %s | - | - | 0/%d | - | - |\n", kindName(e.kind),
+                    e.name.c_str(), N);
+    } else {
+      std::snprintf(buf, sizeof buf, "| %s | %s | %.1f | [%.1f, %.1f] | %d/%d | %d | %.1f |\n",
+                    kindName(e.kind), e.name.c_str(), g.overall_median(),
+                    *std::min_element(g.overall.begin(), g.overall.end()),
+                    *std::max_element(g.overall.begin(), g.overall.end()), g.completed, N,
+                    g.failures, percentOr(median(g.time)));
+    }
+    s << buf;
+  }
+  s << "\n";
+  if (library_cases_ == 0) {
+    s << "The library holds no case for " << scenario_.robot->name
+      << ": the library kind is absent, and cbr falls back to the robot's defaults.\n";
+  } else {
+    s << "Library: the " << o.screening.size() << " most evaluated of " << library_cases_
+      << " cases ran at seed 1; the best " << o.selected.size()
+      << " by overall score ran at every seed.\n";
+  }
+  const nlohmann::json j = summary(o);
+  if (!j["best_fixed"].is_null()) {
+    std::snprintf(buf, sizeof buf, "Best fixed: %s (%s), median overall %.1f %%%s.\n",
+                  j["best_fixed"]["name"].get<std::string>().c_str(),
+                  j["best_fixed"]["kind"].get<std::string>().c_str(),
+                  j["best_fixed"]["overall_median"].get<double>(),
+                  j["best_fixed"]["completed_all"].get<bool>() ? ", completed every seed" : "");
+    s << buf;
+  }
+  if (o.failed > 0) s << o.failed << " runs failed (see failed_runs in summary.json).\n";
+  return s.str();
+}
+
+}  // namespace ebba::app

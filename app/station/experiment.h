@@ -1,0 +1,109 @@
+// FixedVsAdaptive: the thesis' central comparison (chapter 7) as one experiment: fixed behaviors
+// (the robot's default, its shipped presets, the library's best single behaviors) against the
+// case-based and the model-based configurator on one track, each over N seeds, every run driven
+// by the same Session::drive loop and scored by the same RunScorer (5.3.1).
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "app/station/run_scorer.h"
+#include "app/station/scenario.h"
+#include "control/behavior.h"
+
+namespace ebba::app {
+
+// What drives a run: a fixed behavior (default, preset, a library case) or a configurator.
+enum class ExperimentKind { Default, Preset, Library, Cbr, Model };
+const char* kindName(ExperimentKind k);
+// Fixed behaviors compete for best_fixed; cbr and model are the adaptive modes.
+inline bool isFixed(ExperimentKind k) {
+  return k == ExperimentKind::Default || k == ExperimentKind::Preset ||
+         k == ExperimentKind::Library;
+}
+
+struct ExperimentOptions {
+  std::string robot, track, library;
+  int seeds = 3;            // seeds 1..seeds, 1..100
+  int jobs = 1;             // worker processes
+  double max_time_s = 600;  // simulated time per run
+  double max_velocity = 0.1;
+  bool progress = true;  // one line per finished run on stderr
+  // Library behaviors: the `screen_cases` most evaluated cases are run once (seed 1), the best
+  // `keep_cases` of them for every seed.
+  int screen_cases = 10;
+  int keep_cases = 3;
+};
+
+// One behavior or mode of the experiment (run once per seed).
+struct ExperimentEntry {
+  std::string name;
+  ExperimentKind kind = ExperimentKind::Default;
+  control::Behavior behavior;    // fixed kinds: the behavior applied for the whole run
+  std::int32_t case_index = -1;  // library: its case in the case base
+  std::int64_t evaluations = 0;  // library: its experiences
+};
+
+struct ExperimentRunResult {
+  size_t entry = 0;  // index into entries()
+  int seed = 1;
+  bool ok = false;  // false: the run failed (error, diverged physics, a killed worker)
+  std::string error;
+  bool completed = false;
+  int failures = 0;
+  double traversal_time_s = 0.0;
+  RunScores scores;
+  nlohmann::json json() const;  // the fields of one run except name and kind
+  static ExperimentRunResult fromJson(const nlohmann::json& j);
+};
+
+struct ExperimentOutcome {
+  std::vector<ExperimentRunResult> runs;       // the runs of the summary, in entry, seed order
+  std::vector<ExperimentRunResult> screening;  // library cases at seed 1 (selected or not)
+  std::vector<size_t> selected;                // entries of the library kind kept
+  size_t failed = 0;                           // runs that failed
+  bool interrupted = false;
+  double wall_s = 0.0;
+};
+
+class FixedVsAdaptive {
+ public:
+  // Loads the scenario, opens the library (WrongRobotError for another robot's), lists the
+  // robot's presets (resources/behaviors/<robot>_*.yaml) and the library's most evaluated
+  // cases. InputError for bad options, naming them.
+  explicit FixedVsAdaptive(const ExperimentOptions& options);
+
+  const ExperimentOptions& options() const { return options_; }
+  const Scenario& scenario() const { return scenario_; }
+  // Default, presets, the screened library cases, cbr, model, in that order.
+  const std::vector<ExperimentEntry>& entries() const { return entries_; }
+  bool libraryEmpty() const { return library_cases_ == 0; }
+  size_t libraryCases() const { return library_cases_; }
+
+  // One run in this process: a fresh Session, the entry's behavior or mode, following the path
+  // until its end or max_time_s (the same loop and scorer as `ebba run`).
+  ExperimentRunResult runOne(size_t entry, int seed) const;
+
+  // Every run in `jobs` worker processes (one process per run, so no run sees another's state
+  // and the results do not depend on `jobs`); stops cleanly on SIGINT/SIGTERM (interrupted).
+  ExperimentOutcome run() const;
+
+  // summary.json and summary.md of an outcome (see README, `ebba experiment`).
+  nlohmann::json summary(const ExperimentOutcome& o) const;
+  std::string markdown(const ExperimentOutcome& o) const;
+
+ private:
+  ExperimentOptions options_;
+  Scenario scenario_;
+  std::vector<ExperimentEntry> entries_;
+  size_t library_cases_ = 0;  // cases in the library's case base
+};
+
+// The median of `v` (mean of the two middle values for an even count); NaN for none.
+double median(std::vector<double> v);
+
+}  // namespace ebba::app
