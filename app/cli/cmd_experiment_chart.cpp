@@ -8,6 +8,7 @@
 #include <QString>
 
 #include <algorithm>
+#include <clocale>
 #include <cstdio>
 #include <map>
 #include <memory>
@@ -31,6 +32,8 @@ void ensureGuiApplication() {
   static char name[] = "ebba";
   static char* argv[] = {name, nullptr};
   static std::unique_ptr<QGuiApplication> app = std::make_unique<QGuiApplication>(argc, argv);
+  // QGuiApplication takes the user's locale for C's printf too; `ebba` prints '.' decimals.
+  std::setlocale(LC_NUMERIC, "C");
 }
 
 QColor kindColor(const std::string& kind) {

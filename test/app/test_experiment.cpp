@@ -1,0 +1,295 @@
+// `ebba experiment fixed-vs-adaptive`: every kind in the summary with the schema of the README,
+// best_fixed and the adaptive summaries consistent with the runs, the same runs whatever --jobs,
+// a valid PNG, bad input rejected with exit 2, an empty library, and an interrupt that leaves
+// no summary. A short test track (the 0.1 m step of drc) and a few simulated seconds per run.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+#include <string>
+#include <thread>
+
+#include "cli_run.h"
+#include "core/resources.h"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+const std::string kTrack = std::string(EBBA_TEST_DATA_DIR) + "/../../app/data/tracks/drc_step.yaml";
+
+fs::path scratch(const std::string& name) {
+  const fs::path d =
+      fs::temp_directory_path() / ("ebba_experiment_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+// A hexapod library with a few behaviors, recorded on the step track by a scripted operator.
+std::string recordLibrary(const fs::path& dir) {
+  const std::string schedule = (dir / "schedule.yaml").string();
+  // Four behaviors, 7 s each at a constant velocity: whole step cycles of each are evaluated.
+  std::ofstream(schedule) << "drive: velocity\nvelocity: [0.05, 0, 0]\nduration_s: 30\nchanges:\n"
+                             "  - {at_s: 0, behavior: {t_cycle: 2.0}}\n"
+                             "  - {at_s: 7, behavior: {t_cycle: 2.4}}\n"
+                             "  - {at_s: 14, behavior: {t_cycle: 2.2, step_length_z: 0.12}}\n"
+                             "  - {at_s: 21, behavior: {t_cycle: 1.8}}\n";
+  const std::string lib = (dir / "lib.ebba").string();
+  const CliResult r = runCli("record --robot hexapod --track " + kTrack + " --library " + lib +
+                             " --operator tester --schedule " + schedule + " --seed 1");
+  EXPECT_EQ(r.status, 0) << r.out;
+  return lib;
+}
+
+json readJson(const fs::path& p) {
+  std::ifstream f(p);
+  return json::parse(f);
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+std::string experiment(const std::string& lib, const fs::path& out, int seeds, int jobs,
+                       double max_time) {
+  std::ostringstream s;
+  s << "experiment fixed-vs-adaptive --robot hexapod --track " << kTrack << " --library " << lib
+    << " --seeds " << seeds << " --jobs " << jobs << " --max-time " << max_time << " --out "
+    << out.string();
+  return s.str();
+}
+
+size_t hexapodPresets() {
+  size_t n = 0;
+  for (const auto& e : fs::directory_iterator(fs::path(ebba::resourceRoot()) / "behaviors")) {
+    const std::string f = e.path().filename().string();
+    if (e.path().extension() == ".yaml" && f.rfind("hexapod_", 0) == 0) ++n;
+  }
+  return n;
+}
+
+}  // namespace
+
+TEST(Experiment, SummaryHasEveryKindIsConsistentAndDoesNotDependOnJobs) {
+  const fs::path dir = scratch("full");
+  const std::string lib = recordLibrary(dir);
+  const int seeds = 2;
+  const CliResult one = runCli(experiment(lib, dir / "jobs1", seeds, 1, 3.0));
+  ASSERT_EQ(one.status, 0) << one.out;
+  // Progress: one line per finished run, with the time left.
+  EXPECT_NE(one.out.find("left"), std::string::npos) << one.out;
+  const CliResult two = runCli(experiment(lib, dir / "jobs2", seeds, 2, 3.0));
+  ASSERT_EQ(two.status, 0) << two.out;
+
+  const json a = readJson(dir / "jobs1" / "summary.json");
+  const json b = readJson(dir / "jobs2" / "summary.json");
+  EXPECT_EQ(a.at("robot"), "hexapod");
+  EXPECT_EQ(a.at("track"), "drc_step");
+
+  // Deterministic per seed: the same runs, bit for bit, with 1 or 2 workers.
+  EXPECT_EQ(a.at("runs").dump(), b.at("runs").dump());
+  EXPECT_EQ(a.at("best_fixed"), b.at("best_fixed"));
+
+  std::map<std::string, std::map<std::string, std::set<int>>> seedsOf;  // kind -> name -> seeds
+  std::map<std::string, std::vector<double>> overallOf;                 // name -> overall
+  std::map<std::string, int> completedOf, failuresOf;
+  std::map<std::string, std::string> kindOf;
+  for (const json& r : a.at("runs")) {
+    for (const char* k : {"name", "kind", "seed", "completed", "failures", "traversal_time_s"}) {
+      ASSERT_TRUE(r.contains(k)) << k << " in " << r.dump();
+    }
+    const json& s = r.at("scores");
+    for (const char* k :
+         {"accuracy", "efficiency", "stability", "failures", "completed", "overall"}) {
+      ASSERT_TRUE(s.contains(k)) << k << " in " << r.dump();
+    }
+    EXPECT_GE(s.at("overall").get<double>(), 0.0);
+    EXPECT_LE(s.at("overall").get<double>(), 100.0);
+    EXPECT_EQ(s.at("completed"), r.at("completed"));
+    EXPECT_EQ(s.at("failures"), r.at("failures"));
+    EXPECT_GT(r.at("traversal_time_s").get<double>(), 0.0);
+    EXPECT_LE(r.at("traversal_time_s").get<double>(), 3.0 + 0.05);
+    const std::string name = r.at("name"), kind = r.at("kind");
+    EXPECT_TRUE(seedsOf[kind][name].insert(r.at("seed").get<int>()).second) << "twice: " << name;
+    overallOf[name].push_back(s.at("overall").get<double>());
+    completedOf[name] += r.at("completed").get<bool>() ? 1 : 0;
+    failuresOf[name] += r.at("failures").get<int>();
+    kindOf[name] = kind;
+  }
+  // Counts: one default, every shipped preset, 3 library cases, cbr and model; each at every
+  // seed 1..N.
+  ASSERT_EQ(seedsOf.size(), 5u) << a.at("runs").dump();
+  EXPECT_EQ(seedsOf["default"].size(), 1u);
+  EXPECT_EQ(seedsOf["preset"].size(), hexapodPresets());
+  EXPECT_EQ(seedsOf["library"].size(), 3u);
+  EXPECT_EQ(seedsOf["cbr"].size(), 1u);
+  EXPECT_EQ(seedsOf["model"].size(), 1u);
+  for (const auto& [kind, names] : seedsOf) {
+    for (const auto& [name, s] : names) EXPECT_EQ(s, (std::set<int>{1, 2})) << kind << " " << name;
+  }
+  EXPECT_TRUE(a.at("failed_runs").empty());
+
+  // The library's 3 are the best of the screened cases at seed 1 (the screening holds the
+  // seed-1 results of up to 10 cases).
+  const json& screening = a.at("library_screening");
+  ASSERT_GE(screening.size(), 3u);
+  ASSERT_LE(screening.size(), 10u);
+  std::vector<double> kept, dropped;
+  for (const json& c : screening) {
+    (c.at("selected").get<bool>() ? kept : dropped).push_back(c.at("overall").get<double>());
+    if (c.at("selected").get<bool>()) {
+      EXPECT_EQ(kindOf[c.at("name").get<std::string>()], "library");
+    }
+  }
+  ASSERT_EQ(kept.size(), 3u);
+  for (double d : dropped) EXPECT_LE(d, *std::min_element(kept.begin(), kept.end()));
+
+  // best_fixed: the fixed behavior with the highest median overall.
+  std::string best;
+  for (const auto& [name, v] : overallOf) {
+    if (kindOf[name] == "cbr" || kindOf[name] == "model") continue;
+    if (best.empty() || median(v) > median(overallOf[best])) best = name;
+  }
+  const json& bf = a.at("best_fixed");
+  EXPECT_DOUBLE_EQ(bf.at("overall_median").get<double>(), median(overallOf[best]));
+  EXPECT_DOUBLE_EQ(median(overallOf[bf.at("name").get<std::string>()]), median(overallOf[best]));
+  EXPECT_EQ(bf.at("completed_all").get<bool>(),
+            completedOf[bf.at("name").get<std::string>()] == seeds);
+  for (const char* mode : {"cbr", "model"}) {
+    const json& m = a.at(mode);
+    EXPECT_DOUBLE_EQ(m.at("overall_median").get<double>(), median(overallOf[mode])) << mode;
+    EXPECT_EQ(m.at("completed_all").get<bool>(), completedOf[mode] == seeds) << mode;
+    EXPECT_EQ(m.at("failures_total").get<int>(), failuresOf[mode]) << mode;
+  }
+
+  // summary.md: a row per behavior or mode.
+  std::ifstream md(dir / "jobs1" / "summary.md");
+  const std::string table((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
+  for (const auto& [name, v] : overallOf) {
+    EXPECT_NE(table.find("| " + kindOf[name] + " | " + name + " |"), std::string::npos) << name;
+  }
+
+  // summary.png: a PNG (signature, IHDR) of a real size, not an empty canvas.
+  const fs::path png = dir / "jobs1" / "summary.png";
+  ASSERT_TRUE(fs::exists(png));
+  EXPECT_GT(fs::file_size(png), 5000u);
+  std::ifstream f(png, std::ios::binary);
+  std::string head(24, '\0');
+  f.read(head.data(), 24);
+  EXPECT_EQ(head.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
+  EXPECT_EQ(head.substr(12, 4), "IHDR");
+  const auto be32 = [&](size_t at) {
+    return (static_cast<unsigned char>(head[at]) << 24) |
+           (static_cast<unsigned char>(head[at + 1]) << 16) |
+           (static_cast<unsigned char>(head[at + 2]) << 8) |
+           static_cast<unsigned char>(head[at + 3]);
+  };
+  EXPECT_GE(be32(16), 640u);
+  EXPECT_GE(be32(20), 400u);
+  // No temporary file stays behind.
+  for (const auto& e : fs::directory_iterator(dir / "jobs1")) {
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+  }
+  fs::remove_all(dir);
+}
+
+TEST(Experiment, EmptyLibraryHasNoLibraryKindAndStillRunsTheModes) {
+  const fs::path dir = scratch("empty");
+  const std::string lib = (dir / "empty.ebba").string();
+  ASSERT_EQ(runCli("kb create --robot hexapod --library " + lib).status, 0);
+  const CliResult r = runCli(experiment(lib, dir / "out", 1, 2, 2.0));
+  ASSERT_EQ(r.status, 0) << r.out;
+  const json s = readJson(dir / "out" / "summary.json");
+  std::set<std::string> kinds;
+  for (const json& run : s.at("runs")) kinds.insert(run.at("kind").get<std::string>());
+  EXPECT_EQ(kinds, (std::set<std::string>{"default", "preset", "cbr", "model"}));
+  EXPECT_TRUE(s.at("library_screening").empty());
+  EXPECT_TRUE(s.at("cbr").contains("overall_median"));
+  EXPECT_TRUE(s.at("model").contains("overall_median"));
+  std::ifstream md(dir / "out" / "summary.md");
+  const std::string text((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("holds no case"), std::string::npos) << text;
+  fs::remove_all(dir);
+}
+
+TEST(Experiment, BadInputIsExit2NamingTheOptionOrFile) {
+  const fs::path dir = scratch("bad");
+  const std::string lib = (dir / "h.ebba").string();
+  const std::string quad = (dir / "q.ebba").string();
+  ASSERT_EQ(runCli("kb create --robot hexapod --library " + lib).status, 0);
+  ASSERT_EQ(runCli("kb create --robot quadruped --library " + quad).status, 0);
+  const std::string out = (dir / "out").string();
+  const std::string base = "experiment fixed-vs-adaptive --max-time 1 --out " + out;
+  struct Case {
+    std::string args, mentions;
+  };
+  const std::vector<Case> cases = {
+      {base + " --robot nosuchbot --track flat --library " + lib, "nosuchbot"},
+      {base + " --robot hexapod --track nosuchtrack --library " + lib, "nosuchtrack"},
+      {base + " --robot hexapod --track flat --library " + (dir / "missing.ebba").string(),
+       "missing.ebba"},
+      {base + " --robot hexapod --track flat --library " + quad, "quadruped"},
+      {base + " --robot hexapod --track flat --library " + lib + " --seeds 0", "--seeds"},
+      {base + " --robot hexapod --track flat --library " + lib + " --seeds 101", "--seeds"},
+      {base + " --robot hexapod --track flat --library " + lib + " --jobs 0", "--jobs"},
+      {"experiment fixed-vs-adaptive --robot hexapod --track flat --library " + lib, "--out"},
+      {"experiment nosuch --robot hexapod", "nosuch"},
+  };
+  for (const Case& c : cases) {
+    const CliResult r = runCli(c.args);
+    EXPECT_EQ(r.status, 2) << c.args << "\n" << r.out;
+    EXPECT_NE(r.out.find(c.mentions), std::string::npos) << c.args << "\n" << r.out;
+  }
+  // An --out that cannot be a folder (below a regular file; as root, permissions do not stop).
+  const std::string file = (dir / "a_file").string();
+  std::ofstream(file) << "x";
+  const CliResult r =
+      runCli("experiment fixed-vs-adaptive --robot hexapod --track flat --library " + lib +
+             " --max-time 1 --out " + file + "/sub");
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find("--out"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(out + "/summary.json"));
+  fs::remove_all(dir);
+}
+
+TEST(Experiment, InterruptLeavesNoSummary) {
+  const fs::path dir = scratch("interrupt");
+  const std::string lib = (dir / "h.ebba").string();
+  ASSERT_EQ(runCli("kb create --robot hexapod --library " + lib).status, 0);
+  const fs::path out = dir / "out";
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const std::string track = kTrack, l = lib, o = out.string();
+    std::freopen("/dev/null", "w", stdout);
+    std::freopen("/dev/null", "w", stderr);
+    ::execl(EBBA_CLI, EBBA_CLI, "experiment", "fixed-vs-adaptive", "--robot", "hexapod", "--track",
+            track.c_str(), "--library", l.c_str(), "--seeds", "3", "--max-time", "60", "--out",
+            o.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  // Long enough for the first runs to be under way (the whole experiment takes minutes).
+  std::this_thread::sleep_for(std::chrono::seconds(3));
+  ::kill(pid, SIGINT);
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 130);
+  EXPECT_FALSE(fs::exists(out / "summary.json"));
+  EXPECT_FALSE(fs::exists(out / "summary.md"));
+  EXPECT_FALSE(fs::exists(out / "summary.png"));
+  fs::remove_all(dir);
+}
