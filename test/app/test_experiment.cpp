@@ -81,6 +81,19 @@ size_t hexapodPresets() {
   return n;
 }
 
+// The first child process of `pid` (a worker of the experiment), waiting up to 30 s; 0: none.
+pid_t firstWorker(pid_t pid) {
+  const std::string children =
+      "/proc/" + std::to_string(pid) + "/task/" + std::to_string(pid) + "/children";
+  for (int i = 0; i < 3000; ++i) {
+    pid_t worker = 0;
+    std::ifstream(children) >> worker;
+    if (worker > 0) return worker;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return 0;
+}
+
 }  // namespace
 
 TEST(Experiment, SummaryHasEveryKindIsConsistentAndDoesNotDependOnJobs) {
@@ -281,8 +294,8 @@ TEST(Experiment, InterruptLeavesNoSummary) {
             o.c_str(), static_cast<char*>(nullptr));
     ::_exit(127);
   }
-  // Long enough for the first runs to be under way (the whole experiment takes minutes).
-  std::this_thread::sleep_for(std::chrono::seconds(3));
+  // Once a worker runs, the runs are under way (the whole experiment takes minutes).
+  ASSERT_GT(firstWorker(pid), 0) << "no worker process appeared";
   ::kill(pid, SIGINT);
   int status = 0;
   ASSERT_EQ(::waitpid(pid, &status, 0), pid);
@@ -291,5 +304,38 @@ TEST(Experiment, InterruptLeavesNoSummary) {
   EXPECT_FALSE(fs::exists(out / "summary.json"));
   EXPECT_FALSE(fs::exists(out / "summary.md"));
   EXPECT_FALSE(fs::exists(out / "summary.png"));
+  fs::remove_all(dir);
+}
+
+TEST(Experiment, AKilledWorkerIsAFailedRunAndExit4) {
+  const fs::path dir = scratch("killed");
+  const std::string lib = (dir / "h.ebba").string();
+  ASSERT_EQ(runCli("kb create --robot hexapod --library " + lib).status, 0);
+  const fs::path out = dir / "out";
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const std::string track = kTrack, l = lib, o = out.string();
+    std::freopen("/dev/null", "w", stdout);
+    std::freopen("/dev/null", "w", stderr);
+    ::execl(EBBA_CLI, EBBA_CLI, "experiment", "fixed-vs-adaptive", "--robot", "hexapod", "--track",
+            track.c_str(), "--library", l.c_str(), "--seeds", "1", "--max-time", "8", "--out",
+            o.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  // The first worker that shows up is killed (one run per worker process).
+  const pid_t worker = firstWorker(pid);
+  ASSERT_GT(worker, 0) << "no worker process appeared";
+  ::kill(worker, SIGKILL);
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 4);
+  // The summary of the other runs is written; the killed one is listed as failed, not lost.
+  const json s = readJson(out / "summary.json");
+  ASSERT_EQ(s.at("failed_runs").size(), 1u) << s.dump(1);
+  EXPECT_NE(s.at("failed_runs")[0].at("error").get<std::string>().find("signal 9"),
+            std::string::npos);
+  EXPECT_EQ(s.at("runs").size(), 1 + hexapodPresets() + 2 - 1);
   fs::remove_all(dir);
 }
