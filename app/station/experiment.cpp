@@ -68,7 +68,7 @@ struct Worker {
   std::string out;
 };
 
-double percentOr(double v) {
+double finiteOr(double v) {
   return std::isfinite(v) ? v : 0.0;
 }
 
@@ -573,19 +573,11 @@ std::string FixedVsAdaptive::markdown(const ExperimentOutcome& o) const {
                     kindName(e.kind), e.name.c_str(), g.overall_median(),
                     *std::min_element(g.overall.begin(), g.overall.end()),
                     *std::max_element(g.overall.begin(), g.overall.end()), g.completed, N,
-                    g.failures, percentOr(median(g.time)));
+                    g.failures, finiteOr(median(g.time)));
     }
     s << buf;
   }
   s << "\n";
-  if (library_cases_ == 0) {
-    s << "The library holds no case for " << scenario_.robot->name
-      << ": the library kind is absent, and cbr falls back to the robot's defaults.\n";
-  } else {
-    s << "Library: the " << o.screening.size() << " most evaluated of " << library_cases_
-      << " cases ran at seed 1; the best " << o.selected.size()
-      << " by overall score ran at every seed.\n";
-  }
   const nlohmann::json j = summary(o);
   if (!j["best_fixed"].is_null()) {
     std::snprintf(buf, sizeof buf, "Best fixed: %s (%s), median overall %.1f %%%s.\n",
@@ -594,6 +586,47 @@ std::string FixedVsAdaptive::markdown(const ExperimentOutcome& o) const {
                   j["best_fixed"]["overall_median"].get<double>(),
                   j["best_fixed"]["completed_all"].get<bool>() ? ", completed every seed" : "");
     s << buf;
+    for (const char* mode : {"cbr", "model"}) {
+      if (!j.contains(mode) || j[mode]["overall_median"].is_null()) continue;
+      const double m = j[mode]["overall_median"].get<double>();
+      std::snprintf(buf, sizeof buf, "%s: median overall %.1f %% (%+.1f points against it)%s.\n",
+                    mode, m, m - j["best_fixed"]["overall_median"].get<double>(),
+                    j[mode]["completed_all"].get<bool>() ? ", completed every seed" : "");
+      s << buf;
+    }
+    s << "\n";
+  }
+  if (library_cases_ == 0) {
+    s << "The library holds no case for " << scenario_.robot->name
+      << ": the library kind is absent, and cbr falls back to the robot's defaults.\n";
+  } else {
+    s << "Library: the " << o.screening.size() << " most evaluated of " << library_cases_
+      << " cases ran at seed 1; the best " << o.selected.size()
+      << " by overall score ran at every seed.\n\n";
+    // What the cases are: the parameters where each differs from the robot's defaults.
+    const control::Behavior def = entries_.front().behavior;
+    s << "| case | evaluations | overall at seed 1 | kept | differs from the default in |\n";
+    s << "|---|---|---|---|---|\n";
+    for (const auto& r : o.screening) {
+      const ExperimentEntry& e = entries_[r.entry];
+      std::string diff;
+      for (int i = 0; i < control::kBehaviorSize; ++i) {
+        if (std::abs(e.behavior[i] - def[i]) < 1e-9) continue;
+        std::snprintf(buf, sizeof buf, "%s%s %.3g", diff.empty() ? "" : ", ",
+                      control::paramInfo()[i].name, e.behavior[i]);
+        diff += buf;
+      }
+      const bool kept = std::count(o.selected.begin(), o.selected.end(), r.entry) > 0;
+      if (r.ok) {
+        std::snprintf(buf, sizeof buf, "| %s | %lld | %.1f | %s | %s |\n", e.name.c_str(),
+                      static_cast<long long>(e.evaluations), r.scores.overall, kept ? "yes" : "no",
+                      diff.empty() ? "-" : diff.c_str());
+      } else {
+        std::snprintf(buf, sizeof buf, "| %s | %lld | failed | no | %s |\n", e.name.c_str(),
+                      static_cast<long long>(e.evaluations), diff.empty() ? "-" : diff.c_str());
+      }
+      s << buf;
+    }
   }
   if (o.failed > 0) s << o.failed << " runs failed (see failed_runs in summary.json).\n";
   return s.str();
