@@ -135,3 +135,46 @@ TEST(Autonomous, ModelBasedQuadrupedFollowsAVelocityProfile) {
   EXPECT_GT(p[2]["actual_vx"].get<double>(), p[0]["actual_vx"].get<double>() + 0.02);
   EXPECT_GT(p[2]["actual_vx"].get<double>(), p[4]["actual_vx"].get<double>() + 0.02);
 }
+
+// Experience pays (thesis 5.3): over the DRC course's 0.1 m step the case-based configurator,
+// given the two scripted operators' knowledge (the shipped demo library), chooses climbing
+// behaviors and walks far more stably than from an empty library (the default tripod). Seeds 1
+// and 2 measured 62.9 / 72.7 % against 54.4 / 64.1 % overall, stability 51.7 / 90.7 % against
+// 17.6 / 56.3 %.
+TEST(Autonomous, CaseBasedOverAStepBeatsAnEmptyLibrary) {
+  const std::string cli = EBBA_CLI;
+  const std::string demo = (tmpDir() / "ebba_auto_demo.ebba").string();
+  const std::string empty = (tmpDir() / "ebba_auto_empty.ebba").string();
+  for (const std::string& lib : {demo, empty}) {
+    for (const char* ext : {"", "-wal", "-shm"}) fs::remove(lib + ext);
+  }
+  ASSERT_EQ(sh(cli + " kb create --robot hexapod --library " + demo + " > /dev/null"), 0);
+  ASSERT_EQ(sh(cli + " kb import --library " + demo + " --csv " + ebba::resourceRoot() +
+               "/libraries/demo_hexapod.csv > /dev/null"),
+            0);
+  ASSERT_EQ(sh(cli + " kb create --robot hexapod --library " + empty + " > /dev/null"), 0);
+  const std::string track =
+      std::string(EBBA_TEST_DATA_DIR) + "/../../app/data/tracks/drc_step.yaml";
+  auto run = [&](const std::string& lib, int seed) {
+    const std::string report =
+        (tmpDir() / ("ebba_step_" + fs::path(lib).stem().string() + std::to_string(seed) + ".json"))
+            .string();
+    EXPECT_EQ(sh(cli + " run --robot hexapod --track " + track + " --mode cbr --library " + lib +
+                 " --max-time 120 --seed " + std::to_string(seed) + " --report " + report +
+                 " > /dev/null"),
+              0);
+    std::ifstream in(report);
+    return nlohmann::json::parse(in);
+  };
+  for (int seed : {1, 2}) {
+    const auto k = run(demo, seed), e = run(empty, seed);
+    EXPECT_TRUE(k["scores"]["completed"].get<bool>()) << seed;
+    EXPECT_EQ(k["scores"]["failures"].get<int>(), 0) << seed;
+    EXPECT_GE(k["scores"]["stability"].get<double>(), e["scores"]["stability"].get<double>() + 20.0)
+        << seed;
+    EXPECT_GE(k["scores"]["overall"].get<double>(), e["scores"]["overall"].get<double>() + 5.0)
+        << seed;
+    // The knowledge changed the behavior: the empty library applies the defaults only.
+    EXPECT_NE(k["behaviors"].dump(), e["behaviors"].dump()) << seed;
+  }
+}
