@@ -18,6 +18,7 @@
 
 #include "app/station/experience_recorder.h"
 #include "app/station/station.h"
+#include "core/fd_io.h"
 #include "core/input_error.h"
 
 namespace ebba::app {
@@ -37,30 +38,6 @@ std::string hms(double s) {
     std::snprintf(buf, sizeof buf, "%lld:%02lld", t / 60, t % 60);
   }
   return buf;
-}
-
-bool writeAll(int fd, const void* data, size_t n) {
-  const char* p = static_cast<const char*>(data);
-  while (n > 0) {
-    const ssize_t w = ::write(fd, p, n);
-    if (w < 0 && errno == EINTR) continue;
-    if (w <= 0) return false;
-    p += w;
-    n -= static_cast<size_t>(w);
-  }
-  return true;
-}
-
-bool readAll(int fd, void* data, size_t n) {
-  char* p = static_cast<char*>(data);
-  while (n > 0) {
-    const ssize_t r = ::read(fd, p, n);
-    if (r < 0 && errno == EINTR) continue;
-    if (r <= 0) return false;
-    p += r;
-    n -= static_cast<size_t>(r);
-  }
-  return true;
 }
 
 // Worker -> parent: which unit, and how many experiences it stored (-1: failed).

@@ -22,6 +22,7 @@
 #include "adaptation/case_base.h"
 #include "adaptation/knowledge_base.h"
 #include "app/station/session.h"
+#include "core/fd_io.h"
 #include "core/input_error.h"
 #include "core/resources.h"
 
@@ -44,19 +45,6 @@ std::string hms(double s) {
     std::snprintf(buf, sizeof buf, "%lld:%02lld", t / 60, t % 60);
   }
   return buf;
-}
-
-bool writeAll(int fd, const std::string& s) {
-  const char* p = s.data();
-  size_t n = s.size();
-  while (n > 0) {
-    const ssize_t w = ::write(fd, p, n);
-    if (w < 0 && errno == EINTR) continue;
-    if (w <= 0) return false;
-    p += w;
-    n -= static_cast<size_t>(w);
-  }
-  return true;
 }
 
 // A running worker: one process per run, its result (JSON) read from a pipe until EOF.
@@ -312,7 +300,8 @@ ExperimentOutcome FixedVsAdaptive::run() const {
         r.ok = false;
         r.error = e.what();
       }
-      const bool ok = writeAll(fds[1], r.json().dump());
+      const std::string text = r.json().dump();
+      const bool ok = writeAll(fds[1], text.data(), text.size());
       ::close(fds[1]);
       std::cerr.flush();
       ::_exit(ok ? 0 : 1);
