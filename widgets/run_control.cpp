@@ -78,7 +78,7 @@ RunControl::RunControl(QWidget* parent) : QWidget(parent) {
   step_ = new QToolButton;
   step_->setObjectName("runStep");
   step_->setText(tr("Step"));
-  step_->setToolTip(tr("Advance one simulation step while paused"));
+  step_->setToolTip(tr("Advance 10 ms of simulated time while paused (.)"));
   step_->setEnabled(false);
   connect(step_, &QToolButton::clicked, this, &RunControl::stepRequested);
   speed_ = new QComboBox;

@@ -308,7 +308,8 @@ void MainWindow::buildDocks() {
   connect(drive_, &widgets::DriveControl::stopRequested, this,
           [this] { session_->post(command::Stop{}); });
   connect(run_, &widgets::RunControl::pauseToggled, this, [this](bool p) { setPaused(p); });
-  connect(run_, &widgets::RunControl::stepRequested, this, [this] { runner_->singleStep(); });
+  // The Run dock's Step is the menu's Step 10 ms: one physics step (1 ms) is invisible.
+  connect(run_, &widgets::RunControl::stepRequested, this, [this] { stepBy(0.010); });
   connect(run_, &widgets::RunControl::speedChanged, this,
           [this](double f) { runner_->setSpeed(f); });
   connect(run_, &widgets::RunControl::resetToPathRequested, this,

@@ -98,11 +98,15 @@ TEST(Walking, QuadrupedSingleLegWalkAndTrot) {
   const control::VelocityCommand walkV{0.05, 0.0, 0.0};
   const WalkResult w = walk("quadruped", "flat", "", &walkV, 30.0);
   EXPECT_EQ(w.falls, 0);
-  EXPECT_GT(w.velocity.x(), 0.03);
+  // The README's walking table: 0.053 m/s against eq. 3.9's 0.05 (within 10 % of the figure).
+  EXPECT_NEAR(w.velocity.x(), 0.053, 0.1 * 0.053);
   const control::VelocityCommand trotV{0.06, 0.0, 0.0};
   const WalkResult t = walk("quadruped", "flat", "quadruped_trot.yaml", &trotV, 30.0);
   EXPECT_EQ(t.falls, 0);
-  EXPECT_GT(t.velocity.x(), 0.04);
+  // The trot runs 32 % faster than eq. 3.9 (0.079 against 0.06 m/s, the README's figure; eq. 3.9
+  // assumes the body moves exactly with the stance feet, and why the trot outruns it is still
+  // open). The test guards the documented figure, so a change either way is seen.
+  EXPECT_NEAR(t.velocity.x(), 0.079, 0.1 * 0.079);
 }
 
 // A pure turn_rate turns on the spot at the commanded rotational speed within 20 %.
