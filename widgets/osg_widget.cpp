@@ -4,6 +4,7 @@
 #include <QMouseEvent>
 #include <QTimer>
 #include <QWheelEvent>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <map>
@@ -569,6 +570,12 @@ void OsgWidget::paintGL() {
   const auto t1 = std::chrono::steady_clock::now();
   render_s_ += std::chrono::duration<double>(t1 - t0).count();
   const double now = std::chrono::duration<double>(t1.time_since_epoch()).count();
+  if (last_frame_end_s_ > 0.0) {
+    frame_ms_[frame_ms_count_ % kFrameHistory] =
+        static_cast<float>(1000.0 * (now - last_frame_end_s_));
+    ++frame_ms_count_;
+  }
+  last_frame_end_s_ = now;
   if (fps_since_s_ <= 0.0) fps_since_s_ = now;
   ++fps_frames_;
   if (now - fps_since_s_ >= 1.0) {
@@ -576,6 +583,16 @@ void OsgWidget::paintGL() {
     fps_frames_ = 0;
     fps_since_s_ = now;
   }
+}
+
+std::vector<double> OsgWidget::frameIntervalsMs() const {
+  const size_t n = std::min(frame_ms_count_, kFrameHistory);
+  std::vector<double> out;
+  out.reserve(n);
+  for (size_t i = frame_ms_count_ - n; i < frame_ms_count_; ++i) {
+    out.push_back(frame_ms_[i % kFrameHistory]);
+  }
+  return out;
 }
 
 int OsgWidget::buttonOf(Qt::MouseButton b) {

@@ -7,6 +7,7 @@
 
 #include <QOpenGLWidget>
 #include <QStringList>
+#include <array>
 #include <memory>
 #include <osg/Array>
 #include <osg/ref_ptr>
@@ -64,6 +65,10 @@ class OsgWidget : public QOpenGLWidget {
   int framesRendered() const { return frames_; }
   // Total time spent rendering frames in the GUI thread (s).
   double renderSeconds() const { return render_s_; }
+  // The intervals between the last frames (ms, oldest first, at most kFrameHistory): what the
+  // operator sees as frame time, rendering and everything else of the GUI thread included.
+  static constexpr size_t kFrameHistory = 8192;
+  std::vector<double> frameIntervalsMs() const;
 
  protected:
   void initializeGL() override;
@@ -127,6 +132,9 @@ class OsgWidget : public QOpenGLWidget {
   Eigen::Vector3d last_focus_ = Eigen::Vector3d::Zero();
   int frames_ = 0;
   double render_s_ = 0.0;
+  std::array<float, kFrameHistory> frame_ms_{};  // a ring: no allocation per frame
+  size_t frame_ms_count_ = 0;                    // intervals recorded in all
+  double last_frame_end_s_ = 0.0;
 };
 
 }  // namespace ebba::widgets

@@ -136,6 +136,10 @@ double SceneView::renderSeconds() const {
   return gl_ ? gl_->renderSeconds() : 0.0;
 }
 
+std::vector<double> SceneView::frameIntervalsMs() const {
+  return gl_ ? gl_->frameIntervalsMs() : std::vector<double>{};
+}
+
 QImage SceneView::grabView() {
   if (gl_) return gl_->grabFramebuffer();
   return grab().toImage();

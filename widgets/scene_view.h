@@ -64,7 +64,8 @@ class SceneView : public QWidget {
   bool hasGl() const { return gl_ != nullptr; }
   int framesRendered() const;
   double renderSeconds() const;
-  QImage grabView();  // the rendered 3D image (or the notice)
+  std::vector<double> frameIntervalsMs() const;  // the last frames' intervals (none without GL)
+  QImage grabView();                             // the rendered 3D image (or the notice)
 
   // Whether this process can create an OpenGL context at all.
   static bool openGlAvailable(QString* why = nullptr);

@@ -15,8 +15,11 @@
 #include <algorithm>
 #include <cerrno>
 #include <clocale>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <string>
+#include <vector>
 
 #include "app/gui/main_window.h"
 #include "core/input_error.h"
@@ -225,11 +228,30 @@ int main(int argc, char** argv) {
     const double secs = wall.elapsed() / 1000.0;
     const int frames = window->sceneView()->framesRendered();
     const double render = window->sceneView()->renderSeconds();
+    // Frame time percentiles over the last frames (nearest rank), and the 3D view's share of
+    // the window's area.
+    std::vector<double> ms = window->sceneView()->frameIntervalsMs();
+    std::sort(ms.begin(), ms.end());
+    auto pct = [&ms](double q) {
+      if (ms.empty()) return 0.0;
+      const size_t i = static_cast<size_t>(std::ceil(q * static_cast<double>(ms.size()))) - 1;
+      return ms[std::min(i, ms.size() - 1)];
+    };
+    const QSize v = window->sceneView()->size(), w = window->size();
+    const double share = w.isEmpty() ? 0.0
+                                     : static_cast<double>(v.width()) * v.height() /
+                                           (static_cast<double>(w.width()) * w.height());
+    const double simS = window->station().time() - sim0;
+    const std::string requested = opts.speed > 0.0 ? std::to_string(opts.speed)
+                                                   : std::string("null");  // 0: as fast as it can
     std::printf(
         "{\"frames\": %d, \"wall_s\": %.3f, \"fps\": %.1f, \"render_ms_per_frame\": %.2f, "
-        "\"sim_time_s\": %.3f, \"real_time_factor\": %.3f, \"gl\": %s}\n",
+        "\"frame_ms\": {\"p50\": %.2f, \"p95\": %.2f, \"p99\": %.2f, \"max\": %.2f, \"n\": %zu}, "
+        "\"sim_time_s\": %.3f, \"real_time_factor\": %.3f, \"real_time_factor_requested\": %s, "
+        "\"view_share\": %.3f, \"gl\": %s}\n",
         frames, secs, frames / std::max(1e-9, secs), frames ? 1000.0 * render / frames : 0.0,
-        window->station().time() - sim0, (window->station().time() - sim0) / std::max(1e-9, secs),
+        pct(0.5), pct(0.95), pct(0.99), ms.empty() ? 0.0 : ms.back(), ms.size(), simS,
+        simS / std::max(1e-9, secs), requested.c_str(), share,
         window->sceneView()->hasGl() ? "true" : "false");
   }
   return rc;

@@ -10,6 +10,8 @@
 #include <QDockWidget>
 #include <QDoubleSpinBox>
 #include <QElapsedTimer>
+#include <QJsonDocument>
+#include <QJsonObject>
 #include <QLineEdit>
 #include <QMenu>
 #include <QMenuBar>
@@ -550,4 +552,39 @@ TEST(StationStartUp, RecordIntoALibraryThatCannotBeUsedIsRefused) {
       err.find("--record: /nonexistent/dir/x.ebba: the folder /nonexistent/dir does not exist"),
       std::string::npos)
       << err;
+}
+
+// --- --stats: the frame statistics of a real station ---------------------------------------
+
+TEST(StationStats, StatsReportFramePercentilesSpeedAndTheViewsShare) {
+  const fs::path config = fs::temp_directory_path() / "ebba_menu_stats_config";
+  fs::remove_all(config);
+  QProcess p;
+  QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+  env.insert("XDG_CONFIG_HOME", QString::fromStdString(config.string()));  // not the user's
+  p.setProcessEnvironment(env);
+  p.start(EBBA_STATION, {"--robot", "hexapod", "--track", "flat", "--speed", "1", "--quit-after",
+                         "2", "--stats"});
+  ASSERT_TRUE(p.waitForStarted(10000));
+  ASSERT_TRUE(p.waitForFinished(120000));
+  ASSERT_EQ(p.exitCode(), 0) << p.readAllStandardError().toStdString();
+  const QByteArray out = p.readAllStandardOutput().trimmed();
+  const QByteArray last = out.mid(out.lastIndexOf('\n') + 1);
+  const QJsonObject j = QJsonDocument::fromJson(last).object();
+  ASSERT_FALSE(j.isEmpty()) << out.toStdString();
+  EXPECT_NEAR(j["sim_time_s"].toDouble(), 2.0, 0.05);
+  EXPECT_DOUBLE_EQ(j["real_time_factor_requested"].toDouble(), 1.0);
+  EXPECT_GT(j["real_time_factor"].toDouble(), 0.0);
+  const double share = j["view_share"].toDouble();
+  EXPECT_GT(share, 0.05) << out.toStdString();
+  EXPECT_LT(share, 1.0);
+  if (j["gl"].toBool()) {
+    const QJsonObject f = j["frame_ms"].toObject();
+    ASSERT_GT(f["n"].toInt(), 0) << out.toStdString();
+    EXPECT_EQ(f["n"].toInt(), j["frames"].toInt() - 1);  // intervals between the frames
+    EXPECT_LE(f["p50"].toDouble(), f["p95"].toDouble());
+    EXPECT_LE(f["p95"].toDouble(), f["p99"].toDouble());
+    EXPECT_LE(f["p99"].toDouble(), f["max"].toDouble());
+    EXPECT_GT(f["p50"].toDouble(), 0.0);
+  }
 }
