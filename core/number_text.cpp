@@ -1,6 +1,8 @@
 #include "core/number_text.h"
 
 #include <charconv>
+#include <cmath>
+#include <cstdio>
 #include <system_error>
 
 namespace ebba {
@@ -48,6 +50,18 @@ std::string formatDouble(double v, int precision) {
   char buf[128];
   const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, precision);
   return std::string(buf, r.ptr);
+}
+
+std::string formatClock(double seconds) {
+  if (!std::isfinite(seconds) || seconds < 0.0) return "-";
+  const long long t = static_cast<long long>(seconds + 0.5);
+  char buf[32];
+  if (t >= 3600) {
+    std::snprintf(buf, sizeof buf, "%lld:%02lld:%02lld", t / 3600, t / 60 % 60, t % 60);
+  } else {
+    std::snprintf(buf, sizeof buf, "%lld:%02lld", t / 60, t % 60);
+  }
+  return buf;
 }
 
 }  // namespace ebba

@@ -22,5 +22,8 @@ std::optional<unsigned long long> parseUnsigned(std::string_view text);
 std::string formatDouble(double v);
 // printf("%.{precision}g") without the locale.
 std::string formatDouble(double v, int precision);
+// A duration for progress lines: "m:ss", or "h:mm:ss" from an hour on, rounded to the second;
+// "-" for a negative or non-finite one (a time left not yet known).
+std::string formatClock(double seconds);
 
 }  // namespace ebba

@@ -20,6 +20,7 @@
 #include "app/station/station.h"
 #include "core/fd_io.h"
 #include "core/input_error.h"
+#include "core/number_text.h"
 
 namespace ebba::app {
 namespace {
@@ -27,17 +28,6 @@ namespace {
 volatile std::sig_atomic_t g_stop = 0;
 extern "C" void onStopSignal(int) {
   g_stop = 1;
-}
-
-std::string hms(double s) {
-  const long long t = static_cast<long long>(s + 0.5);
-  char buf[32];
-  if (t >= 3600) {
-    std::snprintf(buf, sizeof buf, "%lld:%02lld:%02lld", t / 3600, t / 60 % 60, t % 60);
-  } else {
-    std::snprintf(buf, sizeof buf, "%lld:%02lld", t / 60, t % 60);
-  }
-  return buf;
 }
 
 // Worker -> parent: which unit, and how many experiences it stored (-1: failed).
@@ -307,12 +297,12 @@ GenerationSummary KnowledgeGeneration::run() {
     if (!options_.progress) return;
     const double e = elapsed();
     std::string eta = "-";
-    if (finished > 0) eta = hms(e / finished * static_cast<double>(todo - finished));
+    if (finished > 0) eta = formatClock(e / finished * static_cast<double>(todo - finished));
     std::fprintf(stderr,
                  "kb generate: %zu/%zu pairs (%zu done before, this run %zu/%zu), %lld "
                  "experiences, %s elapsed, %s left%s\n",
                  sum.pairs_skipped + finished, units_.size(), sum.pairs_skipped, finished, todo,
-                 sum.experiences, hms(e).c_str(), final ? "0:00" : eta.c_str(),
+                 sum.experiences, formatClock(e).c_str(), final ? "0:00" : eta.c_str(),
                  sum.interrupted ? " (interrupted)" : "");
   };
   while (true) {

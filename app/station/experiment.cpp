@@ -24,6 +24,7 @@
 #include "app/station/session.h"
 #include "core/fd_io.h"
 #include "core/input_error.h"
+#include "core/number_text.h"
 #include "core/resources.h"
 
 namespace ebba::app {
@@ -33,18 +34,6 @@ namespace {
 volatile std::sig_atomic_t g_stop = 0;
 extern "C" void onExperimentStop(int) {
   g_stop = 1;
-}
-
-std::string hms(double s) {
-  if (!std::isfinite(s) || s < 0) return "-";
-  const long long t = static_cast<long long>(s + 0.5);
-  char buf[32];
-  if (t >= 3600) {
-    std::snprintf(buf, sizeof buf, "%lld:%02lld:%02lld", t / 3600, t / 60 % 60, t % 60);
-  } else {
-    std::snprintf(buf, sizeof buf, "%lld:%02lld", t / 60, t % 60);
-  }
-  return buf;
 }
 
 // A running worker: one process per run, its result (JSON) read from a pipe until EOF.
@@ -321,11 +310,11 @@ ExperimentOutcome FixedVsAdaptive::run() const {
                    "simulated; %s elapsed, %s left\n",
                    finished, total, kindName(e.kind), e.name.c_str(), r.seed, r.scores.overall,
                    r.completed ? "completed" : "not completed", r.failures, r.traversal_time_s,
-                   hms(el).c_str(), hms(left).c_str());
+                   formatClock(el).c_str(), formatClock(left).c_str());
     } else {
       std::fprintf(stderr, "experiment: %zu/%zu %s %s seed %d: FAILED (%s); %s elapsed, %s left\n",
                    finished, total, kindName(e.kind), e.name.c_str(), r.seed, r.error.c_str(),
-                   hms(el).c_str(), hms(left).c_str());
+                   formatClock(el).c_str(), formatClock(left).c_str());
     }
   };
   // Selection (once every library case ran at seed 1): the best by overall score, ties to the

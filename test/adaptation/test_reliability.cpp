@@ -403,6 +403,19 @@ class CommaLocale {
   bool ok_ = false;
 };
 
+// Progress lines' durations (kb generate, kb standard, experiment): rounded to the second, hours
+// from 3600 s on, "-" for a time left that is not known.
+TEST(Reliability, ClockTextRoundsAndMarksUnknownTimes) {
+  EXPECT_EQ(formatClock(0.0), "0:00");
+  EXPECT_EQ(formatClock(59.4), "0:59");
+  EXPECT_EQ(formatClock(59.6), "1:00");
+  EXPECT_EQ(formatClock(3599.4), "59:59");
+  EXPECT_EQ(formatClock(3725.0), "1:02:05");
+  EXPECT_EQ(formatClock(-1.0), "-");
+  EXPECT_EQ(formatClock(std::nan("")), "-");
+  EXPECT_EQ(formatClock(INFINITY), "-");
+}
+
 TEST(Reliability, NumbersReadAndWriteTheSameUnderACommaDecimalLocale) {
   CommaLocale de;
   // ./ebba.sh test generates de_DE.UTF-8 (localedef) before the tests run.
