@@ -278,22 +278,27 @@ TEST(Experiment, BadInputIsExit2NamingTheOptionOrFile) {
   fs::remove_all(dir);
 }
 
+// Starts `ebba experiment fixed-vs-adaptive` on the test track as a child process (output
+// discarded), for the tests that signal it or its workers; returns its pid (-1: fork failed).
+pid_t startExperiment(const std::string& lib, const std::string& out, int seeds, int max_time) {
+  const std::string s = std::to_string(seeds), t = std::to_string(max_time);
+  const pid_t pid = ::fork();
+  if (pid != 0) return pid;
+  std::freopen("/dev/null", "w", stdout);
+  std::freopen("/dev/null", "w", stderr);
+  ::execl(EBBA_CLI, EBBA_CLI, "experiment", "fixed-vs-adaptive", "--robot", "hexapod", "--track",
+          kTrack.c_str(), "--library", lib.c_str(), "--seeds", s.c_str(), "--max-time", t.c_str(),
+          "--out", out.c_str(), static_cast<char*>(nullptr));
+  ::_exit(127);
+}
+
 TEST(Experiment, InterruptLeavesNoSummary) {
   const fs::path dir = scratch("interrupt");
   const std::string lib = (dir / "h.ebba").string();
   ASSERT_EQ(runCli("kb create --robot hexapod --library " + lib).status, 0);
   const fs::path out = dir / "out";
-  const pid_t pid = ::fork();
-  ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    const std::string track = kTrack, l = lib, o = out.string();
-    std::freopen("/dev/null", "w", stdout);
-    std::freopen("/dev/null", "w", stderr);
-    ::execl(EBBA_CLI, EBBA_CLI, "experiment", "fixed-vs-adaptive", "--robot", "hexapod", "--track",
-            track.c_str(), "--library", l.c_str(), "--seeds", "3", "--max-time", "60", "--out",
-            o.c_str(), static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
+  const pid_t pid = startExperiment(lib, out.string(), 3, 60);
+  ASSERT_GT(pid, 0);
   // Once a worker runs, the runs are under way (the whole experiment takes minutes).
   ASSERT_GT(firstWorker(pid), 0) << "no worker process appeared";
   ::kill(pid, SIGINT);
@@ -312,17 +317,8 @@ TEST(Experiment, AKilledWorkerIsAFailedRunAndExit4) {
   const std::string lib = (dir / "h.ebba").string();
   ASSERT_EQ(runCli("kb create --robot hexapod --library " + lib).status, 0);
   const fs::path out = dir / "out";
-  const pid_t pid = ::fork();
-  ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    const std::string track = kTrack, l = lib, o = out.string();
-    std::freopen("/dev/null", "w", stdout);
-    std::freopen("/dev/null", "w", stderr);
-    ::execl(EBBA_CLI, EBBA_CLI, "experiment", "fixed-vs-adaptive", "--robot", "hexapod", "--track",
-            track.c_str(), "--library", l.c_str(), "--seeds", "1", "--max-time", "8", "--out",
-            o.c_str(), static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
+  const pid_t pid = startExperiment(lib, out.string(), 1, 8);
+  ASSERT_GT(pid, 0);
   // The first worker that shows up is killed (one run per worker process).
   const pid_t worker = firstWorker(pid);
   ASSERT_GT(worker, 0) << "no worker process appeared";

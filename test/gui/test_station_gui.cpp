@@ -16,22 +16,14 @@
 #include "widgets/run_control.h"
 #include "widgets/score_board.h"
 
+#include "gui_wait.h"
+
 using namespace ebba;
 using ebba::app::MainWindow;
 using ebba::app::StationWindowOptions;
 namespace fs = std::filesystem;
 
 namespace {
-
-bool waitUntil(const std::function<bool()>& cond, int timeout_ms = 60000) {
-  QElapsedTimer t;
-  t.start();
-  while (!cond()) {
-    if (t.elapsed() > timeout_ms) return false;
-    QTest::qWait(20);
-  }
-  return true;
-}
 
 StationWindowOptions options(const std::string& tag) {
   StationWindowOptions o;

@@ -33,22 +33,14 @@
 #include "widgets/run_control.h"
 #include "widgets/scene_view.h"
 
+#include "gui_wait.h"
+
 using namespace ebba;
 using ebba::app::MainWindow;
 using ebba::app::StationWindowOptions;
 namespace fs = std::filesystem;
 
 namespace {
-
-bool waitUntil(const std::function<bool()>& cond, int timeout_ms = 60000) {
-  QElapsedTimer t;
-  t.start();
-  while (!cond()) {
-    if (t.elapsed() > timeout_ms) return false;
-    QTest::qWait(20);
-  }
-  return true;
-}
 
 std::string tempPath(const std::string& name) {
   return (fs::temp_directory_path() / name).string();
@@ -572,9 +564,14 @@ TEST(StationStats, StatsReportFramePercentilesSpeedAndTheViewsShare) {
   const QByteArray last = out.mid(out.lastIndexOf('\n') + 1);
   const QJsonObject j = QJsonDocument::fromJson(last).object();
   ASSERT_FALSE(j.isEmpty()) << out.toStdString();
-  EXPECT_NEAR(j["sim_time_s"].toDouble(), 2.0, 0.05);
+  // sim_time_s is what was simulated while the event loop ran (the simulation thread starts a
+  // little before it), so at most the 2 s asked for, and most of it.
+  const double sim = j["sim_time_s"].toDouble();
+  EXPECT_LE(sim, 2.0 + 1e-6) << out.toStdString();
+  EXPECT_GT(sim, 1.5) << out.toStdString();
   EXPECT_DOUBLE_EQ(j["real_time_factor_requested"].toDouble(), 1.0);
-  EXPECT_GT(j["real_time_factor"].toDouble(), 0.0);
+  // The achieved factor is simulated over wall time (printed with 3 decimals each).
+  EXPECT_NEAR(j["real_time_factor"].toDouble(), sim / j["wall_s"].toDouble(), 2e-3);
   const double share = j["view_share"].toDouble();
   EXPECT_GT(share, 0.05) << out.toStdString();
   EXPECT_LT(share, 1.0);
