@@ -29,6 +29,7 @@ PACKAGES=(
   xvfb xauth
   fonts-dejavu-core  # the vector font of the 3D view's overlay
   locales clang-14 libclang-rt-14-dev
+  slurm-client slurmctld slurmd munge iproute2  # kb generate --slurm and its local-cluster test
 )
 
 log() { printf '[ebba] %s\n' "$*" >&2; }
@@ -106,7 +107,7 @@ build_asan() {
   # Only what the headless tests and the fuzzer need (not the Qt GUI and the benchmarks).
   local targets=("$@")
   [ ${#targets[@]} -eq 0 ] &&
-    targets=(ebba test_sim test_control test_adaptation test_app test_fuzz_replay ebba_fuzz)
+    targets=(ebba test_sim test_control test_adaptation test_app test_slurm test_fuzz_replay ebba_fuzz)
   log "building the sanitizer build (${JOBS} jobs, ${targets[*]})"
   if ! cmake --build "$ASAN_DIR" -j "$JOBS" --target "${targets[@]}" >"$ASAN_DIR/build.log" 2>&1; then
     grep -E -A5 'error|Error' "$ASAN_DIR/build.log" | head -80 >&2 || tail -50 "$ASAN_DIR/build.log" >&2
@@ -188,6 +189,8 @@ run_tests() {
   export TMPDIR
   trap 'rm -rf "$TMPDIR"' EXIT
   ensure_locale || rc=1
+  # As root, with the packages above installed, the Slurm test must run, not skip.
+  if [ "$(id -u)" -eq 0 ]; then export EBBA_REQUIRE_SLURM=1; fi
   log "running headless tests"
   (cd "$BUILD_DIR" && ctest --output-on-failure -j "$JOBS" -LE gui "$@") || rc=1
   log "running GUI tests under xvfb-run"

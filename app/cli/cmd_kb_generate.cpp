@@ -1,31 +1,126 @@
 // `ebba kb generate`: the automated behavior evaluation of thesis 4.4.2 (Figure 4.7): a behavior
-// grid times procedural scenes, in N worker processes, resumable, into a behavior library.
+// grid times procedural scenes, in N worker processes, resumable, into a behavior library; one
+// shard of it (--shard), or all shards as a Slurm job array (--slurm).
 // Registered as the command "kb generate"; `ebba kb` dispatches its `generate` subcommand here.
+#include <unistd.h>
+
+#include <climits>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
+#include <sstream>
 
 #include "app/cli/cli.h"
 #include "app/cli/physics_args.h"
 #include "app/generation/knowledge_generation.h"
+#include "app/generation/slurm_generation.h"
 #include "core/input_error.h"
 
 namespace ebba::app {
 namespace {
 
+namespace fs = std::filesystem;
+
 const char* kUsage =
     "ebba kb generate --robot R --grid FILE.yaml --scenarios FILE.yaml --library FILE\n"
     "                 [--jobs N=1] [--seed N=0] [--label L=auto] [--setup S=sim]\n"
-    "                 [--max-pairs N (0: all)] [--quiet]\n"
+    "                 [--max-pairs N (0: all)] [--quiet] [--progress-every S=1]\n"
+    "                 [--shard I/N] [--progress-file FILE.json]\n"
     "                 [--step S] [--iterations N] [--stepper quickstep|exact] (physics)\n"
+    "       ebba kb generate ... --library FILE --slurm [--array N=10] [--partition P]\n"
+    "                 [--time HH:MM:SS] [--cpus-per-task C=1] [--slurm-dir DIR=FILE.slurm]\n"
+    "                 [--max-resubmits N=3] [--poll S=10] [--sbatch-args=\"--opt=v ...\"]\n"
+    "                 [--dry-run]\n"
     "  Evaluates every behavior of the grid (parameters, values per parameter, noise) in every\n"
     "  scene of the scenarios file (flat, slope, step, rough, gravel, blocks) for evaluation_s of\n"
     "  walking each, and stores the experiences (selection auto, operator 'generator', one\n"
     "  session per behavior-scene pair). Progress and the time left go to stderr. An interrupted\n"
     "  run (Ctrl-C, SIGTERM, a crash) continues where it stopped when started again; no pair is\n"
     "  stored twice. Formats: resources/generation/README.md\n"
+    "  --shard I/N evaluates only shard I of N (pair (behavior b, scene s) is in shard\n"
+    "  (b + s) mod N: every shard the same work) into its own library; `ebba kb merge` of all N\n"
+    "  shard libraries gives the library of one unsharded run.\n"
+    "  --slurm runs the N shards as a Slurm job array: writes DIR/generate.sbatch, submits it\n"
+    "  with sbatch, follows it with squeue (progress on stderr), resubmits tasks that failed or\n"
+    "  timed out (they resume), and merges the shards into FILE when all are complete. DIR must\n"
+    "  be on a file system every node sees, as must this ebba build. --dry-run only writes and\n"
+    "  prints the script. Stopping the driver leaves the jobs running; the same command again\n"
+    "  follows them and merges.\n"
     "  example: ebba kb generate --robot quadruped --grid resources/generation/"
     "quadruped_walk_grid.yaml\n"
     "           --scenarios resources/generation/scenarios.yaml --library q.ebba --jobs 4";
+
+std::string absolute(const std::string& p) {
+  return fs::absolute(p).lexically_normal().string();
+}
+
+std::string selfExecutable() {
+  char buf[PATH_MAX];
+  const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
+  if (n <= 0) throw InputError("kb generate: cannot find this ebba executable (/proc/self/exe)");
+  return std::string(buf, static_cast<size_t>(n));
+}
+
+int runSlurm(Args& args, GenerationOptions o) {
+  SlurmOptions s;
+  s.array = static_cast<int>(args.integer("array", 10, 1, 100000));
+  s.partition = args.str("partition", "");
+  s.time_limit = args.str("time", "");
+  s.cpus_per_task = static_cast<int>(args.integer("cpus-per-task", 1, 1, 256));
+  s.dir = args.str("slurm-dir", "");
+  s.max_resubmits = static_cast<int>(args.integer("max-resubmits", 3, 0, 100));
+  s.poll_s = args.num("poll", 10.0, 0.2, 3600.0);
+  {
+    std::istringstream words(args.str("sbatch-args", ""));
+    for (std::string w; words >> w;) s.sbatch_args.push_back(w);
+  }
+  s.dry_run = args.flag("dry-run");
+  args.finish();
+  if (!args.positional().empty()) {
+    throw InputError("kb generate: unexpected argument '" + args.positional().front() + "'");
+  }
+  // What every task runs: this build, the inputs by absolute path, every setting explicit.
+  s.task_command = {selfExecutable(), "kb", "generate", "--robot",
+                    fs::exists(o.robot) ? absolute(o.robot) : o.robot};
+  for (const auto& a : std::vector<std::string>{
+           "--grid", absolute(o.grid_file), "--scenarios", absolute(o.scenarios_file), "--seed",
+           std::to_string(o.seed), "--label", o.label, "--setup", o.setup}) {
+    s.task_command.push_back(a);
+  }
+  for (const auto& a : physicsArgList(o.physics)) s.task_command.push_back(a);
+  o.library = absolute(o.library);
+  SlurmGeneration slurm(o, s);
+  const SlurmSummary r = slurm.run();
+  if (s.dry_run) return 0;
+  if (r.interrupted) return 130;
+  if (!r.gave_up.empty()) {
+    std::fprintf(
+        stderr,
+        "kb generate: shards %s are not complete (see %s/logs); nothing merged. Run the "
+        "same command again to resubmit them.\n",
+        [&] {
+          std::string t;
+          for (int i : r.gave_up) t += (t.empty() ? "" : ",") + std::to_string(i);
+          return t;
+        }()
+            .c_str(),
+        slurm.dir().c_str());
+    return 4;
+  }
+  std::printf(
+      "generated %zu pairs in %d shards on Slurm (jobs %s); merged %lld experiences into %s "
+      "(%lld were there already) in %.1f s; %.1f s in all\n",
+      r.pairs_total, slurm.shards(),
+      [&] {
+        std::string t;
+        for (const auto& j : r.jobs) t += (t.empty() ? "" : ",") + j;
+        return t.empty() ? std::string("none needed") : t;
+      }()
+          .c_str(),
+      r.experiences_added, o.library.c_str(), r.experiences_skipped, r.merge_s, r.wall_s);
+  std::fflush(stdout);
+  return 0;
+}
 
 int cmdKbGenerate(const std::vector<std::string>& argv) {
   Args args(argv, "kb generate");
@@ -43,7 +138,19 @@ int cmdKbGenerate(const std::vector<std::string>& argv) {
   o.max_pairs = args.integer("max-pairs", 0, 0, 1000000000LL);
   if (o.max_pairs < 0) throw InputError("kb generate: --max-pairs must be >= 0");
   o.progress = !args.flag("quiet");
+  o.progress_period_s = args.num("progress-every", 1.0, 0.1, 86400.0);
   o.physics = physicsArgs(args, "kb generate");
+  const std::string shard = args.str("shard", "");
+  if (!shard.empty()) parseShard(shard, &o.shard_index, &o.shard_count);
+  o.progress_file = args.str("progress-file", "");
+  if (args.flag("slurm")) {
+    if (!shard.empty()) throw InputError("kb generate: --slurm makes the shards; drop --shard");
+    if (!o.progress_file.empty()) {
+      throw InputError(
+          "kb generate: --slurm writes a progress file per shard; drop --progress-file");
+    }
+    return runSlurm(args, o);
+  }
   args.finish();
   if (!args.positional().empty()) {
     throw InputError("kb generate: unexpected argument '" + args.positional().front() + "'");

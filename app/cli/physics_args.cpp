@@ -41,6 +41,19 @@ std::string physicsUsage() {
   return buf;
 }
 
+std::vector<std::string> physicsArgList(const sim::PhysicsParams& p) {
+  auto num = [](double v) {
+    char buf[40];
+    std::snprintf(buf, sizeof buf, "%.17g", v);
+    return std::string(buf);
+  };
+  return {"--step",          num(p.step_s),
+          "--iterations",    std::to_string(p.iterations),
+          "--stepper",       stepperName(p.stepper),
+          "--servo-damping", num(p.servo_damping),
+          "--sor",           num(p.sor_w)};
+}
+
 std::string stepperName(sim::Stepper s) {
   return s == sim::Stepper::Exact ? "exact" : "quickstep";
 }

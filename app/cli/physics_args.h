@@ -4,6 +4,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "app/cli/cli.h"
 #include "sim/world.h"
@@ -14,6 +15,9 @@ namespace ebba::app {
 // --servo-damping D (N m s/rad); throws InputError naming the option when a value is out of
 // range.
 sim::PhysicsParams physicsArgs(Args& args, const std::string& command);
+
+// The options that give `p` to another ebba command (every one, in full precision).
+std::vector<std::string> physicsArgList(const sim::PhysicsParams& p);
 
 // The usage line of those options, with the current defaults.
 std::string physicsUsage();

@@ -16,6 +16,9 @@
 #include <iostream>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
+#include "app/generation/slurm_generation.h"
 #include "app/station/experience_recorder.h"
 #include "app/station/station.h"
 #include "core/fd_io.h"
@@ -101,7 +104,24 @@ int takeLock(const std::string& path) {
   return fd;
 }
 
+// Replaces `path` by `text` atomically (a reader sees the old or the new file, never half).
+void replaceFile(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::trunc);
+    out << text;
+    if (!out) throw InputError(tmp, 0, std::string("cannot write: ") + std::strerror(errno));
+  }
+  if (::rename(tmp.c_str(), path.c_str()) != 0) {
+    throw InputError(path, 0, std::string("cannot replace: ") + std::strerror(errno));
+  }
+}
+
 }  // namespace
+
+int shardOf(size_t behavior, size_t scene, int count) {
+  return static_cast<int>((behavior + scene) % static_cast<size_t>(count < 1 ? 1 : count));
+}
 
 KnowledgeGeneration::KnowledgeGeneration(const GenerationOptions& options)
     : options_(options),
@@ -113,6 +133,12 @@ KnowledgeGeneration::KnowledgeGeneration(const GenerationOptions& options)
     throw InputError("kb generate: --jobs must be between 1 and 256");
   }
   if (options_.library.empty()) throw InputError("kb generate: no --library");
+  if (options_.shard_count < 1 || options_.shard_index < 0 ||
+      options_.shard_index >= options_.shard_count) {
+    throw InputError("kb generate: --shard " + std::to_string(options_.shard_index) + "/" +
+                     std::to_string(options_.shard_count) +
+                     ": expected I/N with N >= 1 and 0 <= I < N");
+  }
   behaviors_ = generator_.behaviors(options_.seed);
   const auto& g = generator_.grid();
   for (size_t b = 0; b < behaviors_.size(); ++b) {
@@ -122,6 +148,7 @@ KnowledgeGeneration::KnowledgeGeneration(const GenerationOptions& options)
             << g.warmup_cycles << "|" << options_.seed << "|";
     for (double v : behaviors_[b].values) content << v << ",";
     for (size_t s = 0; s < scenes_.count(); ++s) {
+      if (shardOf(b, s, options_.shard_count) != options_.shard_index) continue;
       const std::string hash = hashHex(content.str() + "|" + scenes_.scenes()[s].track_yaml);
       units_.push_back(
           {b, s, "gen:" + options_.label + ":" + hash + ":" + scenes_.scenes()[s].name});
@@ -130,20 +157,8 @@ KnowledgeGeneration::KnowledgeGeneration(const GenerationOptions& options)
 }
 
 std::set<std::string> KnowledgeGeneration::doneKeys() const {
-  std::set<std::string> done;
-  if (std::filesystem::exists(options_.library)) {
-    const auto lib = adaptation::BehaviorLibrary::open(options_.library, base_.robot->name);
-    adaptation::ExperienceFilter f;
-    f.setup = options_.setup;
-    f.operator_name = options_.operator_name;
-    f.label = options_.label;
-    for (const auto& e : lib.experiences(f)) done.insert(e.session);
-  }
-  std::ifstream side(sidecarPath());
-  std::string line;
-  // A line cut short by a crash is no key of a unit, so it matches nothing.
-  while (std::getline(side, line)) done.insert(line);
-  return done;
+  return generatedKeys(options_.library, base_.robot->name, options_.setup, options_.operator_name,
+                       options_.label);
 }
 
 PairResult KnowledgeGeneration::evaluate(const WorkUnit& unit,
@@ -238,10 +253,16 @@ GenerationSummary KnowledgeGeneration::run() {
   const size_t todo = pending.size();
   if (options_.progress) {
     std::fprintf(stderr,
-                 "kb generate: %zu behaviors x %zu scenes = %zu pairs, %zu done before, %zu to "
+                 "kb generate: %zu behaviors x %zu scenes = %zu pairs%s, %zu done before, %zu to "
                  "evaluate with %d worker%s\n",
-                 behaviors_.size(), scenes_.count(), units_.size(), sum.pairs_skipped, todo,
-                 options_.jobs, options_.jobs == 1 ? "" : "s");
+                 behaviors_.size(), scenes_.count(),
+                 options_.shard_count > 1 ? behaviors_.size() * scenes_.count() : units_.size(),
+                 options_.shard_count > 1 ? (", shard " + std::to_string(options_.shard_index) +
+                                             "/" + std::to_string(options_.shard_count) + " has " +
+                                             std::to_string(units_.size()))
+                                                .c_str()
+                                          : "",
+                 sum.pairs_skipped, todo, options_.jobs, options_.jobs == 1 ? "" : "s");
   }
   g_stop = 0;
   struct sigaction sa {
@@ -293,18 +314,44 @@ GenerationSummary KnowledgeGeneration::run() {
   auto lastPrint = Clock::now();
   size_t finished = 0;  // reports received
   auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
-  auto progress = [&](bool final) {
-    if (!options_.progress) return;
+  // The progress line on stderr and, with progress_file, the same figures as JSON; `state` is
+  // running, complete (every pair of the shard done), incomplete (failed or left pairs) or
+  // interrupted.
+  auto progress = [&](const char* state, bool print = true) {
     const double e = elapsed();
+    const bool running = std::strcmp(state, "running") == 0;
+    if (!options_.progress_file.empty()) {
+      char host[256] = "";
+      ::gethostname(host, sizeof host - 1);
+      nlohmann::json j;
+      j["shard"] = options_.shard_index;
+      j["shards"] = options_.shard_count;
+      j["pairs_total"] = units_.size();
+      j["pairs_done"] = sum.pairs_skipped + sum.pairs_done;
+      j["pairs_failed"] = sum.pairs_failed;
+      j["experiences"] = sum.experiences;
+      j["elapsed_s"] = e;
+      j["state"] = state;
+      j["host"] = host;
+      j["pid"] = static_cast<long>(::getpid());
+      try {
+        replaceFile(options_.progress_file, j.dump() + "\n");
+      } catch (const InputError& err) {
+        // Progress is a courtesy; the pairs are in the library whatever happens to this file.
+        std::fprintf(stderr, "kb generate: %s\n", err.what());
+      }
+    }
+    if (!options_.progress || !print) return;
     std::string eta = "-";
     if (finished > 0) eta = formatClock(e / finished * static_cast<double>(todo - finished));
     std::fprintf(stderr,
                  "kb generate: %zu/%zu pairs (%zu done before, this run %zu/%zu), %lld "
                  "experiences, %s elapsed, %s left%s\n",
                  sum.pairs_skipped + finished, units_.size(), sum.pairs_skipped, finished, todo,
-                 sum.experiences, formatClock(e).c_str(), final ? "0:00" : eta.c_str(),
+                 sum.experiences, formatClock(e).c_str(), running ? eta.c_str() : "0:00",
                  sum.interrupted ? " (interrupted)" : "");
   };
+  progress("running", false);
   while (true) {
     std::vector<pollfd> fds;
     std::vector<Worker*> owners;
@@ -354,7 +401,7 @@ GenerationSummary KnowledgeGeneration::run() {
     if (std::chrono::duration<double>(Clock::now() - lastPrint).count() >=
         options_.progress_period_s) {
       lastPrint = Clock::now();
-      progress(false);
+      progress("running");
     }
   }
   for (auto& w : workers) {
@@ -391,7 +438,9 @@ GenerationSummary KnowledgeGeneration::run() {
   ::sigaction(SIGTERM, &old_term, nullptr);
   ::close(lock);
   sum.wall_s = elapsed();
-  progress(!sum.interrupted);
+  const bool complete = !sum.interrupted && sum.pairs_failed == 0 &&
+                        sum.pairs_skipped + sum.pairs_done == units_.size();
+  progress(sum.interrupted ? "interrupted" : complete ? "complete" : "incomplete");
   return sum;
 }
 

@@ -32,7 +32,19 @@ struct GenerationOptions {
   double progress_period_s = 1.0;
   long long max_pairs = 0;     // stop after this many pairs of this run (0: all); tests, benchmarks
   sim::PhysicsParams physics;  // step, solver and iterations of every evaluation
+  // Sharding: this run evaluates shard `shard_index` of `shard_count` (shardOf) into its own
+  // library; the shards' libraries merged give the library of one unsharded run.
+  int shard_index = 0, shard_count = 1;
+  // When set, the run's progress as one JSON object, replaced atomically every progress period
+  // and at the end (what `kb generate --slurm` reads off every shard while it runs).
+  std::string progress_file;
 };
+
+// The shard of behavior `behavior` in scene `scene` among `count` shards: (behavior + scene) mod
+// count. Every scene's behaviors are dealt round-robin, each scene from its own offset, so every
+// shard gets the same number of pairs of every scene (within one), hence the same work, and the
+// partition depends only on the grid and the scenes, not on what is done already.
+int shardOf(size_t behavior, size_t scene, int count);
 
 // One evaluation: behavior `behavior` in scene `scene`. The key is its session name in the
 // library, "gen:<label>:<hash of behavior, scene track and evaluation settings>:<scene>": equal
@@ -50,7 +62,7 @@ struct PairResult {
 };
 
 struct GenerationSummary {
-  size_t pairs_total = 0;     // behaviors x scenes
+  size_t pairs_total = 0;     // behaviors x scenes (of this shard)
   size_t pairs_skipped = 0;   // done by an earlier run
   size_t pairs_done = 0;      // evaluated and committed by this run
   size_t pairs_empty = 0;     // of those, pairs without any experience (fell at once, ...)
@@ -68,8 +80,8 @@ class KnowledgeGeneration {
   const GenerationOptions& options() const { return options_; }
   const BehaviorGenerator& behaviors() const { return generator_; }
   const ScenarioGenerator& scenes() const { return scenes_; }
-  // Every pair in its deterministic order: behavior-major (the outer loop of Figure 4.7), each
-  // behavior in every scene.
+  // Every pair of this shard in its deterministic order: behavior-major (the outer loop of
+  // Figure 4.7), each behavior in every scene.
   const std::vector<WorkUnit>& units() const { return units_; }
 
   // Keys of the pairs already done: a session of this operator and label in the library, or a
