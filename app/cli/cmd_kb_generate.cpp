@@ -30,7 +30,7 @@ const char* kUsage =
     "       ebba kb generate ... --library FILE --slurm [--array N=10] [--partition P]\n"
     "                 [--time HH:MM:SS] [--cpus-per-task C=1] [--slurm-dir DIR=FILE.slurm]\n"
     "                 [--max-resubmits N=3] [--poll S=10] [--sbatch-args=\"--opt=v ...\"]\n"
-    "                 [--dry-run]\n"
+    "                 [--scratch NODE_DIR] [--dry-run]\n"
     "  Evaluates every behavior of the grid (parameters, values per parameter, noise) in every\n"
     "  scene of the scenarios file (flat, slope, step, rough, gravel, blocks) for evaluation_s of\n"
     "  walking each, and stores the experiences (selection auto, operator 'generator', one\n"
@@ -44,7 +44,9 @@ const char* kUsage =
     "  with sbatch, follows it with squeue (progress on stderr), resubmits tasks that failed or\n"
     "  timed out (they resume), and merges the shards into FILE when all are complete. DIR must\n"
     "  be on a file system every node sees, as must this ebba build. --dry-run only writes and\n"
-    "  prints the script. Stopping the driver leaves the jobs running; the same command again\n"
+    "  prints the script. --scratch (e.g. '$TMPDIR') has each task work on a node-local copy\n"
+    "  of its library, copied back when it ends. Stopping the driver leaves the jobs running; the "
+    "same command again\n"
     "  follows them and merges.\n"
     "  example: ebba kb generate --robot quadruped --grid resources/generation/"
     "quadruped_walk_grid.yaml\n"
@@ -68,6 +70,7 @@ int runSlurm(Args& args, GenerationOptions o) {
   s.time_limit = args.str("time", "");
   s.cpus_per_task = static_cast<int>(args.integer("cpus-per-task", 1, 1, 256));
   s.dir = args.str("slurm-dir", "");
+  s.scratch = args.str("scratch", "");
   s.max_resubmits = static_cast<int>(args.integer("max-resubmits", 3, 0, 100));
   s.poll_s = args.num("poll", 10.0, 0.2, 3600.0);
   {
@@ -107,17 +110,17 @@ int runSlurm(Args& args, GenerationOptions o) {
         slurm.dir().c_str());
     return 4;
   }
+  std::string jobs;
+  for (const auto& j : r.jobs) jobs += (jobs.empty() ? "" : ",") + j;
   std::printf(
       "generated %zu pairs in %d shards on Slurm (jobs %s); merged %lld experiences into %s "
-      "(%lld were there already) in %.1f s; %.1f s in all\n",
-      r.pairs_total, slurm.shards(),
-      [&] {
-        std::string t;
-        for (const auto& j : r.jobs) t += (t.empty() ? "" : ",") + j;
-        return t.empty() ? std::string("none needed") : t;
-      }()
-          .c_str(),
-      r.experiences_added, o.library.c_str(), r.experiences_skipped, r.merge_s, r.wall_s);
+      "(%lld were there already) in %.1f s; the library holds %lld experiences of this "
+      "generation; %.1f s in all, %.0f CPU-s in the shards' last attempts (%.0f experiences per "
+      "CPU-hour)\n",
+      r.pairs_total, slurm.shards(), jobs.empty() ? "none needed" : jobs.c_str(),
+      r.experiences_added, o.library.c_str(), r.experiences_skipped, r.merge_s, r.experiences_total,
+      r.wall_s, r.cpu_s,
+      r.cpu_s > 0 ? static_cast<double>(r.experiences_added) / (r.cpu_s / 3600.0) : 0.0);
   std::fflush(stdout);
   return 0;
 }

@@ -4,6 +4,7 @@
 #include <poll.h>
 #include <sys/file.h>
 #include <sys/prctl.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -331,6 +332,13 @@ GenerationSummary KnowledgeGeneration::run() {
       j["pairs_failed"] = sum.pairs_failed;
       j["experiences"] = sum.experiences;
       j["elapsed_s"] = e;
+      // This process and its workers that have ended (all of them once the run is over).
+      rusage self{}, kids{};
+      ::getrusage(RUSAGE_SELF, &self);
+      ::getrusage(RUSAGE_CHILDREN, &kids);
+      auto secs = [](const timeval& t) { return t.tv_sec + t.tv_usec * 1e-6; };
+      j["cpu_s"] =
+          secs(self.ru_utime) + secs(self.ru_stime) + secs(kids.ru_utime) + secs(kids.ru_stime);
       j["state"] = state;
       j["host"] = host;
       j["pid"] = static_cast<long>(::getpid());

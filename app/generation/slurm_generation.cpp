@@ -236,6 +236,11 @@ SlurmGeneration::SlurmGeneration(const GenerationOptions& generation, const Slur
                        "' is not an sbatch option (--name=value)");
     }
   }
+  static const std::regex scratch_form(R"(^[A-Za-z0-9_./${}-]+$)");
+  if (!options_.scratch.empty() && !std::regex_match(options_.scratch, scratch_form)) {
+    throw InputError("kb generate: --scratch '" + options_.scratch +
+                     "': a path on the node (letters, digits, _ . / - and $VARIABLES only)");
+  }
   if (options_.task_command.empty()) throw InputError("kb generate: no task command");
   // The unsharded generation: its pairs (and the input checks) before anything is submitted.
   const KnowledgeGeneration all(gen_);
@@ -297,12 +302,50 @@ std::string SlurmGeneration::script() const {
   s << "set -eu\n";
   s << "i=${SLURM_ARRAY_TASK_ID:?run this script with sbatch (a job array)}\n";
   s << "shard=$(printf '%0" << w << "d' \"$i\")\n";
-  s << "exec";
-  for (const auto& a : options_.task_command) s << " " << shellQuote(a);
-  s << " \\\n  --shard \"$i/" << n << "\" --jobs \"${SLURM_CPUS_PER_TASK:-1}\""
-    << " --progress-every 60 \\\n  --library " << shellQuote(dir_ + "/shards/")
-    << "\"shard-$shard.ebba\""
-    << " \\\n  --progress-file " << shellQuote(dir_ + "/progress/") << "\"shard-$shard.json\"\n";
+  s << "shared=" << shellQuote(dir_ + "/shards/") << "\"shard-$shard.ebba\"\n";
+  s << "progress=" << shellQuote(dir_ + "/progress/") << "\"shard-$shard.json\"\n";
+  std::string cmd;
+  for (const auto& a : options_.task_command) cmd += " " + shellQuote(a);
+  cmd += " \\\n  --shard \"$i/" + std::to_string(n) +
+         "\" --jobs \"${SLURM_CPUS_PER_TASK:-1}\" --progress-every 60 --progress-file "
+         "\"$progress\" \\\n  --library";
+  if (options_.scratch.empty()) {
+    s << "exec" << cmd << " \"$shared\"\n";
+    return s.str();
+  }
+  // Node-local scratch: SQLite wants a local file system (its WAL needs shared memory, and
+  // network file systems lock poorly). The shard's library so far comes to the node, the run
+  // works there, and the library goes back in one rename when it ends, also when Slurm's time
+  // limit or scancel sends SIGTERM (ebba stops within a pair; KillWait leaves time to copy).
+  s << "# Node-local scratch (--scratch): the shard's library is copied to the node, worked on\n"
+       "# there and copied back when the run ends (also on the time limit's SIGTERM). A task\n"
+       "# killed hard (SIGKILL, node failure) loses this attempt's pairs, not earlier ones.\n";
+  s << "work=\"" << options_.scratch << "/ebba-kb-${SLURM_JOB_ID:-$$}-$shard\"\n";
+  s << "mkdir -p \"$work\"\n";
+  s << "local=\"$work/shard-$shard.ebba\"\n";
+  s << "for f in \"\" -wal .generate-done; do\n"
+       "  if [ -e \"$shared$f\" ]; then cp -p \"$shared$f\" \"$local$f\"; fi\n"
+       "done\n";
+  s << "copy_back() {\n"
+       "  for f in \"\" -wal .generate-done; do\n"
+       "    if [ -e \"$local$f\" ]; then\n"
+       "      cp -p \"$local$f\" \"$shared$f.tmp\" && mv -f \"$shared$f.tmp\" \"$shared$f\"\n"
+       "    else\n"
+       "      rm -f \"$shared$f\"\n"
+       "    fi\n"
+       "  done\n"
+       "}\n";
+  s << "set +e\n";
+  s << cmd.substr(1) << " \"$local\" &\n";
+  s << "child=$!\n";
+  s << "trap 'kill -TERM \"$child\" 2>/dev/null' TERM INT\n";
+  s << "wait \"$child\"\n";
+  s << "rc=$?\n";
+  s << "# A trapped signal ends the first wait early: wait for the run itself.\n";
+  s << "while kill -0 \"$child\" 2>/dev/null; do wait \"$child\"; rc=$?; done\n";
+  s << "copy_back || rc=1\n";
+  s << "rm -rf \"$work\"\n";
+  s << "exit $rc\n";
   return s.str();
 }
 
@@ -409,7 +452,34 @@ SlurmSummary SlurmGeneration::run() {
                  joinInts(shards).c_str(), scriptPath().c_str());
   };
 
-  // A first run submits every shard that is not complete; a rerun follows what is queued.
+  // A rerun: the tasks of earlier runs still queued are followed; the others, however they
+  // ended (a cancel included: running the command again asks to go on), are submitted again.
+  {
+    std::set<std::string> ids;
+    for (const auto& t : st.shard_job) {
+      if (!t.empty()) ids.insert(t.substr(0, t.find('_')));
+    }
+    if (!ids.empty()) {
+      std::string list;
+      for (const auto& id : ids) list += (list.empty() ? "" : ",") + id;
+      const ProcessResult q = runProcess({"squeue", "-h", "-r", "-o", "%i", "-j", list}, 60);
+      if (!q.ok() && q.err.find("Invalid job id") == std::string::npos) {
+        throw InputError("kb generate: squeue failed (exit " + std::to_string(q.exit_code) +
+                         "): " + firstLine(q.err + q.out));
+      }
+      std::set<std::string> queued;
+      std::istringstream lines(q.out);
+      for (std::string line; std::getline(lines, line);) queued.insert(trim(line));
+      for (int i = 0; i < n; ++i) {
+        if (st.shard_job[i].empty() || queued.count(st.shard_job[i])) continue;
+        st.shard_job[i].clear();
+        st.attempts[i] = 0;
+        complete[i] = shardComplete(i);
+      }
+      saveState(statePath(), st);
+    }
+  }
+  // Submit every shard that is not complete and not queued.
   {
     std::vector<int> todo;
     for (int i = 0; i < n; ++i) {
@@ -604,6 +674,15 @@ SlurmSummary SlurmGeneration::run() {
     }
   }
   sum.merge_s = std::chrono::duration<double>(Clock::now() - m0).count();
+  for (int i = 0; i < n; ++i) sum.cpu_s += readProgress(progressPath(i)).value("cpu_s", 0.0);
+  {
+    const auto all = adaptation::BehaviorLibrary::open(gen_.library, robot_);
+    adaptation::ExperienceFilter f;
+    f.setup = gen_.setup;
+    f.operator_name = gen_.operator_name;
+    f.label = gen_.label;
+    sum.experiences_total = all.experienceCount(f);
+  }
   sum.merged = true;
   sum.pairs_done = units_.size();
   sum.wall_s = elapsed();

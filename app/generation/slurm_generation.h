@@ -24,6 +24,9 @@ struct SlurmOptions {
   std::string dir;         // the shared directory; "" : <library>.slurm
   int max_resubmits = 3;   // per shard, for failed, timed-out or lost tasks
   double poll_s = 10.0;    // squeue period
+  // Node-local scratch for each task's library ("" : work in the shared directory). May name
+  // variables of the task's environment ($TMPDIR, $SLURM_TMPDIR), expanded on the node.
+  std::string scratch;
   std::vector<std::string> sbatch_args;  // more sbatch options (--account=..., --qos=...)
   // The command every task runs, without --shard, --jobs, --library and --progress-file:
   // the ebba binary's absolute path, "kb", "generate", and the generation's options.
@@ -36,7 +39,10 @@ struct SlurmSummary {
   std::vector<int> gave_up;  // shards that failed more than max_resubmits times, or cancelled
   long long experiences_added = 0, experiences_skipped = 0;  // by the merge
   size_t pairs_total = 0, pairs_done = 0;
-  std::vector<std::string> jobs;  // submitted job ids, this run and earlier ones
+  std::vector<std::string> jobs;    // submitted job ids, this run and earlier ones
+  long long experiences_total = 0;  // of this generation in the library after the merge
+  // CPU time of the shards' last attempts (process and workers), from their progress files.
+  double cpu_s = 0.0;
   double wall_s = 0.0, merge_s = 0.0;
 };
 

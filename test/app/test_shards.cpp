@@ -2,6 +2,8 @@
 // (every pair in exactly one shard, the same work in every shard, independent of what is done),
 // sharded runs that merge to the library of one unsharded run, and the job-array script.
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -13,6 +15,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "adaptation/knowledge_base.h"
@@ -170,10 +173,20 @@ TEST(Shards, BadShardOptionsAreRefusedByName) {
   EXPECT_THROW(parseShard("8/8", &i, &n), InputError);
 }
 
+// The unsharded run of SmallGrid (made once per test process).
+const std::string& wholeRun() {
+  static const std::string whole = [] {
+    const std::string lib = (tmpDir() / "whole.ebba").string();
+    const CliResult r = runCli(SmallGrid().cli(lib) + " --jobs 2 --quiet");
+    EXPECT_EQ(r.status, 0) << r.out;
+    return lib;
+  }();
+  return whole;
+}
+
 TEST(Shards, MergedShardsGiveTheLibraryOfOneUnshardedRun) {
   const SmallGrid g;
-  const std::string whole = (tmpDir() / "whole.ebba").string();
-  ASSERT_EQ(runCli(g.cli(whole) + " --jobs 2 --quiet").status, 0);
+  const std::string whole = wholeRun();
   const auto expected = contentOf(whole);
   ASSERT_GE(expected.size(), 20u);  // most of the 27 pairs give experiences
   for (int n : {2, 3}) {
@@ -246,6 +259,7 @@ TEST(Slurm, BadOptionsAreRefusedBeforeAnythingIsSubmitted) {
       {"--slurm --max-pairs 3 --dry-run", "--max-pairs"},
       {"--slurm --sbatch-args=qos --dry-run", "--sbatch-args"},
       {"--slurm --poll 0 --dry-run", "--poll"},
+      {"--slurm --scratch '/tmp/a b' --dry-run", "--scratch"},
   };
   for (const auto& [opts, name] : cases) {
     const CliResult r = runCli(g.cli(lib) + " " + opts);
@@ -258,4 +272,68 @@ TEST(Slurm, BadOptionsAreRefusedBeforeAnythingIsSubmitted) {
   EXPECT_EQ(none.status, 2) << none.out;
   EXPECT_NE(none.out.find("slurm-client"), std::string::npos) << none.out;
   EXPECT_FALSE(fs::exists(lib));
+}
+
+TEST(Slurm, ScratchTasksWorkOnANodeLocalCopyAndCopyItBackEvenWhenStopped) {
+  // The array script run by hand, as Slurm would run each task (its environment variables).
+  const SmallGrid g;
+  const std::string lib = (tmpDir() / "scratch.ebba").string();
+  const std::string dir = (tmpDir() / "scratch-slurm").string();
+  const std::string node = (tmpDir() / "node-tmp").string();
+  fs::create_directories(node);
+  const CliResult dry = runShell("NODE_TMP=" + node + " " + std::string(EBBA_CLI) + " " +
+                                 g.cli(lib) + " --slurm --array 3 --slurm-dir " + dir +
+                                 " --scratch '$NODE_TMP/ebba' --dry-run > /dev/null");
+  ASSERT_EQ(dry.status, 0) << dry.out;
+  const std::string script = dir + "/generate.sbatch";
+  ASSERT_EQ(std::system(("bash -n " + script).c_str()), 0);
+  auto task = [&](int i) {
+    return "env NODE_TMP=" + node + " SLURM_ARRAY_TASK_ID=" + std::to_string(i) +
+           " SLURM_JOB_ID=77 SLURM_CPUS_PER_TASK=1 bash " + script;
+  };
+  const std::string shard0 = dir + "/shards/shard-000.ebba";
+  const std::string local0 = node + "/ebba/ebba-kb-77-000/shard-000.ebba";
+  // Task 0 stopped by SIGTERM (Slurm's time limit) once it has stored a pair on the node.
+  const std::string log0 = (tmpDir() / "scratch-task0.log").string();
+  const pid_t t0 = ::fork();
+  if (t0 == 0) {
+    ::execl("/bin/sh", "sh", "-c", ("exec " + task(0) + " > " + log0 + " 2>&1").c_str(),
+            static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  size_t on_node = 0;
+  for (int k = 0; k < 600 && on_node == 0; ++k) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    try {
+      if (fs::exists(local0)) on_node = contentOf(local0).size();
+    } catch (const InputError&) {
+      // created, schema not committed yet
+    }
+  }
+  ASSERT_GT(on_node, 0u) << readText(log0);
+  EXPECT_FALSE(fs::exists(shard0)) << "the shard works on the node, not in the shared directory";
+  ::kill(t0, SIGTERM);
+  int status = 0;
+  ::waitpid(t0, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status)) << readText(log0);
+  EXPECT_EQ(WEXITSTATUS(status), 130) << readText(log0);
+  // Copied back with what it had stored; the node's copy is gone.
+  ASSERT_TRUE(fs::exists(shard0)) << readText(log0);
+  const size_t copied = contentOf(shard0).size();
+  EXPECT_GE(copied, on_node);
+  EXPECT_FALSE(fs::exists(node + "/ebba/ebba-kb-77-000"));
+  // Every task to the end (task 0 resumes from the copy), then the merge: the whole run.
+  for (int i = 0; i < 3; ++i) {
+    const CliResult r = runShell(task(i));
+    ASSERT_EQ(r.status, 0) << r.out;
+    if (i == 0) {
+      EXPECT_NE(r.out.find(std::to_string(copied) + " done before"), std::string::npos) << r.out;
+    }
+  }
+  const std::string merged = (tmpDir() / "scratch-merged.ebba").string();
+  ASSERT_EQ(runCli("kb merge --into " + merged + " " + dir + "/shards/shard-000.ebba " + dir +
+                   "/shards/shard-001.ebba " + dir + "/shards/shard-002.ebba")
+                .status,
+            0);
+  EXPECT_EQ(contentOf(merged), contentOf(wholeRun()));
 }
