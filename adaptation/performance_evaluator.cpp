@@ -1,4 +1,5 @@
 #include "adaptation/performance_evaluator.h"
+#include "core/units.h"
 
 #include <algorithm>
 #include <cmath>
@@ -78,7 +79,7 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kRadToDeg = 180.0 / M_PI;
+constexpr double kRadToDeg = rad2deg(1.0);
 constexpr double kJoulePerWh = 3600.0;
 
 Eigen::Matrix3d rotZ(double a) {

@@ -1,4 +1,5 @@
 #include "adaptation/state_context.h"
+#include "core/units.h"
 
 #include <Eigen/Dense>
 #include <algorithm>
@@ -10,7 +11,7 @@ namespace ebba::adaptation {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr double kRadToDeg = 180.0 / M_PI;
+constexpr double kRadToDeg = rad2deg(1.0);
 
 struct Plane {
   bool ok = false;
@@ -26,7 +27,7 @@ struct Plane {
 // Least-squares plane (Gu et al. 2008) through the known patch centres. Coordinates are centred
 // on their mean, so a map of one row (or column) gets a = 0 (or b = 0) from the minimum-norm
 // solution instead of an arbitrary tilt.
-Plane fitPlane(const ElevationMap& map) {
+Plane fitPlane(const ElevationGrid& map) {
   Plane pl;
   int n = 0;
   for (int r = 0; r < map.rows; ++r) {
@@ -63,7 +64,7 @@ Plane fitPlane(const ElevationMap& map) {
 
 }  // namespace
 
-double obstacleHeight(const ElevationMap& map, double min_diff, double motion_direction) {
+double obstacleHeight(const ElevationGrid& map, double min_diff, double motion_direction) {
   // The neighbour in the motion direction (Algorithm 1, getNeighbor): of the 8 neighbours the
   // one whose direction is nearest, i.e. the motion direction rounded to a multiple of 45 deg.
   // Rows run along x, columns along y.
@@ -91,7 +92,7 @@ double obstacleHeight(const ElevationMap& map, double min_diff, double motion_di
   return any ? obstacle_height : kNaN;
 }
 
-ContextValues estimateContext(const ElevationMap& map, const ContextOptions& options) {
+ContextValues estimateContext(const ElevationGrid& map, const ContextOptions& options) {
   ContextValues z{kNaN, kNaN, kNaN, kNaN};
   if (!map.valid()) return z;
   const Plane plane = fitPlane(map);
@@ -105,7 +106,7 @@ ContextValues estimateContext(const ElevationMap& map, const ContextOptions& opt
   // is zero for a least-squares plane with intercept), normalized to the maximum step height.
   double sum2 = 0.0;
   int n = 0;
-  ElevationMap framed = map;  // heights in the comparison frame of Algorithm 1
+  ElevationGrid framed = map;  // heights in the comparison frame of Algorithm 1
   const Eigen::Matrix3d& t = options.robot_tilt;
   for (int r = 0; r < map.rows; ++r) {
     for (int c = 0; c < map.cols; ++c) {

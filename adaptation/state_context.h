@@ -5,8 +5,8 @@
 #include <Eigen/Core>
 #include <deque>
 
-#include "adaptation/elevation_map.h"
 #include "adaptation/features.h"
+#include "core/elevation_grid.h"
 
 namespace ebba::adaptation {
 
@@ -41,7 +41,7 @@ struct ContextOptions {
 
 // The whole map is the region of interest (the caller samples the ROI: beneath the robot for an
 // experience, ahead of it for the configurator). Unknown (NaN) patches are skipped. An invalid
-// map (see ElevationMap::valid) gives NaN for every feature.
+// map (see ElevationGrid::valid) gives NaN for every feature.
 //  slope_x, slope_y: least-squares plane z = a x + b y + c over the patch centres (Gu et al.
 //    2008); the angles of the plane's normal to gravity in the x-z and y-z planes of the
 //    heading frame, atan(a) and atan(b), in degrees.
@@ -49,11 +49,11 @@ struct ContextOptions {
 //    direction (the 8-neighbour nearest to motion_direction), heights in obstacle_frame.
 //  roughness: standard deviation of the patches' distances to the plane along its normal,
 //    in percent of max_step_height (Table 5.1: 0-100 %).
-ContextValues estimateContext(const ElevationMap& map, const ContextOptions& options = {});
+ContextValues estimateContext(const ElevationGrid& map, const ContextOptions& options = {});
 
 // Algorithm 1 alone, on heights already in the comparison frame (row-major like the map):
 // exposed for tests and for callers with their own frame transform.
-double obstacleHeight(const ElevationMap& map_in_frame, double min_diff, double motion_direction);
+double obstacleHeight(const ElevationGrid& map_in_frame, double min_diff, double motion_direction);
 
 // Sliding-window average of the context over the last window_s seconds by time stamps (thesis
 // 5.3: "a sliding window average filter over all values of the last 1 s"), per feature over its

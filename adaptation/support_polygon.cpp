@@ -1,5 +1,7 @@
 #include "adaptation/support_polygon.h"
 
+#include "core/convex_hull.h"
+
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -10,10 +12,6 @@ namespace ebba::adaptation {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-double cross2(const Eigen::Vector3d& o, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-  return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
-}
 
 double segmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
                        const Eigen::Vector2d& b) {
@@ -50,30 +48,8 @@ void SupportPolygon::build(const std::vector<Eigen::Vector3d>& points) {
 }
 
 void SupportPolygon::buildHull() {
-  // Andrew's monotone chain on the x-y projection.
-  const int n = static_cast<int>(points_.size());
-  order_.resize(static_cast<size_t>(n));
-  for (int i = 0; i < n; ++i) order_[static_cast<size_t>(i)] = i;
-  std::sort(order_.begin(), order_.end(), [this](int a, int b) {
-    const auto &pa = points_[static_cast<size_t>(a)], &pb = points_[static_cast<size_t>(b)];
-    return pa.x() < pb.x() || (pa.x() == pb.x() && pa.y() < pb.y());
-  });
-  hull_.resize(static_cast<size_t>(2 * n));
-  int k = 0;
-  auto pt = [this](int i) -> const Eigen::Vector3d& { return points_[static_cast<size_t>(i)]; };
   constexpr double kEps = 1e-12;  // m^2: drop collinear and coincident points
-  for (int i = 0; i < n; ++i) {
-    while (k >= 2 && cross2(pt(hull_[k - 2]), pt(hull_[k - 1]), pt(order_[i])) <= kEps) --k;
-    hull_[k++] = order_[i];
-  }
-  for (int i = n - 2, lower = k + 1; i >= 0; --i) {
-    while (k >= lower && cross2(pt(hull_[k - 2]), pt(hull_[k - 1]), pt(order_[i])) <= kEps) --k;
-    hull_[k++] = order_[i];
-  }
-  if (n >= 2) --k;  // the last point repeats the first
-  // Coincident points can leave two identical vertices of a "segment".
-  if (k == 2 && (pt(hull_[0]) - pt(hull_[1])).head<2>().squaredNorm() <= kEps) k = 1;
-  hull_.resize(static_cast<size_t>(std::max(k, 0)));
+  convexHullXY(points_, kEps, order_, hull_);
 }
 
 double SupportPolygon::staticMargin(const Eigen::Vector2d& com) const {

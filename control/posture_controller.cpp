@@ -86,6 +86,8 @@ void PostureController::updateGravity(double dt, double rate, double max_shift,
   // Level ground measures a tilt of a degree or two while walking (the body rocks, feet sink in
   // and slip): below kDeadband no correction, full correction from twice that on, so that the
   // gait on flat ground stays the gait without this loop.
+  // (3 pi) / 180 as always, not deg2rad(3.0), which differs in the last bit: the walking
+  // tests' trajectories (the 35 deg descent's among them) are pinned to these bits.
   constexpr double kDeadband = 3.0 * M_PI / 180.0;
   const double tilt = std::acos(std::clamp(-ng, -1.0, 1.0));
   const double share = std::clamp((tilt - kDeadband) / kDeadband, 0.0, 1.0);

@@ -1,4 +1,5 @@
 #include "control/trajectory_follower.h"
+#include "core/units.h"
 
 #include <algorithm>
 #include <cmath>
@@ -81,9 +82,9 @@ VelocityCommand TrajectoryFollower::command(const Eigen::Vector2d& position, dou
   const Eigen::Vector2d target = pointAt(pr.s + options_.lookahead_m);
   const Eigen::Vector2d d = target - position;
   const double err = wrap(std::atan2(d.y(), d.x()) - yaw);
-  const double maxRot = options_.max_velocity_rot_deg * M_PI / 180.0;
+  const double maxRot = deg2rad(options_.max_velocity_rot_deg);
   cmd.vrot = std::clamp(effectiveHeadingGain() * err, -maxRot, maxRot);
-  const double stop = options_.stop_heading_deg * M_PI / 180.0;
+  const double stop = deg2rad(options_.stop_heading_deg);
   cmd.vx = options_.max_velocity_x * std::clamp(1.0 - std::fabs(err) / stop, 0.0, 1.0);
   cmd.vy = 0.0;
   return cmd;

@@ -5,6 +5,7 @@
 
 #include "control/velocity_helper.h"
 #include "core/input_error.h"
+#include "core/units.h"
 
 namespace ebba::control {
 
@@ -281,7 +282,7 @@ void WalkingController::edrCoordinator(const ControlInput& in, const Behavior& b
   }
   const Eigen::Vector2d body(b[Param::body_rot_roll], b[Param::body_rot_pitch]);
   incl_err_ = slope + body - robot;
-  const double thr = options_.inhibit_deg * M_PI / 180.0;
+  const double thr = deg2rad(options_.inhibit_deg);
   for (int l = 0; l < n; ++l) {
     bool noCrouch = false, noStretch = false;
     const int sx = posture_->sideX(l), sy = posture_->sideY(l);

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/input_error.h"
+#include "core/units.h"
 
 namespace ebba::sim {
 
@@ -336,7 +337,7 @@ void Robot::updateSensors(const World& world) {
   // IMU at the base body's centre of mass.
   Eigen::Quaterniond qi = q;
   if (n.imu_orientation_deg > 0.0) {
-    const double s = n.imu_orientation_deg * M_PI / 180.0;
+    const double s = deg2rad(n.imu_orientation_deg);
     qi = q * Eigen::AngleAxisd(noise(s), Eigen::Vector3d::UnitZ()) *
          Eigen::AngleAxisd(noise(s), Eigen::Vector3d::UnitY()) *
          Eigen::AngleAxisd(noise(s), Eigen::Vector3d::UnitX());

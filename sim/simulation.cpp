@@ -1,5 +1,8 @@
 #include "sim/simulation.h"
 
+#include "core/convex_hull.h"
+#include "core/units.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -28,7 +31,7 @@ void Simulation::placeRobot(double x, double y, double yaw_rad) {
 }
 
 void Simulation::placeRobotAtStart() {
-  placeRobot(track_->start.x, track_->start.y, track_->start.yaw_deg * M_PI / 180.0);
+  placeRobot(track_->start.x, track_->start.y, deg2rad(track_->start.yaw_deg));
 }
 
 bool Simulation::step() {
@@ -57,8 +60,8 @@ Snapshot Simulation::snapshot() const {
   robot_->appendShapes(s.robot);
   s.path = path3d_;
   s.contact_points = robot_->contactPoints();
-  // Support polygon: one point per foot in contact (the mean of its contacts), convex hull by
-  // the monotone chain; the COM of all bodies projected down onto the terrain.
+  // Support polygon: one point per foot in contact (the mean of its contacts), convex hull
+  // (core/convex_hull.h); the COM of all bodies projected down onto the terrain.
   std::vector<Eigen::Vector2d> feet;
   const auto& force = robot_->sensors().foot_force;
   std::vector<Eigen::Vector3d> sum(force.size(), Eigen::Vector3d::Zero());
@@ -77,25 +80,13 @@ Snapshot Simulation::snapshot() const {
     zMean += p.z();
   }
   if (!feet.empty()) zMean /= static_cast<double>(feet.size());
-  std::sort(feet.begin(), feet.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
-  });
-  auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-    return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
-  };
-  std::vector<Eigen::Vector2d> hull(2 * feet.size());
-  size_t k = 0;
-  for (size_t i = 0; i < feet.size(); ++i) {
-    while (k >= 2 && cross(hull[k - 2], hull[k - 1], feet[i]) <= 0) --k;
-    hull[k++] = feet[i];
-  }
-  for (size_t i = feet.size() - 1, t = k + 1; i > 0 && feet.size() > 1; --i) {
-    while (k >= t && cross(hull[k - 2], hull[k - 1], feet[i - 1]) <= 0) --k;
-    hull[k++] = feet[i - 1];
-  }
-  if (k > 1) --k;  // the last point repeats the first
-  for (size_t i = 0; i < k && feet.size() > 1; ++i) {
-    s.support_polygon.emplace_back(hull[i].x(), hull[i].y(), zMean + 0.005);
+  std::vector<int> order, hull;
+  convexHullXY(feet, 0.0, order, hull);
+  if (feet.size() > 1) {
+    for (int i : hull) {
+      s.support_polygon.emplace_back(feet[static_cast<size_t>(i)].x(),
+                                     feet[static_cast<size_t>(i)].y(), zMean + 0.005);
+    }
   }
   double m = 0.0;
   Eigen::Vector3d com = Eigen::Vector3d::Zero();

@@ -4,13 +4,14 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/units.h"
 #include "sim/track_elements.h"
 
 namespace ebba::sim {
 
 namespace {
 
-const double kDeg = M_PI / 180.0;
+const double kDeg = deg2rad(1.0);
 
 void toOde(const Eigen::Matrix3d& m, dMatrix3 r) {
   for (int i = 0; i < 3; ++i) {

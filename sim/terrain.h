@@ -10,7 +10,7 @@
 #include <mutex>
 #include <vector>
 
-#include "sim/elevation_grid.h"
+#include "core/elevation_grid.h"
 #include "sim/snapshot.h"
 #include "sim/track.h"
 #include "sim/world.h"

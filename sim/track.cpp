@@ -7,13 +7,14 @@
 #include <sstream>
 
 #include "core/number_text.h"
+#include "core/units.h"
 #include "sim/heightfield_generator.h"
 
 namespace ebba::sim {
 
 namespace {
 
-const double kDeg = M_PI / 180.0;
+const double kDeg = deg2rad(1.0);
 
 // Hard limits (resources/tracks/README.md, "Limits"): a track is built into ODE geometry, and
 // ODE asserts (aborts the process) on sizes it cannot normalize (a ramp of length 1e19), so

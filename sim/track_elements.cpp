@@ -1,4 +1,5 @@
 #include "sim/track_elements.h"
+#include "core/units.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +8,7 @@ namespace ebba::sim {
 
 namespace {
 
-const double kDeg = M_PI / 180.0;
+const double kDeg = deg2rad(1.0);
 
 // An element's own frame: u along yaw, v to its left, z up, origin at (x, y, 0).
 struct ElementFrame {

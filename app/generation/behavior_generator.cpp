@@ -1,5 +1,6 @@
 #include "app/generation/behavior_generator.h"
 #include "core/number_text.h"
+#include "core/units.h"
 
 #include <algorithm>
 #include <cmath>
@@ -139,7 +140,7 @@ BehaviorGenerator BehaviorGenerator::fromYaml(const YamlNode& root, const Behavi
   }
   if (root.has("velocity")) {
     const auto v = root["velocity"].asDoubles(3);
-    g.velocity = control::VelocityCommand{v[0], v[1], v[2] * M_PI / 180.0};
+    g.velocity = control::VelocityCommand{v[0], v[1], deg2rad(v[2])};
     for (const auto& p : g.parameters) {
       if (p.index == static_cast<int>(Param::step_length_x) ||
           p.index == static_cast<int>(Param::step_length_y) ||

@@ -1,5 +1,6 @@
 #include "app/generation/scenario_generator.h"
 #include "core/number_text.h"
+#include "core/units.h"
 
 #include <algorithm>
 #include <cmath>
@@ -109,7 +110,7 @@ void expandEntry(const YamlNode& e, const SceneFrame& frame0, std::vector<Genera
     // stays 2 cm above the ground plane, so the robot only ever touches the rolled plane.
     e.requireKnownKeys({"kind", "mu", "angles_deg"});
     for (double a : readPositiveList(e, "angles_deg", 30.0, "a cross-slope angle (deg)")) {
-      const double r = a * M_PI / 180.0;
+      const double r = deg2rad(a);
       const double top = 0.5 * f.width * std::tan(r) + 0.02;  // top surface on the path
       const double thick = 2.0 * top + 0.1;
       const double zc = top - 0.5 * thick / std::cos(r);

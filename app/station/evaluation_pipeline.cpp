@@ -37,18 +37,10 @@ void EvaluationPipeline::reset() {
   pending_.reset();
 }
 
-adaptation::ElevationMap EvaluationPipeline::sampleMap(const sim::Terrain& terrain,
-                                                       const Eigen::Vector2d& centre, double yaw,
-                                                       double length, double width) const {
-  const sim::ElevationGrid g = terrain.sample(centre, yaw, length, width, options_.patch_m);
-  adaptation::ElevationMap m;
-  m.rows = g.rows;
-  m.cols = g.cols;
-  m.patch = g.patch;
-  m.origin = g.origin;
-  m.yaw = g.yaw;
-  m.heights = g.heights;
-  return m;
+ElevationGrid EvaluationPipeline::sampleMap(const sim::Terrain& terrain,
+                                            const Eigen::Vector2d& centre, double yaw,
+                                            double length, double width) const {
+  return terrain.sample(centre, yaw, length, width, options_.patch_m);
 }
 
 void EvaluationPipeline::update(double time_s, double dt, const sim::SensorReadings& sensors,

@@ -57,8 +57,8 @@ class EvaluationPipeline {
   void reset();
 
  private:
-  adaptation::ElevationMap sampleMap(const sim::Terrain& terrain, const Eigen::Vector2d& centre,
-                                     double yaw, double length, double width) const;
+  ElevationGrid sampleMap(const sim::Terrain& terrain, const Eigen::Vector2d& centre, double yaw,
+                          double length, double width) const;
 
   EvaluationOptions options_;
   adaptation::PerformanceEvaluator evaluator_;

@@ -16,8 +16,9 @@ namespace {
 constexpr double kDeg = M_PI / 180.0;
 
 // A 20 x 20 map of 8 cm patches (1.6 m square) with heights h(x, y) in the heading frame.
-ElevationMap makeMap(const std::function<double(double, double)>& h, int rows = 20, int cols = 20) {
-  ElevationMap m;
+ElevationGrid makeMap(const std::function<double(double, double)>& h, int rows = 20,
+                      int cols = 20) {
+  ElevationGrid m;
   m.rows = rows;
   m.cols = cols;
   m.patch = 0.08;
@@ -43,7 +44,7 @@ TEST(StateContext, FlatGroundIsZero) {
 
 TEST(StateContext, RampAheadGivesSlopeX) {
   const double t = std::tan(15.0 * kDeg);
-  const ElevationMap m = makeMap([t](double x, double) { return 0.5 + t * x; });
+  const ElevationGrid m = makeMap([t](double x, double) { return 0.5 + t * x; });
   const ContextValues z = estimateContext(m);
   EXPECT_NEAR(z.slope_x, 15.0, 1.5);
   EXPECT_NEAR(z.slope_x, 15.0, 1e-6);  // exact for an exact plane
@@ -77,7 +78,7 @@ TEST(StateContext, SidewaysRampGivesSlopeYWithItsSign) {
 
 TEST(StateContext, StepAheadGivesObstacleHeight) {
   // A 0.1 m step 0.2 m ahead of the map centre.
-  const ElevationMap up = makeMap([](double x, double) { return x > 0.2 ? 0.1 : 0.0; });
+  const ElevationGrid up = makeMap([](double x, double) { return x > 0.2 ? 0.1 : 0.0; });
   const ContextValues z = estimateContext(up);
   EXPECT_NEAR(z.obstacle_height, 0.1, 0.02);
   EXPECT_GT(z.slope_x, 0.0);  // the plane through a step leans towards it
@@ -85,11 +86,11 @@ TEST(StateContext, StepAheadGivesObstacleHeight) {
   raw.obstacle_frame = ObstacleFrame::Gravity;
   EXPECT_NEAR(estimateContext(up, raw).obstacle_height, 0.1, 1e-12);
   // Going down the same step keeps the sign.
-  const ElevationMap down = makeMap([](double x, double) { return x > 0.2 ? -0.1 : 0.0; });
+  const ElevationGrid down = makeMap([](double x, double) { return x > 0.2 ? -0.1 : 0.0; });
   EXPECT_NEAR(estimateContext(down, raw).obstacle_height, -0.1, 1e-12);
   EXPECT_NEAR(estimateContext(down).obstacle_height, -0.1, 0.02);
   // A step to the side is no obstacle for walking forward, but is for walking left.
-  const ElevationMap side = makeMap([](double, double y) { return y > 0.1 ? 0.1 : 0.0; });
+  const ElevationGrid side = makeMap([](double, double y) { return y > 0.1 ? 0.1 : 0.0; });
   EXPECT_NEAR(estimateContext(side, raw).obstacle_height, 0.0, 1e-12);
   raw.motion_direction = M_PI / 2;
   EXPECT_NEAR(estimateContext(side, raw).obstacle_height, 0.1, 1e-12);
@@ -104,7 +105,7 @@ TEST(StateContext, ObstacleHeightIsTakenInTheDirectionOfMotion) {
   ContextOptions o;
   o.obstacle_frame = ObstacleFrame::Gravity;
   // A 0.1 m platform behind the robot (x < -0.2): ahead it is a step down, behind a step up.
-  const ElevationMap behind = makeMap([](double x, double) { return x < -0.2 ? 0.1 : 0.0; });
+  const ElevationGrid behind = makeMap([](double x, double) { return x < -0.2 ? 0.1 : 0.0; });
   o.motion_direction = 0.0;
   EXPECT_NEAR(estimateContext(behind, o).obstacle_height, -0.1, 1e-12);
   o.motion_direction = M_PI;
@@ -112,7 +113,7 @@ TEST(StateContext, ObstacleHeightIsTakenInTheDirectionOfMotion) {
   o.motion_direction = -M_PI;  // the same direction
   EXPECT_NEAR(estimateContext(behind, o).obstacle_height, 0.1, 1e-12);
   // A platform to the right (y < -0.1): walking right climbs it, walking left leaves it.
-  const ElevationMap right = makeMap([](double, double y) { return y < -0.1 ? 0.08 : 0.0; });
+  const ElevationGrid right = makeMap([](double, double y) { return y < -0.1 ? 0.08 : 0.0; });
   o.motion_direction = -M_PI / 2;
   EXPECT_NEAR(estimateContext(right, o).obstacle_height, 0.08, 1e-12);
   o.motion_direction = M_PI / 2;
@@ -121,7 +122,7 @@ TEST(StateContext, ObstacleHeightIsTakenInTheDirectionOfMotion) {
   EXPECT_NEAR(estimateContext(right, o).obstacle_height, 0.0, 1e-12);
   // Moving at 25 deg (nearer 45 than 0) the neighbour is the diagonal one, which crosses a
   // platform on the left; the straight-ahead neighbour would not.
-  const ElevationMap left = makeMap([](double, double y) { return y > 0.1 ? 0.05 : 0.0; });
+  const ElevationGrid left = makeMap([](double, double y) { return y > 0.1 ? 0.05 : 0.0; });
   EXPECT_NEAR(obstacleHeight(left, 0.02, 25.0 * kDeg), 0.05, 1e-12);
   EXPECT_NEAR(obstacleHeight(left, 0.02, 20.0 * kDeg), 0.0, 1e-12);
   EXPECT_NEAR(obstacleHeight(left, 0.02, 160.0 * kDeg), 0.0, 1e-12);
@@ -131,7 +132,7 @@ TEST(StateContext, ObstacleHeightIsTakenInTheDirectionOfMotion) {
 TEST(StateContext, AlgorithmOnePrefersPositiveSteps) {
   // One row along x: down 0.15 m, then up 0.03 m (a pit): the positive step wins although it is
   // smaller, and a difference below min_diff counts as none.
-  ElevationMap m;
+  ElevationGrid m;
   m.rows = 5;
   m.cols = 1;
   m.heights = {0.0, -0.15, -0.15, -0.12, -0.11};
@@ -150,7 +151,7 @@ TEST(StateContext, AlgorithmOnePrefersPositiveSteps) {
 TEST(StateContext, RoughFieldIsRougherThanFlat) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(-0.03, 0.03);
-  ElevationMap m = makeMap([&](double x, double) { return 0.05 * x; });
+  ElevationGrid m = makeMap([&](double x, double) { return 0.05 * x; });
   for (double& h : m.heights) h += u(rng);
   ContextOptions o;
   o.max_step_height = 0.2;
@@ -166,10 +167,10 @@ TEST(StateContext, RoughFieldIsRougherThanFlat) {
 
 TEST(StateContext, UnknownPatchesAndInvalidMaps) {
   const double t = std::tan(15.0 * kDeg);
-  ElevationMap m = makeMap([t](double x, double) { return t * x; });
+  ElevationGrid m = makeMap([t](double x, double) { return t * x; });
   for (int r = 0; r < m.rows; r += 3) m.at(r, r) = std::nan("");
   EXPECT_NEAR(estimateContext(m).slope_x, 15.0, 1e-6);
-  ElevationMap bad = m;
+  ElevationGrid bad = m;
   bad.heights.pop_back();
   const ContextValues z = estimateContext(bad);
   EXPECT_TRUE(std::isnan(z.slope_x) && std::isnan(z.roughness) && std::isnan(z.obstacle_height));

@@ -1,19 +1,20 @@
-// ElevationMap: the adaptation layer's own elevation grid, the input of the state context
-// estimation (thesis 3.5): square patches (8 cm for the thesis' robots) in the heading frame.
+// ElevationGrid: terrain heights in square patches over a rectangle in the robot's heading
+// frame, the input of the state-context estimation (thesis 3.5, 8 cm patches). The simulator
+// samples its terrain into one (sim::Terrain::sample) and the adaptation layer reads the context
+// from one (adaptation::estimateContext), so the type lives below both.
 #pragma once
 
 #include <Eigen/Core>
 #include <cmath>
 #include <vector>
 
-namespace ebba::adaptation {
+namespace ebba {
 
-// The same layout as the simulator's grid, so the Station copies field by field: rows run along
-// the heading frame's x axis (forward, row 0 at the rear edge), columns along its y axis (left,
-// column 0 at the right edge). The frame is centred at `origin` (world x, y) and rotated by
-// `yaw` (rad) about the gravity axis (no roll or pitch: heights are along gravity). Heights are
-// world z (m); NaN marks an unknown patch (e.g. not seen by the map).
-struct ElevationMap {
+// Rows run along the frame's x axis (forward, row 0 at the rear edge), columns along its y axis
+// (left, column 0 at the right edge). The frame is centred at `origin` (world x, y) and rotated
+// by `yaw` (rad) about the gravity axis (no roll or pitch: heights are along gravity). Heights
+// are world z (m); NaN marks an unknown patch (e.g. not seen by a map).
+struct ElevationGrid {
   int rows = 0;
   int cols = 0;
   double patch = 0.08;                               // edge length of a square patch (m)
@@ -40,4 +41,4 @@ struct ElevationMap {
   }
 };
 
-}  // namespace ebba::adaptation
+}  // namespace ebba
