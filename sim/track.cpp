@@ -1,6 +1,7 @@
 #include "sim/track.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <random>
@@ -304,6 +305,32 @@ HeightfieldElement parseHeightfield(const YamlNode& n) {
   return h;
 }
 
+// The element types: one row per alternative of ElementShape, in documentation order, the name
+// beside its parser. A row missing for a new alternative fails to compile (the check below).
+struct ElementType {
+  const char* name;
+  ElementShape (*parse)(const YamlNode&);
+};
+constexpr std::array<ElementType, std::variant_size_v<ElementShape>> kElementTypes = {{
+    {"box", [](const YamlNode& n) -> ElementShape { return parseBox(n); }},
+    {"ramp", [](const YamlNode& n) -> ElementShape { return parseRamp(n); }},
+    {"step", [](const YamlNode& n) -> ElementShape { return parseStep(n); }},
+    {"stairs", [](const YamlNode& n) -> ElementShape { return parseStairs(n); }},
+    {"rails", [](const YamlNode& n) -> ElementShape { return parseRails(n); }},
+    {"stepping_field", [](const YamlNode& n) -> ElementShape { return parseSteppingField(n); }},
+    {"heightfield", [](const YamlNode& n) -> ElementShape { return parseHeightfield(n); }},
+}};
+constexpr bool everyRowFilled() {
+  for (const auto& t : kElementTypes) {
+    if (t.name == nullptr || t.parse == nullptr) return false;
+  }
+  return true;
+}
+static_assert(everyRowFilled(), "kElementTypes needs a row for every ElementShape alternative");
+const std::array<ElementType, std::variant_size_v<ElementShape>>& elementTypeTable() {
+  return kElementTypes;
+}
+
 TrackElement parseElement(const YamlNode& n) {
   if (!n.isMap()) n.fail("an element must be a map with a 'type'");
   TrackElement e;
@@ -325,25 +352,16 @@ TrackElement parseElement(const YamlNode& n) {
     e.color =
         Color{static_cast<float>(c[0]), static_cast<float>(c[1]), static_cast<float>(c[2]), 1.0f};
   }
-  if (e.type == "box") {
-    e.shape = parseBox(n);
-  } else if (e.type == "ramp") {
-    e.shape = parseRamp(n);
-  } else if (e.type == "step") {
-    e.shape = parseStep(n);
-  } else if (e.type == "stairs") {
-    e.shape = parseStairs(n);
-  } else if (e.type == "rails") {
-    e.shape = parseRails(n);
-  } else if (e.type == "stepping_field") {
-    e.shape = parseSteppingField(n);
-  } else if (e.type == "heightfield") {
-    e.shape = parseHeightfield(n);
-  } else {
+  const ElementType* kind = nullptr;
+  for (const auto& t : elementTypeTable()) {
+    if (e.type == t.name) kind = &t;
+  }
+  if (!kind) {
     std::string known;
     for (const auto& t : trackElementTypes()) known += (known.empty() ? "" : ", ") + t;
     type.fail("unknown element type '" + e.type + "' (known: " + known + ")");
   }
+  e.shape = kind->parse(n);
   return e;
 }
 
@@ -398,8 +416,11 @@ double TrackSpec::pathLength() const {
 }
 
 const std::vector<std::string>& trackElementTypes() {
-  static const std::vector<std::string> types = {"box",   "ramp",           "step",       "stairs",
-                                                 "rails", "stepping_field", "heightfield"};
+  static const std::vector<std::string> types = [] {
+    std::vector<std::string> t;
+    for (const auto& row : elementTypeTable()) t.push_back(row.name);
+    return t;
+  }();
   return types;
 }
 
