@@ -27,6 +27,7 @@
 #include "app/station/scenario.h"
 #include "core/input_error.h"
 #include "core/resources.h"
+#include "generation_test_util.h"
 
 namespace fs = std::filesystem;
 using namespace ebba;
@@ -54,14 +55,8 @@ int errorLine(F f, std::string* message = nullptr) {
   return -1;
 }
 
-// A folder of this test process: the fixed names below never meet those of a test run of
-// another checkout on the same machine (two runs deleting each other's libraries).
 fs::path tmpDir() {
-  static const fs::path dir = [] {
-    const fs::path d = fs::temp_directory_path() / ("ebba_test_gen_" + std::to_string(::getpid()));
-    fs::create_directories(d);
-    return d;
-  }();
+  static const fs::path dir = test::processTmpDir("ebba_test_gen_");
   return dir;
 }
 
@@ -71,10 +66,7 @@ std::string writeFile(const std::string& name, const std::string& text) {
   return p.string();
 }
 
-std::string readText(const std::string& file) {
-  std::ifstream in(file);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
+using test::readText;
 
 std::string freshLibrary(const std::string& name) {
   const std::string p = (tmpDir() / name).string();

@@ -23,6 +23,7 @@
 #include "app/generation/slurm_generation.h"
 #include "cli_run.h"
 #include "core/input_error.h"
+#include "generation_test_util.h"
 
 namespace fs = std::filesystem;
 using namespace ebba;
@@ -32,11 +33,8 @@ namespace {
 
 fs::path tmpDir() {
   static const fs::path dir = [] {
-    const fs::path d =
-        fs::temp_directory_path() / ("ebba_test_shards_" + std::to_string(::getpid()));
-    fs::remove_all(d);
-    fs::create_directories(d);
-    return d;
+    fs::remove_all(test::processTmpDir("ebba_test_shards_"));
+    return test::processTmpDir("ebba_test_shards_");
   }();
   return dir;
 }
@@ -47,10 +45,8 @@ std::string writeFile(const std::string& name, const std::string& text) {
   return p.string();
 }
 
-std::string readText(const std::string& file) {
-  std::ifstream in(file);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
+using test::contentOf;
+using test::readText;
 
 // 3 x 3 behaviors over 3 scenes: 27 pairs of about 0.4 s each (quadruped, 6 s of walking at
 // t_cycle 2 s: 3 cycles, the first discarded as it starts from standing).
@@ -82,27 +78,6 @@ struct SmallGrid {
            " --seed 3 --library " + library;
   }
 };
-
-// Per pair (session): its experiences as text, in the order they were made (time, then the
-// values): two libraries are equal when these maps are.
-std::map<std::string, std::vector<std::string>> contentOf(const std::string& library) {
-  std::map<std::string, std::vector<std::string>> pairs;
-  const auto lib = adaptation::BehaviorLibrary::open(library);
-  adaptation::ExperienceFilter f;
-  f.all_setups = true;
-  for (const auto& e : lib.experiences(f)) {
-    std::ostringstream s;
-    s.precision(17);
-    s << e.sim_time << "|" << e.cycle_duration << "|" << e.track << "|" << e.label << "|"
-      << e.operator_name;
-    for (double v : e.b.values) s << "," << v;
-    for (double v : e.z) s << ";" << v;
-    for (double v : e.p) s << ":" << v;
-    pairs[e.session].push_back(s.str());
-  }
-  for (auto& [k, v] : pairs) std::sort(v.begin(), v.end());
-  return pairs;
-}
 
 // A shell command line (not only ebba's arguments), its stdout and stderr together.
 CliResult runShell(const std::string& cmd) {

@@ -30,16 +30,15 @@
 #include "adaptation/knowledge_base.h"
 #include "core/input_error.h"
 #include "core/subprocess.h"
+#include "generation_test_util.h"
 
 namespace fs = std::filesystem;
 using namespace ebba;
 
 namespace {
 
-std::string readText(const std::string& file) {
-  std::ifstream in(file);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
+using test::contentOf;
+using test::readText;
 
 std::string writeFile(const fs::path& p, const std::string& text) {
   std::ofstream(p) << text;
@@ -55,25 +54,6 @@ std::string missingForCluster() {
     }
   }
   return "";
-}
-
-// Per pair (session): its experiences as text, sorted: equal maps, equal libraries.
-std::map<std::string, std::vector<std::string>> contentOf(const std::string& library) {
-  std::map<std::string, std::vector<std::string>> pairs;
-  const auto lib = adaptation::BehaviorLibrary::open(library);
-  adaptation::ExperienceFilter f;
-  f.all_setups = true;
-  for (const auto& e : lib.experiences(f)) {
-    std::ostringstream s;
-    s.precision(17);
-    s << e.sim_time << "|" << e.cycle_duration << "|" << e.track << "|" << e.label;
-    for (double v : e.b.values) s << "," << v;
-    for (double v : e.z) s << ";" << v;
-    for (double v : e.p) s << ":" << v;
-    pairs[e.session].push_back(s.str());
-  }
-  for (auto& [k, v] : pairs) std::sort(v.begin(), v.end());
-  return pairs;
 }
 
 // Sessions in a library that is being written (0 while it is created).
@@ -93,10 +73,9 @@ class LocalCluster {
   ~LocalCluster() { stop(); }
   // True when up; `log` gets the script's output.
   bool start(std::string* log) {
-    const ProcessResult r =
-        runProcess({EBBA_SOURCE_DIR "/tools/slurm-local-cluster.sh", "start", dir_.string(),
-                    "--cpus", "2"},
-                   120);
+    const ProcessResult r = runProcess(
+        {EBBA_SOURCE_DIR "/tools/slurm-local-cluster.sh", "start", dir_.string(), "--cpus", "2"},
+        120);
     *log = r.out + r.err;
     started_ = true;
     if (!r.ok()) return false;
@@ -112,7 +91,8 @@ class LocalCluster {
     std::string all;
     for (const char* f : {"log/slurmctld.log", "log/slurmd.log"}) {
       const std::string t = readText((dir_ / f).string());
-      all += std::string("--- ") + f + " (tail)\n" + t.substr(t.size() > 3000 ? t.size() - 3000 : 0);
+      all +=
+          std::string("--- ") + f + " (tail)\n" + t.substr(t.size() > 3000 ? t.size() - 3000 : 0);
     }
     return all;
   }
@@ -159,7 +139,8 @@ TEST(SlurmCluster, JobArrayWithAKilledTaskMergesToTheLibraryOfALocalRun) {
     if (req && std::string(req) == "1") FAIL() << "cannot start a Slurm cluster: " << missing;
     GTEST_SKIP() << "cannot start a Slurm cluster here: " << missing;
   }
-  const fs::path dir = fs::temp_directory_path() / ("ebba_test_slurm_" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("ebba_test_slurm_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   LocalCluster cluster(dir / "cluster");
@@ -167,26 +148,25 @@ TEST(SlurmCluster, JobArrayWithAKilledTaskMergesToTheLibraryOfALocalRun) {
   ASSERT_TRUE(cluster.start(&log)) << log << cluster.logs();
 
   // 4 x 3 behaviors over 3 scenes = 36 pairs, 9 per shard, about 0.4 s each (quadruped).
-  const std::string grid = writeFile(
-      dir / "grid.yaml",
-      "parameters:\n"
-      "  step_length_z: {range: [0.06, 0.1], values: 4}\n"
-      "  body_shift_z: {range: [0.41, 0.43], values: 3}\n"
-      "velocity: [0.06, 0, 0]\nnoise: 0.1\nevaluation_s: 6\nwarmup_cycles: 0\nbase: " +
-          writeFile(dir / "base.yaml", "t_cycle: 2\n") + "\n");
+  const std::string grid =
+      writeFile(dir / "grid.yaml",
+                "parameters:\n"
+                "  step_length_z: {range: [0.06, 0.1], values: 4}\n"
+                "  body_shift_z: {range: [0.41, 0.43], values: 3}\n"
+                "velocity: [0.06, 0, 0]\nnoise: 0.1\nevaluation_s: 6\nwarmup_cycles: 0\nbase: " +
+                    writeFile(dir / "base.yaml", "t_cycle: 2\n") + "\n");
   const std::string scenes = writeFile(dir / "scenes.yaml",
                                        "length: 4\nscenarios:\n  - {kind: flat}\n"
                                        "  - {kind: slope, angles_deg: [10]}\n"
                                        "  - {kind: rough, amplitude: 0.03, seeds: [1]}\n");
-  const std::string common = std::string(EBBA_CLI) +
-                             " kb generate --robot quadruped --grid " + grid + " --scenarios " +
-                             scenes + " --seed 5 --library ";
+  const std::string common = std::string(EBBA_CLI) + " kb generate --robot quadruped --grid " +
+                             grid + " --scenarios " + scenes + " --seed 5 --library ";
   const std::string merged = (dir / "merged.ebba").string();
   const std::string slurm_dir = (dir / "merged.slurm").string();
   const std::string driver_log = (dir / "driver.log").string();
-  const pid_t driver = startShell(common + merged + " --slurm --array 4 --poll 0.5 --slurm-dir " +
-                                      slurm_dir + " --time 10:00",
-                                  driver_log);
+  const pid_t driver = startShell(
+      common + merged + " --slurm --array 4 --poll 0.5 --slurm-dir " + slurm_dir + " --time 10:00",
+      driver_log);
 
   // Kill task 2 once it has stored a pair and before it has stored all of its 9: a crash in the
   // middle of a shard (SIGKILL of its ebba, whose pid its progress file names).
@@ -220,10 +200,10 @@ TEST(SlurmCluster, JobArrayWithAKilledTaskMergesToTheLibraryOfALocalRun) {
 
   // Meanwhile the same grid locally, 2 workers.
   const std::string local = (dir / "local.ebba").string();
-  const ProcessResult lr = runProcess(
-      {EBBA_CLI, "kb",   "generate", "--robot", "quadruped", "--grid",  grid,   "--scenarios",
-       scenes,   "--seed", "5",      "--jobs",  "2",         "--quiet", "--library", local},
-      600);
+  const ProcessResult lr =
+      runProcess({EBBA_CLI, "kb", "generate", "--robot", "quadruped", "--grid", grid, "--scenarios",
+                  scenes, "--seed", "5", "--jobs", "2", "--quiet", "--library", local},
+                 600);
   ASSERT_TRUE(lr.ok()) << lr.out << lr.err;
 
   const int code = waitExit(driver, 600);
@@ -255,10 +235,9 @@ TEST(SlurmCluster, JobArrayWithAKilledTaskMergesToTheLibraryOfALocalRun) {
   EXPECT_EQ(lines(merged + ".generate-done"), lines(local + ".generate-done"));
 
   // Run again: everything is complete, nothing is submitted, the merge adds nothing.
-  const ProcessResult again =
-      runProcess({"/bin/sh", "-c",
-                  common + merged + " --slurm --array 4 --poll 0.5 --slurm-dir " + slurm_dir},
-                 300);
+  const ProcessResult again = runProcess(
+      {"/bin/sh", "-c", common + merged + " --slurm --array 4 --poll 0.5 --slurm-dir " + slurm_dir},
+      300);
   EXPECT_TRUE(again.ok()) << again.out << again.err;
   EXPECT_NE(again.out.find("merged 0 experiences"), std::string::npos) << again.out;
   EXPECT_NE(again.err.find("4 shards complete before, 0 to submit"), std::string::npos)
