@@ -115,12 +115,11 @@ int runSlurm(Args& args, GenerationOptions o) {
   std::printf(
       "generated %zu pairs in %d shards on Slurm (jobs %s); merged %lld experiences into %s "
       "(%lld were there already) in %.1f s; the library holds %lld experiences of this "
-      "generation; %.1f s in all, %.0f CPU-s in the shards' last attempts (%.0f experiences per "
-      "CPU-hour)\n",
+      "generation; %.1f s in all, %.0f CPU-s in the shards (%.0f experiences per CPU-hour)\n",
       r.pairs_total, slurm.shards(), jobs.empty() ? "none needed" : jobs.c_str(),
       r.experiences_added, o.library.c_str(), r.experiences_skipped, r.merge_s, r.experiences_total,
       r.wall_s, r.cpu_s,
-      r.cpu_s > 0 ? static_cast<double>(r.experiences_added) / (r.cpu_s / 3600.0) : 0.0);
+      r.cpu_s > 0 ? static_cast<double>(r.experiences_total) / (r.cpu_s / 3600.0) : 0.0);
   std::fflush(stdout);
   return 0;
 }

@@ -11,10 +11,12 @@
 #include <cerrno>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <iterator>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -103,6 +105,22 @@ int takeLock(const std::string& path) {
     throw InputError(path, 0, "another `ebba kb generate` is running on this library");
   }
   return fd;
+}
+
+// CPU seconds (user + system) of a live process from /proc/PID/stat; 0 if it is gone.
+double processCpuSeconds(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+  std::string text((std::istreambuf_iterator<char>(in)), {});
+  const auto close = text.rfind(')');  // the command name may hold spaces
+  if (close == std::string::npos) return 0.0;
+  std::istringstream fields(text.substr(close + 2));
+  std::string f;
+  double ticks = 0.0;
+  // After the name: state is field 3; utime and stime are fields 14 and 15.
+  for (int k = 3; k <= 15 && fields >> f; ++k) {
+    if (k >= 14) ticks += std::strtod(f.c_str(), nullptr);
+  }
+  return ticks / static_cast<double>(::sysconf(_SC_CLK_TCK));
 }
 
 // Replaces `path` by `text` atomically (a reader sees the old or the new file, never half).
@@ -318,6 +336,19 @@ GenerationSummary KnowledgeGeneration::run() {
   // The progress line on stderr and, with progress_file, the same figures as JSON; `state` is
   // running, complete (every pair of the shard done), incomplete (failed or left pairs) or
   // interrupted.
+  // CPU time of the shard's earlier attempts (a resumed run): carried on from its progress file.
+  double cpu_before = 0.0;
+  if (!options_.progress_file.empty()) {
+    std::ifstream in(options_.progress_file);
+    try {
+      nlohmann::json old;
+      if (in >> old; old.is_object()) {
+        cpu_before = old.value("cpu_s_total", old.value("cpu_s", 0.0));
+      }
+    } catch (const nlohmann::json::exception&) {
+      // No earlier figure (a first run, or a file cut short): count from zero.
+    }
+  }
   auto progress = [&](const char* state, bool print = true) {
     const double e = elapsed();
     const bool running = std::strcmp(state, "running") == 0;
@@ -337,8 +368,14 @@ GenerationSummary KnowledgeGeneration::run() {
       ::getrusage(RUSAGE_SELF, &self);
       ::getrusage(RUSAGE_CHILDREN, &kids);
       auto secs = [](const timeval& t) { return t.tv_sec + t.tv_usec * 1e-6; };
-      j["cpu_s"] =
+      double cpu =
           secs(self.ru_utime) + secs(self.ru_stime) + secs(kids.ru_utime) + secs(kids.ru_stime);
+      // Workers still running are not in RUSAGE_CHILDREN yet: their own counters.
+      if (running) {
+        for (const auto& w : workers) cpu += processCpuSeconds(w.pid);
+      }
+      j["cpu_s"] = cpu;                     // this attempt
+      j["cpu_s_total"] = cpu_before + cpu;  // every attempt of this shard
       j["state"] = state;
       j["host"] = host;
       j["pid"] = static_cast<long>(::getpid());

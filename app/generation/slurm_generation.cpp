@@ -674,7 +674,10 @@ SlurmSummary SlurmGeneration::run() {
     }
   }
   sum.merge_s = std::chrono::duration<double>(Clock::now() - m0).count();
-  for (int i = 0; i < n; ++i) sum.cpu_s += readProgress(progressPath(i)).value("cpu_s", 0.0);
+  for (int i = 0; i < n; ++i) {
+    const nlohmann::json p = readProgress(progressPath(i));
+    sum.cpu_s += p.value("cpu_s_total", p.value("cpu_s", 0.0));
+  }
   {
     const auto all = adaptation::BehaviorLibrary::open(gen_.library, robot_);
     adaptation::ExperienceFilter f;

@@ -41,7 +41,7 @@ struct SlurmSummary {
   size_t pairs_total = 0, pairs_done = 0;
   std::vector<std::string> jobs;    // submitted job ids, this run and earlier ones
   long long experiences_total = 0;  // of this generation in the library after the merge
-  // CPU time of the shards' last attempts (process and workers), from their progress files.
+  // CPU time of the shards, every attempt (process and workers), from their progress files.
   double cpu_s = 0.0;
   double wall_s = 0.0, merge_s = 0.0;
 };
