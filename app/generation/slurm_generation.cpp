@@ -336,13 +336,24 @@ std::string SlurmGeneration::script() const {
        "  done\n"
        "}\n";
   s << "set +e\n";
+  s << "child=\n";
+  s << "signalled=0\n";
+  s << "trap 'signalled=1; if [ -n \"$child\" ]; then kill -TERM \"$child\" 2>/dev/null; fi' TERM "
+       "INT\n";
   s << cmd.substr(1) << " \"$local\" &\n";
   s << "child=$!\n";
-  s << "trap 'kill -TERM \"$child\" 2>/dev/null' TERM INT\n";
+  s << "# A signal before the run started: stop it at once.\n";
+  s << "if [ \"$signalled\" = 1 ]; then kill -TERM \"$child\" 2>/dev/null; fi\n";
   s << "wait \"$child\"\n";
   s << "rc=$?\n";
-  s << "# A trapped signal ends the first wait early: wait for the run itself.\n";
-  s << "while kill -0 \"$child\" 2>/dev/null; do wait \"$child\"; rc=$?; done\n";
+  s << "# A trapped signal ends a wait early (status 128 + signal): wait again for the run's own\n"
+       "# status (127: it was already collected).\n";
+  s << "while [ \"$signalled\" = 1 ]; do\n"
+       "  signalled=0\n"
+       "  wait \"$child\"\n"
+       "  r=$?\n"
+       "  if [ \"$r\" -ne 127 ]; then rc=$r; fi\n"
+       "done\n";
   s << "copy_back || rc=1\n";
   s << "rm -rf \"$work\"\n";
   s << "exit $rc\n";
