@@ -424,7 +424,12 @@ SlurmSummary SlurmGeneration::run() {
   std::vector<bool> complete(n, false);
   auto shardComplete = [&](int i) {
     const nlohmann::json p = readProgress(progressPath(i));
-    if (p.value("state", "") == "complete") return true;
+    // Complete for this grid and these shards: a progress file of another grid (scenes added
+    // to the scenarios file, say) or another --array does not count.
+    if (p.value("state", "") == "complete" && p.value("shards", -1) == n &&
+        p.value("pairs_total", size_t{0}) == shard_pairs_[i]) {
+      return true;
+    }
     // A shard done before this driver existed (or whose progress file is lost) counts by its
     // library, the only truth.
     return shardPairsDone(i) == shard_pairs_[i];
