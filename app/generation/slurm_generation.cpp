@@ -444,7 +444,15 @@ SlurmSummary SlurmGeneration::run() {
     for (int attempt = 0;; ++attempt) {
       r = runProcess(cmd, 120);
       if (r.ok() || attempt >= 4 || g_stop) break;
-      // The controller busy or restarting: Slurm's own advice is to try again.
+      // The controller busy or restarting: Slurm's own advice is to try again. A refusal
+      // (a partition that does not exist, a time above its limit) is final.
+      const std::string why = r.err + r.out;
+      bool transient = r.timed_out;
+      for (const char* t : {"timed out", "Unable to contact", "temporarily", "try again",
+                            "Connection refused", "Zero Bytes were transmitted"}) {
+        if (why.find(t) != std::string::npos) transient = true;
+      }
+      if (!transient) break;
       std::fprintf(stderr, "kb generate: sbatch failed (%s); trying again in 10 s\n",
                    firstLine(r.err + r.out).c_str());
       for (int k = 0; k < 100 && !g_stop; ++k) ::usleep(100000);
