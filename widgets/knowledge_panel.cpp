@@ -180,6 +180,14 @@ KnowledgePanel::KnowledgePanel(QWidget* parent) : QWidget(parent) {
   fitScrollBody(this, 160);
 }
 
+void KnowledgePanel::showPage(Page page) {
+  tabs_->setCurrentIndex(static_cast<int>(page));
+}
+
+KnowledgePanel::Page KnowledgePanel::page() const {
+  return static_cast<Page>(tabs_->currentIndex());
+}
+
 void KnowledgePanel::setDetailsVisible(bool visible) {
   details_->setVisible(visible);
   const QSignalBlocker block(details_toggle_);

@@ -74,6 +74,11 @@ class KnowledgePanel : public QWidget {
   void setDetailsVisible(bool visible);
   bool detailsVisible() const;
 
+  // The tabs below: the last experience, the case ranking, the model slice.
+  enum class Page { LastExperience = 0, CaseRanking = 1, ModelSlice = 2 };
+  void showPage(Page page);
+  Page page() const;
+
   ModelSlicePlot* modelSlice() const { return slice_; }
   QTableWidget* rankingTable() const { return ranking_; }
   QTreeWidget* experienceTree() const { return experience_; }

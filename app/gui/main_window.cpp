@@ -5,10 +5,12 @@
 #include <QDateTime>
 #include <QDir>
 #include <QDockWidget>
+#include <QGuiApplication>
 #include <QKeyEvent>
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QPushButton>
+#include <QScreen>
 #include <QSettings>
 #include <QStandardPaths>
 #include <QStatusBar>
@@ -40,6 +42,10 @@
 namespace ebba::app {
 
 namespace {
+
+// The dock column's default width: the widest panel's minimum (the run control, about 400 px)
+// with some room; the 3D view gets the rest (850 of 1280 px).
+constexpr int kColumnWidth = 430;
 
 std::vector<widgets::FeatureSpec> performanceSpecs() {
   std::vector<widgets::FeatureSpec> v;
@@ -179,11 +185,20 @@ MainWindow::MainWindow(const StationWindowOptions& options, QWidget* parent)
 
   const std::unique_ptr<QSettings> settingsFile = openSettings();
   QSettings& settings = *settingsFile;
-  restoreGeometry(settings.value("window/geometry").toByteArray());
+  if (!options_.restore_layout ||
+      !restoreGeometry(settings.value("window/geometry").toByteArray())) {
+    const QScreen* screen = QGuiApplication::primaryScreen();
+    resize(defaultSize(screen ? screen->availableGeometry() : QRect(0, 0, 1280, 800)));
+  }
   // Past runs of this library: its run history (the Session adds each run it finishes).
   for (const app::RunRecord& r : *session_->view()->history) past_runs_.push_back(toWidget(r));
   scores_->setPastRuns(past_runs_);
-  restoreState(settings.value("window/state").toByteArray());
+  // A state saved by another version of the layout is refused by restoreState (it compares the
+  // version): the default layout stays, rather than docks restored on three sides.
+  if (options_.restore_layout) {
+    restoreState(settings.value("window/state").toByteArray(), kLayoutVersion);
+  }
+  if (isAutonomous(mode_)) showPanelsFor(mode_);
 
   // 3D view at display rate, panels at 10 Hz: both only read the latest published state.
   timer_.setInterval(16);
@@ -241,11 +256,21 @@ std::string MainWindow::checkLibrary(const std::string& path, const std::string&
 }
 
 void MainWindow::buildDocks() {
-  auto dock = [this](QWidget* w, const QString& title, const QString& name, Qt::DockWidgetArea a) {
+  // Every dock in one column right of the 3D view (not on three sides of it, where the view kept
+  // a fifth of the window): the run control on top, the panels below it as tabs. The right
+  // column spans the window's height, so a telemetry dock moved to the bottom stays under the
+  // view only.
+  setDockOptions(QMainWindow::AnimatedDocks | QMainWindow::AllowTabbedDocks |
+                 QMainWindow::AllowNestedDocks);
+  setTabPosition(Qt::RightDockWidgetArea, QTabWidget::North);
+  setTabPosition(Qt::LeftDockWidgetArea, QTabWidget::North);
+  setCorner(Qt::TopRightCorner, Qt::RightDockWidgetArea);
+  setCorner(Qt::BottomRightCorner, Qt::RightDockWidgetArea);
+  auto dock = [this](QWidget* w, const QString& title, const QString& name) {
     auto* d = new QDockWidget(title, this);
     d->setObjectName(name);
     d->setWidget(w);
-    addDockWidget(a, d);
+    addDockWidget(Qt::RightDockWidgetArea, d);
     return d;
   };
   const auto& schema = station().controller().schema();
@@ -261,19 +286,20 @@ void MainWindow::buildDocks() {
   ll->setContentsMargins(0, 0, 0, 0);
   ll->addWidget(behavior_, 1);
   ll->addWidget(drive_);
-  dock(left, tr("Behavior"), "behaviorDock", Qt::LeftDockWidgetArea);
+  QDockWidget* behaviorDock = dock(left, tr("Behavior"), "behaviorDock");
 
   run_ = new widgets::RunControl(this);
   run_->setRobots(toList(shippedRobots()), QString::fromStdString(options_.robot));
   run_->setTracks(toList(shippedTracks()), QString::fromStdString(options_.track));
   run_->setSpeed(options_.speed);
-  dock(run_, tr("Run"), "runDock", Qt::RightDockWidgetArea);
+  // A few rows that need no more height than they have: the tabs below take the rest.
+  run_->setMaximumHeight(run_->sizeHint().height());
+  run_dock_ = dock(run_, tr("Run"), "runDock");
   prio_ = new widgets::PrioritizationPanel(performanceSpecs(), this);
-  QDockWidget* prioDock =
-      dock(prio_, tr("Prioritization"), "prioritizationDock", Qt::RightDockWidgetArea);
+  QDockWidget* prioDock = dock(prio_, tr("Priorities"), "prioritizationDock");
   scores_ = new widgets::ScoreBoard(this);
   scores_->setOperatorName(QString::fromStdString(session_->options().recorder.operator_name));
-  QDockWidget* scoreDock = dock(scores_, tr("Score board"), "scoreDock", Qt::RightDockWidgetArea);
+  QDockWidget* scoreDock = dock(scores_, tr("Scores"), "scoreDock");
   knowledge_ = new widgets::KnowledgePanel(this);
   knowledge_->setFeatures(contextSpecs(), performanceSpecs());
   knowledge_->setLibraryPath(QString::fromStdString(library_path_));
@@ -286,17 +312,14 @@ void MainWindow::buildDocks() {
             session_->post(command::SetSliceAxes{param, feature});
           });
   knowledge_->setOperatorName(QString::fromStdString(session_->options().recorder.operator_name));
-  QDockWidget* knowledgeDock =
-      dock(knowledge_, tr("Knowledge"), "knowledgeDock", Qt::RightDockWidgetArea);
-  // Score board, prioritization and knowledge share one column as tabs: the 3D view keeps room.
-  tabifyDockWidget(scoreDock, prioDock);
-  tabifyDockWidget(prioDock, knowledgeDock);
-  scoreDock->raise();
+  QDockWidget* knowledgeDock = dock(knowledge_, tr("Knowledge"), "knowledgeDock");
   telemetry_ = new widgets::TelemetryPanel(this);
   telemetry_->setSeries(widgets::TelemetryPanel::Group::Performance, performanceSpecs());
   telemetry_->setSeries(widgets::TelemetryPanel::Group::Context, contextSpecs());
   telemetry_->setSeries(widgets::TelemetryPanel::Group::Behavior, behaviorSpecs(schema));
-  dock(telemetry_, tr("Telemetry"), "telemetryDock", Qt::BottomDockWidgetArea);
+  QDockWidget* telemetryDock = dock(telemetry_, tr("Telemetry"), "telemetryDock");
+  tab_docks_ = {behaviorDock, scoreDock, knowledgeDock, prioDock, telemetryDock};
+  defaultLayout();
 
   // User actions go to the Session as typed commands.
   connect(behavior_, &widgets::BehaviorPanel::behaviorEdited, this,
@@ -419,7 +442,103 @@ void MainWindow::buildMenus() {
   connect(restart_action_, &QAction::triggered, this, [this] { restartRun(); });
 
   QMenu* view = menuBar()->addMenu(tr("&View"));
-  for (QDockWidget* d : findChildren<QDockWidget*>()) view->addAction(d->toggleViewAction());
+  // One key for the whole column: the 3D view gets the window, and the same docks come back.
+  panels_action_ = view->addAction(tr("&Panels"));
+  panels_action_->setObjectName("actionPanels");
+  panels_action_->setCheckable(true);
+  panels_action_->setChecked(true);
+  panels_action_->setShortcut(QKeySequence(Qt::Key_F9));
+  panels_action_->setToolTip(
+      tr("Hide all panels (the 3D view gets the window) or show them again"));
+  connect(panels_action_, &QAction::toggled, this, [this](bool show) {
+    if (!show) {
+      hidden_by_panels_.clear();
+      for (QDockWidget* d : findChildren<QDockWidget*>()) {
+        if (d->isHidden()) continue;
+        hidden_by_panels_ << d;
+        d->hide();
+      }
+      return;
+    }
+    const QList<QDockWidget*> docks =
+        hidden_by_panels_.isEmpty() ? findChildren<QDockWidget*>() : hidden_by_panels_;
+    for (QDockWidget* d : docks) d->show();
+    hidden_by_panels_.clear();
+  });
+  view->addSeparator();
+  view->addAction(run_dock_->toggleViewAction());
+  for (QDockWidget* d : tab_docks_) view->addAction(d->toggleViewAction());
+  view->addSeparator();
+  QAction* reset = view->addAction(tr("&Default layout"));
+  reset->setObjectName("actionDefaultLayout");
+  reset->setToolTip(tr("Every panel back in the column beside the 3D view"));
+  connect(reset, &QAction::triggered, this, [this] {
+    panels_action_->setChecked(true);
+    defaultLayout();
+  });
+}
+
+QSize MainWindow::defaultSize(const QRect& available) {
+  return QSize(1280, 800).boundedTo(available.size());
+}
+
+void MainWindow::fitToScreen() {
+  const QScreen* s = screen();
+  if (!s) s = QGuiApplication::primaryScreen();
+  if (!s) return;
+  const QRect avail = s->availableGeometry();
+  // The frame a window manager adds (none before the window is shown, or without one).
+  const QSize frame = frameGeometry().size() - geometry().size();
+  const QSize fit = size().boundedTo(avail.size() - frame);
+  if (fit != size()) resize(fit);
+  QRect f = frameGeometry();
+  if (f.right() > avail.right()) f.moveRight(avail.right());
+  if (f.bottom() > avail.bottom()) f.moveBottom(avail.bottom());
+  if (f.left() < avail.left()) f.moveLeft(avail.left());
+  if (f.top() < avail.top()) f.moveTop(avail.top());
+  if (f.topLeft() != frameGeometry().topLeft()) move(f.topLeft());
+}
+
+void MainWindow::defaultLayout() {
+  // The run control (a few rows) on top of the column, the panels below it as tabs; the column
+  // kColumnWidth wide (or what the widest panel needs), so the 3D view keeps about two thirds
+  // of a 1280x800 window. The operators of thesis 4.4.2 had a real-size 3D view and two touch
+  // screens for telemetry and parameters; on one screen the view comes first.
+  for (QDockWidget* d : findChildren<QDockWidget*>()) {
+    d->setFloating(false);
+    if (dockWidgetArea(d) != Qt::RightDockWidgetArea) addDockWidget(Qt::RightDockWidgetArea, d);
+  }
+  splitDockWidget(run_dock_, tab_docks_.front(), Qt::Vertical);
+  for (int i = 1; i < tab_docks_.size(); ++i) tabifyDockWidget(tab_docks_.front(), tab_docks_[i]);
+  for (QDockWidget* d : findChildren<QDockWidget*>()) d->show();
+  tab_docks_.front()->raise();
+  int column = kColumnWidth;
+  for (QDockWidget* d : findChildren<QDockWidget*>()) {
+    column = std::max(column, d->minimumSizeHint().width());
+  }
+  resizeDocks({run_dock_}, {column}, Qt::Horizontal);
+  resizeDocks({run_dock_, tab_docks_.front()}, {run_dock_->sizeHint().height(), height()},
+              Qt::Vertical);
+}
+
+void MainWindow::showPanelsFor(Mode mode) {
+  // Manual: the behavior the operator tunes. Autonomous: why the configurator chose what runs
+  // (the case ranking, thesis 5.2; the model's slice, thesis fig. 7.3).
+  QDockWidget* behaviorDock = tab_docks_.front();
+  QDockWidget* knowledgeDock = findChild<QDockWidget*>("knowledgeDock");
+  switch (mode) {
+    case Mode::Manual:
+      behaviorDock->raise();
+      break;
+    case Mode::CaseBased:
+      knowledge_->showPage(widgets::KnowledgePanel::Page::CaseRanking);
+      knowledgeDock->raise();
+      break;
+    case Mode::ModelBased:
+      knowledge_->showPage(widgets::KnowledgePanel::Page::ModelSlice);
+      knowledgeDock->raise();
+      break;
+  }
 }
 
 void MainWindow::showError(const QString& title, const QString& text) {
@@ -481,6 +600,7 @@ void MainWindow::setMode(Mode mode) {
   behavior_->setReadOnly(isAutonomous(mode));
   run_->setMode(toWidget(mode));
   session_->post(command::SetMode{mode});
+  showPanelsFor(mode);
   if (isAutonomous(mode)) {
     // An autonomous mode is the configurator driving along the path (thesis 5.3.1): it follows
     // the path if the mode could be switched on (it stays manual otherwise, with the error).
@@ -659,7 +779,7 @@ void MainWindow::saveSettings() {
   const std::unique_ptr<QSettings> settingsFile = openSettings();
   QSettings& settings = *settingsFile;
   settings.setValue("window/geometry", saveGeometry());
-  settings.setValue("window/state", saveState());
+  settings.setValue("window/state", saveState(kLayoutVersion));
   settings.setValue("station/robot", QString::fromStdString(options_.robot));
   settings.setValue("station/track", QString::fromStdString(options_.track));
   settings.setValue("station/operator", QString::fromStdString(session_->view()->operator_name));

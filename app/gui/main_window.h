@@ -1,13 +1,13 @@
-// MainWindow: the operator station, a front end over a Session. The 3D view in the centre;
-// docks for the behavior panel and driving, run control, prioritization, score board,
-// knowledge base and telemetry. It renders the Station's latest snapshot and the Session's
-// published view, and turns what the user does into Session commands; the simulation runs in
-// the StationRunner's worker thread and the GUI never waits for it. It computes nothing the
-// Session computes. Layout, robot, track and operator persist (QSettings). The behavior library
-// is checked before anything runs: one that cannot be used is refused with a dialog, and the
-// station then runs without one (nothing can be recorded, no autonomous mode) instead of
-// losing what the operator believes is being recorded. Every error is shown once, in a dialog
-// and on stderr.
+// MainWindow: the operator station, a front end over a Session. The 3D view takes most of the
+// window; one column of docks beside it: run control on top, and below it the behavior panel
+// (with driving), score board, knowledge base, prioritization and telemetry as tabs. It renders
+// the Station's latest snapshot and the Session's published view, and turns what the user does into
+// Session commands; the simulation runs in the StationRunner's worker thread and the GUI never
+// waits for it. It computes nothing the Session computes. Layout, robot, track and operator persist
+// (QSettings). The behavior library is checked before anything runs: one that cannot be used is
+// refused with a dialog, and the station then runs without one (nothing can be recorded, no
+// autonomous mode) instead of losing what the operator believes is being recorded. Every error is
+// shown once, in a dialog and on stderr.
 #pragma once
 
 #include <QMainWindow>
@@ -34,6 +34,7 @@ class DriveControl;
 }  // namespace ebba::widgets
 
 class QAction;
+class QDockWidget;
 
 namespace ebba::app {
 
@@ -49,6 +50,9 @@ struct StationWindowOptions {
   // dialog, and manual, without a usable library).
   Mode mode = Mode::Manual;
   std::string settings_file;  // QSettings file (tests); empty: the user's settings
+  // Restore the saved window geometry and dock layout (false: the default layout, e.g. for a
+  // screenshot that must look the same on every machine).
+  bool restore_layout = true;
 };
 
 class MainWindow : public QMainWindow {
@@ -76,6 +80,16 @@ class MainWindow : public QMainWindow {
   // cannot (naming the file), or an empty string. Creates a missing library.
   static std::string checkLibrary(const std::string& path, const std::string& robot,
                                   const RecorderOptions& tags);
+
+  // The dock layout's version in the saved window state: a state saved by another layout (an
+  // older one, docks on three sides) is ignored and the default layout used instead.
+  static constexpr int kLayoutVersion = 2;
+  // The window's default size: 1280x800, or less where the screen's available area is smaller.
+  static QSize defaultSize(const QRect& available);
+  // Resizes and moves the window (frame included) into the available area of its screen.
+  void fitToScreen();
+  // Hides all docks (the 3D view gets the whole window) or shows again those hidden that way.
+  QAction* panelsAction() const { return panels_action_; }
 
   // The menu's actions (shared by the menu bar, the run control and the keyboard).
   QAction* pauseAction() const { return pause_action_; }
@@ -124,6 +138,10 @@ class MainWindow : public QMainWindow {
 
  private:
   void buildDocks();
+  // The docks' default arrangement: one column right of the 3D view.
+  void defaultLayout();
+  // The panel that explains what drives the robot in this mode comes to the front.
+  void showPanelsFor(Mode mode);
   void buildMenus();
   void keyPressEvent(QKeyEvent* e) override;
   void saveSettings();
@@ -142,6 +160,8 @@ class MainWindow : public QMainWindow {
   widgets::KnowledgePanel* knowledge_ = nullptr;
   widgets::RunControl* run_ = nullptr;
   widgets::DriveControl* drive_ = nullptr;
+  QDockWidget* run_dock_ = nullptr;
+  QList<QDockWidget*> tab_docks_;  // the tabbed docks below the run control, in tab order
   QTimer timer_, panel_timer_;
   double last_telemetry_t_ = -1.0;
   size_t runs_seen_ = 0;       // finished runs of the Session already shown and stored
@@ -158,6 +178,8 @@ class MainWindow : public QMainWindow {
   QAction* step_cycle_action_ = nullptr;
   QAction* restart_action_ = nullptr;
   QAction* quit_action_ = nullptr;
+  QAction* panels_action_ = nullptr;
+  QList<QDockWidget*> hidden_by_panels_;  // docks the Panels action hid (shown again by it)
   QPointer<QMessageBox> error_box_;
   int errors_in_box_ = 0;
   int errors_shown_ = 0;

@@ -162,6 +162,8 @@ int main(int argc, char** argv) {
   opts.gl = qEnvironmentVariableIntValue("EBBA_NO_GL") == 0;
   // A screenshot run is a batch job: simulate as fast as possible up to the requested time.
   opts.speed = shot.isEmpty() ? speed : 0.0;
+  // ... in the default layout and size, the same on every machine.
+  opts.restore_layout = !batch;
 
   std::unique_ptr<ebba::app::MainWindow> window;
   try {
@@ -175,8 +177,11 @@ int main(int argc, char** argv) {
     // Asked to record and nothing could be stored: the station must not run for nothing.
     return refuseToStart("--record: " + window->libraryError(), 2, interactive);
   }
-  window->resize(1280, 800);
+  // The saved size, or 1280x800; never larger than the screen's available area (frame included,
+  // which is known once the window is shown).
+  window->fitToScreen();
   window->show();
+  QTimer::singleShot(0, window.get(), [w = window.get()] { w->fitToScreen(); });
   if (parser.isSet(recordOpt)) window->setRecording(true);
   if (parser.isSet(followOpt)) window->setFollowPath(true);
 

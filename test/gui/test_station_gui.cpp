@@ -108,7 +108,7 @@ TEST(StationGui, LayoutPersistsAcrossRestarts) {
     w.show();
     ASSERT_TRUE(QTest::qWaitForWindowExposed(&w));
     w.findChild<QDockWidget*>("telemetryDock")->hide();
-    state = w.saveState();
+    state = w.saveState(MainWindow::kLayoutVersion);
     w.close();
   }
   QSettings s(QString::fromStdString(o.settings_file), QSettings::IniFormat);
