@@ -313,7 +313,13 @@ void OsgWidget::initializeGL() {
   hs->setMode(GL_LIGHTING, osg::StateAttribute::OFF);
   hs->setMode(GL_DEPTH_TEST, osg::StateAttribute::OFF);
   hs->setMode(GL_BLEND, osg::StateAttribute::ON);
-  hs->setAttributeAndModes(new osg::BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA));
+  // Colour blends over the scene; the framebuffer's alpha stays 1. With alpha blended too, the
+  // glyphs' soft edges left alpha below 1, and Qt, composing the view as premultiplied, showed
+  // them as yellow and red fringes (the text looked like a bitmap font). OVERRIDE: osgText's
+  // own blend function would blend alpha.
+  hs->setAttributeAndModes(
+      new osg::BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE),
+      osg::StateAttribute::ON | osg::StateAttribute::OVERRIDE);
   hs->setRenderingHint(osg::StateSet::TRANSPARENT_BIN);
   hud_->addChild(hudGeode);
   root_->addChild(hud_);

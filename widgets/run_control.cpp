@@ -4,6 +4,7 @@
 #include <QComboBox>
 #include <QFormLayout>
 #include <QHBoxLayout>
+#include <QLabel>
 #include <QPushButton>
 #include <QToolButton>
 #include <cmath>
@@ -42,26 +43,35 @@ RunControl::RunControl(QWidget* parent) : QWidget(parent) {
          "configurator chooses it from the knowledge base (cases or model)."));
   connect(mode_, QOverload<int>::of(&QComboBox::activated), this,
           [this](int) { emit modeChanged(mode()); });
-  form->addRow(tr("Mode"), mode_);
-
+  // Mode and learning, robot and track share a row each: the dock stays four rows short, and
+  // the panels below it (tabs in the same column) keep the height.
   learning_ = new QCheckBox(tr("Learning"));
   learning_->setObjectName("runLearning");
   learning_->setToolTip(tr("Evaluate behaviors and add the experiences to the knowledge base"));
   connect(learning_, &QCheckBox::toggled, this, &RunControl::learningToggled);
-  form->addRow(QString(), learning_);
+  auto* modeRow = new QHBoxLayout;
+  modeRow->addWidget(mode_, 1);
+  modeRow->addWidget(learning_);
+  form->addRow(tr("Mode"), modeRow);
 
   robot_ = new QComboBox;
   robot_->setObjectName("runRobot");
   robot_->setToolTip(tr("Robot model (restarts the simulation)"));
   connect(robot_, QOverload<int>::of(&QComboBox::activated), this,
           [this](int) { emit robotSelected(robot_->currentText()); });
-  form->addRow(tr("Robot"), robot_);
   track_ = new QComboBox;
   track_->setObjectName("runTrack");
   track_->setToolTip(tr("Track (terrain and path; restarts the simulation)"));
   connect(track_, QOverload<int>::of(&QComboBox::activated), this,
           [this](int) { emit trackSelected(track_->currentText()); });
-  form->addRow(tr("Track"), track_);
+  auto* scene = new QHBoxLayout;
+  scene->addWidget(robot_, 1);
+  scene->addSpacing(6);
+  auto* trackLabel = new QLabel(tr("Track"));
+  trackLabel->setBuddy(track_);
+  scene->addWidget(trackLabel);
+  scene->addWidget(track_, 1);
+  form->addRow(tr("Robot"), scene);
 
   auto* sim = new QHBoxLayout;
   sim->setSpacing(2);

@@ -405,6 +405,32 @@ TEST(OperatorOverlay, LongLinesWrapInsideTheView) {
   }
 }
 
+TEST(OperatorOverlay, TheTextHasNoColouredFringes) {
+  if (!SceneView::openGlAvailable()) GTEST_SKIP() << "no OpenGL here";
+  // White text on a grey box over a pale sky: every pixel there is nearly grey. The glyphs'
+  // soft edges must blend colour only; with the framebuffer's alpha blended below 1 there, Qt
+  // composed them (as in the window and its screenshots) into yellow and red fringes.
+  SceneView view;
+  view.resize(480, 300);
+  view.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&view));
+  view.setOverlayText("t 12.345 s   mode: manual   PAUSED\nspeed: requested as fast as possible");
+  QTRY_VERIFY_WITH_TIMEOUT(view.framesRendered() > 1, 3000);
+  QTest::qWait(250);  // the overlay is applied at most every 100 ms
+  const QImage img = view.grab().toImage().convertToFormat(QImage::Format_RGB32);
+  ASSERT_FALSE(img.isNull());
+  int white = 0, coloured = 0;
+  for (int y = 0; y < 50; ++y) {
+    for (int x = 0; x < img.width() / 2; ++x) {
+      const QColor c = img.pixelColor(x, y);
+      white += c.lightness() > 190;
+      coloured += c.hsvSaturation() > 100 && c.value() > 80;
+    }
+  }
+  EXPECT_GT(white, 100);  // the text is there
+  EXPECT_EQ(coloured, 0);
+}
+
 TEST(OperatorOverlay, TheRecordingBadgeNeverCoversAStatusLine) {
   if (!SceneView::openGlAvailable()) GTEST_SKIP() << "no OpenGL here";
   OverlayStatus s;
@@ -715,11 +741,11 @@ TEST(OperatorKnowledge, RankingShowsBehaviorsAndMarksTheChosenCase) {
 // --- sizes ------------------------------------------------------------------------------------
 
 TEST(OperatorLayout, PanelsFitA1024x700Window) {
-  // The station docks the behavior panel over the drive control on the left, the run control
-  // over the tabbed score board / prioritization / knowledge on the right, around a 3D view of
-  // at least 320 x 240, and the telemetry below across the whole width. At 1024 x 700 (less a
-  // 24 px status bar, 22 px per dock title, 28 px for the tab bar of tabbed docks) the minimum
-  // sizes must add up, or docks overlap.
+  // The station docks every panel in one column beside the 3D view: the run control on top,
+  // below it the behavior panel (over the drive control), score board, knowledge,
+  // prioritization and telemetry as tabs. At 1024 x 700 (less a 24 px status bar and a 22 px
+  // menu bar, 22 px per dock title, 28 px for the tab bar) the column's minimum sizes must fit
+  // beside a view of at least 480 px, or docks overlap.
   BehaviorPanel behavior;
   behavior.setSchema(schema());
   DriveControl drive;
@@ -730,26 +756,19 @@ TEST(OperatorLayout, PanelsFitA1024x700Window) {
   TelemetryPanel telemetry;
   telemetry.setSeries(TelemetryPanel::Group::Performance, performanceLike());
   auto min = [](QWidget& w) { return w.minimumSizeHint().expandedTo(w.minimumSize()); };
-  const int width = 1024, height = 700 - 24, title = 22, tab_bar = 28, view_w = 320;
-  const int side = (width - view_w) / 2;
-  const int bottom = min(telemetry).height() + title;
-  const int left_w = std::max(min(behavior).width(), min(drive).width());
-  const int right_w = std::max(
-      {min(run).width(), min(prioritization).width(), min(score).width(), min(knowledge).width()});
-  const int left_h = min(behavior).height() + min(drive).height() + title;
+  const int width = 1024, height = 700 - 24 - 22, title = 22, tab_bar = 28, view_w = 480;
+  const int column_w = std::max({min(behavior).width(), min(drive).width(), min(run).width(),
+                                 min(prioritization).width(), min(score).width(),
+                                 min(knowledge).width(), min(telemetry).width()});
   const int tabs_h =
-      std::max({min(prioritization).height(), min(score).height(), min(knowledge).height()});
-  const int right_h = min(run).height() + title + tabs_h + title + tab_bar;
+      std::max({min(behavior).height() + min(drive).height(), min(prioritization).height(),
+                min(score).height(), min(knowledge).height(), min(telemetry).height()});
+  const int column_h = min(run).height() + title + tab_bar + title + tabs_h;
   const std::string sizes = "behavior " + std::to_string(min(behavior).height()) + ", drive " +
                             std::to_string(min(drive).height()) + ", run " +
-                            std::to_string(min(run).height()) + ", tabs " + std::to_string(tabs_h) +
-                            ", telemetry " + std::to_string(bottom);
-  EXPECT_LE(left_w, side);
-  EXPECT_LE(right_w, side);
-  EXPECT_LE(min(telemetry).width(), width);
-  EXPECT_LE(left_h + bottom, height) << sizes;
-  EXPECT_LE(right_h + bottom, height) << sizes;
-  EXPECT_LE(240 + bottom, height) << sizes;
+                            std::to_string(min(run).height()) + ", tabs " + std::to_string(tabs_h);
+  EXPECT_LE(column_w, width - view_w);
+  EXPECT_LE(column_h, height) << sizes;
   // The knowledge panel's details fold away (that is part of why it fits) and come back.
   EXPECT_FALSE(knowledge.detailsVisible());
   auto* details = knowledge.findChild<QWidget*>("knowledgeDetails");
