@@ -70,6 +70,7 @@ RunControl::RunControl(QWidget* parent) : QWidget(parent) {
   auto* trackLabel = new QLabel(tr("Track"));
   trackLabel->setBuddy(track_);
   scene->addWidget(trackLabel);
+  scene->addSpacing(4);
   scene->addWidget(track_, 1);
   form->addRow(tr("Robot"), scene);
 
