@@ -20,10 +20,13 @@
 #include <QPushButton>
 #include <QTest>
 #include <QToolButton>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <future>
+#include <memory>
 
 #include "adaptation/knowledge_base.h"
 #include "app/gui/main_window.h"
@@ -313,11 +316,18 @@ TEST(StationMenu, RestartRunPutsTheRobotBackAtTheStart) {
   const long long run = w.session().view()->run_index;
   const auto& start = w.station().scenario().track->start;
   w.restartRunAction()->trigger();
+  // Where the robot is right after the restart: commands run in order at a step boundary, so
+  // this one runs just after it. (Polling the published state could miss that moment on a busy
+  // machine: still following the path, the robot sets off at once.)
+  auto atRestart = std::make_shared<std::promise<Eigen::Vector3d>>();
+  std::future<Eigen::Vector3d> restarted = atRestart->get_future();
+  w.station().post(
+      [atRestart](app::Station& st) { atRestart->set_value(st.status().base.position); });
+  ASSERT_TRUE(waitUntil(
+      [&] { return restarted.wait_for(std::chrono::seconds(0)) == std::future_status::ready; }));
+  const Eigen::Vector3d p = restarted.get();
+  EXPECT_LT(std::hypot(p.x() - start.x, p.y() - start.y), 0.05) << p.transpose();
   ASSERT_TRUE(waitUntil([&] { return w.session().view()->run_index == run + 1; }));
-  ASSERT_TRUE(waitUntil([&] {
-    const auto p = w.station().state()->status.base.position;
-    return std::hypot(p.x() - start.x, p.y() - start.y) < 0.05;
-  }));
   // A new run from the start: scored from zero; the one before was closed and kept.
   EXPECT_LT(w.session().view()->scores.progress, 0.02);
   EXPECT_FALSE(w.station().state()->status.path_done);
