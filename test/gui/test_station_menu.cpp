@@ -316,21 +316,30 @@ TEST(StationMenu, RestartRunPutsTheRobotBackAtTheStart) {
   const long long run = w.session().view()->run_index;
   const auto& start = w.station().scenario().track->start;
   w.restartRunAction()->trigger();
-  // Where the robot is right after the restart: commands run in order at a step boundary, so
-  // this one runs just after it. (Polling the published state could miss that moment on a busy
-  // machine: still following the path, the robot sets off at once.)
-  auto atRestart = std::make_shared<std::promise<Eigen::Vector3d>>();
-  std::future<Eigen::Vector3d> restarted = atRestart->get_future();
-  w.station().post(
-      [atRestart](app::Station& st) { atRestart->set_value(st.status().base.position); });
+  // The robot and the scores right after the restart: commands run in order at a step
+  // boundary, so this one runs just after it. (Polling the published state could miss that
+  // moment on a busy machine: still following the path, the robot sets off at once.)
+  struct AtRestart {
+    Eigen::Vector3d position;
+    double progress;
+    bool path_done;
+  };
+  auto atRestart = std::make_shared<std::promise<AtRestart>>();
+  std::future<AtRestart> restarted = atRestart->get_future();
+  app::Session* session = &w.session();
+  w.station().post([atRestart, session](app::Station& st) {
+    atRestart->set_value(
+        {st.status().base.position, session->scorer().scores().progress, st.status().path_done});
+  });
   ASSERT_TRUE(waitUntil(
       [&] { return restarted.wait_for(std::chrono::seconds(0)) == std::future_status::ready; }));
-  const Eigen::Vector3d p = restarted.get();
-  EXPECT_LT(std::hypot(p.x() - start.x, p.y() - start.y), 0.05) << p.transpose();
-  ASSERT_TRUE(waitUntil([&] { return w.session().view()->run_index == run + 1; }));
+  const AtRestart r = restarted.get();
+  EXPECT_LT(std::hypot(r.position.x() - start.x, r.position.y() - start.y), 0.05)
+      << r.position.transpose();
   // A new run from the start: scored from zero; the one before was closed and kept.
-  EXPECT_LT(w.session().view()->scores.progress, 0.02);
-  EXPECT_FALSE(w.station().state()->status.path_done);
+  EXPECT_LT(r.progress, 0.02);
+  EXPECT_FALSE(r.path_done);
+  ASSERT_TRUE(waitUntil([&] { return w.session().view()->run_index == run + 1; }));
   ASSERT_EQ(w.session().view()->finished_runs.size(), 1u);
   EXPECT_GT(w.session().view()->finished_runs[0].scores.progress, 0.0);
   // Still following: the robot sets off along the path again.
