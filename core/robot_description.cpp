@@ -5,6 +5,7 @@
 #include <set>
 
 #include "core/input_error.h"
+#include "core/number_text.h"
 #include "core/resources.h"
 #include "core/urdf_loader.h"
 
@@ -24,6 +25,11 @@ int RobotDescription::findJoint(const std::string& n) const {
     if (joints[i].name == n) return static_cast<int>(i);
   }
   return -1;
+}
+
+int RangeSensorSpec::rayCount() const {
+  if (kind == RangeSensorKind::TofCamera) return width * height;
+  return static_cast<int>(std::floor(fov_deg / resolution_deg + 1e-9)) + 1;
 }
 
 int RobotDescription::actuatedIndex(int joint) const {
@@ -149,6 +155,127 @@ void readPower(const YamlNode& p, RobotDescription& r) {
   }
 }
 
+// A number of a range sensor inside [lo, hi]: required, or optional with a default.
+double inRange(const YamlNode& n, const std::string& key, double lo, double hi,
+               const std::string& unit) {
+  const double v = n[key].asDouble();
+  if (!(v >= lo && v <= hi)) {
+    n[key].fail("must be in [" + formatDouble(lo) + ", " + formatDouble(hi) + "] " + unit);
+  }
+  return v;
+}
+
+double inRange(const YamlNode& n, const std::string& key, double def, double lo, double hi,
+               const std::string& unit) {
+  return n.has(key) ? inRange(n, key, lo, hi, unit) : def;
+}
+
+Eigen::Isometry3d poseOf(const YamlNode& n) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  if (n.has("xyz")) {
+    const auto p = n["xyz"].asArray<3>();
+    for (int i = 0; i < 3; ++i) {
+      if (!(std::fabs(p[i]) <= 10.0)) n["xyz"].fail("coordinates must be within 10 m of the link");
+    }
+    t.translation() = Eigen::Vector3d(p[0], p[1], p[2]);
+  }
+  if (n.has("rpy")) {  // URDF's convention: R = Rz(yaw) Ry(pitch) Rx(roll)
+    const auto r = n["rpy"].asArray<3>();
+    for (int i = 0; i < 3; ++i) {
+      if (!(std::fabs(r[i]) <= 2.0 * M_PI)) n["rpy"].fail("angles must be within +-2 pi rad");
+    }
+    t.linear() = (Eigen::AngleAxisd(r[2], Eigen::Vector3d::UnitZ()) *
+                  Eigen::AngleAxisd(r[1], Eigen::Vector3d::UnitY()) *
+                  Eigen::AngleAxisd(r[0], Eigen::Vector3d::UnitX()))
+                     .toRotationMatrix();
+  }
+  return t;
+}
+
+// One entry of `sensors.range`: every field checked, keys of the other sensor type refused.
+RangeSensorSpec readRangeSensor(const YamlNode& n, const RobotDescription& r) {
+  RangeSensorSpec s;
+  s.line = n.line();
+  if (!n.isMap())
+    n.fail("expected a map with name, type, link, ... (see resources/robots/README.md)");
+  s.name = n["name"].asString();
+  if (s.name.empty() || s.name.find_first_of(" ,\t\n\"") != std::string::npos) {
+    n["name"].fail("must be a non-empty name without spaces, commas or quotes");
+  }
+  const std::string type = n["type"].asString();
+  const std::vector<std::string> common = {"name",    "type",          "link",
+                                           "xyz",     "rpy",           "rate_hz",
+                                           "range_m", "noise_sigma_m", "noise_sigma_per_m",
+                                           "dropout"};
+  std::vector<std::string> allowed = common;
+  if (type == "laser") {
+    s.kind = RangeSensorKind::Laser;
+    for (const char* k : {"fov_deg", "resolution_deg", "tilt"}) allowed.push_back(k);
+  } else if (type == "tof_camera") {
+    s.kind = RangeSensorKind::TofCamera;
+    for (const char* k : {"fov_deg", "image"}) allowed.push_back(k);
+  } else {
+    n["type"].fail("unknown sensor type '" + type + "' (laser, tof_camera)");
+  }
+  n.requireKnownKeys(allowed);
+  const std::string link = n["link"].asString();
+  s.link = r.findLink(link);
+  if (s.link < 0) n["link"].fail("no link '" + link + "' in " + r.urdf_file);
+  s.mount = poseOf(n);
+  s.rate_hz = inRange(n, "rate_hz", 0.01, 1000.0, "Hz");
+  const auto range = n["range_m"].asArray<2>();
+  if (!(range[0] >= 0.0 && range[1] > range[0] && range[1] <= 1000.0)) {
+    n["range_m"].fail("expected [min, max] with 0 <= min < max <= 1000 m");
+  }
+  s.min_range_m = range[0];
+  s.max_range_m = range[1];
+  s.noise_sigma_m = inRange(n, "noise_sigma_m", 0.0, 0.0, 1.0, "m");
+  s.noise_sigma_per_m = inRange(n, "noise_sigma_per_m", 0.0, 0.0, 0.5, "m per m of range");
+  s.dropout = inRange(n, "dropout", 0.0, 0.0, 0.99, "(a probability)");
+  if (s.kind == RangeSensorKind::Laser) {
+    s.fov_deg = inRange(n, "fov_deg", 0.01, 360.0, "deg");
+    s.resolution_deg = inRange(n, "resolution_deg", 0.001, 360.0, "deg");
+    if (s.resolution_deg > s.fov_deg) n["resolution_deg"].fail("must not exceed fov_deg");
+    if (s.rayCount() > 100000) n["resolution_deg"].fail("more than 100000 rays per scan");
+    if (n.has("tilt")) {
+      const YamlNode t = n["tilt"];
+      t.requireKnownKeys({"min_deg", "max_deg", "rate_hz"});
+      s.tilt_min_deg = inRange(t, "min_deg", -90.0, 90.0, "deg");
+      s.tilt_max_deg = inRange(t, "max_deg", -90.0, 90.0, "deg");
+      s.tilt_rate_hz = inRange(t, "rate_hz", 0.001, 100.0, "Hz");
+      if (!(s.tilt_max_deg > s.tilt_min_deg)) t["max_deg"].fail("must be > min_deg");
+    }
+  } else {
+    const auto fov = n["fov_deg"].asArray<2>();
+    if (!(fov[0] > 0.0 && fov[0] < 170.0 && fov[1] > 0.0 && fov[1] < 170.0)) {
+      n["fov_deg"].fail("expected [horizontal, vertical], each in (0, 170) deg");
+    }
+    s.fov_h_deg = fov[0];
+    s.fov_v_deg = fov[1];
+    const YamlNode im = n["image"];
+    if (!im.isSequence() || im.size() != 2) im.fail("expected [width, height] in pixels");
+    s.width = im.at(0).asInt();
+    s.height = im.at(1).asInt();
+    if (s.width < 1 || s.height < 1 || s.width > 4096 || s.height > 4096 ||
+        s.width * s.height > 1000000) {
+      im.fail("width and height must be in [1, 4096] pixels, at most 1000000 pixels in all");
+    }
+  }
+  return s;
+}
+
+void readRangeSensors(const YamlNode& list, RobotDescription& r) {
+  if (!list.isSequence()) list.fail("expected a list of range sensors");
+  std::set<std::string> names;
+  for (size_t i = 0; i < list.size(); ++i) {
+    RangeSensorSpec s = readRangeSensor(list.at(i), r);
+    if (!names.insert(s.name).second) {
+      list.at(i)["name"].fail("a second range sensor named '" + s.name + "'");
+    }
+    r.range_sensors.push_back(std::move(s));
+  }
+}
+
 }  // namespace
 
 RobotDescription loadUrdfDescription(const std::string& urdf_file) {
@@ -258,7 +385,8 @@ RobotDescription loadRobotDescription(const std::string& dir) {
   if (y.has("sensors")) {
     const YamlNode s = y["sensors"];
     s.requireKnownKeys({"joint_position_rad", "joint_velocity_rad_s", "joint_torque_nm",
-                        "foot_force_n", "imu_orientation_deg", "imu_gyro_rad_s", "imu_accel_m_s2"});
+                        "foot_force_n", "imu_orientation_deg", "imu_gyro_rad_s", "imu_accel_m_s2",
+                        "range"});
     r.noise.joint_position_rad = nonNegative(s, "joint_position_rad", 0.0);
     r.noise.joint_velocity_rad_s = nonNegative(s, "joint_velocity_rad_s", 0.0);
     r.noise.joint_torque_nm = nonNegative(s, "joint_torque_nm", 0.0);
@@ -266,6 +394,7 @@ RobotDescription loadRobotDescription(const std::string& dir) {
     r.noise.imu_orientation_deg = nonNegative(s, "imu_orientation_deg", 0.0);
     r.noise.imu_gyro_rad_s = nonNegative(s, "imu_gyro_rad_s", 0.0);
     r.noise.imu_accel_m_s2 = nonNegative(s, "imu_accel_m_s2", 0.0);
+    if (s.has("range")) readRangeSensors(s["range"], r);
   }
   if (y.has("contact")) {
     const YamlNode c = y["contact"];

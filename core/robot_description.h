@@ -1,6 +1,6 @@
 // RobotDescription: a robot as read from its folder (URDF for links, joints, masses, shapes and
 // limits; robot.yaml for what URDF cannot say: legs, stand pose, servo, power, scoring limits,
-// sensor noise).
+// sensor noise, range sensors).
 // Plain data shared by the simulator (dynamics) and the control (kinematics).
 #pragma once
 
@@ -117,6 +117,35 @@ struct SensorNoiseSpec {  // standard deviations of additive Gaussian noise
   double imu_accel_m_s2 = 0.0;
 };
 
+// A range sensor (robot.yaml `sensors.range`): a 2D laser scanner, fixed or tilting, or a
+// time-of-flight depth camera, whose point clouds feed the terrain map of thesis 3.5. Sensor
+// frame: x along the optical axis (the scan's centre ray), y left, z up.
+enum class RangeSensorKind { Laser, TofCamera };
+
+struct RangeSensorSpec {
+  std::string name;
+  RangeSensorKind kind = RangeSensorKind::Laser;
+  int line = 0;   // of its entry in robot.yaml, for messages
+  int link = -1;  // mount link
+  Eigen::Isometry3d mount = Eigen::Isometry3d::Identity();  // sensor frame in the link frame
+  // Laser: the fan in the sensor's x-y plane, `fov_deg` wide, one ray every `resolution_deg`.
+  double fov_deg = 240.0;
+  double resolution_deg = 0.36;
+  // Laser tilt about the sensor's y axis (positive: looking down), a triangle wave from tilt_min
+  // to tilt_max and back `tilt_rate_hz` times a second; 0 / 0 / 0 for a fixed scanner.
+  double tilt_min_deg = 0.0, tilt_max_deg = 0.0, tilt_rate_hz = 0.0;
+  // ToF camera: a pinhole image of width x height pixels over fov_h x fov_v.
+  double fov_h_deg = 0.0, fov_v_deg = 0.0;
+  int width = 0, height = 0;
+  double rate_hz = 10.0;                        // scans (images) per simulated second
+  double min_range_m = 0.0, max_range_m = 4.0;  // a surface outside is no return
+  // Range noise, Gaussian along the ray: sigma = noise_sigma_m + noise_sigma_per_m * range.
+  double noise_sigma_m = 0.0, noise_sigma_per_m = 0.0;
+  double dropout = 0.0;  // probability that a ray returns nothing
+  bool tilting() const { return tilt_rate_hz > 0.0; }
+  int rayCount() const;  // rays per scan (laser) or pixels per image (camera)
+};
+
 // Contact of a robot geometry with the terrain: friction and the normal softness as a
 // spring-damper (the simulation turns it into ERP and CFM for its step). The defaults give
 // ERP 0.2 and CFM 1e-5 at a 1 ms step.
@@ -140,6 +169,7 @@ struct RobotDescription {
   PowerSpec power;
   RobotScoringSpec scoring;
   SensorNoiseSpec noise;
+  std::vector<RangeSensorSpec> range_sensors;
   ContactSpec foot_contact, body_contact;
   double max_roll_deg = 50.0, max_pitch_deg = 50.0;
   // Sections read by higher layers (behavior schema, feature limits), kept as parsed YAML.

@@ -270,6 +270,34 @@ def build_hexapod():
                     "pitch), point feet, 23 kg, body 0.50 x 0.30 m",
         stand_height=p["stand_height"],
         position_gain=40.0,
+        # Range sensor (thesis 3.2: SpaceClimber's sensor head sweeps a horizontal 2D laser
+        # scanner with a servo): a Hokuyo URG-04LX-class scanner on the body front, nodding
+        # 5-60 deg down; the figures are justified in resources/robots/README.md.
+        range_sensors=[
+            "  range:                   # range sensors (sim/range_sensor.h); README: Range sensors",
+            "    - name: head_laser",
+            "      type: laser",
+            "      link: body",
+            "      xyz: [0.27, 0.0, 0.09]",
+            "      rpy: [0.0, 0.0, 0.0]",
+            "      fov_deg: 240.0",
+            "      resolution_deg: 0.352",
+            "      rate_hz: 10.0",
+            "      range_m: [0.06, 4.0]",
+            "      noise_sigma_m: 0.005",
+            "      noise_sigma_per_m: 0.005",
+            "      dropout: 0.01",
+            "      tilt: {min_deg: 5.0, max_deg: 60.0, rate_hz: 0.25}"],
+        range_sensors_md=[
+            "One range sensor, `head_laser`: SpaceClimber's sensor head carries a horizontal 2D laser scanner that a "
+            "servo sweeps to build 3D point clouds (thesis 3.2). Modelled as a Hokuyo URG-04LX-class scanner: "
+            "240 deg field of view at 0.352 deg (682 rays, the scanner's 1024 steps per turn), 10 scans/s, "
+            "0.06-4.0 m; range noise sigma = 5 mm + 0.5 % of the range (datasheet accuracy +-10 mm up to 1 m, "
+            "+-1 % of the distance beyond), 1 % dropouts (dark or grazing surfaces). Mounted on the body front "
+            "0.09 m above the body origin (0.31 m above the ground standing) and nodded about its y axis from "
+            "5 deg (centre ray on the ground 3.5 m ahead) to 60 deg down (0.18 m ahead of the sensor, between "
+            "the front feet) and back at 0.25 Hz: a sweep down takes 2 s, 20 scans 2.75 deg apart, while the "
+            "robot walks 0.1-0.2 m."],
         tip_over=(50, 50),
         # The 19 behavior parameters (thesis Appendix) as (min, max, default). Chosen for this
         # model: step_base_x/y from the stand pose (front-rear and left-right foot distance),
@@ -400,6 +428,33 @@ def build_quadruped():
                     "ankle pitch), point feet, 28 kg, body 0.65 x 0.25 m, no spine joint",
         stand_height=p["stand_height"],
         position_gain=40.0,
+        # Range sensor (thesis 3.2: Charlie's head carries a time-of-flight camera): a
+        # SwissRanger SR4000-class camera looking ahead and down; figures justified in
+        # resources/robots/README.md.
+        range_sensors=[
+            "  range:                   # range sensors (sim/range_sensor.h); README: Range sensors",
+            "    - name: head_tof",
+            "      type: tof_camera",
+            "      link: body",
+            "      xyz: [0.36, 0.0, 0.1]",
+            "      rpy: [0.0, 0.610865, 0.0]",
+            "      fov_deg: [43.6, 34.6]",
+            "      image: [88, 72]",
+            "      rate_hz: 5.0",
+            "      range_m: [0.1, 5.0]",
+            "      noise_sigma_m: 0.004",
+            "      noise_sigma_per_m: 0.003",
+            "      dropout: 0.02"],
+        range_sensors_md=[
+            "One range sensor, `head_tof`: Charlie's head carries a time-of-flight camera (thesis 3.2). Modelled as "
+            "a SwissRanger SR4000 / PMD-class camera: 43.6 x 34.6 deg field of view, its 176 x 144 pixels binned "
+            "2 x 2 to 88 x 72 (0.5 deg per pixel, 1.3 cm on the ground 1.5 m ahead, far below the 8 cm map cells "
+            "of thesis 3.5, at a quarter of the ray casting), 5 images/s (the camera gives up to 50; the robot "
+            "walks 2 cm per image at 0.1 m/s), 0.1-5.0 m; range noise sigma = 4 mm + 0.3 % of the range "
+            "(datasheet repeatability 4 mm, absolute accuracy +-10 mm at 2 m), 2 % dropouts (low-amplitude and "
+            "mixed pixels). Mounted at the head, 0.36 m ahead of and 0.10 m above the body origin (0.52 m above "
+            "the ground standing), pitched 35 deg down: the image sees the ground from 0.40 m to 1.63 m ahead of "
+            "the sensor, just beyond the front feet."],
         tip_over=(45, 45),
         # The 19 behavior parameters as (min, max, default): thesis Table 7.1 (Charlie) where it
         # gives them, except step_length_z (0.1-0.4 m there; this model's legs are 0.44 m long,
@@ -768,8 +823,9 @@ def yaml_text(rb):
           "  foot_force_n: 0.5",
           "  imu_orientation_deg: 0.2",
           "  imu_gyro_rad_s: 0.002",
-          "  imu_accel_m_s2: 0.02",
-          "contact:                   # normal softness as a spring-damper: stiffness N/m, damping N s/m",
+          "  imu_accel_m_s2: 0.02"]
+    o += e.get("range_sensors", [])
+    o += ["contact:                   # normal softness as a spring-damper: stiffness N/m, damping N s/m",
           "  foot: {mu: 1.0, stiffness: %s, damping: %s}" % (fy(CONTACT_STIFFNESS), fy(CONTACT_DAMPING)),
           "  body: {mu: 0.5, stiffness: %s, damping: %s}" % (fy(CONTACT_STIFFNESS), fy(CONTACT_DAMPING)),
           "tip_over:",
@@ -1027,6 +1083,9 @@ def robot_section(rb, a, title, intro, conventions):
                          "ratio (all feet)"], rows))
     out += ["", "Maximum ratio **%.3f**." % a["max_ratio"], ""]
     out += power_section_md(rb, a)
+    out += ["### Range sensors", ""]
+    out += e.get("range_sensors_md", [])
+    out += [""]
     out += ["### Sensors, contacts", ""]
     out.append("Sensor noise, contact parameters and the tip-over limits (roll/pitch %d/%d deg) are listed in "
                "`%s/robot.yaml`." % (e["tip_over"][0], e["tip_over"][1], rb.name))
@@ -1223,6 +1282,47 @@ scoring:
 Without a `power` section the robot spends nothing (test robots). Errors name the file, the line and the
 field, e.g. `robot.yaml:57: field 'power.drives': driven joint 'fl_coxa' has no drive class`; the former
 `copper_loss_w_per_nm2` is rejected with a pointer to `power.drives`.
+
+### `robot.yaml`: range sensors (`sensors.range`)
+
+Range sensors of the simulation (`sim/range_sensor.h`), the input of the terrain map and state context of
+thesis 3.5: a 2D laser scanner, fixed or tilting, or a time-of-flight depth camera. Their rays are cast
+(ODE ray geometries, `dCollide`) against exactly the terrain geometries the feet touch (ground plane,
+boxes, ramps, heightfields), never against the robot's own links. Range noise and dropouts come from a
+generator of each sensor's own, seeded from the simulation seed; `ebba scan` writes the points as CSV and
+`ebba bench scan` measures their cost.
+
+```yaml
+sensors:
+  joint_position_rad: 0.0005       # ... the noise of the proprioceptive sensors, as above
+  range:
+    - name: head_laser             # unique, no spaces or commas (the CSV's sensor column)
+      type: laser                  # laser | tof_camera
+      link: body                   # mount link of the URDF
+      xyz: [0.27, 0.0, 0.09]       # sensor frame on the link (m; default 0): x = centre ray, y left, z up
+      rpy: [0.0, 0.0, 0.0]         # roll, pitch, yaw (rad, URDF convention; default 0)
+      fov_deg: 240.0               # laser: fan width in the sensor's x-y plane, (0, 360]
+      resolution_deg: 0.352        # laser: angle between rays (rays = floor(fov / resolution) + 1)
+      tilt: {min_deg: 5.0, max_deg: 60.0, rate_hz: 0.25}  # laser, optional: nodding about y
+      rate_hz: 10.0                # scans (images) per simulated second, (0, 1000]
+      range_m: [0.06, 4.0]         # [min, max]: surfaces outside give no return
+      noise_sigma_m: 0.005         # Gaussian range noise along the ray: sigma = noise_sigma_m
+      noise_sigma_per_m: 0.005     #   + noise_sigma_per_m * range (both default 0)
+      dropout: 0.01                # probability of no return per ray, [0, 0.99] (default 0)
+    - name: head_tof
+      type: tof_camera
+      link: body
+      fov_deg: [43.6, 34.6]        # camera: [horizontal, vertical], each in (0, 170)
+      image: [88, 72]              # camera: [width, height] pixels (pinhole through pixel centres)
+      rate_hz: 5.0
+      range_m: [0.1, 5.0]
+```
+
+The tilt is a triangle wave from `min_deg` to `max_deg` (positive: looking down) and back `rate_hz` times a
+second; every ray of one scan uses the tilt at the scan's time. Every field is checked: an unknown key (or
+a key of the other sensor type), a missing field, a value outside its range, an unknown link or a repeated
+name is an error naming the file, the line and the field, e.g.
+`robot.yaml:91: field 'sensors.range[0].dropout': must be in [0, 0.99] (a probability)`.
 
 """
     return head + "\n".join(sections)

@@ -97,6 +97,20 @@ sensors:                   # standard deviation of additive Gaussian noise (0 = 
   imu_orientation_deg: 0.2
   imu_gyro_rad_s: 0.002
   imu_accel_m_s2: 0.02
+  range:                   # range sensors (sim/range_sensor.h); README: Range sensors
+    - name: head_laser
+      type: laser
+      link: body
+      xyz: [0.27, 0.0, 0.09]
+      rpy: [0.0, 0.0, 0.0]
+      fov_deg: 240.0
+      resolution_deg: 0.352
+      rate_hz: 10.0
+      range_m: [0.06, 4.0]
+      noise_sigma_m: 0.005
+      noise_sigma_per_m: 0.005
+      dropout: 0.01
+      tilt: {min_deg: 5.0, max_deg: 60.0, rate_hz: 0.25}
 contact:                   # normal softness as a spring-damper: stiffness N/m, damping N s/m
   foot: {mu: 1.0, stiffness: 20000000.0, damping: 80000.0}
   body: {mu: 0.5, stiffness: 20000000.0, damping: 80000.0}

@@ -82,6 +82,19 @@ sensors:                   # standard deviation of additive Gaussian noise (0 = 
   imu_orientation_deg: 0.2
   imu_gyro_rad_s: 0.002
   imu_accel_m_s2: 0.02
+  range:                   # range sensors (sim/range_sensor.h); README: Range sensors
+    - name: head_tof
+      type: tof_camera
+      link: body
+      xyz: [0.36, 0.0, 0.1]
+      rpy: [0.0, 0.610865, 0.0]
+      fov_deg: [43.6, 34.6]
+      image: [88, 72]
+      rate_hz: 5.0
+      range_m: [0.1, 5.0]
+      noise_sigma_m: 0.004
+      noise_sigma_per_m: 0.003
+      dropout: 0.02
 contact:                   # normal softness as a spring-damper: stiffness N/m, damping N s/m
   foot: {mu: 1.0, stiffness: 20000000.0, damping: 80000.0}
   body: {mu: 0.5, stiffness: 20000000.0, damping: 80000.0}
