@@ -12,10 +12,73 @@ namespace {
 constexpr double kDeg = M_PI / 180.0;
 
 struct CastQuery {
-  dGeomID ray;
+  dGeomID ray;      // the whole ray
+  dGeomID segment;  // a piece of it, for heightfields
+  Eigen::Vector3d origin, dir;
   double best;
   bool hit = false;
 };
+
+// Nearest contact of a ray geometry with a geometry, as a distance from the ray's origin.
+bool nearestHit(dGeomID ray, dGeomID other, double& depth) {
+  // A heightfield may report several triangles along the ray: the nearest is the surface seen.
+  dContactGeom contacts[16];
+  const int n = dCollide(ray, other, 16, contacts, sizeof(dContactGeom));
+  bool found = false;
+  for (int i = 0; i < n; ++i) {
+    const double d = contacts[i].depth;  // for a ray: distance from its origin
+    if (d >= 0.0 && (!found || d < depth)) {
+      depth = d;
+      found = true;
+    }
+  }
+  return found;
+}
+
+// The part [t0, t1] of the ray inside an axis-aligned box (slab method); false if none.
+bool clipToBox(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const dReal* aabb, double& t0,
+               double& t1) {
+  for (int k = 0; k < 3; ++k) {
+    const double lo = aabb[2 * k], hi = aabb[2 * k + 1];
+    if (std::fabs(d[k]) < 1e-12) {
+      if (o[k] < lo || o[k] > hi) return false;
+      continue;
+    }
+    double a = (lo - o[k]) / d[k], b = (hi - o[k]) / d[k];
+    if (a > b) std::swap(a, b);
+    t0 = std::max(t0, a);
+    t1 = std::min(t1, b);
+    if (t0 > t1) return false;
+  }
+  return true;
+}
+
+// ODE collides a ray with a heightfield by testing every cell under the ray's bounding box, so
+// a long slanted ray costs the square of its length. The ray is clipped to the heightfield's
+// bounding box and cast in pieces of kSegment m from the near end: the first piece that hits
+// holds the nearest hit of the whole ray, so the result is the same intersection.
+constexpr double kSegment = 0.1;
+
+void castHeightfield(CastQuery& q, dGeomID hf) {
+  dReal aabb[6];
+  dGeomGetAABB(hf, aabb);
+  double t0 = 0.0, t1 = q.best;
+  if (!clipToBox(q.origin, q.dir, aabb, t0, t1)) return;
+  for (double t = t0; t < t1; t += kSegment) {
+    const double len = std::min(kSegment, t1 - t) + 1e-9;  // a hair of overlap at the joints
+    const Eigen::Vector3d o = q.origin + t * q.dir;
+    dGeomRaySet(q.segment, o.x(), o.y(), o.z(), q.dir.x(), q.dir.y(), q.dir.z());
+    dGeomRaySetLength(q.segment, len);
+    double d = 0.0;
+    if (nearestHit(q.segment, hf, d)) {
+      if (t + d < q.best) {
+        q.best = t + d;
+        q.hit = true;
+      }
+      return;
+    }
+  }
+}
 
 void castCallback(void* data, dGeomID a, dGeomID b) {
   auto* q = static_cast<CastQuery*>(data);
@@ -24,15 +87,14 @@ void castCallback(void* data, dGeomID a, dGeomID b) {
     dSpaceCollide2(q->ray, other, data, &castCallback);
     return;
   }
-  // A heightfield may report several triangles along the ray: the nearest is the surface seen.
-  dContactGeom contacts[16];
-  const int n = dCollide(q->ray, other, 16, contacts, sizeof(dContactGeom));
-  for (int i = 0; i < n; ++i) {
-    const double d = contacts[i].depth;  // for a ray: distance from its origin
-    if (d >= 0.0 && d < q->best) {
-      q->best = d;
-      q->hit = true;
-    }
+  if (dGeomGetClass(other) == dHeightfieldClass) {
+    castHeightfield(*q, other);
+    return;
+  }
+  double d = 0.0;
+  if (nearestHit(q->ray, other, d) && d < q->best) {
+    q->best = d;
+    q->hit = true;
   }
 }
 
@@ -76,17 +138,20 @@ std::vector<Eigen::Vector3d> rayDirections(const RangeSensorSpec& s) {
 TerrainRayCaster::TerrainRayCaster(const World& world) : space_(world.terrainSpace()) {
   ray_ = dCreateRay(nullptr, 1.0);  // in no space: it never takes part in the physics step
   dGeomRaySetClosestHit(ray_, 1);
+  segment_ = dCreateRay(nullptr, 1.0);
+  dGeomRaySetClosestHit(segment_, 1);
 }
 
 TerrainRayCaster::~TerrainRayCaster() {
   dGeomDestroy(ray_);
+  dGeomDestroy(segment_);
 }
 
 std::optional<double> TerrainRayCaster::cast(const Eigen::Vector3d& origin,
                                              const Eigen::Vector3d& dir, double max_range) const {
   dGeomRaySet(ray_, origin.x(), origin.y(), origin.z(), dir.x(), dir.y(), dir.z());
   dGeomRaySetLength(ray_, max_range);
-  CastQuery q{ray_, max_range};
+  CastQuery q{ray_, segment_, origin, dir, max_range};
   dSpaceCollide2(ray_, reinterpret_cast<dGeomID>(space_), &q, &castCallback);
   if (!q.hit) return std::nullopt;
   return q.best;

@@ -38,6 +38,7 @@ class TerrainRayCaster {
  private:
   dSpaceID space_;
   dGeomID ray_;
+  dGeomID segment_;  // pieces of the ray, for heightfields
 };
 
 // One scan of a laser (one line) or one depth image, in the world frame.

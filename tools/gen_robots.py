@@ -440,7 +440,7 @@ def build_quadruped():
             "      rpy: [0.0, 0.610865, 0.0]",
             "      fov_deg: [43.6, 34.6]",
             "      image: [88, 72]",
-            "      rate_hz: 5.0",
+            "      rate_hz: 2.5",
             "      range_m: [0.1, 5.0]",
             "      noise_sigma_m: 0.004",
             "      noise_sigma_per_m: 0.003",
@@ -448,9 +448,10 @@ def build_quadruped():
         range_sensors_md=[
             "One range sensor, `head_tof`: Charlie's head carries a time-of-flight camera (thesis 3.2). Modelled as "
             "a SwissRanger SR4000 / PMD-class camera: 43.6 x 34.6 deg field of view, its 176 x 144 pixels binned "
-            "2 x 2 to 88 x 72 (0.5 deg per pixel, 1.3 cm on the ground 1.5 m ahead, far below the 8 cm map cells "
-            "of thesis 3.5, at a quarter of the ray casting), 5 images/s (the camera gives up to 50; the robot "
-            "walks 2 cm per image at 0.1 m/s), 0.1-5.0 m; range noise sigma = 4 mm + 0.3 % of the range "
+            "2 x 2 to 88 x 72 (0.5 deg per pixel: rows 5 cm apart on the ground at the far edge of the image, "
+            "below the 8 cm map cells of thesis 3.5; 1 deg would leave 10 cm there), 2.5 images/s (the camera "
+            "gives up to 50; the robot walks at most 5 cm, less than a map cell, per image at 0.12 m/s, and the "
+            "ray casting stays near 5 % of the physics time, `ebba bench scan`), 0.1-5.0 m; range noise sigma = 4 mm + 0.3 % of the range "
             "(datasheet repeatability 4 mm, absolute accuracy +-10 mm at 2 m), 2 % dropouts (low-amplitude and "
             "mixed pixels). Mounted at the head, 0.36 m ahead of and 0.10 m above the body origin (0.52 m above "
             "the ground standing), pitched 35 deg down: the image sees the ground from 0.40 m to 1.63 m ahead of "
@@ -1314,7 +1315,7 @@ sensors:
       link: body
       fov_deg: [43.6, 34.6]        # camera: [horizontal, vertical], each in (0, 170)
       image: [88, 72]              # camera: [width, height] pixels (pinhole through pixel centres)
-      rate_hz: 5.0
+      rate_hz: 2.5
       range_m: [0.1, 5.0]
 ```
 

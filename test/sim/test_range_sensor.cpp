@@ -185,6 +185,39 @@ TEST(RangeSensor, RampAndHeightfieldHitsLieOnTheirSurfaces) {
   EXPECT_NEAR(2.0 - *caster.cast({5.0, 3.0, 2.0}, {0, 0, -1}, 5.0), 0.5, 1e-6);
 }
 
+TEST(RangeSensor, HeightfieldCastInPiecesEqualsOdesWholeRay) {
+  World world;
+  Terrain terrain(world, inlineTrack("  - {type: heightfield, center: [3, 0], size: [3, 3], "
+                                     "resolution: 0.02, kind: gravel, amplitude: 0.05, "
+                                     "seed: 3}\n"));
+  dGeomID hf = nullptr;
+  for (int i = 0; i < dSpaceGetNumGeoms(world.terrainSpace()); ++i) {
+    dGeomID g = dSpaceGetGeom(world.terrainSpace(), i);
+    if (dGeomGetClass(g) == dHeightfieldClass) hf = g;
+  }
+  ASSERT_NE(hf, nullptr);
+  TerrainRayCaster caster(world);
+  dGeomID whole = dCreateRay(nullptr, 4.0);  // ODE's whole-ray cast is slow: few, short rays
+  dGeomRaySetClosestHit(whole, 1);
+  int compared = 0;
+  for (int i = 0; i < 24; ++i) {  // shallow rays from 0.3 m high, 0.3 m before the field
+    const Eigen::Vector3d o(1.2, -1.0 + 0.08 * i, 0.3);
+    const Eigen::Vector3d d = Eigen::Vector3d(1.0, 0.02 * (i % 7), -0.1 - 0.004 * i).normalized();
+    dGeomRaySet(whole, o.x(), o.y(), o.z(), d.x(), d.y(), d.z());
+    dContactGeom c[64];
+    const int n = dCollide(whole, hf, 64, c, sizeof(dContactGeom));
+    if (n == 0) continue;
+    double nearest = 1e9;
+    for (int k = 0; k < n; ++k) nearest = std::min(nearest, static_cast<double>(c[k].depth));
+    const auto r = caster.cast(o, d, 4.0);
+    ASSERT_TRUE(r.has_value()) << i;
+    EXPECT_NEAR(*r, nearest, 1e-9) << i;
+    ++compared;
+  }
+  dGeomDestroy(whole);
+  EXPECT_GT(compared, 18);
+}
+
 TEST(RangeSensor, RaysPassThroughTheRobotsOwnLinks) {
   auto desc = std::make_shared<RobotDescription>(loadRobotDescription(resolveRobotDir("hexapod")));
   // A camera at the body origin, inside the body box, looking straight down through the body's

@@ -90,7 +90,7 @@ sensors:                   # standard deviation of additive Gaussian noise (0 = 
       rpy: [0.0, 0.610865, 0.0]
       fov_deg: [43.6, 34.6]
       image: [88, 72]
-      rate_hz: 5.0
+      rate_hz: 2.5
       range_m: [0.1, 5.0]
       noise_sigma_m: 0.004
       noise_sigma_per_m: 0.003
