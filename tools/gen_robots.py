@@ -295,8 +295,8 @@ def build_hexapod():
             "0.06-4.0 m; range noise sigma = 5 mm + 0.5 % of the range (datasheet accuracy +-10 mm up to 1 m, "
             "+-1 % of the distance beyond), 1 % dropouts (dark or grazing surfaces). Mounted on the body front "
             "0.09 m above the body origin (0.31 m above the ground standing) and nodded about its y axis from "
-            "5 deg (centre ray on the ground 3.5 m ahead) to 60 deg down (0.18 m ahead of the sensor, between "
-            "the front feet) and back at 0.25 Hz: a sweep down takes 2 s, 20 scans 2.75 deg apart, while the "
+            "5 deg (centre ray on the ground 3.5 m ahead) to 60 deg down (0.18 m ahead of the sensor, 0.1 m "
+            "ahead of the front feet) and back at 0.25 Hz: a sweep down takes 2 s, 20 scans 2.75 deg apart, while the "
             "robot walks 0.1-0.2 m."],
         tip_over=(50, 50),
         # The 19 behavior parameters (thesis Appendix) as (min, max, default). Chosen for this

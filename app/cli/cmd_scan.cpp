@@ -53,9 +53,10 @@ int cmdScan(const std::vector<std::string>& argv) {
     std::cerr << "scan: error: the physics diverged at t = " << simulation.time() << " s\n";
     return 3;
   }
+  // The first poll scans every sensor now and starts their schedules from here.
   std::vector<sim::RangeScan> scans;
-  for (size_t i = 0; i < sensors.size(); ++i) {
-    if (chosen < 0 || static_cast<size_t>(chosen) == i) scans.push_back(sensors.scanNow(i));
+  for (sim::RangeScan& s : sensors.poll()) {
+    if (chosen < 0 || s.sensor == chosen) scans.push_back(std::move(s));
   }
   if (window > 0.0) {  // then every scan due at the sensors' rates over the window
     const double end = simulation.time() + window;
@@ -129,11 +130,14 @@ int benchScan(const std::vector<std::string>& argv) {
   for (const std::string robot : {"hexapod", "quadruped"}) {
     const Scenario sc = loadScenario(robot, track);
     for (size_t k = 0; k < sc.robot->range_sensors.size(); ++k) {
+      // The robot with this one sensor, so that the time measured is its own.
+      auto one = std::make_shared<RobotDescription>(*sc.robot);
+      one->range_sensors = {sc.robot->range_sensors[k]};
       std::vector<double> per_scan, per_step, share;
       for (long long r = 0; r < reps; ++r) {
         sim::SimulationOptions opt;
         opt.physics = physics;
-        sim::Simulation s(sc.robot, sc.track, opt);
+        sim::Simulation s(one, sc.track, opt);
         sim::RangeSensors sensors(s, 0);
         s.run(0.5);  // settle first
         const long long steps = std::max(1LL, std::llround(seconds / physics.step_s));
@@ -143,7 +147,7 @@ int benchScan(const std::vector<std::string>& argv) {
           const double c0 = threadCpuSeconds();
           s.step();
           const double c1 = threadCpuSeconds();
-          for (const auto& scan : sensors.poll()) scans += scan.sensor == static_cast<int>(k);
+          scans += static_cast<long long>(sensors.poll().size());
           scan_cpu += threadCpuSeconds() - c1;
           step_cpu += c1 - c0;
         }
