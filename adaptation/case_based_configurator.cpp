@@ -4,18 +4,9 @@
 #include <limits>
 
 #include "core/input_error.h"
+#include "core/text.h"
 
 namespace ebba::adaptation {
-
-namespace {
-
-std::string declaredNames(const std::vector<std::string>& v) {
-  std::string s;
-  for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
-  return s;
-}
-
-}  // namespace
 
 CaseBasedConfigurator::CaseBasedConfigurator(const LibraryConfig& config, const std::string& setup,
                                              const CaseBasedConfiguratorOptions& options)
@@ -24,7 +15,7 @@ CaseBasedConfigurator::CaseBasedConfigurator(const LibraryConfig& config, const 
     std::vector<std::string> names;
     for (const auto& s : config_.setups) names.push_back(s.name);
     throw InputError("case-based configurator: unknown setup '" + setup_ +
-                     "' (the library declares " + declaredNames(names) + ")");
+                     "' (the library declares " + joinText(names) + ")");
   }
   if (options_.k < 1) throw InputError("case-based configurator: k must be >= 1");
   for (const auto& a : config_.actions) {
@@ -69,7 +60,7 @@ const ActionConfig& CaseBasedConfigurator::action(const std::string& name) const
     std::vector<std::string> names;
     for (const auto& x : config_.actions) names.push_back(x.name);
     throw InputError("case-based configurator: unknown action '" + name +
-                     "' (the library declares " + declaredNames(names) + ")");
+                     "' (the library declares " + joinText(names) + ")");
   }
   return *a;
 }

@@ -13,6 +13,7 @@
 #include "adaptation/knowledge_base.h"
 #include "adaptation/sqlite_statement.h"
 #include "core/input_error.h"
+#include "core/text.h"
 
 namespace ebba::adaptation::kb_detail {
 
@@ -46,9 +47,7 @@ inline bool hasControlChar(const std::string& s) {
 }
 
 inline std::string joinNames(const std::vector<std::string>& v) {
-  std::string s;
-  for (const auto& n : v) s += (s.empty() ? "" : ", ") + n;
-  return s.empty() ? "none" : s;
+  return joinText(v, ", ", "none");
 }
 
 }  // namespace ebba::adaptation::kb_detail

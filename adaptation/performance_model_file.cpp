@@ -20,6 +20,7 @@
 #include "core/checksum.h"
 #include "core/input_error.h"
 #include "core/number_text.h"
+#include "core/text.h"
 
 namespace ebba::adaptation {
 
@@ -29,12 +30,6 @@ constexpr const char* kMagic = "EBBA-PERFORMANCE-MODEL";
 constexpr int kVersion = 2;  // 2: checksum line
 constexpr std::streamoff kMaxModelBytes = std::streamoff(1) << 31;
 constexpr const char* kChecksumKey = "checksum crc64 ";
-
-std::string join(const std::vector<std::string>& v) {
-  std::string s;
-  for (const auto& x : v) s += (s.empty() ? "" : ",") + x;
-  return s;
-}
 
 std::vector<std::string> outputNames() {
   std::vector<std::string> n;
@@ -94,8 +89,8 @@ void PerformanceModel::save(const std::string& path) const {
   out << kMagic << "\n"
       << "version " << kVersion << "\n"
       << "robot " << config_.robot << "\n"
-      << "inputs " << join(inputNames()) << "\n"
-      << "outputs " << join(outputNames()) << "\n"
+      << "inputs " << joinText(inputNames(), ",") << "\n"
+      << "outputs " << joinText(outputNames(), ",") << "\n"
       << "options ard=" << (opt_.ard ? 1 : 0) << " optimize_hyper=" << (opt_.optimize_hyper ? 1 : 0)
       << " hyper_min_samples=" << opt_.hyper_min_samples
       << " hyper_optimized=" << (hyper_done_ ? 1 : 0) << "\n"
@@ -168,9 +163,9 @@ PerformanceModel PerformanceModel::load(const std::string& path,
   }
   const std::string inputs = h.line("inputs");
   const std::string outputs = h.line("outputs");
-  if (outputs != join(outputNames())) {
+  if (outputs != joinText(outputNames(), ",")) {
     h.fail("the model's performance features (" + outputs + ") are not this build's (" +
-           join(outputNames()) + ")");
+           joinText(outputNames(), ",") + ")");
   }
   std::istringstream options(h.line("options"));
   PerformanceModelOptions opt;
@@ -214,9 +209,9 @@ PerformanceModel PerformanceModel::load(const std::string& path,
   opt.sogpr = gp.options();
   opt.hyper = gp.hyperparameters();
   PerformanceModel m(config, opt, std::move(gp), hyper_done);
-  if (inputs != join(m.inputNames())) {
+  if (inputs != joinText(m.inputNames(), ",")) {
     h.fail("the model's inputs (" + inputs + ") do not match its configuration (" +
-           join(m.inputNames()) + ")");
+           joinText(m.inputNames(), ",") + ")");
   }
   if (m.gp_.inputDim() != m.inputDim() || m.gp_.outputDim() != kPerformanceSize) {
     h.fail("the SOGPR model has " + std::to_string(m.gp_.inputDim()) + " inputs and " +

@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "core/input_error.h"
+#include "core/text.h"
 
 namespace ebba::adaptation {
 
@@ -36,12 +37,6 @@ double readWeight(const YamlNode& n) {
   return v;
 }
 
-std::string joined(const std::vector<std::string>& v) {
-  std::string s;
-  for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
-  return s;
-}
-
 }  // namespace
 
 const std::vector<std::string>& Prioritization::presetNames() {
@@ -66,7 +61,7 @@ Prioritization Prioritization::preset(const std::string& name) {
     set(p.w, PF::vibration, 0.0);
   } else {
     throw InputError("unknown prioritization preset '" + name +
-                     "' (presets: " + joined(presetNames()) + ")");
+                     "' (presets: " + joinText(presetNames()) + ")");
   }
   return p;
 }
@@ -119,7 +114,7 @@ Prioritization Prioritization::presetOrFile(const std::string& name_or_file) {
   }
   if (!std::filesystem::exists(name_or_file)) {
     throw InputError("prioritization '" + name_or_file + "' is neither a preset (" +
-                     joined(presetNames()) + ") nor an existing YAML file");
+                     joinText(presetNames()) + ") nor an existing YAML file");
   }
   return loadFile(name_or_file);
 }

@@ -6,6 +6,7 @@
 #include <mutex>
 
 #include "core/input_error.h"
+#include "core/text.h"
 
 namespace fs = std::filesystem;
 
@@ -15,14 +16,6 @@ std::string resourceRoot() {
   if (const char* env = std::getenv("EBBA_RESOURCES"); env && *env) return env;
   return EBBA_RESOURCE_DIR;
 }
-
-namespace {
-std::string joinNames(const std::vector<std::string>& v) {
-  std::string s;
-  for (const auto& n : v) s += (s.empty() ? "" : ", ") + n;
-  return s;
-}
-}  // namespace
 
 std::vector<std::string> shippedRobots() {
   std::vector<std::string> names;
@@ -98,7 +91,7 @@ std::string resolveRobotDir(const std::string& nameOrPath) {
   }
   const fs::path p = fs::path(resourceRoot()) / "robots" / nameOrPath;
   if (fs::exists(p / "robot.yaml")) return p.string();
-  throw InputError("unknown robot '" + nameOrPath + "' (shipped: " + joinNames(shippedRobots()) +
+  throw InputError("unknown robot '" + nameOrPath + "' (shipped: " + joinText(shippedRobots()) +
                    "; or give the path of a robot folder)");
 }
 
@@ -113,7 +106,7 @@ std::string resolveTrackFile(const std::string& nameOrPath) {
   }
   const fs::path p = fs::path(resourceRoot()) / "tracks" / (nameOrPath + ".yaml");
   if (fs::exists(p)) return p.string();
-  throw InputError("unknown track '" + nameOrPath + "' (shipped: " + joinNames(shippedTracks()) +
+  throw InputError("unknown track '" + nameOrPath + "' (shipped: " + joinText(shippedTracks()) +
                    "; or give the path of a track YAML file)");
 }
 

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "core/number_text.h"
+#include "core/text.h"
 
 namespace ebba {
 namespace {
@@ -247,12 +248,10 @@ void YamlNode::requireKnownKeys(const std::vector<std::string>& allowed) const {
   for (const auto& kv : node_) {
     const std::string k = keyText(kv.first, file_, path_);
     if (std::find(allowed.begin(), allowed.end(), k) == allowed.end()) {
-      std::string list;
-      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
       const int l = kv.first.Mark().line;
       const std::string p = path_.empty() ? k : path_ + "." + k;
       throw InputError(file_, l >= 0 ? l + 1 : line(),
-                       "unknown field '" + p + "' (known: " + list + ")");
+                       "unknown field '" + p + "' (known: " + joinText(allowed) + ")");
     }
   }
 }

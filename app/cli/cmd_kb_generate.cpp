@@ -15,6 +15,7 @@
 #include "app/generation/knowledge_generation.h"
 #include "app/generation/slurm_generation.h"
 #include "core/input_error.h"
+#include "core/text.h"
 
 namespace ebba::app {
 namespace {
@@ -97,21 +98,13 @@ int runSlurm(Args& args, GenerationOptions o) {
   if (s.dry_run) return 0;
   if (r.interrupted) return 130;
   if (!r.gave_up.empty()) {
-    std::fprintf(
-        stderr,
-        "kb generate: shards %s are not complete (see %s/logs); nothing merged. Run the "
-        "same command again to resubmit them.\n",
-        [&] {
-          std::string t;
-          for (int i : r.gave_up) t += (t.empty() ? "" : ",") + std::to_string(i);
-          return t;
-        }()
-            .c_str(),
-        slurm.dir().c_str());
+    std::fprintf(stderr,
+                 "kb generate: shards %s are not complete (see %s/logs); nothing merged. Run the "
+                 "same command again to resubmit them.\n",
+                 joinText(r.gave_up, ",").c_str(), slurm.dir().c_str());
     return 4;
   }
-  std::string jobs;
-  for (const auto& j : r.jobs) jobs += (jobs.empty() ? "" : ",") + j;
+  const std::string jobs = joinText(r.jobs, ",");
   std::printf(
       "generated %zu pairs in %d shards on Slurm (jobs %s); merged %lld experiences into %s "
       "(%lld were there already) in %.1f s; the library holds %lld experiences of this "

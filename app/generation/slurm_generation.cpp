@@ -27,6 +27,7 @@
 #include "core/input_error.h"
 #include "core/number_text.h"
 #include "core/subprocess.h"
+#include "core/text.h"
 
 namespace ebba::app {
 namespace {
@@ -51,12 +52,6 @@ std::string shellQuote(const std::string& s) {
   return q + "'";
 }
 
-std::string joinInts(const std::vector<int>& v, const char* sep = ",") {
-  std::string s;
-  for (size_t i = 0; i < v.size(); ++i) s += (i ? sep : "") + std::to_string(v[i]);
-  return s;
-}
-
 std::string trim(std::string s) {
   while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.pop_back();
   size_t b = 0;
@@ -67,6 +62,35 @@ std::string trim(std::string s) {
 std::string firstLine(const std::string& s) {
   const std::string t = trim(s);
   return t.substr(0, t.find('\n'));
+}
+
+// The distinct job ids of the tasks ("job_task") in `tasks`, comma-separated, "" for none.
+std::string jobIds(const std::vector<std::string>& tasks) {
+  std::set<std::string> ids;
+  for (const auto& t : tasks) {
+    if (!t.empty()) ids.insert(t.substr(0, t.find('_')));
+  }
+  return joinText(ids, ",");
+}
+
+// The array tasks of the jobs `ids` still in the queue ("job_task" -> state), from squeue.
+// False (with the reason in *error) when squeue fails; jobs the controller has forgotten are
+// not an error but simply not in the queue.
+bool queuedTasks(const std::string& ids, std::map<std::string, std::string>* queued,
+                 std::string* error) {
+  queued->clear();
+  if (ids.empty()) return true;
+  const ProcessResult q = runProcess({"squeue", "-h", "-r", "-o", "%i|%T", "-j", ids}, 60);
+  if (!q.ok() && q.err.find("Invalid job id") == std::string::npos) {
+    *error = "exit " + std::to_string(q.exit_code) + ": " + firstLine(q.err + q.out);
+    return false;
+  }
+  std::istringstream lines(q.out);
+  for (std::string line; std::getline(lines, line);) {
+    const auto bar = line.find('|');
+    if (bar != std::string::npos) (*queued)[trim(line.substr(0, bar))] = trim(line.substr(bar + 1));
+  }
+  return true;
 }
 
 // The digits of a shard number in file names: every shard of a run has the same width.
@@ -438,7 +462,7 @@ SlurmSummary SlurmGeneration::run() {
 
   auto submit = [&](const std::vector<int>& shards) {
     if (shards.empty()) return;
-    std::vector<std::string> cmd = {"sbatch", "--parsable", "--array=" + joinInts(shards),
+    std::vector<std::string> cmd = {"sbatch", "--parsable", "--array=" + joinText(shards, ","),
                                     scriptPath()};
     ProcessResult r;
     for (int attempt = 0;; ++attempt) {
@@ -473,35 +497,23 @@ SlurmSummary SlurmGeneration::run() {
     }
     saveState(statePath(), st);
     std::fprintf(stderr, "kb generate: submitted job %s: array tasks %s of %s\n", id.c_str(),
-                 joinInts(shards).c_str(), scriptPath().c_str());
+                 joinText(shards, ",").c_str(), scriptPath().c_str());
   };
 
   // A rerun: the tasks of earlier runs still queued are followed; the others, however they
   // ended (a cancel included: running the command again asks to go on), are submitted again.
-  {
-    std::set<std::string> ids;
-    for (const auto& t : st.shard_job) {
-      if (!t.empty()) ids.insert(t.substr(0, t.find('_')));
+  if (const std::string ids = jobIds(st.shard_job); !ids.empty()) {
+    std::map<std::string, std::string> queued;
+    if (std::string error; !queuedTasks(ids, &queued, &error)) {
+      throw InputError("kb generate: squeue failed (" + error + ")");
     }
-    if (!ids.empty()) {
-      std::string list;
-      for (const auto& id : ids) list += (list.empty() ? "" : ",") + id;
-      const ProcessResult q = runProcess({"squeue", "-h", "-r", "-o", "%i", "-j", list}, 60);
-      if (!q.ok() && q.err.find("Invalid job id") == std::string::npos) {
-        throw InputError("kb generate: squeue failed (exit " + std::to_string(q.exit_code) +
-                         "): " + firstLine(q.err + q.out));
-      }
-      std::set<std::string> queued;
-      std::istringstream lines(q.out);
-      for (std::string line; std::getline(lines, line);) queued.insert(trim(line));
-      for (int i = 0; i < n; ++i) {
-        if (st.shard_job[i].empty() || queued.count(st.shard_job[i])) continue;
-        st.shard_job[i].clear();
-        st.attempts[i] = 0;
-        complete[i] = shardComplete(i);
-      }
-      saveState(statePath(), st);
+    for (int i = 0; i < n; ++i) {
+      if (st.shard_job[i].empty() || queued.count(st.shard_job[i])) continue;
+      st.shard_job[i].clear();
+      st.attempts[i] = 0;
+      complete[i] = shardComplete(i);
     }
+    saveState(statePath(), st);
   }
   // Submit every shard that is not complete and not queued.
   {
@@ -524,33 +536,16 @@ SlurmSummary SlurmGeneration::run() {
   int squeue_failures = 0;
   while (!g_stop) {
     // The tasks still in the queue, by shard, with their state.
-    std::set<std::string> ids;
-    for (int i = 0; i < n; ++i) {
-      if (!st.shard_job[i].empty())
-        ids.insert(st.shard_job[i].substr(0, st.shard_job[i].find('_')));
-    }
     std::map<std::string, std::string> queued;  // "job_task" -> state
-    if (!ids.empty()) {
-      std::string list;
-      for (const auto& id : ids) list += (list.empty() ? "" : ",") + id;
-      const ProcessResult q = runProcess({"squeue", "-h", "-r", "-o", "%i|%T", "-j", list}, 60);
-      if (!q.ok() && q.err.find("Invalid job id") == std::string::npos) {
-        // The controller may be restarting; the tasks are not lost, so ask again later.
-        if (++squeue_failures == 1 || squeue_failures % 30 == 0) {
-          std::fprintf(stderr, "kb generate: squeue failed (%s); asking again\n",
-                       firstLine(q.err + q.out).c_str());
-        }
-        for (int k = 0; k < options_.poll_s * 10 && !g_stop; ++k) ::usleep(100000);
-        continue;
+    if (std::string error; !queuedTasks(jobIds(st.shard_job), &queued, &error)) {
+      // The controller may be restarting; the tasks are not lost, so ask again later.
+      if (++squeue_failures == 1 || squeue_failures % 30 == 0) {
+        std::fprintf(stderr, "kb generate: squeue failed (%s); asking again\n", error.c_str());
       }
-      squeue_failures = 0;
-      std::istringstream lines(q.out);
-      for (std::string line; std::getline(lines, line);) {
-        const auto bar = line.find('|');
-        if (bar != std::string::npos)
-          queued[trim(line.substr(0, bar))] = trim(line.substr(bar + 1));
-      }
+      for (int k = 0; k < options_.poll_s * 10 && !g_stop; ++k) ::usleep(100000);
+      continue;
     }
+    squeue_failures = 0;
     // Tasks that left the queue: complete, or ended early (resubmitted within the limit).
     std::vector<int> resubmit;
     for (int i = 0; i < n; ++i) {
@@ -631,12 +626,7 @@ SlurmSummary SlurmGeneration::run() {
   }
   if (g_stop) {
     sum.interrupted = true;
-    std::string queued_jobs;
-    std::set<std::string> ids;
-    for (const auto& t : st.shard_job) {
-      if (!t.empty()) ids.insert(t.substr(0, t.find('_')));
-    }
-    for (const auto& id : ids) queued_jobs += (queued_jobs.empty() ? "" : ",") + id;
+    const std::string queued_jobs = jobIds(st.shard_job);
     std::fprintf(stderr,
                  "kb generate: stopped following; %s. Run the same command again to follow and "
                  "merge%s.\n",

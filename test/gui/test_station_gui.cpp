@@ -17,6 +17,7 @@
 #include "widgets/score_board.h"
 
 #include "gui_wait.h"
+#include "station_options.h"
 
 using namespace ebba;
 using ebba::app::MainWindow;
@@ -26,16 +27,7 @@ namespace fs = std::filesystem;
 namespace {
 
 StationWindowOptions options(const std::string& tag) {
-  StationWindowOptions o;
-  o.robot = "hexapod";
-  o.track = "flat";
-  o.speed = 0.0;
-  o.library = (fs::temp_directory_path() / ("ebba_gui_" + tag + ".ebba")).string();
-  for (const char* ext : {"", "-wal", "-shm"}) fs::remove(o.library + ext);
-  o.settings_file = (fs::temp_directory_path() / ("ebba_gui_" + tag + ".ini")).string();
-  fs::remove(o.settings_file);  // each test starts from no settings
-  o.operator_name = "tester";
-  return o;
+  return freshStationOptions("ebba_gui_" + tag);
 }
 
 }  // namespace

@@ -15,6 +15,7 @@
 #include "widgets/scene_view.h"
 
 #include "gui_wait.h"
+#include "station_options.h"
 
 using namespace ebba;
 using ebba::app::MainWindow;
@@ -24,16 +25,7 @@ namespace fs = std::filesystem;
 namespace {
 
 StationWindowOptions options(const std::string& tag) {
-  StationWindowOptions o;
-  o.robot = "hexapod";
-  o.track = "flat";
-  o.speed = 0.0;
-  o.library = (fs::temp_directory_path() / ("ebba_layout_" + tag + ".ebba")).string();
-  for (const char* ext : {"", "-wal", "-shm"}) fs::remove(o.library + ext);
-  o.settings_file = (fs::temp_directory_path() / ("ebba_layout_" + tag + ".ini")).string();
-  fs::remove(o.settings_file);  // each test starts from no settings
-  o.operator_name = "tester";
-  return o;
+  return freshStationOptions("ebba_layout_" + tag);
 }
 
 // Shows the window at size and lets the layout settle (the docks' sizes are applied on show).

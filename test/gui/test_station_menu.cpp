@@ -37,6 +37,7 @@
 #include "widgets/scene_view.h"
 
 #include "gui_wait.h"
+#include "station_options.h"
 
 using namespace ebba;
 using ebba::app::MainWindow;
@@ -54,16 +55,7 @@ void removeLibrary(const std::string& path) {
 }
 
 StationWindowOptions options(const std::string& tag) {
-  StationWindowOptions o;
-  o.robot = "hexapod";
-  o.track = "flat";
-  o.speed = 0.0;
-  o.library = tempPath("ebba_menu_" + tag + ".ebba");
-  removeLibrary(o.library);
-  o.settings_file = tempPath("ebba_menu_" + tag + ".ini");
-  fs::remove(o.settings_file);
-  o.operator_name = "tester";
-  return o;
+  return freshStationOptions("ebba_menu_" + tag);
 }
 
 // The visible message boxes (the station's dialogs are top-level windows of their own).

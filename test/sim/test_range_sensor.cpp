@@ -14,6 +14,8 @@
 #include "sim/simulation.h"
 #include "sim/terrain.h"
 
+#include "robot_copy_fixture.h"
+
 using namespace ebba;
 using namespace ebba::sim;
 namespace fs = std::filesystem;
@@ -398,38 +400,23 @@ TEST(RangeSensors, ShippedRobotsSeeTheGroundAhead) {
 
 namespace {
 
-// A copy of the arm test robot with a `sensors` block appended to its robot.yaml.
-class BadRangeSensor : public ::testing::Test {
+// The arm test robot's copy with a `sensors` block appended to its robot.yaml.
+class BadRangeSensor : public RobotCopyTest {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("ebba_badrange_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
-            "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-    const std::string arm = std::string(EBBA_TEST_DATA_DIR) + "/robots/arm";
-    fs::copy_file(arm + "/robot.urdf", dir_ / "robot.urdf");
-    std::ifstream in(arm + "/robot.yaml");
-    base_.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    RobotCopyTest::SetUp();
+    base_ = yaml_;
     base_lines_ = static_cast<int>(std::count(base_.begin(), base_.end(), '\n'));
   }
-  void TearDown() override { fs::remove_all(dir_); }
   // The error of loading with these `sensors.range` entries ("" if it loads).
   std::string load(const std::string& entries) {
-    std::ofstream(dir_ / "robot.yaml") << base_ << "sensors:\n  range:\n" << entries;
-    try {
-      desc_ = loadRobotDescription(dir_.string());
-    } catch (const InputError& e) {
-      return e.what();
-    }
-    return "";
+    yaml_ = base_ + "sensors:\n  range:\n" + entries;
+    return RobotCopyTest::load();
   }
   // Line of the n-th (1-based) entry line in the file.
   int line(int n) const { return base_lines_ + 2 + n; }
-  fs::path dir_;
   std::string base_;
   int base_lines_ = 0;
-  RobotDescription desc_;
 };
 
 const std::string kLaser =

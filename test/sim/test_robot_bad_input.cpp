@@ -9,52 +9,21 @@
 #include "core/resources.h"
 #include "core/robot_description.h"
 
+#include "robot_copy_fixture.h"
+
 using namespace ebba;
 namespace fs = std::filesystem;
 
 namespace {
 
-const std::string kArmDir = std::string(EBBA_TEST_DATA_DIR) + "/robots/arm";
-
-std::string slurp(const std::string& p) {
-  std::ifstream in(p);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
-
-// A copy of the arm test robot with text replacements in its files.
-class BadRobot : public ::testing::Test {
+// The arm test robot's copy with text replacements in its files.
+class BadRobot : public RobotCopyTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("ebba_badrobot_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
-            "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-    yaml_ = slurp(kArmDir + "/robot.yaml");
-    urdf_ = slurp(kArmDir + "/robot.urdf");
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  void write() {
-    std::ofstream(dir_ / "robot.yaml") << yaml_;
-    std::ofstream(dir_ / "robot.urdf") << urdf_;
-  }
-  // Loads and returns the error message ("" if it loaded).
-  std::string load() {
-    write();
-    try {
-      loadRobotDescription(dir_.string());
-    } catch (const InputError& e) {
-      return e.what();
-    }
-    return "";
-  }
   void replace(std::string& s, const std::string& from, const std::string& to) {
     const auto p = s.find(from);
     ASSERT_NE(p, std::string::npos) << from;
     s.replace(p, from.size(), to);
   }
-  fs::path dir_;
-  std::string yaml_, urdf_;
 };
 
 }  // namespace
@@ -124,8 +93,8 @@ TEST_F(BadRobot, ContactStiffnessMustBePositive) {
 TEST_F(BadRobot, ContactSoftnessIsRead) {
   replace(yaml_, "position_gain: 40.0",
           "position_gain: 40.0\ncontact:\n  foot: {mu: 0.7, stiffness: 3.0e6, damping: 2.0e3}");
-  write();
-  const RobotDescription d = loadRobotDescription(dir_.string());
+  ASSERT_EQ(load(), "");
+  const RobotDescription& d = desc_;
   EXPECT_DOUBLE_EQ(d.foot_contact.mu, 0.7);
   EXPECT_DOUBLE_EQ(d.foot_contact.stiffness, 3.0e6);
   EXPECT_DOUBLE_EQ(d.foot_contact.damping, 2.0e3);
@@ -220,8 +189,8 @@ const char* kArmPower =
 
 TEST_F(BadRobot, PowerAndScoringSectionsLoad) {
   yaml_ += kArmPower;
-  write();
-  const RobotDescription r = loadRobotDescription(dir_.string());
+  ASSERT_EQ(load(), "");
+  const RobotDescription& r = desc_;
   EXPECT_DOUBLE_EQ(r.power.electronics_w, 10.0);
   ASSERT_EQ(r.power.drives.size(), 1u);
   EXPECT_EQ(r.power.drives[0].name, "shoulder_drive");

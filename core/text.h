@@ -1,0 +1,28 @@
+// Text: joining lists for messages and command lines, the one place for it.
+#pragma once
+
+#include <string>
+#include <type_traits>
+
+namespace ebba {
+
+// The items of `items` (strings, or integers written in decimal) with `sep` between them;
+// `empty` when there is none.
+template <typename Range>
+std::string joinText(const Range& items, const std::string& sep = ", ",
+                     const std::string& empty = "") {
+  std::string s;
+  bool first = true;
+  for (const auto& item : items) {
+    if (!first) s += sep;
+    first = false;
+    if constexpr (std::is_arithmetic_v<std::decay_t<decltype(item)>>) {
+      s += std::to_string(item);
+    } else {
+      s += item;
+    }
+  }
+  return first ? empty : s;
+}
+
+}  // namespace ebba
