@@ -2,6 +2,8 @@
 
 #include <QCheckBox>
 #include <QComboBox>
+#include <QDir>
+#include <QFileInfo>
 #include <QFormLayout>
 #include <QHBoxLayout>
 #include <QLabel>
@@ -58,7 +60,7 @@ RunControl::RunControl(QWidget* parent) : QWidget(parent) {
   robot_->setObjectName("runRobot");
   robot_->setToolTip(tr("Robot model (restarts the simulation)"));
   connect(robot_, QOverload<int>::of(&QComboBox::activated), this,
-          [this](int) { emit robotSelected(robot_->currentText()); });
+          [this](int) { emit robotSelected(robot()); });
   track_ = new QComboBox;
   track_->setObjectName("runTrack");
   track_->setToolTip(tr("Track (terrain and path; restarts the simulation)"));
@@ -143,7 +145,33 @@ void RunControl::setLearning(bool on) {
 }
 
 void RunControl::setRobots(const QStringList& robots, const QString& current) {
-  fillCombo(robot_, robots, current);
+  const QSignalBlocker block(robot_);
+  robot_->clear();
+  for (const QString& r : robots) robot_->addItem(r, r);
+  if (current.isEmpty()) return;
+  const int i = robot_->findData(current);
+  if (i >= 0) {
+    robot_->setCurrentIndex(i);
+  } else {
+    addRobotFolder(current);
+  }
+}
+
+void RunControl::addRobotFolder(const QString& dir) {
+  const QSignalBlocker block(robot_);
+  int i = robot_->findData(dir);
+  if (i < 0) {
+    const QString name = QFileInfo(QDir::cleanPath(dir)).fileName();
+    robot_->addItem(tr("%1 (folder)").arg(name.isEmpty() ? dir : name), dir);
+    i = robot_->count() - 1;
+    robot_->setItemData(i, QDir::toNativeSeparators(QFileInfo(dir).absoluteFilePath()),
+                        Qt::ToolTipRole);
+  }
+  robot_->setCurrentIndex(i);
+}
+
+QString RunControl::robot() const {
+  return robot_->currentData().toString();
 }
 
 void RunControl::setTracks(const QStringList& tracks, const QString& current) {

@@ -24,7 +24,13 @@ class RunControl : public QWidget {
   void setMode(Mode mode);
   Mode mode() const;
   void setLearning(bool on);
+  // The shipped robots by name; `current` (a name or a robot folder) is selected, and a folder
+  // that is not a shipped robot gets an entry of its own (its folder name, the path as tooltip).
   void setRobots(const QStringList& robots, const QString& current = {});
+  // Adds the robot folder `dir` (if it is not listed yet) and selects it, without a signal.
+  void addRobotFolder(const QString& dir);
+  // The selected robot: a shipped robot's name or a robot folder's path.
+  QString robot() const;
   void setTracks(const QStringList& tracks, const QString& current = {});
   void setPaused(bool paused);
   bool isPaused() const;

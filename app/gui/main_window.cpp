@@ -5,6 +5,8 @@
 #include <QDateTime>
 #include <QDir>
 #include <QDockWidget>
+#include <QFileDialog>
+#include <QFileInfo>
 #include <QGuiApplication>
 #include <QKeyEvent>
 #include <QMenuBar>
@@ -27,6 +29,7 @@
 #include "app/station/run_scorer.h"
 #include "core/input_error.h"
 #include "core/resources.h"
+#include "core/robot_description.h"
 #include "core/units.h"
 #include "widgets/behavior_panel.h"
 #include "widgets/drive_control.h"
@@ -131,7 +134,10 @@ QStringList toList(const std::vector<std::string>& v) {
 }  // namespace
 
 MainWindow::MainWindow(const StationWindowOptions& options, QWidget* parent)
-    : QMainWindow(parent), options_(options) {
+    : QMainWindow(parent),
+      options_(options),
+      next_robot_(QString::fromStdString(options.robot)),
+      next_track_(QString::fromStdString(options.track)) {
   setObjectName("ebbaStationWindow");
   qRegisterMetaType<control::Behavior>();
   qRegisterMetaType<widgets::Weights>();
@@ -343,24 +349,10 @@ void MainWindow::buildDocks() {
           [this](widgets::RunControl::Mode m) { setMode(fromWidget(m)); });
   connect(run_, &widgets::RunControl::learningToggled, this,
           [this](bool on) { session_->post(command::SetLearning{on}); });
-  auto restart = [this](const QString& robot, const QString& track) {
-    auto* box = new QMessageBox(
-        QMessageBox::Information, tr("Robot and track"),
-        tr("Start the station again to use %1 on %2; the choice is kept.").arg(robot, track),
-        QMessageBox::Ok, this);
-    box->setAttribute(Qt::WA_DeleteOnClose);
-    box->setModal(false);
-    box->show();
-    const std::unique_ptr<QSettings> s = openSettings();
-    s->setValue("station/robot", robot);
-    s->setValue("station/track", track);
-  };
-  connect(run_, &widgets::RunControl::robotSelected, this, [this, restart](const QString& r) {
-    restart(r, QString::fromStdString(options_.track));
-  });
-  connect(run_, &widgets::RunControl::trackSelected, this, [this, restart](const QString& t) {
-    restart(QString::fromStdString(options_.robot), t);
-  });
+  connect(run_, &widgets::RunControl::robotSelected, this,
+          [this](const QString& r) { chooseForNextStart(r, next_track_); });
+  connect(run_, &widgets::RunControl::trackSelected, this,
+          [this](const QString& t) { chooseForNextStart(next_robot_, t); });
   connect(prio_, &widgets::PrioritizationPanel::prioritizationChanged, this,
           [this](const widgets::Weights& w) {
             adaptation::Prioritization p = session_->view()->prioritization;
@@ -407,6 +399,16 @@ void MainWindow::buildDocks() {
 
 void MainWindow::buildMenus() {
   QMenu* file = menuBar()->addMenu(tr("&File"));
+  open_robot_action_ = file->addAction(tr("Open &robot folder..."));
+  open_robot_action_->setObjectName("actionOpenRobot");
+  open_robot_action_->setToolTip(
+      tr("A folder with robot.yaml and its URDF (ebba robot init makes one from a URDF); the "
+         "station uses it from the next start"));
+  connect(open_robot_action_, &QAction::triggered, this, [this] {
+    const QString dir = QFileDialog::getExistingDirectory(this, tr("Open robot folder"));
+    if (!dir.isEmpty()) openRobotFolder(dir);
+  });
+  file->addSeparator();
   quit_action_ = file->addAction(tr("&Quit"));
   quit_action_->setObjectName("actionQuit");
   quit_action_->setShortcut(QKeySequence::Quit);
@@ -539,6 +541,36 @@ void MainWindow::showPanelsFor(Mode mode) {
       knowledgeDock->raise();
       break;
   }
+}
+
+void MainWindow::chooseForNextStart(const QString& robot, const QString& track) {
+  next_robot_ = robot;
+  next_track_ = track;
+  auto* box = new QMessageBox(
+      QMessageBox::Information, tr("Robot and track"),
+      tr("Start the station again to use %1 on %2; the choice is kept.").arg(robot, track),
+      QMessageBox::Ok, this);
+  box->setObjectName("ebbaNextStartDialog");
+  box->setAttribute(Qt::WA_DeleteOnClose);
+  box->setModal(false);
+  box->show();
+  const std::unique_ptr<QSettings> s = openSettings();
+  s->setValue("station/robot", robot);
+  s->setValue("station/track", track);
+}
+
+bool MainWindow::openRobotFolder(const QString& dir) {
+  const QString path = QFileInfo(dir).absoluteFilePath();
+  try {
+    loadRobotDescription(path.toStdString());
+  } catch (const InputError& e) {
+    showError(tr("Open robot folder"),
+              tr("%1 is not a robot EBBA can load:\n%2").arg(path, QString::fromUtf8(e.what())));
+    return false;
+  }
+  run_->addRobotFolder(path);
+  chooseForNextStart(path, next_track_);
+  return true;
 }
 
 void MainWindow::showError(const QString& title, const QString& text) {
@@ -780,8 +812,8 @@ void MainWindow::saveSettings() {
   QSettings& settings = *settingsFile;
   settings.setValue("window/geometry", saveGeometry());
   settings.setValue("window/state", saveState(kLayoutVersion));
-  settings.setValue("station/robot", QString::fromStdString(options_.robot));
-  settings.setValue("station/track", QString::fromStdString(options_.track));
+  settings.setValue("station/robot", next_robot_);
+  settings.setValue("station/track", next_track_);
   settings.setValue("station/operator", QString::fromStdString(session_->view()->operator_name));
   settings.sync();
 }

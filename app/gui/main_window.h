@@ -121,6 +121,16 @@ class MainWindow : public QMainWindow {
   // The robot back at the track's start, standing, and a new run scored from there (the run so
   // far is closed as a mode change would close it).
   void restartRun();
+  // Chooses the robot folder `dir` for the next start (the station runs one robot per start;
+  // the choice is saved like the Run panel's): the folder must load (robot.yaml and its URDF),
+  // else an error dialog names the file and what is wrong, and false is returned. The File
+  // menu's "Open robot folder..." asks for the folder and calls this.
+  bool openRobotFolder(const QString& dir);
+  // The robot (a shipped name or a folder) and the track the next start uses: the ones chosen
+  // in the Run panel or with openRobotFolder, else those running. Saved at close.
+  const QString& nextRobot() const { return next_robot_; }
+  const QString& nextTrack() const { return next_track_; }
+  QAction* openRobotAction() const { return open_robot_action_; }
   // Shows an error: stderr, the status bar and one non-modal dialog (a dialog already open is
   // updated with the latest error rather than another one opened).
   void showError(const QString& title, const QString& text);
@@ -145,6 +155,8 @@ class MainWindow : public QMainWindow {
   void buildMenus();
   void keyPressEvent(QKeyEvent* e) override;
   void saveSettings();
+  // Keeps robot and track for the next start and says so in a non-modal message.
+  void chooseForNextStart(const QString& robot, const QString& track);
   std::unique_ptr<QSettings> openSettings() const;
 
   StationWindowOptions options_;
@@ -178,6 +190,8 @@ class MainWindow : public QMainWindow {
   QAction* step_cycle_action_ = nullptr;
   QAction* restart_action_ = nullptr;
   QAction* quit_action_ = nullptr;
+  QAction* open_robot_action_ = nullptr;
+  QString next_robot_, next_track_;
   QAction* panels_action_ = nullptr;
   QList<QDockWidget*> hidden_by_panels_;  // docks the Panels action hid (shown again by it)
   QPointer<QMessageBox> error_box_;

@@ -23,6 +23,7 @@
 
 #include "app/gui/main_window.h"
 #include "core/input_error.h"
+#include "core/resources.h"
 #include "widgets/run_control.h"
 #include "widgets/scene_view.h"
 
@@ -88,6 +89,10 @@ int main(int argc, char** argv) {
                               "R");
   QCommandLineOption trackOpt("track", "Shipped track name or track YAML file (default: the last).",
                               "T");
+  QCommandLineOption packageOpt("package-path",
+                                "Folders where package:// URIs of URDF meshes are found, before "
+                                "$ROS_PACKAGE_PATH (DIR[:DIR...], repeatable).",
+                                "DIR");
   QCommandLineOption libraryOpt("library", "Behavior library file to record into and adapt from.",
                                 "FILE");
   QCommandLineOption operatorOpt("operator", "Operator name for recordings and scores.", "NAME");
@@ -112,8 +117,8 @@ int main(int argc, char** argv) {
                               "simulation's real-time factor.");
   QCommandLineOption speedOpt("speed", "Simulation speed: multiple of real time, 0 = max.", "X",
                               "1");
-  parser.addOptions({robotOpt, trackOpt, libraryOpt, operatorOpt, recordOpt, followOpt, modeOpt,
-                     velocityOpt, shotOpt, quitOpt, speedOpt, statsOpt});
+  parser.addOptions({robotOpt, trackOpt, packageOpt, libraryOpt, operatorOpt, recordOpt, followOpt,
+                     modeOpt, velocityOpt, shotOpt, quitOpt, speedOpt, statsOpt});
   parser.process(app);
 
   bool ok = true;
@@ -126,6 +131,15 @@ int main(int argc, char** argv) {
     }
   }
   const bool interactive = quitAfter < 0.0;
+  std::vector<std::string> packagePath;
+  for (const QString& v : parser.values(packageOpt)) {
+    for (const QString& d : v.split(':', Qt::SkipEmptyParts))
+      packagePath.push_back(d.toStdString());
+  }
+  if (parser.isSet(packageOpt) && packagePath.empty()) {
+    return refuseToStart("--package-path needs a folder (DIR[:DIR...])", 2, interactive);
+  }
+  ebba::setRobotPackagePath(packagePath);
   const double speed = parser.value(speedOpt).toDouble(&ok);
   if (!ok || speed < 0.0) return refuseToStart("--speed needs a number >= 0", 2, interactive);
   const QString shot = parser.value(shotOpt);

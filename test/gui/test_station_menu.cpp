@@ -7,6 +7,7 @@
 #include <signal.h>
 
 #include <QApplication>
+#include <QComboBox>
 #include <QDockWidget>
 #include <QDoubleSpinBox>
 #include <QElapsedTimer>
@@ -18,6 +19,7 @@
 #include <QMessageBox>
 #include <QProcess>
 #include <QPushButton>
+#include <QSettings>
 #include <QTest>
 #include <QToolButton>
 #include <chrono>
@@ -31,6 +33,7 @@
 #include "adaptation/knowledge_base.h"
 #include "app/gui/main_window.h"
 #include "app/station/experience_recorder.h"
+#include "core/resources.h"
 #include "widgets/behavior_panel.h"
 #include "widgets/knowledge_panel.h"
 #include "widgets/run_control.h"
@@ -178,6 +181,82 @@ TEST(StationLibrary, AGoodLibraryCanRecord) {
   w.knowledgePanel()->recordButton()->click();
   ASSERT_TRUE(waitUntil([&] { return w.session().view()->recording; }));
   EXPECT_TRUE(w.knowledgePanel()->isRecording());
+}
+
+// --- the robot shown is the robot loaded; a robot folder can be opened -----------------------
+
+namespace {
+
+// A copy of the shipped quadruped's folder under another name: a robot folder of one's own.
+std::string copyOfTheQuadruped(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  for (const char* f : {"robot.yaml", "robot.urdf"}) {
+    fs::copy_file(fs::path(resourceRoot()) / "robots" / "quadruped" / f, dir / f);
+  }
+  return dir.string();
+}
+
+}  // namespace
+
+TEST(StationRobot, ARobotFolderIsShownAsTheRobotThatRuns) {
+  StationWindowOptions o = options("robotfolder");
+  o.robot = copyOfTheQuadruped("ebba_menu_my_quadruped");
+  MainWindow w(o);
+  w.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&w));
+  QComboBox* combo = w.runControl()->robotCombo();
+  EXPECT_EQ(combo->currentText().toStdString(), "ebba_menu_my_quadruped (folder)");
+  EXPECT_EQ(w.runControl()->robot().toStdString(), o.robot);
+  EXPECT_GE(combo->findData("hexapod"), 0);  // the shipped robots stay selectable
+  EXPECT_TRUE(w.windowTitle().contains("quadruped")) << w.windowTitle().toStdString();
+  EXPECT_EQ(w.station().simulation().robot().description().legs.size(), 4u);
+  fs::remove_all(o.robot);
+}
+
+TEST(StationRobot, OpenRobotFolderChecksTheFolderAndKeepsTheChoice) {
+  const StationWindowOptions o = options("openrobot");
+  const fs::path bad = fs::temp_directory_path() / "ebba_menu_bad_robot";
+  fs::remove_all(bad);
+  fs::create_directories(bad);
+  const std::string good = copyOfTheQuadruped("ebba_menu_opened_quadruped");
+  {
+    MainWindow w(o);
+    w.show();
+    ASSERT_TRUE(QTest::qWaitForWindowExposed(&w));
+    ASSERT_NE(w.openRobotAction(), nullptr);
+    EXPECT_TRUE(w.openRobotAction()->isEnabled());
+    // A folder without robot.yaml, then one whose robot.yaml is broken: refused, and the
+    // dialog names the file; the choice stays the robot that runs.
+    EXPECT_FALSE(w.openRobotFolder(QString::fromStdString(bad.string())));
+    ASSERT_TRUE(waitUntil([] { return !visibleDialogs().empty(); }, 5000));
+    EXPECT_TRUE(dialogText(visibleDialogs()[0]).contains("robot.yaml"))
+        << dialogText(visibleDialogs()[0]).toStdString();
+    std::ofstream(bad / "robot.yaml") << "name: broken\nurdf: [\n";
+    const int shown = w.errorsShown();
+    EXPECT_FALSE(w.openRobotFolder(QString::fromStdString(bad.string())));
+    EXPECT_GT(w.errorsShown(), shown);
+    EXPECT_EQ(w.nextRobot().toStdString(), "hexapod");
+    EXPECT_EQ(w.runControl()->robot().toStdString(), "hexapod");
+    // A good folder: listed, selected, kept for the next start.
+    EXPECT_TRUE(w.openRobotFolder(QString::fromStdString(good)));
+    EXPECT_EQ(w.nextRobot().toStdString(), good);
+    EXPECT_EQ(w.runControl()->robot().toStdString(), good);
+    EXPECT_EQ(w.runControl()->robotCombo()->currentText().toStdString(),
+              "ebba_menu_opened_quadruped (folder)");
+    // A track chosen afterwards keeps the robot chosen before it.
+    emit w.runControl()->trackSelected("drc");
+    EXPECT_EQ(w.nextTrack().toStdString(), "drc");
+    EXPECT_EQ(w.nextRobot().toStdString(), good);
+    w.close();  // saves the settings
+  }
+  // What was chosen is what the next start reads (not the robot and track that ran).
+  QSettings s(QString::fromStdString(o.settings_file), QSettings::IniFormat);
+  EXPECT_EQ(s.value("station/robot").toString().toStdString(), good);
+  EXPECT_EQ(s.value("station/track").toString().toStdString(), "drc");
+  fs::remove_all(bad);
+  fs::remove_all(good);
 }
 
 TEST(StationLibrary, ErrorsInARowShowOneDialog) {
