@@ -52,6 +52,14 @@ double lowestPoint(const CollisionSpec& c, const Eigen::Isometry3d& t) {
     }
     case CollisionKind::Capsule:
       return z - (0.5 * c.size.y() * std::fabs(R(2, 2)) + c.size.x());
+    case CollisionKind::Mesh: {
+      double lowest = z;
+      if (c.mesh) {
+        lowest = INFINITY;
+        for (const auto& v : c.mesh->vertices) lowest = std::min(lowest, (t * v).z());
+      }
+      return lowest;
+    }
   }
   return z;
 }

@@ -297,8 +297,8 @@ RobotDescription loadRobotDescription(const std::string& dir) {
   r.yaml_file = (fs::path(dir) / "robot.yaml").string();
   const YamlNode y = YamlNode::loadFile(r.yaml_file);
   y.requireKnownKeys({"name", "description", "urdf", "base_link", "legs", "stand_pose",
-                      "stand_height", "servo", "power", "scoring", "sensors", "contact", "tip_over",
-                      "behavior", "features", "library"});
+                      "stand_height", "servo", "power", "scoring", "sensors", "contact",
+                      "collision_meshes", "tip_over", "behavior", "features", "library"});
   r.name = y["name"].asString();
   r.description = y.get("description", "");
   loadUrdfInto((fs::path(dir) / y["urdf"].asString()).string(), robotPackagePath(), r);
@@ -395,6 +395,31 @@ RobotDescription loadRobotDescription(const std::string& dir) {
     r.noise.imu_gyro_rad_s = nonNegative(s, "imu_gyro_rad_s", 0.0);
     r.noise.imu_accel_m_s2 = nonNegative(s, "imu_accel_m_s2", 0.0);
     if (s.has("range")) readRangeSensors(s["range"], r);
+  }
+  // Mesh collisions: the triangles, or their bounding boxes (a fitted primitive, far cheaper
+  // to collide; docs/physics.md has the cost of each).
+  if (y.has("collision_meshes")) {
+    const YamlNode m = y["collision_meshes"];
+    const std::string v = m.asString();
+    if (v == "trimesh") {
+      r.mesh_collision = MeshCollision::Trimesh;
+    } else if (v == "box") {
+      r.mesh_collision = MeshCollision::Box;
+    } else {
+      m.fail("'" + v + "' is not a way to collide meshes (trimesh, box)");
+    }
+  }
+  if (r.mesh_collision == MeshCollision::Box) {
+    for (LinkSpec& link : r.links) {
+      for (CollisionSpec& c : link.collisions) {
+        if (c.kind != CollisionKind::Mesh || !c.mesh) continue;
+        const Eigen::Vector3d lo = c.mesh->boundsMin(), hi = c.mesh->boundsMax();
+        c.origin = c.origin * Eigen::Translation3d(0.5 * (lo + hi));
+        c.size = (hi - lo).cwiseMax(Eigen::Vector3d::Constant(1e-4));  // a flat mesh: 0.1 mm
+        c.kind = CollisionKind::Box;
+        c.mesh.reset();
+      }
+    }
   }
   if (y.has("contact")) {
     const YamlNode c = y["contact"];

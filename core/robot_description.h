@@ -7,15 +7,25 @@
 #include <Eigen/Geometry>
 #include <array>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "core/mesh_file.h"
 #include "core/yaml_reader.h"
 
 namespace ebba {
 
-enum class CollisionKind { Box, Sphere, Cylinder, Capsule };
+// Mesh: a triangle mesh from the URDF (STL, OBJ or PLY), simulated as an ODE trimesh, or, by
+// robot.yaml's `collision_meshes: box`, replaced by its bounding box at load time.
+enum class CollisionKind { Box, Sphere, Cylinder, Capsule, Mesh };
+
+// How mesh collisions are simulated (robot.yaml `collision_meshes`).
+enum class MeshCollision {
+  Trimesh,  // the triangles themselves (ODE trimesh; the most faithful and the dearest)
+  Box,      // the mesh's axis-aligned bounding box in its own frame (a fitted primitive)
+};
 
 struct CollisionSpec {
   CollisionKind kind = CollisionKind::Box;
@@ -24,6 +34,11 @@ struct CollisionSpec {
   Eigen::Vector3d size = Eigen::Vector3d::Zero();
   Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  // in the link frame
   Eigen::Vector4f rgba{0.6f, 0.6f, 0.65f, 1.0f};             // from the URDF visual, if any
+  // Mesh: the triangles, scaled, in the collision frame (`origin`); size is their bounding
+  // box's extents. Shared: copies of a description share the one mesh.
+  std::shared_ptr<const TriangleMesh> mesh;
+  std::string mesh_file;  // Mesh: the resolved file (for messages and the 3D view)
+  Eigen::Vector3d mesh_scale = Eigen::Vector3d::Ones();  // Mesh: the URDF's scale (in `mesh`)
 };
 
 // What a link looks like in the 3D view (URDF <visual>); the simulator never reads it.
@@ -171,6 +186,7 @@ struct RobotDescription {
   SensorNoiseSpec noise;
   std::vector<RangeSensorSpec> range_sensors;
   ContactSpec foot_contact, body_contact;
+  MeshCollision mesh_collision = MeshCollision::Trimesh;
   double max_roll_deg = 50.0, max_pitch_deg = 50.0;
   // Sections read by higher layers (behavior schema, feature limits), kept as parsed YAML.
   std::map<std::string, YamlNode> extra;

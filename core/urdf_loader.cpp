@@ -18,6 +18,7 @@
 #include <stdexcept>
 
 #include "core/input_error.h"
+#include "core/mesh_file.h"
 #include "core/number_text.h"
 
 namespace fs = std::filesystem;
@@ -519,10 +520,29 @@ void loadUrdfInto(const std::string& file, const std::vector<std::string>& packa
             }
             case urdf::Geometry::MESH: {
               auto m = std::static_pointer_cast<urdf::Mesh>(col->geometry);
-              throw InputError(file, line,
-                               what + ": mesh collision shapes are not supported ('" + m->filename +
-                                   "'); use box, cylinder, sphere or capsule (the visual may "
-                                   "stay a mesh)");
+              cs.kind = CollisionKind::Mesh;
+              try {
+                cs.mesh_file = resolveMeshUri(m->filename, file, package_path);
+              } catch (const std::runtime_error& e) {
+                throw InputError(file, line, what + ": collision mesh " + e.what());
+              }
+              TriangleMesh mesh;
+              try {
+                mesh = readMeshFile(cs.mesh_file);
+              } catch (const InputError& e) {
+                throw InputError(file, line,
+                                 what + ": collision mesh '" + m->filename + "': " + e.what());
+              }
+              const Eigen::Vector3d scale(m->scale.x, m->scale.y, m->scale.z);
+              for (auto& v : mesh.vertices) v = v.cwiseProduct(scale);
+              // A negative scale mirrors the mesh: keep its triangles counter-clockwise.
+              if (scale.x() * scale.y() * scale.z() < 0.0) {
+                for (auto& t : mesh.triangles) std::swap(t[1], t[2]);
+              }
+              cs.mesh_scale = scale;
+              cs.size = mesh.boundsMax() - mesh.boundsMin();
+              cs.mesh = std::make_shared<const TriangleMesh>(std::move(mesh));
+              break;
             }
           }
           if (!link->visual_array.empty() && link->visual_array[0]->material) {

@@ -123,6 +123,10 @@ Robot::Robot(World& world, const RobotDescription& desc, int robot_index, uint64
         case CollisionKind::Capsule:
           g = dCreateCapsule(world_.robotSpace(), cs.size.x(), cs.size.y());
           break;
+        case CollisionKind::Mesh:
+          g = dCreateTriMesh(world_.robotSpace(), world_.triMeshData(cs.mesh), nullptr, nullptr,
+                             nullptr);
+          break;
       }
       const int bi = link_body_[l];
       dGeomSetBody(g, bodies_[bi].id);
@@ -402,6 +406,11 @@ void Robot::appendShapes(std::vector<Shape>& out) const {
         break;
       case CollisionKind::Capsule:
         s.kind = ShapeKind::Capsule;
+        break;
+      case CollisionKind::Mesh:
+        s.kind = ShapeKind::Mesh;
+        s.mesh_file = std::make_shared<const std::string>(g.spec.mesh_file);
+        s.mesh_scale = g.spec.mesh_scale;
         break;
     }
     s.size = g.spec.size;

@@ -46,7 +46,27 @@ World::~World() {
   // Destroying a space with cleanup on destroys its geometries too.
   dSpaceDestroy(robot_space_);
   dSpaceDestroy(terrain_space_);
+  for (const TriMesh& t : trimeshes_) dGeomTriMeshDataDestroy(t.data);
   dWorldDestroy(world_);
+}
+
+dTriMeshDataID World::triMeshData(const std::shared_ptr<const TriangleMesh>& mesh) {
+  for (const TriMesh& t : trimeshes_) {
+    if (t.mesh == mesh) return t.data;
+  }
+  TriMesh& t = trimeshes_.emplace_back();
+  t.mesh = mesh;
+  t.vertices.reserve(3 * mesh->vertices.size());
+  for (const auto& v : mesh->vertices) t.vertices.insert(t.vertices.end(), {v.x(), v.y(), v.z()});
+  t.indices.reserve(3 * mesh->triangles.size());
+  for (const auto& tri : mesh->triangles) {
+    for (int i : tri) t.indices.push_back(static_cast<dTriIndex>(i));
+  }
+  t.data = dGeomTriMeshDataCreate();
+  dGeomTriMeshDataBuildDouble(t.data, t.vertices.data(), 3 * sizeof(double),
+                              static_cast<int>(mesh->vertices.size()), t.indices.data(),
+                              static_cast<int>(t.indices.size()), 3 * sizeof(dTriIndex));
+  return t.data;
 }
 
 void World::registerGeom(dGeomID geom, const GeomInfo& info) {

@@ -9,7 +9,10 @@
 
 #include <Eigen/Core>
 #include <deque>
+#include <memory>
 #include <vector>
+
+#include "core/mesh_file.h"
 
 namespace ebba::sim {
 
@@ -90,6 +93,9 @@ class World {
 
   // Attach contact parameters and ownership to a geometry (the pointer stays valid).
   void registerGeom(dGeomID geom, const GeomInfo& info);
+  // ODE's data of a triangle mesh for trimesh geometries. The World keeps it (and the arrays ODE
+  // reads) until it is destroyed, after its geometries; the same mesh is registered once.
+  dTriMeshDataID triMeshData(const std::shared_ptr<const TriangleMesh>& mesh);
   // Bodies the divergence guard watches.
   void registerBody(dBodyID body) { bodies_.push_back(body); }
 
@@ -124,7 +130,14 @@ class World {
   dSpaceID robot_space_ = nullptr;
   dJointGroupID contact_group_ = nullptr;
   std::vector<dBodyID> bodies_;
-  std::deque<GeomInfo> geom_infos_;           // stable addresses for dGeomSetData
+  std::deque<GeomInfo> geom_infos_;  // stable addresses for dGeomSetData
+  struct TriMesh {
+    std::shared_ptr<const TriangleMesh> mesh;
+    std::vector<double> vertices;  // x y z per vertex, as ODE reads them
+    std::vector<dTriIndex> indices;
+    dTriMeshDataID data = nullptr;
+  };
+  std::deque<TriMesh> trimeshes_;
   std::deque<dJointFeedback> feedback_pool_;  // one per contact of the current step (stable)
   std::vector<ContactRecord> contacts_;
   std::vector<dContactGeom> scratch_;

@@ -132,10 +132,12 @@ TEST_F(BadRobot, UnphysicalInertia) {
   EXPECT_NE(e.find("inertia tensor is not physical"), std::string::npos) << e;
 }
 
-TEST_F(BadRobot, MeshCollisionIsRejected) {
+TEST_F(BadRobot, AMissingCollisionMeshNamesTheFile) {
   replace(urdf_, "<sphere radius=\"0.02\"/>", "<mesh filename=\"foot.stl\"/>");
   const std::string e = load();
-  EXPECT_NE(e.find("mesh collision shapes are not supported"), std::string::npos) << e;
+  EXPECT_NE(e.find("robot.urdf:"), std::string::npos) << e;
+  EXPECT_NE(e.find("collision mesh"), std::string::npos) << e;
+  EXPECT_NE(e.find("foot.stl"), std::string::npos) << e;
 }
 
 TEST_F(BadRobot, JointWithoutLimits) {

@@ -216,14 +216,14 @@ TEST_F(UrdfCase, XacroInputSaysToRunXacroFirst) {
   EXPECT_NE(e.find("xacro expression"), std::string::npos) << e;
 }
 
-TEST_F(UrdfCase, MeshCollisionIsRejectedNamingLinkFileAndLine) {
+TEST_F(UrdfCase, AnUnresolvedCollisionMeshNamesLinkFileAndLine) {
   std::string u = arm();
   const std::string sphere = "<sphere radius=\"0.02\"/>";
   u.replace(u.find(sphere), sphere.size(), "<mesh filename=\"package://p/foot.stl\"/>");
   write(u);
   const std::string e = load();
   EXPECT_NE(e.find(file() + ":13:"), std::string::npos) << e;
-  EXPECT_NE(e.find("link 'foot': mesh collision shapes are not supported"), std::string::npos) << e;
+  EXPECT_NE(e.find("link 'foot': collision mesh"), std::string::npos) << e;
   EXPECT_NE(e.find("package://p/foot.stl"), std::string::npos) << e;
 }
 

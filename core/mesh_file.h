@@ -1,0 +1,30 @@
+// Triangle meshes from files, for collision shapes of URDF links (the 3D view reads visual
+// meshes through osgDB; the simulation must not depend on it). Formats: STL (binary and ASCII),
+// Wavefront OBJ (v and f; polygons as triangle fans) and PLY (ASCII and binary little-endian,
+// vertex x y z and face vertex_indices). Every error names the file, and the line where the
+// format has lines.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <string>
+#include <vector>
+
+namespace ebba {
+
+struct TriangleMesh {
+  std::vector<Eigen::Vector3d> vertices;
+  std::vector<std::array<int, 3>> triangles;  // indices into vertices, counter-clockwise
+  // The axis-aligned box around the vertices (min, max); zero for an empty mesh.
+  Eigen::Vector3d boundsMin() const;
+  Eigen::Vector3d boundsMax() const;
+};
+
+// Reads the mesh of `path` by its extension (.stl, .obj, .ply, case-insensitive). Throws
+// InputError for a file that cannot be read, another format, a malformed file, an index out of
+// range, a non-finite coordinate, or a mesh without triangles; at most kMaxMeshTriangles.
+TriangleMesh readMeshFile(const std::string& path);
+
+constexpr size_t kMaxMeshTriangles = 2000000;
+
+}  // namespace ebba

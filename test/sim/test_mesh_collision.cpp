@@ -1,0 +1,301 @@
+// Mesh collisions: the mesh readers (STL, OBJ, PLY) and their bad input, and a robot whose feet
+// are meshes standing as its sphere feet do, as ODE trimeshes and as fitted boxes.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <regex>
+#include <sstream>
+
+#include "core/input_error.h"
+#include "core/mesh_file.h"
+#include "core/resources.h"
+#include "core/robot_description.h"
+#include "sim/simulation.h"
+#include "sim/track.h"
+
+#include "robot_copy_fixture.h"
+
+using namespace ebba;
+using namespace ebba::sim;
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path tempDir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("ebba_mesh_" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+// The unit cube centred at the origin: 8 vertices, 6 quads.
+const char* kCubeObj =
+    "# a cube\n"
+    "v -0.5 -0.5 -0.5\nv 0.5 -0.5 -0.5\nv 0.5 0.5 -0.5\nv -0.5 0.5 -0.5\n"
+    "v -0.5 -0.5 0.5\nv 0.5 -0.5 0.5\nv 0.5 0.5 0.5\nv -0.5 0.5 0.5\n"
+    "f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n";
+
+TriangleMesh cube() {
+  const fs::path d = tempDir("cube");
+  std::ofstream(d / "cube.obj") << kCubeObj;
+  return readMeshFile((d / "cube.obj").string());
+}
+
+std::string errorOf(const fs::path& file, const std::string& content) {
+  std::ofstream(file, std::ios::binary) << content;
+  try {
+    readMeshFile(file.string());
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// An icosphere-like ball: an octahedron subdivided twice, every vertex on the sphere, so its
+// lowest point is the sphere's.
+std::string ballObj(double r) {
+  std::vector<Eigen::Vector3d> v = {{1, 0, 0},  {-1, 0, 0}, {0, 1, 0},
+                                    {0, -1, 0}, {0, 0, 1},  {0, 0, -1}};
+  std::vector<std::array<int, 3>> f = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4},
+                                       {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
+  for (int level = 0; level < 2; ++level) {
+    std::map<std::pair<int, int>, int> mid;
+    auto midpoint = [&](int a, int b) {
+      const auto key = std::minmax(a, b);
+      const auto it = mid.find(key);
+      if (it != mid.end()) return it->second;
+      v.push_back((v[a] + v[b]).normalized());
+      return mid[key] = static_cast<int>(v.size()) - 1;
+    };
+    std::vector<std::array<int, 3>> next;
+    for (const auto& t : f) {
+      const int ab = midpoint(t[0], t[1]), bc = midpoint(t[1], t[2]), ca = midpoint(t[2], t[0]);
+      next.push_back({t[0], ab, ca});
+      next.push_back({t[1], bc, ab});
+      next.push_back({t[2], ca, bc});
+      next.push_back({ab, bc, ca});
+    }
+    f = next;
+  }
+  std::ostringstream out;
+  for (const auto& p : v) out << "v " << r * p.x() << " " << r * p.y() << " " << r * p.z() << "\n";
+  for (const auto& t : f) out << "f " << t[0] + 1 << " " << t[1] + 1 << " " << t[2] + 1 << "\n";
+  return out.str();
+}
+
+}  // namespace
+
+TEST(MeshFile, ObjQuadsBecomeTriangles) {
+  const TriangleMesh m = cube();
+  EXPECT_EQ(m.vertices.size(), 8u);
+  EXPECT_EQ(m.triangles.size(), 12u);
+  EXPECT_TRUE(m.boundsMin().isApprox(Eigen::Vector3d::Constant(-0.5)));
+  EXPECT_TRUE(m.boundsMax().isApprox(Eigen::Vector3d::Constant(0.5)));
+}
+
+TEST(MeshFile, StlAndPlyInBothEncodingsReadTheSameCube) {
+  const TriangleMesh c = cube();
+  const fs::path d = tempDir("formats");
+  // ASCII and binary STL of the cube's triangles.
+  std::ostringstream ascii;
+  ascii << "solid cube\n";
+  std::string binary(80, ' ');
+  const uint32_t n = static_cast<uint32_t>(c.triangles.size());
+  binary.append(reinterpret_cast<const char*>(&n), 4);
+  for (const auto& t : c.triangles) {
+    ascii << " facet normal 0 0 0\n  outer loop\n";
+    const float normal[3] = {0, 0, 0};
+    binary.append(reinterpret_cast<const char*>(normal), 12);
+    for (int i : t) {
+      const Eigen::Vector3d& p = c.vertices[i];
+      ascii << "   vertex " << p.x() << " " << p.y() << " " << p.z() << "\n";
+      const float xyz[3] = {float(p.x()), float(p.y()), float(p.z())};
+      binary.append(reinterpret_cast<const char*>(xyz), 12);
+    }
+    ascii << "  endloop\n endfacet\n";
+    binary.append(2, '\0');
+  }
+  ascii << "endsolid cube\n";
+  std::ofstream(d / "a.stl") << ascii.str();
+  std::ofstream(d / "b.STL", std::ios::binary) << binary;
+  // ASCII and binary little-endian PLY with indexed vertices.
+  std::ostringstream header;
+  header << "ply\nformat %s 1.0\ncomment a cube\nelement vertex 8\nproperty float x\n"
+         << "property float y\nproperty float z\nelement face 12\n"
+         << "property list uchar int vertex_indices\nend_header\n";
+  std::string h = header.str();
+  const std::string plyAscii = std::regex_replace(h, std::regex("%s"), "ascii");
+  std::string plyBinary = std::regex_replace(h, std::regex("%s"), "binary_little_endian");
+  std::ostringstream body;
+  for (const auto& p : c.vertices) {
+    body << p.x() << " " << p.y() << " " << p.z() << "\n";
+    const float xyz[3] = {float(p.x()), float(p.y()), float(p.z())};
+    plyBinary.append(reinterpret_cast<const char*>(xyz), 12);
+  }
+  for (const auto& t : c.triangles) {
+    body << "3 " << t[0] << " " << t[1] << " " << t[2] << "\n";
+    plyBinary.push_back(3);
+    const int32_t idx[3] = {t[0], t[1], t[2]};
+    plyBinary.append(reinterpret_cast<const char*>(idx), 12);
+  }
+  std::ofstream(d / "c.ply") << plyAscii << body.str();
+  std::ofstream(d / "d.ply", std::ios::binary) << plyBinary;
+  for (const char* f : {"a.stl", "b.STL", "c.ply", "d.ply"}) {
+    const TriangleMesh m = readMeshFile((d / f).string());
+    EXPECT_EQ(m.triangles.size(), 12u) << f;
+    EXPECT_TRUE(m.boundsMin().isApprox(c.boundsMin())) << f;
+    EXPECT_TRUE(m.boundsMax().isApprox(c.boundsMax())) << f;
+    // The same triangles, vertex for vertex.
+    for (size_t t = 0; t < m.triangles.size(); ++t) {
+      for (int k = 0; k < 3; ++k) {
+        EXPECT_TRUE(m.vertices[m.triangles[t][k]].isApprox(c.vertices[c.triangles[t][k]]))
+            << f << " triangle " << t;
+      }
+    }
+  }
+}
+
+TEST(MeshFile, BadFilesNameTheFileAndTheLine) {
+  const fs::path d = tempDir("bad");
+  struct Case {
+    const char* file;
+    std::string content, expect;
+  };
+  const std::vector<Case> cases = {
+      {"index.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n", "index.obj:4: vertex index 3"},
+      {"nan.obj", "v 0 0 0\nv nan 0 0\n", "nan.obj:2: 'nan' is not a finite number"},
+      {"word.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 x\n", "word.obj:4: 'x' is not a vertex"},
+      {"empty.obj", "# nothing\nv 0 0 0\n", "no triangles"},
+      {"facet.stl",
+       "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nendloop\n",
+       "facet.stl:6: a facet needs 3 vertices"},
+      {"junk.stl", std::string(100, 'x'), "not an STL file"},
+      {"fmt.ply", "ply\nformat binary_big_endian 1.0\nend_header\n", "fmt.ply:2: PLY format"},
+      {"noend.ply", "ply\nformat ascii 1.0\nelement vertex 1\n", "no end_header"},
+      {"short.ply",
+       "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+       "property float z\nend_header\n0 0 0\n1 0 0\n",
+       "ends before its elements"},
+      {"range.ply",
+       "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+       "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
+       "0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n",
+       "vertex index 7 out of range"},
+      {"model.dae", "<COLLADA/>", "not '.dae'"},
+  };
+  for (const Case& c : cases) {
+    const std::string e = errorOf(d / c.file, c.content);
+    EXPECT_NE(e.find(c.expect), std::string::npos) << c.file << ": " << e;
+    EXPECT_NE(e.find(c.file), std::string::npos) << e;
+  }
+  try {
+    readMeshFile((d / "missing.stl").string());
+    ADD_FAILURE() << "a missing file was read";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("missing.stl"), std::string::npos);
+  }
+}
+
+namespace {
+
+// A copy of the shipped quadruped whose four sphere feet (radius 0.025 m) are collision meshes
+// of a ball of the same radius, `extra` appended to its robot.yaml.
+std::string meshFootQuadruped(const std::string& name, const std::string& extra) {
+  const fs::path d = tempDir(name);
+  const fs::path src = fs::path(resourceRoot()) / "robots" / "quadruped";
+  std::string urdf = slurp((src / "robot.urdf").string());
+  const std::regex foot(R"((<collision>\s*<origin[^>]*>\s*<geometry>\s*)<sphere radius="0.025"/>)");
+  const std::string replaced =
+      std::regex_replace(urdf, foot, "$1<mesh filename=\"meshes/ball.obj\"/>");
+  size_t feet = 0;
+  for (size_t at = replaced.find("meshes/ball.obj"); at != std::string::npos;
+       at = replaced.find("meshes/ball.obj", at + 1))
+    ++feet;
+  EXPECT_EQ(feet, 4u) << "the quadruped's URDF has not four sphere foot collisions any more";
+  std::ofstream(d / "robot.urdf") << replaced;
+  std::ofstream(d / "robot.yaml") << slurp((src / "robot.yaml").string()) << extra;
+  fs::create_directories(d / "meshes");
+  std::ofstream(d / "meshes" / "ball.obj") << ballObj(0.025);
+  return d.string();
+}
+
+struct Stand {
+  double height = 0.0, weight_share = 0.0, penetration = 0.0;
+};
+
+Stand standFor(const std::string& dir, double seconds) {
+  auto d = std::make_shared<const RobotDescription>(loadRobotDescription(dir));
+  auto t = std::make_shared<const TrackSpec>(loadTrack(resolveTrackFile("flat")));
+  Simulation s(d, t);
+  EXPECT_TRUE(s.run(seconds)) << dir << " diverged";
+  Stand r;
+  r.height = s.robot().groundTruth().position.z();
+  double fz = 0.0;
+  for (const auto& f : s.robot().sensors().foot_force) fz += f.z();
+  r.weight_share = fz / (d->totalMass() * 9.81);
+  r.penetration = s.maxPenetration();
+  return r;
+}
+
+}  // namespace
+
+TEST(MeshCollision, MeshFeetLoadAsTrimeshesOrFittedBoxes) {
+  const RobotDescription tri = loadRobotDescription(meshFootQuadruped("tri", ""));
+  const RobotDescription box =
+      loadRobotDescription(meshFootQuadruped("box", "collision_meshes: box\n"));
+  EXPECT_EQ(tri.mesh_collision, MeshCollision::Trimesh);
+  for (const LegSpec& leg : tri.legs) {
+    const CollisionSpec& c = tri.links[leg.foot_link].collisions.at(0);
+    ASSERT_EQ(c.kind, CollisionKind::Mesh);
+    ASSERT_TRUE(c.mesh);
+    EXPECT_EQ(c.mesh->triangles.size(), 128u);
+    EXPECT_NEAR(c.size.z(), 0.05, 1e-9);
+    EXPECT_NE(c.mesh_file.find("meshes/ball.obj"), std::string::npos);
+    const CollisionSpec& b = box.links[leg.foot_link].collisions.at(0);
+    ASSERT_EQ(b.kind, CollisionKind::Box);
+    EXPECT_FALSE(b.mesh);
+    EXPECT_TRUE(b.size.isApprox(Eigen::Vector3d::Constant(0.05), 1e-9));
+    EXPECT_TRUE(b.origin.translation().isZero(1e-9));  // the ball's box is centred on it
+  }
+}
+
+// The ball's lowest point is the sphere's, and the fitted box's bottom too: all three stand
+// at the sphere-footed robot's height and carry its weight on the feet.
+TEST(MeshCollision, MeshFeetStandAsSphereFeetDo) {
+  const Stand sphere = standFor(resolveRobotDir("quadruped"), 3.0);
+  const Stand tri = standFor(meshFootQuadruped("standtri", ""), 3.0);
+  const Stand box = standFor(meshFootQuadruped("standbox", "collision_meshes: box\n"), 3.0);
+  EXPECT_NEAR(tri.height, sphere.height, 0.002);
+  EXPECT_NEAR(box.height, sphere.height, 0.002);
+  EXPECT_NEAR(tri.weight_share, 1.0, 0.05);
+  EXPECT_NEAR(box.weight_share, 1.0, 0.05);
+  EXPECT_LT(tri.penetration, 0.002);
+  EXPECT_LT(box.penetration, 0.002);
+}
+
+TEST(MeshCollision, BadMeshCollisionsNameTheUrdfLine) {
+  const std::string dir = meshFootQuadruped("badline", "");
+  std::ofstream(fs::path(dir) / "meshes" / "ball.obj") << "v 0 0 0\nf 1 2 3\n";
+  try {
+    loadRobotDescription(dir);
+    ADD_FAILURE() << "a broken collision mesh loaded";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("robot.urdf:"), std::string::npos) << m;
+    EXPECT_NE(m.find("collision mesh 'meshes/ball.obj'"), std::string::npos) << m;
+    EXPECT_NE(m.find("ball.obj:2: vertex index 1 out of range"), std::string::npos) << m;
+  }
+  const std::string yaml = meshFootQuadruped("badmode", "collision_meshes: hull\n");
+  try {
+    loadRobotDescription(yaml);
+    ADD_FAILURE() << "an unknown collision_meshes loaded";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("collision_meshes"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("trimesh, box"), std::string::npos) << e.what();
+  }
+}
