@@ -6,6 +6,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <string>
+#include <vector>
 
 #include "app/station/station.h"
 #include "app/station/walk_stats.h"
@@ -24,17 +26,22 @@ const std::string kPublic = std::string(EBBA_TEST_DATA_DIR) + "/robots/public/";
 
 struct PublicRobot {
   const char* name;
-  const char* urdf;  // below kPublic
+  const char* urdf;               // below kPublic
+  std::vector<std::string> legs;  // the legs robot init must find, front to rear, left first
 };
 
 void PrintTo(const PublicRobot& r, std::ostream* os) {
   *os << r.name;
 }
 
+const std::vector<std::string> kFourLegs = {"fl", "fr", "rl", "rr"};
+const std::vector<std::string> kSixLegs = {"fl", "fr", "ml", "mr", "rl", "rr"};
+
 const PublicRobot kRobots[] = {
-    {"go1", "go1_description/urdf/go1.urdf"},
-    {"a1", "a1_description/urdf/a1.urdf"},
-    {"anymal_b", "anymal_b_simple_description/urdf/anymal.urdf"},
+    {"go1", "go1_description/urdf/go1.urdf", kFourLegs},
+    {"a1", "a1_description/urdf/a1.urdf", kFourLegs},
+    {"anymal_b", "anymal_b_simple_description/urdf/anymal.urdf", kFourLegs},
+    {"pexod", "pexod_description/urdf/pexod.urdf", kSixLegs},
 };
 
 // A robot folder made of the URDF by robot init's library, in a fresh temporary folder.
@@ -59,19 +66,28 @@ class OwnRobot : public ::testing::TestWithParam<PublicRobot> {
 
 }  // namespace
 
-// robot init finds four legs front to rear, left before right, with a stand pose, and every
-// reachability check of `robot check` passes.
+// robot init finds the legs (four or six) front to rear, left before right, with a stand pose
+// whose feet lie in that order, and every reachability check of `robot check` passes.
 TEST_P(OwnRobot, InitFindsTheLegsAndPassesTheChecks) {
   const RobotDescription r = loadRobotDescription(dir_);
-  ASSERT_EQ(r.legs.size(), 4u);
-  const std::vector<std::string> names = {"fl", "fr", "rl", "rr"};
+  const std::vector<std::string>& names = GetParam().legs;
+  ASSERT_EQ(r.legs.size(), names.size());
   const control::RobotKinematics kin(r);
   const auto feet = kin.footPositions(r.stand_pose);
-  for (size_t i = 0; i < 4; ++i) {
+  for (size_t i = 0; i < names.size(); ++i) {
     EXPECT_EQ(r.legs[i].name, names[i]);
     EXPECT_EQ(r.legs[i].joints.size(), 3u);
-    EXPECT_EQ(feet[i].x() > 0.0, i < 2) << r.legs[i].name;
-    EXPECT_EQ(feet[i].y() > 0.0, i % 2 == 0) << r.legs[i].name;
+    if (names[i][0] == 'f') {
+      EXPECT_GT(feet[i].x(), 0.0) << r.legs[i].name;
+    }
+    if (names[i][0] == 'r') {
+      EXPECT_LT(feet[i].x(), 0.0) << r.legs[i].name;
+    }
+    EXPECT_EQ(feet[i].y() > 0.0, names[i][1] == 'l') << r.legs[i].name;
+    // Each row's feet ahead of the next row's.
+    if (i >= 2) {
+      EXPECT_GT(feet[i - 2].x(), feet[i].x()) << r.legs[i].name;
+    }
   }
   for (const auto& c : control::checkReachability(r, control::BehaviorSchema::fromRobot(r))) {
     EXPECT_TRUE(c.ok) << c.what << ": leg " << c.worst_leg << " misses by " << c.worst_error_m;
