@@ -1,5 +1,6 @@
 #include "core/mesh_file.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -339,6 +340,109 @@ TriangleMesh readPly(const std::string& path, const std::string& bytes) {
 }
 
 }  // namespace
+
+TriangleMesh convexHull(const TriangleMesh& mesh, const std::string& what, double eps) {
+  // Distinct vertices only (STL repeats every vertex per triangle).
+  std::vector<Eigen::Vector3d> pts = mesh.vertices;
+  std::sort(pts.begin(), pts.end(), [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+    return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
+  });
+  pts.erase(std::unique(pts.begin(), pts.end()), pts.end());
+  const double scale = std::max(1e-12, (mesh.boundsMax() - mesh.boundsMin()).norm());
+  const double tol = eps * scale;
+  auto noVolume = [&] {
+    return InputError(what +
+                      ": the mesh is flat (all its vertices in one plane); its convex "
+                      "hull has no volume: use collision_meshes: box or trimesh");
+  };
+  if (pts.size() < 4) throw noVolume();
+  // A first tetrahedron: the extremes in x, the point farthest from their line, then the one
+  // farthest from their plane.
+  int a = 0, b = 0;
+  for (int i = 0; i < static_cast<int>(pts.size()); ++i) {
+    if (pts[i].x() < pts[a].x()) a = i;
+    if (pts[i].x() > pts[b].x()) b = i;
+  }
+  if ((pts[b] - pts[a]).norm() <= tol) {  // all at one x: take the farthest pair from pts[0]
+    for (int i = 0; i < static_cast<int>(pts.size()); ++i) {
+      if ((pts[i] - pts[a]).norm() > (pts[b] - pts[a]).norm()) b = i;
+    }
+  }
+  const Eigen::Vector3d ab = (pts[b] - pts[a]).normalized();
+  int c = -1;
+  double best = tol;
+  for (int i = 0; i < static_cast<int>(pts.size()); ++i) {
+    const double d = ab.cross(pts[i] - pts[a]).norm();
+    if (d > best) best = d, c = i;
+  }
+  if (c < 0) throw noVolume();
+  const Eigen::Vector3d n0 = (pts[b] - pts[a]).cross(pts[c] - pts[a]).normalized();
+  int d = -1;
+  best = tol;
+  for (int i = 0; i < static_cast<int>(pts.size()); ++i) {
+    const double h = std::fabs(n0.dot(pts[i] - pts[a]));
+    if (h > best) best = h, d = i;
+  }
+  if (d < 0) throw noVolume();
+
+  std::vector<std::array<int, 3>> faces;
+  auto normal = [&](const std::array<int, 3>& f) {
+    return (pts[f[1]] - pts[f[0]]).cross(pts[f[2]] - pts[f[0]]);
+  };
+  auto above = [&](const std::array<int, 3>& f, const Eigen::Vector3d& p) {
+    const Eigen::Vector3d n = normal(f);
+    const double len = n.norm();
+    return len > 0.0 && n.dot(p - pts[f[0]]) / len > tol;
+  };
+  // The tetrahedron's faces, each turned to face away from its centroid.
+  const Eigen::Vector3d centroid = 0.25 * (pts[a] + pts[b] + pts[c] + pts[d]);
+  for (std::array<int, 3> f : {std::array<int, 3>{a, b, c}, {a, b, d}, {b, c, d}, {c, a, d}}) {
+    if (normal(f).dot(centroid - pts[f[0]]) > 0.0) std::swap(f[1], f[2]);
+    faces.push_back(f);
+  }
+  std::vector<char> visible;
+  std::vector<std::pair<int, int>> edges;
+  for (int p = 0; p < static_cast<int>(pts.size()); ++p) {
+    if (p == a || p == b || p == c || p == d) continue;
+    visible.assign(faces.size(), 0);
+    bool any = false;
+    for (size_t f = 0; f < faces.size(); ++f) {
+      if (above(faces[f], pts[p])) visible[f] = 1, any = true;
+    }
+    if (!any) continue;  // inside the hull so far
+    // The horizon: directed edges of visible faces whose reverse is not on a visible face.
+    edges.clear();
+    for (size_t f = 0; f < faces.size(); ++f) {
+      if (!visible[f]) continue;
+      for (int k = 0; k < 3; ++k) edges.emplace_back(faces[f][k], faces[f][(k + 1) % 3]);
+    }
+    std::sort(edges.begin(), edges.end());
+    std::vector<std::array<int, 3>> next;
+    for (size_t f = 0; f < faces.size(); ++f) {
+      if (!visible[f]) next.push_back(faces[f]);
+    }
+    for (const auto& [u, v] : edges) {
+      if (!std::binary_search(edges.begin(), edges.end(), std::make_pair(v, u))) {
+        next.push_back({u, v, p});
+      }
+    }
+    faces.swap(next);
+  }
+  // Keep only the vertices the faces use, renumbered.
+  TriangleMesh hull;
+  std::vector<int> index(pts.size(), -1);
+  for (auto& f : faces) {
+    for (int& i : f) {
+      if (index[i] < 0) {
+        index[i] = static_cast<int>(hull.vertices.size());
+        hull.vertices.push_back(pts[i]);
+      }
+      i = index[i];
+    }
+  }
+  hull.triangles = std::move(faces);
+  return hull;
+}
 
 TriangleMesh readMeshFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);

@@ -27,4 +27,10 @@ TriangleMesh readMeshFile(const std::string& path);
 
 constexpr size_t kMaxMeshTriangles = 2000000;
 
+// The convex hull of a mesh's vertices as a closed mesh of outward (counter-clockwise)
+// triangles, by incremental construction (each vertex outside the hull so far replaces the faces
+// it sees by a fan from their horizon). Points within `eps` of a face count as inside. Throws
+// InputError (naming `what`) for a mesh whose vertices are all in one plane: it has no volume.
+TriangleMesh convexHull(const TriangleMesh& mesh, const std::string& what, double eps = 1e-9);
+
 }  // namespace ebba

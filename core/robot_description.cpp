@@ -403,10 +403,26 @@ RobotDescription loadRobotDescription(const std::string& dir) {
     const std::string v = m.asString();
     if (v == "trimesh") {
       r.mesh_collision = MeshCollision::Trimesh;
+    } else if (v == "convex_hull") {
+      r.mesh_collision = MeshCollision::ConvexHull;
     } else if (v == "box") {
       r.mesh_collision = MeshCollision::Box;
     } else {
-      m.fail("'" + v + "' is not a way to collide meshes (trimesh, box)");
+      m.fail("'" + v + "' is not a way to collide meshes (trimesh, convex_hull, box)");
+    }
+  }
+  if (r.mesh_collision == MeshCollision::ConvexHull) {
+    for (LinkSpec& link : r.links) {
+      for (CollisionSpec& c : link.collisions) {
+        if (c.kind != CollisionKind::Mesh || !c.mesh) continue;
+        try {
+          c.mesh = std::make_shared<const TriangleMesh>(convexHull(
+              *c.mesh, "link '" + link.name + "': collision mesh '" + c.mesh_file + "'"));
+        } catch (const InputError& e) {
+          y["collision_meshes"].fail(e.what());
+        }
+        c.convex = true;
+      }
     }
   }
   if (r.mesh_collision == MeshCollision::Box) {

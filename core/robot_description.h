@@ -17,14 +17,16 @@
 
 namespace ebba {
 
-// Mesh: a triangle mesh from the URDF (STL, OBJ or PLY), simulated as an ODE trimesh, or, by
-// robot.yaml's `collision_meshes: box`, replaced by its bounding box at load time.
+// Mesh: a triangle mesh from the URDF (STL, OBJ or PLY), simulated as an ODE trimesh or, by
+// robot.yaml's `collision_meshes`, as its convex hull, or replaced by its bounding box at load
+// time.
 enum class CollisionKind { Box, Sphere, Cylinder, Capsule, Mesh };
 
 // How mesh collisions are simulated (robot.yaml `collision_meshes`).
 enum class MeshCollision {
-  Trimesh,  // the triangles themselves (ODE trimesh; the most faithful and the dearest)
-  Box,      // the mesh's axis-aligned bounding box in its own frame (a fitted primitive)
+  Trimesh,     // the triangles themselves (ODE trimesh; the most faithful and the dearest)
+  ConvexHull,  // the convex hull of its vertices (ODE convex; feet and shells rarely differ)
+  Box,         // the mesh's axis-aligned bounding box in its own frame (a fitted primitive)
 };
 
 struct CollisionSpec {
@@ -39,6 +41,7 @@ struct CollisionSpec {
   std::shared_ptr<const TriangleMesh> mesh;
   std::string mesh_file;  // Mesh: the resolved file (for messages and the 3D view)
   Eigen::Vector3d mesh_scale = Eigen::Vector3d::Ones();  // Mesh: the URDF's scale (in `mesh`)
+  bool convex = false;  // Mesh: `mesh` is the file's convex hull, simulated as an ODE convex
 };
 
 // What a link looks like in the 3D view (URDF <visual>); the simulator never reads it.

@@ -124,8 +124,9 @@ Robot::Robot(World& world, const RobotDescription& desc, int robot_index, uint64
           g = dCreateCapsule(world_.robotSpace(), cs.size.x(), cs.size.y());
           break;
         case CollisionKind::Mesh:
-          g = dCreateTriMesh(world_.robotSpace(), world_.triMeshData(cs.mesh), nullptr, nullptr,
-                             nullptr);
+          g = cs.convex ? world_.createConvex(world_.robotSpace(), cs.mesh)
+                        : dCreateTriMesh(world_.robotSpace(), world_.triMeshData(cs.mesh), nullptr,
+                                         nullptr, nullptr);
           break;
       }
       const int bi = link_body_[l];

@@ -1,5 +1,6 @@
 #include "sim/world.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <mutex>
@@ -48,6 +49,31 @@ World::~World() {
   dSpaceDestroy(terrain_space_);
   for (const TriMesh& t : trimeshes_) dGeomTriMeshDataDestroy(t.data);
   dWorldDestroy(world_);
+}
+
+dGeomID World::createConvex(dSpaceID space, const std::shared_ptr<const TriangleMesh>& hull) {
+  const Convex* c = nullptr;
+  for (const Convex& x : convexes_) {
+    if (x.mesh == hull) c = &x;
+  }
+  if (!c) {
+    Convex& n = convexes_.emplace_back();
+    n.mesh = hull;
+    for (const auto& v : hull->vertices) n.points.insert(n.points.end(), {v.x(), v.y(), v.z()});
+    for (const auto& t : hull->triangles) {
+      const Eigen::Vector3d& p0 = hull->vertices[t[0]];
+      const Eigen::Vector3d nrm =
+          (hull->vertices[t[1]] - p0).cross(hull->vertices[t[2]] - p0).normalized();
+      n.planes.insert(n.planes.end(), {nrm.x(), nrm.y(), nrm.z(), nrm.dot(p0)});
+      n.polygons.insert(n.polygons.end(),
+                        {3u, static_cast<unsigned>(t[0]), static_cast<unsigned>(t[1]),
+                         static_cast<unsigned>(t[2])});
+    }
+    c = &n;
+  }
+  return dCreateConvex(space, c->planes.data(), static_cast<unsigned>(hull->triangles.size()),
+                       c->points.data(), static_cast<unsigned>(hull->vertices.size()),
+                       c->polygons.data());
 }
 
 dTriMeshDataID World::triMeshData(const std::shared_ptr<const TriangleMesh>& mesh) {

@@ -96,6 +96,9 @@ class World {
   // ODE's data of a triangle mesh for trimesh geometries. The World keeps it (and the arrays ODE
   // reads) until it is destroyed, after its geometries; the same mesh is registered once.
   dTriMeshDataID triMeshData(const std::shared_ptr<const TriangleMesh>& mesh);
+  // An ODE convex geometry of the convex, closed, outward-oriented mesh (core's convexHull)
+  // in `space`; the World keeps the planes, points and polygons ODE reads.
+  dGeomID createConvex(dSpaceID space, const std::shared_ptr<const TriangleMesh>& hull);
   // Bodies the divergence guard watches.
   void registerBody(dBodyID body) { bodies_.push_back(body); }
 
@@ -138,6 +141,12 @@ class World {
     dTriMeshDataID data = nullptr;
   };
   std::deque<TriMesh> trimeshes_;
+  struct Convex {
+    std::shared_ptr<const TriangleMesh> mesh;
+    std::vector<dReal> planes, points;   // (nx, ny, nz, d) per face; x y z per vertex
+    std::vector<unsigned int> polygons;  // 3, i, j, k per face
+  };
+  std::deque<Convex> convexes_;
   std::deque<dJointFeedback> feedback_pool_;  // one per contact of the current step (stable)
   std::vector<ContactRecord> contacts_;
   std::vector<dContactGeom> scratch_;

@@ -1,5 +1,6 @@
-// Mesh collisions: the mesh readers (STL, OBJ, PLY) and their bad input, and a robot whose feet
-// are meshes standing as its sphere feet do, as ODE trimeshes and as fitted boxes.
+// Mesh collisions: the mesh readers (STL, OBJ, PLY) and their bad input, convex hulls, and a
+// robot whose feet are meshes standing as its sphere feet do, as ODE trimeshes, convex hulls and
+// fitted boxes.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,6 +10,7 @@
 #include <map>
 #include <memory>
 #include <regex>
+#include <set>
 #include <sstream>
 
 #include "core/input_error.h"
@@ -203,6 +205,54 @@ TEST(MeshFile, BadFilesNameTheFileAndTheLine) {
 
 namespace {
 
+// Closed and convex: every directed edge's reverse is on another face, and every point of
+// `cloud` is inside or on every face's plane.
+void expectClosedConvexHullOf(const TriangleMesh& hull, const std::vector<Eigen::Vector3d>& cloud) {
+  std::multiset<std::pair<int, int>> edges;
+  for (const auto& t : hull.triangles) {
+    for (int k = 0; k < 3; ++k) edges.insert({t[k], t[(k + 1) % 3]});
+  }
+  for (const auto& [u, v] : edges) {
+    EXPECT_EQ(edges.count({v, u}), 1u) << "edge " << u << "-" << v;
+  }
+  EXPECT_EQ(static_cast<long>(hull.vertices.size()) - static_cast<long>(edges.size() / 2) +
+                static_cast<long>(hull.triangles.size()),
+            2);  // Euler: a closed surface of genus 0
+  for (const auto& t : hull.triangles) {
+    const Eigen::Vector3d& p0 = hull.vertices[t[0]];
+    const Eigen::Vector3d n =
+        (hull.vertices[t[1]] - p0).cross(hull.vertices[t[2]] - p0).normalized();
+    for (const auto& p : cloud) EXPECT_LE(n.dot(p - p0), 1e-9);
+  }
+}
+
+}  // namespace
+
+TEST(MeshFile, ConvexHullOfACubeWithADentAndAnInnerPoint) {
+  TriangleMesh m = cube();
+  // A dent: the top face's centre pushed down, and a point inside.
+  m.vertices.emplace_back(0.0, 0.0, 0.2);
+  m.vertices.emplace_back(0.1, -0.1, 0.0);
+  m.triangles.push_back({6, 7, 8});
+  const TriangleMesh hull = convexHull(m, "cube");
+  EXPECT_EQ(hull.vertices.size(), 8u);  // the corners only
+  EXPECT_EQ(hull.triangles.size(), 12u);
+  expectClosedConvexHullOf(hull, m.vertices);
+  // A flat mesh has no hull with volume: an error naming it.
+  TriangleMesh flat;
+  flat.vertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}};
+  flat.triangles = {{0, 1, 2}, {1, 3, 2}};
+  try {
+    convexHull(flat, "link 'plate'");
+    ADD_FAILURE() << "a flat mesh got a hull";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("link 'plate'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("flat"), std::string::npos) << e.what();
+  }
+}
+
+namespace {
+
 // A copy of the shipped quadruped whose four sphere feet (radius 0.025 m) are collision meshes
 // of a ball of the same radius, `extra` appended to its robot.yaml.
 std::string meshFootQuadruped(const std::string& name, const std::string& extra) {
@@ -248,6 +298,8 @@ TEST(MeshCollision, MeshFeetLoadAsTrimeshesOrFittedBoxes) {
   const RobotDescription tri = loadRobotDescription(meshFootQuadruped("tri", ""));
   const RobotDescription box =
       loadRobotDescription(meshFootQuadruped("box", "collision_meshes: box\n"));
+  const RobotDescription hull =
+      loadRobotDescription(meshFootQuadruped("hull", "collision_meshes: convex_hull\n"));
   EXPECT_EQ(tri.mesh_collision, MeshCollision::Trimesh);
   for (const LegSpec& leg : tri.legs) {
     const CollisionSpec& c = tri.links[leg.foot_link].collisions.at(0);
@@ -256,6 +308,13 @@ TEST(MeshCollision, MeshFeetLoadAsTrimeshesOrFittedBoxes) {
     EXPECT_EQ(c.mesh->triangles.size(), 128u);
     EXPECT_NEAR(c.size.z(), 0.05, 1e-9);
     EXPECT_NE(c.mesh_file.find("meshes/ball.obj"), std::string::npos);
+    EXPECT_FALSE(c.convex);
+    const CollisionSpec& h = hull.links[leg.foot_link].collisions.at(0);
+    ASSERT_EQ(h.kind, CollisionKind::Mesh);
+    EXPECT_TRUE(h.convex);
+    ASSERT_TRUE(h.mesh);
+    EXPECT_EQ(h.mesh->triangles.size(), 128u);  // every vertex of the ball is on its hull
+    expectClosedConvexHullOf(*h.mesh, c.mesh->vertices);
     const CollisionSpec& b = box.links[leg.foot_link].collisions.at(0);
     ASSERT_EQ(b.kind, CollisionKind::Box);
     EXPECT_FALSE(b.mesh);
@@ -270,6 +329,11 @@ TEST(MeshCollision, MeshFeetStandAsSphereFeetDo) {
   const Stand sphere = standFor(resolveRobotDir("quadruped"), 3.0);
   const Stand tri = standFor(meshFootQuadruped("standtri", ""), 3.0);
   const Stand box = standFor(meshFootQuadruped("standbox", "collision_meshes: box\n"), 3.0);
+  const Stand hull =
+      standFor(meshFootQuadruped("standhull", "collision_meshes: convex_hull\n"), 3.0);
+  EXPECT_NEAR(hull.height, sphere.height, 0.002);
+  EXPECT_NEAR(hull.weight_share, 1.0, 0.05);
+  EXPECT_LT(hull.penetration, 0.002);
   EXPECT_NEAR(tri.height, sphere.height, 0.002);
   EXPECT_NEAR(box.height, sphere.height, 0.002);
   EXPECT_NEAR(tri.weight_share, 1.0, 0.05);
@@ -296,6 +360,7 @@ TEST(MeshCollision, BadMeshCollisionsNameTheUrdfLine) {
     ADD_FAILURE() << "an unknown collision_meshes loaded";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("collision_meshes"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("trimesh, box"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("trimesh, convex_hull, box"), std::string::npos)
+        << e.what();
   }
 }
