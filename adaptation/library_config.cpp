@@ -251,18 +251,60 @@ LibraryConfig LibraryConfig::loadString(const std::string& text, const std::stri
 LibraryConfig LibraryConfig::loadFile(const std::string& file) {
   const YamlNode root = YamlNode::loadFile(file);
   if (!root.isMap()) root.fail("expected a library configuration (a map)");
-  const RobotDescription desc = loadRobotDescription(resolveRobotDir(root["robot"].asString()));
+  const std::string name = root["robot"].asString();
+  // A robot folder's own library.yaml names the robot of that folder.
+  const std::filesystem::path folder = std::filesystem::path(file).parent_path();
+  std::string dir;
+  if (std::filesystem::exists(folder / "robot.yaml")) {
+    RobotDescription own = loadRobotDescription(folder.empty() ? "." : folder.string());
+    if (own.name == name) dir = own.dir;
+  }
+  const RobotDescription desc = loadRobotDescription(dir.empty() ? resolveRobotDir(name) : dir);
   const control::BehaviorSchema schema = control::BehaviorSchema::fromRobot(desc);
   return fromYaml(root, &schema);
 }
 
-std::string LibraryConfig::shippedFile(const std::string& robot) {
+std::string LibraryConfig::fileFor(const std::string& robot) {
+  std::string dir;
+  try {
+    dir = resolveRobotDir(robot);
+  } catch (const InputError&) {
+    // Not a robot known here: only a shipped library configuration can name it.
+  }
+  if (!dir.empty() && std::filesystem::exists(std::filesystem::path(dir) / "library.yaml")) {
+    return (std::filesystem::path(dir) / "library.yaml").string();
+  }
   const std::filesystem::path p =
       std::filesystem::path(resourceRoot()) / "libraries" / (robot + ".yaml");
   if (!std::filesystem::exists(p)) {
-    throw InputError(p.string(), 0, "no shipped library configuration for robot '" + robot + "'");
+    throw InputError(p.string(), 0,
+                     "no library configuration for robot '" + robot +
+                         "' (neither shipped here nor a library.yaml in its robot folder" +
+                         (dir.empty() ? "" : " " + dir) + "; `ebba robot init` writes one)");
   }
   return p.string();
+}
+
+LibraryConfig LibraryConfig::derivedFor(const RobotDescription& robot) {
+  const std::string kind = robot.legs.size() >= 6 ? "hexapod" : "quadruped";
+  const YamlNode root = YamlNode::loadFile(fileFor(kind));
+  const control::BehaviorSchema schema = control::BehaviorSchema::fromRobot(robot);
+  // The template's behavior section narrows its own robot's limits: take only what it adapts.
+  LibraryConfig c = fromYaml(root, &schema);
+  c.robot = robot.name;
+  c.id_prefix = robot.name.empty()
+                    ? 'X'
+                    : static_cast<char>(std::toupper(static_cast<unsigned char>(robot.name[0])));
+  if (!std::isalpha(static_cast<unsigned char>(c.id_prefix))) c.id_prefix = 'X';
+  c.description = "library of " + robot.name + " (derived from the " + kind +
+                  "'s by ebba robot init; adjust the limits to the robot)";
+  c.behavior = schema;
+  // Scores and distances normalize by these limits (thesis 4.3): the body height around this
+  // robot's stand height rather than the template robot's.
+  auto& h = c.performance_limits[static_cast<int>(PerformanceFeature::body_height)];
+  h.min = 0.6 * robot.stand_height;
+  h.max = 1.3 * robot.stand_height;
+  return c;
 }
 
 namespace {

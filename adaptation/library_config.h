@@ -59,8 +59,13 @@ class LibraryConfig {
   // Loads a file; the robot's schema comes from its robot folder (resolveRobotDir(robot)).
   static LibraryConfig loadFile(const std::string& file);
   static LibraryConfig loadString(const std::string& text, const std::string& name);
-  // The shipped configuration of a robot: resources/libraries/<robot>.yaml.
-  static std::string shippedFile(const std::string& robot);
+  // The configuration file of a robot: library.yaml in its robot folder (a robot of one's own;
+  // `ebba robot init` writes it), else the shipped resources/libraries/<robot>.yaml.
+  static std::string fileFor(const std::string& robot);
+  // The configuration of a robot of one's own: the shipped one of the nearest kind (hexapod for
+  // six or more legs, else quadruped) with the robot's name, letter and behavior limits, and the
+  // body-height limits around its stand height. Written by `ebba robot init`.
+  static LibraryConfig derivedFor(const RobotDescription& robot);
 
   // A complete, self-contained YAML document (all 19 limits and defaults listed) that
   // fromYaml(…, nullptr) reads back to an equal configuration; stored inside library files.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
+#include <map>
 #include <mutex>
 
 #include "core/input_error.h"
@@ -76,6 +77,17 @@ std::vector<std::string> shippedTracks() {
   return names;
 }
 
+namespace {
+std::mutex g_remembered_mutex;
+std::map<std::string, std::string> g_remembered;  // robot name -> folder
+}  // namespace
+
+void rememberRobotFolder(const std::string& name, const std::string& dir) {
+  if (name.empty() || fs::exists(fs::path(resourceRoot()) / "robots" / name / "robot.yaml")) return;
+  const std::lock_guard<std::mutex> lock(g_remembered_mutex);
+  g_remembered[name] = fs::absolute(dir).lexically_normal().string();
+}
+
 std::string resolveRobotDir(const std::string& nameOrPath) {
   if (nameOrPath.empty()) throw InputError("--robot: empty robot name");
   const bool looksLikePath = nameOrPath.find('/') != std::string::npos || nameOrPath[0] == '.';
@@ -91,6 +103,11 @@ std::string resolveRobotDir(const std::string& nameOrPath) {
   }
   const fs::path p = fs::path(resourceRoot()) / "robots" / nameOrPath;
   if (fs::exists(p / "robot.yaml")) return p.string();
+  {
+    const std::lock_guard<std::mutex> lock(g_remembered_mutex);
+    const auto it = g_remembered.find(nameOrPath);
+    if (it != g_remembered.end()) return it->second;
+  }
   throw InputError("unknown robot '" + nameOrPath + "' (shipped: " + joinText(shippedRobots()) +
                    "; or give the path of a robot folder)");
 }

@@ -8,8 +8,13 @@
 namespace ebba {
 
 std::string resourceRoot();
-// A robot folder: a shipped robot's name ("hexapod") or a path to a folder holding robot.yaml.
+// A robot folder: a shipped robot's name ("hexapod"), the name of a robot folder loaded earlier
+// in this process (see rememberRobotFolder), or a path to a folder holding robot.yaml.
 std::string resolveRobotDir(const std::string& nameOrPath);
+// Libraries name their robot by its robot.yaml name; a robot of one's own is found by name
+// through the folder it was loaded from (loadRobotDescription remembers every folder it loads
+// whose name is not a shipped robot's). Thread-safe.
+void rememberRobotFolder(const std::string& name, const std::string& dir);
 // A track file: a shipped track's name ("drc") or a path to a YAML file.
 std::string resolveTrackFile(const std::string& nameOrPath);
 std::vector<std::string> shippedRobots();

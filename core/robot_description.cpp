@@ -301,6 +301,7 @@ RobotDescription loadRobotDescription(const std::string& dir) {
                       "collision_meshes", "tip_over", "behavior", "features", "library"});
   r.name = y["name"].asString();
   r.description = y.get("description", "");
+  rememberRobotFolder(r.name, dir);
   loadUrdfInto((fs::path(dir) / y["urdf"].asString()).string(), robotPackagePath(), r);
 
   const std::string base = y["base_link"].asString();

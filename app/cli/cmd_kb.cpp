@@ -12,6 +12,8 @@
 #include "adaptation/knowledge_base.h"
 #include "app/cli/cli.h"
 #include "core/input_error.h"
+#include "core/resources.h"
+#include "core/robot_description.h"
 
 namespace ebba::app {
 namespace {
@@ -118,17 +120,19 @@ int kbCreate(Args& args) {
   const std::string path = args.required("library");
   std::string config_file = args.str("config", "");
   args.finish();
-  if (config_file.empty()) config_file = LibraryConfig::shippedFile(robot);
+  // --robot is a name or a robot folder: the library names the robot by its robot.yaml name.
+  const std::string name = loadRobotDescription(resolveRobotDir(robot)).name;
+  if (config_file.empty()) config_file = LibraryConfig::fileFor(name);
   const LibraryConfig config = LibraryConfig::loadFile(config_file);
-  if (config.robot != robot) {
+  if (config.robot != name) {
     throw InputError(config_file, 0,
-                     "the configuration is for robot '" + config.robot + "', not '" + robot + "'");
+                     "the configuration is for robot '" + config.robot + "', not '" + name + "'");
   }
   std::ifstream in(config_file);
   std::stringstream text;
   text << in.rdbuf();
   BehaviorLibrary::create(path, config, text.str());
-  std::cout << "created " << path << " (robot " << robot << ", config " << config_file << ")\n";
+  std::cout << "created " << path << " (robot " << name << ", config " << config_file << ")\n";
   return 0;
 }
 

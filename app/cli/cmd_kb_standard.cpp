@@ -182,7 +182,7 @@ int cmdKbStandard(const std::vector<std::string>& argv) {
   if (fs::exists(library)) {
     BehaviorLibrary::open(library, robotName);
   } else {
-    const std::string configFile = LibraryConfig::shippedFile(robotName);
+    const std::string configFile = LibraryConfig::fileFor(robotName);
     std::ifstream in(configFile);
     std::stringstream text;
     text << in.rdbuf();

@@ -9,6 +9,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "adaptation/library_config.h"
 #include "adaptation/support_polygon.h"
 #include "app/cli/cli.h"
 #include "control/behavior.h"
@@ -84,6 +85,21 @@ int robotInit(Args& args) {
   }
   std::cout << "), stand height " << loaded.stand_height << " m, mass " << loaded.totalMass()
             << " kg\n";
+  // Its behavior library's configuration, so that the station and `kb` can record for it. An
+  // existing one is kept (it may hold the operator's limits) unless --force.
+  const fs::path libPath = fs::path(outDir) / "library.yaml";
+  if (!fs::exists(libPath) || force) {
+    const adaptation::LibraryConfig lib = adaptation::LibraryConfig::derivedFor(loaded);
+    std::ofstream out(libPath);
+    out << "# Written by ebba robot init from the robot's limits; edit the limits to the robot.\n"
+        << lib.toYaml();
+    if (!out) throw InputError(libPath.string(), 0, "cannot write the file");
+    // And it must load as every command will load it.
+    adaptation::LibraryConfig::loadFile(libPath.string());
+    std::cout << "wrote " << libPath.string() << ": the behavior library configuration (id "
+              << lib.id_prefix << ", derived from the "
+              << (loaded.legs.size() >= 6 ? "hexapod" : "quadruped") << "'s)\n";
+  }
   for (const auto& n : setup.notes) std::cout << "note: " << n << "\n";
   std::cout << "next: ebba robot check --robot " << outDir << "\n";
   return 0;

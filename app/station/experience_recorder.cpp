@@ -12,7 +12,7 @@ namespace ebba::app {
 adaptation::BehaviorLibrary ExperienceRecorder::openOrCreate(const std::string& path,
                                                              const std::string& robot) {
   if (std::filesystem::exists(path)) return adaptation::BehaviorLibrary::open(path, robot);
-  const std::string config = adaptation::LibraryConfig::shippedFile(robot);
+  const std::string config = adaptation::LibraryConfig::fileFor(robot);
   return adaptation::BehaviorLibrary::create(path, adaptation::LibraryConfig::loadFile(config),
                                              config);
 }

@@ -23,7 +23,7 @@ using test::TempDir;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 const LibraryConfig& hexapodConfig() {
-  static const LibraryConfig c = LibraryConfig::loadFile(LibraryConfig::shippedFile("hexapod"));
+  static const LibraryConfig c = LibraryConfig::loadFile(LibraryConfig::fileFor("hexapod"));
   return c;
 }
 

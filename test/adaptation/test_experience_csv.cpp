@@ -25,7 +25,7 @@ using test::sampleExperience;
 using test::TempDir;
 
 const LibraryConfig& hexapodConfig() {
-  static const LibraryConfig c = LibraryConfig::loadFile(LibraryConfig::shippedFile("hexapod"));
+  static const LibraryConfig c = LibraryConfig::loadFile(LibraryConfig::fileFor("hexapod"));
   return c;
 }
 

@@ -20,7 +20,7 @@ using test::sampleExperience;
 using test::TempDir;
 
 const LibraryConfig& hexapodConfig() {
-  static const LibraryConfig c = LibraryConfig::loadFile(LibraryConfig::shippedFile("hexapod"));
+  static const LibraryConfig c = LibraryConfig::loadFile(LibraryConfig::fileFor("hexapod"));
   return c;
 }
 
@@ -165,7 +165,7 @@ TEST(BehaviorLibrary, SetupsNeverMixUnlessAsked) {
 }
 
 TEST(BehaviorLibrary, KnowledgeBaseIdsFollowTable41) {
-  const LibraryConfig quad = LibraryConfig::loadFile(LibraryConfig::shippedFile("quadruped"));
+  const LibraryConfig quad = LibraryConfig::loadFile(LibraryConfig::fileFor("quadruped"));
   EXPECT_EQ(knowledgeBaseId(quad, {"sim", "walk", "cpg", Selection::Auto, "walk"}), "CSA_Walk");
   EXPECT_EQ(knowledgeBaseId(quad, {"real", "walk", "cpg", Selection::Manual, "exp"}), "CRM_Exp");
   EXPECT_EQ(knowledgeBaseId(hexapodConfig(), {"sim", "walk", "cpg", Selection::Manual, "InOp1"}),
@@ -274,7 +274,7 @@ TEST(BehaviorLibrary, MergeOfFiveOperatorsAddsUp) {
 
 TEST(BehaviorLibrary, OpeningAnotherRobotsLibraryIsAnError) {
   TempDir dir;
-  const LibraryConfig quad = LibraryConfig::loadFile(LibraryConfig::shippedFile("quadruped"));
+  const LibraryConfig quad = LibraryConfig::loadFile(LibraryConfig::fileFor("quadruped"));
   { BehaviorLibrary::create(dir.file("quad.ebba"), quad); }
   try {
     BehaviorLibrary::open(dir.file("quad.ebba"), "hexapod");

@@ -61,7 +61,7 @@ std::string replaced(std::string text, const std::string& from, const std::strin
 }
 
 TEST(LibraryConfig, ShippedHexapodHasTable51Limits) {
-  const LibraryConfig c = LibraryConfig::loadFile(LibraryConfig::shippedFile("hexapod"));
+  const LibraryConfig c = LibraryConfig::loadFile(LibraryConfig::fileFor("hexapod"));
   EXPECT_EQ(c.robot, "hexapod");
   EXPECT_EQ(c.id_prefix, 'S');
   const double z[4][2] = {{-35, 35}, {-35, 35}, {-0.1, 0.4}, {0, 100}};
@@ -93,7 +93,7 @@ TEST(LibraryConfig, ShippedHexapodHasTable51Limits) {
 }
 
 TEST(LibraryConfig, ShippedQuadrupedAdaptsTable71Parameters) {
-  const LibraryConfig c = LibraryConfig::loadFile(LibraryConfig::shippedFile("quadruped"));
+  const LibraryConfig c = LibraryConfig::loadFile(LibraryConfig::fileFor("quadruped"));
   EXPECT_EQ(c.id_prefix, 'C');
   EXPECT_EQ(c.adaptableCount(), 8);
   for (const char* name : {"step_length_z", "turn_rate", "t_cycle", "phase_shift", "step_base_x",
@@ -139,7 +139,7 @@ TEST(LibraryConfig, NarrowsBehaviorLimitsAndOverridesDefaults) {
 }
 
 TEST(LibraryConfig, SelfContainedYamlRoundTrips) {
-  const LibraryConfig c = LibraryConfig::loadFile(LibraryConfig::shippedFile("quadruped"));
+  const LibraryConfig c = LibraryConfig::loadFile(LibraryConfig::fileFor("quadruped"));
   const std::string yaml = c.toYaml();
   const LibraryConfig d = LibraryConfig::fromYaml(YamlNode::loadString(yaml, "stored"), nullptr);
   EXPECT_EQ(d.toYaml(), yaml);

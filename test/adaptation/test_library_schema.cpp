@@ -66,7 +66,7 @@ TEST(LibrarySchema, RunsRoundTripAndBadRunsAreRefused) {
   const fs::path path = fs::temp_directory_path() / "ebba_schema_runs.ebba";
   for (const char* ext : {"", "-wal", "-shm"}) fs::remove(path.string() + ext);
   BehaviorLibrary lib = BehaviorLibrary::create(
-      path.string(), LibraryConfig::loadFile(LibraryConfig::shippedFile("hexapod")));
+      path.string(), LibraryConfig::loadFile(LibraryConfig::fileFor("hexapod")));
   RunEntry r;
   r.started = "2026-12-16T10:00:00Z";
   r.robot = "hexapod";

@@ -24,7 +24,7 @@ const int kPower = static_cast<int>(PerformanceFeature::power);
 
 // The quadruped library with three adaptable parameters.
 LibraryConfig synthConfig() {
-  LibraryConfig c = LibraryConfig::loadFile(LibraryConfig::shippedFile("quadruped"));
+  LibraryConfig c = LibraryConfig::loadFile(LibraryConfig::fileFor("quadruped"));
   c.adaptable.fill(false);
   c.adaptable[static_cast<int>(Param::step_length_x)] = true;  // [-0.25, 0.25]
   c.adaptable[static_cast<int>(Param::t_cycle)] = true;        // [2, 8]

@@ -29,7 +29,7 @@ using test::sampleExperience;
 using test::TempDir;
 
 const LibraryConfig& hexapodConfig() {
-  static const LibraryConfig c = LibraryConfig::loadFile(LibraryConfig::shippedFile("hexapod"));
+  static const LibraryConfig c = LibraryConfig::loadFile(LibraryConfig::fileFor("hexapod"));
   return c;
 }
 
@@ -250,7 +250,7 @@ TEST(Reliability, MissingTableMalformedVersionAndCorruptPagesAreClearErrors) {
 
 TEST(Reliability, AnotherRobotsLibraryIsAWrongRobotError) {
   TempDir dir;
-  const LibraryConfig quad = LibraryConfig::loadFile(LibraryConfig::shippedFile("quadruped"));
+  const LibraryConfig quad = LibraryConfig::loadFile(LibraryConfig::fileFor("quadruped"));
   { BehaviorLibrary::create(dir.file("quad.ebba"), quad); }
   try {
     BehaviorLibrary::open(dir.file("quad.ebba"), "hexapod");
@@ -435,7 +435,7 @@ TEST(Reliability, NumbersReadAndWriteTheSameUnderACommaDecimalLocale) {
   EXPECT_EQ(m(0, 1), 1.25);
   EXPECT_EQ(m(1, 1), 3.75);
   // A library configuration and a library written and read back under the locale.
-  const LibraryConfig c = LibraryConfig::loadFile(LibraryConfig::shippedFile("hexapod"));
+  const LibraryConfig c = LibraryConfig::loadFile(LibraryConfig::fileFor("hexapod"));
   EXPECT_EQ(c.performance_limits[0].max, 0.4);
   makeLibrary(dir.file("kb.ebba"), 2, "op1");
   exportExperienceCsv(BehaviorLibrary::open(dir.file("kb.ebba")), all(), dir.file("kb.csv"));

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "cli_run.h"
+#include "core/resources.h"
 
 #include <array>
 #include <cstdio>
@@ -49,6 +50,33 @@ TEST(CliRobot, InitThenCheckThenSim) {
   EXPECT_NE(r.out.find("static stability margin"), std::string::npos) << r.out;
   r = run("sim --robot " + out.string() + " --track flat --duration 0.5");
   EXPECT_EQ(r.status, 0) << r.out;
+  fs::remove_all(out);
+}
+
+// robot init also writes the robot's library configuration: a library can be created for the
+// robot folder, knowledge generated into it, and its identifiers carry the robot's letter.
+TEST(CliRobot, InitWritesTheLibraryConfigurationSoTheRobotCanLearn) {
+  const fs::path out = tempDir("go1lib");
+  Result r =
+      run("robot init --urdf " + kPublic + "go1_description/urdf/go1.urdf --out " + out.string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  ASSERT_TRUE(fs::exists(out / "library.yaml")) << r.out;
+  EXPECT_NE(r.out.find("library.yaml"), std::string::npos) << r.out;
+  const std::string lib = (out / "go1.ebba").string();
+  r = run("kb create --robot " + out.string() + " --library " + lib);
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("robot " + out.filename().string()), std::string::npos) << r.out;
+  std::ofstream(out / "grid.yaml") << "description: two cycle times\n"
+                                      "parameters:\n  t_cycle: {range: [4.0, 4.5], values: 2}\n"
+                                      "noise: 0\nbase: default\nvelocity: [0.05, 0, 0]\n"
+                                      "evaluation_s: 20\nwarmup_cycles: 1\n";
+  r = run("kb generate --robot " + out.string() + " --grid " + (out / "grid.yaml").string() +
+          " --scenarios " + ebba::resourceRoot() + "/generation/flat.yaml --library " + lib);
+  ASSERT_EQ(r.status, 0) << r.out;
+  r = run("kb stats --library " + lib);
+  ASSERT_EQ(r.status, 0) << r.out;
+  // The first letter of the robot's name (the folder's: ebba_cli_go1lib_PID -> E).
+  EXPECT_NE(r.out.find("ESA_Auto"), std::string::npos) << r.out;
   fs::remove_all(out);
 }
 

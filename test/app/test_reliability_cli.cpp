@@ -56,7 +56,7 @@ class Dir {
 };
 
 void makeLibrary(const std::string& path, int n, const std::string& op) {
-  const LibraryConfig c = LibraryConfig::loadFile(LibraryConfig::shippedFile("hexapod"));
+  const LibraryConfig c = LibraryConfig::loadFile(LibraryConfig::fileFor("hexapod"));
   BehaviorLibrary lib = BehaviorLibrary::create(path, c);
   for (int i = 0; i < n; ++i) {
     Experience e;
@@ -192,7 +192,7 @@ TEST(ReliabilityCli, RampOfLength1e19IsAnErrorNotAnOdeAbort) {
 
 TEST(ReliabilityCli, ABehaviorPresetThatEndsAtADedentIsAnError) {
   Dir d("preset");
-  const LibraryConfig c = LibraryConfig::loadFile(LibraryConfig::shippedFile("hexapod"));
+  const LibraryConfig c = LibraryConfig::loadFile(LibraryConfig::fileFor("hexapod"));
   std::ofstream(d.file("b.yaml")) << "  t_cycle: 3.0\nbogus_param: 1\n";
   // Any command that reads a preset: model solve needs a model; the grid's base preset does.
   std::ofstream(d.file("grid.yaml"))

@@ -26,7 +26,7 @@ constexpr int kSortSize = 13000;  // the baseline sort
 constexpr int kExperiences = 43000;
 
 const LibraryConfig& config() {
-  static const LibraryConfig c = LibraryConfig::loadFile(LibraryConfig::shippedFile("hexapod"));
+  static const LibraryConfig c = LibraryConfig::loadFile(LibraryConfig::fileFor("hexapod"));
   return c;
 }
 

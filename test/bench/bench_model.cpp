@@ -21,7 +21,7 @@ constexpr int kVrot = static_cast<int>(PerformanceFeature::velocity_rot);
 constexpr int kPower = static_cast<int>(PerformanceFeature::power);
 
 LibraryConfig config(bool table71) {
-  LibraryConfig c = LibraryConfig::loadFile(LibraryConfig::shippedFile("quadruped"));
+  LibraryConfig c = LibraryConfig::loadFile(LibraryConfig::fileFor("quadruped"));
   if (table71) return c;  // the shipped library: Table 7.1's eight parameters
   c.adaptable.fill(false);
   for (Param p : {Param::step_length_x, Param::t_cycle, Param::step_length_z})

@@ -99,7 +99,7 @@ void generationScenarios(const std::uint8_t* d, std::size_t n) {
 void experiencesCsv(const std::uint8_t* d, std::size_t n) {
   static adaptation::BehaviorLibrary lib = adaptation::BehaviorLibrary::create(
       (workDir() / "csv.ebba").string(),
-      adaptation::LibraryConfig::loadFile(adaptation::LibraryConfig::shippedFile("hexapod")));
+      adaptation::LibraryConfig::loadFile(adaptation::LibraryConfig::fileFor("hexapod")));
   std::istringstream in(text(d, n));
   for (const auto& row : adaptation::readExperienceCsv(in, "experiences.csv")) {
     lib.validateImported(row.experience);
