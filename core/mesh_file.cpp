@@ -457,9 +457,11 @@ TriangleMesh readMeshFile(const std::string& path) {
     m = readObj(path, bytes);
   } else if (ext == "ply") {
     m = readPly(path, bytes);
+  } else if (ext == "dae") {
+    m = readColladaMesh(path, bytes);
   } else {
     throw InputError(path, 0,
-                     "collision meshes are read from STL, OBJ or PLY files, not '." + ext +
+                     "collision meshes are read from STL, OBJ, PLY or COLLADA files, not '." + ext +
                          "' (convert it, e.g. with meshlab or assimp, or give the link a box, "
                          "cylinder, sphere or capsule collision)");
   }

@@ -1,7 +1,8 @@
 // Triangle meshes from files, for collision shapes of URDF links (the 3D view reads visual
 // meshes through osgDB; the simulation must not depend on it). Formats: STL (binary and ASCII),
-// Wavefront OBJ (v and f; polygons as triangle fans) and PLY (ASCII and binary little-endian,
-// vertex x y z and face vertex_indices). Every error names the file, and the line where the
+// Wavefront OBJ (v and f; polygons as triangle fans), PLY (ASCII and binary little-endian,
+// vertex x y z and face vertex_indices) and COLLADA (.dae: the visual scene's geometries, see
+// core/collada_mesh.cpp). Every error names the file, and the line where the
 // format has lines.
 #pragma once
 
@@ -20,12 +21,15 @@ struct TriangleMesh {
   Eigen::Vector3d boundsMax() const;
 };
 
-// Reads the mesh of `path` by its extension (.stl, .obj, .ply, case-insensitive). Throws
+// Reads the mesh of `path` by its extension (.stl, .obj, .ply, .dae, case-insensitive). Throws
 // InputError for a file that cannot be read, another format, a malformed file, an index out of
 // range, a non-finite coordinate, or a mesh without triangles; at most kMaxMeshTriangles.
 TriangleMesh readMeshFile(const std::string& path);
 
 constexpr size_t kMaxMeshTriangles = 2000000;
+
+// The COLLADA reader behind readMeshFile (the file's text already read).
+TriangleMesh readColladaMesh(const std::string& path, const std::string& text);
 
 // The convex hull of a mesh's vertices as a closed mesh of outward (counter-clockwise)
 // triangles, by incremental construction (each vertex outside the hull so far replaces the faces

@@ -48,7 +48,10 @@ std::string readFile(const std::string& path) {
 // document overflows the stack before they can report anything. This linear scan measures the
 // depth first; it skips comments, CDATA, processing instructions, declarations and quoted
 // attribute values, which may contain '<' and '>'.
-void checkDepth(const std::string& xml, const std::string& file) {
+}  // namespace
+
+void checkXmlDepth(const std::string& xml, const std::string& file, int max_depth,
+                   const std::string& needed) {
   int depth = 0, line = 1;
   const size_t n = xml.size();
   auto skipTo = [&](size_t from, const char* end) {
@@ -92,15 +95,17 @@ void checkDepth(const std::string& xml, const std::string& file) {
         }
       }
       const bool selfClosing = k < n && k > i + 1 && xml[k - 1] == '/';
-      if (!selfClosing && ++depth > kMaxUrdfDepth) {
-        throw InputError(file, line,
-                         "XML elements nested deeper than " + std::to_string(kMaxUrdfDepth) +
-                             " levels; a URDF needs 5");
+      if (!selfClosing && ++depth > max_depth) {
+        throw InputError(
+            file, line,
+            "XML elements nested deeper than " + std::to_string(max_depth) + " levels; " + needed);
       }
       i = k + 1;
     }
   }
 }
+
+namespace {
 
 // Strict number parsing for attribute values: the whole text (surrounding white space
 // allowed), finite, and independent of the locale (a URDF says 0.5 on a German desktop too).
@@ -305,7 +310,7 @@ class XmlChecker {
 
 // Checks the document and returns the text urdfdom is given (capsules renamed to cylinders).
 std::string preflight(const std::string& xml, const std::string& file, XmlIndex& index) {
-  checkDepth(xml, file);
+  checkXmlDepth(xml, file, kMaxUrdfDepth, "a URDF needs 5");
   TiXmlDocument doc;
   doc.Parse(xml.c_str(), nullptr, TIXML_ENCODING_UTF8);
   if (doc.Error()) {

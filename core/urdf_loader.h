@@ -14,6 +14,12 @@ namespace ebba {
 // the limit keeps the recursive XML parser's stack bounded for any input.
 constexpr int kMaxUrdfDepth = 64;
 
+// Throws InputError (file and line) when XML elements of `xml` nest deeper than max_depth: the
+// XML parsers recurse once per level, so a hostile file would overflow the stack. A linear scan
+// that skips comments, CDATA, declarations and quoted attribute values.
+void checkXmlDepth(const std::string& xml, const std::string& file, int max_depth,
+                   const std::string& needed);
+
 // Fills r.links and r.joints (parents before children, the root first) and r.urdf_file from a
 // URDF file. package:// URIs resolve through package_path (see resolveMeshUri). Throws
 // InputError naming the file, the line and the link or joint.

@@ -1,5 +1,5 @@
-// Mesh collisions: the mesh readers (STL, OBJ, PLY) and their bad input, convex hulls, and a
-// robot whose feet are meshes standing as its sphere feet do, as ODE trimeshes, convex hulls and
+// Mesh collisions: the mesh readers (STL, OBJ, PLY, COLLADA) and their bad input, convex hulls, and
+// a robot whose feet are meshes standing as its sphere feet do, as ODE trimeshes, convex hulls and
 // fitted boxes.
 #include <gtest/gtest.h>
 
@@ -162,6 +162,41 @@ TEST(MeshFile, StlAndPlyInBothEncodingsReadTheSameCube) {
   }
 }
 
+// COLLADA as ROS description packages ship it: the ANYmal B's shank (Blender export, three
+// <triangles> primitives, a node matrix, metres), and a scene node's transform and unit applied.
+TEST(MeshFile, ColladaReadsTheSceneGeometriesInTheAssetUnit) {
+  const TriangleMesh foot =
+      readMeshFile(std::string(EBBA_TEST_DATA_DIR) +
+                   "/robots/public/anymal_b_simple_description/meshes/anymal_foot.dae");
+  EXPECT_EQ(foot.triangles.size(), 81u + 4484u + 39u);
+  const Eigen::Vector3d size = foot.boundsMax() - foot.boundsMin();
+  // In the file's units (the URDF scales it by 0.001): a shank a few hundred mm long.
+  EXPECT_GT(size.maxCoeff(), 100.0);
+  EXPECT_LT(size.maxCoeff(), 1000.0);
+  const fs::path d = tempDir("dae");
+  std::ofstream(d / "tri.dae")
+      << "<?xml version=\"1.0\"?>\n<COLLADA version=\"1.4.1\">\n"
+         "<asset><unit meter=\"0.01\"/><up_axis>Z_UP</up_axis></asset>\n"
+         "<library_geometries><geometry id=\"g\"><mesh>\n"
+         "<source id=\"p\"><float_array count=\"12\">0 0 0 1 0 0 0 1 0 1 1 0</float_array>\n"
+         "<technique_common><accessor source=\"#a\" count=\"4\" stride=\"3\"/>"
+         "</technique_common></source>\n"
+         "<vertices id=\"v\"><input semantic=\"POSITION\" source=\"#p\"/></vertices>\n"
+         "<polylist count=\"1\"><input semantic=\"VERTEX\" source=\"#v\" offset=\"0\"/>"
+         "<input semantic=\"NORMAL\" source=\"#n\" offset=\"1\"/>\n"
+         "<vcount>4</vcount><p>0 0 1 0 3 0 2 0</p></polylist>\n"
+         "</mesh></geometry></library_geometries>\n"
+         "<library_visual_scenes><visual_scene id=\"s\"><node>"
+         "<translate>0 0 5</translate><scale>2 2 2</scale>"
+         "<instance_geometry url=\"#g\"/></node></visual_scene></library_visual_scenes>\n"
+         "<scene><instance_visual_scene url=\"#s\"/></scene>\n</COLLADA>\n";
+  const TriangleMesh quad = readMeshFile((d / "tri.dae").string());
+  ASSERT_EQ(quad.triangles.size(), 2u);  // the quad as a fan
+  // 0.01 m per unit, then translate 5 and scale 2: x, y in [0, 0.02] m, z = 0.05 m.
+  EXPECT_TRUE(quad.boundsMin().isApprox(Eigen::Vector3d(0, 0, 0.05)));
+  EXPECT_TRUE(quad.boundsMax().isApprox(Eigen::Vector3d(0.02, 0.02, 0.05)));
+}
+
 TEST(MeshFile, BadFilesNameTheFileAndTheLine) {
   const fs::path d = tempDir("bad");
   struct Case {
@@ -188,7 +223,21 @@ TEST(MeshFile, BadFilesNameTheFileAndTheLine) {
        "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
        "0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n",
        "vertex index 7 out of range"},
-      {"model.dae", "<COLLADA/>", "not '.dae'"},
+      {"model.3ds", "3DS", "not '.3ds'"},
+      {"root.dae", "<robot/>", "root.dae:1: not a COLLADA file"},
+      {"broken.dae", "<COLLADA><asset>\n</COLLADA>", "broken.dae:2: invalid COLLADA"},
+      {"index.dae",
+       "<COLLADA>\n<library_geometries><geometry id=\"g\"><mesh>\n"
+       "<source id=\"p\"><float_array>0 0 0 1 0 0 0 1 0</float_array></source>\n"
+       "<vertices id=\"v\"><input semantic=\"POSITION\" source=\"#p\"/></vertices>\n"
+       "<triangles count=\"1\"><input semantic=\"VERTEX\" source=\"#v\" offset=\"0\"/>\n"
+       "<p>0 1 5</p></triangles>\n</mesh></geometry></library_geometries></COLLADA>\n",
+       "index.dae:6: vertex index 5 out of range (3 positions)"},
+      {"url.dae",
+       "<COLLADA>\n<library_visual_scenes><visual_scene id=\"s\"><node>\n"
+       "<instance_geometry url=\"#nothing\"/></node></visual_scene></library_visual_scenes>\n"
+       "</COLLADA>\n",
+       "url.dae:3: instance_geometry names '#nothing'"},
   };
   for (const Case& c : cases) {
     const std::string e = errorOf(d / c.file, c.content);
