@@ -28,6 +28,13 @@ TriangleMesh readMeshFile(const std::string& path);
 
 constexpr size_t kMaxMeshTriangles = 2000000;
 
+// A ball of radius r: an octahedron subdivided `levels` times (8 * 4^levels triangles), every
+// vertex on the sphere, so that its lowest point is the sphere's. For tests and benchmarks of
+// mesh collisions against the sphere they approximate.
+TriangleMesh ballMesh(double r, int levels);
+// Writes `mesh` as a Wavefront OBJ file; throws InputError if it cannot.
+void writeObj(const TriangleMesh& mesh, const std::string& path);
+
 // The COLLADA reader behind readMeshFile (the file's text already read).
 TriangleMesh readColladaMesh(const std::string& path, const std::string& text);
 

@@ -58,38 +58,6 @@ std::string errorOf(const fs::path& file, const std::string& content) {
   return "";
 }
 
-// An icosphere-like ball: an octahedron subdivided twice, every vertex on the sphere, so its
-// lowest point is the sphere's.
-std::string ballObj(double r) {
-  std::vector<Eigen::Vector3d> v = {{1, 0, 0},  {-1, 0, 0}, {0, 1, 0},
-                                    {0, -1, 0}, {0, 0, 1},  {0, 0, -1}};
-  std::vector<std::array<int, 3>> f = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4},
-                                       {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
-  for (int level = 0; level < 2; ++level) {
-    std::map<std::pair<int, int>, int> mid;
-    auto midpoint = [&](int a, int b) {
-      const auto key = std::minmax(a, b);
-      const auto it = mid.find(key);
-      if (it != mid.end()) return it->second;
-      v.push_back((v[a] + v[b]).normalized());
-      return mid[key] = static_cast<int>(v.size()) - 1;
-    };
-    std::vector<std::array<int, 3>> next;
-    for (const auto& t : f) {
-      const int ab = midpoint(t[0], t[1]), bc = midpoint(t[1], t[2]), ca = midpoint(t[2], t[0]);
-      next.push_back({t[0], ab, ca});
-      next.push_back({t[1], bc, ab});
-      next.push_back({t[2], ca, bc});
-      next.push_back({ab, bc, ca});
-    }
-    f = next;
-  }
-  std::ostringstream out;
-  for (const auto& p : v) out << "v " << r * p.x() << " " << r * p.y() << " " << r * p.z() << "\n";
-  for (const auto& t : f) out << "f " << t[0] + 1 << " " << t[1] + 1 << " " << t[2] + 1 << "\n";
-  return out.str();
-}
-
 }  // namespace
 
 TEST(MeshFile, ObjQuadsBecomeTriangles) {
@@ -98,6 +66,20 @@ TEST(MeshFile, ObjQuadsBecomeTriangles) {
   EXPECT_EQ(m.triangles.size(), 12u);
   EXPECT_TRUE(m.boundsMin().isApprox(Eigen::Vector3d::Constant(-0.5)));
   EXPECT_TRUE(m.boundsMax().isApprox(Eigen::Vector3d::Constant(0.5)));
+}
+
+TEST(MeshFile, BallMeshRoundTripsThroughObj) {
+  const TriangleMesh ball = ballMesh(0.1, 3);
+  EXPECT_EQ(ball.triangles.size(), 8u * 64u);
+  for (const auto& v : ball.vertices) EXPECT_NEAR(v.norm(), 0.1, 1e-12);
+  const fs::path d = tempDir("ball");
+  writeObj(ball, (d / "ball.obj").string());
+  const TriangleMesh back = readMeshFile((d / "ball.obj").string());
+  ASSERT_EQ(back.vertices.size(), ball.vertices.size());
+  ASSERT_EQ(back.triangles, ball.triangles);
+  for (size_t i = 0; i < ball.vertices.size(); ++i) {
+    EXPECT_TRUE(back.vertices[i].isApprox(ball.vertices[i], 1e-15));
+  }
 }
 
 TEST(MeshFile, StlAndPlyInBothEncodingsReadTheSameCube) {
@@ -319,7 +301,7 @@ std::string meshFootQuadruped(const std::string& name, const std::string& extra)
   std::ofstream(d / "robot.urdf") << replaced;
   std::ofstream(d / "robot.yaml") << slurp((src / "robot.yaml").string()) << extra;
   fs::create_directories(d / "meshes");
-  std::ofstream(d / "meshes" / "ball.obj") << ballObj(0.025);
+  writeObj(ballMesh(0.025, 2), (d / "meshes" / "ball.obj").string());
   return d.string();
 }
 
