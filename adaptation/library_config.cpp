@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <optional>
 #include <sstream>
 
 #include "adaptation/round_trip.h"
@@ -254,13 +255,13 @@ LibraryConfig LibraryConfig::loadFile(const std::string& file) {
   const std::string name = root["robot"].asString();
   // A robot folder's own library.yaml names the robot of that folder.
   const std::filesystem::path folder = std::filesystem::path(file).parent_path();
-  std::string dir;
+  std::optional<RobotDescription> desc;
   if (std::filesystem::exists(folder / "robot.yaml")) {
     RobotDescription own = loadRobotDescription(folder.empty() ? "." : folder.string());
-    if (own.name == name) dir = own.dir;
+    if (own.name == name) desc = std::move(own);
   }
-  const RobotDescription desc = loadRobotDescription(dir.empty() ? resolveRobotDir(name) : dir);
-  const control::BehaviorSchema schema = control::BehaviorSchema::fromRobot(desc);
+  if (!desc) desc = loadRobotDescription(resolveRobotDir(name));
+  const control::BehaviorSchema schema = control::BehaviorSchema::fromRobot(*desc);
   return fromYaml(root, &schema);
 }
 
@@ -289,7 +290,8 @@ LibraryConfig LibraryConfig::derivedFor(const RobotDescription& robot) {
   const std::string kind = robot.legs.size() >= 6 ? "hexapod" : "quadruped";
   const YamlNode root = YamlNode::loadFile(fileFor(kind));
   const control::BehaviorSchema schema = control::BehaviorSchema::fromRobot(robot);
-  // The template's behavior section narrows its own robot's limits: take only what it adapts.
+  // The template read against this robot's schema: what it adapts, its feature limits, and
+  // this robot's behavior limits and defaults.
   LibraryConfig c = fromYaml(root, &schema);
   c.robot = robot.name;
   c.id_prefix = robot.name.empty()

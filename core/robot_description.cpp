@@ -276,6 +276,46 @@ void readRangeSensors(const YamlNode& list, RobotDescription& r) {
   }
 }
 
+// robot.yaml `collision_meshes`: how the URDF's collision meshes are simulated. The triangles
+// (trimesh), their convex hull, or their bounding box (a fitted primitive); docs/physics.md has
+// the cost of each.
+void applyMeshCollision(const YamlNode& y, RobotDescription& r) {
+  if (y.has("collision_meshes")) {
+    const YamlNode m = y["collision_meshes"];
+    const std::string v = m.asString();
+    if (v == "trimesh") {
+      r.mesh_collision = MeshCollision::Trimesh;
+    } else if (v == "convex_hull") {
+      r.mesh_collision = MeshCollision::ConvexHull;
+    } else if (v == "box") {
+      r.mesh_collision = MeshCollision::Box;
+    } else {
+      m.fail("'" + v + "' is not a way to collide meshes (trimesh, convex_hull, box)");
+    }
+  }
+  if (r.mesh_collision == MeshCollision::Trimesh) return;
+  for (LinkSpec& link : r.links) {
+    for (CollisionSpec& c : link.collisions) {
+      if (c.kind != CollisionKind::Mesh || !c.mesh) continue;
+      if (r.mesh_collision == MeshCollision::ConvexHull) {
+        try {
+          c.mesh = std::make_shared<const TriangleMesh>(convexHull(
+              *c.mesh, "link '" + link.name + "': collision mesh '" + c.mesh_file + "'"));
+        } catch (const InputError& e) {
+          y["collision_meshes"].fail(e.what());
+        }
+        c.convex = true;
+      } else {
+        const Eigen::Vector3d lo = c.mesh->boundsMin(), hi = c.mesh->boundsMax();
+        c.origin = c.origin * Eigen::Translation3d(0.5 * (lo + hi));
+        c.size = (hi - lo).cwiseMax(Eigen::Vector3d::Constant(1e-4));  // a flat mesh: 0.1 mm
+        c.kind = CollisionKind::Box;
+        c.mesh.reset();
+      }
+    }
+  }
+}
+
 }  // namespace
 
 RobotDescription loadUrdfDescription(const std::string& urdf_file) {
@@ -301,7 +341,6 @@ RobotDescription loadRobotDescription(const std::string& dir) {
                       "collision_meshes", "tip_over", "behavior", "features", "library"});
   r.name = y["name"].asString();
   r.description = y.get("description", "");
-  rememberRobotFolder(r.name, dir);
   loadUrdfInto((fs::path(dir) / y["urdf"].asString()).string(), robotPackagePath(), r);
 
   const std::string base = y["base_link"].asString();
@@ -397,47 +436,7 @@ RobotDescription loadRobotDescription(const std::string& dir) {
     r.noise.imu_accel_m_s2 = nonNegative(s, "imu_accel_m_s2", 0.0);
     if (s.has("range")) readRangeSensors(s["range"], r);
   }
-  // Mesh collisions: the triangles, or their bounding boxes (a fitted primitive, far cheaper
-  // to collide; docs/physics.md has the cost of each).
-  if (y.has("collision_meshes")) {
-    const YamlNode m = y["collision_meshes"];
-    const std::string v = m.asString();
-    if (v == "trimesh") {
-      r.mesh_collision = MeshCollision::Trimesh;
-    } else if (v == "convex_hull") {
-      r.mesh_collision = MeshCollision::ConvexHull;
-    } else if (v == "box") {
-      r.mesh_collision = MeshCollision::Box;
-    } else {
-      m.fail("'" + v + "' is not a way to collide meshes (trimesh, convex_hull, box)");
-    }
-  }
-  if (r.mesh_collision == MeshCollision::ConvexHull) {
-    for (LinkSpec& link : r.links) {
-      for (CollisionSpec& c : link.collisions) {
-        if (c.kind != CollisionKind::Mesh || !c.mesh) continue;
-        try {
-          c.mesh = std::make_shared<const TriangleMesh>(convexHull(
-              *c.mesh, "link '" + link.name + "': collision mesh '" + c.mesh_file + "'"));
-        } catch (const InputError& e) {
-          y["collision_meshes"].fail(e.what());
-        }
-        c.convex = true;
-      }
-    }
-  }
-  if (r.mesh_collision == MeshCollision::Box) {
-    for (LinkSpec& link : r.links) {
-      for (CollisionSpec& c : link.collisions) {
-        if (c.kind != CollisionKind::Mesh || !c.mesh) continue;
-        const Eigen::Vector3d lo = c.mesh->boundsMin(), hi = c.mesh->boundsMax();
-        c.origin = c.origin * Eigen::Translation3d(0.5 * (lo + hi));
-        c.size = (hi - lo).cwiseMax(Eigen::Vector3d::Constant(1e-4));  // a flat mesh: 0.1 mm
-        c.kind = CollisionKind::Box;
-        c.mesh.reset();
-      }
-    }
-  }
+  applyMeshCollision(y, r);
   if (y.has("contact")) {
     const YamlNode c = y["contact"];
     c.requireKnownKeys({"foot", "body"});
@@ -453,6 +452,7 @@ RobotDescription loadRobotDescription(const std::string& dir) {
   for (const char* k : {"behavior", "features", "library"}) {
     if (y.has(k)) r.extra.emplace(k, y[k]);
   }
+  rememberRobotFolder(r.name, dir);  // only a folder that loads
   return r;
 }
 

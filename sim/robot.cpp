@@ -146,7 +146,10 @@ Robot::Robot(World& world, const RobotDescription& desc, int robot_index, uint64
       info.surface.mu = c.mu;
       info.surface.softness = {c.stiffness, c.damping};
       world_.registerGeom(g, info);
-      geoms_.push_back({g, bi, static_cast<int>(l), cs});
+      geoms_.push_back({g, bi, static_cast<int>(l), cs,
+                        cs.kind == CollisionKind::Mesh
+                            ? std::make_shared<const std::string>(cs.mesh_file)
+                            : nullptr});
     }
   }
   buildVisuals();
@@ -410,7 +413,7 @@ void Robot::appendShapes(std::vector<Shape>& out) const {
         break;
       case CollisionKind::Mesh:
         s.kind = ShapeKind::Mesh;
-        s.mesh_file = std::make_shared<const std::string>(g.spec.mesh_file);
+        s.mesh_file = g.mesh_file;
         s.mesh_scale = g.spec.mesh_scale;
         break;
     }

@@ -8,6 +8,7 @@
 
 #include <Eigen/Geometry>
 #include <functional>
+#include <memory>
 #include <random>
 #include <vector>
 
@@ -100,6 +101,7 @@ class Robot {
     int body = -1;
     int link = -1;
     CollisionSpec spec;
+    std::shared_ptr<const std::string> mesh_file;  // Mesh: for the snapshot's shapes
   };
   // A URDF visual drawn instead of its link's collision shapes (links with mesh visuals).
   struct Visual {
