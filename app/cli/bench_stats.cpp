@@ -1,8 +1,11 @@
 #include "app/cli/bench_stats.h"
 
+#include "sim/simulation.h"
+
 #include <time.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 namespace ebba::app {
@@ -52,6 +55,25 @@ double threadCpuSeconds() {
   timespec t{};
   ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+double standingUsPerStep(const Scenario& scenario, const sim::PhysicsParams& physics,
+                         double seconds, bool bare) {
+  sim::SimulationOptions opt;
+  opt.physics = physics;
+  sim::Simulation s(scenario.robot, scenario.track, opt);
+  s.run(0.5);  // settle on the ground first
+  const long long steps = std::max(1LL, std::llround(seconds / physics.step_s));
+  const double c0 = threadCpuSeconds();
+  for (long long i = 0; i < steps; ++i) {
+    if (bare) {
+      s.robot().applyServos();
+      s.world().stepBare();
+    } else {
+      s.step();
+    }
+  }
+  return (threadCpuSeconds() - c0) * 1e6 / static_cast<double>(steps);
 }
 
 }  // namespace ebba::app

@@ -10,6 +10,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "app/station/scenario.h"
+#include "sim/world.h"
+
 namespace ebba::app {
 
 struct Spread {
@@ -34,5 +37,11 @@ AbResult interleaved(int reps, const std::function<double()>& a, const std::func
 
 // The process' CPU time (user + system) of this thread, in seconds.
 double threadCpuSeconds();
+
+// CPU microseconds per physics step of a robot standing in `scenario` for `seconds` after 0.5 s
+// of settling: the full simulation step, or with `bare` only the servos and ODE's step (the
+// baseline of bench sim).
+double standingUsPerStep(const Scenario& scenario, const sim::PhysicsParams& physics,
+                         double seconds, bool bare = false);
 
 }  // namespace ebba::app

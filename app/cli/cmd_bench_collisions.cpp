@@ -44,17 +44,6 @@ void writeMeshFootQuadruped(const fs::path& dir, const std::string& mode, int le
   writeObj(ballMesh(0.025, levels), (dir / "meshes" / "ball.obj").string());
 }
 
-double usPerStep(const Scenario& sc, const sim::PhysicsParams& p, double seconds) {
-  sim::SimulationOptions opt;
-  opt.physics = p;
-  sim::Simulation s(sc.robot, sc.track, opt);
-  s.run(0.5);  // settle on the ground first
-  const long long steps = std::max(1LL, std::llround(seconds / p.step_s));
-  const double c0 = threadCpuSeconds();
-  for (long long i = 0; i < steps; ++i) s.step();
-  return (threadCpuSeconds() - c0) * 1e6 / static_cast<double>(steps);
-}
-
 int benchCollisions(const std::vector<std::string>& argv) {
   Args args(argv, "bench collisions");
   const double seconds = args.num("seconds", 3.0, 0.01, 3600.0);
@@ -87,8 +76,8 @@ int benchCollisions(const std::vector<std::string>& argv) {
       const Scenario mesh = loadScenario((tmp / mode).string(), track);
       const Scenario sphere = loadScenario("quadruped", track);
       const AbResult r = interleaved(
-          static_cast<int>(reps), [&] { return usPerStep(mesh, physics, seconds); },
-          [&] { return usPerStep(sphere, physics, seconds); });
+          static_cast<int>(reps), [&] { return standingUsPerStep(mesh, physics, seconds); },
+          [&] { return standingUsPerStep(sphere, physics, seconds); });
       rows.push_back({{"feet", mode},
                       {"track", track},
                       {"triangles", triangles},

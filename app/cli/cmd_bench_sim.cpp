@@ -16,24 +16,6 @@
 namespace ebba::app {
 namespace {
 
-double usPerStep(const Scenario& sc, const sim::PhysicsParams& p, double seconds, bool bare) {
-  sim::SimulationOptions opt;
-  opt.physics = p;
-  sim::Simulation s(sc.robot, sc.track, opt);
-  s.run(0.5);  // settle on the ground first
-  const long long steps = std::max(1LL, std::llround(seconds / p.step_s));
-  const double c0 = threadCpuSeconds();
-  for (long long i = 0; i < steps; ++i) {
-    if (bare) {
-      s.robot().applyServos();
-      s.world().stepBare();
-    } else {
-      s.step();
-    }
-  }
-  return (threadCpuSeconds() - c0) * 1e6 / static_cast<double>(steps);
-}
-
 int benchSim(const std::vector<std::string>& argv) {
   Args args(argv, "bench sim");
   const double seconds = args.num("seconds", 5.0, 0.01, 3600.0);
@@ -54,8 +36,8 @@ int benchSim(const std::vector<std::string>& argv) {
     for (const std::string track : {"flat", "outdoor"}) {
       const Scenario sc = loadScenario(robot, track);
       const AbResult r = interleaved(
-          static_cast<int>(reps), [&] { return usPerStep(sc, physics, seconds, false); },
-          [&] { return usPerStep(sc, physics, seconds, true); });
+          static_cast<int>(reps), [&] { return standingUsPerStep(sc, physics, seconds); },
+          [&] { return standingUsPerStep(sc, physics, seconds, true); });
       const Spread full = r.aSpread(), bare = r.bSpread(), ratio = r.ratioSpread();
       const double rtf = physics.step_s * 1e6 / full.median;
       rows.push_back({{"robot", robot},
