@@ -14,6 +14,7 @@
 #include "core/input_error.h"
 #include "core/mesh_file.h"
 #include "core/number_text.h"
+#include "core/units.h"
 #include "core/urdf_loader.h"
 
 namespace ebba {
@@ -138,7 +139,7 @@ class Collada {
       } else if (k == "rotate") {
         const Eigen::Vector3d axis(v[0], v[1], v[2]);
         if (axis.norm() > 0.0) {
-          t = t * Eigen::AngleAxisd(v[3] * M_PI / 180.0, axis.normalized());
+          t = t * Eigen::AngleAxisd(deg2rad(v[3]), axis.normalized());
         }
       } else {
         t = t * Eigen::Scaling(v[0], v[1], v[2]);

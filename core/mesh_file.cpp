@@ -13,6 +13,7 @@
 
 #include "core/input_error.h"
 #include "core/number_text.h"
+#include "core/text.h"
 
 namespace ebba {
 
@@ -485,9 +486,7 @@ void writeObj(const TriangleMesh& mesh, const std::string& path) {
 }
 
 TriangleMesh readMeshFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, 0, "cannot open the mesh file");
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string bytes = readWholeFile(path, "mesh file");
   const auto dot = path.find_last_of('.');
   const std::string ext = dot == std::string::npos ? "" : lower(path.substr(dot + 1));
   TriangleMesh m;

@@ -1,4 +1,5 @@
-// Text: joining lists for messages and command lines, the one place for it.
+// Text: joining lists for messages and command lines, and reading a whole file, the one place
+// for each.
 #pragma once
 
 #include <string>
@@ -24,5 +25,9 @@ std::string joinText(const Range& items, const std::string& sep = ", ",
   }
   return first ? empty : s;
 }
+
+// The whole content of the file `path`, bytes as they are. Throws InputError naming the file
+// ("cannot open the <what>") if it cannot be read.
+std::string readWholeFile(const std::string& path, const std::string& what = "file");
 
 }  // namespace ebba

@@ -20,6 +20,7 @@
 #include "core/input_error.h"
 #include "core/mesh_file.h"
 #include "core/number_text.h"
+#include "core/text.h"
 
 namespace fs = std::filesystem;
 
@@ -36,18 +37,6 @@ class CaptureHandler : public console_bridge::OutputHandler {
   std::vector<std::string> messages;
 };
 
-std::string readFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, 0, "cannot open file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-// The XML parsers (TinyXML here and inside urdfdom) recurse once per nesting level, so a deep
-// document overflows the stack before they can report anything. This linear scan measures the
-// depth first; it skips comments, CDATA, processing instructions, declarations and quoted
-// attribute values, which may contain '<' and '>'.
 }  // namespace
 
 void checkXmlDepth(const std::string& xml, const std::string& file, int max_depth,
@@ -430,7 +419,7 @@ std::string resolveMeshUri(const std::string& uri, const std::string& urdf_file,
 void loadUrdfInto(const std::string& file, const std::vector<std::string>& package_path,
                   RobotDescription& r) {
   r.urdf_file = file;
-  const std::string xml = readFile(file);
+  const std::string xml = readWholeFile(file);
   XmlIndex index;
   const std::string checked = preflight(xml, file, index);
 

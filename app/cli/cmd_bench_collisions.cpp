@@ -9,7 +9,6 @@
 #include <fstream>
 #include <iostream>
 #include <regex>
-#include <sstream>
 
 #include "app/cli/bench_stats.h"
 #include "app/cli/cli.h"
@@ -18,6 +17,7 @@
 #include "core/input_error.h"
 #include "core/mesh_file.h"
 #include "core/resources.h"
+#include "core/text.h"
 #include "sim/simulation.h"
 
 namespace ebba::app {
@@ -25,22 +25,15 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string readText(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 // The shipped quadruped with ball-mesh feet in `dir`, colliding as `mode`.
 void writeMeshFootQuadruped(const fs::path& dir, const std::string& mode, int levels) {
   const fs::path src = fs::path(resolveRobotDir("quadruped"));
   fs::create_directories(dir / "meshes");
   const std::regex foot(R"((<collision>\s*<origin[^>]*>\s*<geometry>\s*)<sphere radius="0.025"/>)");
-  std::ofstream(dir / "robot.urdf") << std::regex_replace(readText(src / "robot.urdf"), foot,
-                                                          "$1<mesh filename=\"meshes/ball.obj\"/>");
+  std::ofstream(dir / "robot.urdf") << std::regex_replace(
+      readWholeFile((src / "robot.urdf").string()), foot, "$1<mesh filename=\"meshes/ball.obj\"/>");
   std::ofstream(dir / "robot.yaml")
-      << readText(src / "robot.yaml") << "collision_meshes: " << mode << "\n";
+      << readWholeFile((src / "robot.yaml").string()) << "collision_meshes: " << mode << "\n";
   writeObj(ballMesh(0.025, levels), (dir / "meshes" / "ball.obj").string());
 }
 
