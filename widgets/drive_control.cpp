@@ -361,11 +361,44 @@ void DriveControl::setCommand(double vx, double vy, double vrot) {
   vx_ = vx;
   vy_ = vy;
   vrot_ = vrot;
-  command_->setText(QStringLiteral("vx %1 m/s, vy %2 m/s, vrot %3 deg/s")
-                        .arg(vx, 0, 'f', 2)
-                        .arg(vy, 0, 'f', 2)
-                        .arg(vrot, 0, 'f', 1));
+  updateCommandLine();
   if (changed) emit velocityCommand(vx_, vy_, vrot_);
+}
+
+void DriveControl::showExternalCommand(const QString& source, double vx_mps, double vy_mps,
+                                       double vrot_dps) {
+  if (source == external_source_ && vx_mps == ext_vx_ && vy_mps == ext_vy_ &&
+      vrot_dps == ext_vrot_) {
+    return;
+  }
+  external_source_ = source.isEmpty() ? tr("external") : source;
+  ext_vx_ = vx_mps;
+  ext_vy_ = vy_mps;
+  ext_vrot_ = vrot_dps;
+  updateCommandLine();
+}
+
+void DriveControl::clearExternalCommand() {
+  if (external_source_.isEmpty()) return;
+  external_source_.clear();
+  updateCommandLine();
+}
+
+QString DriveControl::commandText() const {
+  return command_->text();
+}
+
+void DriveControl::updateCommandLine() {
+  const bool external = !external_source_.isEmpty();
+  const QString text = QStringLiteral("vx %1 m/s, vy %2 m/s, vrot %3 deg/s")
+                           .arg(external ? ext_vx_ : vx_, 0, 'f', 2)
+                           .arg(external ? ext_vy_ : vy_, 0, 'f', 2)
+                           .arg(external ? ext_vrot_ : vrot_, 0, 'f', 1);
+  command_->setText(external ? QStringLiteral("%1: %2").arg(external_source_, text) : text);
+  command_->setToolTip(external ? tr("The %1's velocity command in force (the drive keys take "
+                                     "over when pressed)")
+                                      .arg(external_source_)
+                                : tr("The velocity command being sent"));
 }
 
 void DriveControl::stop() {

@@ -61,6 +61,14 @@ class DriveControl : public QWidget {
   double vx() const { return vx_; }
   double vy() const { return vy_; }
   double vrot() const { return vrot_; }
+
+  // While another source drives the robot (the trajectory follower of the autonomous modes,
+  // thesis 5.3.1), the Command line shows that source's command, named, instead of the
+  // operator's zero; nothing is sent. clearExternalCommand gives the line back to the operator.
+  void showExternalCommand(const QString& source, double vx_mps, double vy_mps, double vrot_dps);
+  void clearExternalCommand();
+  bool showsExternalCommand() const { return !external_source_.isEmpty(); }
+  QString commandText() const;
   bool gamepadConnected() const;
 
  public slots:
@@ -82,12 +90,15 @@ class DriveControl : public QWidget {
   void updateArmed();
   void recompute();
   void setCommand(double vx, double vy, double vrot);
+  void updateCommandLine();
   void setupGamepad();
   void showLimits();
 
   std::set<int> held_;  // driving directions held (see handleKey)
   double vx_ = 0.0, vy_ = 0.0, vrot_ = 0.0;
   double pad_x_ = 0.0, pad_y_ = 0.0, pad_rot_ = 0.0;  // -1..1
+  QString external_source_;  // empty: the Command line shows the operator's command
+  double ext_vx_ = 0.0, ext_vy_ = 0.0, ext_vrot_ = 0.0;
   QDoubleSpinBox* max_vx_ = nullptr;
   QDoubleSpinBox* max_vy_ = nullptr;
   QDoubleSpinBox* max_vrot_ = nullptr;

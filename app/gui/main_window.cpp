@@ -718,6 +718,14 @@ void MainWindow::refreshPanels() {
   if (!st || !v) return;
   // The behavior panel shows what runs: the operator's edit, or the configurator's choice.
   behavior_->setBehavior(isAutonomous(v->mode) ? st->applied : st->commanded);
+  // The drive panel's Command line: the follower's command while it drives, not the zero the
+  // operator's keys send (5.3.1).
+  if (st->status.following) {
+    const control::VelocityCommand& c = st->status.command;
+    drive_->showExternalCommand(tr("follower"), c.vx, c.vy, rad2deg(c.vrot));
+  } else {
+    drive_->clearExternalCommand();
+  }
   if (st->time_s > last_telemetry_t_) {
     last_telemetry_t_ = st->time_s;
     telemetry_->addSample(widgets::TelemetryPanel::Group::Performance, st->time_s,

@@ -12,6 +12,7 @@
 #include "adaptation/knowledge_base.h"
 #include "app/gui/main_window.h"
 #include "widgets/behavior_panel.h"
+#include "widgets/drive_control.h"
 #include "widgets/prioritization_panel.h"
 #include "widgets/run_control.h"
 #include "widgets/score_board.h"
@@ -62,6 +63,14 @@ TEST(StationGui, RecordingThenAutonomousModeThenPrioritization) {
   const double t0 = w.station().state()->time_s;
   ASSERT_TRUE(waitUntil([&] { return w.station().state()->time_s > t0 + 20.0; }, 120000));
   ASSERT_TRUE(waitUntil([&] { return w.experiencesRecorded() > 0; }));
+  // The drive panel shows the follower's command in force, not the operator's zero.
+  auto* drive = w.findChild<widgets::DriveControl*>();
+  ASSERT_NE(drive, nullptr);
+  ASSERT_TRUE(waitUntil([&] { return drive->showsExternalCommand(); }));
+  EXPECT_TRUE(drive->commandText().startsWith("follower: vx 0."))
+      << drive->commandText().toStdString();
+  EXPECT_FALSE(drive->commandText().startsWith("follower: vx 0.00"))
+      << drive->commandText().toStdString();
   {
     auto lib = adaptation::BehaviorLibrary::open(w.libraryPath(), "hexapod");
     adaptation::ExperienceFilter f;

@@ -455,6 +455,20 @@ TEST(Panels, DriveControlKeyPressCommandsReleaseZeroes) {
   EXPECT_DOUBLE_EQ(spy.last().at(1).toDouble(), 0.0);
 }
 
+TEST(Panels, DriveControlShowsTheFollowersCommandWithoutSendingIt) {
+  DriveControl drive;
+  QSignalSpy spy(&drive, &DriveControl::velocityCommand);
+  const QString zero = "vx 0.00 m/s, vy 0.00 m/s, vrot 0.0 deg/s";
+  EXPECT_EQ(drive.commandText(), zero);
+  drive.showExternalCommand("follower", 0.1, 0.0, -4.5);
+  EXPECT_TRUE(drive.showsExternalCommand());
+  EXPECT_EQ(drive.commandText(), "follower: vx 0.10 m/s, vy 0.00 m/s, vrot -4.5 deg/s");
+  EXPECT_EQ(spy.count(), 0);  // shown, not sent
+  drive.clearExternalCommand();
+  EXPECT_FALSE(drive.showsExternalCommand());
+  EXPECT_EQ(drive.commandText(), zero);
+}
+
 TEST(Panels, RunControlEmitsModeAndSpeedChanges) {
   RunControl run;
   run.setRobots({"hexapod", "quadruped"}, "quadruped");
