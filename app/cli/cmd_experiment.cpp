@@ -13,6 +13,7 @@
 
 #include "app/cli/cli.h"
 #include "app/cli/cmd_experiment_chart.h"
+#include "app/cli/physics_args.h"
 #include "app/station/experiment.h"
 #include "core/input_error.h"
 
@@ -24,7 +25,8 @@ namespace fs = std::filesystem;
 const char* kUsage =
     "ebba experiment fixed-vs-adaptive --robot R --track T --library FILE --out DIR\n"
     "                [--seeds N=3] [--jobs N=1] [--max-time S=600] [--max-velocity VX=0.1]\n"
-    "                [--quiet]\n"
+    "                [--quiet] [--perception sensed|ground-truth]\n"
+    "                [--perception-pose truth|odometry]\n"
     "  Runs, each at seeds 1..N and following the track's path until its end or --max-time:\n"
     "    default  the robot's default behavior\n"
     "    preset   every shipped behavior preset of the robot (resources/behaviors/R_*.yaml)\n"
@@ -58,6 +60,7 @@ ExperimentRequest parse(const std::vector<std::string>& argv) {
   o.max_time_s = args.num("max-time", 600.0, 0.001, 86400.0);
   o.max_velocity = args.num("max-velocity", 0.1, 0.001, 2.0);
   o.progress = !args.flag("quiet");
+  perceptionArgs(args, "experiment", o.evaluation);
   args.finish();
   if (!args.positional().empty()) {
     throw InputError("experiment fixed-vs-adaptive: unexpected argument '" +

@@ -28,6 +28,7 @@ const char* kUsage =
     "                 [--max-pairs N (0: all)] [--quiet] [--progress-every S=1]\n"
     "                 [--shard I/N] [--progress-file FILE.json]\n"
     "                 [--step S] [--iterations N] [--stepper quickstep|exact] (physics)\n"
+    "                 [--perception sensed|ground-truth] [--perception-pose truth|odometry]\n"
     "       ebba kb generate ... --library FILE --slurm [--array N=10] [--partition P]\n"
     "                 [--time HH:MM:SS] [--cpus-per-task C=1] [--slurm-dir DIR=FILE.slurm]\n"
     "                 [--max-resubmits N=3] [--poll S=10] [--sbatch-args=\"--opt=v ...\"]\n"
@@ -92,6 +93,7 @@ int runSlurm(Args& args, GenerationOptions o) {
     s.task_command.push_back(a);
   }
   for (const auto& a : physicsArgList(o.physics)) s.task_command.push_back(a);
+  for (const auto& a : perceptionArgList(o.evaluation)) s.task_command.push_back(a);
   o.library = absolute(o.library);
   SlurmGeneration slurm(o, s);
   const SlurmSummary r = slurm.run();
@@ -135,6 +137,7 @@ int cmdKbGenerate(const std::vector<std::string>& argv) {
   o.progress = !args.flag("quiet");
   o.progress_period_s = args.num("progress-every", 1.0, 0.1, 86400.0);
   o.physics = physicsArgs(args, "kb generate");
+  perceptionArgs(args, "kb generate", o.evaluation);
   const std::string shard = args.str("shard", "");
   if (!shard.empty()) parseShard(shard, &o.shard_index, &o.shard_count);
   o.progress_file = args.str("progress-file", "");

@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "app/cli/cli.h"
+#include "app/cli/physics_args.h"
 #include "app/station/record_schedule.h"
 #include "app/station/session.h"
 #include "core/input_error.h"
@@ -44,6 +45,7 @@ RecordRequest parse(const std::vector<std::string>& argv) {
   so.recorder.setup = args.str("setup", "sim");
   so.recorder.label = args.str("label", "");
   so.recorder.session = args.str("session", "");
+  perceptionArgs(args, "record", so.station.evaluation);
   args.finish();
   so.recording = true;
   return r;
@@ -126,6 +128,7 @@ int cmdRecord(const std::vector<std::string>& argv) {
 EBBA_COMMAND("record", "a scripted operator drives a track; experiences go into a library",
              "ebba record --robot R --track T --library FILE --operator NAME --schedule FILE.yaml\n"
              "            [--seed N=0] [--setup sim] [--label L] [--session S]\n"
+             "            [--perception sensed|ground-truth] [--perception-pose truth|odometry]\n"
              "  The schedule (YAML): drive: follow-path|velocity, velocity: [vx, vy, vrot_deg_s],\n"
              "  max_velocity, duration_s, changes: [{at_s | at_path_m, behavior: {name: value},\n"
              "  preset: FILE.yaml, velocity: [..]}]. The library is created if missing.",

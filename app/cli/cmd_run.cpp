@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "app/cli/cli.h"
+#include "app/cli/physics_args.h"
 #include "app/station/session.h"
 #include "app/station/velocity_profile.h"
 #include "core/input_error.h"
@@ -51,6 +52,7 @@ RunRequest parse(const std::vector<std::string>& argv) {
   r.live_s = args.num("live", 0.0, 0.0, 86400.0);
   so.station.follow.max_velocity_x = args.num("max-velocity", 0.1, 0.01, 1.0);
   so.recorder.operator_name = args.str("operator", "autonomous");
+  perceptionArgs(args, "run", so.station.evaluation);
   args.finish();
   if (!isAutonomous(so.mode)) throw InputError("run: --mode must be cbr or model");
   so.station.sim.seed = static_cast<uint64_t>(r.seed);
@@ -164,6 +166,7 @@ EBBA_COMMAND(
     "         [--max-velocity VX=0.1] [--setup sim] [--operator NAME]\n"
     "         [--optimizer cmaes|pso] [--no-uncertainty]\n"
     "         [--velocity-source experience|eq39|hybrid] [--live S]\n"
+    "         [--perception sensed|ground-truth] [--perception-pose truth|odometry]\n"
     "  PRESET: path_following (Table 5.2), efficiency, stability, vibration, accuracy.\n"
     "  A profile: steps: [{at_s, velocity: [vx, vy, vrot_deg_s]}], correction_m (eq. 7.1).\n"
     "  --live S: the current scores on stderr every S seconds of simulated time.",

@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "app/cli/cli.h"
+#include "app/cli/physics_args.h"
 #include "app/station/session.h"
 #include "app/station/walk_stats.h"
 #include "core/input_error.h"
@@ -40,6 +41,7 @@ WalkRequest parse(const std::vector<std::string>& argv) {
   r.edr = !args.flag("no-edr");
   StationOptions& so = r.session.station;
   so.follow.max_velocity_x = args.num("max-velocity", 0.1, 0.01, 1.0);
+  perceptionArgs(args, "walk", so.evaluation);
   args.finish();
   if (r.follow == hasVelocity)
     throw InputError("walk: give exactly one of --velocity and --follow-path");
@@ -115,6 +117,7 @@ EBBA_COMMAND("walk", "walk a track at a velocity or along its path; prints JSON"
              "ebba walk --robot R --track T [--behavior default|FILE.yaml]\n"
              "          (--velocity vx,vy,vrot | --follow-path [--max-velocity VX=0.1])\n"
              "          [--duration S=30] [--seed N=0] [--report out.json] [--no-edr]\n"
+             "          [--perception sensed|ground-truth] [--perception-pose truth|odometry]\n"
              "  vx, vy in m/s, vrot in deg/s. The step lengths and turn rate for the velocity\n"
              "  come from the inverse of eq. 3.9 at the behavior's t_cycle and t_shift.",
              cmdWalk);

@@ -54,6 +54,33 @@ std::vector<std::string> physicsArgList(const sim::PhysicsParams& p) {
           "--sor",           num(p.sor_w)};
 }
 
+void perceptionArgs(Args& args, const std::string& command, EvaluationOptions& o) {
+  const std::string perception = args.str("perception", perceptionName(o.perception));
+  if (!parsePerception(perception, &o.perception)) {
+    throw InputError(command + ": --perception must be sensed or ground-truth, got '" + perception +
+                     "'");
+  }
+  const std::string pose = args.str("perception-pose", perceptionPoseName(o.perception_pose));
+  if (!parsePerceptionPose(pose, &o.perception_pose)) {
+    throw InputError(command + ": --perception-pose must be truth or odometry, got '" + pose + "'");
+  }
+  if (o.perception_pose == PerceptionPose::Odometry && o.perception != Perception::Sensed) {
+    throw InputError(command +
+                     ": --perception-pose odometry places sensed points; add --perception sensed");
+  }
+}
+
+std::vector<std::string> perceptionArgList(const EvaluationOptions& o) {
+  return {"--perception", perceptionName(o.perception), "--perception-pose",
+          perceptionPoseName(o.perception_pose)};
+}
+
+std::string perceptionUsage() {
+  const EvaluationOptions o;
+  return std::string("[--perception sensed|ground-truth=") + perceptionName(o.perception) +
+         "] [--perception-pose truth|odometry=" + perceptionPoseName(o.perception_pose) + "]";
+}
+
 std::string stepperName(sim::Stepper s) {
   return s == sim::Stepper::Exact ? "exact" : "quickstep";
 }

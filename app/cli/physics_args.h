@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "app/cli/cli.h"
+#include "app/station/evaluation_pipeline.h"
 #include "sim/world.h"
 
 namespace ebba::app {
@@ -21,6 +22,14 @@ std::vector<std::string> physicsArgList(const sim::PhysicsParams& p);
 
 // The usage line of those options, with the current defaults.
 std::string physicsUsage();
+
+// The perception options of every command that evaluates: --perception sensed|ground-truth and
+// --perception-pose truth|odometry (README: Perception). Throws InputError naming the option.
+void perceptionArgs(Args& args, const std::string& command, EvaluationOptions& o);
+// The options that give o's perception to another ebba command.
+std::vector<std::string> perceptionArgList(const EvaluationOptions& o);
+// Their usage line.
+std::string perceptionUsage();
 
 // "quickstep" or "exact".
 std::string stepperName(sim::Stepper s);

@@ -187,6 +187,7 @@ PairResult KnowledgeGeneration::evaluate(const WorkUnit& unit,
   StationOptions opt;
   opt.sim.seed = options_.seed;
   opt.sim.physics = options_.physics;
+  opt.evaluation = options_.evaluation;
   Station st(sc, opt);
   PairResult res;
   int skip = generator_.grid().warmup_cycles;

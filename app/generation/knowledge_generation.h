@@ -13,6 +13,7 @@
 #include "adaptation/knowledge_base.h"
 #include "app/generation/behavior_generator.h"
 #include "app/generation/scenario_generator.h"
+#include "app/station/evaluation_pipeline.h"
 #include "app/station/scenario.h"
 #include "sim/world.h"
 
@@ -32,6 +33,7 @@ struct GenerationOptions {
   double progress_period_s = 1.0;
   long long max_pairs = 0;     // stop after this many pairs of this run (0: all); tests, benchmarks
   sim::PhysicsParams physics;  // step, solver and iterations of every evaluation
+  EvaluationOptions evaluation;  // the self-evaluation of every pair (perception)
   // Sharding: this run evaluates shard `shard_index` of `shard_count` (shardOf) into its own
   // library; the shards' libraries merged give the library of one unsharded run.
   int shard_index = 0, shard_count = 1;

@@ -203,6 +203,7 @@ ExperimentRunResult FixedVsAdaptive::runOne(size_t index, int seed) const {
   SessionOptions so;
   so.station.sim.seed = static_cast<std::uint64_t>(seed);
   so.station.follow.max_velocity_x = options_.max_velocity;
+  so.station.evaluation = options_.evaluation;
   so.create_library = false;
   so.store_runs = false;
   so.recording = false;

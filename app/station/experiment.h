@@ -11,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "app/station/evaluation_pipeline.h"
 #include "app/station/run_scorer.h"
 #include "app/station/scenario.h"
 #include "control/behavior.h"
@@ -37,6 +38,7 @@ struct ExperimentOptions {
   // `keep_cases` of them for every seed.
   int screen_cases = 10;
   int keep_cases = 3;
+  EvaluationOptions evaluation;  // every run's self-evaluation (perception)
 };
 
 // One behavior or mode of the experiment (run once per seed).

@@ -17,6 +17,14 @@ Station::Station(const Scenario& scenario, const StationOptions& options)
   controller_ = std::make_unique<control::WalkingController>(*scenario_.robot, options_.control);
   follower_ = std::make_unique<control::TrajectoryFollower>(scenario_.track->path, options_.follow);
   evaluation_ = std::make_unique<EvaluationPipeline>(*scenario_.robot, options_.evaluation);
+  if (options_.evaluation.perception == Perception::Sensed) {
+    if (scenario_.robot->range_sensors.empty()) {
+      throw InputError(scenario_.robot->yaml_file, 0,
+                       "--perception sensed: the robot has no range sensors (sensors.range); "
+                       "use --perception ground-truth or declare a sensor");
+    }
+    range_sensors_ = std::make_unique<sim::RangeSensors>(*sim_, options_.sim.seed);
+  }
   manual_behavior_ = controller_->schema().defaults();
   input_.joint_position = scenario_.robot->stand_pose;
   status_.base = sim_->robot().groundTruth();
@@ -191,6 +199,12 @@ bool Station::step() {
   const bool ok = sim_->step();
   ++physics_steps_;
   status_.time_s = sim_->time();
+  if (range_sensors_ && ok) {
+    const sim::BaseState base = sim_->robot().groundTruth();
+    for (const sim::RangeScan& scan : range_sensors_->poll()) {
+      evaluation_->addScan(scan, range_sensors_->sensor(scan.sensor).spec(), base);
+    }
+  }
   if (sim_->time() >= next_snapshot_time_ || !ok) publishSnapshot();
   return ok;
 }

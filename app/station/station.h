@@ -144,6 +144,8 @@ class Station {
   std::vector<std::pair<ListenerId, ExperienceListener>> experience_listeners_;
   ListenerId next_listener_id_ = 1;
   std::unique_ptr<EvaluationPipeline> evaluation_;
+  // Perception::Sensed: the robot's range sensors, scanned after each physics step.
+  std::unique_ptr<sim::RangeSensors> range_sensors_;
   std::optional<adaptation::Experience> last_experience_;
   control::Behavior manual_behavior_;  // the operator's behavior (velocity parts set by commands)
   control::VelocityCommand applied_velocity_;

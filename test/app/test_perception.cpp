@@ -1,0 +1,167 @@
+// Sensed perception in the Station (thesis 3.5): the state context from the robot's own range
+// sensors and stance feet through the multi-level surface map, against the simulator's ground
+// truth of the same regions; its determinism; `ebba perception eval` and the --perception
+// options as a user runs them.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <sstream>
+
+#include "app/station/station.h"
+#include "cli_run.h"
+
+using namespace ebba;
+using namespace ebba::app;
+namespace fs = std::filesystem;
+
+namespace {
+
+StationOptions sensed(PerceptionPose pose = PerceptionPose::Truth, uint64_t seed = 1) {
+  StationOptions o;
+  o.sim.seed = seed;
+  o.evaluation.perception = Perception::Sensed;
+  o.evaluation.perception_pose = pose;
+  o.evaluation.compare_ground_truth = true;
+  return o;
+}
+
+// Stands the hexapod at (x, 0) on drc for a full sweep of its tilting laser (4 s).
+std::unique_ptr<Station> standOnDrc(double x, const StationOptions& o) {
+  auto st = std::make_unique<Station>(loadScenario("hexapod", "drc"), o);
+  st->simulation().placeRobot(x, 0.0, 0.0);
+  st->run(4.5);
+  return st;
+}
+
+std::string shortTrack() {
+  const fs::path p = fs::temp_directory_path() / "ebba_perception_short.yaml";
+  std::ofstream(p) << "name: short\nstart: {x: 0, y: 0, yaw_deg: 0}\n"
+                   << "bounds: {x: [-2, 4], y: [-2, 2]}\npath: [[0, 0], [1.2, 0]]\n"
+                   << "elements:\n"
+                   << "  - {type: ramp, start: [0.6, -1], angle_deg: 8, length: 2, width: 2}\n";
+  return p.string();
+}
+
+}  // namespace
+
+TEST(SensedContext, OnTheRampTheMapGivesTheSlopeOfGroundTruth) {
+  const auto st = standOnDrc(2.1, sensed());  // on the 15 deg ramp
+  const auto z = st->evaluation().liveContext();
+  const auto truth = st->evaluation().groundTruthContext();
+  EXPECT_NEAR(truth.slope_x, 15.0, 1.5);
+  EXPECT_NEAR(z.slope_x, truth.slope_x, 2.0);
+  EXPECT_NEAR(z.slope_y, truth.slope_y, 2.0);
+  EXPECT_GT(st->evaluation().scansInserted(), 40);
+  EXPECT_GT(st->evaluation().surfaceMap().cellCount(), 1000u);
+}
+
+TEST(SensedContext, TheStepAheadIsSeenByTheLaser) {
+  const auto st = standOnDrc(4.6, sensed());  // the 0.1 m step at x = 5 lies ahead
+  EXPECT_NEAR(st->evaluation().contextAhead().obstacle_height, 0.1, 0.03);
+  // The map holds the step's top where the laser saw it, 0.1 m above the ground around.
+  const auto& map = st->evaluation().surfaceMap();
+  const auto* top = map.patches(map.cellOf(5.3, 0.0));
+  ASSERT_NE(top, nullptr);
+  EXPECT_NEAR(top->back().height, 0.1, 0.02);  // drc's ground is at z = 0
+}
+
+TEST(SensedContext, SameSeedSameMapAnotherSeedAnotherNoise) {
+  auto fingerprint = [](const Station& st) {
+    std::vector<double> v;
+    st.evaluation().surfaceMap().forEachCell(
+        [&](const adaptation::CellIndex& c, const std::vector<adaptation::SurfacePatch>& p) {
+          for (const auto& s : p) v.push_back(c.i * 1e3 + c.j + s.height + 1e3 * s.spread());
+        });
+    std::sort(v.begin(), v.end());
+    return v;
+  };
+  const auto a = standOnDrc(1.0, sensed(PerceptionPose::Truth, 7));
+  const auto b = standOnDrc(1.0, sensed(PerceptionPose::Truth, 7));
+  const auto c = standOnDrc(1.0, sensed(PerceptionPose::Truth, 8));
+  EXPECT_EQ(fingerprint(*a), fingerprint(*b));
+  EXPECT_NE(fingerprint(*a), fingerprint(*c));
+  const auto za = a->evaluation().liveContext().toArray();
+  const auto zb = b->evaluation().liveContext().toArray();
+  for (size_t i = 0; i < za.size(); ++i) {
+    EXPECT_TRUE(za[i] == zb[i] || (std::isnan(za[i]) && std::isnan(zb[i]))) << i;
+  }
+}
+
+TEST(SensedContext, GroundTruthPerceptionLeavesTheMapEmpty) {
+  StationOptions o;
+  auto st = std::make_unique<Station>(loadScenario("hexapod", "drc"), o);
+  st->run(1.0);
+  EXPECT_EQ(st->evaluation().surfaceMap().cellCount(), 0u);
+  EXPECT_EQ(st->evaluation().scansInserted(), 0);
+}
+
+TEST(CliPerception, EvalPrintsTheErrorsAgainstGroundTruth) {
+  const CliResult r =
+      runCli("perception eval --robot hexapod --track " + shortTrack() + " --seed 3 --json", false);
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char* key : {"slope_x_mae_deg", "slope_y_mae_deg", "obstacle_height_mae_m",
+                          "roughness_mae", "map_update_us_per_scan", "points_per_s"}) {
+    ASSERT_TRUE(j.contains(key)) << key;
+    ASSERT_TRUE(j[key].is_number()) << key << ": " << j[key];
+  }
+  EXPECT_TRUE(j["completed"].get<bool>());
+  EXPECT_LT(j["slope_x_mae_deg"].get<double>(), 2.0);
+  EXPECT_LT(j["slope_y_mae_deg"].get<double>(), 2.0);
+  EXPECT_LT(j["obstacle_height_mae_m"].get<double>(), 0.03);
+  EXPECT_GT(j["coverage"].get<double>(), 0.9);
+  EXPECT_GT(j["points_per_s"].get<double>(), 1000.0);
+}
+
+TEST(CliPerception, OdometryPoseDriftsButStaysUseful) {
+  const CliResult r = runCli("perception eval --robot hexapod --track " + shortTrack() +
+                                 " --seed 3 --perception-pose odometry --json",
+                             false);
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["perception_pose"], "odometry");
+  EXPECT_GT(j["odometry_drift_m"].get<double>(), 0.0);  // the estimate is not the truth ...
+  EXPECT_LT(j["odometry_drift_m"].get<double>(), 0.2);  // ... but close to it over 1.2 m
+  EXPECT_LT(j["slope_x_mae_deg"].get<double>(), 3.0);
+}
+
+TEST(CliPerception, BadPerceptionOptionsAreRefusedByName) {
+  CliResult r = runCli("walk --robot hexapod --track flat --follow-path --perception bogus");
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.out.find("--perception must be sensed or ground-truth"), std::string::npos) << r.out;
+  r = runCli("run --robot hexapod --track flat --library x.ebba --perception-pose odometry");
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.out.find("add --perception sensed"), std::string::npos) << r.out;
+  r = runCli("perception eval --robot hexapod --track flat --perception-pose gps");
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.out.find("--perception-pose must be truth or odometry"), std::string::npos) << r.out;
+  r = runCli("perception --robot hexapod");
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.out.find("the subcommand is eval"), std::string::npos) << r.out;
+}
+
+TEST(CliPerception, ARobotWithoutRangeSensorsCannotSense) {
+  // A copy of the hexapod without its laser.
+  const fs::path dir = fs::temp_directory_path() / "ebba_blind_hexapod";
+  fs::remove_all(dir);
+  fs::copy(std::string(EBBA_TEST_DATA_DIR) + "/../../../resources/robots/hexapod", dir,
+           fs::copy_options::recursive);
+  std::stringstream text;
+  text << std::ifstream(dir / "robot.yaml").rdbuf();
+  const std::string yaml =
+      std::regex_replace(text.str(), std::regex("\n  range:[^\n]*(\n    [^\n]*)*"), "");
+  ASSERT_NE(yaml, text.str());
+  std::ofstream(dir / "robot.yaml") << yaml;
+  const CliResult ok =
+      runCli("walk --robot " + dir.string() + " --track flat --follow-path --duration 0.5");
+  ASSERT_EQ(ok.status, 0) << ok.out;  // the copy itself is fine
+  const CliResult r = runCli("walk --robot " + dir.string() +
+                             " --track flat --follow-path --duration 0.5 --perception sensed");
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.out.find("robot.yaml"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("no range sensors"), std::string::npos) << r.out;
+}
