@@ -73,6 +73,8 @@ nlohmann::json compute(const EvalRequest& r, bool& diverged) {
   long long samples = 0, covered = 0;
   double next = period;
   double worst_drift = 0.0;
+  double walked = 0.0;  // the true path length, sampled every period
+  Eigen::Vector2d last = station.status().base.position.head<2>();
   auto sample = [&](Session& s) {
     const Station& st = s.station();
     if (st.time() < next) return;
@@ -87,6 +89,9 @@ nlohmann::json compute(const EvalRequest& r, bool& diverged) {
     ++samples;
     if (all) ++covered;
     const sim::BaseState b = st.status().base;
+    const double step = (b.position.head<2>() - last).norm();
+    if (step < 0.5) walked += step;  // not the jump of a set-back after a failure
+    last = b.position.head<2>();
     worst_drift =
         std::max(worst_drift, (eval.odometry().pose().translation() - b.position).head<2>().norm());
   };
@@ -97,7 +102,6 @@ nlohmann::json compute(const EvalRequest& r, bool& diverged) {
   const double yaw_err =
       std::remainder(eval.odometry().yaw() - b.rpy().z(), 2.0 * M_PI) * rad2deg(1.0);
   const double drift = (est.translation() - b.position).head<2>().norm();
-  const double walked = eval.odometry().distance();
   const double time = station.time();
   nlohmann::json out;
   out["robot"] = sc.robot->name;
@@ -124,7 +128,8 @@ nlohmann::json compute(const EvalRequest& r, bool& diverged) {
   out["odometry_drift_m"] = drift;
   out["odometry_worst_drift_m"] = worst_drift;
   out["odometry_yaw_error_deg"] = yaw_err;
-  out["odometry_distance_m"] = walked;
+  out["walked_m"] = walked;
+  out["odometry_distance_m"] = eval.odometry().distance();
   out["odometry_drift_per_m"] = walked > 0.0 ? drift / walked : 0.0;
   return out;
 }
