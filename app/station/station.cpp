@@ -200,9 +200,12 @@ bool Station::step() {
   ++physics_steps_;
   status_.time_s = sim_->time();
   if (range_sensors_ && ok) {
-    const sim::BaseState base = sim_->robot().groundTruth();
-    for (const sim::RangeScan& scan : range_sensors_->poll()) {
-      evaluation_->addScan(scan, range_sensors_->sensor(scan.sensor).spec(), base);
+    const std::vector<sim::RangeScan> scans = range_sensors_->poll();
+    if (!scans.empty()) {
+      const sim::BaseState base = sim_->robot().groundTruth();
+      for (const sim::RangeScan& scan : scans) {
+        evaluation_->addScan(scan, range_sensors_->sensor(scan.sensor).spec(), base);
+      }
     }
   }
   if (sim_->time() >= next_snapshot_time_ || !ok) publishSnapshot();
