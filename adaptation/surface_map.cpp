@@ -208,12 +208,19 @@ void SurfaceMap::insert(const std::vector<Eigen::Vector3d>& points, double varia
   for (const Eigen::Vector3d& p : points) insert(p, variance, time_s);
 }
 
-size_t SurfaceMap::age(double time_s) {
+size_t SurfaceMap::age(double time_s, const Eigen::Vector2d& keep_centre, double keep_radius) {
   if (options_.max_age_s <= 0.0) return 0;
   const double oldest = time_s - options_.max_age_s;
+  const double keep2 = keep_radius > 0.0 ? keep_radius * keep_radius : -1.0;
   size_t forgotten = 0;
   for (auto it = cells_.begin(); it != cells_.end();) {
     auto& cell = it->second;
+    const CellIndex c{static_cast<int32_t>(it->first >> 32),
+                      static_cast<int32_t>(it->first & 0xffffffff)};
+    if ((cellCentre(c) - keep_centre).squaredNorm() <= keep2) {
+      ++it;
+      continue;
+    }
     const size_t before = cell.size();
     cell.erase(std::remove_if(cell.begin(), cell.end(),
                               [&](const SurfacePatch& s) { return s.updated_s < oldest; }),

@@ -83,8 +83,12 @@ class SurfaceMap {
   // point or variance is refused (counted in rejected()).
   void insert(const Eigen::Vector3d& point, double variance, double time_s);
   void insert(const std::vector<Eigen::Vector3d>& points, double variance, double time_s);
-  // Forgets the patches that took no point since time_s - max_age_s; returns how many.
-  size_t age(double time_s);
+  // Forgets the patches that took no point since time_s - max_age_s; returns how many. Cells
+  // whose centre lies within keep_radius of keep_centre stay whatever their age: the robot
+  // stands on them or next to them, often where no sensor sees (under its body), and a terrain
+  // does not change because nobody looks at it.
+  size_t age(double time_s, const Eigen::Vector2d& keep_centre = Eigen::Vector2d::Zero(),
+             double keep_radius = 0.0);
   void clear();
 
   size_t cellCount() const { return cells_.size(); }

@@ -39,6 +39,7 @@ EvalRequest parse(const std::vector<std::string>& argv) {
     throw InputError("perception eval: --perception-pose must be truth or odometry, got '" + pose +
                      "'");
   }
+  so.evaluation.map.max_age_s = args.num("map-max-age", so.evaluation.map.max_age_s, 0.0, 86400.0);
   args.finish();
   if (!args.positional().empty()) {
     throw InputError("perception eval: unexpected argument '" + args.positional().front() + "'");
@@ -186,7 +187,7 @@ EBBA_COMMAND(
     "perception", "sensed state context against ground truth along a track's path, and its cost",
     "ebba perception eval --robot R --track T [--perception-pose truth|odometry]\n"
     "          [--seed N=0] [--max-time S=600] [--max-velocity VX=0.1] [--json]\n"
-    "          [--report out.json]\n"
+    "          [--report out.json] [--map-max-age S=60 (0: never forget)]\n"
     "  The robot follows the track's path with its default behavior and builds its\n"
     "  multi-level surface map from its range sensors (robot.yaml sensors.range) and its\n"
     "  stance feet, placed with the true pose or its contact odometry with the IMU. Every\n"

@@ -206,7 +206,8 @@ void EvaluationPipeline::update(double time_s, double dt, const sim::SensorReadi
     addFootPoints(time_s, perceptionPose(base));
     if (time_s >= next_age_time_) {
       next_age_time_ = time_s + options_.map_age_period_s;
-      map_.age(time_s);
+      const Eigen::Isometry3d pose = perceptionPose(base);
+      map_.age(time_s, pose.translation().head<2>(), options_.map_keep_radius_m);
     }
   }
 

@@ -47,6 +47,9 @@ struct EvaluationOptions {
   // ground under it, where a forward-looking sensor is blind).
   double foot_point_sigma_m = 0.01;
   double map_age_period_s = 1.0;  // how often the map forgets what it has not seen for long
+  // ... except within this distance of the robot, which may stand still for minutes over cells
+  // no sensor sees (measured: forgetting them cost 2.3 deg of slope_x error on a stalled drc run).
+  double map_keep_radius_m = 1.0;
   // Sensed: compute the ground-truth context of the same regions too, for comparison
   // (`ebba perception eval`); it never reaches the experiences or the configurator.
   bool compare_ground_truth = false;

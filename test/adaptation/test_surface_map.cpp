@@ -207,6 +207,12 @@ TEST(SurfaceMap, AgeingForgetsWhatIsNoLongerSeenAndFollowsAChange) {
   for (int k = 0; k < 500; ++k) map.insert({1.0, 0.0, 0.0}, 1e-4, 60.0);
   for (int k = 0; k < 300; ++k) map.insert({1.0, 0.0, 0.03}, 1e-4, 61.0);
   EXPECT_NEAR(map.patches(map.cellOf(1.0, 0.0))->front().height, 0.03, 0.0003);
+  // Within the keep radius of the robot nothing is forgotten, however old.
+  map.insert({0.0, 0.0, 0.0}, 1e-4, 0.0);
+  map.insert({2.0, 0.0, 0.0}, 1e-4, 0.0);
+  EXPECT_EQ(map.age(100.0, Eigen::Vector2d(0.1, 0.0), 0.5), 1u);
+  EXPECT_NE(map.patches(map.cellOf(0.0, 0.0)), nullptr);
+  EXPECT_EQ(map.patches(map.cellOf(2.0, 0.0)), nullptr);
   SurfaceMapOptions never;
   never.max_age_s = 0.0;
   SurfaceMap keep(never);
