@@ -40,6 +40,27 @@ struct Shape {
   int body = -1;  // robot body index for dynamic shapes, -1 for static terrain
 };
 
+// What the station adds to the view of the robot's perception (render-neutral; shared between
+// snapshots until it changes, so the view rebuilds its drawing only then).
+// The sensed surface map: one square per surface patch, at the patch's height.
+struct MapOverlay {
+  double cell = 0.08;                    // m, edge of a map cell
+  std::vector<Eigen::Vector3f> patches;  // x, y of the cell's centre and the patch's height
+  float z_min = 0.0f, z_max = 0.0f;      // range of the heights (the colour scale)
+  size_t cells = 0;                      // map cells (a cell may hold several patches)
+};
+
+// The latest scan of each range sensor: a ray from the sensor to each measured point.
+struct RayOverlay {
+  struct Scan {
+    std::string sensor;
+    Eigen::Vector3f origin = Eigen::Vector3f::Zero();
+    std::vector<Eigen::Vector3f> ends;  // a return, or the ray's end at max range
+    std::vector<uint8_t> hit;           // per ray: 1 for a return
+  };
+  std::vector<Scan> scans;
+};
+
 struct Snapshot {
   double time_s = 0.0;
   std::shared_ptr<const std::vector<Shape>> terrain;         // static; shared between snapshots
@@ -52,6 +73,9 @@ struct Snapshot {
   // and the centre of mass projected along gravity onto the terrain.
   std::vector<Eigen::Vector3d> support_polygon;
   Eigen::Vector3d com_ground = Eigen::Vector3d::Zero();
+  // Sensed perception only (null otherwise): the surface map and the sensors' latest rays.
+  std::shared_ptr<const MapOverlay> map;
+  std::shared_ptr<const RayOverlay> rays;
 };
 
 }  // namespace ebba::sim

@@ -15,6 +15,7 @@
 #include <osg/LineWidth>
 #include <osg/Material>
 #include <osg/MatrixTransform>
+#include <osg/Point>
 #include <osg/PolygonOffset>
 #include <osg/ShapeDrawable>
 #include <osg/TriangleIndexFunctor>
@@ -242,6 +243,18 @@ void OsgWidget::initializeGL() {
   root_->addChild(robot_group_);
   root_->addChild(contacts_group_);
   contacts_group_->getOrCreateStateSet()->setMode(GL_LIGHTING, osg::StateAttribute::OFF);
+  // The sensed map and the rays: unlit, drawn in front of the terrain they lie on (the map's
+  // squares sit 1 cm above their patch, and the polygon offset keeps them from flickering
+  // through a surface at the same height).
+  map_group_ = new osg::Group;
+  rays_group_ = new osg::Group;
+  map_group_->setNodeMask(0);
+  rays_group_->setNodeMask(0);
+  root_->addChild(map_group_);
+  root_->addChild(rays_group_);
+  map_group_->getOrCreateStateSet()->setMode(GL_LIGHTING, osg::StateAttribute::OFF);
+  map_group_->getOrCreateStateSet()->setAttributeAndModes(new osg::PolygonOffset(-1.0f, -2.0f));
+  rays_group_->getOrCreateStateSet()->setMode(GL_LIGHTING, osg::StateAttribute::OFF);
 
   // Contact markers: one shared sphere under pooled transforms; the support polygon and the COM
   // disc are single nodes updated in place.
@@ -429,6 +442,99 @@ void OsgWidget::setCameraMode(CameraMode mode) {
   update();
 }
 
+void OsgWidget::setShowMap(bool on) {
+  show_map_ = on;
+  update();
+}
+
+void OsgWidget::setShowRays(bool on) {
+  show_rays_ = on;
+  update();
+}
+
+void OsgWidget::buildMap(const sim::MapOverlay& m) {
+  // One square per patch, 90 % of the cell (the gaps show where cells meet), coloured by
+  // height; one batch for the whole map.
+  map_group_->removeChildren(0, map_group_->getNumChildren());
+  map_patches_ = m.patches.size();
+  if (m.patches.empty()) return;
+  osg::ref_ptr<osg::Vec3Array> v = new osg::Vec3Array;
+  osg::ref_ptr<osg::Vec4Array> c = new osg::Vec4Array;
+  v->reserve(4 * m.patches.size());
+  c->reserve(4 * m.patches.size());
+  const float h = static_cast<float>(0.45 * m.cell);
+  for (const Eigen::Vector3f& p : m.patches) {
+    const float z = p.z() + 0.01f;
+    v->push_back(osg::Vec3(p.x() - h, p.y() - h, z));
+    v->push_back(osg::Vec3(p.x() + h, p.y() - h, z));
+    v->push_back(osg::Vec3(p.x() + h, p.y() + h, z));
+    v->push_back(osg::Vec3(p.x() - h, p.y() + h, z));
+    const osg::Vec4 colour = toVec4(mapHeightColour(p.z(), m.z_min, m.z_max));
+    for (int k = 0; k < 4; ++k) c->push_back(colour);
+  }
+  osg::ref_ptr<osg::Geometry> g = new osg::Geometry;
+  g->setUseDisplayList(false);
+  g->setUseVertexBufferObjects(true);
+  g->setVertexArray(v);
+  g->setColorArray(c, osg::Array::BIND_PER_VERTEX);
+  g->addPrimitiveSet(new osg::DrawArrays(GL_QUADS, 0, static_cast<int>(v->size())));
+  osg::ref_ptr<osg::Geode> geode = new osg::Geode;
+  geode->addDrawable(g);
+  map_group_->addChild(geode);
+}
+
+void OsgWidget::buildRays(const sim::RayOverlay& r) {
+  // A line from the sensor to each point: returns orange, rays without return faint blue-grey
+  // (they end at max range); the returns themselves as dots.
+  rays_group_->removeChildren(0, rays_group_->getNumChildren());
+  osg::ref_ptr<osg::Vec3Array> v = new osg::Vec3Array;
+  osg::ref_ptr<osg::Vec4Array> c = new osg::Vec4Array;
+  osg::ref_ptr<osg::Vec3Array> pv = new osg::Vec3Array;
+  // Translucent: a laser's few hundred rays read as a fan, not as a solid sheet.
+  const osg::Vec4 hit(1.0f, 0.45f, 0.05f, 0.3f), miss(0.55f, 0.6f, 0.7f, 0.15f);
+  rays_ = 0;
+  for (const sim::RayOverlay::Scan& scan : r.scans) {
+    const osg::Vec3 o(scan.origin.x(), scan.origin.y(), scan.origin.z());
+    for (size_t i = 0; i < scan.ends.size(); ++i) {
+      const Eigen::Vector3f& e = scan.ends[i];
+      const bool h = i < scan.hit.size() && scan.hit[i];
+      v->push_back(o);
+      v->push_back(osg::Vec3(e.x(), e.y(), e.z()));
+      c->push_back(h ? hit : miss);
+      c->push_back(h ? hit : miss);
+      if (h) pv->push_back(osg::Vec3(e.x(), e.y(), e.z()));
+    }
+    rays_ += scan.ends.size();
+  }
+  if (v->empty()) return;
+  osg::ref_ptr<osg::Geometry> lines = new osg::Geometry;
+  lines->setUseDisplayList(false);
+  lines->setUseVertexBufferObjects(true);
+  lines->setVertexArray(v);
+  lines->setColorArray(c, osg::Array::BIND_PER_VERTEX);
+  lines->addPrimitiveSet(new osg::DrawArrays(GL_LINES, 0, static_cast<int>(v->size())));
+  osg::StateSet* ls = lines->getOrCreateStateSet();
+  ls->setMode(GL_BLEND, osg::StateAttribute::ON);
+  ls->setAttributeAndModes(
+      new osg::BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE));
+  ls->setRenderingHint(osg::StateSet::TRANSPARENT_BIN);
+  osg::ref_ptr<osg::Geode> geode = new osg::Geode;
+  geode->addDrawable(lines);
+  if (!pv->empty()) {
+    osg::ref_ptr<osg::Geometry> dots = new osg::Geometry;
+    dots->setUseDisplayList(false);
+    dots->setUseVertexBufferObjects(true);
+    dots->setVertexArray(pv);
+    osg::ref_ptr<osg::Vec4Array> dc = new osg::Vec4Array;
+    dc->push_back(osg::Vec4(0.9f, 0.1f, 0.1f, 1.0f));
+    dots->setColorArray(dc, osg::Array::BIND_OVERALL);
+    dots->addPrimitiveSet(new osg::DrawArrays(GL_POINTS, 0, static_cast<int>(pv->size())));
+    dots->getOrCreateStateSet()->setAttributeAndModes(new osg::Point(4.0f));
+    geode->addDrawable(dots);
+  }
+  rays_group_->addChild(geode);
+}
+
 void OsgWidget::buildTerrain(const sim::Snapshot& s) {
   terrain_group_->removeChildren(0, terrain_group_->getNumChildren());
   terrain_batches_ = 0;
@@ -569,6 +675,20 @@ void OsgWidget::paintGL() {
     updateRobot(s);
     updateContacts(s);
     updateCamera(s);
+    // The perception overlays are rebuilt only when shown and changed (the station shares one
+    // overlay between snapshots until it has a new one).
+    if (show_map_ && s.map && s.map != map_built_) {
+      buildMap(*s.map);
+      map_built_ = s.map;
+    }
+    if (show_rays_ && s.rays && s.rays != rays_built_) {
+      buildRays(*s.rays);
+      rays_built_ = s.rays;
+    }
+    map_group_->setNodeMask(show_map_ && s.map ? ~0u : 0u);
+    rays_group_->setNodeMask(show_rays_ && s.rays ? ~0u : 0u);
+    if (!s.map) map_patches_ = 0;
+    if (!s.rays) rays_ = 0;
   }
   if (overlay_dirty_ && nowSeconds() - overlay_applied_s_ >= 0.1) applyOverlay();
   viewer_->frame();

@@ -62,6 +62,15 @@ class OsgWidget : public QOpenGLWidget {
   bool badgeBesideLines() const { return badge_beside_lines_; }
   void setCameraMode(CameraMode mode);
   CameraMode cameraMode() const { return camera_mode_; }
+  // The snapshot's sensed surface map (squares coloured by height) and sensor rays; both off
+  // until asked for. Drawn only when the snapshot carries them (sensed perception).
+  void setShowMap(bool on);
+  void setShowRays(bool on);
+  bool showMap() const { return show_map_; }
+  bool showRays() const { return show_rays_; }
+  // What the last frame drew of them (0 when hidden or absent).
+  size_t mapPatchesDrawn() const { return show_map_ ? map_patches_ : 0; }
+  size_t raysDrawn() const { return show_rays_ ? rays_ : 0; }
   int framesRendered() const { return frames_; }
   // Total time spent rendering frames in the GUI thread (s).
   double renderSeconds() const { return render_s_; }
@@ -85,6 +94,8 @@ class OsgWidget : public QOpenGLWidget {
   void updateRobot(const sim::Snapshot& s);
   void updateContacts(const sim::Snapshot& s);
   void updateCamera(const sim::Snapshot& s);
+  void buildMap(const sim::MapOverlay& m);
+  void buildRays(const sim::RayOverlay& r);
   void applyOverlay();
   void overlayChanged();
   void layoutHud(int pw, int ph);
@@ -99,6 +110,13 @@ class OsgWidget : public QOpenGLWidget {
   osg::ref_ptr<osg::Group> robot_group_;
   osg::ref_ptr<osg::Group> path_group_;
   osg::ref_ptr<osg::Group> contacts_group_;
+  osg::ref_ptr<osg::Group> map_group_;
+  osg::ref_ptr<osg::Group> rays_group_;
+  // The overlays drawn (held, so that a new one never has the address of the one drawn).
+  std::shared_ptr<const sim::MapOverlay> map_built_;
+  std::shared_ptr<const sim::RayOverlay> rays_built_;
+  size_t map_patches_ = 0, rays_ = 0;
+  bool show_map_ = false, show_rays_ = false;
   // Pooled contact markers (one shared sphere), the support polygon and the COM disc.
   osg::ref_ptr<osg::Geode> contact_sphere_;
   std::vector<osg::ref_ptr<osg::MatrixTransform>> contact_nodes_;

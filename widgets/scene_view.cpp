@@ -4,10 +4,32 @@
 #include <QOffscreenSurface>
 #include <QOpenGLContext>
 #include <QVBoxLayout>
+#include <algorithm>
 
 #include "widgets/osg_widget.h"
 
 namespace ebba::widgets {
+
+sim::Color mapHeightColour(float z, float z_min, float z_max) {
+  const float span = z_max - z_min;
+  float t = span > 1e-6f ? (z - z_min) / span : 0.5f;
+  t = std::clamp(std::isfinite(t) ? t : 0.5f, 0.0f, 1.0f);
+  // Piecewise linear through blue, cyan, green, yellow, red.
+  static const float stops[5][3] = {{0.15f, 0.25f, 0.95f},
+                                    {0.1f, 0.8f, 0.9f},
+                                    {0.2f, 0.8f, 0.2f},
+                                    {0.95f, 0.85f, 0.1f},
+                                    {0.95f, 0.12f, 0.08f}};
+  const float f = t * 4.0f;
+  const int i = std::min(3, static_cast<int>(f));
+  const float u = f - static_cast<float>(i);
+  sim::Color c;
+  c.r = stops[i][0] + u * (stops[i + 1][0] - stops[i][0]);
+  c.g = stops[i][1] + u * (stops[i + 1][1] - stops[i][1]);
+  c.b = stops[i][2] + u * (stops[i + 1][2] - stops[i][2]);
+  c.a = 1.0f;
+  return c;
+}
 
 bool SceneView::openGlAvailable(QString* why) {
   QOpenGLContext ctx;
@@ -126,6 +148,24 @@ void SceneView::setCameraMode(CameraMode mode) {
 
 CameraMode SceneView::cameraMode() const {
   return gl_ ? gl_->cameraMode() : CameraMode::Follow;
+}
+
+void SceneView::setShowMap(bool on) {
+  show_map_ = on;
+  if (gl_) gl_->setShowMap(on);
+}
+
+void SceneView::setShowRays(bool on) {
+  show_rays_ = on;
+  if (gl_) gl_->setShowRays(on);
+}
+
+size_t SceneView::mapPatchesDrawn() const {
+  return gl_ ? gl_->mapPatchesDrawn() : 0;
+}
+
+size_t SceneView::raysDrawn() const {
+  return gl_ ? gl_->raysDrawn() : 0;
 }
 
 int SceneView::framesRendered() const {

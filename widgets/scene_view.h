@@ -18,6 +18,10 @@ class OsgWidget;
 
 enum class CameraMode { Follow, Orbit, Top };
 
+// The colour of a surface-map height: blue at z_min through cyan, green and yellow to red at
+// z_max (a flat map, z_min == z_max, is green).
+sim::Color mapHeightColour(float z, float z_min, float z_max);
+
 // What the 3D view's overlay says (the window fills it at display rate; the view formats it).
 struct OverlayStatus {
   double time_s = 0.0;
@@ -61,6 +65,13 @@ class SceneView : public QWidget {
   static QString overlayFontFile();
   void setCameraMode(CameraMode mode);
   CameraMode cameraMode() const;
+  // The sensed surface map and the sensor rays of the snapshot (OsgWidget::setShowMap).
+  void setShowMap(bool on);
+  void setShowRays(bool on);
+  bool showMap() const { return show_map_; }
+  bool showRays() const { return show_rays_; }
+  size_t mapPatchesDrawn() const;  // 0 without GL
+  size_t raysDrawn() const;
   bool hasGl() const { return gl_ != nullptr; }
   int framesRendered() const;
   double renderSeconds() const;
@@ -77,6 +88,7 @@ class SceneView : public QWidget {
   QString overlay_badge_;
   OverlayStatus status_;
   bool have_status_ = false;
+  bool show_map_ = false, show_rays_ = false;
 };
 
 }  // namespace ebba::widgets

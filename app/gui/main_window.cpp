@@ -151,6 +151,9 @@ MainWindow::MainWindow(const StationWindowOptions& options, QWidget* parent)
   library_error_ = checkLibrary(library_path_, scenario.robot->name, so.recorder);
   so.library = library_error_.empty() ? library_path_ : std::string();
   so.autonomous.velocity_source = options_.velocity_source;
+  so.station.evaluation.perception = options_.perception;
+  so.station.evaluation.perception_pose = options_.perception_pose;
+  so.station.perception_overlays = options_.perception == Perception::Sensed;
   // The start mode is the Session's from its first step: no run of another mode before it.
   const bool startAutonomous = isAutonomous(options_.mode) && library_error_.empty();
   if (startAutonomous) so.mode = options_.mode;
@@ -468,6 +471,35 @@ void MainWindow::buildMenus() {
     hidden_by_panels_.clear();
   });
   view->addSeparator();
+  // The robot's perception in the 3D view: what the sensed map holds, and where the sensors
+  // look. Only sensed perception has them (ground truth scans nothing).
+  const bool sensed = options_.perception == Perception::Sensed;
+  const QString why = tr(" (start the station with --perception sensed)");
+  map_action_ = view->addAction(tr("Sensed &map"));
+  map_action_->setObjectName("actionSensedMap");
+  map_action_->setCheckable(true);
+  map_action_->setShortcut(QKeySequence(Qt::Key_M));
+  map_action_->setEnabled(sensed);
+  map_action_->setToolTip(tr("The surface map built from the range sensors: one square per "
+                             "surface patch, coloured by height (blue low, red high)") +
+                          (sensed ? QString() : why));
+  connect(map_action_, &QAction::toggled, this, [this](bool on) {
+    view_->setShowMap(on);
+    refresh();
+  });
+  rays_action_ = view->addAction(tr("Sensor &rays"));
+  rays_action_->setObjectName("actionSensorRays");
+  rays_action_->setCheckable(true);
+  rays_action_->setShortcut(QKeySequence(Qt::Key_R));
+  rays_action_->setEnabled(sensed);
+  rays_action_->setToolTip(tr("The latest scan of each range sensor: orange rays end at a "
+                              "return, grey ones at the sensor's range") +
+                           (sensed ? QString() : why));
+  connect(rays_action_, &QAction::toggled, this, [this](bool on) {
+    view_->setShowRays(on);
+    refresh();
+  });
+  view->addSeparator();
   view->addAction(run_dock_->toggleViewAction());
   for (QDockWidget* d : tab_docks_) view->addAction(d->toggleViewAction());
   view->addSeparator();
@@ -708,6 +740,20 @@ void MainWindow::refresh() {
   o.recording = v->recording;
   o.stored = v->recorded;
   if (!v->decision.note.empty()) o.notes << QString::fromStdString(v->decision.note);
+  if (options_.perception == Perception::Sensed) {
+    QString line = tr("perception: sensed (%1 pose)")
+                       .arg(QString::fromLatin1(perceptionPoseName(options_.perception_pose)));
+    if (snap->map) {
+      line += tr(", map %1 cells").arg(static_cast<qulonglong>(snap->map->cells));
+      if (view_->showMap() && !snap->map->patches.empty()) {
+        line += tr(", height %1 (blue) to %2 m (red)")
+                    .arg(snap->map->z_min, 0, 'f', 2)
+                    .arg(snap->map->z_max, 0, 'f', 2);
+      }
+    }
+    line += tr("   M map, R rays");
+    o.notes << line;
+  }
   view_->setOverlayStatus(o);
   emit refreshed(snap->time_s);
 }

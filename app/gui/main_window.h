@@ -53,6 +53,10 @@ struct StationWindowOptions {
   // Restore the saved window geometry and dock layout (false: the default layout, e.g. for a
   // screenshot that must look the same on every machine).
   bool restore_layout = true;
+  // Where the state context comes from (ground truth, or the robot's range sensors through the
+  // surface map) and the pose that places the sensed points (README: Perception).
+  Perception perception = Perception::GroundTruth;
+  PerceptionPose perception_pose = PerceptionPose::Truth;
 };
 
 class MainWindow : public QMainWindow {
@@ -97,6 +101,9 @@ class MainWindow : public QMainWindow {
   QAction* stepCycleAction() const { return step_cycle_action_; }
   QAction* restartRunAction() const { return restart_action_; }
   QAction* quitAction() const { return quit_action_; }
+  // View: the sensed surface map (M) and the sensor rays (R); enabled with sensed perception.
+  QAction* mapAction() const { return map_action_; }
+  QAction* raysAction() const { return rays_action_; }
   // The error dialog shown last (null once closed): non-modal, so nothing waits for it.
   QMessageBox* errorDialog() const { return error_box_; }
   // Errors shown so far (dialogs opened or updated).
@@ -193,6 +200,8 @@ class MainWindow : public QMainWindow {
   QAction* open_robot_action_ = nullptr;
   QString next_robot_, next_track_;
   QAction* panels_action_ = nullptr;
+  QAction* map_action_ = nullptr;
+  QAction* rays_action_ = nullptr;
   QList<QDockWidget*> hidden_by_panels_;  // docks the Panels action hid (shown again by it)
   QPointer<QMessageBox> error_box_;
   int errors_in_box_ = 0;

@@ -3,6 +3,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <QAction>
 #include <QApplication>
 #include <QCommandLineParser>
 #include <QDir>
@@ -115,10 +116,27 @@ int main(int argc, char** argv) {
   QCommandLineOption statsOpt("stats",
                               "At exit, print JSON frame statistics of the GUI thread and the "
                               "simulation's real-time factor.");
+  QCommandLineOption perceptionOpt(
+      "perception",
+      "Where the state context comes from: ground-truth (the simulator's terrain) or sensed (the "
+      "range sensors through the surface map; M shows the map, R the rays).",
+      "P", "ground-truth");
+  QCommandLineOption perceptionPoseOpt(
+      "perception-pose",
+      "Sensed perception: place the points with the true pose (truth) or the robot's own "
+      "contact odometry and IMU (odometry).",
+      "POSE", "truth");
+  QCommandLineOption showMapOpt("show-map",
+                                "Show the sensed surface map from the start (key M; with "
+                                "--perception sensed).");
+  QCommandLineOption showRaysOpt("show-rays",
+                                 "Show the sensor rays from the start (key R; with --perception "
+                                 "sensed).");
   QCommandLineOption speedOpt("speed", "Simulation speed: multiple of real time, 0 = max.", "X",
                               "1");
   parser.addOptions({robotOpt, trackOpt, packageOpt, libraryOpt, operatorOpt, recordOpt, followOpt,
-                     modeOpt, velocityOpt, shotOpt, quitOpt, speedOpt, statsOpt});
+                     modeOpt, velocityOpt, perceptionOpt, perceptionPoseOpt, showMapOpt,
+                     showRaysOpt, shotOpt, quitOpt, speedOpt, statsOpt});
   parser.process(app);
 
   bool ok = true;
@@ -151,6 +169,23 @@ int main(int argc, char** argv) {
   } catch (const ebba::InputError& e) {
     return refuseToStart(e.what(), 2, interactive);
   }
+  ebba::app::Perception perception = ebba::app::Perception::GroundTruth;
+  ebba::app::PerceptionPose perceptionPose = ebba::app::PerceptionPose::Truth;
+  if (!ebba::app::parsePerception(parser.value(perceptionOpt).toStdString(), &perception)) {
+    return refuseToStart("--perception needs sensed or ground-truth, not '" +
+                             parser.value(perceptionOpt).toStdString() + "'",
+                         2, interactive);
+  }
+  if (!ebba::app::parsePerceptionPose(parser.value(perceptionPoseOpt).toStdString(),
+                                      &perceptionPose)) {
+    return refuseToStart("--perception-pose needs truth or odometry, not '" +
+                             parser.value(perceptionPoseOpt).toStdString() + "'",
+                         2, interactive);
+  }
+  if ((parser.isSet(showMapOpt) || parser.isSet(showRaysOpt)) &&
+      perception != ebba::app::Perception::Sensed) {
+    return refuseToStart("--show-map and --show-rays need --perception sensed", 2, interactive);
+  }
   if (!shot.isEmpty() && quitAfter < 0.0) {
     std::cerr << "ebba-station: error: --screenshot needs --quit-after S\n";
     return 2;
@@ -173,6 +208,8 @@ int main(int argc, char** argv) {
   opts.library = parser.value(libraryOpt).toStdString();
   opts.velocity_source = velocitySource;
   opts.mode = mode;
+  opts.perception = perception;
+  opts.perception_pose = perceptionPose;
   opts.gl = qEnvironmentVariableIntValue("EBBA_NO_GL") == 0;
   // A screenshot run is a batch job: simulate as fast as possible up to the requested time.
   opts.speed = shot.isEmpty() ? speed : 0.0;
@@ -198,6 +235,8 @@ int main(int argc, char** argv) {
   QTimer::singleShot(0, window.get(), [w = window.get()] { w->fitToScreen(); });
   if (parser.isSet(recordOpt)) window->setRecording(true);
   if (parser.isSet(followOpt)) window->setFollowPath(true);
+  if (parser.isSet(showMapOpt)) window->mapAction()->setChecked(true);
+  if (parser.isSet(showRaysOpt)) window->raysAction()->setChecked(true);
 
   QSocketNotifier signalNotifier(g_signal_pipe[0], QSocketNotifier::Read);
   QObject::connect(&signalNotifier, &QSocketNotifier::activated, window.get(), [&window] {

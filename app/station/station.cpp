@@ -24,6 +24,7 @@ Station::Station(const Scenario& scenario, const StationOptions& options)
                        "use --perception ground-truth or declare a sensor");
     }
     range_sensors_ = std::make_unique<sim::RangeSensors>(*sim_, options_.sim.seed);
+    if (options_.perception_overlays) last_scans_.resize(range_sensors_->size());
   }
   manual_behavior_ = controller_->schema().defaults();
   input_.joint_position = scenario_.robot->stand_pose;
@@ -205,6 +206,10 @@ bool Station::step() {
       const sim::BaseState base = sim_->robot().groundTruth();
       for (const sim::RangeScan& scan : scans) {
         evaluation_->addScan(scan, range_sensors_->sensor(scan.sensor).spec(), base);
+        if (!last_scans_.empty()) {
+          last_scans_[static_cast<size_t>(scan.sensor)] = scan;
+          scans_changed_ = true;
+        }
       }
     }
   }
@@ -220,8 +225,58 @@ bool Station::run(double seconds) {
   return true;
 }
 
+void Station::updatePerceptionOverlays() {
+  if (scans_changed_) {
+    auto rays = std::make_shared<sim::RayOverlay>();
+    for (const sim::RangeScan& scan : last_scans_) {
+      if (scan.sensor < 0) continue;  // not scanned yet
+      sim::RayOverlay::Scan r;
+      r.sensor = scan.name;
+      r.origin = scan.pose.translation().cast<float>();
+      r.ends.reserve(scan.points.size());
+      for (const Eigen::Vector3d& p : scan.points) r.ends.push_back(p.cast<float>());
+      r.hit = scan.hit;
+      rays->scans.push_back(std::move(r));
+    }
+    ray_overlay_ = std::move(rays);
+    scans_changed_ = false;
+  }
+  const long long points = evaluation_->pointsInserted();
+  if (points == map_overlay_points_ ||
+      sim_->time() - map_overlay_time_ < options_.map_overlay_period_s) {
+    return;
+  }
+  auto map = std::make_shared<sim::MapOverlay>();
+  const adaptation::SurfaceMap& m = evaluation_->surfaceMap();
+  map->cell = m.options().cell;
+  map->cells = m.cellCount();
+  map->patches.reserve(m.patchCount());
+  float lo = INFINITY, hi = -INFINITY;
+  m.forEachCell([&](const adaptation::CellIndex& c,
+                    const std::vector<adaptation::SurfacePatch>& ps) {
+    const Eigen::Vector2d centre = m.cellCentre(c);
+    for (const adaptation::SurfacePatch& p : ps) {
+      const float z = static_cast<float>(p.height);
+      map->patches.emplace_back(static_cast<float>(centre.x()), static_cast<float>(centre.y()), z);
+      lo = std::min(lo, z);
+      hi = std::max(hi, z);
+    }
+  });
+  map->z_min = map->patches.empty() ? 0.0f : lo;
+  map->z_max = map->patches.empty() ? 0.0f : hi;
+  map_overlay_ = std::move(map);
+  map_overlay_time_ = sim_->time();
+  map_overlay_points_ = points;
+}
+
 void Station::publishSnapshot() {
-  auto s = std::make_shared<const sim::Snapshot>(sim_->snapshot());
+  auto snap = std::make_shared<sim::Snapshot>(sim_->snapshot());
+  if (!last_scans_.empty()) {
+    updatePerceptionOverlays();
+    snap->map = map_overlay_;
+    snap->rays = ray_overlay_;
+  }
+  std::shared_ptr<const sim::Snapshot> s = std::move(snap);
   auto st = std::make_shared<StationState>();
   st->time_s = sim_->time();
   st->applied = controller_->appliedBehavior();

@@ -42,6 +42,11 @@ struct StationOptions {
   // nearest path point, as the thesis' operators were (4.4.2, 5.3.1). Off: the robot stays
   // where it fell (ebba walk reports the raw falls).
   bool reset_on_failure = true;
+  // Sensed perception: the snapshots carry the surface map and the sensors' latest rays for the
+  // 3D view (sim::MapOverlay, sim::RayOverlay); the map is redrawn at most every
+  // map_overlay_period_s of simulated time. Off (the CLI): nothing is copied.
+  bool perception_overlays = false;
+  double map_overlay_period_s = 0.5;
 };
 
 // Where the robot is and what happened to it (ground truth: for scoring, not for control).
@@ -134,6 +139,7 @@ class Station {
  private:
   void controlStep();
   bool checkTipOver();
+  void updatePerceptionOverlays();
 
   Scenario scenario_;
   StationOptions options_;
@@ -146,6 +152,14 @@ class Station {
   std::unique_ptr<EvaluationPipeline> evaluation_;
   // Perception::Sensed: the robot's range sensors, scanned after each physics step.
   std::unique_ptr<sim::RangeSensors> range_sensors_;
+  // perception_overlays: the latest scan of each sensor, and the overlays built from them and
+  // from the map (shared with every snapshot until rebuilt).
+  std::vector<sim::RangeScan> last_scans_;
+  bool scans_changed_ = false;
+  std::shared_ptr<const sim::MapOverlay> map_overlay_;
+  std::shared_ptr<const sim::RayOverlay> ray_overlay_;
+  double map_overlay_time_ = -1e9;
+  long long map_overlay_points_ = -1;
   std::optional<adaptation::Experience> last_experience_;
   control::Behavior manual_behavior_;  // the operator's behavior (velocity parts set by commands)
   control::VelocityCommand applied_velocity_;

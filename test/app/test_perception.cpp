@@ -99,6 +99,56 @@ TEST(SensedContext, GroundTruthPerceptionLeavesTheMapEmpty) {
   EXPECT_EQ(st->evaluation().scansInserted(), 0);
 }
 
+TEST(SensedContext, SnapshotsCarryTheMapAndTheRaysForTheView) {
+  StationOptions o = sensed();
+  o.perception_overlays = true;
+  o.map_overlay_period_s = 0.0;        // a new map overlay with every snapshot
+  const auto st = standOnDrc(2.1, o);  // on the 15 deg ramp
+  st->publishSnapshot();
+  const auto snap = st->snapshot();
+  ASSERT_TRUE(snap->map);
+  ASSERT_TRUE(snap->rays);
+  const auto& map = st->evaluation().surfaceMap();
+  // The overlay is the map as it is now: every patch is drawn.
+  EXPECT_EQ(snap->map->cells, map.cellCount());
+  EXPECT_EQ(snap->map->patches.size(), map.patchCount());
+  EXPECT_NEAR(snap->map->cell, 0.08, 1e-12);
+  // Heights span the ground (z = 0) to the ramp's top at 15 deg: the colour scale.
+  EXPECT_NEAR(snap->map->z_min, 0.0, 0.05);
+  EXPECT_GT(snap->map->z_max, 0.3);
+  for (const auto& p : snap->map->patches) {
+    ASSERT_GE(p.z(), snap->map->z_min);
+    ASSERT_LE(p.z(), snap->map->z_max);
+  }
+  // One scan per sensor, from the sensor's place on the body, each ray with its hit flag.
+  ASSERT_EQ(snap->rays->scans.size(), loadScenario("hexapod", "drc").robot->range_sensors.size());
+  const auto& scan = snap->rays->scans.front();
+  EXPECT_EQ(scan.sensor, "head_laser");
+  EXPECT_EQ(scan.ends.size(), scan.hit.size());
+  EXPECT_GT(scan.ends.size(), 600u);  // 240 deg at 0.352 deg
+  const auto base = st->status().base.position;
+  EXPECT_LT((scan.origin.cast<double>() - base).norm(), 0.4);
+  size_t hits = 0;
+  for (size_t i = 0; i < scan.ends.size(); ++i) {
+    ASSERT_LE((scan.ends[i] - scan.origin).norm(), 4.0f * 1.05f + 0.05f) << i;
+    hits += scan.hit[i];
+  }
+  EXPECT_GT(hits, scan.ends.size() / 4);
+}
+
+TEST(SensedContext, TheViewsOverlaysChangeNothingOfTheRun) {
+  StationOptions with = sensed();
+  with.perception_overlays = true;
+  const auto a = standOnDrc(1.0, with);
+  const auto b = standOnDrc(1.0, sensed());
+  EXPECT_EQ(a->simulation().stateHash(), b->simulation().stateHash());
+  EXPECT_EQ(a->evaluation().pointsInserted(), b->evaluation().pointsInserted());
+  // Without the option (the CLI) nothing is copied for a view.
+  b->publishSnapshot();
+  EXPECT_FALSE(b->snapshot()->map);
+  EXPECT_FALSE(b->snapshot()->rays);
+}
+
 TEST(CliPerception, EvalPrintsTheErrorsAgainstGroundTruth) {
   const CliResult r =
       runCli("perception eval --robot hexapod --track " + shortTrack() + " --seed 3 --json", false);

@@ -29,6 +29,7 @@
 #include <functional>
 #include <future>
 #include <memory>
+#include <tuple>
 
 #include "adaptation/knowledge_base.h"
 #include "app/gui/main_window.h"
@@ -634,6 +635,36 @@ TEST(StationStartUp, RecordIntoALibraryThatCannotBeUsedIsRefused) {
       err.find("--record: /nonexistent/dir/x.ebba: the folder /nonexistent/dir does not exist"),
       std::string::npos)
       << err;
+}
+
+TEST(StationStartUp, BadPerceptionOptionsAreRefusedNamingTheOption) {
+  auto start = [](const QStringList& args) {
+    QProcess p;
+    QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+    env.insert("EBBA_NO_GL", "1");
+    env.insert("XDG_CONFIG_HOME",
+               QString::fromStdString((fs::temp_directory_path() / "ebba_menu_perc").string()));
+    p.setProcessEnvironment(env);
+    p.start(EBBA_STATION, args + QStringList{"--quit-after", "0.2"});
+    EXPECT_TRUE(p.waitForFinished(60000));
+    return std::make_pair(p.exitCode(), p.readAllStandardError().toStdString());
+  };
+  auto [code, err] = start({"--perception", "lidar"});
+  EXPECT_EQ(code, 2) << err;
+  EXPECT_NE(err.find("--perception needs sensed or ground-truth, not 'lidar'"), std::string::npos)
+      << err;
+  std::tie(code, err) = start({"--perception", "sensed", "--perception-pose", "gps"});
+  EXPECT_EQ(code, 2) << err;
+  EXPECT_NE(err.find("--perception-pose needs truth or odometry, not 'gps'"), std::string::npos)
+      << err;
+  std::tie(code, err) = start({"--show-map"});
+  EXPECT_EQ(code, 2) << err;
+  EXPECT_NE(err.find("--show-map and --show-rays need --perception sensed"), std::string::npos)
+      << err;
+  // The sensed station runs, map and rays shown from the start.
+  std::tie(code, err) = start({"--perception", "sensed", "--perception-pose", "odometry",
+                               "--show-map", "--show-rays", "--robot", "quadruped"});
+  EXPECT_EQ(code, 0) << err;
 }
 
 // --- --stats: the frame statistics of a real station ---------------------------------------

@@ -1,6 +1,7 @@
 // The station window under a real display (xvfb-run in ./ebba.sh test).
 #include <gtest/gtest.h>
 
+#include <QAction>
 #include <QApplication>
 #include <QElapsedTimer>
 #include <QImage>
@@ -94,6 +95,65 @@ TEST(StationWindow, WithoutOpenGlTheViewSaysSoAndTheStationRuns) {
   ASSERT_TRUE(QTest::qWaitForWindowExposed(&w));
   EXPECT_FALSE(w.sceneView()->hasGl());
   ASSERT_TRUE(waitForSimTime(w, 0.3));
+}
+
+TEST(StationWindow, SensedPerceptionShowsTheMapAndTheRaysOnKeys) {
+  StationWindowOptions o;
+  o.robot = "hexapod";
+  o.track = "drc";
+  o.speed = 0.0;
+  o.perception = ebba::app::Perception::Sensed;
+  MainWindow w(o);
+  w.resize(1024, 700);
+  w.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&w));
+  w.activateWindow();
+  ASSERT_TRUE(QTest::qWaitForWindowActive(&w));  // shortcuts go to the active window
+  ASSERT_TRUE(w.mapAction()->isEnabled());
+  ASSERT_TRUE(w.raysAction()->isEnabled());
+  EXPECT_FALSE(w.mapAction()->isChecked());
+  ASSERT_TRUE(waitForSimTime(w, 1.5));
+  w.runner().setPaused(true);
+  QTest::qWait(200);
+  EXPECT_EQ(w.sceneView()->mapPatchesDrawn(), 0u);
+  // The keys of the View menu: M the map, R the rays (to the window, as an operator types).
+  QTest::keyClick(&w, Qt::Key_M);
+  QTest::keyClick(&w, Qt::Key_R);
+  EXPECT_TRUE(w.mapAction()->isChecked());
+  EXPECT_TRUE(w.raysAction()->isChecked());
+  EXPECT_TRUE(w.sceneView()->showMap());
+  const auto snap = w.station().snapshot();
+  ASSERT_TRUE(snap->map);
+  EXPECT_GT(snap->map->patches.size(), 100u);
+  // The overlay names the perception and the map's colour scale.
+  QTRY_VERIFY_WITH_TIMEOUT(
+      w.sceneView()->overlayLines().join('\n').contains("perception: sensed (truth pose)"), 3000);
+  EXPECT_TRUE(w.sceneView()->overlayLines().join('\n').contains("(blue) to"));
+  if (w.sceneView()->hasGl()) {
+    QTRY_VERIFY_WITH_TIMEOUT(w.sceneView()->mapPatchesDrawn() == snap->map->patches.size(), 3000);
+    EXPECT_GT(w.sceneView()->raysDrawn(), 600u);
+  }
+  QTest::keyClick(&w, Qt::Key_M);
+  EXPECT_FALSE(w.sceneView()->showMap());
+  if (w.sceneView()->hasGl()) {
+    QTRY_VERIFY_WITH_TIMEOUT(w.sceneView()->mapPatchesDrawn() == 0u, 3000);
+  }
+}
+
+TEST(StationWindow, GroundTruthPerceptionHasNoMapToShow) {
+  StationWindowOptions o;
+  o.robot = "hexapod";
+  o.track = "flat";
+  o.speed = 0.0;
+  MainWindow w(o);
+  w.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&w));
+  EXPECT_FALSE(w.mapAction()->isEnabled());
+  EXPECT_FALSE(w.raysAction()->isEnabled());
+  EXPECT_TRUE(w.mapAction()->toolTip().contains("--perception sensed"));
+  ASSERT_TRUE(waitForSimTime(w, 0.3));
+  EXPECT_FALSE(w.station().snapshot()->map);
+  EXPECT_FALSE(w.sceneView()->overlayLines().join('\n').contains("perception"));
 }
 
 int main(int argc, char** argv) {

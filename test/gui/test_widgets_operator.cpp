@@ -474,6 +474,106 @@ TEST(OperatorOverlay, TheRecordingBadgeNeverCoversAStatusLine) {
   }
 }
 
+TEST(OperatorOverlay, MapHeightColourRunsFromBlueToRed) {
+  const auto low = mapHeightColour(0.0f, 0.0f, 1.0f);
+  const auto high = mapHeightColour(1.0f, 0.0f, 1.0f);
+  const auto mid = mapHeightColour(0.5f, 0.0f, 1.0f);
+  EXPECT_GT(low.b, 0.8f);
+  EXPECT_LT(low.r, 0.3f);
+  EXPECT_GT(high.r, 0.8f);
+  EXPECT_LT(high.b, 0.3f);
+  EXPECT_GT(mid.g, 0.7f);
+  EXPECT_LT(mid.r, 0.4f);
+  // Beyond the range clamps; a flat map and a NaN are mid-scale, never black or garbage.
+  const auto below = mapHeightColour(-5.0f, 0.0f, 1.0f);
+  EXPECT_FLOAT_EQ(below.b, low.b);
+  const auto flat = mapHeightColour(0.2f, 0.2f, 0.2f);
+  EXPECT_FLOAT_EQ(flat.g, mid.g);
+  const auto nan = mapHeightColour(NAN, 0.0f, 1.0f);
+  EXPECT_FLOAT_EQ(nan.g, mid.g);
+  // Higher is redder throughout.
+  float last = -1.0f;
+  for (int i = 0; i <= 20; ++i) {
+    const auto c = mapHeightColour(i / 20.0f, 0.0f, 1.0f);
+    EXPECT_GE(c.r - c.b, last - 1e-6f) << i;
+    last = c.r - c.b;
+  }
+}
+
+TEST(OperatorOverlay, SensedMapAndRaysAreDrawnOnlyWhenAskedFor) {
+  if (!SceneView::openGlAvailable()) GTEST_SKIP() << "no OpenGL here";
+  auto terrain = std::make_shared<std::vector<ebba::sim::Shape>>();
+  ebba::sim::Shape ground;
+  ground.kind = ebba::sim::ShapeKind::Plane;
+  ground.size = {20, 20, 0};
+  ground.color = {0.5f, 0.5f, 0.5f, 1.0f};
+  terrain->push_back(ground);
+  // A 30 x 30 map around the robot: the near half low (blue), the far half high (red).
+  auto map = std::make_shared<ebba::sim::MapOverlay>();
+  for (int i = 0; i < 30; ++i) {
+    for (int j = 0; j < 30; ++j) {
+      map->patches.emplace_back(-1.2f + 0.08f * i, -1.2f + 0.08f * j, i < 15 ? 0.0f : 0.001f);
+    }
+  }
+  map->cells = map->patches.size();
+  map->z_min = 0.0f;
+  map->z_max = 0.001f;
+  auto rays = std::make_shared<ebba::sim::RayOverlay>();
+  ebba::sim::RayOverlay::Scan scan;
+  scan.sensor = "laser";
+  scan.origin = {0.0f, 0.0f, 0.3f};
+  for (int k = 0; k < 40; ++k) {
+    scan.ends.emplace_back(1.0f, -0.5f + 0.025f * k, 0.0f);
+    scan.hit.push_back(k % 2);
+  }
+  rays->scans.push_back(scan);
+  auto snapshot = std::make_shared<ebba::sim::Snapshot>();
+  snapshot->terrain = terrain;
+  snapshot->map = map;
+  snapshot->rays = rays;
+  SceneView view;
+  view.resize(400, 300);
+  view.setCameraMode(CameraMode::Top);
+  view.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&view));
+  view.setSnapshot(snapshot);
+  auto count = [&](auto pred) {
+    const QImage image = view.grabView().convertToFormat(QImage::Format_RGB32);
+    int n = 0;
+    for (int y = 0; y < image.height(); ++y) {
+      for (int x = 0; x < image.width(); ++x) n += pred(image.pixelColor(x, y));
+    }
+    return n;
+  };
+  auto red = [](const QColor& c) { return c.red() > 180 && c.green() < 80 && c.blue() < 80; };
+  auto blue = [](const QColor& c) { return c.blue() > 180 && c.red() < 80 && c.green() < 120; };
+  QTRY_VERIFY_WITH_TIMEOUT(view.framesRendered() > 1, 3000);
+  EXPECT_EQ(view.mapPatchesDrawn(), 0u);
+  EXPECT_EQ(view.raysDrawn(), 0u);
+  const int redBefore = count(red), blueBefore = count(blue);
+  view.setShowMap(true);
+  QTRY_VERIFY_WITH_TIMEOUT(view.mapPatchesDrawn() == 900u, 3000);
+  QTest::qWait(100);
+  const int redMap = count(red), blueMap = count(blue);
+  EXPECT_GT(redMap, redBefore + 2000) << "the high half is drawn red";
+  EXPECT_GT(blueMap, blueBefore + 2000) << "the low half is drawn blue";
+  view.setShowRays(true);
+  QTRY_VERIFY_WITH_TIMEOUT(view.raysDrawn() == 40u, 3000);
+  view.setShowMap(false);
+  view.setShowRays(false);
+  QTRY_VERIFY_WITH_TIMEOUT(view.mapPatchesDrawn() == 0u && view.raysDrawn() == 0u, 3000);
+  QTest::qWait(100);
+  EXPECT_LT(count(red), redBefore + 200);
+  // A snapshot without overlays (ground-truth perception) draws none even when asked.
+  auto plain = std::make_shared<ebba::sim::Snapshot>(*snapshot);
+  plain->map.reset();
+  plain->rays.reset();
+  view.setShowMap(true);
+  view.setSnapshot(plain);
+  QTest::qWait(200);
+  EXPECT_EQ(view.mapPatchesDrawn(), 0u);
+}
+
 TEST(OperatorOverlay, BrickFieldIsDrawnInAFewBatches) {
   if (!SceneView::openGlAvailable()) GTEST_SKIP() << "no OpenGL here";
   // A DRC-like brick field: 16 x 16 red bricks of 0.39 m, plus a ground plane.
