@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cmath>
 #include <vector>
 
 #include "control/robot_kinematics.h"
@@ -30,6 +31,12 @@ struct EvaluationSample {
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();
   Eigen::Vector3d gyro = Eigen::Vector3d::Zero();   // rad/s
   Eigen::Vector3d accel = Eigen::Vector3d::Zero();  // m/s^2
+  // The IMU's delta-velocity sum, world frame (sim::ImuReading::delta_velocity); NaN: the robot
+  // reports none (the odometry then cannot tell slipping feet from motion).
+  Eigen::Vector3d delta_velocity = Eigen::Vector3d::Constant(NAN);
+  // The IMU's delta-angle sum, robot frame (sim::ImuReading::delta_angle); NaN: none (the gyro's
+  // rate at the sample stands for the period).
+  Eigen::Vector3d delta_angle = Eigen::Vector3d::Constant(NAN);
 
   Eigen::Vector3d com = Eigen::Vector3d::Zero();  // centre of mass, robot frame (eq. 3.5)
 

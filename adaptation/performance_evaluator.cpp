@@ -1,4 +1,5 @@
 #include "adaptation/performance_evaluator.h"
+#include "core/rotation.h"
 #include "core/units.h"
 
 #include <algorithm>
@@ -81,10 +82,6 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kRadToDeg = rad2deg(1.0);
 constexpr double kJoulePerWh = 3600.0;
-
-Eigen::Matrix3d rotZ(double a) {
-  return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-}
 
 double wrapAngle(double a) {
   return std::remainder(a, 2.0 * M_PI);
@@ -183,7 +180,7 @@ PowerTerms PerformanceEvaluator::powerTerms(const EvaluationSample& s) const {
 void PerformanceEvaluator::add(const EvaluationSample& s) {
   const double dt = s.dt > 0.0 && std::isfinite(s.dt) ? s.dt : 0.0;
   const Eigen::Matrix3d r = s.orientation.normalized().toRotationMatrix();
-  const double yaw = std::atan2(r(1, 0), r(0, 0));
+  const double yaw = yawOf(r);
   const Eigen::Matrix3d tilt = rotZ(-yaw) * r;  // robot -> heading frame
   const double yaw_rate = (r * s.gyro).z();     // about gravity (rad/s)
   const size_t n = s.foot_pos.size();

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/input_error.h"
+#include "core/rotation.h"
 #include "core/units.h"
 
 namespace ebba::sim {
@@ -33,8 +34,7 @@ Eigen::Vector3d BaseState::rpy() const {
   const Eigen::Matrix3d r = orientation.toRotationMatrix();
   const double pitch = std::asin(std::clamp(-r(2, 0), -1.0, 1.0));
   const double roll = std::atan2(r(2, 1), r(2, 2));
-  const double yaw = std::atan2(r(1, 0), r(0, 0));
-  return {roll, pitch, yaw};
+  return {roll, pitch, yawOf(r)};
 }
 
 Robot::Robot(World& world, const RobotDescription& desc, int robot_index, uint64_t seed)
@@ -356,12 +356,19 @@ void Robot::updateSensors(const World& world) {
   sensors_.imu.angular_velocity =
       rt * w +
       Eigen::Vector3d(noise(n.imu_gyro_rad_s), noise(n.imu_gyro_rad_s), noise(n.imu_gyro_rad_s));
+  sensors_.imu.delta_angle += sensors_.imu.angular_velocity * world.params().step_s;
   const Eigen::Vector3d a = have_prev_velocity_
                                 ? Eigen::Vector3d((v - prev_base_velocity_) / world.params().step_s)
                                 : Eigen::Vector3d::Zero();
-  sensors_.imu.linear_acceleration =
-      rt * (a - world.params().gravity) +
-      Eigen::Vector3d(noise(n.imu_accel_m_s2), noise(n.imu_accel_m_s2), noise(n.imu_accel_m_s2));
+  const Eigen::Vector3d accel_noise(noise(n.imu_accel_m_s2), noise(n.imu_accel_m_s2),
+                                    noise(n.imu_accel_m_s2));
+  sensors_.imu.linear_acceleration = rt * (a - world.params().gravity) + accel_noise;
+  // A placement's jump in velocity is no motion (have_prev_velocity_ is false after it).
+  if (have_prev_velocity_) {
+    const double dt = world.params().step_s;
+    sensors_.imu.delta_velocity +=
+        (v - prev_base_velocity_) - world.params().gravity * dt + rt.transpose() * accel_noise * dt;
+  }
   prev_base_velocity_ = v;
   have_prev_velocity_ = true;
 }

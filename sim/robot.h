@@ -22,6 +22,18 @@ struct ImuReading {
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  // base in world
   Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();       // base frame (rad/s)
   Eigen::Vector3d linear_acceleration = Eigen::Vector3d::Zero();    // base frame, specific force
+  // The specific force integrated at the physics rate since the simulation began, in the world
+  // frame (m/s): what a strapdown IMU's delta-velocity output sums to. Its difference over a
+  // period is the base's velocity change minus g times the period, with the accelerometer's
+  // noise (the same draws as linear_acceleration) as a random walk. A consumer reading at a
+  // lower rate misses nothing of the motion between its reads, which linear_acceleration, one
+  // physics step's value, would.
+  Eigen::Vector3d delta_velocity = Eigen::Vector3d::Zero();
+  // The gyro's rate integrated at the physics rate since the simulation began, base frame (rad,
+  // noise included): a strapdown IMU's delta-angle output summed. Its difference over a period
+  // is the period's mean body rate times the period, which one physics step's
+  // angular_velocity, read once per control period, is not when the body vibrates.
+  Eigen::Vector3d delta_angle = Eigen::Vector3d::Zero();
 };
 
 // What the robot's own sensors report; vectors are indexed like RobotDescription::actuated

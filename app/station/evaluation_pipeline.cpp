@@ -1,6 +1,7 @@
 #include "app/station/evaluation_pipeline.h"
 
 #include "control/velocity_helper.h"
+#include "core/rotation.h"
 
 #include <time.h>
 
@@ -18,10 +19,6 @@ Eigen::Isometry3d isometry(const sim::BaseState& b) {
   t.linear() = b.orientation.normalized().toRotationMatrix();
   t.translation() = b.position;
   return t;
-}
-
-double yawOf(const Eigen::Isometry3d& t) {
-  return std::atan2(t.linear()(1, 0), t.linear()(0, 0));
 }
 
 // CPU time of the calling thread (s): the map's cost, whatever else the machine runs.
@@ -81,7 +78,8 @@ EvaluationPipeline::EvaluationPipeline(const RobotDescription& robot,
                    return o;
                  }()),
       ahead_(options.smoothing_s),
-      map_(mapOptions(options)) {
+      map_(mapOptions(options)),
+      odometry_(Eigen::Isometry3d::Identity(), options.odometry) {
   context_options_.min_diff = options_.min_diff_m;
   const auto schema = control::BehaviorSchema::fromRobot(robot);
   context_options_.max_step_height = schema.limits(control::Param::step_length_z).max;
@@ -183,6 +181,8 @@ void EvaluationPipeline::update(double time_s, double dt, const sim::SensorReadi
   sample_.orientation = sensors.imu.orientation;
   sample_.gyro = sensors.imu.angular_velocity;
   sample_.accel = sensors.imu.linear_acceleration;
+  sample_.delta_velocity = sensors.imu.delta_velocity;
+  sample_.delta_angle = sensors.imu.delta_angle;
   fillKinematics(controller.kinematics(), sample_);
   sample_.contact.resize(controller.legs().size());
   for (size_t l = 0; l < controller.legs().size(); ++l) {

@@ -53,6 +53,8 @@ struct EvaluationOptions {
   // Sensed: compute the ground-truth context of the same regions too, for comparison
   // (`ebba perception eval`); it never reaches the experiences or the configurator.
   bool compare_ground_truth = false;
+  // The robot's own pose estimate (slip rejection; gravity is set from the world's).
+  adaptation::LegOdometryOptions odometry;
 };
 
 class EvaluationPipeline {

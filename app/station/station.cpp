@@ -16,6 +16,7 @@ Station::Station(const Scenario& scenario, const StationOptions& options)
   options_.control.period_s = control_every_ * dt;
   controller_ = std::make_unique<control::WalkingController>(*scenario_.robot, options_.control);
   follower_ = std::make_unique<control::TrajectoryFollower>(scenario_.track->path, options_.follow);
+  options_.evaluation.odometry.gravity = sim_->world().params().gravity;
   evaluation_ = std::make_unique<EvaluationPipeline>(*scenario_.robot, options_.evaluation);
   if (options_.evaluation.perception == Perception::Sensed) {
     if (scenario_.robot->range_sensors.empty()) {

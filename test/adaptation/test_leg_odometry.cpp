@@ -17,6 +17,14 @@ struct Walk {
   double roll = 0.15, pitch = -0.1;   // rad, constant tilt
   double gyro_sigma = 0.0;            // rad/s white noise on each gyro axis
   double dt = 0.01;
+  bool imu = false;  // the IMU's delta velocity (else NaN: the robot has none)
+  // Slip: every stance foot slides over the ground at this velocity (world), and one leg
+  // (-1: none) slides at lone_slide on top.
+  Eigen::Vector3d feet_slide = Eigen::Vector3d::Zero();
+  double slide_from_s = 0.0;  // the slide of every foot starts here
+  int lone_slider = -1;
+  Eigen::Vector3d lone_slide = Eigen::Vector3d::Zero();
+  LegOdometryOptions options;
 
   Eigen::Matrix3d rotation(double t) const {
     return (Eigen::AngleAxisd(omega * t, Eigen::Vector3d::UnitZ()) *
@@ -33,7 +41,7 @@ LegOdometry run(const Walk& w, double seconds, uint64_t seed = 1) {
   Eigen::Isometry3d start = Eigen::Isometry3d::Identity();
   start.linear() = w.rotation(0.0);
   start.translation() = w.position(0.0);
-  LegOdometry odo(start);
+  LegOdometry odo(start, w.options, w.v);
   const std::vector<Eigen::Vector3d> hips = {{0.3, 0.2, 0},  {0.0, 0.25, 0},  {-0.3, 0.2, 0},
                                              {0.3, -0.2, 0}, {0.0, -0.25, 0}, {-0.3, -0.2, 0}};
   std::vector<Eigen::Vector3d> feet_world(6);
@@ -60,6 +68,13 @@ LegOdometry run(const Walk& w, double seconds, uint64_t seed = 1) {
       last_phase = phase;
     }
     const Eigen::Matrix3d r = w.rotation(t);
+    if (k > 0) {
+      for (size_t l = 0; l < 6; ++l) {
+        if (static_cast<int>(l % 2) != phase) continue;  // only standing feet slide
+        if (t > w.slide_from_s) feet_world[l] += w.feet_slide * w.dt;
+        if (static_cast<int>(l) == w.lone_slider) feet_world[l] += w.lone_slide * w.dt;
+      }
+    }
     for (size_t l = 0; l < 6; ++l) {
       // The swinging tripod is off the ground; its kinematic position is irrelevant.
       s.contact[l] = static_cast<int>(l % 2) == phase || (t - std::floor(t)) < 0.05;
@@ -70,6 +85,9 @@ LegOdometry run(const Walk& w, double seconds, uint64_t seed = 1) {
     if (w.gyro_sigma > 0) {
       s.gyro += w.gyro_sigma * Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
     }
+    // The specific force integrated: the velocity change (none: v is constant) minus g t.
+    s.delta_velocity =
+        w.imu ? Eigen::Vector3d(Eigen::Vector3d(0, 0, 9.81) * t) : Eigen::Vector3d::Constant(NAN);
     s.time_s = t;
     odo.update(s);
   }
@@ -124,6 +142,70 @@ TEST(LegOdometry, NoSupportHoldsThePositionAndIsCounted) {
   s.foot_pos[0].x() -= 0.05;
   odo.update(s);
   EXPECT_NEAR(odo.pose().translation().x(), 0.05, 1e-12);
+}
+
+TEST(LegOdometry, TheImuAgreesWithTrueMotionAndNothingIsTakenForSlip) {
+  Walk w;
+  w.imu = true;
+  const double T = 20.0;
+  const LegOdometry odo = run(w, T);
+  EXPECT_LT((odo.pose().translation() - w.position(T)).norm(), 1e-6);
+  EXPECT_EQ(odo.slipPeriods(), 0);
+  EXPECT_EQ(odo.feetRejected(), 0);
+  // The velocity estimate is the walk's.
+  EXPECT_LT((odo.velocity() - w.v).norm(), 1e-3) << odo.velocity().transpose();
+}
+
+TEST(LegOdometry, AFootSlidingAloneIsLeftOut) {
+  Walk w;
+  w.lone_slider = 0;  // in the tripod of legs 0, 2, 4
+  w.lone_slide = {-0.6, 0.2, 0.0};
+  const double T = 10.0;
+  const LegOdometry odo = run(w, T);
+  EXPECT_LT((odo.pose().translation() - w.position(T)).norm(), 1e-6);
+  EXPECT_GT(odo.feetRejected(), 400);  // leg 0 stands half the time: about 500 periods
+  // Believed, it would have moved the estimate by a third of its slide while its tripod stood.
+  w.options.reject_slip = false;
+  const LegOdometry naive = run(w, T);
+  EXPECT_GT((naive.pose().translation() - w.position(T)).norm(), 0.3);
+}
+
+TEST(LegOdometry, EveryFootSlidingIsCaughtByTheImu) {
+  // Striding in place against an obstacle: the body stands, and after 2 s of standing (the
+  // robot at its start) every stance foot slides back.
+  Walk w;
+  w.v.setZero();
+  w.omega = 0.0;
+  w.feet_slide = {-0.1, 0.0, 0.0};
+  w.slide_from_s = 2.0;
+  const double T = 30.0;
+  const LegOdometry blind = run(w, T);  // no IMU delta velocity: the feet are all there is
+  EXPECT_NEAR((blind.pose().translation() - w.position(T)).norm(), 0.1 * (T - 2.0), 0.3);
+  w.imu = true;
+  const LegOdometry odo = run(w, T);
+  // What the feet claimed until the slide was recognized (about 0.4 s) and its velocity then
+  // decays (2 s): centimetres, against the blind estimate's metres.
+  EXPECT_LT((odo.pose().translation() - w.position(T)).norm(), 0.15)
+      << odo.pose().translation().transpose();
+  EXPECT_GT(odo.slipPeriods(), 0.9 * (T - 2.0) / w.dt);
+  EXPECT_LT(odo.velocity().norm(), 0.01);
+}
+
+TEST(LegOdometry, BadOptionsAreRefusedNamingTheField) {
+  LegOdometryOptions o;
+  o.slip_enter_m_s = 0.0;
+  try {
+    LegOdometry odo(Eigen::Isometry3d::Identity(), o);
+    FAIL() << "accepted slip_enter_m_s = 0";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("slip_enter_m_s"), std::string::npos) << e.what();
+  }
+  o = {};
+  o.velocity_time_constant_s = NAN;
+  EXPECT_THROW(LegOdometry(Eigen::Isometry3d::Identity(), o), std::invalid_argument);
+  o = {};
+  o.slip_leave_m_s = 2.0 * o.slip_enter_m_s;  // no hysteresis the right way round
+  EXPECT_THROW(LegOdometry(Eigen::Isometry3d::Identity(), o), std::invalid_argument);
 }
 
 }  // namespace
