@@ -1,6 +1,6 @@
 // ebba perception eval: how well the sensed state context (range sensors -> multi-level surface
 // map -> traversable surface -> thesis 3.5) matches the ground truth of the same regions, while
-// the robot follows a track's path with its default behavior; and what the map costs.
+// the robot follows a track's path with a behavior; and what the map costs.
 #include <cmath>
 #include <iostream>
 
@@ -16,7 +16,7 @@ namespace ebba::app {
 namespace {
 
 struct EvalRequest {
-  std::string robot, track, report;
+  std::string robot, track, report, behavior = "default";
   long long seed = 0;
   double max_time = 600.0;
   bool json = false;
@@ -32,6 +32,7 @@ EvalRequest parse(const std::vector<std::string>& argv) {
   r.max_time = args.num("max-time", 600.0, 1.0, 86400.0);
   r.json = args.flag("json");
   r.report = args.str("report", "");
+  r.behavior = args.str("behavior", "default");
   StationOptions& so = r.session.station;
   so.follow.max_velocity_x = args.num("max-velocity", 0.1, 0.01, 1.0);
   const std::string pose = args.str("perception-pose", "truth");
@@ -62,22 +63,17 @@ struct Mae {
   nlohmann::json value() const { return n > 0 ? nlohmann::json(sum / n) : nlohmann::json(); }
 };
 
-nlohmann::json compute(const EvalRequest& r, bool& diverged) {
-  const Scenario sc = loadScenario(r.robot, r.track);
-  Session session(sc, r.session);
-  Station& station = session.station();
-  station.controller().setBehaviorImmediately(station.controller().schema().defaults());
-  session.apply(command::FollowPath{true});
-  const EvaluationPipeline& eval = station.evaluation();
-  const double period = r.session.station.evaluation.context_period_s;
-  std::array<Mae, adaptation::kContextSize> mae;
+// What the walk measures every context period: the sensed context against ground truth, the
+// true path walked and the odometry's worst drift.
+struct Sampler {
+  const EvaluationPipeline& eval;
+  double period;
+  std::array<Mae, adaptation::kContextSize> mae{};
   long long samples = 0, covered = 0;
-  double next = period;
-  double worst_drift = 0.0;
-  double walked = 0.0;  // the true path length, sampled every period
-  Eigen::Vector2d last = station.status().base.position.head<2>();
-  auto sample = [&](Session& s) {
-    const Station& st = s.station();
+  double next = 0.0, worst_drift = 0.0, walked = 0.0;
+  Eigen::Vector2d last = Eigen::Vector2d::Zero();
+
+  void operator()(const Station& st) {
     if (st.time() < next) return;
     next = st.time() + period;
     const adaptation::Context sensed = eval.liveContext().toArray();
@@ -95,29 +91,46 @@ nlohmann::json compute(const EvalRequest& r, bool& diverged) {
     last = b.position.head<2>();
     worst_drift =
         std::max(worst_drift, (eval.odometry().pose().translation() - b.position).head<2>().norm());
-  };
-  const Session::DriveResult res = session.drive(r.max_time, true, sample);
-  diverged = res.diverged;
+  }
+};
+
+// The behavior of the walk, applied at once (no blend time) and as the operator's: the
+// follower's commands set only its step lengths and turn rate.
+void applyBehavior(Session& session, const std::string& file) {
+  Station& station = session.station();
+  const auto& schema = station.controller().schema();
+  control::Behavior behavior = schema.defaults();
+  std::vector<control::ClampReport> clamped;
+  if (file != "default") behavior = schema.loadPreset(file, &clamped);
+  for (const auto& c : clamped) {
+    std::cerr << "perception eval: " << c.name << " = " << c.requested
+              << " is outside its limits; using " << c.applied << "\n";
+  }
+  station.controller().setBehaviorImmediately(behavior);
+  session.apply(command::SetBehavior{behavior});
+}
+
+nlohmann::json report(const EvalRequest& r, const Scenario& sc, const Station& station,
+                      const Sampler& m, bool completed) {
+  const EvaluationPipeline& eval = station.evaluation();
   const sim::BaseState b = station.status().base;
-  const Eigen::Isometry3d est = eval.odometry().pose();
-  const double yaw_err =
-      std::remainder(eval.odometry().yaw() - b.rpy().z(), 2.0 * M_PI) * rad2deg(1.0);
-  const double drift = (est.translation() - b.position).head<2>().norm();
+  const double drift = (eval.odometry().pose().translation() - b.position).head<2>().norm();
   const double time = station.time();
   nlohmann::json out;
   out["robot"] = sc.robot->name;
   out["track"] = sc.track->name;
   out["seed"] = r.seed;
   out["perception_pose"] = perceptionPoseName(r.session.station.evaluation.perception_pose);
-  out["completed"] = res.path_done;
+  out["behavior"] = r.behavior;
+  out["completed"] = completed;
   out["sim_time_s"] = time;
   out["failures"] = station.status().failures;
-  out["slope_x_mae_deg"] = mae[0].value();
-  out["slope_y_mae_deg"] = mae[1].value();
-  out["obstacle_height_mae_m"] = mae[2].value();
-  out["roughness_mae"] = mae[3].value();
-  out["samples"] = samples;
-  out["coverage"] = samples > 0 ? static_cast<double>(covered) / samples : 0.0;
+  out["slope_x_mae_deg"] = m.mae[0].value();
+  out["slope_y_mae_deg"] = m.mae[1].value();
+  out["obstacle_height_mae_m"] = m.mae[2].value();
+  out["roughness_mae"] = m.mae[3].value();
+  out["samples"] = m.samples;
+  out["coverage"] = m.samples > 0 ? static_cast<double>(m.covered) / m.samples : 0.0;
   const long long scans = eval.scansInserted();
   out["scans"] = scans;
   out["map_update_us_per_scan"] = scans > 0 ? 1e6 * eval.mapUpdateSeconds() / scans : 0.0;
@@ -127,12 +140,32 @@ nlohmann::json compute(const EvalRequest& r, bool& diverged) {
   out["map_patches"] = eval.surfaceMap().patchCount();
   // The odometry's drift since its last (re)start: the start, or the path point of a failure.
   out["odometry_drift_m"] = drift;
-  out["odometry_worst_drift_m"] = worst_drift;
-  out["odometry_yaw_error_deg"] = yaw_err;
-  out["walked_m"] = walked;
+  out["odometry_worst_drift_m"] = m.worst_drift;
+  out["odometry_yaw_error_deg"] =
+      std::remainder(eval.odometry().yaw() - b.rpy().z(), 2.0 * M_PI) * rad2deg(1.0);
+  out["walked_m"] = m.walked;
   out["odometry_distance_m"] = eval.odometry().distance();
-  out["odometry_drift_per_m"] = walked > 0.0 ? drift / walked : 0.0;
+  out["odometry_drift_per_m"] = m.walked > 0.0 ? drift / m.walked : 0.0;
+  // Slip rejection: stance feet left out for disagreeing with the others, and control periods
+  // in which all of them slid (against the IMU's prediction) and the IMU carried the position.
+  out["odometry_feet_rejected"] = eval.odometry().feetRejected();
+  out["odometry_slip_periods"] = eval.odometry().slipPeriods();
   return out;
+}
+
+nlohmann::json compute(const EvalRequest& r, bool& diverged) {
+  const Scenario sc = loadScenario(r.robot, r.track);
+  Session session(sc, r.session);
+  applyBehavior(session, r.behavior);
+  session.apply(command::FollowPath{true});
+  const Station& station = session.station();
+  Sampler m{station.evaluation(), r.session.station.evaluation.context_period_s};
+  m.next = m.period;
+  m.last = station.status().base.position.head<2>();
+  const Session::DriveResult res =
+      session.drive(r.max_time, true, [&](Session& s) { m(s.station()); });
+  diverged = res.diverged;
+  return report(r, sc, station, m, res.path_done);
 }
 
 int cmdPerceptionEval(const std::vector<std::string>& argv) {
@@ -186,9 +219,11 @@ int cmdPerception(const std::vector<std::string>& argv) {
 EBBA_COMMAND(
     "perception", "sensed state context against ground truth along a track's path, and its cost",
     "ebba perception eval --robot R --track T [--perception-pose truth|odometry]\n"
-    "          [--seed N=0] [--max-time S=600] [--max-velocity VX=0.1] [--json]\n"
-    "          [--report out.json] [--map-max-age S=60 (0: never forget)]\n"
-    "  The robot follows the track's path with its default behavior and builds its\n"
+    "          [--behavior default|FILE.yaml] [--seed N=0] [--max-time S=600]\n"
+    "          [--max-velocity VX=0.1] [--json] [--report out.json]\n"
+    "          [--map-max-age S=60 (0: never forget)]\n"
+    "  The robot follows the track's path with the behavior (default: the robot's\n"
+    "  defaults; the follower sets its step lengths and turn rate) and builds its\n"
     "  multi-level surface map from its range sensors (robot.yaml sensors.range) and its\n"
     "  stance feet, placed with the true pose or its contact odometry with the IMU. Every\n"
     "  0.1 s the context beneath it (thesis 3.5) from the map is compared with the one\n"

@@ -172,13 +172,13 @@ int main(int argc, char** argv) {
   ebba::app::Perception perception = ebba::app::Perception::GroundTruth;
   ebba::app::PerceptionPose perceptionPose = ebba::app::PerceptionPose::Truth;
   if (!ebba::app::parsePerception(parser.value(perceptionOpt).toStdString(), &perception)) {
-    return refuseToStart("--perception needs sensed or ground-truth, not '" +
+    return refuseToStart("--perception must be sensed or ground-truth, not '" +
                              parser.value(perceptionOpt).toStdString() + "'",
                          2, interactive);
   }
   if (!ebba::app::parsePerceptionPose(parser.value(perceptionPoseOpt).toStdString(),
                                       &perceptionPose)) {
-    return refuseToStart("--perception-pose needs truth or odometry, not '" +
+    return refuseToStart("--perception-pose must be truth or odometry, not '" +
                              parser.value(perceptionPoseOpt).toStdString() + "'",
                          2, interactive);
   }

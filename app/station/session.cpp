@@ -251,8 +251,10 @@ void Session::finishRun(RunRecord r) {
   finished_runs_.push_back(std::move(r));
 }
 
-AutonomousMode* Session::active() {
-  switch (mode_) {
+// The configurator of a mode, if made (unique_ptr::get of a const member is still the object's
+// own pointer: the const overload needs no cast).
+AutonomousMode* Session::configuratorOf(Mode m) const {
+  switch (m) {
     case Mode::Manual:
       return nullptr;
     case Mode::CaseBased:
@@ -263,8 +265,12 @@ AutonomousMode* Session::active() {
   return nullptr;
 }
 
+AutonomousMode* Session::active() {
+  return configuratorOf(mode_);
+}
+
 const AutonomousMode* Session::autonomous() const {
-  return const_cast<Session*>(this)->active();
+  return configuratorOf(mode_);
 }
 
 void Session::onControl() {

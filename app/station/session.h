@@ -177,6 +177,7 @@ class Session {
   void finishRun(RunRecord r);
   void loadHistory();
   AutonomousMode* active();
+  AutonomousMode* configuratorOf(Mode m) const;
   AutonomousMode& configurator(Mode m);
   void computeSlice();
 

@@ -13,6 +13,7 @@
 
 #include "app/station/station.h"
 #include "cli_run.h"
+#include "core/resources.h"
 
 using namespace ebba;
 using namespace ebba::app;
@@ -177,6 +178,29 @@ TEST(CliPerception, OdometryPoseDriftsButStaysUseful) {
   EXPECT_GT(j["odometry_drift_m"].get<double>(), 0.0);  // the estimate is not the truth ...
   EXPECT_LT(j["odometry_drift_m"].get<double>(), 0.2);  // ... but close to it over 1.2 m
   EXPECT_LT(j["slope_x_mae_deg"].get<double>(), 3.0);
+}
+
+TEST(CliPerception, EvalWalksWithTheBehaviorAskedForAndCountsSlip) {
+  const std::string climb = ebba::resourceRoot() + "/behaviors/hexapod_climb.yaml";
+  const CliResult r = runCli("perception eval --robot hexapod --track " + shortTrack() +
+                                 " --seed 3 --behavior " + climb + " --json",
+                             false);
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["behavior"], climb);
+  EXPECT_TRUE(j["completed"].get<bool>());
+  ASSERT_TRUE(j["odometry_feet_rejected"].is_number_integer());
+  ASSERT_TRUE(j["odometry_slip_periods"].is_number_integer());
+  EXPECT_GE(j["odometry_slip_periods"].get<long long>(), 0);
+  // Another behavior is another walk.
+  const CliResult d =
+      runCli("perception eval --robot hexapod --track " + shortTrack() + " --seed 3 --json", false);
+  ASSERT_EQ(d.status, 0) << d.out;
+  EXPECT_NE(nlohmann::json::parse(d.out)["sim_time_s"], j["sim_time_s"]);
+  const CliResult bad = runCli("perception eval --robot hexapod --track flat --behavior " +
+                               (fs::temp_directory_path() / "no_such_behavior.yaml").string());
+  EXPECT_NE(bad.status, 0);
+  EXPECT_NE(bad.out.find("no_such_behavior.yaml"), std::string::npos) << bad.out;
 }
 
 TEST(CliPerception, BadPerceptionOptionsAreRefusedByName) {

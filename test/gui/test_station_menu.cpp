@@ -651,11 +651,11 @@ TEST(StationStartUp, BadPerceptionOptionsAreRefusedNamingTheOption) {
   };
   auto [code, err] = start({"--perception", "lidar"});
   EXPECT_EQ(code, 2) << err;
-  EXPECT_NE(err.find("--perception needs sensed or ground-truth, not 'lidar'"), std::string::npos)
+  EXPECT_NE(err.find("--perception must be sensed or ground-truth, not 'lidar'"), std::string::npos)
       << err;
   std::tie(code, err) = start({"--perception", "sensed", "--perception-pose", "gps"});
   EXPECT_EQ(code, 2) << err;
-  EXPECT_NE(err.find("--perception-pose needs truth or odometry, not 'gps'"), std::string::npos)
+  EXPECT_NE(err.find("--perception-pose must be truth or odometry, not 'gps'"), std::string::npos)
       << err;
   std::tie(code, err) = start({"--show-map"});
   EXPECT_EQ(code, 2) << err;
