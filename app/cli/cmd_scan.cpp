@@ -16,65 +16,67 @@
 namespace ebba::app {
 namespace {
 
-int cmdScan(const std::vector<std::string>& argv) {
+struct ScanRequest {
+  std::string robot, track, only, out;
+  double time = 1.0, window = 0.0;
+  long long seed = 0;
+  sim::PhysicsParams physics;
+};
+
+ScanRequest parseScan(const std::vector<std::string>& argv) {
   Args args(argv, "scan");
-  const std::string robot = args.required("robot");
-  const std::string track = args.required("track");
-  const double time = args.num("time", 1.0, 0.0, 86400.0);
-  const double window = args.num("for", 0.0, 0.0, 3600.0);
-  const std::string only = args.str("sensor", "");
-  const std::string out = args.required("out");
-  const long long seed = args.integer("seed", 0, 0, (1LL << 53));
-  const sim::PhysicsParams physics = physicsArgs(args, "scan");
+  ScanRequest r;
+  r.robot = args.required("robot");
+  r.track = args.required("track");
+  r.time = args.num("time", 1.0, 0.0, 86400.0);
+  r.window = args.num("for", 0.0, 0.0, 3600.0);
+  r.only = args.str("sensor", "");
+  r.out = args.required("out");
+  r.seed = args.integer("seed", 0, 0, (1LL << 53));
+  r.physics = physicsArgs(args, "scan");
   args.finish();
+  return r;
+}
 
-  const Scenario sc = loadScenario(robot, track);
-  if (sc.robot->range_sensors.empty()) {
-    throw InputError(sc.robot->yaml_file, 0, "the robot has no range sensors (sensors.range)");
+// The index of the sensor named `name` (-1 for an empty name: every sensor); an unknown name is
+// an error listing the robot's sensors.
+int chooseSensor(const sim::RangeSensors& sensors, const std::string& name,
+                 const std::string& robot) {
+  if (name.empty()) return -1;
+  const int chosen = sensors.find(name);
+  if (chosen >= 0) return chosen;
+  std::string names;
+  for (size_t i = 0; i < sensors.size(); ++i) {
+    names += (i ? ", " : "") + sensors.sensor(i).spec().name;
   }
-  sim::SimulationOptions opt;
-  opt.seed = static_cast<uint64_t>(seed);
-  opt.physics = physics;
-  sim::Simulation simulation(sc.robot, sc.track, opt);
-  sim::RangeSensors sensors(simulation, opt.seed);
-  int chosen = -1;
-  if (!only.empty()) {
-    chosen = sensors.find(only);
-    if (chosen < 0) {
-      std::string names;
-      for (size_t i = 0; i < sensors.size(); ++i) {
-        names += (i ? ", " : "") + sensors.sensor(i).spec().name;
-      }
-      throw InputError("option --sensor: no range sensor '" + only + "' on " + sc.robot->name +
-                       " (" + names + ")");
-    }
-  }
-  if (!simulation.run(time)) {
-    std::cerr << "scan: error: the physics diverged at t = " << simulation.time() << " s\n";
-    return 3;
-  }
-  // The first poll scans every sensor now and starts their schedules from here.
-  std::vector<sim::RangeScan> scans;
-  for (sim::RangeScan& s : sensors.poll()) {
-    if (chosen < 0 || s.sensor == chosen) scans.push_back(std::move(s));
-  }
-  if (window > 0.0) {  // then every scan due at the sensors' rates over the window
-    const double end = simulation.time() + window;
-    while (simulation.time() + 0.5 * physics.step_s < end) {
-      if (!simulation.step()) {
-        std::cerr << "scan: error: the physics diverged at t = " << simulation.time() << " s\n";
-        return 3;
-      }
-      for (sim::RangeScan& s : sensors.poll()) {
-        if (chosen < 0 || s.sensor == chosen) scans.push_back(std::move(s));
-      }
-    }
-  }
+  throw InputError("option --sensor: no range sensor '" + name + "' on " + robot + " (" + names +
+                   ")");
+}
 
+// Runs to the request's time, scans every sensor (or the chosen one) once and then every scan
+// due over the window. False if the physics diverged.
+bool collectScans(const ScanRequest& r, sim::Simulation& simulation, sim::RangeSensors& sensors,
+                  int chosen, std::vector<sim::RangeScan>& scans) {
+  if (!simulation.run(r.time)) return false;
+  auto take = [&] {
+    // The first poll scans every sensor now and starts their schedules from here.
+    for (sim::RangeScan& s : sensors.poll()) {
+      if (chosen < 0 || s.sensor == chosen) scans.push_back(std::move(s));
+    }
+  };
+  take();
+  const double end = simulation.time() + r.window;
+  while (r.window > 0.0 && simulation.time() + 0.5 * r.physics.step_s < end) {
+    if (!simulation.step()) return false;
+    take();
+  }
+  return true;
+}
+
+std::string scanCsv(const std::vector<sim::RangeScan>& scans) {
   std::ostringstream csv;
   csv.precision(9);
   csv << "x,y,z,sensor,hit,range_m,time_s\n";
-  nlohmann::json summary = nlohmann::json::array();
   for (const sim::RangeScan& s : scans) {
     for (size_t i = 0; i < s.points.size(); ++i) {
       const Eigen::Vector3d& p = s.points[i];
@@ -82,7 +84,13 @@ int cmdScan(const std::vector<std::string>& argv) {
           << s.range[i] << ',' << s.time_s << '\n';
     }
   }
-  writeReportFile(out, csv.str());
+  return csv.str();
+}
+
+nlohmann::json scanSummary(const ScanRequest& r, const Scenario& sc,
+                           const sim::Simulation& simulation, const sim::RangeSensors& sensors,
+                           int chosen, const std::vector<sim::RangeScan>& scans) {
+  nlohmann::json summary = nlohmann::json::array();
   for (size_t i = 0; i < sensors.size(); ++i) {
     if (chosen >= 0 && static_cast<size_t>(chosen) != i) continue;
     size_t n = 0, rays = 0, hits = 0;
@@ -95,16 +103,36 @@ int cmdScan(const std::vector<std::string>& argv) {
     summary.push_back(
         {{"sensor", sensors.sensor(i).spec().name}, {"scans", n}, {"rays", rays}, {"hits", hits}});
   }
-  const nlohmann::json report = {{"robot", sc.robot->name},
-                                 {"track", sc.track->name},
-                                 {"seed", seed},
-                                 {"time_s", time},
-                                 {"for_s", window},
-                                 {"out", out},
-                                 {"sensors", summary},
-                                 {"base", poseJson(simulation.robot().groundTruth())},
-                                 {"state_hash", simulation.stateHash()}};
-  std::cout << report.dump(2) << std::endl;
+  return {{"robot", sc.robot->name},
+          {"track", sc.track->name},
+          {"seed", r.seed},
+          {"time_s", r.time},
+          {"for_s", r.window},
+          {"out", r.out},
+          {"sensors", summary},
+          {"base", poseJson(simulation.robot().groundTruth())},
+          {"state_hash", simulation.stateHash()}};
+}
+
+int cmdScan(const std::vector<std::string>& argv) {
+  const ScanRequest r = parseScan(argv);
+  const Scenario sc = loadScenario(r.robot, r.track);
+  if (sc.robot->range_sensors.empty()) {
+    throw InputError(sc.robot->yaml_file, 0, "the robot has no range sensors (sensors.range)");
+  }
+  sim::SimulationOptions opt;
+  opt.seed = static_cast<uint64_t>(r.seed);
+  opt.physics = r.physics;
+  sim::Simulation simulation(sc.robot, sc.track, opt);
+  sim::RangeSensors sensors(simulation, opt.seed);
+  const int chosen = chooseSensor(sensors, r.only, sc.robot->name);
+  std::vector<sim::RangeScan> scans;
+  if (!collectScans(r, simulation, sensors, chosen, scans)) {
+    std::cerr << "scan: error: the physics diverged at t = " << simulation.time() << " s\n";
+    return 3;
+  }
+  writeReportFile(r.out, scanCsv(scans));
+  std::cout << scanSummary(r, sc, simulation, sensors, chosen, scans).dump(2) << std::endl;
   return 0;
 }
 

@@ -203,6 +203,60 @@ TEST(CliPerception, EvalWalksWithTheBehaviorAskedForAndCountsSlip) {
   EXPECT_NE(bad.out.find("no_such_behavior.yaml"), std::string::npos) << bad.out;
 }
 
+TEST(CliScan, WritesOneRowPerRayAndASummaryTheSameForTheSameSeed) {
+  const fs::path csv = fs::temp_directory_path() / "ebba_cli_scan.csv";
+  auto scan = [&](int seed) {
+    const CliResult r = runCli("scan --robot hexapod --track drc --time 0.5 --for 0.3 --seed " +
+                                   std::to_string(seed) + " --out " + csv.string(),
+                               false);
+    EXPECT_EQ(r.status, 0) << r.out;
+    std::ifstream in(csv);
+    std::stringstream text;
+    text << in.rdbuf();
+    return std::make_pair(nlohmann::json::parse(r.out), text.str());
+  };
+  const auto [j, text] = scan(5);
+  ASSERT_EQ(j["sensors"].size(), 1u);
+  const auto& laser = j["sensors"][0];
+  EXPECT_EQ(laser["sensor"], "head_laser");
+  // 10 Hz over 0.3 s after the first scan: 4 scans of one line each.
+  EXPECT_EQ(laser["scans"].get<int>(), 4);
+  std::istringstream lines(text);
+  std::string line;
+  std::getline(lines, line);
+  EXPECT_EQ(line, "x,y,z,sensor,hit,range_m,time_s");
+  long long rows = 0, hits = 0;
+  while (std::getline(lines, line)) {
+    ++rows;
+    std::vector<std::string> f;
+    std::stringstream ls(line);
+    for (std::string x; std::getline(ls, x, ',');) f.push_back(x);
+    ASSERT_EQ(f.size(), 7u) << line;
+    EXPECT_EQ(f[3], "head_laser");
+    hits += f[4] == "1";
+    const double range = std::stod(f[5]);
+    ASSERT_GT(range, 0.0) << line;
+    ASSERT_LE(range, 4.0 + 1e-9) << line;
+  }
+  EXPECT_EQ(rows, laser["rays"].get<long long>());
+  EXPECT_EQ(hits, laser["hits"].get<long long>());
+  EXPECT_GT(hits, rows / 4);
+  // Scanning only reads the world: the same seed gives the same points and state.
+  const auto [again, text2] = scan(5);
+  EXPECT_EQ(again["state_hash"], j["state_hash"]);
+  EXPECT_EQ(text2, text);
+  const auto [other, text3] = scan(6);
+  EXPECT_NE(text3, text);  // another seed, other noise
+}
+
+TEST(CliScan, AnUnknownSensorIsNamedWithTheRobotsSensors) {
+  const CliResult r = runCli("scan --robot quadruped --track flat --sensor lidar --out " +
+                             (fs::temp_directory_path() / "ebba_cli_scan_bad.csv").string());
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find("no range sensor 'lidar' on quadruped (head_tof)"), std::string::npos)
+      << r.out;
+}
+
 TEST(CliPerception, BadPerceptionOptionsAreRefusedByName) {
   CliResult r = runCli("walk --robot hexapod --track flat --follow-path --perception bogus");
   EXPECT_NE(r.status, 0);
