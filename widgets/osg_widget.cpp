@@ -84,6 +84,18 @@ osg::ref_ptr<osg::Drawable> makeDrawable(const sim::Shape& s) {
   return d;
 }
 
+// One drawable of `mode` primitives over all of `v`, coloured per vertex (or all in c[0] when c
+// holds one colour), in a vertex buffer: the overlays are rebuilt whole, never edited.
+osg::ref_ptr<osg::Geometry> batch(osg::Vec3Array* v, osg::Vec4Array* c, GLenum mode) {
+  osg::ref_ptr<osg::Geometry> g = new osg::Geometry;
+  g->setUseDisplayList(false);
+  g->setUseVertexBufferObjects(true);
+  g->setVertexArray(v);
+  g->setColorArray(c, c->size() == 1 ? osg::Array::BIND_OVERALL : osg::Array::BIND_PER_VERTEX);
+  g->addPrimitiveSet(new osg::DrawArrays(mode, 0, static_cast<int>(v->size())));
+  return g;
+}
+
 // Grid lines on the ground every metre, so motion is visible on plain ground.
 osg::ref_ptr<osg::Geode> makeGroundGrid(const sim::Shape& plane) {
   osg::ref_ptr<osg::Geometry> g = new osg::Geometry;
@@ -472,14 +484,8 @@ void OsgWidget::buildMap(const sim::MapOverlay& m) {
     const osg::Vec4 colour = toVec4(mapHeightColour(p.z(), m.z_min, m.z_max));
     for (int k = 0; k < 4; ++k) c->push_back(colour);
   }
-  osg::ref_ptr<osg::Geometry> g = new osg::Geometry;
-  g->setUseDisplayList(false);
-  g->setUseVertexBufferObjects(true);
-  g->setVertexArray(v);
-  g->setColorArray(c, osg::Array::BIND_PER_VERTEX);
-  g->addPrimitiveSet(new osg::DrawArrays(GL_QUADS, 0, static_cast<int>(v->size())));
   osg::ref_ptr<osg::Geode> geode = new osg::Geode;
-  geode->addDrawable(g);
+  geode->addDrawable(batch(v, c, GL_QUADS));
   map_group_->addChild(geode);
 }
 
@@ -507,12 +513,7 @@ void OsgWidget::buildRays(const sim::RayOverlay& r) {
     rays_ += scan.ends.size();
   }
   if (v->empty()) return;
-  osg::ref_ptr<osg::Geometry> lines = new osg::Geometry;
-  lines->setUseDisplayList(false);
-  lines->setUseVertexBufferObjects(true);
-  lines->setVertexArray(v);
-  lines->setColorArray(c, osg::Array::BIND_PER_VERTEX);
-  lines->addPrimitiveSet(new osg::DrawArrays(GL_LINES, 0, static_cast<int>(v->size())));
+  osg::ref_ptr<osg::Geometry> lines = batch(v, c, GL_LINES);
   osg::StateSet* ls = lines->getOrCreateStateSet();
   ls->setMode(GL_BLEND, osg::StateAttribute::ON);
   ls->setAttributeAndModes(
@@ -521,14 +522,9 @@ void OsgWidget::buildRays(const sim::RayOverlay& r) {
   osg::ref_ptr<osg::Geode> geode = new osg::Geode;
   geode->addDrawable(lines);
   if (!pv->empty()) {
-    osg::ref_ptr<osg::Geometry> dots = new osg::Geometry;
-    dots->setUseDisplayList(false);
-    dots->setUseVertexBufferObjects(true);
-    dots->setVertexArray(pv);
     osg::ref_ptr<osg::Vec4Array> dc = new osg::Vec4Array;
     dc->push_back(osg::Vec4(0.9f, 0.1f, 0.1f, 1.0f));
-    dots->setColorArray(dc, osg::Array::BIND_OVERALL);
-    dots->addPrimitiveSet(new osg::DrawArrays(GL_POINTS, 0, static_cast<int>(pv->size())));
+    osg::ref_ptr<osg::Geometry> dots = batch(pv, dc, GL_POINTS);
     dots->getOrCreateStateSet()->setAttributeAndModes(new osg::Point(4.0f));
     geode->addDrawable(dots);
   }

@@ -475,30 +475,28 @@ void MainWindow::buildMenus() {
   // look. Only sensed perception has them (ground truth scans nothing).
   const bool sensed = options_.perception == Perception::Sensed;
   const QString why = tr(" (start the station with --perception sensed)");
-  map_action_ = view->addAction(tr("Sensed &map"));
-  map_action_->setObjectName("actionSensedMap");
-  map_action_->setCheckable(true);
-  map_action_->setShortcut(QKeySequence(Qt::Key_M));
-  map_action_->setEnabled(sensed);
-  map_action_->setToolTip(tr("The surface map built from the range sensors: one square per "
-                             "surface patch, coloured by height (blue low, red high)") +
-                          (sensed ? QString() : why));
-  connect(map_action_, &QAction::toggled, this, [this](bool on) {
-    view_->setShowMap(on);
-    refresh();
-  });
-  rays_action_ = view->addAction(tr("Sensor &rays"));
-  rays_action_->setObjectName("actionSensorRays");
-  rays_action_->setCheckable(true);
-  rays_action_->setShortcut(QKeySequence(Qt::Key_R));
-  rays_action_->setEnabled(sensed);
-  rays_action_->setToolTip(tr("The latest scan of each range sensor: orange rays end at a "
-                              "return, grey ones at the sensor's range") +
-                           (sensed ? QString() : why));
-  connect(rays_action_, &QAction::toggled, this, [this](bool on) {
-    view_->setShowRays(on);
-    refresh();
-  });
+  auto overlayAction = [&](const QString& title, const char* name, Qt::Key key, const QString& tip,
+                           void (widgets::SceneView::*show)(bool)) {
+    QAction* a = view->addAction(title);
+    a->setObjectName(name);
+    a->setCheckable(true);
+    a->setShortcut(QKeySequence(key));
+    a->setEnabled(sensed);
+    a->setToolTip(tip + (sensed ? QString() : why));
+    connect(a, &QAction::toggled, this, [this, show](bool on) {
+      (view_->*show)(on);
+      refresh();
+    });
+    return a;
+  };
+  map_action_ = overlayAction(tr("Sensed &map"), "actionSensedMap", Qt::Key_M,
+                              tr("The surface map built from the range sensors: one square per "
+                                 "surface patch, coloured by height (blue low, red high)"),
+                              &widgets::SceneView::setShowMap);
+  rays_action_ = overlayAction(tr("Sensor &rays"), "actionSensorRays", Qt::Key_R,
+                               tr("The latest scan of each range sensor: orange rays end at a "
+                                  "return, grey ones at the sensor's range"),
+                               &widgets::SceneView::setShowRays);
   view->addSeparator();
   view->addAction(run_dock_->toggleViewAction());
   for (QDockWidget* d : tab_docks_) view->addAction(d->toggleViewAction());
