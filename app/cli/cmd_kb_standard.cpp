@@ -19,6 +19,7 @@
 #include "adaptation/knowledge_base.h"
 #include "adaptation/library_config.h"
 #include "app/cli/cli.h"
+#include "app/cli/physics_args.h"
 #include "app/generation/knowledge_generation.h"
 #include "core/input_error.h"
 #include "core/resources.h"
@@ -33,12 +34,15 @@ using adaptation::LibraryConfig;
 
 const char* kUsage =
     "ebba kb standard --robot R --library FILE [--scale quick|full] [--jobs N=1] [--seed N=0]\n"
-    "                 [--recipe FILE.yaml]\n"
+    "                 [--recipe FILE.yaml] [--perception sensed|ground-truth]\n"
+    "                 [--perception-pose truth|odometry]\n"
     "  Builds the robot's standard knowledge base from resources/standard/R.yaml (or --recipe):\n"
     "  every scripted operator of the recipe records on its course, then the recipe's grid for\n"
     "  the scale (quick: at most 20 minutes on 2 cores; full: thesis-sized) is evaluated over\n"
     "  its obstacle scenes, all into FILE (created if missing). Progress goes to stderr. Run it\n"
-    "  again after an interruption: finished recordings and generated pairs are kept.";
+    "  again (with the same options) after an interruption: finished recordings and generated\n"
+    "  pairs are kept. The perception options apply to the recordings and the generation\n"
+    "  alike.";
 
 struct Recording {
   std::string operator_name, track, schedule;
@@ -120,7 +124,7 @@ struct Child {
 // the log. A recording's library is complete once the child exits 0 (then `.done` is written);
 // anything else is removed and recorded again on the next run.
 pid_t startRecording(const std::string& robot, const Recording& rec, const std::string& lib,
-                     const std::string& log) {
+                     const std::string& log, const std::vector<std::string>& perception) {
   std::fflush(stdout);
   std::fflush(stderr);
   const pid_t pid = ::fork();
@@ -136,9 +140,13 @@ pid_t startRecording(const std::string& robot, const Recording& rec, const std::
   }
   int rc = 1;
   try {
-    rc = commandRegistry()["record"].run(
-        {"--robot", robot, "--track", rec.track, "--library", lib, "--operator", rec.operator_name,
-         "--schedule", rec.schedule, "--seed", std::to_string(rec.seed), "--label", "standard"});
+    std::vector<std::string> a = {
+        "--robot",    robot,        "--track",    rec.track,
+        "--library",  lib,          "--operator", rec.operator_name,
+        "--schedule", rec.schedule, "--seed",     std::to_string(rec.seed),
+        "--label",    "standard"};
+    a.insert(a.end(), perception.begin(), perception.end());
+    rc = commandRegistry()["record"].run(a);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "record: error: %s\n", e.what());
     rc = 2;
@@ -162,6 +170,11 @@ int cmdKbStandard(const std::vector<std::string>& argv) {
   const long long seed = args.integer("seed", 0, 0, (1LL << 53));
   const std::string robotName = fs::path(resolveRobotDir(robot)).filename().string();
   std::string recipeFile = args.str("recipe", "");
+  // Where the context of every recording and generated experience comes from (README:
+  // Perception); a library is best queried with the perception it was recorded with.
+  EvaluationOptions evaluation;
+  perceptionArgs(args, "kb standard", evaluation);
+  const std::vector<std::string> perception = perceptionArgList(evaluation);
   args.finish();
   if (scale != "quick" && scale != "full")
     throw InputError("kb standard: --scale must be quick or full, got '" + scale + "'");
@@ -224,7 +237,7 @@ int cmdKbStandard(const std::vector<std::string>& argv) {
       std::fprintf(stderr, "kb standard: recording %zu/%zu: %s on %s (%s) ...\n", i + 1,
                    libs.size(), rec.operator_name.c_str(), rec.track.c_str(),
                    fs::path(rec.schedule).filename().c_str());
-      running.push_back({startRecording(robot, rec, libs[i], libs[i] + ".log"), i,
+      running.push_back({startRecording(robot, rec, libs[i], libs[i] + ".log", perception), i,
                          std::chrono::steady_clock::now()});
     }
     int status = 0;
@@ -288,6 +301,7 @@ int cmdKbStandard(const std::vector<std::string>& argv) {
   o.jobs = jobs;
   o.seed = static_cast<std::uint64_t>(seed);
   o.label = "standard";
+  o.evaluation = evaluation;
   KnowledgeGeneration gen(o);
   std::fprintf(stderr, "kb standard: generating %zu behaviors x %zu scenes (%s, %s)\n",
                gen.behaviors().count(), gen.scenes().count(),

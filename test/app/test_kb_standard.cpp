@@ -3,10 +3,14 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "cli_run.h"
 
@@ -59,6 +63,70 @@ TEST(KbStandard, RecordsAndGeneratesIntoOneLibraryAndResumesWithoutDuplicates) {
   EXPECT_NE(second.out.find("recording 1/2 (short_a on flat) was done before"), std::string::npos)
       << second.out;
   EXPECT_EQ(experiences(lib), total);
+  fs::remove_all(d);
+}
+
+// The roughness of every experience of the library, per operator, from its CSV export.
+std::map<std::string, std::vector<double>> roughnessByOperator(const std::string& lib) {
+  const std::string csv = lib + ".csv";
+  const CliResult r = runCli("kb export --library " + lib + " --out " + csv);
+  EXPECT_EQ(r.status, 0) << r.out;
+  std::ifstream in(csv);
+  std::string line;
+  std::vector<std::string> header;
+  std::map<std::string, std::vector<double>> out;
+  auto split = [](const std::string& l) {
+    std::vector<std::string> f;
+    std::stringstream ls(l);
+    for (std::string x; std::getline(ls, x, ',');) f.push_back(x);
+    return f;
+  };
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    if (header.empty()) {
+      header = split(line);
+      continue;
+    }
+    const auto f = split(line);
+    const auto col = [&](const std::string& name) {
+      const auto it = std::find(header.begin(), header.end(), name);
+      EXPECT_NE(it, header.end()) << name;
+      return static_cast<size_t>(it - header.begin());
+    };
+    out[f.at(col("operator"))].push_back(std::stod(f.at(col("roughness [%]"))));
+  }
+  return out;
+}
+
+TEST(KbStandard, PerceptionReachesTheRecordingsAndTheGeneration) {
+  const fs::path d = freshDir("perception");
+  auto build = [&](const std::string& name, const std::string& perception) {
+    const std::string lib = (d / name).string();
+    const CliResult r = runCli("kb standard --robot hexapod --library " + lib + " --recipe " +
+                               kData + "/recipe.yaml --jobs 2" + perception);
+    EXPECT_EQ(r.status, 0) << r.out;
+    return roughnessByOperator(lib);
+  };
+  // Ground truth: the recordings on flat ground are exactly smooth. Sensed: the map's noise
+  // makes every one of them a little rough, recordings and generated pairs alike.
+  const auto truth = build("truth.ebba", "");
+  const auto sensed = build("sensed.ebba", " --perception sensed");
+  for (const char* op : {"short_a", "short_b", "generator"}) {
+    ASSERT_TRUE(truth.count(op) && sensed.count(op)) << op;
+    EXPECT_EQ(truth.at(op).size(), sensed.at(op).size()) << op;
+    const double most = *std::max_element(sensed.at(op).begin(), sensed.at(op).end());
+    EXPECT_GT(most, 0.1) << op;
+  }
+  for (const char* op : {"short_a", "short_b"}) {
+    for (double r : truth.at(op)) EXPECT_EQ(r, 0.0) << op;
+  }
+  const CliResult bad = runCli("kb standard --robot hexapod --library " + (d / "x.ebba").string() +
+                               " --perception lidar");
+  EXPECT_EQ(bad.status, 2) << bad.out;
+  EXPECT_NE(bad.out.find("--perception must be sensed or ground-truth, got 'lidar'"),
+            std::string::npos)
+      << bad.out;
+  EXPECT_FALSE(fs::exists(d / "x.ebba"));
   fs::remove_all(d);
 }
 
