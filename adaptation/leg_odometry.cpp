@@ -70,8 +70,8 @@ void LegOdometry::update(const EvaluationSample& s) {
   if (have_previous_ && timed && rate.allFinite()) {
     // The rate of the Z-Y-X yaw from the body rates: (w_y sin(roll) + w_z cos(roll)) /
     // cos(pitch).
-    const double roll = std::atan2(tilt(2, 1), tilt(2, 2));
-    const double cp = std::cos(std::asin(std::clamp(-tilt(2, 0), -1.0, 1.0)));
+    const double roll = rollOf(tilt);
+    const double cp = std::cos(pitchOf(tilt));
     if (cp > 1e-3) yaw_ += (rate.y() * std::sin(roll) + rate.z() * std::cos(roll)) / cp * s.dt;
   }
   const Eigen::Matrix3d rotation = rotZ(yaw_) * tilt;
@@ -121,10 +121,10 @@ void LegOdometry::update(const EvaluationSample& s) {
       if (imu_ok) {
         const Eigen::Vector3d legs = shift / s.dt;
         const double w = std::min(1.0, s.dt / options_.slip_window_s);
+        const double k = std::min(1.0, s.dt / options_.velocity_time_constant_s);
         if (!slipping_) {
           // Believed: the estimate moves toward the feet; the part of that the IMU did not
           // feel is summed over the window.
-          const double k = std::min(1.0, s.dt / options_.velocity_time_constant_s);
           const Eigen::Vector3d correction = k * (legs - predicted);
           velocity_ = predicted + correction;
           corrections_.emplace_back(s.time_s, correction.head<2>());
@@ -143,7 +143,6 @@ void LegOdometry::update(const EvaluationSample& s) {
           }
         } else {
           // A sliding foot still stands on the ground: the feet keep the height.
-          const double k = std::min(1.0, s.dt / options_.velocity_time_constant_s);
           velocity_ = predicted;
           velocity_.z() += k * (legs.z() - predicted.z());
           // Feet that all slide while the IMU feels no acceleration: most likely the robot

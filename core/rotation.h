@@ -4,6 +4,7 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 
 namespace ebba {
@@ -13,11 +14,17 @@ namespace ebba {
 inline double yawOf(const Eigen::Matrix3d& r) {
   return std::atan2(r(1, 0), r(0, 0));
 }
-inline double yawOf(const Eigen::Quaterniond& q) {
-  return yawOf(q.normalized().toRotationMatrix());
-}
 inline double yawOf(const Eigen::Isometry3d& t) {
   return yawOf(Eigen::Matrix3d(t.linear()));
+}
+
+// The roll and pitch of a rotation (Z-Y-X Euler angles' third and second), rad; they do not
+// depend on its yaw.
+inline double rollOf(const Eigen::Matrix3d& r) {
+  return std::atan2(r(2, 1), r(2, 2));
+}
+inline double pitchOf(const Eigen::Matrix3d& r) {
+  return std::asin(std::clamp(-r(2, 0), -1.0, 1.0));
 }
 
 // The rotation about the world's vertical axis by `yaw` rad.

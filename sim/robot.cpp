@@ -32,9 +32,7 @@ double wrapAngle(double a) {
 
 Eigen::Vector3d BaseState::rpy() const {
   const Eigen::Matrix3d r = orientation.toRotationMatrix();
-  const double pitch = std::asin(std::clamp(-r(2, 0), -1.0, 1.0));
-  const double roll = std::atan2(r(2, 1), r(2, 2));
-  return {roll, pitch, yawOf(r)};
+  return {rollOf(r), pitchOf(r), yawOf(r)};
 }
 
 Robot::Robot(World& world, const RobotDescription& desc, int robot_index, uint64_t seed)

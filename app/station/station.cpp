@@ -202,13 +202,14 @@ bool Station::step() {
   ++physics_steps_;
   status_.time_s = sim_->time();
   if (range_sensors_ && ok) {
-    const std::vector<sim::RangeScan> scans = range_sensors_->poll();
+    std::vector<sim::RangeScan> scans = range_sensors_->poll();
     if (!scans.empty()) {
       const sim::BaseState base = sim_->robot().groundTruth();
-      for (const sim::RangeScan& scan : scans) {
+      for (sim::RangeScan& scan : scans) {
         evaluation_->addScan(scan, range_sensors_->sensor(scan.sensor).spec(), base);
         if (!last_scans_.empty()) {
-          last_scans_[static_cast<size_t>(scan.sensor)] = scan;
+          // The scan is not needed after this: moved, not copied, in the step loop.
+          last_scans_[static_cast<size_t>(scan.sensor)] = std::move(scan);
           scans_changed_ = true;
         }
       }
