@@ -1,7 +1,10 @@
 // ebba walk: the robot walks a track with a behavior, at a commanded velocity or following the
 // track's path; prints what it achieved against eq. 3.9.
+#include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstring>
+#include <fstream>
 #include <iostream>
 
 #include "app/cli/cli.h"
@@ -15,7 +18,7 @@ namespace ebba::app {
 namespace {
 
 struct WalkRequest {
-  std::string robot, track, behavior, report;
+  std::string robot, track, behavior, report, trace;
   bool follow = false;
   control::VelocityCommand velocity;
   double duration = 30.0;
@@ -38,6 +41,7 @@ WalkRequest parse(const std::vector<std::string>& argv) {
   r.duration = args.num("duration", 30.0, 0.001, 86400.0);
   r.seed = args.integer("seed", 0, 0, (1LL << 53));
   r.report = args.str("report", "");
+  r.trace = args.str("trace", "");
   r.edr = !args.flag("no-edr");
   StationOptions& so = r.session.station;
   so.follow.max_velocity_x = args.num("max-velocity", 0.1, 0.01, 1.0);
@@ -54,6 +58,55 @@ WalkRequest parse(const std::vector<std::string>& argv) {
   so.reset_on_failure = false;  // report where and how often it fell, without help
   return r;
 }
+
+// The trace of --trace: one CSV row per control period, what a researcher needs to see how and
+// where the robot fell (the base pose, the belly and leg-segment contacts, the tip-over flag).
+class WalkTrace {
+ public:
+  explicit WalkTrace(const std::string& path) : path_(path) {
+    if (path.empty()) return;
+    f_.open(path, std::ios::binary | std::ios::trunc);
+    if (!f_)
+      throw InputError(path, 0, std::string("--trace: cannot write: ") + std::strerror(errno));
+    f_ << "t_s,x,y,z,roll_deg,pitch_deg,yaw_deg,vx_cmd,vrot_cmd_deg,stance_feet,belly_contact,"
+          "leg_contact,tipped,falls,legs\n";
+  }
+  void sample(Station& st) {
+    if (!f_.is_open()) return;
+    const StationStatus& s = st.status();
+    const Eigen::Vector3d rpy = s.base.rpy() * rad2deg(1.0);
+    const sim::Robot& robot = st.simulation().robot();
+    int stance = 0;
+    for (const auto& force : robot.sensors().foot_force) stance += force.norm() > 1.0 ? 1 : 0;
+    // One letter per leg: its phase (S stance, L lift, H shift, D down), upper case while the
+    // controller senses its contact, then '!' where its inverse kinematics missed the target.
+    std::string legs;
+    for (const auto& l : st.controller().legs()) {
+      const char c = l.phase == control::LimbPhase::Stance  ? 's'
+                     : l.phase == control::LimbPhase::Lift  ? 'l'
+                     : l.phase == control::LimbPhase::Shift ? 'h'
+                                                            : 'd';
+      legs += l.contact ? static_cast<char>(c - 'a' + 'A') : c;
+      if (!l.ik_ok) legs += '!';
+    }
+    char row[320];
+    std::snprintf(
+        row, sizeof row, "%.3f,%.4f,%.4f,%.4f,%.3f,%.3f,%.3f,%.4f,%.3f,%d,%d,%d,%d,%d,%s\n",
+        st.time(), s.base.position.x(), s.base.position.y(), s.base.position.z(), rpy.x(), rpy.y(),
+        rpy.z(), s.command.vx, rad2deg(s.command.vrot), stance, robot.bodyTouchesGround() ? 1 : 0,
+        robot.legSegmentTouches() ? 1 : 0, s.tipped ? 1 : 0, s.falls, legs.c_str());
+    f_ << row;
+  }
+  void close() {
+    if (!f_.is_open()) return;
+    f_.close();
+    if (!f_) throw InputError(path_, 0, "--trace: the file could not be written in full");
+  }
+
+ private:
+  std::string path_;
+  std::ofstream f_;
+};
 
 // The report, and whether the physics diverged.
 nlohmann::json compute(const WalkRequest& r, bool& diverged) {
@@ -80,10 +133,15 @@ nlohmann::json compute(const WalkRequest& r, bool& diverged) {
     }
   }
   WalkStats stats(station, r.follow);
+  WalkTrace trace(r.trace);
   const auto t0 = std::chrono::steady_clock::now();
-  const Session::DriveResult res =
-      session.drive(r.duration, r.follow, [&](Session& s) { stats.sample(s.station()); });
+  const Session::DriveResult res = session.drive(r.duration, r.follow, [&](Session& s) {
+    stats.sample(s.station());
+    trace.sample(s.station());
+  });
   stats.sample(station);
+  trace.sample(station);
+  trace.close();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   diverged = res.diverged;
   nlohmann::json out = stats.report(station);
@@ -116,10 +174,15 @@ int cmdWalk(const std::vector<std::string>& argv) {
 EBBA_COMMAND("walk", "walk a track at a velocity or along its path; prints JSON",
              "ebba walk --robot R --track T [--behavior default|FILE.yaml]\n"
              "          (--velocity vx,vy,vrot | --follow-path [--max-velocity VX=0.1])\n"
-             "          [--duration S=30] [--seed N=0] [--report out.json] [--no-edr]\n"
+             "          [--duration S=30] [--seed N=0] [--report out.json] [--trace out.csv]\n"
+             "          [--no-edr]\n"
              "          [--perception sensed|ground-truth] [--perception-pose truth|odometry]\n"
              "  vx, vy in m/s, vrot in deg/s. The step lengths and turn rate for the velocity\n"
-             "  come from the inverse of eq. 3.9 at the behavior's t_cycle and t_shift.",
+             "  come from the inverse of eq. 3.9 at the behavior's t_cycle and t_shift.\n"
+             "  --trace writes one CSV row per control period: t_s, x, y, z, roll_deg,\n"
+             "  pitch_deg, yaw_deg, vx_cmd, vrot_cmd_deg, stance_feet, belly_contact,\n"
+             "  leg_contact, tipped, falls, legs (per leg its phase: S stance, L lift, H shift,\n"
+             "  D down; upper case in contact; '!' after it where the IK missed).",
              cmdWalk);
 
 }  // namespace ebba::app

@@ -8,7 +8,9 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
+#include <vector>
 
 namespace fs = std::filesystem;
 
@@ -105,4 +107,61 @@ TEST(Cli, DivergedPhysicsStopsWithNonZeroStatus) {
   EXPECT_EQ(r.status, 3) << r.out;
   EXPECT_NE(r.out.find("\"diverged\": true"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("diverged at t ="), std::string::npos) << r.out;
+}
+
+// `walk --trace`: one CSV row per control period from the start to the end of the walk, the last
+// row where the report says the walk ended, each leg's phase and contact; a path that cannot be
+// written is refused naming --trace, before anything runs.
+TEST(Cli, WalkTraceHasARowPerControlPeriodEndingWhereTheReportEnds) {
+  const std::string trace = (fs::temp_directory_path() / "ebba_walk_trace.csv").string();
+  fs::remove(trace);
+  const Result r =
+      run("walk --robot hexapod --track flat --velocity 0.1,0,0 --duration 3 "
+          "--seed 2 --trace " +
+              trace,
+          false);
+  ASSERT_EQ(r.status, 0) << r.out;
+  const nlohmann::json report = nlohmann::json::parse(r.out);
+  std::ifstream in(trace);
+  std::string line;
+  ASSERT_TRUE(std::getline(in, line));
+  EXPECT_EQ(line,
+            "t_s,x,y,z,roll_deg,pitch_deg,yaw_deg,vx_cmd,vrot_cmd_deg,stance_feet,belly_contact,"
+            "leg_contact,tipped,falls,legs");
+  std::vector<std::vector<std::string>> rows;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    std::string c;
+    while (std::getline(ss, c, ',')) cells.push_back(c);
+    ASSERT_EQ(cells.size(), 15u) << line;
+    rows.push_back(cells);
+  }
+  // 300 periods of 10 ms, and the final state once more.
+  ASSERT_EQ(rows.size(), 301u);
+  EXPECT_DOUBLE_EQ(std::stod(rows.front()[0]), 0.0);
+  EXPECT_NEAR(std::stod(rows.back()[0]), 3.0, 1e-9);
+  for (size_t i = 1; i + 1 < rows.size(); ++i) {
+    EXPECT_NEAR(std::stod(rows[i][0]) - std::stod(rows[i - 1][0]), 0.01, 1e-6) << i;
+  }
+  EXPECT_NEAR(std::stod(rows.back()[1]), report["base_end"]["x"].get<double>(), 1e-4);
+  EXPECT_NEAR(std::stod(rows.back()[7]), 0.1, 1e-9);  // the commanded vx
+  // Walking: the robot moved forward, legs swung (lower case l/h/d) and stood (upper case S).
+  EXPECT_GT(std::stod(rows.back()[1]) - std::stod(rows.front()[1]), 0.15);
+  bool swung = false, stood = false;
+  for (const auto& row : rows) {
+    const std::string& legs = row[14];
+    ASSERT_EQ(legs.find_first_not_of("sSlLhHdD!"), std::string::npos) << legs;
+    swung |= legs.find_first_of("lhd") != std::string::npos;
+    stood |= legs.find('S') != std::string::npos;
+    EXPECT_EQ(row[12], "0");  // never tipped on flat ground
+  }
+  EXPECT_TRUE(swung);
+  EXPECT_TRUE(stood);
+  fs::remove(trace);
+  const Result bad =
+      run("walk --robot hexapod --track flat --velocity 0.1,0,0 --duration 1 "
+          "--trace /nonexistent/dir/t.csv");
+  EXPECT_EQ(bad.status, 2) << bad.out;
+  EXPECT_NE(bad.out.find("--trace"), std::string::npos) << bad.out;
 }
