@@ -96,6 +96,22 @@ void expandEntry(const YamlNode& e, const SceneFrame& frame0, std::vector<Genera
         << ", length: " << fmt(run) << ", width: " << fmt(f.width) << ", plateau: 1.0}\n";
       add("slope" + fmt(a), "generated: a " + fmt(a) + " deg slope ahead", s.str());
     }
+  } else if (kind == "descent") {
+    // Ground falling ahead (a negative slope_x of the context, 3.5; the indoor course's 20 and
+    // 35 deg descents): the robot starts on a platform that ends `approach` ahead, where a ramp
+    // of the angle runs down to the ground over at most 3 m.
+    e.requireKnownKeys({"kind", "mu", "approach", "angles_deg"});
+    for (double a : readPositiveList(e, "angles_deg", 45.0, "a descent angle (deg)")) {
+      const double down = std::min(run, 3.0);
+      const double h = down * std::tan(deg2rad(a));
+      std::ostringstream s;
+      s << "  - {type: step, start: [-3, 0], height: " << fmt(h)
+        << ", length: " << fmt(3.0 + f.approach) << ", width: " << fmt(f.width) << "}\n"
+        << "  - {type: ramp, start: [" << fmt(f.approach + down)
+        << ", 0], yaw_deg: 180, angle_deg: " << fmt(a) << ", length: " << fmt(down)
+        << ", width: " << fmt(f.width) << "}\n";
+      add("descent" + fmt(a), "generated: a " + fmt(a) + " deg descent ahead", s.str());
+    }
   } else if (kind == "step") {
     e.requireKnownKeys({"kind", "mu", "approach", "heights"});
     for (double h : readPositiveList(e, "heights", 0.5, "a step height (m)")) {
@@ -161,7 +177,7 @@ void expandEntry(const YamlNode& e, const SceneFrame& frame0, std::vector<Genera
     }
   } else {
     e["kind"].fail("unknown scenario kind '" + kind +
-                   "' (flat, slope, cross_slope, step, rough, gravel, blocks)");
+                   "' (flat, slope, descent, cross_slope, step, rough, gravel, blocks)");
   }
 }
 

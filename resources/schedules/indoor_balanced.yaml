@@ -10,8 +10,10 @@ changes:
     behavior: {t_cycle: 2.0}
   - at_path_m: 0.4    # the 20 deg ramp with its 35 deg descent
     preset: ../behaviors/hexapod_indoor.yaml
+  - at_path_m: 2.3    # on the plateau before the 35 deg descent: the body 3 cm back
+    behavior: {body_shift_x: -0.03}
   - at_path_m: 3.3    # boards, pallets and the 0.08 m step: a medium ripple
-    behavior: {step_length_z: 0.14, body_shift_z: 0.24, t_cycle: 2.5}
+    behavior: {step_length_z: 0.14, body_shift_z: 0.24, t_cycle: 2.5, body_shift_x: 0.0}
   - at_path_m: 8.4    # flat ground and the turn: the tripod
     behavior: {phase_shift: 0.0, t_cycle: 2.0, t_lift: 0.1, t_shift: 0.3, t_down: 0.1,
                step_length_z: 0.08, body_shift_z: 0.22, step_base_y: 0.82}

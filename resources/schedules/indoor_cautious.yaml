@@ -11,8 +11,10 @@ changes:
     preset: ../behaviors/hexapod_indoor.yaml
   - at_path_m: 0.4    # the 20 deg ramp and its 35 deg descent: highest steps
     behavior: {step_length_z: 0.2}
+  - at_path_m: 2.3    # on the plateau before the 35 deg descent: the body 3 cm back
+    behavior: {body_shift_x: -0.03}
   - at_path_m: 3.3    # boards, pallets and the step: high steps
-    behavior: {step_length_z: 0.18}
+    behavior: {step_length_z: 0.18, body_shift_x: 0.0}
   - at_path_m: 8.4    # flat ground and the turn: lower steps
     behavior: {step_length_z: 0.12}
   - at_path_m: 10.0   # the random stepping field: highest steps

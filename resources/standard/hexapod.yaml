@@ -15,5 +15,5 @@ recordings:
 generation:
   scenarios: ../generation/obstacles.yaml
   grid:
-    quick: ../generation/hexapod_standard_quick.yaml   # 16 behaviors x 18 scenes
-    full: ../generation/hexapod_grid.yaml              # 81 behaviors x 18 scenes
+    quick: ../generation/hexapod_standard_quick.yaml   # 16 behaviors x 21 scenes
+    full: ../generation/hexapod_grid.yaml              # 81 behaviors x 21 scenes

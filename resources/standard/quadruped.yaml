@@ -7,5 +7,5 @@ recordings:
 generation:
   scenarios: ../generation/obstacles.yaml
   grid:
-    quick: ../generation/quadruped_standard_quick.yaml  # 16 behaviors x 18 scenes
-    full: ../generation/quadruped_walk_grid.yaml        # 6561 behaviors x 18 scenes
+    quick: ../generation/quadruped_standard_quick.yaml  # 16 behaviors x 21 scenes
+    full: ../generation/quadruped_walk_grid.yaml        # 6561 behaviors x 21 scenes

@@ -198,28 +198,17 @@ TEST(GenerateScenarios, ObstacleScenesIncludeCrossSlopesAndLowFriction) {
       ScenarioGenerator::load(resourceRoot() + "/generation/obstacles.yaml");
   std::vector<std::string> names;
   for (const auto& sc : s.scenes()) names.push_back(sc.name);
-  const std::vector<std::string> expected = {"flat",
-                                             "slope5",
-                                             "slope10",
-                                             "slope15",
-                                             "slope20",
-                                             "slope25",
-                                             "slope30",
-                                             "slope35",
-                                             "step0.05",
-                                             "step0.1",
-                                             "step0.15",
-                                             "blocks0.02-0.1-s1",
-                                             "blocks0.02-0.1-s2",
-                                             "cross10",
-                                             "cross20",
-                                             "rough0.05-s1",
-                                             "flat-mu0.4",
-                                             "slope10-mu0.5"};
+  const std::vector<std::string> expected = {
+      "flat",         "slope5",    "slope10",           "slope15",
+      "slope20",      "slope25",   "slope30",           "slope35",
+      "descent10",    "descent20", "descent35",         "step0.05",
+      "step0.1",      "step0.15",  "blocks0.02-0.1-s1", "blocks0.02-0.1-s2",
+      "cross10",      "cross20",   "rough0.05-s1",      "flat-mu0.4",
+      "slope10-mu0.5"};
   EXPECT_EQ(names, expected);
-  const auto lowMu = s.track(16);
+  const auto lowMu = s.track(19);
   EXPECT_DOUBLE_EQ(lowMu->ground.mu, 0.4);
-  const auto cross = s.track(14);
+  const auto cross = s.track(17);
   ASSERT_EQ(cross->elements.size(), 1u);
   const auto& box = std::get<sim::BoxElement>(cross->elements[0].shape);
   EXPECT_DOUBLE_EQ(box.roll_deg, 20.0);
@@ -227,7 +216,7 @@ TEST(GenerateScenarios, ObstacleScenesIncludeCrossSlopesAndLowFriction) {
   const std::string file =
       (fs::temp_directory_path() / ("ebba_cross20_" + std::to_string(::getpid()) + ".yaml"))
           .string();
-  std::ofstream(file, std::ios::trunc) << s.scenes()[14].track_yaml;
+  std::ofstream(file, std::ios::trunc) << s.scenes()[17].track_yaml;
   const std::string report = file + ".json";
   ASSERT_EQ(std::system((std::string(EBBA_CLI) + " walk --robot hexapod --track " + file +
                          " --velocity 0.08,0,0 --duration 12 --report " + report + " > /dev/null")
@@ -239,6 +228,40 @@ TEST(GenerateScenarios, ObstacleScenesIncludeCrossSlopesAndLowFriction) {
   EXPECT_GT(j["distance_m"].get<double>(), 0.5) << j.dump();
   fs::remove(file);
   fs::remove(report);
+}
+
+// A descent scene: the robot starts on a platform and walks down a ramp of the angle, so that
+// its experiences carry the descent's context (slope_x negative, thesis 3.5), which the
+// upward slopes never give.
+TEST(GenerateScenarios, DescentScenesGiveTheContextOfGroundFallingAhead) {
+  GenerationOptions o;
+  o.robot = "hexapod";
+  o.grid_file = writeFile("ebba_gen_descent_grid.yaml",
+                          "parameters:\n  t_cycle: {values: [2]}\nvelocity: [0.08, 0, 0]\n"
+                          "evaluation_s: 16\n");
+  o.scenarios_file = writeFile("ebba_gen_descent_scenes.yaml",
+                               "length: 8\nscenarios:\n  - {kind: descent, angles_deg: [20], "
+                               "approach: 0.3}\n");
+  o.library = freshLibrary("ebba_gen_descent.ebba");
+  const KnowledgeGeneration gen(o);
+  ASSERT_EQ(gen.units().size(), 1u);
+  const ScenarioGenerator scenes = ScenarioGenerator::load(o.scenarios_file);
+  EXPECT_EQ(scenes.scenes()[0].name, "descent20");
+  ASSERT_EQ(scenes.track(0)->elements.size(), 2u);  // the platform and the ramp down from it
+  const auto& ramp = std::get<sim::RampElement>(scenes.track(0)->elements[1].shape);
+  EXPECT_DOUBLE_EQ(ramp.angle_deg, 20.0);
+  EXPECT_DOUBLE_EQ(ramp.yaw_deg, 180.0);
+  const PairResult r = gen.evaluate(gen.units()[0]);
+  EXPECT_FALSE(r.tipped || r.diverged || r.aborted || r.left_scene);
+  ASSERT_GE(r.experiences.size(), 2u);
+  // The cycles on the ramp see it falling at its angle; none sees ground rising.
+  double steepest = 0.0;
+  for (const auto& e : r.experiences) {
+    const double slope = e.z[0];
+    EXPECT_LT(slope, 2.0) << "slope_x " << slope;
+    steepest = std::min(steepest, slope);
+  }
+  EXPECT_NEAR(steepest, -20.0, 2.0);
 }
 
 TEST(GenerateScenarios, MistakesNameTheFileAndLine) {
