@@ -1,10 +1,13 @@
-// `ebba experiment fixed-vs-adaptive`: the thesis' central comparison (chapter 7) in one
-// command: fixed behaviors (default, presets, the library's best cases) against the case-based
-// and the model-based configurator on one track over N seeds, scored as in 5.3.1, into
-// DIR/summary.json, summary.md and summary.png. parse -> compute (FixedVsAdaptive) -> render.
+// `ebba experiment`: the thesis' experiments, one command each. `list` names them, `run NAME`
+// runs one through the resumable harness into DIR/NAME.json, .csv, .md and .png
+// (app/station/experiments.h). `fixed-vs-adaptive` is the comparison of chapter 7 as it was
+// first written: fixed behaviors (default, presets, the library's best cases) against the
+// case-based and the model-based configurator on one track over N seeds, scored as in 5.3.1,
+// into DIR/summary.json, summary.md and summary.png. parse -> compute -> render.
 #include <unistd.h>
 
 #include <cerrno>
+#include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -15,6 +18,7 @@
 #include "app/cli/cmd_experiment_chart.h"
 #include "app/cli/physics_args.h"
 #include "app/station/experiment.h"
+#include "app/station/experiments.h"
 #include "core/input_error.h"
 
 namespace ebba::app {
@@ -23,6 +27,17 @@ namespace {
 namespace fs = std::filesystem;
 
 const char* kUsage =
+    "ebba experiment list\n"
+    "  Every experiment, one line each.\n"
+    "ebba experiment run NAME --out DIR [--scale quick|full] [--seeds N] [--jobs N=1]\n"
+    "                [--library LIB] [--robot R] [--track T] [--max-time S] [--quiet]\n"
+    "  Runs one (progress and the time left on stderr) into DIR/NAME.json (every run with its\n"
+    "  inputs and results), DIR/NAME.csv, DIR/NAME.md (the summary beside the thesis' figures\n"
+    "  and whether its finding holds) and DIR/NAME.png. Each finished run is kept in\n"
+    "  DIR/NAME.runs/ at once: run again after an interrupt (exit 130), it does only the runs\n"
+    "  that are missing. quick: at most 15 minutes on 2 cores; full: the thesis' size; --seeds\n"
+    "  replaces the scale's repetitions, --robot, --track and --max-time (simulated seconds\n"
+    "  per run) the experiment's. Exit 4 if a run failed (listed in the report).\n"
     "ebba experiment fixed-vs-adaptive --robot R --track T --library FILE --out DIR\n"
     "                [--seeds N=3] [--jobs N=1] [--max-time S=600] [--max-velocity VX=0.1]\n"
     "                [--quiet] [--perception sensed|ground-truth]\n"
@@ -38,18 +53,14 @@ const char* kUsage =
     "  do not depend on it. Exit 4 if a run failed (diverged, a killed worker), 130 on Ctrl-C\n"
     "  (no summary is written).";
 
-struct ExperimentRequest {
+struct FixedVsAdaptiveRequest {
   ExperimentOptions options;
   std::string out;
 };
 
-ExperimentRequest parse(const std::vector<std::string>& argv) {
-  if (argv.empty() || argv.front() != "fixed-vs-adaptive") {
-    throw InputError("experiment: unknown experiment '" + (argv.empty() ? "" : argv.front()) +
-                     "' (there is: fixed-vs-adaptive)");
-  }
+FixedVsAdaptiveRequest parse(const std::vector<std::string>& argv) {
   Args args({argv.begin() + 1, argv.end()}, "experiment fixed-vs-adaptive");
-  ExperimentRequest r;
+  FixedVsAdaptiveRequest r;
   ExperimentOptions& o = r.options;
   o.robot = args.required("robot");
   o.track = args.required("track");
@@ -93,8 +104,96 @@ void writeText(const std::string& path, const std::string& text) {
   if (!f) throw InputError(path, 0, "the file could not be written in full");
 }
 
+// Everything under temporary names first, then renamed, the JSON last: an interrupt or a
+// failure never leaves a half-written report, and once NAME.json is there the others are too.
+void writeReport(const fs::path& dir, const std::string& name, const ExperimentReport& rep) {
+  const std::vector<std::string> ext{".png", ".md", ".csv", ".json"};
+  std::vector<std::string> tmp, fin;
+  for (const auto& e : ext) {
+    tmp.push_back((dir / ("." + name + e + ".tmp")).string());
+    fin.push_back((dir / (name + e)).string());
+  }
+  try {
+    std::string err;
+    if (!renderBoxChart(rep.chart, tmp[0], &err)) throw InputError(tmp[0], 0, err);
+    writeText(tmp[1], rep.markdown);
+    writeText(tmp[2], reportCsv(rep));
+    writeText(tmp[3], rep.json.dump(2) + "\n");
+    for (size_t i = 0; i < ext.size(); ++i) fs::rename(tmp[i], fin[i]);
+  } catch (...) {
+    std::error_code ec;
+    for (const auto& t : tmp) fs::remove(t, ec);
+    throw;
+  }
+}
+
+int cmdList() {
+  for (const Experiment* e : experiments()) {
+    std::printf("%-18s %s\n", e->name(), e->summary());
+  }
+  return 0;
+}
+
+int cmdRun(const std::vector<std::string>& argv) {
+  if (argv.size() < 2 || argv[1].rfind("--", 0) == 0) {
+    throw InputError("experiment run: name the experiment (ebba experiment list)");
+  }
+  const Experiment& e = findExperiment(argv[1]);
+  Args args({argv.begin() + 2, argv.end()}, std::string("experiment run ") + e.name());
+  ExperimentRequest r;
+  r.name = e.name();
+  r.out = args.required("out");
+  const std::string scale = args.str("scale", "quick");
+  if (scale != "quick" && scale != "full") {
+    throw InputError("experiment run: --scale must be quick or full, got '" + scale + "'");
+  }
+  r.scale = scale == "quick" ? ExperimentScale::Quick : ExperimentScale::Full;
+  r.seeds = static_cast<int>(args.integer("seeds", 0, 0, 100));
+  r.jobs = static_cast<int>(args.integer("jobs", 1, 1, 256));
+  r.library = args.str("library", "");
+  r.robot = args.str("robot", "");
+  r.track = args.str("track", "");
+  r.max_time_s = args.num("max-time", 0.0, 0.0, 86400.0);
+  r.progress = !args.flag("quiet");
+  args.finish();
+  if (!args.positional().empty()) {
+    throw InputError("experiment run: unexpected argument '" + args.positional().front() + "'");
+  }
+  checkOut(r.out);
+  HarnessOptions ho;
+  ho.name = r.name;
+  ho.out_dir = r.out;
+  ho.jobs = r.jobs;
+  ho.progress = r.progress;
+  ExperimentHarness harness(ho);
+  const auto t0 = std::chrono::steady_clock::now();
+  const ExperimentReport rep = e.run(r, harness);
+  if (rep.interrupted) {
+    std::fprintf(stderr,
+                 "experiment %s: interrupted; the %zu finished runs are kept in %s, run the same "
+                 "command to go on\n",
+                 r.name.c_str(), harness.ranCount() + harness.resumedCount(),
+                 harness.runsDir().c_str());
+    return 130;
+  }
+  writeReport(r.out, r.name, rep);
+  std::fputs(rep.markdown.c_str(), stdout);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("wrote %s/%s.{json,csv,md,png}: %zu runs (%zu run now, %zu found done), %.1f s\n",
+              r.out.c_str(), r.name.c_str(), harness.ranCount() + harness.resumedCount(),
+              harness.ranCount(), harness.resumedCount(), wall);
+  std::fflush(stdout);
+  return rep.failed > 0 ? 4 : 0;
+}
+
 int cmdExperiment(const std::vector<std::string>& argv) {
-  const ExperimentRequest r = parse(argv);
+  if (!argv.empty() && argv.front() == "list") return cmdList();
+  if (!argv.empty() && argv.front() == "run") return cmdRun(argv);
+  if (argv.empty() || argv.front() != "fixed-vs-adaptive") {
+    throw InputError("experiment: unknown subcommand '" + (argv.empty() ? "" : argv.front()) +
+                     "' (list, run NAME, fixed-vs-adaptive)");
+  }
+  const FixedVsAdaptiveRequest r = parse(argv);
   const FixedVsAdaptive exp(r.options);
   checkOut(r.out);
   const ExperimentOutcome outcome = exp.run();
@@ -132,8 +231,7 @@ int cmdExperiment(const std::vector<std::string>& argv) {
 
 }  // namespace
 
-EBBA_COMMAND("experiment",
-             "fixed-vs-adaptive: fixed behaviors against the configurators, over seeds", kUsage,
-             cmdExperiment);
+EBBA_COMMAND("experiment", "the thesis' experiments: list, run NAME (resumable), fixed-vs-adaptive",
+             kUsage, cmdExperiment);
 
 }  // namespace ebba::app

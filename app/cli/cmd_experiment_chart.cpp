@@ -15,11 +15,11 @@
 #include <vector>
 
 namespace ebba::app {
-namespace {
+namespace {}  // namespace
 
 // The one Qt application of the process, on the offscreen platform: `ebba` needs no display.
 // Made on first use only (after the experiment's workers have all ended: no fork follows).
-void ensureGuiApplication() {
+void ensureChartApplication() {
   if (QGuiApplication::instance()) return;
   qputenv("QT_QPA_PLATFORM", "offscreen");
   // Qt's notes about the desktop session (no XDG_RUNTIME_DIR under CI) are not the user's
@@ -35,6 +35,8 @@ void ensureGuiApplication() {
   // QGuiApplication takes the user's locale for C's printf too; `ebba` prints '.' decimals.
   std::setlocale(LC_NUMERIC, "C");
 }
+
+namespace {
 
 QColor kindColor(const std::string& kind) {
   if (kind == "default") return QColor(110, 110, 110);
@@ -53,7 +55,7 @@ struct Column {
 
 bool renderExperimentChart(const nlohmann::json& summary, const std::string& path,
                            std::string* error) {
-  ensureGuiApplication();
+  ensureChartApplication();
   // Columns in the order of the runs (kinds in the order default, preset, library, cbr, model).
   std::vector<Column> cols;
   for (const auto& r : summary.at("runs")) {

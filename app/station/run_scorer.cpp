@@ -29,8 +29,33 @@ nlohmann::json RunScores::json() const {
           {"energy_wh", energy_wh},
           {"wh_per_m", numberOrNull(wh_per_m)},
           {"mean_power_w", numberOrNull(mean_power_w)},
+          {"mean_dsa_deg", numberOrNull(mean_dsa_deg)},
           {"efficiency_power",
            efficiency_power ? nlohmann::json(*efficiency_power) : nlohmann::json(nullptr)}};
+}
+
+RunScores RunScores::fromJson(const nlohmann::json& j) {
+  auto num = [&](const char* key) {
+    const auto it = j.find(key);
+    return it == j.end() || it->is_null() ? kNaN : it->get<double>();
+  };
+  RunScores s;
+  s.accuracy = j.at("accuracy").get<double>();
+  s.efficiency = j.at("efficiency").get<double>();
+  s.stability = j.at("stability").get<double>();
+  s.failures = j.at("failures").get<int>();
+  s.completed = j.at("completed").get<bool>();
+  s.overall = j.at("overall").get<double>();
+  s.progress = num("progress");
+  s.failure_penalty_points = num("failure_penalty_points");
+  s.energy_wh = num("energy_wh");
+  s.wh_per_m = num("wh_per_m");
+  s.mean_power_w = num("mean_power_w");
+  s.mean_dsa_deg = num("mean_dsa_deg");
+  if (j.contains("efficiency_power") && !j.at("efficiency_power").is_null()) {
+    s.efficiency_power = j.at("efficiency_power").get<double>();
+  }
+  return s;
 }
 
 RunLimits runLimits(const sim::TrackSpec& track, const RobotDescription& robot) {
@@ -124,8 +149,9 @@ RunScores RunScorer::scores() const {
             ? 100.0 * sim::ScoringLimits::normalize(s.mean_power_w, *limits_.power_w)
             : 0.0;
   }
+  s.mean_dsa_deg = dsa_n_ ? dsa_sum_ / dsa_n_ : kNaN;
   s.stability =
-      dsa_n_ ? 100.0 * sim::ScoringLimits::normalize(dsa_sum_ / dsa_n_, limits_.stability_dsa_deg)
+      dsa_n_ ? 100.0 * sim::ScoringLimits::normalize(s.mean_dsa_deg, limits_.stability_dsa_deg)
              : 0.0;
   s.failures = failures_;
   s.completed = completed_;
@@ -133,9 +159,26 @@ RunScores RunScorer::scores() const {
   s.failure_penalty_points = kFailurePenaltyPoints;
   // The overall score: the equally weighted mean of accuracy, efficiency, stability and
   // completion (percent of the path; 100 % once completed), less the failure penalty.
-  s.overall =
-      (s.accuracy + s.efficiency + s.stability + 100.0 * (completed_ ? 1.0 : s.progress)) / 4.0;
-  s.overall = std::max(0.0, s.overall - kFailurePenaltyPoints * failures_);
+  s.overall = overallOf(s);
+  return s;
+}
+
+double overallOf(const RunScores& s) {
+  const double o =
+      (s.accuracy + s.efficiency + s.stability + 100.0 * (s.completed ? 1.0 : s.progress)) / 4.0;
+  return std::max(0.0, o - RunScorer::kFailurePenaltyPoints * s.failures);
+}
+
+RunScores rescore(const RunScores& in, const std::array<double, 2>& efficiency_wh_per_m,
+                  const std::array<double, 2>& stability_dsa_deg) {
+  RunScores s = in;
+  s.efficiency = std::isfinite(s.wh_per_m)
+                     ? 100.0 * sim::ScoringLimits::normalize(s.wh_per_m, efficiency_wh_per_m)
+                     : 0.0;
+  s.stability = std::isfinite(s.mean_dsa_deg)
+                    ? 100.0 * sim::ScoringLimits::normalize(s.mean_dsa_deg, stability_dsa_deg)
+                    : 0.0;
+  s.overall = overallOf(s);
   return s;
 }
 

@@ -50,9 +50,23 @@ struct RunScores {
   double energy_wh = 0.0;                  // spent while the run was under way
   double wh_per_m = 0.0;                   // energy per metre of path covered (NaN: no progress)
   double mean_power_w = 0.0;               // while under way (NaN: never under way)
+  double mean_dsa_deg = 0.0;               // of the evaluated step cycles (NaN: none)
   std::optional<double> efficiency_power;  // percent, the power variant (robot's power_w)
   nlohmann::json json() const;
+  // The inverse of json() (null numbers read as NaN); throws nlohmann's errors on a missing
+  // field.
+  static RunScores fromJson(const nlohmann::json& j);
 };
+
+// The overall score of 5.3.1: the equally weighted mean of accuracy, efficiency, stability and
+// completion (percent of the path; 100 % once completed), less the failure penalty.
+double overallOf(const RunScores& s);
+
+// The same run under other efficiency and stability limits (thesis 5.3.2 normalizes efficiency
+// to [0.45, 0.9] Wh/m and stability to [22, 11] deg): efficiency, stability and overall again
+// from wh_per_m and mean_dsa_deg; accuracy, completion and failures as they were.
+RunScores rescore(const RunScores& s, const std::array<double, 2>& efficiency_wh_per_m,
+                  const std::array<double, 2>& stability_dsa_deg);
 
 class RunScorer {
  public:

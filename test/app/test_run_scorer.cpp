@@ -79,6 +79,49 @@ TEST(RunScorer, NormalizesLinearlyBetweenTheLimits) {
   EXPECT_NEAR(j["wh_per_m"].get<double>(), 1.05, 1e-9);
 }
 
+// The same run under the normalization of thesis 5.3.2 ([0.45, 0.9] Wh/m, [22, 11] deg):
+// efficiency and stability from the run's energy per metre and mean dsa, accuracy, completion
+// and failures as they were; and the scores read back from their JSON as they were written.
+TEST(RunScorer, RescoresUnderOtherLimitsAndReadsBackFromJson) {
+  RunScorer scorer(thesisLimits(), 10.0);
+  drive(scorer, 84, 0.0, 0.5, 0.3, 225.0);
+  RunSample cycle;
+  cycle.dt = 0.1;
+  cycle.path_s_m = 0.5;
+  cycle.distance_to_path_m = 0.3;
+  cycle.power_w = 225.0;
+  cycle.commanded = true;
+  cycle.cycle_dsa_deg = 14.0;
+  scorer.sample(cycle);
+  cycle.cycle_dsa_deg = 16.0;
+  scorer.sample(cycle);
+  drive(scorer, 82, 0.5, 1.0, 0.3, 225.0, true, 1);
+  const RunScores s = scorer.scores();
+  EXPECT_NEAR(s.mean_dsa_deg, 15.0, 1e-12);
+  EXPECT_NEAR(s.stability, 50.0, 1e-9);  // 15 deg of [30, 0]
+  const RunScores t = rescore(s, {0.45, 0.9}, {22.0, 11.0});
+  EXPECT_NEAR(t.efficiency, 0.0, 1e-9);                          // 1.05 Wh/m beyond 0.9
+  EXPECT_NEAR(t.stability, 100.0 * (15.0 - 11.0) / 11.0, 1e-9);  // 15 deg of [22, 11]
+  EXPECT_DOUBLE_EQ(t.accuracy, s.accuracy);
+  EXPECT_EQ(t.failures, 1);
+  EXPECT_NEAR(
+      t.overall,
+      (t.accuracy + t.efficiency + t.stability + 10.0) / 4.0 - RunScorer::kFailurePenaltyPoints,
+      1e-9);
+  // The same limits again give the same scores.
+  const RunScores same = rescore(s, {0.7, 1.4}, {30.0, 0.0});
+  EXPECT_NEAR(same.efficiency, s.efficiency, 1e-9);
+  EXPECT_NEAR(same.overall, s.overall, 1e-9);
+  const RunScores back = RunScores::fromJson(nlohmann::json::parse(s.json().dump()));
+  EXPECT_EQ(back.json().dump(), s.json().dump());
+  // A run without an evaluated cycle has no mean dsa: its stability is 0 under any limits.
+  RunScorer idle(thesisLimits(), 10.0);
+  drive(idle, 10, 0.0, 0.2, 0.0, 100.0);
+  EXPECT_TRUE(std::isnan(idle.scores().mean_dsa_deg));
+  EXPECT_TRUE(RunScores::fromJson(idle.scores().json()).json().at("mean_dsa_deg").is_null());
+  EXPECT_DOUBLE_EQ(rescore(idle.scores(), {0.45, 0.9}, {22.0, 11.0}).stability, 0.0);
+}
+
 TEST(RunScorer, ScoresAtAndBeyondTheLimits) {
   struct Case {
     double distance, wh_per_m, accuracy, efficiency;

@@ -1,0 +1,664 @@
+#include "app/station/experiments.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+#include <locale>
+#include <map>
+#include <sstream>
+
+#include "adaptation/prioritization.h"
+#include "app/station/experiment.h"
+#include "app/station/session.h"
+#include "core/input_error.h"
+#include "core/number_text.h"
+#include "core/resources.h"
+#include "core/text.h"
+
+namespace ebba::app {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+std::string fmt1(double v) {
+  if (!std::isfinite(v)) return "-";
+  char b[64];
+  std::snprintf(b, sizeof b, "%.1f", v);
+  return b;
+}
+
+// Quantile q of sorted values (linear between order statistics); NaN for none.
+double quantile(std::vector<double> v, double q) {
+  v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
+  if (v.empty()) return kNaN;
+  std::sort(v.begin(), v.end());
+  const double pos = q * static_cast<double>(v.size() - 1);
+  const size_t i = static_cast<size_t>(std::floor(pos));
+  const double f = pos - static_cast<double>(i);
+  return i + 1 < v.size() ? v[i] * (1.0 - f) + v[i + 1] * f : v[i];
+}
+
+// "61.2 [55.0, 70.1]": median and range.
+std::string medianRange(const std::vector<double>& v) {
+  if (v.empty()) return "-";
+  return fmt1(quantile(v, 0.5)) + " [" + fmt1(quantile(v, 0.0)) + ", " + fmt1(quantile(v, 1.0)) +
+         "]";
+}
+
+int seedsFor(const ExperimentRequest& r, int quick, int full) {
+  if (r.seeds > 0) return r.seeds;
+  return r.scale == ExperimentScale::Quick ? quick : full;
+}
+
+// A track's name for titles: a shipped name as given, a file by its stem.
+std::string trackTitle(const std::string& track) {
+  const bool file = track.find('/') != std::string::npos ||
+                    (track.size() > 5 && track.compare(track.size() - 5, 5, ".yaml") == 0);
+  return file ? std::filesystem::path(track).stem().string() : track;
+}
+
+double maxTime(const ExperimentRequest& r, double experiments) {
+  return r.max_time_s > 0.0 ? r.max_time_s : experiments;
+}
+
+const char* scaleName(ExperimentScale s) {
+  return s == ExperimentScale::Quick ? "quick" : "full";
+}
+
+void requireLibrary(const Experiment& e, const ExperimentRequest& r) {
+  if (r.library.empty()) {
+    throw InputError(std::string("experiment run ") + e.name() +
+                     ": --library: the knowledge base its configurators draw on is required");
+  }
+  if (!std::filesystem::exists(r.library)) {
+    throw InputError(r.library, 0, "--library: no such file");
+  }
+}
+
+// ---- one autonomous traversal, as `ebba run` does it ----
+
+struct AutonomousSpec {
+  std::string robot, track, library;
+  std::string mode = "cbr";  // cbr | model
+  int k = 3;
+  std::string prioritization = "path_following";
+  int seed = 1;
+  double max_time_s = 600.0;
+  double max_velocity = 0.1;
+
+  nlohmann::json json() const {
+    return {{"robot", robot},
+            {"track", track},
+            {"library", library},
+            {"mode", mode},
+            {"k", k},
+            {"prioritization", prioritization},
+            {"seed", seed},
+            {"max_time_s", max_time_s},
+            {"max_velocity", max_velocity}};
+  }
+  static AutonomousSpec fromJson(const nlohmann::json& j) {
+    AutonomousSpec s;
+    s.robot = j.at("robot").get<std::string>();
+    s.track = j.at("track").get<std::string>();
+    s.library = j.at("library").get<std::string>();
+    s.mode = j.at("mode").get<std::string>();
+    s.k = j.at("k").get<int>();
+    s.prioritization = j.at("prioritization").get<std::string>();
+    s.seed = j.at("seed").get<int>();
+    s.max_time_s = j.at("max_time_s").get<double>();
+    s.max_velocity = j.at("max_velocity").get<double>();
+    return s;
+  }
+};
+
+// Follows the track's path with a configurator until its end or max_time_s: the options of
+// `ebba run` (a failure sets the robot back to the path, 5.3.1; nothing stored, nothing learned).
+nlohmann::json runAutonomous(const nlohmann::json& input) {
+  const AutonomousSpec a = AutonomousSpec::fromJson(input);
+  const Scenario sc = loadScenario(a.robot, a.track);
+  SessionOptions so;
+  so.station.sim.seed = static_cast<std::uint64_t>(a.seed);
+  so.station.follow.max_velocity_x = a.max_velocity;
+  so.library = a.library;
+  so.create_library = false;
+  so.store_runs = false;
+  so.recording = false;
+  so.autonomous.learn = false;
+  so.autonomous.k = a.k;
+  so.prioritization = adaptation::Prioritization::preset(a.prioritization);
+  so.mode = a.mode == "model" ? Mode::ModelBased : Mode::CaseBased;
+  Session session(sc, so);
+  session.apply(command::FollowPath{true});
+  const Session::DriveResult res = session.drive(a.max_time_s, true);
+  if (res.diverged) {
+    return {{"error",
+             "the physics diverged at t = " + std::to_string(session.station().time()) + " s"}};
+  }
+  const RunScores s = session.scorer().scores();
+  return {{"completed", s.completed},
+          {"failures", s.failures},
+          {"traversal_time_s", session.station().time()},
+          {"scores", s.json()}};
+}
+
+std::string autonomousSummary(const nlohmann::json& r) {
+  const auto& s = r.at("scores");
+  return "overall " + fmt1(s.at("overall").get<double>()) + " %, " +
+         (r.at("completed").get<bool>() ? "completed" : "not completed") + ", " +
+         std::to_string(r.at("failures").get<int>()) + " failures, " +
+         fmt1(r.at("traversal_time_s").get<double>()) + " s";
+}
+
+std::string keyOf(const std::string& a, int b, int seed) {
+  return a + "-" + std::to_string(b) + "-seed" + std::to_string(seed);
+}
+
+// The score columns of one run under one normalization.
+struct ScoreSet {
+  std::vector<double> accuracy, efficiency, stability, overall;
+  int completed = 0, failures = 0, runs = 0;
+  void add(const RunScores& s) {
+    accuracy.push_back(s.accuracy);
+    efficiency.push_back(s.efficiency);
+    stability.push_back(s.stability);
+    overall.push_back(s.overall);
+    completed += s.completed ? 1 : 0;
+    failures += s.failures;
+    ++runs;
+  }
+};
+
+void csvScores(std::vector<std::string>& row, const RunScores& s) {
+  for (double v : {s.accuracy, s.efficiency, s.stability, s.overall}) row.push_back(fmt1(v));
+}
+
+// ---- k-sweep (5.3.2, fig 5.6) ----
+
+class KSweep : public Experiment {
+ public:
+  const char* name() const override { return "k-sweep"; }
+  const char* section() const override { return "5.3.2, fig 5.6"; }
+  const char* summary() const override {
+    return "K = 1..7 for the k-NN merge of the case-based configurator, both normalizations "
+           "of the thesis (5.3.2, fig 5.6)";
+  }
+
+  ExperimentReport run(const ExperimentRequest& r, ExperimentHarness& h) const override {
+    requireLibrary(*this, r);
+    const std::string robot = r.robot.empty() ? "hexapod" : r.robot;
+    const std::string track = r.track.empty() ? "outdoor" : r.track;
+    const int seeds = seedsFor(r, 2, 5);
+    std::vector<ExperimentJob> jobs;
+    for (int k = 1; k <= 7; ++k) {
+      for (int s = 1; s <= seeds; ++s) {
+        AutonomousSpec a;
+        a.robot = robot;
+        a.track = track;
+        a.library = r.library;
+        a.k = k;
+        a.seed = s;
+        a.max_time_s = maxTime(r, 900.0);
+        jobs.push_back(
+            {keyOf("k", k, s), a.json(), "K " + std::to_string(k) + " seed " + std::to_string(s)});
+      }
+    }
+    const auto results = h.run(jobs, runAutonomous, autonomousSummary);
+    ExperimentReport rep;
+    rep.interrupted = h.interrupted();
+    if (rep.interrupted) return rep;
+
+    // 5.3.2: "efficiency ... [0.45, 0.9] Wh/m and stability [22, 11] deg indicating 100 % and 0 %".
+    const std::array<double, 2> effT{0.45, 0.9}, stabT{22.0, 11.0};
+    std::map<int, ScoreSet> standard, thesis;
+    rep.csv_header = {"k",           "seed",      "ok",         "completed",
+                      "failures",    "time_s",    "accuracy",   "efficiency",
+                      "stability",   "overall",   "accuracy_t", "efficiency_t",
+                      "stability_t", "overall_t", "wh_per_m",   "mean_dsa_deg"};
+    nlohmann::json runs = nlohmann::json::array();
+    for (const auto& job : jobs) {
+      const nlohmann::json& res = results.at(job.key);
+      const int k = job.input.at("k").get<int>(), seed = job.input.at("seed").get<int>();
+      nlohmann::json run = {{"k", k}, {"seed", seed}, {"input", job.input}, {"result", res}};
+      std::vector<std::string> row = {std::to_string(k), std::to_string(seed)};
+      if (res.contains("error")) {
+        ++rep.failed;
+        row.push_back("0");
+        runs.push_back(run);
+        rep.csv_rows.push_back(row);
+        continue;
+      }
+      const RunScores s = RunScores::fromJson(res.at("scores"));
+      const RunScores t = rescore(s, effT, stabT);
+      run["scores_thesis_normalization"] = t.json();
+      runs.push_back(run);
+      standard[k].add(s);
+      thesis[k].add(t);
+      row.insert(row.end(), {"1", s.completed ? "1" : "0", std::to_string(s.failures),
+                             fmt1(res.at("traversal_time_s").get<double>())});
+      csvScores(row, s);
+      csvScores(row, t);
+      row.push_back(formatDouble(s.wh_per_m, 6));
+      row.push_back(formatDouble(s.mean_dsa_deg, 6));
+      rep.csv_rows.push_back(row);
+    }
+
+    // The best K by median overall score under each normalization.
+    auto bestK = [](const std::map<int, ScoreSet>& m) {
+      int best = -1;
+      double bestV = -1.0;
+      for (const auto& [k, set] : m) {
+        const double v = quantile(set.overall, 0.5);
+        if (std::isfinite(v) && v > bestV) {
+          bestV = v;
+          best = k;
+        }
+      }
+      return best;
+    };
+    const int kStd = bestK(standard), kThesis = bestK(thesis);
+    const bool holds = kStd >= 3 && kStd <= 5;
+    rep.json = {{"experiment", name()},
+                {"section", section()},
+                {"scale", scaleName(r.scale)},
+                {"robot", robot},
+                {"track", track},
+                {"library", r.library},
+                {"seeds", seeds},
+                {"normalizations",
+                 {{"standard", "the robot's and the track's limits (5.3.1)"},
+                  {"thesis", {{"efficiency_wh_per_m", effT}, {"stability_dsa_deg", stabT}}}}},
+                {"runs", runs},
+                {"best_k", {{"standard", kStd}, {"thesis", kThesis}}},
+                {"finding_holds", holds}};
+
+    std::ostringstream md;
+    md << "# k-sweep: " << robot << " on " << trackTitle(track) << " (thesis " << section()
+       << ")\n\n"
+       << "The case-based configurator merges the K best cases (eq. 5.7); K = 1 .. 7, seeds 1.."
+       << seeds << ", library " << r.library << ", scale " << scaleName(r.scale)
+       << ". Median [min, max] over the seeds, in %.\n\n"
+       << "| K | accuracy | efficiency | stability | overall | completed | failures | overall, "
+          "thesis normalization |\n|---|---|---|---|---|---|---|---|\n";
+    for (const auto& [k, s] : standard) {
+      md << "| " << k << " | " << medianRange(s.accuracy) << " | " << medianRange(s.efficiency)
+         << " | " << medianRange(s.stability) << " | " << medianRange(s.overall) << " | "
+         << s.completed << "/" << s.runs << " | " << s.failures << " | "
+         << medianRange(thesis[k].overall) << " |\n";
+    }
+    md << "\nThe thesis' normalization (5.3.2): efficiency 100 % at 0.45 Wh/m and 0 % at 0.9, "
+          "stability 100 % at a mean dsa of 22 deg and 0 % at 11.\n\n"
+       << "Thesis (fig 5.6, qualitative): K = 1 gives the lowest scores and the largest spread; "
+          "merging improves stability, efficiency and accuracy up to K = 5; K = 7 degrades the "
+          "position accuracy.\n\n"
+       << "**Finding (K of 3 to 5 is best): " << (holds ? "holds" : "does not hold")
+       << "** in EBBA: the best median overall score is at K = " << kStd
+       << " (standard normalization), K = " << kThesis << " (the thesis').\n";
+    rep.markdown = md.str();
+
+    rep.chart.title = "Scores per K: " + robot + " on " + trackTitle(track) + " (5.3.2, fig 5.6)";
+    rep.chart.y_label = "score (%)";
+    rep.chart.x_label = "K (cases merged)";
+    const char* names[] = {"accuracy", "efficiency", "stability", "overall"};
+    for (int i = 0; i < 4; ++i) rep.chart.series.push_back({names[i], {}});
+    for (const auto& [k, s] : standard) {
+      rep.chart.categories.push_back("K = " + std::to_string(k));
+      rep.chart.series[0].values.push_back(s.accuracy);
+      rep.chart.series[1].values.push_back(s.efficiency);
+      rep.chart.series[2].values.push_back(s.stability);
+      rep.chart.series[3].values.push_back(s.overall);
+    }
+    return rep;
+  }
+};
+
+// ---- prioritization (5.3.3 fig 5.7, 7.2 fig 7.6) ----
+
+class PrioritizationStudy : public Experiment {
+ public:
+  const char* name() const override { return "prioritization"; }
+  const char* section() const override { return "5.3.3, fig 5.7; 7.2, fig 7.6"; }
+  const char* summary() const override {
+    return "the prioritization presets for the case-based and the model-based configurator "
+           "(5.3.3 fig 5.7, 7.2 fig 7.6)";
+  }
+
+  ExperimentReport run(const ExperimentRequest& r, ExperimentHarness& h) const override {
+    requireLibrary(*this, r);
+    const std::string robot = r.robot.empty() ? "hexapod" : r.robot;
+    // 5.3.3: "only a part of the artificial indoor obstacle course ... the random stepping
+    // field and the ramp with an inclination of 35 deg".
+    const std::string track =
+        r.track.empty()
+            ? (std::filesystem::path(resourceRoot()) / "experiments" / "indoor_field_ramp.yaml")
+                  .string()
+            : r.track;
+    const int seeds = seedsFor(r, 2, 5);
+    const std::vector<std::string>& presets = adaptation::Prioritization::presetNames();
+    std::vector<ExperimentJob> jobs;
+    for (const char* mode : {"cbr", "model"}) {
+      for (size_t p = 0; p < presets.size(); ++p) {
+        for (int s = 1; s <= seeds; ++s) {
+          AutonomousSpec a;
+          a.robot = robot;
+          a.track = track;
+          a.library = r.library;
+          a.mode = mode;
+          a.k = 5;  // 5.3.3: "K was set to five"
+          a.prioritization = presets[p];
+          a.seed = s;
+          a.max_time_s = maxTime(r, 600.0);
+          jobs.push_back({std::string(mode) + "-" + presets[p] + "-seed" + std::to_string(s),
+                          a.json(),
+                          std::string(mode) + " " + presets[p] + " seed " + std::to_string(s)});
+        }
+      }
+    }
+    const auto results = h.run(jobs, runAutonomous, autonomousSummary);
+    ExperimentReport rep;
+    rep.interrupted = h.interrupted();
+    if (rep.interrupted) return rep;
+
+    std::map<std::pair<std::string, std::string>, ScoreSet> sets;
+    rep.csv_header = {"mode",       "prioritization", "seed",   "ok",
+                      "completed",  "failures",       "time_s", "accuracy",
+                      "efficiency", "stability",      "overall"};
+    nlohmann::json runs = nlohmann::json::array();
+    for (const auto& job : jobs) {
+      const nlohmann::json& res = results.at(job.key);
+      const std::string mode = job.input.at("mode"), prio = job.input.at("prioritization");
+      const int seed = job.input.at("seed").get<int>();
+      runs.push_back({{"mode", mode},
+                      {"prioritization", prio},
+                      {"seed", seed},
+                      {"input", job.input},
+                      {"result", res}});
+      std::vector<std::string> row = {mode, prio, std::to_string(seed)};
+      if (res.contains("error")) {
+        ++rep.failed;
+        row.push_back("0");
+        rep.csv_rows.push_back(row);
+        continue;
+      }
+      const RunScores s = RunScores::fromJson(res.at("scores"));
+      sets[{mode, prio}].add(s);
+      row.insert(row.end(), {"1", s.completed ? "1" : "0", std::to_string(s.failures),
+                             fmt1(res.at("traversal_time_s").get<double>())});
+      csvScores(row, s);
+      rep.csv_rows.push_back(row);
+    }
+
+    // The finding per configurator: the efficiency preset raises the efficiency score and the
+    // stability preset the stability score against path_following (the reference).
+    auto med = [&](const std::string& mode, const std::string& p, int which) {
+      const auto it = sets.find({mode, p});
+      if (it == sets.end()) return kNaN;
+      const ScoreSet& s = it->second;
+      return quantile(which == 0 ? s.accuracy : which == 1 ? s.efficiency : s.stability, 0.5);
+    };
+    nlohmann::json findings;
+    std::ostringstream md;
+    md << "# Prioritization: " << robot << " on " << trackTitle(track) << " (thesis " << section()
+       << ")\n\n"
+       << "Each prioritization preset (`ebba cbr rank --prio`) for both configurators, K = 5, "
+          "seeds 1.."
+       << seeds << ", library " << r.library << ", scale " << scaleName(r.scale)
+       << ". Median [min, max] over the seeds, in %.\n\n"
+       << "| configurator | prioritization | accuracy | efficiency | stability | overall | "
+          "completed | failures |\n|---|---|---|---|---|---|---|---|\n";
+    for (const char* mode : {"cbr", "model"}) {
+      for (const auto& p : presets) {
+        const auto it = sets.find({mode, p});
+        if (it == sets.end()) continue;
+        const ScoreSet& s = it->second;
+        md << "| " << mode << " | " << p << " | " << medianRange(s.accuracy) << " | "
+           << medianRange(s.efficiency) << " | " << medianRange(s.stability) << " | "
+           << medianRange(s.overall) << " | " << s.completed << "/" << s.runs << " | " << s.failures
+           << " |\n";
+      }
+    }
+    md << "\nThesis (5.3.3, against the reference of Table 5.2): the efficiency focus raises the "
+          "efficiency score by about 10 % and costs 5 % of accuracy; the stability focus raises "
+          "stability by about 10 %, costs about 15 % of efficiency and 45 % of accuracy.\n\n";
+    bool allHold = true;
+    for (const char* mode : {"cbr", "model"}) {
+      const double effRef = med(mode, "path_following", 1), effP = med(mode, "efficiency", 1);
+      const double stRef = med(mode, "path_following", 2), stP = med(mode, "stability", 2);
+      const bool effUp = effP > effRef, stUp = stP > stRef;
+      const bool holds = effUp && stUp;
+      allHold = allHold && holds;
+      findings[mode] = {
+          {"efficiency_gain", effP - effRef},
+          {"stability_gain", stP - stRef},
+          {"accuracy_change_efficiency",
+           med(mode, "efficiency", 0) - med(mode, "path_following", 0)},
+          {"accuracy_change_stability", med(mode, "stability", 0) - med(mode, "path_following", 0)},
+          {"holds", holds}};
+      md << "- " << mode << ": efficiency preset " << fmt1(effP - effRef)
+         << " points of efficiency against path_following, stability preset " << fmt1(stP - stRef)
+         << " points of stability (accuracy "
+         << fmt1(med(mode, "efficiency", 0) - med(mode, "path_following", 0)) << " and "
+         << fmt1(med(mode, "stability", 0) - med(mode, "path_following", 0)) << ").\n";
+    }
+    md << "\n**Finding (favoring a feature raises its score at the cost of others): "
+       << (allHold ? "holds" : "does not hold") << "** in EBBA for "
+       << (allHold ? "both configurators" : "at least one configurator") << " (medians above).\n";
+    rep.markdown = md.str();
+    rep.json = {{"experiment", name()},
+                {"section", section()},
+                {"scale", scaleName(r.scale)},
+                {"robot", robot},
+                {"track", track},
+                {"library", r.library},
+                {"seeds", seeds},
+                {"k", 5},
+                {"runs", runs},
+                {"findings", findings},
+                {"finding_holds", allHold}};
+
+    rep.chart.title = "Scores per prioritization: " + robot + " on " + trackTitle(track) +
+                      " (5.3.3 fig 5.7, 7.2 fig 7.6)";
+    rep.chart.y_label = "score (%)";
+    rep.chart.x_label = "configurator and prioritization";
+    const char* names[] = {"accuracy", "efficiency", "stability", "overall"};
+    for (int i = 0; i < 4; ++i) rep.chart.series.push_back({names[i], {}});
+    for (const char* mode : {"cbr", "model"}) {
+      for (const auto& p : presets) {
+        const ScoreSet& s = sets[{mode, p}];
+        rep.chart.categories.push_back(std::string(mode) + " " + p);
+        rep.chart.series[0].values.push_back(s.accuracy);
+        rep.chart.series[1].values.push_back(s.efficiency);
+        rep.chart.series[2].values.push_back(s.stability);
+        rep.chart.series[3].values.push_back(s.overall);
+      }
+    }
+    return rep;
+  }
+};
+
+// ---- fixed-vs-adaptive (chapter 7; the issue on adaptation that pays) ----
+
+class FixedVsAdaptiveExperiment : public Experiment {
+ public:
+  const char* name() const override { return "fixed-vs-adaptive"; }
+  const char* section() const override { return "chapter 7"; }
+  const char* summary() const override {
+    return "the default, the presets and the library's best behaviors against both "
+           "configurators on one course (chapter 7)";
+  }
+
+  ExperimentReport run(const ExperimentRequest& r, ExperimentHarness& h) const override {
+    requireLibrary(*this, r);
+    ExperimentOptions o;
+    o.robot = r.robot.empty() ? "hexapod" : r.robot;
+    o.track = r.track.empty() ? "drc" : r.track;
+    o.library = r.library;
+    o.seeds = seedsFor(r, 3, 5);
+    o.max_time_s = maxTime(r, r.scale == ExperimentScale::Quick ? 300.0 : 600.0);
+    o.progress = r.progress;
+    const FixedVsAdaptive exp(o);
+    const auto& entries = exp.entries();
+    auto job = [&](size_t e, int seed) {
+      return ExperimentJob{"e" + std::to_string(e) + "-seed" + std::to_string(seed),
+                           {{"entry", e}, {"seed", seed}},
+                           std::string(kindName(entries[e].kind)) + " " + entries[e].name +
+                               " seed " + std::to_string(seed)};
+    };
+    auto runner = [&exp](const nlohmann::json& in) {
+      const ExperimentRunResult res = exp.runOne(in.at("entry").get<size_t>(), in.at("seed"));
+      nlohmann::json j = res.json();
+      return j;
+    };
+    auto sum = [](const nlohmann::json& j) {
+      return "overall " + fmt1(j.at("scores").at("overall").get<double>()) + " %, " +
+             (j.at("completed").get<bool>() ? "completed" : "not completed");
+    };
+    // Stage 1: the library's cases at seed 1 and every other entry at every seed; stage 2: the
+    // best library cases at the other seeds.
+    std::vector<ExperimentJob> stage1;
+    for (size_t e = 0; e < entries.size(); ++e) {
+      if (entries[e].kind == ExperimentKind::Library) {
+        stage1.push_back(job(e, 1));
+      } else {
+        for (int s = 1; s <= o.seeds; ++s) stage1.push_back(job(e, s));
+      }
+    }
+    auto results = h.run(stage1, runner, sum);
+    ExperimentReport rep;
+    if (h.interrupted()) {
+      rep.interrupted = true;
+      return rep;
+    }
+    ExperimentOutcome out;
+    auto resultOf = [&](size_t e, int seed) {
+      ExperimentRunResult res = ExperimentRunResult::fromJson(results.at(job(e, seed).key));
+      res.entry = e;
+      return res;
+    };
+    std::vector<size_t> screened;
+    for (size_t e = 0; e < entries.size(); ++e) {
+      if (entries[e].kind != ExperimentKind::Library) continue;
+      out.screening.push_back(resultOf(e, 1));
+      if (out.screening.back().ok) screened.push_back(e);
+    }
+    std::stable_sort(screened.begin(), screened.end(), [&](size_t a, size_t b) {
+      return resultOf(a, 1).scores.overall > resultOf(b, 1).scores.overall;
+    });
+    if (screened.size() > static_cast<size_t>(o.keep_cases)) screened.resize(o.keep_cases);
+    std::sort(screened.begin(), screened.end());
+    out.selected = screened;
+    std::vector<ExperimentJob> stage2;
+    for (size_t e : screened) {
+      for (int s = 2; s <= o.seeds; ++s) stage2.push_back(job(e, s));
+    }
+    const auto more = h.run(stage2, runner, sum);
+    if (h.interrupted()) {
+      rep.interrupted = true;
+      return rep;
+    }
+    results.insert(more.begin(), more.end());
+    for (size_t e = 0; e < entries.size(); ++e) {
+      const bool inSummary = entries[e].kind != ExperimentKind::Library ||
+                             std::count(screened.begin(), screened.end(), e) > 0;
+      if (!inSummary) continue;
+      for (int s = 1; s <= o.seeds; ++s) {
+        out.runs.push_back(resultOf(e, s));
+        if (!out.runs.back().ok) ++out.failed;
+      }
+    }
+    rep.failed = out.failed;
+    rep.json = exp.summary(out);
+    rep.json["experiment"] = name();
+    rep.json["scale"] = scaleName(r.scale);
+    const bool bestCompleted =
+        !rep.json["best_fixed"].is_null() && rep.json["best_fixed"]["completed_all"].get<bool>();
+    const double best = rep.json["best_fixed"].is_null()
+                            ? 0.0
+                            : rep.json["best_fixed"]["overall_median"].get<double>();
+    const nlohmann::json& cbr = rep.json["cbr"];
+    const bool holds = cbr.is_object() && cbr["completed_all"].get<bool>() &&
+                       (cbr["overall_median"].get<double>() >= best + 10.0 || !bestCompleted);
+    rep.json["finding_holds"] = holds;
+    rep.markdown = exp.markdown(out) +
+                   "\n**Finding (the case-based configurator completes every seed and scores at "
+                   "least 10 points above the best fixed behavior, or completes where no fixed "
+                   "behavior completes every seed): " +
+                   std::string(holds ? "holds" : "does not hold") + "** in EBBA on " + o.track +
+                   ".\n";
+    rep.csv_header = {"kind",   "name",     "seed",       "ok",        "completed", "failures",
+                      "time_s", "accuracy", "efficiency", "stability", "overall"};
+    for (const auto& run : out.runs) {
+      std::vector<std::string> row = {kindName(entries[run.entry].kind), entries[run.entry].name,
+                                      std::to_string(run.seed), run.ok ? "1" : "0"};
+      if (run.ok) {
+        row.insert(row.end(), {run.completed ? "1" : "0", std::to_string(run.failures),
+                               fmt1(run.traversal_time_s)});
+        csvScores(row, run.scores);
+      }
+      rep.csv_rows.push_back(row);
+    }
+    rep.chart.title = "Overall score per behavior and mode: " + o.robot + " on " + o.track;
+    rep.chart.y_label = "overall score (%)";
+    rep.chart.x_label = "behavior or mode";
+    rep.chart.series.push_back({"overall", {}});
+    std::map<size_t, size_t> col;
+    for (const auto& run : out.runs) {
+      if (!run.ok) continue;
+      if (!col.count(run.entry)) {
+        col[run.entry] = rep.chart.categories.size();
+        rep.chart.categories.push_back(entries[run.entry].name);
+        rep.chart.series[0].values.emplace_back();
+      }
+      rep.chart.series[0].values[col[run.entry]].push_back(run.scores.overall);
+    }
+    return rep;
+  }
+};
+
+}  // namespace
+
+const std::vector<const Experiment*>& experiments() {
+  static const FixedVsAdaptiveExperiment fva;
+  static const KSweep ks;
+  static const PrioritizationStudy pr;
+  static const std::vector<const Experiment*> all = {&fva, &ks, &pr};
+  return all;
+}
+
+const Experiment& findExperiment(const std::string& name) {
+  std::vector<std::string> names;
+  for (const Experiment* e : experiments()) {
+    if (name == e->name()) return *e;
+    names.push_back(e->name());
+  }
+  throw InputError("experiment: unknown experiment '" + name + "' (there is: " + joinText(names) +
+                   "; ebba experiment list)");
+}
+
+std::string reportCsv(const ExperimentReport& report) {
+  auto quote = [](const std::string& c) {
+    if (c.find_first_of(",\"\n") == std::string::npos) return c;
+    std::string q = "\"";
+    for (char ch : c) {
+      if (ch == '"') q += '"';
+      q += ch;
+    }
+    return q + "\"";
+  };
+  std::string out;
+  auto line = [&](const std::vector<std::string>& cells) {
+    for (size_t i = 0; i < cells.size(); ++i) out += (i ? "," : "") + quote(cells[i]);
+    out += "\n";
+  };
+  line(report.csv_header);
+  for (auto r : report.csv_rows) {
+    r.resize(std::max(r.size(), report.csv_header.size()));  // a failed run's empty cells
+    line(r);
+  }
+  return out;
+}
+
+}  // namespace ebba::app
