@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <iostream>
 #include <limits>
+#include <memory>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 
@@ -151,153 +153,192 @@ struct Row {
   RankedCase r;
 };
 
-int cbrRank(Args& args) {
-  const std::string path = args.required("library");
-  const BehaviorLibrary lib = BehaviorLibrary::open(path);
-  const LibraryConfig& config = lib.config();
-  const std::string setup = resolveSetup(lib, args.str("setup", ""));
-  const std::string action_name = args.str("action", config.actions.front().name);
-  const ActionConfig* action = config.findAction(action_name);
-  if (!action) {
-    std::string names;
-    for (const auto& a : config.actions) names += (names.empty() ? "" : ", ") + a.name;
-    throw InputError(
-        path, 0,
-        "--action: unknown action '" + action_name + "' (the library declares " + names + ")");
+// What `cbr rank` was asked (parse), what it found (compute), and how it shows it (render).
+struct RankRequest {
+  std::string path, setup_option, action_name, prio;
+  Performance commanded;
+  Context z{};
+  CaseBasedConfiguratorOptions opt;
+  long long top = 10;
+  bool as_json = false;
+  std::string target_text;
+};
+
+struct RankResult {
+  explicit RankResult(BehaviorLibrary l) : lib(std::move(l)) {}
+  BehaviorLibrary lib;
+  std::string setup;
+  const ActionConfig* action = nullptr;
+  Prioritization prio;
+  std::optional<CaseBasedConfigurator> cbr;  // owns the case bases the rankings point into
+  Inference inf;
+  std::vector<ControllerRanking> rankings;
+  CaseQuery q;
+  std::vector<Row> rows;  // all controllers' cases in one ranking, the best s_c first
+  double build_ms = 0.0, infer_ms = 0.0;
+};
+
+RankRequest parseRank(Args& args) {
+  RankRequest r;
+  r.path = args.required("library");
+  r.setup_option = args.str("setup", "");
+  r.action_name = args.str("action", "");
+  r.target_text = args.str("target", "");
+  for (const auto& [f, v] :
+       parseAssignments(args.str("context", ""), "context", contextInfo(), &contextIndex)) {
+    r.z[f] = v;
   }
+  r.prio = args.str("prio", "path_following");
+  r.opt.k = static_cast<int>(args.integer("k", 3, 1, 100000));
+  r.top = args.integer("top", 10, 0, 1000000000LL);
+  const long long bins = args.integer("bins", 10, 1, 65535);
+  r.opt.case_base.max_counter = static_cast<int>(args.integer("max-counter", 0, 0, 1000000000LL));
+  r.opt.case_base.min_evaluations =
+      static_cast<int>(args.integer("min-evaluations", 1, 1, 1000000000LL));
+  r.as_json = args.flag("json");
+  args.finish();
+  r.opt.case_base.bins.fill(static_cast<int>(bins));
+  return r;
+}
+
+// The commanded targets of --target: each a commanded target of the action (InputError naming
+// the feature otherwise).
+Performance commandedOf(const RankRequest& r, const ActionConfig& action) {
   Performance commanded;
   commanded.fill(std::numeric_limits<double>::quiet_NaN());
   for (const auto& [i, v] :
-       parseAssignments(args.str("target", ""), "target", performanceInfo(), &performanceIndex)) {
-    const TargetKind kind = action->targets[i];
+       parseAssignments(r.target_text, "target", performanceInfo(), &performanceIndex)) {
+    const TargetKind kind = action.targets[i];
     const std::string name = performanceInfo()[i].name;
     if (kind == TargetKind::None) {
       throw InputError("cbr rank: --target: " + name + " is not a target of action '" +
-                       action_name + "'");
+                       action.name + "'");
     }
     if (kind != TargetKind::Commanded) {
       throw InputError("cbr rank: --target: " + name + " is a meta target of action '" +
-                       action_name + "' (" + targetKindName(kind) +
+                       action.name + "' (" + targetKindName(kind) +
                        "): its target is the best limit and cannot be commanded");
     }
     commanded[i] = v;
   }
-  Context z{};
-  for (const auto& [f, v] :
-       parseAssignments(args.str("context", ""), "context", contextInfo(), &contextIndex)) {
-    z[f] = v;
-  }
-  const Prioritization prio = Prioritization::presetOrFile(args.str("prio", "path_following"));
-  CaseBasedConfiguratorOptions opt;
-  opt.k = static_cast<int>(args.integer("k", 3, 1, 100000));
-  const long long top = args.integer("top", 10, 0, 1000000000LL);
-  const long long bins = args.integer("bins", 10, 1, 65535);
-  opt.case_base.max_counter = static_cast<int>(args.integer("max-counter", 0, 0, 1000000000LL));
-  opt.case_base.min_evaluations =
-      static_cast<int>(args.integer("min-evaluations", 1, 1, 1000000000LL));
-  const bool as_json = args.flag("json");
-  args.finish();
-  if (opt.k < 1) throw InputError("cbr rank: --k must be >= 1");
-  if (top < 0) throw InputError("cbr rank: --top must be >= 0");
-  if (bins < 1 || bins > 65535) throw InputError("cbr rank: --bins must be 1..65535");
-  opt.case_base.bins.fill(static_cast<int>(bins));
+  return commanded;
+}
 
+std::unique_ptr<RankResult> computeRank(RankRequest& req) {
+  auto res = std::make_unique<RankResult>(BehaviorLibrary::open(req.path));
+  RankResult& o = *res;
+  const LibraryConfig& config = o.lib.config();
+  o.setup = resolveSetup(o.lib, req.setup_option);
+  if (req.action_name.empty()) req.action_name = config.actions.front().name;
+  o.action = config.findAction(req.action_name);
+  if (!o.action) {
+    std::string names;
+    for (const auto& a : config.actions) names += (names.empty() ? "" : ", ") + a.name;
+    throw InputError(
+        req.path, 0,
+        "--action: unknown action '" + req.action_name + "' (the library declares " + names + ")");
+  }
+  req.commanded = commandedOf(req, *o.action);
+  o.prio = Prioritization::presetOrFile(req.prio);
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
-  const CaseBasedConfigurator cbr = CaseBasedConfigurator::fromLibrary(lib, setup, opt);
+  o.cbr.emplace(CaseBasedConfigurator::fromLibrary(o.lib, o.setup, req.opt));
   const auto t1 = Clock::now();
-  const Inference inf = cbr.infer(action_name, commanded, z, prio);
+  o.inf = o.cbr->infer(req.action_name, req.commanded, req.z, o.prio);
   const auto t2 = Clock::now();
-  const auto rankings = cbr.rank(action_name, commanded, z, prio, static_cast<std::size_t>(top));
-  const CaseQuery q = cbr.query(action_name, commanded, z, prio);
-  const double build_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
-  const double infer_ms = std::chrono::duration<double, std::milli>(t2 - t1).count();
-
-  // All controllers' cases in one ranking (the best s_c first).
-  std::vector<Row> rows;
-  for (const auto& cr : rankings) {
-    for (const auto& r : cr.ranking) rows.push_back({&cr, r});
+  o.rankings =
+      o.cbr->rank(req.action_name, req.commanded, req.z, o.prio, static_cast<std::size_t>(req.top));
+  o.q = o.cbr->query(req.action_name, req.commanded, req.z, o.prio);
+  o.build_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
+  o.infer_ms = std::chrono::duration<double, std::milli>(t2 - t1).count();
+  for (const auto& cr : o.rankings) {
+    for (const auto& r : cr.ranking) o.rows.push_back({&cr, r});
   }
-  std::stable_sort(rows.begin(), rows.end(),
+  std::stable_sort(o.rows.begin(), o.rows.end(),
                    [](const Row& a, const Row& b) { return a.r.s_c > b.r.s_c; });
-  if (top > 0 && rows.size() > static_cast<std::size_t>(top)) rows.resize(top);
+  if (req.top > 0 && o.rows.size() > static_cast<std::size_t>(req.top)) o.rows.resize(req.top);
+  return res;
+}
 
-  if (as_json) {
-    json out = {{"library", path},
-                {"robot", lib.robot()},
-                {"setup", setup},
-                {"action", action_name},
-                {"target", perfJson(q.a)},
-                {"context", contextJson(z)},
-                {"prioritization",
-                 {{"name", prio.name}, {"w", perfJson(prio.w)}, {"w_z", contextJson(prio.w_z)}}},
-                {"k", opt.k},
-                {"build_ms", build_ms},
-                {"infer_ms", infer_ms},
-                {"case_bases", json::array()},
-                {"ranking", json::array()}};
-    for (const auto& cr : rankings) {
-      out["case_bases"].push_back({{"motion_controller", cr.motion_controller},
-                                   {"cases", cr.case_base->caseCount()},
-                                   {"context_evaluations", cr.case_base->contextEvaluationCount()},
-                                   {"experiences", cr.case_base->experienceCount()}});
-    }
-    int n = 0;
-    for (const auto& row : rows) {
-      const CaseBase& cb = *row.controller->case_base;
-      const Case& c = cb.at(row.r.case_index);
-      const ContextEvaluation& e = cb.evaluation(row.r.evaluation);
-      out["ranking"].push_back({{"rank", ++n},
-                                {"motion_controller", row.controller->motion_controller},
-                                {"case", row.r.case_index},
-                                {"s_c", row.r.s_c},
-                                {"s_a", row.r.s_a},
-                                {"s_z", row.r.s_z},
-                                {"counter", e.counter},
-                                {"evaluations", e.evaluations},
-                                {"case_evaluations", c.evaluations},
-                                {"case_contexts", c.contexts},
-                                {"z_e", contextJson(cb.binCenters(e.bin))},
-                                {"behavior", behaviorJson(c.b)},
-                                {"mean", perfJson(e.mean)},
-                                {"variance", perfJson(e.variances())}});
-    }
-    out["inference"] = {{"motion_controller", inf.motion_controller},
-                        {"is_default", inf.is_default},
-                        {"note", inf.note},
-                        {"s_c", inf.s_c},
-                        {"k", inf.k},
-                        {"behavior", behaviorJson(inf.behavior)},
-                        {"expected", perfJson(inf.expected)}};
-    std::cout << out.dump(2) << "\n";
-    return 0;
+void renderRankJson(const RankRequest& req, const RankResult& o) {
+  json out = {
+      {"library", req.path},
+      {"robot", o.lib.robot()},
+      {"setup", o.setup},
+      {"action", req.action_name},
+      {"target", perfJson(o.q.a)},
+      {"context", contextJson(req.z)},
+      {"prioritization",
+       {{"name", o.prio.name}, {"w", perfJson(o.prio.w)}, {"w_z", contextJson(o.prio.w_z)}}},
+      {"k", req.opt.k},
+      {"build_ms", o.build_ms},
+      {"infer_ms", o.infer_ms},
+      {"case_bases", json::array()},
+      {"ranking", json::array()}};
+  for (const auto& cr : o.rankings) {
+    out["case_bases"].push_back({{"motion_controller", cr.motion_controller},
+                                 {"cases", cr.case_base->caseCount()},
+                                 {"context_evaluations", cr.case_base->contextEvaluationCount()},
+                                 {"experiences", cr.case_base->experienceCount()}});
   }
+  int n = 0;
+  for (const auto& row : o.rows) {
+    const CaseBase& cb = *row.controller->case_base;
+    const Case& c = cb.at(row.r.case_index);
+    const ContextEvaluation& e = cb.evaluation(row.r.evaluation);
+    out["ranking"].push_back({{"rank", ++n},
+                              {"motion_controller", row.controller->motion_controller},
+                              {"case", row.r.case_index},
+                              {"s_c", row.r.s_c},
+                              {"s_a", row.r.s_a},
+                              {"s_z", row.r.s_z},
+                              {"counter", e.counter},
+                              {"evaluations", e.evaluations},
+                              {"case_evaluations", c.evaluations},
+                              {"case_contexts", c.contexts},
+                              {"z_e", contextJson(cb.binCenters(e.bin))},
+                              {"behavior", behaviorJson(c.b)},
+                              {"mean", perfJson(e.mean)},
+                              {"variance", perfJson(e.variances())}});
+  }
+  out["inference"] = {{"motion_controller", o.inf.motion_controller},
+                      {"is_default", o.inf.is_default},
+                      {"note", o.inf.note},
+                      {"s_c", o.inf.s_c},
+                      {"k", o.inf.k},
+                      {"behavior", behaviorJson(o.inf.behavior)},
+                      {"expected", perfJson(o.inf.expected)}};
+  std::cout << out.dump(2) << "\n";
+}
 
-  std::printf("library %s (robot %s), setup %s, action %s\n", path.c_str(), lib.robot().c_str(),
-              setup.c_str(), action_name.c_str());
-  for (const auto& cr : rankings) {
+void renderRankText(const RankRequest& req, const RankResult& o) {
+  const LibraryConfig& config = o.lib.config();
+  std::printf("library %s (robot %s), setup %s, action %s\n", req.path.c_str(),
+              o.lib.robot().c_str(), o.setup.c_str(), req.action_name.c_str());
+  for (const auto& cr : o.rankings) {
     std::printf("  case base %-10s %8zu cases %8zu context evaluations %9lld experiences\n",
                 cr.motion_controller.c_str(), cr.case_base->caseCount(),
                 cr.case_base->contextEvaluationCount(),
                 static_cast<long long>(cr.case_base->experienceCount()));
   }
-  std::printf("  built in %.1f ms; inference (rank + merge) %.2f ms\n", build_ms, infer_ms);
+  std::printf("  built in %.1f ms; inference (rank + merge) %.2f ms\n", o.build_ms, o.infer_ms);
   std::printf("%-14s %12s %12s %12s\n", "feature", "target a", "weight w", "");
   for (int i = 0; i < kPerformanceSize; ++i) {
-    const TargetKind kind = action->targets[i];
+    const TargetKind kind = o.action->targets[i];
     const char* note = kind == TargetKind::Commanded
-                           ? (std::isnan(q.a[i]) ? "not commanded" : "commanded")
+                           ? (std::isnan(o.q.a[i]) ? "not commanded" : "commanded")
                            : targetKindName(kind);
-    std::printf("%-14s %12.4g %12.4g   %s\n", performanceInfo()[i].name, q.a[i], prio.w[i], note);
+    std::printf("%-14s %12.4g %12.4g   %s\n", performanceInfo()[i].name, o.q.a[i], o.prio.w[i],
+                note);
   }
   for (int f = 0; f < kContextSize; ++f) {
-    std::printf("%-14s %12.4g %12.4g   state context (z, w_z)\n", contextInfo()[f].name, z[f],
-                prio.w_z[f]);
+    std::printf("%-14s %12.4g %12.4g   state context (z, w_z)\n", contextInfo()[f].name, req.z[f],
+                o.prio.w_z[f]);
   }
-  std::printf("prioritization %s\n\n", prio.name.c_str());
-  if (rows.empty()) std::printf("(no usable case)\n");
+  std::printf("prioritization %s\n\n", o.prio.name.c_str());
+  if (o.rows.empty()) std::printf("(no usable case)\n");
   int n = 0;
-  for (const auto& row : rows) {
+  for (const auto& row : o.rows) {
     const CaseBase& cb = *row.controller->case_base;
     const Case& c = cb.at(row.r.case_index);
     const ContextEvaluation& e = cb.evaluation(row.r.evaluation);
@@ -319,19 +360,29 @@ int cbrRank(Args& args) {
     for (double v : e.variances()) std::printf(" %12.4g", v);
     std::printf("\n");
   }
-  std::printf("\nmerged behavior (eq. 5.7, K = %d): %s\n", opt.k, inf.note.c_str());
+  std::printf("\nmerged behavior (eq. 5.7, K = %d): %s\n", req.opt.k, o.inf.note.c_str());
   const control::Behavior def = config.behavior.defaults();
   std::printf("  %-16s %10s %10s %-8s\n", "parameter", "value", "default", "unit");
   for (int i = 0; i < control::kBehaviorSize; ++i) {
-    std::printf("  %-16s %10.4g %10.4g %-8s%s%s\n", control::paramInfo()[i].name, inf.behavior[i],
+    std::printf("  %-16s %10.4g %10.4g %-8s%s%s\n", control::paramInfo()[i].name, o.inf.behavior[i],
                 def[i], control::paramInfo()[i].unit, config.adaptable[i] ? "" : " (fixed)",
-                inf.behavior[i] != def[i] ? " *" : "");
+                o.inf.behavior[i] != def[i] ? " *" : "");
   }
   std::printf("expected performance:");
   for (int i = 0; i < kPerformanceSize; ++i) {
-    std::printf(" %s=%.4g", performanceInfo()[i].name, inf.expected[i]);
+    std::printf(" %s=%.4g", performanceInfo()[i].name, o.inf.expected[i]);
   }
   std::printf("\n");
+}
+
+int cbrRank(Args& args) {
+  RankRequest req = parseRank(args);
+  const std::unique_ptr<RankResult> res = computeRank(req);
+  if (req.as_json) {
+    renderRankJson(req, *res);
+  } else {
+    renderRankText(req, *res);
+  }
   return 0;
 }
 

@@ -39,7 +39,7 @@ double q(std::vector<double> v, double p) {
 bool renderBoxChart(const ExperimentChart& chart, const std::string& path, std::string* error) {
   ensureChartApplication();
   const size_t nc = chart.categories.size(), ns = chart.series.size();
-  const int left = 80, right = 20, top = 60, bottom = 150;
+  const int left = 80, right = 80, top = 60, bottom = 150;
   const int W = std::max(720, left + right + static_cast<int>(nc * std::max<size_t>(ns, 1)) * 26 +
                                   static_cast<int>(nc) * 16);
   const int H = 600;

@@ -99,26 +99,29 @@ ExperimentHarness::ExperimentHarness(const HarnessOptions& options) : options_(o
     std::stringstream text;
     text << in.rdbuf();
     nlohmann::json j = nlohmann::json::parse(text.str(), nullptr, false);
-    if (j.is_discarded() || !j.is_object()) {
+    if (j.is_discarded() || !j.is_object() || !j.contains("input") || !j.contains("result") ||
+        !j["result"].is_object()) {
       throw InputError(p.string(), 0,
-                       "a stored run that does not parse; delete it to run that job again");
+                       "a stored run that does not parse (want {\"input\", \"result\"}); delete "
+                       "it to run that job again");
     }
     stored_[p.stem().string()] = std::move(j);
   }
 }
 
-void ExperimentHarness::store(const std::string& key, const nlohmann::json& result) {
+void ExperimentHarness::store(const std::string& key, const nlohmann::json& input,
+                              const nlohmann::json& result) {
   const fs::path file = fs::path(runs_dir_) / (key + ".json");
   const fs::path tmp = fs::path(runs_dir_) / ("." + key + ".json.tmp");
   {
     std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
     if (!f) throw InputError(tmp.string(), 0, std::string("cannot write: ") + strerror(errno));
-    f << result.dump() << "\n";
+    f << nlohmann::json{{"input", input}, {"result", result}}.dump() << "\n";
     f.close();
     if (!f) throw InputError(tmp.string(), 0, "the file could not be written in full");
   }
   fs::rename(tmp, file);
-  stored_[key] = result;
+  stored_[key] = {{"input", input}, {"result", result}};
 }
 
 std::map<std::string, nlohmann::json> ExperimentHarness::run(const std::vector<ExperimentJob>& jobs,
@@ -134,7 +137,15 @@ std::map<std::string, nlohmann::json> ExperimentHarness::run(const std::vector<E
     if (!keys.insert(j.key).second) throw InputError("experiment: job '" + j.key + "' twice");
     const auto it = stored_.find(j.key);
     if (it != stored_.end()) {
-      results[j.key] = it->second;
+      // A stored run counts only for the same inputs: another library or option under the same
+      // --out is a mistake to report, not a result to reuse.
+      if (it->second["input"] != j.input) {
+        throw InputError((fs::path(runs_dir_) / (j.key + ".json")).string(), 0,
+                         "this run was made with other inputs (" + it->second["input"].dump() +
+                             ", now " + j.input.dump() +
+                             "); use another --out, or delete the folder to run it again");
+      }
+      results[j.key] = it->second["result"];
       ++resumed_;
     } else {
       queue.push_back(&j);
@@ -178,7 +189,7 @@ std::map<std::string, nlohmann::json> ExperimentHarness::run(const std::vector<E
     workers.push_back({pid, fds[0], job, {}});
   };
   auto finish = [&](const ExperimentJob& job, nlohmann::json r) {
-    store(job.key, r);
+    store(job.key, job.input, r);
     results[job.key] = r;
     ++ran_;
     ++finished;

@@ -42,10 +42,12 @@ class ExperimentHarness {
   explicit ExperimentHarness(const HarnessOptions& options);
 
   // Runs every job whose key has no stored result, `jobs` at a time, and stores each result as
-  // it finishes (written under a temporary name, then renamed: a result is there whole or not
-  // at all). Stops cleanly on SIGINT/SIGTERM: running workers are stopped, their jobs are not
-  // stored, and interrupted() is true. Returns the results of all the given jobs, stored before
-  // or now, by key. InputError for a key given twice or not of the allowed characters.
+  // it finishes, with the job's input, as {"input", "result"} (written under a temporary name,
+  // then renamed: a result is there whole or not at all). A stored result of other inputs is an
+  // InputError naming its file. Stops cleanly on SIGINT/SIGTERM: running workers are stopped, their
+  // jobs are not stored, and interrupted() is true. Returns the results of all the given jobs,
+  // stored before or now, by key. InputError for a key given twice or not of the allowed
+  // characters.
   std::map<std::string, nlohmann::json> run(const std::vector<ExperimentJob>& jobs,
                                             const ExperimentJobRunner& runner,
                                             const ExperimentJobSummary& summary = {});
@@ -59,7 +61,7 @@ class ExperimentHarness {
   const std::string& runsDir() const { return runs_dir_; }
 
  private:
-  void store(const std::string& key, const nlohmann::json& result);
+  void store(const std::string& key, const nlohmann::json& input, const nlohmann::json& result);
 
   HarnessOptions options_;
   std::string runs_dir_;

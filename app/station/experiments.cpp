@@ -23,6 +23,13 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
+std::string fmt2(double v) {
+  if (!std::isfinite(v)) return "-";
+  char b[64];
+  std::snprintf(b, sizeof b, "%.2f", v);
+  return b;
+}
+
 std::string fmt1(double v) {
   if (!std::isfinite(v)) return "-";
   char b[64];
@@ -160,8 +167,11 @@ std::string keyOf(const std::string& a, int b, int seed) {
 // The score columns of one run under one normalization.
 struct ScoreSet {
   std::vector<double> accuracy, efficiency, stability, overall;
+  std::vector<double> wh_per_m, dsa;  // the features behind efficiency and stability
   int completed = 0, failures = 0, runs = 0;
   void add(const RunScores& s) {
+    wh_per_m.push_back(s.wh_per_m);
+    dsa.push_back(s.mean_dsa_deg);
     accuracy.push_back(s.accuracy);
     efficiency.push_back(s.efficiency);
     stability.push_back(s.stability);
@@ -247,20 +257,29 @@ class KSweep : public Experiment {
     }
 
     // The best K by median overall score under each normalization.
+    // Every K whose median overall score is the best (within 0.05 points: a tie).
     auto bestK = [](const std::map<int, ScoreSet>& m) {
-      int best = -1;
       double bestV = -1.0;
       for (const auto& [k, set] : m) {
         const double v = quantile(set.overall, 0.5);
-        if (std::isfinite(v) && v > bestV) {
-          bestV = v;
-          best = k;
-        }
+        if (std::isfinite(v)) bestV = std::max(bestV, v);
+      }
+      std::vector<int> best;
+      for (const auto& [k, set] : m) {
+        if (quantile(set.overall, 0.5) >= bestV - 0.05) best.push_back(k);
       }
       return best;
     };
-    const int kStd = bestK(standard), kThesis = bestK(thesis);
-    const bool holds = kStd >= 3 && kStd <= 5;
+    auto list = [](const std::vector<int>& ks) {
+      if (ks.empty()) return std::string("none");
+      std::string t;
+      for (size_t i = 0; i < ks.size(); ++i) t += (i ? ", " : "") + std::to_string(ks[i]);
+      return t + (ks.size() > 1 ? " (tied)" : "");
+    };
+    const std::vector<int> kStd = bestK(standard), kThesis = bestK(thesis);
+    // Holds when every best K (standard normalization) lies in 3 .. 5.
+    const bool holds = !kStd.empty() && std::all_of(kStd.begin(), kStd.end(),
+                                                    [](int k) { return k >= 3 && k <= 5; });
     rep.json = {{"experiment", name()},
                 {"section", section()},
                 {"scale", scaleName(r.scale)},
@@ -295,8 +314,8 @@ class KSweep : public Experiment {
           "merging improves stability, efficiency and accuracy up to K = 5; K = 7 degrades the "
           "position accuracy.\n\n"
        << "**Finding (K of 3 to 5 is best): " << (holds ? "holds" : "does not hold")
-       << "** in EBBA: the best median overall score is at K = " << kStd
-       << " (standard normalization), K = " << kThesis << " (the thesis').\n";
+       << "** in EBBA: the best median overall score is at K = " << list(kStd)
+       << " (standard normalization), K = " << list(kThesis) << " (the thesis').\n";
     rep.markdown = md.str();
 
     rep.chart.title = "Scores per K: " + robot + " on " + trackTitle(track) + " (5.3.2, fig 5.6)";
@@ -393,11 +412,14 @@ class PrioritizationStudy : public Experiment {
 
     // The finding per configurator: the efficiency preset raises the efficiency score and the
     // stability preset the stability score against path_following (the reference).
+    // which: 0 accuracy, 1 efficiency, 2 stability (scores), 3 Wh/m, 4 mean dsa (features).
     auto med = [&](const std::string& mode, const std::string& p, int which) {
       const auto it = sets.find({mode, p});
       if (it == sets.end()) return kNaN;
       const ScoreSet& s = it->second;
-      return quantile(which == 0 ? s.accuracy : which == 1 ? s.efficiency : s.stability, 0.5);
+      const std::vector<double>* v[] = {&s.accuracy, &s.efficiency, &s.stability, &s.wh_per_m,
+                                        &s.dsa};
+      return quantile(*v[which], 0.5);
     };
     nlohmann::json findings;
     std::ostringstream md;
@@ -408,7 +430,8 @@ class PrioritizationStudy : public Experiment {
        << seeds << ", library " << r.library << ", scale " << scaleName(r.scale)
        << ". Median [min, max] over the seeds, in %.\n\n"
        << "| configurator | prioritization | accuracy | efficiency | stability | overall | "
-          "completed | failures |\n|---|---|---|---|---|---|---|---|\n";
+          "completed | failures | Wh/m | mean dsa (deg) |\n"
+          "|---|---|---|---|---|---|---|---|---|---|\n";
     for (const char* mode : {"cbr", "model"}) {
       for (const auto& p : presets) {
         const auto it = sets.find({mode, p});
@@ -417,31 +440,39 @@ class PrioritizationStudy : public Experiment {
         md << "| " << mode << " | " << p << " | " << medianRange(s.accuracy) << " | "
            << medianRange(s.efficiency) << " | " << medianRange(s.stability) << " | "
            << medianRange(s.overall) << " | " << s.completed << "/" << s.runs << " | " << s.failures
+           << " | " << fmt2(quantile(s.wh_per_m, 0.5)) << " | " << fmt1(quantile(s.dsa, 0.5))
            << " |\n";
       }
     }
     md << "\nThesis (5.3.3, against the reference of Table 5.2): the efficiency focus raises the "
           "efficiency score by about 10 % and costs 5 % of accuracy; the stability focus raises "
-          "stability by about 10 %, costs about 15 % of efficiency and 45 % of accuracy.\n\n";
+          "stability by about 10 %, costs about 15 % of efficiency and 45 % of accuracy. A score "
+          "held at 0 or 100 % by its limits cannot move, so EBBA judges the finding on the "
+          "features behind the scores: against path_following the efficiency preset must lower "
+          "the energy per metre and the stability preset raise the mean dsa.\n\n";
     bool allHold = true;
     for (const char* mode : {"cbr", "model"}) {
       const double effRef = med(mode, "path_following", 1), effP = med(mode, "efficiency", 1);
       const double stRef = med(mode, "path_following", 2), stP = med(mode, "stability", 2);
-      const bool effUp = effP > effRef, stUp = stP > stRef;
-      const bool holds = effUp && stUp;
+      const double whRef = med(mode, "path_following", 3), whP = med(mode, "efficiency", 3);
+      const double dsaRef = med(mode, "path_following", 4), dsaP = med(mode, "stability", 4);
+      const double accE = med(mode, "efficiency", 0) - med(mode, "path_following", 0);
+      const double accS = med(mode, "stability", 0) - med(mode, "path_following", 0);
+      const bool holds = whP < whRef && dsaP > dsaRef;
       allHold = allHold && holds;
-      findings[mode] = {
-          {"efficiency_gain", effP - effRef},
-          {"stability_gain", stP - stRef},
-          {"accuracy_change_efficiency",
-           med(mode, "efficiency", 0) - med(mode, "path_following", 0)},
-          {"accuracy_change_stability", med(mode, "stability", 0) - med(mode, "path_following", 0)},
-          {"holds", holds}};
-      md << "- " << mode << ": efficiency preset " << fmt1(effP - effRef)
-         << " points of efficiency against path_following, stability preset " << fmt1(stP - stRef)
-         << " points of stability (accuracy "
-         << fmt1(med(mode, "efficiency", 0) - med(mode, "path_following", 0)) << " and "
-         << fmt1(med(mode, "stability", 0) - med(mode, "path_following", 0)) << ").\n";
+      findings[mode] = {{"efficiency_gain", effP - effRef},
+                        {"stability_gain", stP - stRef},
+                        {"wh_per_m_change", whP - whRef},
+                        {"mean_dsa_change_deg", dsaP - dsaRef},
+                        {"accuracy_change_efficiency", accE},
+                        {"accuracy_change_stability", accS},
+                        {"holds", holds}};
+      md << "- " << mode << ": the efficiency preset changes the energy per metre by "
+         << fmt2(whP - whRef) << " Wh/m (" << fmt1(effP - effRef)
+         << " points of efficiency) and the accuracy by " << fmt1(accE)
+         << " points; the stability preset the mean dsa by " << fmt1(dsaP - dsaRef) << " deg ("
+         << fmt1(stP - stRef) << " points of stability) and the accuracy by " << fmt1(accS)
+         << " points: " << (holds ? "holds" : "does not hold") << ".\n";
     }
     md << "\n**Finding (favoring a feature raises its score at the cost of others): "
        << (allHold ? "holds" : "does not hold") << "** in EBBA for "

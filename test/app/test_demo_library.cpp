@@ -47,3 +47,55 @@ TEST(DemoLibrary, ImportsWholeAndDrivesTheHexapod) {
   EXPECT_GT(r["scores"]["progress"].get<double>(), 0.0);
   fs::remove_all(dir);
 }
+
+// `ebba cbr rank` over the demo library, the expert-system view of 5.2: the ranking best s_c
+// first and cut at --top, s_c = s_a s_z (eq. 5.2), the merged behavior of eq. 5.7 in both the JSON
+// and the text form; a meta target given as a command and an unknown action are refused naming
+// the feature or the library's actions.
+TEST(DemoLibrary, CbrRankRanksMergesAndRefusesBadTargets) {
+  const fs::path dir = fs::temp_directory_path() / ("ebba_test_rank_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string lib = (dir / "demo.ebba").string();
+  ASSERT_EQ(runCli("kb create --robot hexapod --library " + lib).status, 0);
+  ASSERT_EQ(runCli("kb import --library " + lib + " --csv " + ebba::resourceRoot() +
+                   "/libraries/demo_hexapod.csv")
+                .status,
+            0);
+  const std::string query = "cbr rank --library " + lib +
+                            " --target velocity_x=0.1,velocity_rot=0 --context slope_x=10 --k 3";
+  const CliResult r = runCli(query + " --top 4 --json", false);
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["robot"], "hexapod");
+  EXPECT_EQ(j["action"], "walk");
+  EXPECT_DOUBLE_EQ(j["target"]["velocity_x"].get<double>(), 0.1);
+  EXPECT_DOUBLE_EQ(j["context"]["slope_x"].get<double>(), 10.0);
+  const auto& ranking = j["ranking"];
+  ASSERT_EQ(ranking.size(), 4u);
+  for (size_t i = 0; i < ranking.size(); ++i) {
+    const double sc = ranking[i]["s_c"].get<double>();
+    EXPECT_NEAR(sc, ranking[i]["s_a"].get<double>() * ranking[i]["s_z"].get<double>(), 1e-12);
+    if (i > 0) {
+      EXPECT_LE(sc, ranking[i - 1]["s_c"].get<double>());
+    }
+    EXPECT_EQ(ranking[i]["rank"].get<int>(), static_cast<int>(i + 1));
+  }
+  EXPECT_EQ(j["inference"]["k"].get<int>(), 3);
+  EXPECT_FALSE(j["inference"]["is_default"].get<bool>());
+  EXPECT_EQ(j["inference"]["behavior"].size(), 19u);
+  // The text form shows the same ranking and the merged behavior.
+  const CliResult text = runCli(query + " --top 4", false);
+  ASSERT_EQ(text.status, 0) << text.out;
+  EXPECT_NE(text.out.find("#4 "), std::string::npos) << text.out;
+  EXPECT_EQ(text.out.find("#5 "), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("merged behavior (eq. 5.7, K = 3)"), std::string::npos) << text.out;
+  // A meta target cannot be commanded; an unknown action names the library's actions.
+  const CliResult meta = runCli("cbr rank --library " + lib + " --target ssm=0.2");
+  EXPECT_EQ(meta.status, 2);
+  EXPECT_NE(meta.out.find("ssm is a meta target"), std::string::npos) << meta.out;
+  const CliResult action = runCli("cbr rank --library " + lib + " --action swim");
+  EXPECT_EQ(action.status, 2);
+  EXPECT_NE(action.out.find("walk"), std::string::npos) << action.out;
+  fs::remove_all(dir);
+}

@@ -50,6 +50,11 @@ HarnessOptions options(const fs::path& dir, int jobs = 2) {
   return o;
 }
 
+json readStored(const fs::path& p) {
+  std::ifstream f(p);
+  return json::parse(f);
+}
+
 std::vector<ExperimentJob> squares(int n) {
   std::vector<ExperimentJob> jobs;
   for (int i = 0; i < n; ++i) jobs.push_back({"x" + std::to_string(i), {{"x", i}}, ""});
@@ -117,6 +122,30 @@ TEST(ExperimentHarness, BadKeysAndUnreadableStoredRunsAreNamed) {
     FAIL() << "a stored run that does not parse was taken";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("x0.json"), std::string::npos) << e.what();
+  }
+  fs::remove_all(dir);
+}
+
+// A stored run is reused only for the same inputs: run again under the same --out with another
+// input (another library, another option) it is an error naming the file, not a stale result.
+TEST(ExperimentHarness, AStoredRunOfOtherInputsIsAnErrorNotAResult) {
+  const fs::path dir = scratch("inputs");
+  {
+    ExperimentHarness h(options(dir));
+    h.run(squares(2), square);
+  }
+  const json stored = readStored(dir / "toy.runs" / "x1.json");
+  EXPECT_EQ(stored.at("input"), json({{"x", 1}}));
+  EXPECT_EQ(stored.at("result").at("y").get<int>(), 1);
+  std::vector<ExperimentJob> changed = squares(2);
+  changed[1].input["x"] = 5;
+  ExperimentHarness again(options(dir));
+  try {
+    again.run(changed, square);
+    FAIL() << "a run of other inputs was reused";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("x1.json"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("other inputs"), std::string::npos) << e.what();
   }
   fs::remove_all(dir);
 }
