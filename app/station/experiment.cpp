@@ -1,18 +1,12 @@
 #include "app/station/experiment.h"
 
-#include <poll.h>
-#include <sys/prctl.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
-#include <csignal>
 #include <cstdio>
 #include <cstring>
-#include <deque>
 #include <filesystem>
 #include <iostream>
 #include <limits>
@@ -22,7 +16,6 @@
 #include "adaptation/case_base.h"
 #include "adaptation/knowledge_base.h"
 #include "app/station/session.h"
-#include "core/fd_io.h"
 #include "core/input_error.h"
 #include "core/number_text.h"
 #include "core/resources.h"
@@ -30,20 +23,6 @@
 namespace ebba::app {
 
 namespace {
-
-volatile std::sig_atomic_t g_stop = 0;
-extern "C" void onExperimentStop(int) {
-  g_stop = 1;
-}
-
-// A running worker: one process per run, its result (JSON) read from a pipe until EOF.
-struct Worker {
-  pid_t pid = -1;
-  int fd = -1;
-  size_t entry = 0;
-  int seed = 1;
-  std::string out;
-};
 
 double finiteOr(double v) {
   return std::isfinite(v) ? v : 0.0;
@@ -92,9 +71,11 @@ nlohmann::json ExperimentRunResult::json() const {
 
 ExperimentRunResult ExperimentRunResult::fromJson(const nlohmann::json& j) {
   ExperimentRunResult r;
-  r.seed = j.at("seed").get<int>();
   r.ok = !j.contains("error");
   if (!r.ok) r.error = j.at("error").get<std::string>();
+  // A killed worker's result is its error alone.
+  if (!j.contains("scores")) return r;
+  r.seed = j.at("seed").get<int>();
   r.completed = j.at("completed").get<bool>();
   r.failures = j.at("failures").get<int>();
   r.traversal_time_s = j.at("traversal_time_s").get<double>();
@@ -234,200 +215,94 @@ ExperimentRunResult FixedVsAdaptive::runOne(size_t index, int seed) const {
 }
 
 ExperimentOutcome FixedVsAdaptive::run() const {
+  HarnessOptions ho;
+  ho.name = "experiment";
+  ho.jobs = options_.jobs;
+  ho.progress = options_.progress;
+  ExperimentHarness h(ho);  // in memory: this form writes only its summary
+  return run(h);
+}
+
+ExperimentOutcome FixedVsAdaptive::run(ExperimentHarness& h) const {
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
   const int N = options_.seeds;
   ExperimentOutcome out;
-
-  // The queue: library cases at seed 1 first (their result decides which run on), then every
-  // other entry at every seed.
-  std::deque<std::pair<size_t, int>> queue;
-  size_t screened = 0;
-  for (size_t i = 0; i < entries_.size(); ++i) {
-    if (entries_[i].kind == ExperimentKind::Library) {
-      queue.emplace_back(i, 1);
-      ++screened;
-    }
-  }
-  for (size_t i = 0; i < entries_.size(); ++i) {
-    if (entries_[i].kind == ExperimentKind::Library) continue;
-    for (int s = 1; s <= N; ++s) queue.emplace_back(i, s);
-  }
-  const size_t keep = std::min(screened, static_cast<size_t>(options_.keep_cases));
-  size_t total = queue.size() + keep * static_cast<size_t>(N - 1);
-  std::map<std::pair<size_t, int>, ExperimentRunResult> results;
-  bool selected = screened == 0;
-
-  g_stop = 0;
-  struct sigaction sa {
-  }, old_int{}, old_term{};
-  sa.sa_handler = onExperimentStop;
-  sigemptyset(&sa.sa_mask);
-  ::sigaction(SIGINT, &sa, &old_int);
-  ::sigaction(SIGTERM, &sa, &old_term);
-
-  std::vector<Worker> workers;
-  size_t finished = 0;
-  auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
-  auto start = [&](size_t entry, int seed) {
-    int fds[2];
-    if (::pipe(fds) != 0) throw InputError(std::string("experiment: pipe: ") + strerror(errno));
-    std::cerr.flush();
-    std::fflush(nullptr);
-    const pid_t pid = ::fork();
-    if (pid < 0) throw InputError(std::string("experiment: fork: ") + strerror(errno));
-    if (pid == 0) {
-      ::close(fds[0]);
-      std::signal(SIGINT, SIG_DFL);
-      std::signal(SIGTERM, SIG_DFL);
-      ::prctl(PR_SET_PDEATHSIG, SIGTERM);  // the parent died: stop too
-      ExperimentRunResult r;
-      r.entry = entry;
-      r.seed = seed;
-      try {
-        r = runOne(entry, seed);
-      } catch (const std::exception& e) {
-        r.ok = false;
-        r.error = e.what();
-      }
-      const std::string text = r.json().dump();
-      const bool ok = writeAll(fds[1], text.data(), text.size());
-      ::close(fds[1]);
-      std::cerr.flush();
-      ::_exit(ok ? 0 : 1);
-    }
-    ::close(fds[1]);
-    workers.push_back({pid, fds[0], entry, seed, {}});
+  auto job = [&](size_t e, int seed) {
+    return ExperimentJob{"e" + std::to_string(e) + "-seed" + std::to_string(seed),
+                         {{"entry", e}, {"seed", seed}},
+                         std::string(kindName(entries_[e].kind)) + " " + entries_[e].name +
+                             " seed " + std::to_string(seed)};
   };
-  auto report = [&](const ExperimentRunResult& r) {
-    ++finished;
-    if (!options_.progress) return;
-    const ExperimentEntry& e = entries_[r.entry];
-    const double el = elapsed();
-    const double left = el / static_cast<double>(finished) * static_cast<double>(total - finished);
-    if (r.ok) {
-      std::fprintf(stderr,
-                   "experiment: %zu/%zu %s %s seed %d: overall %.1f %%, %s, %d failures, %.1f s "
-                   "simulated; %s elapsed, %s left\n",
-                   finished, total, kindName(e.kind), e.name.c_str(), r.seed, r.scores.overall,
-                   r.completed ? "completed" : "not completed", r.failures, r.traversal_time_s,
-                   formatClock(el).c_str(), formatClock(left).c_str());
+  auto runner = [this](const nlohmann::json& in) {
+    return runOne(in.at("entry").get<size_t>(), in.at("seed").get<int>()).json();
+  };
+  auto progress = [](const nlohmann::json& j) {
+    char b[160];
+    std::snprintf(b, sizeof b, "overall %.1f %%, %s, %d failures, %.1f s simulated",
+                  j.at("scores").at("overall").get<double>(),
+                  j.at("completed").get<bool>() ? "completed" : "not completed",
+                  j.at("failures").get<int>(), j.at("traversal_time_s").get<double>());
+    return std::string(b);
+  };
+  // Stage 1: the library's cases at seed 1 (their result decides which run on) and every other
+  // entry at every seed; stage 2: the best library cases at the other seeds.
+  std::vector<ExperimentJob> stage1;
+  for (size_t e = 0; e < entries_.size(); ++e) {
+    if (entries_[e].kind == ExperimentKind::Library) {
+      stage1.push_back(job(e, 1));
     } else {
-      std::fprintf(stderr, "experiment: %zu/%zu %s %s seed %d: FAILED (%s); %s elapsed, %s left\n",
-                   finished, total, kindName(e.kind), e.name.c_str(), r.seed, r.error.c_str(),
-                   formatClock(el).c_str(), formatClock(left).c_str());
+      for (int s = 1; s <= N; ++s) stage1.push_back(job(e, s));
     }
-  };
-  // Selection (once every library case ran at seed 1): the best by overall score, ties to the
-  // more evaluated case (entry order); their other seeds join the queue.
-  auto select = [&] {
-    std::vector<size_t> ok;
-    for (size_t i = 0; i < entries_.size(); ++i) {
-      if (entries_[i].kind != ExperimentKind::Library) continue;
-      const auto it = results.find({i, 1});
-      if (it != results.end() && it->second.ok) ok.push_back(i);
-    }
-    std::stable_sort(ok.begin(), ok.end(), [&](size_t a, size_t b) {
-      return results.at({a, 1}).scores.overall > results.at({b, 1}).scores.overall;
-    });
-    if (ok.size() > keep) ok.resize(keep);
-    std::sort(ok.begin(), ok.end());
-    out.selected = ok;
-    total = total - keep * static_cast<size_t>(N - 1) + ok.size() * static_cast<size_t>(N - 1);
-    for (size_t i : ok) {
-      for (int s = 2; s <= N; ++s) queue.emplace_back(i, s);
-    }
-    selected = true;
-  };
-  auto screeningDone = [&] {
-    size_t n = 0;
-    for (const auto& [key, r] : results) {
-      if (entries_[key.first].kind == ExperimentKind::Library && key.second == 1) ++n;
-    }
-    return n == screened;
-  };
-
-  while (true) {
-    if (!selected && screeningDone()) select();
-    while (!g_stop && !queue.empty() && workers.size() < static_cast<size_t>(options_.jobs)) {
-      const auto [entry, seed] = queue.front();
-      queue.pop_front();
-      start(entry, seed);
-    }
-    if (workers.empty()) break;
-    if (g_stop) break;
-    std::vector<pollfd> fds;
-    for (const auto& w : workers) fds.push_back({w.fd, POLLIN, 0});
-    const int n = ::poll(fds.data(), fds.size(), 200);
-    if (n < 0 && errno != EINTR) break;
-    std::vector<Worker> running;
-    for (size_t i = 0; i < workers.size(); ++i) {
-      Worker& w = workers[i];
-      bool eof = false;
-      if (n > 0 && (fds[i].revents & (POLLIN | POLLHUP | POLLERR))) {
-        char buf[4096];
-        const ssize_t got = ::read(w.fd, buf, sizeof buf);
-        if (got > 0) {
-          w.out.append(buf, static_cast<size_t>(got));
-        } else if (got == 0 || errno != EINTR) {
-          eof = true;
-        }
-      }
-      if (!eof) {
-        running.push_back(std::move(w));
-        continue;
-      }
-      ::close(w.fd);
-      int status = 0;
-      while (::waitpid(w.pid, &status, 0) < 0 && errno == EINTR) {
-      }
-      ExperimentRunResult r;
-      r.entry = w.entry;
-      r.seed = w.seed;
-      try {
-        r = ExperimentRunResult::fromJson(nlohmann::json::parse(w.out));
-        r.entry = w.entry;
-      } catch (const std::exception&) {
-        // No whole report: the worker was killed or crashed. A failed run, not a lost one.
-        r.ok = false;
-        r.error =
-            WIFSIGNALED(status)
-                ? std::string("the worker was killed by signal ") + std::to_string(WTERMSIG(status))
-                : "the worker ended without a result (status " +
-                      std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) + ")";
-      }
-      if (g_stop) continue;  // the interrupt ended it: neither a result nor a failure
-      results[{r.entry, r.seed}] = r;
-      report(r);
-    }
-    workers = std::move(running);
   }
-  if (g_stop) {
+  auto results = h.run(stage1, runner, progress);
+  auto resultOf = [&](size_t e, int seed) {
+    ExperimentRunResult r = ExperimentRunResult::fromJson(results.at(job(e, seed).key));
+    r.entry = e;
+    r.seed = seed;
+    return r;
+  };
+  if (h.interrupted()) {
     out.interrupted = true;
-    for (auto& w : workers) ::kill(w.pid, SIGTERM);
-    for (auto& w : workers) {
-      int status = 0;
-      while (::waitpid(w.pid, &status, 0) < 0 && errno == EINTR) {
-      }
-      ::close(w.fd);
+    return out;
+  }
+  // Selection: the best by overall score at seed 1, ties to the more evaluated case (entry
+  // order).
+  std::vector<size_t> ok;
+  for (size_t e = 0; e < entries_.size(); ++e) {
+    if (entries_[e].kind != ExperimentKind::Library) continue;
+    out.screening.push_back(resultOf(e, 1));
+    if (out.screening.back().ok) ok.push_back(e);
+  }
+  std::stable_sort(ok.begin(), ok.end(), [&](size_t a, size_t b) {
+    return resultOf(a, 1).scores.overall > resultOf(b, 1).scores.overall;
+  });
+  if (ok.size() > static_cast<size_t>(options_.keep_cases)) ok.resize(options_.keep_cases);
+  std::sort(ok.begin(), ok.end());
+  out.selected = ok;
+  std::vector<ExperimentJob> stage2;
+  for (size_t e : ok) {
+    for (int s = 2; s <= N; ++s) stage2.push_back(job(e, s));
+  }
+  const auto more = h.run(stage2, runner, progress);
+  if (h.interrupted()) {
+    out.interrupted = true;
+    return out;
+  }
+  results.insert(more.begin(), more.end());
+  for (size_t e = 0; e < entries_.size(); ++e) {
+    const bool inSummary =
+        entries_[e].kind != ExperimentKind::Library || std::count(ok.begin(), ok.end(), e) > 0;
+    if (!inSummary) continue;
+    for (int s = 1; s <= N; ++s) {
+      out.runs.push_back(resultOf(e, s));
+      if (!out.runs.back().ok) ++out.failed;
     }
   }
-  ::sigaction(SIGINT, &old_int, nullptr);
-  ::sigaction(SIGTERM, &old_term, nullptr);
-
-  std::vector<bool> inSummary(entries_.size(), false);
-  for (size_t i = 0; i < entries_.size(); ++i) {
-    inSummary[i] = entries_[i].kind != ExperimentKind::Library;
+  for (const auto& r : out.screening) {
+    if (!r.ok && std::count(ok.begin(), ok.end(), r.entry) == 0) ++out.failed;
   }
-  for (size_t i : out.selected) inSummary[i] = true;
-  for (const auto& [key, r] : results) {
-    if (!r.ok) ++out.failed;
-    if (entries_[key.first].kind == ExperimentKind::Library && key.second == 1) {
-      out.screening.push_back(r);
-    }
-    if (inSummary[key.first]) out.runs.push_back(r);
-  }
-  out.wall_s = elapsed();
+  out.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
   return out;
 }
 

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/station/evaluation_pipeline.h"
+#include "app/station/experiment_harness.h"
 #include "app/station/run_scorer.h"
 #include "app/station/scenario.h"
 #include "control/behavior.h"
@@ -93,6 +94,8 @@ class FixedVsAdaptive {
   // Every run in `jobs` worker processes (one process per run, so no run sees another's state
   // and the results do not depend on `jobs`); stops cleanly on SIGINT/SIGTERM (interrupted).
   ExperimentOutcome run() const;
+  // The same through `harness` (its workers, and its stored runs when it has a folder).
+  ExperimentOutcome run(ExperimentHarness& harness) const;
 
   // summary.json and summary.md of an outcome (see README, `ebba experiment`).
   nlohmann::json summary(const ExperimentOutcome& o) const;

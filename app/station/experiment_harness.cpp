@@ -85,6 +85,7 @@ ExperimentHarness::ExperimentHarness(const HarnessOptions& options) : options_(o
   if (options_.jobs < 1 || options_.jobs > 256) {
     throw InputError("experiment: --jobs must be 1..256");
   }
+  if (options_.out_dir.empty()) return;  // in memory: nothing stored, nothing resumed
   runs_dir_ = (fs::path(options_.out_dir) / (options_.name + ".runs")).string();
   std::error_code ec;
   fs::create_directories(runs_dir_, ec);
@@ -111,6 +112,7 @@ ExperimentHarness::ExperimentHarness(const HarnessOptions& options) : options_(o
 
 void ExperimentHarness::store(const std::string& key, const nlohmann::json& input,
                               const nlohmann::json& result) {
+  if (runs_dir_.empty()) return;
   const fs::path file = fs::path(runs_dir_) / (key + ".json");
   const fs::path tmp = fs::path(runs_dir_) / ("." + key + ".json.tmp");
   {

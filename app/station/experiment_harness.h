@@ -29,7 +29,7 @@ using ExperimentJobSummary = std::function<std::string(const nlohmann::json& res
 
 struct HarnessOptions {
   std::string name;      // the experiment's name: DIR/NAME.runs/
-  std::string out_dir;   // DIR
+  std::string out_dir;   // DIR; empty: results are kept in memory only (nothing resumes)
   int jobs = 1;          // worker processes, 1..256
   bool progress = true;  // one line per finished job on stderr, with the time left
 };

@@ -532,73 +532,11 @@ class FixedVsAdaptiveExperiment : public Experiment {
     o.progress = r.progress;
     const FixedVsAdaptive exp(o);
     const auto& entries = exp.entries();
-    auto job = [&](size_t e, int seed) {
-      return ExperimentJob{"e" + std::to_string(e) + "-seed" + std::to_string(seed),
-                           {{"entry", e}, {"seed", seed}},
-                           std::string(kindName(entries[e].kind)) + " " + entries[e].name +
-                               " seed " + std::to_string(seed)};
-    };
-    auto runner = [&exp](const nlohmann::json& in) {
-      const ExperimentRunResult res = exp.runOne(in.at("entry").get<size_t>(), in.at("seed"));
-      nlohmann::json j = res.json();
-      return j;
-    };
-    auto sum = [](const nlohmann::json& j) {
-      return "overall " + fmt1(j.at("scores").at("overall").get<double>()) + " %, " +
-             (j.at("completed").get<bool>() ? "completed" : "not completed");
-    };
-    // Stage 1: the library's cases at seed 1 and every other entry at every seed; stage 2: the
-    // best library cases at the other seeds.
-    std::vector<ExperimentJob> stage1;
-    for (size_t e = 0; e < entries.size(); ++e) {
-      if (entries[e].kind == ExperimentKind::Library) {
-        stage1.push_back(job(e, 1));
-      } else {
-        for (int s = 1; s <= o.seeds; ++s) stage1.push_back(job(e, s));
-      }
-    }
-    auto results = h.run(stage1, runner, sum);
+    const ExperimentOutcome out = exp.run(h);
     ExperimentReport rep;
-    if (h.interrupted()) {
+    if (out.interrupted) {
       rep.interrupted = true;
       return rep;
-    }
-    ExperimentOutcome out;
-    auto resultOf = [&](size_t e, int seed) {
-      ExperimentRunResult res = ExperimentRunResult::fromJson(results.at(job(e, seed).key));
-      res.entry = e;
-      return res;
-    };
-    std::vector<size_t> screened;
-    for (size_t e = 0; e < entries.size(); ++e) {
-      if (entries[e].kind != ExperimentKind::Library) continue;
-      out.screening.push_back(resultOf(e, 1));
-      if (out.screening.back().ok) screened.push_back(e);
-    }
-    std::stable_sort(screened.begin(), screened.end(), [&](size_t a, size_t b) {
-      return resultOf(a, 1).scores.overall > resultOf(b, 1).scores.overall;
-    });
-    if (screened.size() > static_cast<size_t>(o.keep_cases)) screened.resize(o.keep_cases);
-    std::sort(screened.begin(), screened.end());
-    out.selected = screened;
-    std::vector<ExperimentJob> stage2;
-    for (size_t e : screened) {
-      for (int s = 2; s <= o.seeds; ++s) stage2.push_back(job(e, s));
-    }
-    const auto more = h.run(stage2, runner, sum);
-    if (h.interrupted()) {
-      rep.interrupted = true;
-      return rep;
-    }
-    results.insert(more.begin(), more.end());
-    for (size_t e = 0; e < entries.size(); ++e) {
-      const bool inSummary = entries[e].kind != ExperimentKind::Library ||
-                             std::count(screened.begin(), screened.end(), e) > 0;
-      if (!inSummary) continue;
-      for (int s = 1; s <= o.seeds; ++s) {
-        out.runs.push_back(resultOf(e, s));
-        if (!out.runs.back().ok) ++out.failed;
-      }
     }
     rep.failed = out.failed;
     rep.json = exp.summary(out);

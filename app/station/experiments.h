@@ -22,10 +22,10 @@ struct ExperimentRequest {
   ExperimentScale scale = ExperimentScale::Quick;
   int seeds = 0;  // 0: the scale's number of repetitions
   int jobs = 1;
-  std::string out;      // DIR
-  std::string library;  // the knowledge base the configurators draw on
-  std::string robot;    // empty: the experiment's
-  std::string track;    // empty: the experiment's
+  std::string out;          // DIR
+  std::string library;      // the knowledge base the configurators draw on
+  std::string robot;        // empty: the experiment's
+  std::string track;        // empty: the experiment's
   double max_time_s = 0.0;  // simulated seconds per run at most; 0: the experiment's
   bool progress = true;
 };
