@@ -182,6 +182,19 @@ struct ScoreSet {
   }
 };
 
+// One category of a chart of the four scores of 5.3.1 (the series made on first use).
+void addScores(ExperimentChart& chart, const std::string& category, const ScoreSet& s) {
+  if (chart.series.empty()) {
+    chart.y_label = "score (%)";
+    for (const char* n : {"accuracy", "efficiency", "stability", "overall"}) {
+      chart.series.push_back({n, {}});
+    }
+  }
+  chart.categories.push_back(category);
+  const std::vector<double>* v[] = {&s.accuracy, &s.efficiency, &s.stability, &s.overall};
+  for (size_t i = 0; i < 4; ++i) chart.series[i].values.push_back(*v[i]);
+}
+
 void csvScores(std::vector<std::string>& row, const RunScores& s) {
   for (double v : {s.accuracy, s.efficiency, s.stability, s.overall}) row.push_back(fmt1(v));
 }
@@ -319,17 +332,8 @@ class KSweep : public Experiment {
     rep.markdown = md.str();
 
     rep.chart.title = "Scores per K: " + robot + " on " + trackTitle(track) + " (5.3.2, fig 5.6)";
-    rep.chart.y_label = "score (%)";
     rep.chart.x_label = "K (cases merged)";
-    const char* names[] = {"accuracy", "efficiency", "stability", "overall"};
-    for (int i = 0; i < 4; ++i) rep.chart.series.push_back({names[i], {}});
-    for (const auto& [k, s] : standard) {
-      rep.chart.categories.push_back("K = " + std::to_string(k));
-      rep.chart.series[0].values.push_back(s.accuracy);
-      rep.chart.series[1].values.push_back(s.efficiency);
-      rep.chart.series[2].values.push_back(s.stability);
-      rep.chart.series[3].values.push_back(s.overall);
-    }
+    for (const auto& [k, s] : standard) addScores(rep.chart, "K = " + std::to_string(k), s);
     return rep;
   }
 };
@@ -492,19 +496,10 @@ class PrioritizationStudy : public Experiment {
 
     rep.chart.title = "Scores per prioritization: " + robot + " on " + trackTitle(track) +
                       " (5.3.3 fig 5.7, 7.2 fig 7.6)";
-    rep.chart.y_label = "score (%)";
     rep.chart.x_label = "configurator and prioritization";
-    const char* names[] = {"accuracy", "efficiency", "stability", "overall"};
-    for (int i = 0; i < 4; ++i) rep.chart.series.push_back({names[i], {}});
     for (const char* mode : {"cbr", "model"}) {
-      for (const auto& p : presets) {
-        const ScoreSet& s = sets[{mode, p}];
-        rep.chart.categories.push_back(std::string(mode) + " " + p);
-        rep.chart.series[0].values.push_back(s.accuracy);
-        rep.chart.series[1].values.push_back(s.efficiency);
-        rep.chart.series[2].values.push_back(s.stability);
-        rep.chart.series[3].values.push_back(s.overall);
-      }
+      for (const auto& p : presets)
+        addScores(rep.chart, std::string(mode) + " " + p, sets[{mode, p}]);
     }
     return rep;
   }

@@ -20,13 +20,14 @@
 
 #include "cli_run.h"
 #include "core/resources.h"
+#include "experiment_test_util.h"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
 
-const std::string kTrack = std::string(EBBA_TEST_DATA_DIR) + "/../../app/data/tracks/drc_step.yaml";
+const std::string& kTrack = experiment_test::stepTrack();
 
 fs::path scratch(const std::string& name) {
   const fs::path d =
@@ -36,21 +37,7 @@ fs::path scratch(const std::string& name) {
   return d;
 }
 
-// A hexapod library with a few behaviors, recorded on the step track by a scripted operator.
-std::string recordLibrary(const fs::path& dir) {
-  const std::string schedule = (dir / "schedule.yaml").string();
-  // Four behaviors, 7 s each at a constant velocity: whole step cycles of each are evaluated.
-  std::ofstream(schedule) << "drive: velocity\nvelocity: [0.05, 0, 0]\nduration_s: 30\nchanges:\n"
-                             "  - {at_s: 0, behavior: {t_cycle: 2.0}}\n"
-                             "  - {at_s: 7, behavior: {t_cycle: 2.4}}\n"
-                             "  - {at_s: 14, behavior: {t_cycle: 2.2, step_length_z: 0.12}}\n"
-                             "  - {at_s: 21, behavior: {t_cycle: 1.8}}\n";
-  const std::string lib = (dir / "lib.ebba").string();
-  const CliResult r = runCli("record --robot hexapod --track " + kTrack + " --library " + lib +
-                             " --operator tester --schedule " + schedule + " --seed 1");
-  EXPECT_EQ(r.status, 0) << r.out;
-  return lib;
-}
+using experiment_test::recordLibrary;
 
 json readJson(const fs::path& p) {
   std::ifstream f(p);
