@@ -161,51 +161,59 @@ void removeLibrary(const std::string& lib) {
   for (const char* s : {"", "-wal", "-shm"}) fs::remove(lib + s, ec);
 }
 
-int cmdKbStandard(const std::vector<std::string>& argv) {
-  Args args(argv, "kb standard");
-  const std::string robot = args.required("robot");
-  const std::string library = args.required("library");
-  const std::string scale = args.str("scale", "quick");
-  const int jobs = static_cast<int>(args.integer("jobs", 1, 1, 256));
-  const long long seed = args.integer("seed", 0, 0, (1LL << 53));
-  const std::string robotName = fs::path(resolveRobotDir(robot)).filename().string();
-  std::string recipeFile = args.str("recipe", "");
+struct StandardRequest {
+  std::string robot, library, scale, robot_name, recipe_file;
+  int jobs = 1;
+  long long seed = 0;
   // Where the context of every recording and generated experience comes from (README:
   // Perception); a library is best queried with the perception it was recorded with.
   EvaluationOptions evaluation;
-  perceptionArgs(args, "kb standard", evaluation);
-  const std::vector<std::string> perception = perceptionArgList(evaluation);
+};
+
+StandardRequest parse(const std::vector<std::string>& argv) {
+  Args args(argv, "kb standard");
+  StandardRequest r;
+  r.robot = args.required("robot");
+  r.library = args.required("library");
+  r.scale = args.str("scale", "quick");
+  r.jobs = static_cast<int>(args.integer("jobs", 1, 1, 256));
+  r.seed = args.integer("seed", 0, 0, (1LL << 53));
+  r.robot_name = fs::path(resolveRobotDir(r.robot)).filename().string();
+  r.recipe_file = args.str("recipe", "");
+  perceptionArgs(args, "kb standard", r.evaluation);
   args.finish();
-  if (scale != "quick" && scale != "full")
-    throw InputError("kb standard: --scale must be quick or full, got '" + scale + "'");
-  if (recipeFile.empty()) {
-    recipeFile = resourceRoot() + "/standard/" + robotName + ".yaml";
-    if (!fs::exists(recipeFile)) {
-      throw InputError("kb standard: no standard recipe for robot '" + robotName + "' (" +
-                       recipeFile + "); give one with --recipe FILE.yaml");
+  if (r.scale != "quick" && r.scale != "full")
+    throw InputError("kb standard: --scale must be quick or full, got '" + r.scale + "'");
+  if (r.recipe_file.empty()) {
+    r.recipe_file = resourceRoot() + "/standard/" + r.robot_name + ".yaml";
+    if (!fs::exists(r.recipe_file)) {
+      throw InputError("kb standard: no standard recipe for robot '" + r.robot_name + "' (" +
+                       r.recipe_file + "); give one with --recipe FILE.yaml");
     }
   }
-  const Recipe recipe = loadRecipe(recipeFile);
-  const auto t0 = std::chrono::steady_clock::now();
-  auto elapsed = [&] {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  };
+  return r;
+}
 
-  // The library: another robot's is refused before anything runs.
-  if (fs::exists(library)) {
-    BehaviorLibrary::open(library, robotName);
-  } else {
-    const std::string configFile = LibraryConfig::fileFor(robotName);
-    std::ifstream in(configFile);
-    std::stringstream text;
-    text << in.rdbuf();
-    BehaviorLibrary::create(library, LibraryConfig::loadFile(configFile), text.str());
+// The library: another robot's is refused before anything runs; a missing one is created.
+void openOrCreate(const StandardRequest& r) {
+  if (fs::exists(r.library)) {
+    BehaviorLibrary::open(r.library, r.robot_name);
+    return;
   }
+  const std::string configFile = LibraryConfig::fileFor(r.robot_name);
+  std::ifstream in(configFile);
+  std::stringstream text;
+  text << in.rdbuf();
+  BehaviorLibrary::create(r.library, LibraryConfig::loadFile(configFile), text.str());
+}
 
-  // 1. The recordings, up to `jobs` at a time, each into its own library under LIB.standard/.
-  const fs::path work = library + ".standard";
+// Each recording's library under LIB.standard/ (into `libs`); those done before (a .done mark
+// beside them) are skipped, the others start afresh. Returns the recordings to make.
+std::vector<size_t> planRecordings(const StandardRequest& r, const Recipe& recipe,
+                                   std::vector<std::string>& libs) {
+  const fs::path work = r.library + ".standard";
   fs::create_directories(work);
-  std::vector<std::string> libs(recipe.recordings.size());
+  libs.assign(recipe.recordings.size(), "");
   std::vector<size_t> todo;
   for (size_t i = 0; i < recipe.recordings.size(); ++i) {
     char name[32];
@@ -220,6 +228,14 @@ int cmdKbStandard(const std::vector<std::string>& argv) {
       todo.push_back(i);
     }
   }
+  return todo;
+}
+
+// Step 1: the recordings, up to `jobs` at a time, each into its own library under
+// LIB.standard/ (`libs`), those done before skipped. 0, 130 (interrupted) or 4 (failed).
+int recordAll(const StandardRequest& r, const Recipe& recipe, std::vector<std::string>& libs) {
+  const std::vector<std::string> perception = perceptionArgList(r.evaluation);
+  const std::vector<size_t> todo = planRecordings(r, recipe, libs);
   struct sigaction sa {};
   sa.sa_handler = onSignal;
   sigemptyset(&sa.sa_mask);
@@ -231,13 +247,13 @@ int cmdKbStandard(const std::vector<std::string>& argv) {
   size_t next = 0, failed = 0;
   bool forwarded = false;
   while ((next < todo.size() && !g_stop) || !running.empty()) {
-    while (!g_stop && next < todo.size() && running.size() < static_cast<size_t>(jobs)) {
+    while (!g_stop && next < todo.size() && running.size() < static_cast<size_t>(r.jobs)) {
       const size_t i = todo[next++];
       const Recording& rec = recipe.recordings[i];
       std::fprintf(stderr, "kb standard: recording %zu/%zu: %s on %s (%s) ...\n", i + 1,
                    libs.size(), rec.operator_name.c_str(), rec.track.c_str(),
                    fs::path(rec.schedule).filename().c_str());
-      running.push_back({startRecording(robot, rec, libs[i], libs[i] + ".log", perception), i,
+      running.push_back({startRecording(r.robot, rec, libs[i], libs[i] + ".log", perception), i,
                          std::chrono::steady_clock::now()});
     }
     int status = 0;
@@ -283,43 +299,57 @@ int cmdKbStandard(const std::vector<std::string>& argv) {
     std::fprintf(stderr, "kb standard: %zu recording(s) failed; nothing merged\n", failed);
     return 4;
   }
+  return 0;
+}
 
-  // 2. The recordings into the library: one transaction; a repeated merge adds nothing twice.
-  {
-    BehaviorLibrary lib = BehaviorLibrary::open(library, robotName);
-    const auto counts = lib.mergeFrom(libs);
-    std::fprintf(stderr, "kb standard: merged %lld recorded experiences into %s\n",
-                 static_cast<long long>(counts.total_added), library.c_str());
-  }
-
-  // 3. The generation over the obstacle scenes (resumable by itself).
+// Step 3: the generation over the obstacle scenes (resumable by itself).
+GenerationSummary generate(const StandardRequest& r, const Recipe& recipe) {
   GenerationOptions o;
-  o.robot = robot;
-  o.grid_file = recipe.grids.at(scale);
+  o.robot = r.robot;
+  o.grid_file = recipe.grids.at(r.scale);
   o.scenarios_file = recipe.scenarios;
-  o.library = library;
-  o.jobs = jobs;
-  o.seed = static_cast<std::uint64_t>(seed);
+  o.library = r.library;
+  o.jobs = r.jobs;
+  o.seed = static_cast<std::uint64_t>(r.seed);
   o.label = "standard";
-  o.evaluation = evaluation;
+  o.evaluation = r.evaluation;
   KnowledgeGeneration gen(o);
   std::fprintf(stderr, "kb standard: generating %zu behaviors x %zu scenes (%s, %s)\n",
                gen.behaviors().count(), gen.scenes().count(),
                fs::path(o.grid_file).filename().c_str(),
                fs::path(o.scenarios_file).filename().c_str());
-  const GenerationSummary s = gen.run();
+  return gen.run();
+}
+
+int cmdKbStandard(const std::vector<std::string>& argv) {
+  const StandardRequest r = parse(argv);
+  const Recipe recipe = loadRecipe(r.recipe_file);
+  const auto t0 = std::chrono::steady_clock::now();
+  openOrCreate(r);
+  std::vector<std::string> libs;
+  if (const int rc = recordAll(r, recipe, libs)) return rc;
+  // Step 2: the recordings into the library: one transaction; a repeated merge adds nothing
+  // twice.
+  {
+    BehaviorLibrary lib = BehaviorLibrary::open(r.library, r.robot_name);
+    const auto counts = lib.mergeFrom(libs);
+    std::fprintf(stderr, "kb standard: merged %lld recorded experiences into %s\n",
+                 static_cast<long long>(counts.total_added), r.library.c_str());
+  }
+  const GenerationSummary s = generate(r, recipe);
   if (s.interrupted) {
     std::fprintf(stderr, "kb standard: interrupted; run the same command again to continue\n");
     return 130;
   }
   adaptation::ExperienceFilter all;
   all.all_setups = true;
-  const long long total = BehaviorLibrary::open(library, robotName).experienceCount(all);
+  const long long total = BehaviorLibrary::open(r.library, r.robot_name).experienceCount(all);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::printf(
       "standard knowledge base (%s, %s): %zu recordings, %lld generated experiences in %zu "
       "pairs (%zu without experience, %zu failed); %lld experiences in %s; %.0f s\n",
-      robotName.c_str(), scale.c_str(), recipe.recordings.size(), s.experiences, s.pairs_done,
-      s.pairs_empty, s.pairs_failed, total, library.c_str(), elapsed());
+      r.robot_name.c_str(), r.scale.c_str(), recipe.recordings.size(), s.experiences, s.pairs_done,
+      s.pairs_empty, s.pairs_failed, total, r.library.c_str(), wall);
   return s.pairs_failed > 0 ? 4 : 0;
 }
 
