@@ -213,7 +213,7 @@ int cmdExperiment(const std::vector<std::string>& argv) {
     writeText(tmp[0], summary.dump(2) + "\n");
     writeText(tmp[1], md);
     std::string err;
-    if (!renderExperimentChart(summary, tmp[2], &err)) throw InputError(tmp[2], 0, err);
+    if (!renderBoxChart(exp.chart(outcome), tmp[2], &err)) throw InputError(tmp[2], 0, err);
     // summary.json last: once it is there, the other two are too.
     for (size_t i = names.size(); i-- > 0;) fs::rename(tmp[i], dir / names[i]);
   } catch (...) {

@@ -1,21 +1,15 @@
-// The charts of `ebba experiment`, rendered headless into PNGs (Qt Gui, offscreen): the one of
-// `ebba experiment fixed-vs-adaptive` (the overall score of every run, a dot per seed and a bar
-// at the median, grouped by kind) and the box plots of `ebba experiment run NAME`.
+// The figures of `ebba experiment` (box plots of an ExperimentChart), rendered headless into
+// PNGs with Qt Gui on the offscreen platform.
 #pragma once
 
 #include <string>
 
-#include <nlohmann/json.hpp>
-
-#include "app/station/experiments.h"
+#include "app/station/experiment_chart.h"
 
 namespace ebba::app {
 
-// Renders `summary` (summary.json) into `path` as a PNG; false with `error` set if it fails.
-bool renderExperimentChart(const nlohmann::json& summary, const std::string& path,
-                           std::string* error);
-
-// The figure of `ebba experiment run NAME` (grouped box plots) into `path` as a PNG.
+// A figure of `ebba experiment` (grouped box plots) into `path` as a PNG; false with `error`
+// set if it cannot be written.
 bool renderBoxChart(const ExperimentChart& chart, const std::string& path, std::string* error);
 
 // The process's one Qt application on the offscreen platform (made on first use, after every

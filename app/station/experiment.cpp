@@ -1,6 +1,5 @@
 #include "app/station/experiment.h"
 
-
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
@@ -484,6 +483,26 @@ std::string FixedVsAdaptive::markdown(const ExperimentOutcome& o) const {
   }
   if (o.failed > 0) s << o.failed << " runs failed (see failed_runs in summary.json).\n";
   return s.str();
+}
+
+ExperimentChart FixedVsAdaptive::chart(const ExperimentOutcome& o) const {
+  ExperimentChart c;
+  c.title = "Overall score per behavior and mode: " + scenario_.robot->name + " on " +
+            scenario_.track->name;
+  c.y_label = "overall score (%)";
+  c.x_label = "behavior or mode";
+  c.series.push_back({"overall", {}});
+  std::map<size_t, size_t> col;
+  for (const auto& run : o.runs) {
+    if (!run.ok) continue;
+    if (!col.count(run.entry)) {
+      col[run.entry] = c.categories.size();
+      c.categories.push_back(entries_[run.entry].name);
+      c.series[0].values.emplace_back();
+    }
+    c.series[0].values[col[run.entry]].push_back(run.scores.overall);
+  }
+  return c;
 }
 
 }  // namespace ebba::app

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/station/evaluation_pipeline.h"
+#include "app/station/experiment_chart.h"
 #include "app/station/experiment_harness.h"
 #include "app/station/run_scorer.h"
 #include "app/station/scenario.h"
@@ -100,6 +101,8 @@ class FixedVsAdaptive {
   // summary.json and summary.md of an outcome (see README, `ebba experiment`).
   nlohmann::json summary(const ExperimentOutcome& o) const;
   std::string markdown(const ExperimentOutcome& o) const;
+  // The overall score of every finished run, one box per behavior or mode (summary.png).
+  ExperimentChart chart(const ExperimentOutcome& o) const;
 
  private:
   ExperimentOptions options_;

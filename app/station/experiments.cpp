@@ -7,6 +7,7 @@
 #include <limits>
 #include <locale>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include "adaptation/prioritization.h"
@@ -199,6 +200,23 @@ void csvScores(std::vector<std::string>& row, const RunScores& s) {
   for (double v : {s.accuracy, s.efficiency, s.stability, s.overall}) row.push_back(fmt1(v));
 }
 
+// The CSV cells of an autonomous run's result after its parameters (ok, completed, failures,
+// time_s and the four scores), and its scores; a failed run gets ok = 0 alone, is counted in
+// the report, and has none.
+std::optional<RunScores> resultCells(const nlohmann::json& res, std::vector<std::string>& row,
+                                     ExperimentReport& rep) {
+  if (res.contains("error")) {
+    ++rep.failed;
+    row.push_back("0");
+    return std::nullopt;
+  }
+  const RunScores s = RunScores::fromJson(res.at("scores"));
+  row.insert(row.end(), {"1", s.completed ? "1" : "0", std::to_string(s.failures),
+                         fmt1(res.at("traversal_time_s").get<double>())});
+  csvScores(row, s);
+  return s;
+}
+
 // ---- k-sweep (5.3.2, fig 5.6) ----
 
 class KSweep : public Experiment {
@@ -247,22 +265,18 @@ class KSweep : public Experiment {
       const int k = job.input.at("k").get<int>(), seed = job.input.at("seed").get<int>();
       nlohmann::json run = {{"k", k}, {"seed", seed}, {"input", job.input}, {"result", res}};
       std::vector<std::string> row = {std::to_string(k), std::to_string(seed)};
-      if (res.contains("error")) {
-        ++rep.failed;
-        row.push_back("0");
+      const std::optional<RunScores> scores = resultCells(res, row, rep);
+      if (!scores) {
         runs.push_back(run);
         rep.csv_rows.push_back(row);
         continue;
       }
-      const RunScores s = RunScores::fromJson(res.at("scores"));
+      const RunScores& s = *scores;
       const RunScores t = rescore(s, effT, stabT);
       run["scores_thesis_normalization"] = t.json();
       runs.push_back(run);
       standard[k].add(s);
       thesis[k].add(t);
-      row.insert(row.end(), {"1", s.completed ? "1" : "0", std::to_string(s.failures),
-                             fmt1(res.at("traversal_time_s").get<double>())});
-      csvScores(row, s);
       csvScores(row, t);
       row.push_back(formatDouble(s.wh_per_m, 6));
       row.push_back(formatDouble(s.mean_dsa_deg, 6));
@@ -400,17 +414,7 @@ class PrioritizationStudy : public Experiment {
                       {"input", job.input},
                       {"result", res}});
       std::vector<std::string> row = {mode, prio, std::to_string(seed)};
-      if (res.contains("error")) {
-        ++rep.failed;
-        row.push_back("0");
-        rep.csv_rows.push_back(row);
-        continue;
-      }
-      const RunScores s = RunScores::fromJson(res.at("scores"));
-      sets[{mode, prio}].add(s);
-      row.insert(row.end(), {"1", s.completed ? "1" : "0", std::to_string(s.failures),
-                             fmt1(res.at("traversal_time_s").get<double>())});
-      csvScores(row, s);
+      if (const std::optional<RunScores> s = resultCells(res, row, rep)) sets[{mode, prio}].add(*s);
       rep.csv_rows.push_back(row);
     }
 
@@ -564,20 +568,7 @@ class FixedVsAdaptiveExperiment : public Experiment {
       }
       rep.csv_rows.push_back(row);
     }
-    rep.chart.title = "Overall score per behavior and mode: " + o.robot + " on " + o.track;
-    rep.chart.y_label = "overall score (%)";
-    rep.chart.x_label = "behavior or mode";
-    rep.chart.series.push_back({"overall", {}});
-    std::map<size_t, size_t> col;
-    for (const auto& run : out.runs) {
-      if (!run.ok) continue;
-      if (!col.count(run.entry)) {
-        col[run.entry] = rep.chart.categories.size();
-        rep.chart.categories.push_back(entries[run.entry].name);
-        rep.chart.series[0].values.emplace_back();
-      }
-      rep.chart.series[0].values[col[run.entry]].push_back(run.scores.overall);
-    }
+    rep.chart = exp.chart(out);
     return rep;
   }
 };

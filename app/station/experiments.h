@@ -11,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "app/station/experiment_chart.h"
 #include "app/station/experiment_harness.h"
 
 namespace ebba::app {
@@ -28,19 +29,6 @@ struct ExperimentRequest {
   std::string track;        // empty: the experiment's
   double max_time_s = 0.0;  // simulated seconds per run at most; 0: the experiment's
   bool progress = true;
-};
-
-// A figure of box plots: one group per category (x axis), one box per series within it (its
-// quartiles, whiskers to min and max, the median as a bar, every value as a dot).
-struct ExperimentChart {
-  std::string title, y_label, x_label;
-  double y_min = 0.0, y_max = 100.0;
-  std::vector<std::string> categories;
-  struct Series {
-    std::string name;
-    std::vector<std::vector<double>> values;  // per category
-  };
-  std::vector<Series> series;
 };
 
 struct ExperimentReport {

@@ -41,6 +41,19 @@ void drive(RunScorer& scorer, int n, double s0, double s1, double distance, doub
   }
 }
 
+// One control period at s = 0.5 m, 0.3 m off the path at 225 W, that ends a step cycle of mean
+// dsa `dsa_deg`.
+void evaluatedCycle(RunScorer& scorer, double dsa_deg) {
+  RunSample cycle;
+  cycle.dt = 0.1;
+  cycle.path_s_m = 0.5;
+  cycle.distance_to_path_m = 0.3;
+  cycle.power_w = 225.0;
+  cycle.commanded = true;
+  cycle.cycle_dsa_deg = dsa_deg;
+  scorer.sample(cycle);
+}
+
 }  // namespace
 
 // Half-way between every pair of limits scores 50 %: 0.3 m from the path, 1.05 Wh/m, 225 W,
@@ -49,16 +62,8 @@ TEST(RunScorer, NormalizesLinearlyBetweenTheLimits) {
   RunScorer scorer(thesisLimits(), 10.0);
   // 225 W for 16.8 s over 1 m of path: 225 * 16.8 / 3600 = 1.05 Wh.
   drive(scorer, 84, 0.0, 0.5, 0.3, 225.0);
-  RunSample cycle;
-  cycle.dt = 0.1;
-  cycle.path_s_m = 0.5;
-  cycle.distance_to_path_m = 0.3;
-  cycle.power_w = 225.0;
-  cycle.commanded = true;
-  cycle.cycle_dsa_deg = 10.0;
-  scorer.sample(cycle);
-  cycle.cycle_dsa_deg = 20.0;
-  scorer.sample(cycle);
+  evaluatedCycle(scorer, 10.0);
+  evaluatedCycle(scorer, 20.0);
   drive(scorer, 82, 0.5, 1.0, 0.3, 225.0);
   const RunScores s = scorer.scores();
   EXPECT_NEAR(s.accuracy, 50.0, 1e-9);
@@ -85,16 +90,8 @@ TEST(RunScorer, NormalizesLinearlyBetweenTheLimits) {
 TEST(RunScorer, RescoresUnderOtherLimitsAndReadsBackFromJson) {
   RunScorer scorer(thesisLimits(), 10.0);
   drive(scorer, 84, 0.0, 0.5, 0.3, 225.0);
-  RunSample cycle;
-  cycle.dt = 0.1;
-  cycle.path_s_m = 0.5;
-  cycle.distance_to_path_m = 0.3;
-  cycle.power_w = 225.0;
-  cycle.commanded = true;
-  cycle.cycle_dsa_deg = 14.0;
-  scorer.sample(cycle);
-  cycle.cycle_dsa_deg = 16.0;
-  scorer.sample(cycle);
+  evaluatedCycle(scorer, 14.0);
+  evaluatedCycle(scorer, 16.0);
   drive(scorer, 82, 0.5, 1.0, 0.3, 225.0, true, 1);
   const RunScores s = scorer.scores();
   EXPECT_NEAR(s.mean_dsa_deg, 15.0, 1e-12);
