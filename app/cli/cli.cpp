@@ -1,5 +1,6 @@
 #include "app/cli/cli.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -173,6 +174,45 @@ std::vector<double> Args::nums(const std::string& name, size_t expected) {
   if (expected && out.size() != expected) {
     throw InputError(command_ + ": option --" + name + " needs " + std::to_string(expected) +
                      " comma-separated numbers, got '" + s + "'");
+  }
+  return out;
+}
+
+std::vector<std::string> Args::list(const std::string& name, const std::string& def,
+                                    const std::vector<std::string>& allowed) {
+  const std::string s = str(name, def);
+  std::vector<std::string> out;
+  size_t start = 0;
+  while (start <= s.size()) {
+    const size_t comma = s.find(',', start);
+    std::string item =
+        s.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    if (!item.empty()) {
+      if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), item) == allowed.end()) {
+        std::string names;
+        for (const std::string& a : allowed) names += (names.empty() ? "" : ", ") + a;
+        throw InputError(command_ + ": option --" + name + ": unknown '" + item + "' (one of " +
+                         names + ")");
+      }
+      out.push_back(std::move(item));
+    }
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  if (out.empty()) throw InputError(command_ + ": option --" + name + " is an empty list");
+  return out;
+}
+
+std::vector<double> Args::numList(const std::string& name, const std::string& def, double min,
+                                  double max) {
+  std::vector<double> out;
+  for (const std::string& item : list(name, def)) {
+    const auto v = parseDouble(item);
+    if (!v || !std::isfinite(*v) || *v < min || *v > max) {
+      throw InputError(command_ + ": option --" + name + ": '" + item + "' is not a number in [" +
+                       formatDouble(min) + ", " + formatDouble(max) + "]");
+    }
+    out.push_back(*v);
   }
   return out;
 }

@@ -57,6 +57,13 @@ class Args {
   double num(const std::string& name, double def, double min, double max);
   long long integer(const std::string& name, long long def, long long min, long long max);
   std::vector<double> nums(const std::string& name, size_t expected);  // "a,b,c"
+  // "a,b,c" with the default `def` when absent; empty items are skipped, an empty list is an
+  // InputError. `allowed`, when not empty, is the closed set the items must come from.
+  std::vector<std::string> list(const std::string& name, const std::string& def,
+                                const std::vector<std::string>& allowed = {});
+  // "1,2.5,4" (default `def` when absent), every item a number in [min, max].
+  std::vector<double> numList(const std::string& name, const std::string& def, double min,
+                              double max);
   std::vector<std::string> positional() const { return positional_; }
   // Call after reading every option: any option not consumed is an error.
   void finish() const;

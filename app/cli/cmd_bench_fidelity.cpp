@@ -12,8 +12,10 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <iostream>
-#include <sstream>
+#include <map>
+#include <optional>
 
 #include "app/cli/bench_stats.h"
 #include "app/cli/cli.h"
@@ -85,177 +87,192 @@ double deviation(double value, double ref, double floor) {
   return std::abs(value - ref) / std::max(std::abs(ref), floor);
 }
 
-std::vector<double> numList(const std::string& s, const std::string& option) {
-  std::vector<double> out;
-  std::stringstream ss(s);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    try {
-      size_t used = 0;
-      const double v = std::stod(item, &used);
-      if (used != item.size() || !(v > 0.0)) throw std::invalid_argument(item);
-      out.push_back(v);
-    } catch (const std::exception&) {
-      throw InputError("bench fidelity: --" + option + ": '" + item + "' is not a positive number");
+// The walking figures compared with the reference: velocity, drift, ssm, dsa, power,
+// penetration. Figures near zero are compared against a floor instead (1 cm/s, 1 deg of drift,
+// 1 cm of ssm, 1 deg of dsa, 1 W, 1 mm of penetration).
+using Deviations = std::array<double, 6>;
+Deviations deviations(const Figures& f, const Figures& r) {
+  return {deviation(f.vx, r.vx, 0.01),      deviation(f.drift_deg, r.drift_deg, 1.0),
+          deviation(f.ssm, r.ssm, 0.01),    deviation(f.dsa, r.dsa, 1.0),
+          deviation(f.power, r.power, 1.0), deviation(f.penetration_mm, r.penetration_mm, 1.0)};
+}
+
+struct FidelityOptions {
+  double seconds = 40.0;
+  std::vector<std::string> robots, tracks;
+  std::vector<double> iterations, steps_ms;
+  double tolerance = 0.05;
+  sim::PhysicsParams ref;  // the reference: the physics options with a ref- prefix
+  double sor = 0.0;
+  bool json = false;
+};
+
+FidelityOptions parseFidelity(const std::vector<std::string>& argv) {
+  Args args(argv, "bench fidelity");
+  FidelityOptions o;
+  o.seconds = args.num("seconds", 40.0, 2.001, 1e4);
+  o.robots = args.list("robots", "hexapod,quadruped");
+  o.tracks = args.list("tracks", "flat,drc");
+  o.iterations = args.numList("iterations", "10,20,40,80", 1, 10000);
+  o.steps_ms = args.numList("steps-ms", "0.5,1,2", 1e-3, 10.0);
+  o.tolerance = args.num("tolerance", 0.05, 0.0, 10.0);
+  const std::string refStepper = args.str("ref-stepper", "exact");
+  if (refStepper != "exact" && refStepper != "quickstep")
+    throw InputError("bench fidelity: --ref-stepper must be quickstep or exact");
+  o.ref.stepper = refStepper == "quickstep" ? sim::Stepper::QuickStep : sim::Stepper::Exact;
+  o.ref.step_s = args.num("ref-step", 0.0005, 1e-6, 0.01);
+  o.ref.iterations = static_cast<int>(args.integer("ref-iterations", 200, 1, 10000));
+  o.ref.servo_damping = args.num("servo-damping", o.ref.servo_damping);
+  o.sor = args.num("sor", o.ref.sor_w);
+  o.json = args.flag("json");
+  args.finish();
+  for (const double it : o.iterations) {
+    if (it != std::floor(it))
+      throw InputError("bench fidelity: --iterations must be whole numbers");
+  }
+  return o;
+}
+
+struct FidelityRow {
+  std::string robot, track;
+  sim::PhysicsParams physics;
+  Figures figures;
+  bool reference = false;
+  double deviation_over_allowed = 0.0;  // the worst walking figure's deviation / its allowance
+  bool within = false;
+};
+
+struct FidelityResult {
+  std::vector<FidelityRow> rows;
+  std::optional<std::pair<double, int>> cheapest;  // step (s), iterations within everywhere
+};
+
+// One robot on one track: the reference, its repeatability (the exact stepper at half the
+// step: a figure that moves more than the tolerance between the two, a chaotic heading drift,
+// is allowed that much) and every quickstep setting, each row handed to `onRow` as it ends.
+std::vector<FidelityRow> compareOnTrack(const FidelityOptions& o, const std::string& robot,
+                                        const std::string& track,
+                                        const std::function<void(const FidelityRow&)>& onRow) {
+  const Figures r = walk(robot, track, o.ref, o.seconds);
+  sim::PhysicsParams half = o.ref;
+  half.step_s = o.ref.step_s / 2.0;
+  const Figures r2 = walk(robot, track, half, o.seconds);
+  Deviations allowed = deviations(r2, r);
+  for (double& a : allowed) a = std::max(a, o.tolerance);
+  std::vector<FidelityRow> rows;
+  auto add = [&](const sim::PhysicsParams& p, const Figures& f, bool isRef) {
+    FidelityRow row{robot, track, p, f, isRef, 0.0, false};
+    const Deviations d = deviations(f, r);
+    for (size_t i = 0; i < d.size(); ++i)
+      row.deviation_over_allowed = std::max(row.deviation_over_allowed, d[i] / allowed[i]);
+    row.within = !f.diverged && f.falls == r.falls && row.deviation_over_allowed <= 1.0;
+    if (onRow) onRow(row);
+    rows.push_back(row);
+  };
+  add(o.ref, r, true);
+  add(half, r2, true);
+  for (const double ms : o.steps_ms) {
+    for (const double it : o.iterations) {
+      sim::PhysicsParams p;
+      p.stepper = sim::Stepper::QuickStep;
+      p.servo_damping = o.ref.servo_damping;
+      p.sor_w = o.sor;
+      p.step_s = ms / 1000.0;
+      p.iterations = static_cast<int>(it);
+      add(p, walk(robot, track, p, o.seconds), false);
     }
   }
-  if (out.empty()) throw InputError("bench fidelity: --" + option + " is empty");
-  return out;
+  return rows;
 }
 
-std::vector<std::string> strList(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream ss(s);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    if (!item.empty()) out.push_back(item);
-  }
-  return out;
-}
-
-int benchFidelity(const std::vector<std::string>& argv) {
-  Args args(argv, "bench fidelity");
-  const double seconds = args.num("seconds", 40.0);
-  const std::vector<std::string> robots = strList(args.str("robots", "hexapod,quadruped"));
-  const std::vector<std::string> tracks = strList(args.str("tracks", "flat,drc"));
-  const std::vector<double> iterations =
-      numList(args.str("iterations", "10,20,40,80"), "iterations");
-  const std::vector<double> steps_ms = numList(args.str("steps-ms", "0.5,1,2"), "steps-ms");
-  const double tolerance = args.num("tolerance", 0.05);
-  // The reference: the physics options with a ref- prefix.
-  sim::PhysicsParams ref;
-  ref.stepper = sim::Stepper::Exact;
-  ref.step_s = args.num("ref-step", 0.0005);
-  ref.iterations = static_cast<int>(args.integer("ref-iterations", 200));
-  ref.servo_damping = args.num("servo-damping", ref.servo_damping);
-  const double sor = args.num("sor", ref.sor_w);
-  const std::string refStepper = args.str("ref-stepper", "exact");
-  const bool json = args.flag("json");
-  args.finish();
-  if (!(seconds > 2.0) || seconds > 1e4)
-    throw InputError("bench fidelity: --seconds must be in (2, 1e4]");
-  if (refStepper == "quickstep") {
-    ref.stepper = sim::Stepper::QuickStep;
-  } else if (refStepper != "exact") {
-    throw InputError("bench fidelity: --ref-stepper must be quickstep or exact");
-  }
-  if (!(ref.step_s > 0.0) || ref.step_s > 0.01)
-    throw InputError("bench fidelity: --ref-step must be in (0, 0.01] s");
-  if (ref.iterations < 1 || ref.iterations > 10000)
-    throw InputError("bench fidelity: --ref-iterations must be 1..10000");
-  for (const double it : iterations) {
-    if (it != std::floor(it) || it > 10000)
-      throw InputError("bench fidelity: --iterations must be whole numbers <= 10000");
-  }
-  for (const double ms : steps_ms) {
-    if (ms > 10.0) throw InputError("bench fidelity: --steps-ms must be <= 10");
-  }
-
-  nlohmann::json rows = nlohmann::json::array();
-  if (!json) {
-    std::printf("%-9s %-5s %-9s %6s %5s %8s %7s %8s %7s %6s %7s %5s %7s %9s %7s %5s\n", "robot",
-                "track", "stepper", "step", "iter", "vx", "vx/3.9", "drift", "ssm", "dsa", "power",
-                "falls", "pen_mm", "cpu/sim_s", "dev/tol", "ok");
-  }
+FidelityResult computeFidelity(const FidelityOptions& o,
+                               const std::function<void(const FidelityRow&)>& onRow) {
+  FidelityResult res;
   // Settings within the tolerance for every robot and track: the candidates for the default.
   std::map<std::pair<double, int>, bool> allWithin;
   std::map<std::pair<double, int>, double> cost;
-  for (const std::string& robot : robots) {
-    for (const std::string& track : tracks) {
-      const Figures r = walk(robot, track, ref, seconds);
-      // The reference's own repeatability: the exact stepper at half its step. A figure that
-      // moves more than the tolerance between the two (a chaotic heading drift) is allowed
-      // that much.
-      sim::PhysicsParams half = ref;
-      half.step_s = ref.step_s / 2.0;
-      const Figures r2 = walk(robot, track, half, seconds);
-      auto deviations = [&](const Figures& f) {
-        // Figures near zero are compared against a floor instead (1 cm/s, 1 deg of drift, 1 cm
-        // of ssm, 1 deg of dsa, 1 W, 1 mm of penetration).
-        return std::array<double, 6>{
-            deviation(f.vx, r.vx, 0.01),      deviation(f.drift_deg, r.drift_deg, 1.0),
-            deviation(f.ssm, r.ssm, 0.01),    deviation(f.dsa, r.dsa, 1.0),
-            deviation(f.power, r.power, 1.0), deviation(f.penetration_mm, r.penetration_mm, 1.0)};
-      };
-      std::array<double, 6> allowed = deviations(r2);
-      for (double& a : allowed) a = std::max(a, tolerance);
-      auto emit = [&](const sim::PhysicsParams& p, const Figures& f, bool isRef) {
-        // The worst deviation over the walking figures as a fraction of what it is allowed.
-        const std::array<double, 6> d = deviations(f);
-        double dev = 0.0;
-        for (size_t i = 0; i < d.size(); ++i) dev = std::max(dev, d[i] / allowed[i]);
-        const bool within = !f.diverged && f.falls == r.falls && dev <= 1.0;
-        const std::string stepper = stepperName(p.stepper);
-        rows.push_back({{"robot", robot},
-                        {"track", track},
-                        {"reference", isRef},
-                        {"stepper", stepper},
-                        {"step_s", p.step_s},
-                        {"iterations", p.iterations},
-                        {"velocity_mps", f.vx},
-                        {"velocity_over_eq_3_9", f.vx_ratio},
-                        {"heading_drift_deg", f.drift_deg},
-                        {"ssm_m", f.ssm},
-                        {"dsa_deg", f.dsa},
-                        {"power_w", f.power},
-                        {"falls", f.falls},
-                        {"max_penetration_mm", f.penetration_mm},
-                        {"rms_roll_pitch_deg", f.rms_roll_pitch_deg},
-                        {"cycles", f.cycles},
-                        {"diverged", f.diverged},
-                        {"cpu_s_per_sim_s", f.cpu_per_sim_s},
-                        {"deviation_over_allowed", dev},
-                        {"within_tolerance", within}});
-        if (!json) {
-          std::printf(
-              "%-9s %-5s %-9s %6.2f %5d %8.4f %7.3f %8.2f %7.4f %6.2f %7.1f %5d %7.2f %9.4f "
-              "%7.2f %5s\n",
-              robot.c_str(), track.c_str(), stepper.c_str(), p.step_s * 1000.0,
-              p.stepper == sim::Stepper::Exact ? 0 : p.iterations, f.vx, f.vx_ratio, f.drift_deg,
-              f.ssm, f.dsa, f.power, f.falls, f.penetration_mm, f.cpu_per_sim_s, dev,
-              isRef ? "ref" : (within ? "yes" : "no"));
-          std::fflush(stdout);
-        }
-        return within;
-      };
-      emit(ref, r, true);
-      emit(half, r2, true);
-      for (const double ms : steps_ms) {
-        for (const double it : iterations) {
-          sim::PhysicsParams p;
-          p.stepper = sim::Stepper::QuickStep;
-          p.servo_damping = ref.servo_damping;
-          p.sor_w = sor;
-          p.step_s = ms / 1000.0;
-          p.iterations = static_cast<int>(it);
-          const Figures f = walk(robot, track, p, seconds);
-          const auto key = std::make_pair(p.step_s, p.iterations);
-          const bool w = emit(p, f, false);
-          allWithin[key] = (allWithin.count(key) ? allWithin[key] : true) && w;
-          cost[key] += f.cpu_per_sim_s;
-        }
+  for (const std::string& robot : o.robots) {
+    for (const std::string& track : o.tracks) {
+      for (const FidelityRow& row : compareOnTrack(o, robot, track, onRow)) {
+        res.rows.push_back(row);
+        if (row.reference) continue;
+        const auto key = std::make_pair(row.physics.step_s, row.physics.iterations);
+        allWithin[key] = (allWithin.count(key) ? allWithin[key] : true) && row.within;
+        cost[key] += row.figures.cpu_per_sim_s;
       }
     }
   }
-  // The cheapest setting within the tolerance everywhere.
-  std::pair<double, int> best{0.0, 0};
-  double bestCost = 1e300;
+  double bestCost = 1e300;  // the cheapest setting within the tolerance everywhere
   for (const auto& [key, ok] : allWithin) {
     if (ok && cost[key] < bestCost) {
       bestCost = cost[key];
-      best = key;
+      res.cheapest = key;
     }
   }
-  if (json) {
-    nlohmann::json out = {{"rows", rows}, {"seconds", seconds}, {"tolerance", tolerance}};
-    if (best.second > 0)
-      out["cheapest_within"] = {{"step_s", best.first}, {"iterations", best.second}};
+  return res;
+}
+
+nlohmann::json rowJson(const FidelityRow& row) {
+  const Figures& f = row.figures;
+  return {{"robot", row.robot},
+          {"track", row.track},
+          {"reference", row.reference},
+          {"stepper", stepperName(row.physics.stepper)},
+          {"step_s", row.physics.step_s},
+          {"iterations", row.physics.iterations},
+          {"velocity_mps", f.vx},
+          {"velocity_over_eq_3_9", f.vx_ratio},
+          {"heading_drift_deg", f.drift_deg},
+          {"ssm_m", f.ssm},
+          {"dsa_deg", f.dsa},
+          {"power_w", f.power},
+          {"falls", f.falls},
+          {"max_penetration_mm", f.penetration_mm},
+          {"rms_roll_pitch_deg", f.rms_roll_pitch_deg},
+          {"cycles", f.cycles},
+          {"diverged", f.diverged},
+          {"cpu_s_per_sim_s", f.cpu_per_sim_s},
+          {"deviation_over_allowed", row.deviation_over_allowed},
+          {"within_tolerance", row.within}};
+}
+
+void printFidelityHeader() {
+  std::printf("%-9s %-5s %-9s %6s %5s %8s %7s %8s %7s %6s %7s %5s %7s %9s %7s %5s\n", "robot",
+              "track", "stepper", "step", "iter", "vx", "vx/3.9", "drift", "ssm", "dsa", "power",
+              "falls", "pen_mm", "cpu/sim_s", "dev/tol", "ok");
+}
+
+void printFidelityRow(const FidelityRow& row) {
+  const Figures& f = row.figures;
+  const sim::PhysicsParams& p = row.physics;
+  std::printf(
+      "%-9s %-5s %-9s %6.2f %5d %8.4f %7.3f %8.2f %7.4f %6.2f %7.1f %5d %7.2f %9.4f %7.2f %5s\n",
+      row.robot.c_str(), row.track.c_str(), stepperName(p.stepper).c_str(), p.step_s * 1000.0,
+      p.stepper == sim::Stepper::Exact ? 0 : p.iterations, f.vx, f.vx_ratio, f.drift_deg, f.ssm,
+      f.dsa, f.power, f.falls, f.penetration_mm, f.cpu_per_sim_s, row.deviation_over_allowed,
+      row.reference ? "ref" : (row.within ? "yes" : "no"));
+  std::fflush(stdout);
+}
+
+int benchFidelity(const std::vector<std::string>& argv) {
+  const FidelityOptions o = parseFidelity(argv);
+  if (!o.json) printFidelityHeader();
+  const FidelityResult res =
+      computeFidelity(o, o.json ? std::function<void(const FidelityRow&)>() : printFidelityRow);
+  if (o.json) {
+    nlohmann::json rows = nlohmann::json::array();
+    for (const FidelityRow& row : res.rows) rows.push_back(rowJson(row));
+    nlohmann::json out = {{"rows", rows}, {"seconds", o.seconds}, {"tolerance", o.tolerance}};
+    if (res.cheapest) {
+      out["cheapest_within"] = {{"step_s", res.cheapest->first},
+                                {"iterations", res.cheapest->second}};
+    }
     std::cout << out.dump(2) << std::endl;
-  } else if (best.second > 0) {
+  } else if (res.cheapest) {
     std::printf("cheapest setting within %.0f %% everywhere: --step %g --iterations %d\n",
-                tolerance * 100.0, best.first, best.second);
+                o.tolerance * 100.0, res.cheapest->first, res.cheapest->second);
   } else {
-    std::printf("no setting is within %.0f %% everywhere\n", tolerance * 100.0);
+    std::printf("no setting is within %.0f %% everywhere\n", o.tolerance * 100.0);
   }
   return 0;
 }

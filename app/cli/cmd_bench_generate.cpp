@@ -11,7 +11,6 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <sstream>
 
 #include <nlohmann/json.hpp>
 
@@ -70,105 +69,138 @@ GenerateRun generateOnce(GenerationOptions o) {
   return r;
 }
 
-int benchGenerate(const std::vector<std::string>& argv) {
-  Args args(argv, "bench generate");
-  const double seconds = args.num("seconds", 20.0, 0.1, 3600.0);
-  const long long reps = args.integer("reps", 5, 1, 100);
-  const std::string robotsArg = args.str("robots", "hexapod,quadruped");
-  const sim::PhysicsParams physics = physicsArgs(args, "bench generate");
-  // The other side: the physics setting to compare with (the one the robots were tuned at).
-  sim::PhysicsParams baseline = physics;
-  baseline.step_s = args.num("baseline-step", 0.001, 1e-5, 0.01);
-  baseline.iterations = static_cast<int>(args.integer("baseline-iterations", 40, 1, 1000));
-  baseline.stepper = sim::Stepper::QuickStep;
-  const bool json = args.flag("json");
-  args.finish();
+struct GenerateBenchOptions {
+  double seconds = 20.0;  // per pair
+  long long reps = 5;
   std::vector<std::string> robots;
-  {
-    std::stringstream ss(robotsArg);
-    std::string r;
-    while (std::getline(ss, r, ',')) {
-      if (r != "hexapod" && r != "quadruped")
-        throw InputError("bench generate: --robots: unknown robot '" + r + "'");
-      robots.push_back(r);
-    }
-  }
+  sim::PhysicsParams physics, baseline;
+  bool json = false;
+};
+
+GenerateBenchOptions parseGenerateBench(const std::vector<std::string>& argv) {
+  Args args(argv, "bench generate");
+  GenerateBenchOptions o;
+  o.seconds = args.num("seconds", 20.0, 0.1, 3600.0);
+  o.reps = args.integer("reps", 5, 1, 100);
+  o.robots = args.list("robots", "hexapod,quadruped", {"hexapod", "quadruped"});
+  o.physics = physicsArgs(args, "bench generate");
+  // The other side: the physics setting to compare with (the one the robots were tuned at).
+  o.baseline = o.physics;
+  o.baseline.step_s = args.num("baseline-step", 0.001, 1e-5, 0.01);
+  o.baseline.iterations = static_cast<int>(args.integer("baseline-iterations", 40, 1, 1000));
+  o.baseline.stepper = sim::Stepper::QuickStep;
+  o.json = args.flag("json");
+  args.finish();
+  return o;
+}
+
+// The scenes (flat, a slope, rough ground) and a robot's grid: two cycle times and two speeds
+// (the inverse of eq. 3.9 sets the step lengths).
+void writeScenes(const std::string& path) {
+  std::ofstream f(path);
+  f << "length: 8\nscenarios:\n  - {kind: flat}\n  - {kind: slope, angles_deg: [10]}\n"
+       "  - {kind: rough, amplitude: 0.03, seeds: [1]}\n";
+}
+
+void writeGrid(const std::string& path, const std::string& robot, double seconds) {
+  std::ofstream f(path);
+  f << "parameters:\n"
+    << (robot == "hexapod" ? "  t_cycle: {values: [1.5, 2.5]}\n"
+                           : "  t_cycle: {values: [2.5, 4]}\n")
+    << "  step_length_z: {range: [0.06, 0.1], values: 2}\n"
+    << "velocity: [0.05, 0, 0]\nevaluation_s: " << seconds << "\nwarmup_cycles: 1\n";
+}
+
+struct GenerateBenchRow {
+  std::string robot;
+  GenerateRun last, last_baseline;  // the last repetition of each side
+  Spread per_hour, baseline_per_hour, ratio;
+  double sim_per_cpu = 0.0;
+};
+
+GenerateBenchRow benchRobot(const GenerateBenchOptions& o, const std::string& robot,
+                            const fs::path& dir) {
+  const std::string grid = (dir / (robot + "_grid.yaml")).string();
+  writeGrid(grid, robot, o.seconds);
+  GenerationOptions g;
+  g.robot = robot;
+  g.grid_file = grid;
+  g.scenarios_file = (dir / "scenes.yaml").string();
+  g.library = (dir / (robot + ".ebba")).string();
+  g.jobs = 1;
+  g.progress = false;
+  g.physics = o.physics;
+  GenerationOptions gb = g;
+  gb.physics = o.baseline;
+  GenerateBenchRow row;
+  row.robot = robot;
+  const AbResult r = interleaved(
+      static_cast<int>(o.reps),
+      [&] {
+        row.last = generateOnce(g);
+        return row.last.perHour();
+      },
+      [&] {
+        row.last_baseline = generateOnce(gb);
+        return row.last_baseline.perHour();
+      });
+  row.per_hour = r.aSpread();
+  row.baseline_per_hour = r.bSpread();
+  row.ratio = r.ratioSpread();
+  row.sim_per_cpu = row.last.cpu_s > 0.0 ? row.last.pairs * o.seconds / row.last.cpu_s : 0.0;
+  return row;
+}
+
+nlohmann::json rowJson(const GenerateBenchOptions& o, const GenerateBenchRow& row) {
+  return {{"robot", row.robot},
+          {"pairs", row.last.pairs},
+          {"pairs_empty", row.last.empty},
+          {"experiences", row.last.experiences},
+          {"baseline_experiences", row.last_baseline.experiences},
+          {"experiences_per_cpu_hour", spreadJson(row.per_hour)},
+          {"baseline_experiences_per_cpu_hour", spreadJson(row.baseline_per_hour)},
+          {"ratio", spreadJson(row.ratio)},
+          {"step_s", o.physics.step_s},
+          {"iterations", o.physics.iterations},
+          {"baseline_step_s", o.baseline.step_s},
+          {"baseline_iterations", o.baseline.iterations},
+          {"sim_s_per_cpu_s", row.sim_per_cpu}};
+}
+
+void printGenerateHeader(const GenerateBenchOptions& o) {
+  std::printf(
+      "physics: step %g s, %d iterations (%s) against step %g s, %d iterations; CPU "
+      "time of the parent and its workers, %lld interleaved repetitions, median "
+      "[min, max]\n",
+      o.physics.step_s, o.physics.iterations, stepperName(o.physics.stepper).c_str(),
+      o.baseline.step_s, o.baseline.iterations, o.reps);
+  std::printf("%-10s %6s %12s %26s %26s %22s %10s\n", "robot", "pairs", "experiences",
+              "exp/cpu-hour", "baseline exp/cpu-hour", "ratio", "sim_x_cpu");
+}
+
+void printGenerateRow(const GenerateBenchRow& row) {
+  std::printf("%-10s %6zu %5lld/%-6lld %26s %26s %22s %10.1f\n", row.robot.c_str(), row.last.pairs,
+              row.last.experiences, row.last_baseline.experiences,
+              spreadText(row.per_hour, 0).c_str(), spreadText(row.baseline_per_hour, 0).c_str(),
+              spreadText(row.ratio, 3).c_str(), row.sim_per_cpu);
+  std::fflush(stdout);
+}
+
+int benchGenerate(const std::vector<std::string>& argv) {
+  const GenerateBenchOptions o = parseGenerateBench(argv);
   const fs::path dir =
       fs::temp_directory_path() / ("ebba_bench_generate_" + std::to_string(::getpid()));
   fs::create_directories(dir);
-  const std::string scenes = (dir / "scenes.yaml").string();
-  {
-    std::ofstream f(scenes);
-    f << "length: 8\nscenarios:\n  - {kind: flat}\n  - {kind: slope, angles_deg: [10]}\n"
-         "  - {kind: rough, amplitude: 0.03, seeds: [1]}\n";
-  }
+  writeScenes((dir / "scenes.yaml").string());
+  if (!o.json) printGenerateHeader(o);
   nlohmann::json rows = nlohmann::json::array();
-  if (!json) {
-    std::printf(
-        "physics: step %g s, %d iterations (%s) against step %g s, %d iterations; CPU "
-        "time of the parent and its workers, %lld interleaved repetitions, median "
-        "[min, max]\n",
-        physics.step_s, physics.iterations, stepperName(physics.stepper).c_str(), baseline.step_s,
-        baseline.iterations, reps);
-    std::printf("%-10s %6s %12s %26s %26s %22s %10s\n", "robot", "pairs", "experiences",
-                "exp/cpu-hour", "baseline exp/cpu-hour", "ratio", "sim_x_cpu");
-  }
-  for (const std::string& robot : robots) {
-    const std::string grid = (dir / (robot + "_grid.yaml")).string();
-    {
-      std::ofstream f(grid);
-      // Two cycle times and two speeds (the inverse of eq. 3.9 sets the step lengths).
-      f << "parameters:\n"
-        << (robot == "hexapod" ? "  t_cycle: {values: [1.5, 2.5]}\n"
-                               : "  t_cycle: {values: [2.5, 4]}\n")
-        << "  step_length_z: {range: [0.06, 0.1], values: 2}\n"
-        << "velocity: [0.05, 0, 0]\nevaluation_s: " << seconds << "\nwarmup_cycles: 1\n";
-    }
-    GenerationOptions o;
-    o.robot = robot;
-    o.grid_file = grid;
-    o.scenarios_file = scenes;
-    o.library = (dir / (robot + ".ebba")).string();
-    o.jobs = 1;
-    o.progress = false;
-    o.physics = physics;
-    GenerationOptions ob = o;
-    ob.physics = baseline;
-    GenerateRun last, lastBase;
-    const AbResult r = interleaved(
-        static_cast<int>(reps),
-        [&] {
-          last = generateOnce(o);
-          return last.perHour();
-        },
-        [&] {
-          lastBase = generateOnce(ob);
-          return lastBase.perHour();
-        });
-    const Spread a = r.aSpread(), b = r.bSpread(), ratio = r.ratioSpread();
-    const double simPerCpu = last.cpu_s > 0.0 ? last.pairs * seconds / last.cpu_s : 0.0;
-    rows.push_back({{"robot", robot},
-                    {"pairs", last.pairs},
-                    {"pairs_empty", last.empty},
-                    {"experiences", last.experiences},
-                    {"baseline_experiences", lastBase.experiences},
-                    {"experiences_per_cpu_hour", spreadJson(a)},
-                    {"baseline_experiences_per_cpu_hour", spreadJson(b)},
-                    {"ratio", spreadJson(ratio)},
-                    {"step_s", physics.step_s},
-                    {"iterations", physics.iterations},
-                    {"baseline_step_s", baseline.step_s},
-                    {"baseline_iterations", baseline.iterations},
-                    {"sim_s_per_cpu_s", simPerCpu}});
-    if (!json) {
-      std::printf("%-10s %6zu %5lld/%-6lld %26s %26s %22s %10.1f\n", robot.c_str(), last.pairs,
-                  last.experiences, lastBase.experiences, spreadText(a, 0).c_str(),
-                  spreadText(b, 0).c_str(), spreadText(ratio, 3).c_str(), simPerCpu);
-      std::fflush(stdout);
-    }
+  for (const std::string& robot : o.robots) {
+    const GenerateBenchRow row = benchRobot(o, robot, dir);
+    rows.push_back(rowJson(o, row));
+    if (!o.json) printGenerateRow(row);
   }
   fs::remove_all(dir);
-  if (json) std::cout << rows.dump(2) << std::endl;
+  if (o.json) std::cout << rows.dump(2) << std::endl;
   return 0;
 }
 
