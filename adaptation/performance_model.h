@@ -103,11 +103,13 @@ class PerformanceModel {
   void checkLayout(const LibraryConfig& other, const std::string& what) const;
   // The input names: adaptable parameters, then context features.
   std::vector<std::string> inputNames() const;
+  // An experience as the model sees it: x = input(b, z), y = its 10 normalized performance
+  // features. False if a value is not finite; InputError for an experience of another robot.
+  bool toSample(const Experience& e, Eigen::VectorXd* x, Eigen::VectorXd* y) const;
 
  private:
   PerformanceModel(const LibraryConfig& config, const PerformanceModelOptions& options, Sogpr gp,
                    bool hyper_done);
-  bool toSample(const Experience& e, Eigen::VectorXd* x, Eigen::VectorXd* y) const;
   void maybeOptimizeHyper(bool end_of_training);
 
   LibraryConfig config_;

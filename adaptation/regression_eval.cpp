@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "adaptation/exact_gp.h"
+#include "adaptation/issgpr.h"
 
 namespace ebba::adaptation {
 
@@ -107,6 +108,25 @@ RegressReport RegressionEval::crossValidate(const Eigen::MatrixXd& data, int inp
       fr.predict_us_per_sample = usSince(t1) / fr.n_test;
       fr.model_size = gp.size();
       fr.hyper = gp.hyperparameters();
+    } else if (o.model == RegressModel::Issgpr) {
+      // Hyperparameters as given (o.optimize_hyper is not I-SSGPR's: fit them beforehand).
+      IncrementalSsgpr model(inputs, outs, o.issgpr_features, start, rng.next());
+      model.setPriorMean(ytr.colwise().mean().transpose());
+      const auto t0 = Clock::now();
+      for (Eigen::Index i = 0; i < xtr.rows(); ++i)
+        model.learn(xtr.row(i).transpose(), ytr.row(i).transpose());
+      fr.train_us_per_sample = usSince(t0) / fr.n_train;
+      Eigen::VectorXd mean(outs), x(inputs);
+      double var = 0.0;
+      const auto t1 = Clock::now();
+      for (Eigen::Index i = 0; i < xte.rows(); ++i) {
+        x = xte.row(i).transpose();
+        model.predict(x, mean, o.predict_variance ? &var : nullptr);
+        pred.row(i) = mean.transpose();
+      }
+      fr.predict_us_per_sample = usSince(t1) / fr.n_test;
+      fr.model_size = 2 * model.features();
+      fr.hyper = start;
     } else {
       SogprOptions so = o.sogpr;
       if (o.optimize_hyper) {

@@ -1,5 +1,5 @@
-// RegressionEval: k-fold cross-validation of SOGPR or the exact GP on a numeric data set, with
-// min-max scaling to [0, 1], as in thesis 6.3 (MSE on scaled outputs, nMSE, time per sample).
+// RegressionEval: k-fold cross-validation of SOGPR, the exact GP or I-SSGPR on a numeric data set,
+// with min-max scaling to [0, 1], as in thesis 6.3 (MSE on scaled outputs, nMSE, time per sample).
 #pragma once
 
 #include <cstdint>
@@ -22,7 +22,9 @@ struct MinMaxScaler {
   Eigen::MatrixXd apply(const Eigen::MatrixXd& rows) const;
 };
 
-enum class RegressModel { Sogpr, Exact };
+// SOGPR (thesis 6.2), the exact GP (with max_train: a GP on a random subset), and I-SSGPR
+// (adaptation/issgpr.h), a published incremental baseline of constant cost per sample.
+enum class RegressModel { Sogpr, Exact, Issgpr };
 
 struct RegressOptions {
   RegressModel model = RegressModel::Sogpr;
@@ -32,7 +34,8 @@ struct RegressOptions {
   bool optimize_hyper = false;
   int hyper_subset = 500;  // exact GP: ML fit on this many random training points
   HyperOptOptions hyper_opt;
-  int max_train = 0;  // exact GP: random subset of the training fold (0: all)
+  int max_train = 0;          // exact GP: random subset of the training fold (0: all)
+  int issgpr_features = 200;  // I-SSGPR: D random Fourier features (2D basis functions)
   int folds = 5;
   int only_fold = -1;  // >= 0: evaluate this fold only
   std::uint64_t seed = 0;

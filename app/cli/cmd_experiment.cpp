@@ -31,6 +31,7 @@ const char* kUsage =
     "  Every experiment, one line each.\n"
     "ebba experiment run NAME --out DIR [--scale quick|full] [--seeds N] [--jobs N=1]\n"
     "                [--library LIB] [--robot R] [--track T] [--max-time S] [--quiet]\n"
+    "                [--data FILE.csv:N,...]\n"
     "  Runs one (progress and the time left on stderr) into DIR/NAME.json (every run with its\n"
     "  inputs and results), DIR/NAME.csv, DIR/NAME.md (the summary beside the thesis' figures\n"
     "  and whether its finding holds) and DIR/NAME.png. Each finished run is kept in\n"
@@ -38,6 +39,8 @@ const char* kUsage =
     "  that are missing. quick: at most 15 minutes on 2 cores; full: the thesis' size; --seeds\n"
     "  replaces the scale's repetitions, --robot, --track and --max-time (simulated seconds\n"
     "  per run) the experiment's. Exit 4 if a run failed (listed in the report).\n"
+    "  regression takes numeric CSV data sets (--data FILE.csv:N, N input columns) and/or\n"
+    "  knowledge bases (--library A.ebba,B.ebba); --seeds is its number of folds (5).\n"
     "ebba experiment fixed-vs-adaptive --robot R --track T --library FILE --out DIR\n"
     "                [--seeds N=3] [--jobs N=1] [--max-time S=600] [--max-velocity VX=0.1]\n"
     "                [--quiet] [--perception sensed|ground-truth]\n"
@@ -115,7 +118,9 @@ void writeReport(const fs::path& dir, const std::string& name, const ExperimentR
   }
   try {
     std::string err;
-    if (!renderBoxChart(rep.chart, tmp[0], &err)) throw InputError(tmp[0], 0, err);
+    std::vector<const ExperimentChart*> panels{&rep.chart};
+    for (const ExperimentChart& c : rep.more_panels) panels.push_back(&c);
+    if (!renderChart(panels, tmp[0], &err)) throw InputError(tmp[0], 0, err);
     writeText(tmp[1], rep.markdown);
     writeText(tmp[2], reportCsv(rep));
     writeText(tmp[3], rep.json.dump(2) + "\n");
@@ -151,6 +156,7 @@ int cmdRun(const std::vector<std::string>& argv) {
   r.seeds = static_cast<int>(args.integer("seeds", 0, 0, 100));
   r.jobs = static_cast<int>(args.integer("jobs", 1, 1, 256));
   r.library = args.str("library", "");
+  if (args.has("data")) r.data = args.list("data", "");
   r.robot = args.str("robot", "");
   r.track = args.str("track", "");
   r.max_time_s = args.num("max-time", 0.0, 0.0, 86400.0);

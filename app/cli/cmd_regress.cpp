@@ -1,5 +1,5 @@
-// `ebba regress`: k-fold cross-validated accuracy and speed of SOGPR or the exact GP on a CSV
-// data set (thesis 6.3), printed as one JSON object.
+// `ebba regress`: k-fold cross-validated accuracy and speed of SOGPR, the exact GP or I-SSGPR on a
+// CSV data set (thesis 6.3), printed as one JSON object.
 #include <iostream>
 #include <string>
 
@@ -16,7 +16,7 @@ using namespace ebba::adaptation;
 using nlohmann::json;
 
 const char* kUsage =
-    "ebba regress --data FILE.csv --inputs N --model sogpr|exact [options]\n"
+    "ebba regress --data FILE.csv --inputs N --model sogpr|exact|issgpr [options]\n"
     "  data: numeric CSV without header; the first N columns are inputs, the rest outputs.\n"
     "  Inputs and outputs are min-max scaled to [0, 1]; prints one JSON object.\n"
     "  --folds K (5)  --fold I (only fold I)  --seed S (0)\n"
@@ -26,7 +26,8 @@ const char* kUsage =
     "  sogpr (Table 6.1): --budget M (200) --delta-min (0.3) --alpha-mem (0.9)\n"
     "    --replacement window|importance  --importance distance|variance  --adapt-delta\n"
     "    --check-interval (8) --refactor-interval (0)\n"
-    "  exact: --max-train N (random subset of each training fold)  --no-variance";
+    "  exact: --max-train N (random subset of each training fold)  --no-variance\n"
+    "  issgpr (incremental sparse spectrum GP, Gijsberts and Metta 2013): --features D (200)";
 
 json hyperJson(const GpHyperparameters& h) {
   json l = json::array();
@@ -52,8 +53,10 @@ RegressRequest parse(const std::vector<std::string>& argv) {
     o.model = RegressModel::Sogpr;
   } else if (model == "exact") {
     o.model = RegressModel::Exact;
+  } else if (model == "issgpr") {
+    o.model = RegressModel::Issgpr;
   } else {
-    throw ebba::InputError("regress: --model must be sogpr or exact, not '" + model + "'");
+    throw ebba::InputError("regress: --model must be sogpr, exact or issgpr, not '" + model + "'");
   }
   o.folds = static_cast<int>(args.integer("folds", 5, 2, 1000));
   o.only_fold = static_cast<int>(args.integer("fold", -1, -1, 999));
@@ -90,6 +93,7 @@ RegressRequest parse(const std::vector<std::string>& argv) {
   o.sogpr.check_interval = static_cast<int>(args.integer("check-interval", 8, 1, 1000000));
   o.sogpr.refactor_interval = static_cast<int>(args.integer("refactor-interval", 0, 0, 1000000));
   o.max_train = static_cast<int>(args.integer("max-train", 0, 0, 1000000000LL));
+  o.issgpr_features = static_cast<int>(args.integer("features", 200, 1, 5000));
   o.predict_variance = !args.flag("no-variance");
   args.finish();
 

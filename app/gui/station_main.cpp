@@ -19,6 +19,7 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -63,6 +64,234 @@ int refuseToStart(const std::string& message, int status, bool interactive) {
   return status;
 }
 
+// The command line of ebba-station, one member per option.
+struct CommandLine {
+  QCommandLineOption robot{"robot", "Shipped robot name or robot folder (default: the last).", "R"};
+  QCommandLineOption track{"track", "Shipped track name or track YAML file (default: the last).",
+                           "T"};
+  QCommandLineOption package{"package-path",
+                             "Folders where package:// URIs of URDF meshes are found, before "
+                             "$ROS_PACKAGE_PATH (DIR[:DIR...], repeatable).",
+                             "DIR"};
+  QCommandLineOption library{"library", "Behavior library file to record into and adapt from.",
+                             "FILE"};
+  QCommandLineOption op{"operator", "Operator name for recordings and scores.", "NAME"};
+  QCommandLineOption record{"record",
+                            "Record from the start (refused, exit status 2, if the library "
+                            "cannot hold experiences)."};
+  QCommandLineOption follow{"follow-path", "Follow the track's path from the start."};
+  QCommandLineOption mode{"mode",
+                          "Start in this mode: manual, cbr (autonomous case-based) or model "
+                          "(autonomous model-based); autonomous modes follow the path.",
+                          "MODE", "manual"};
+  QCommandLineOption velocity{
+      "velocity-source",
+      "Autonomous modes: step lengths and turn rate from the experience, from eq. 3.9 (eq39), "
+      "or eq. 3.9 corrected by the experience (hybrid).",
+      "SOURCE",
+      QString::fromStdString(ebba::app::toString(ebba::app::AutonomousOptions{}.velocity_source))};
+  QCommandLineOption shot{"screenshot", "Write a PNG of the whole window (with --quit-after).",
+                          "FILE"};
+  QCommandLineOption quit{"quit-after", "Run S seconds of simulated time, then quit.", "S"};
+  QCommandLineOption stats{"stats",
+                           "At exit, print JSON frame statistics of the GUI thread and the "
+                           "simulation's real-time factor."};
+  QCommandLineOption perception{
+      "perception",
+      "Where the state context comes from: ground-truth (the simulator's terrain) or sensed (the "
+      "range sensors through the surface map; M shows the map, R the rays).",
+      "P", "ground-truth"};
+  QCommandLineOption perceptionPose{
+      "perception-pose",
+      "Sensed perception: place the points with the true pose (truth) or the robot's own "
+      "contact odometry and IMU (odometry).",
+      "POSE", "truth"};
+  QCommandLineOption showMap{"show-map",
+                             "Show the sensed surface map from the start (key M; with "
+                             "--perception sensed)."};
+  QCommandLineOption showRays{"show-rays",
+                              "Show the sensor rays from the start (key R; with --perception "
+                              "sensed)."};
+  QCommandLineOption speed{"speed", "Simulation speed: multiple of real time, 0 = max.", "X", "1"};
+
+  void addTo(QCommandLineParser& parser) const {
+    parser.setApplicationDescription(
+        "EBBA operator station: drive and tune legged robots, record knowledge bases.");
+    parser.addHelpOption();
+    parser.addOptions({robot, track, package, library, op, record, follow, mode, velocity,
+                       perception, perceptionPose, showMap, showRays, shot, quit, speed, stats});
+  }
+};
+
+// What the command line asks for.
+struct Launch {
+  ebba::app::StationWindowOptions opts;
+  double quit_after = -1.0;  // < 0: interactive
+  QString shot;
+  bool record = false, follow = false, show_map = false, show_rays = false, stats = false;
+  bool interactive() const { return quit_after < 0.0; }
+};
+
+// A refusal of the command line: the message and the exit status.
+struct Refusal {
+  std::string message;
+  int status = 2;
+};
+
+// --quit-after, --screenshot, --package-path and --speed.
+std::optional<Refusal> parseRun(const QCommandLineParser& parser, const CommandLine& cl, Launch& l,
+                                double* speed) {
+  bool ok = true;
+  if (parser.isSet(cl.quit)) {
+    l.quit_after = parser.value(cl.quit).toDouble(&ok);
+    if (!ok || l.quit_after < 0.0) {
+      l.quit_after = 0.0;  // not interactive: no dialog for a batch run's mistake
+      return Refusal{"--quit-after needs a number of seconds >= 0"};
+    }
+  }
+  std::vector<std::string> packagePath;
+  for (const QString& v : parser.values(cl.package)) {
+    for (const QString& d : v.split(':', Qt::SkipEmptyParts))
+      packagePath.push_back(d.toStdString());
+  }
+  if (parser.isSet(cl.package) && packagePath.empty())
+    return Refusal{"--package-path needs a folder (DIR[:DIR...])"};
+  ebba::setRobotPackagePath(packagePath);
+  *speed = parser.value(cl.speed).toDouble(&ok);
+  if (!ok || *speed < 0.0) return Refusal{"--speed needs a number >= 0"};
+  l.shot = parser.value(cl.shot);
+  if (!l.shot.isEmpty() && l.quit_after < 0.0) {
+    l.quit_after = 0.0;
+    return Refusal{"--screenshot needs --quit-after S"};
+  }
+  return std::nullopt;
+}
+
+// --mode, --velocity-source, --perception, --perception-pose, --show-map and --show-rays.
+std::optional<Refusal> parseModes(const QCommandLineParser& parser, const CommandLine& cl,
+                                  ebba::app::StationWindowOptions& o) {
+  try {
+    o.mode = ebba::app::parseMode(parser.value(cl.mode).toStdString());
+    o.velocity_source = ebba::app::parseVelocitySource(parser.value(cl.velocity).toStdString());
+  } catch (const ebba::InputError& e) {
+    return Refusal{e.what()};
+  }
+  const std::string perception = parser.value(cl.perception).toStdString();
+  if (!ebba::app::parsePerception(perception, &o.perception))
+    return Refusal{"--perception must be sensed or ground-truth, not '" + perception + "'"};
+  const std::string pose = parser.value(cl.perceptionPose).toStdString();
+  if (!ebba::app::parsePerceptionPose(pose, &o.perception_pose))
+    return Refusal{"--perception-pose must be truth or odometry, not '" + pose + "'"};
+  if ((parser.isSet(cl.showMap) || parser.isSet(cl.showRays)) &&
+      o.perception != ebba::app::Perception::Sensed)
+    return Refusal{"--show-map and --show-rays need --perception sensed"};
+  return std::nullopt;
+}
+
+std::optional<Refusal> parseLaunch(const QCommandLineParser& parser, const CommandLine& cl,
+                                   Launch& l) {
+  double speed = 1.0;
+  if (auto r = parseRun(parser, cl, l, &speed)) return r;
+  ebba::app::StationWindowOptions& o = l.opts;
+  if (auto r = parseModes(parser, cl, o)) return r;
+  // The last robot, track and operator persist; a screenshot run uses the defaults.
+  QSettings settings;
+  const bool batch = !l.shot.isEmpty();
+  auto remembered = [&](const QCommandLineOption& opt, const char* key, const char* def) {
+    if (parser.isSet(opt)) return parser.value(opt).toStdString();
+    return batch ? std::string(def) : settings.value(key, def).toString().toStdString();
+  };
+  o.robot = remembered(cl.robot, "station/robot", "hexapod");
+  o.track = remembered(cl.track, "station/track", "flat");
+  o.operator_name = parser.isSet(cl.op)
+                        ? parser.value(cl.op).toStdString()
+                        : settings.value("station/operator", "operator").toString().toStdString();
+  o.library = parser.value(cl.library).toStdString();
+  o.gl = qEnvironmentVariableIntValue("EBBA_NO_GL") == 0;
+  // A screenshot run is a batch job: simulate as fast as possible up to the requested time ...
+  o.speed = batch ? 0.0 : speed;
+  // ... in the default layout and size, the same on every machine.
+  o.restore_layout = !batch;
+  l.record = parser.isSet(cl.record);
+  l.follow = parser.isSet(cl.follow);
+  l.show_map = parser.isSet(cl.showMap);
+  l.show_rays = parser.isSet(cl.showRays);
+  l.stats = parser.isSet(cl.stats);
+  return std::nullopt;
+}
+
+// SIGTERM and SIGINT close the window through the event loop.
+void closeOnSignals(QSocketNotifier& notifier, ebba::app::MainWindow* window) {
+  QObject::connect(&notifier, &QSocketNotifier::activated, window, [window] {
+    unsigned char c = 0;
+    while (::read(g_signal_pipe[0], &c, 1) == 1) {
+    }
+    static bool closing = false;
+    if (closing) return;
+    closing = true;
+    std::cerr << "ebba-station: " << (c == SIGINT ? "SIGINT" : "SIGTERM") << ": closing\n";
+    window->close();
+    QApplication::quit();
+  });
+}
+
+// --quit-after S [--screenshot FILE]: pause at S, grab the window one frame later, quit.
+void quitAfter(ebba::app::MainWindow* w, double quit_after, const QString& shot) {
+  w->runner().pauseAt(quit_after);
+  QObject::connect(w, &ebba::app::MainWindow::refreshed, w, [w, quit_after, shot](double t) {
+    if (t + 1e-9 < quit_after || !w->runner().paused()) return;
+    static bool done = false;
+    if (done) return;
+    done = true;
+    // One more frame so the view shows the final snapshot, then grab the whole window.
+    QTimer::singleShot(100, w, [w, shot] {
+      int rc = 0;
+      if (!shot.isEmpty()) {
+        const QImage img = w->grab().toImage();
+        if (img.isNull() || !img.save(shot, "PNG")) {
+          std::cerr << "ebba-station: error: cannot write screenshot " << shot.toStdString()
+                    << "\n";
+          rc = 1;
+        } else {
+          std::cout << "screenshot written: " << QFileInfo(shot).absoluteFilePath().toStdString()
+                    << "\n";
+        }
+      }
+      QApplication::exit(rc);
+    });
+  });
+}
+
+// --stats: the GUI thread's frame statistics and how the simulation kept up meanwhile.
+void printStats(ebba::app::MainWindow& window, double wall_s, double sim_s, double speed) {
+  const int frames = window.sceneView()->framesRendered();
+  const double render = window.sceneView()->renderSeconds();
+  // Frame time percentiles over the last frames (nearest rank), and the 3D view's share of
+  // the window's area.
+  std::vector<double> ms = window.sceneView()->frameIntervalsMs();
+  std::sort(ms.begin(), ms.end());
+  auto pct = [&ms](double q) {
+    if (ms.empty()) return 0.0;
+    const size_t i = static_cast<size_t>(std::ceil(q * static_cast<double>(ms.size()))) - 1;
+    return ms[std::min(i, ms.size() - 1)];
+  };
+  const QSize v = window.sceneView()->size(), w = window.size();
+  const double share = w.isEmpty() ? 0.0
+                                   : static_cast<double>(v.width()) * v.height() /
+                                         (static_cast<double>(w.width()) * w.height());
+  const std::string requested =
+      speed > 0.0 ? std::to_string(speed) : std::string("null");  // 0: as fast as it can
+  std::printf(
+      "{\"frames\": %d, \"wall_s\": %.3f, \"fps\": %.1f, \"render_ms_per_frame\": %.2f, "
+      "\"frame_ms\": {\"p50\": %.2f, \"p95\": %.2f, \"p99\": %.2f, \"max\": %.2f, \"n\": %zu}, "
+      "\"sim_time_s\": %.3f, \"real_time_factor\": %.3f, \"real_time_factor_requested\": %s, "
+      "\"view_share\": %.3f, \"gl\": %s}\n",
+      frames, wall_s, frames / std::max(1e-9, wall_s), frames ? 1000.0 * render / frames : 0.0,
+      pct(0.5), pct(0.95), pct(0.99), ms.empty() ? 0.0 : ms.back(), ms.size(), sim_s,
+      sim_s / std::max(1e-9, wall_s), requested.c_str(), share,
+      window.sceneView()->hasGl() ? "true" : "false");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -83,234 +312,42 @@ int main(int argc, char** argv) {
   QApplication::setOrganizationName("EBBA");
 
   QCommandLineParser parser;
-  parser.setApplicationDescription(
-      "EBBA operator station: drive and tune legged robots, record knowledge bases.");
-  parser.addHelpOption();
-  QCommandLineOption robotOpt("robot", "Shipped robot name or robot folder (default: the last).",
-                              "R");
-  QCommandLineOption trackOpt("track", "Shipped track name or track YAML file (default: the last).",
-                              "T");
-  QCommandLineOption packageOpt("package-path",
-                                "Folders where package:// URIs of URDF meshes are found, before "
-                                "$ROS_PACKAGE_PATH (DIR[:DIR...], repeatable).",
-                                "DIR");
-  QCommandLineOption libraryOpt("library", "Behavior library file to record into and adapt from.",
-                                "FILE");
-  QCommandLineOption operatorOpt("operator", "Operator name for recordings and scores.", "NAME");
-  QCommandLineOption recordOpt("record",
-                               "Record from the start (refused, exit status 2, if the library "
-                               "cannot hold experiences).");
-  QCommandLineOption followOpt("follow-path", "Follow the track's path from the start.");
-  QCommandLineOption modeOpt("mode",
-                             "Start in this mode: manual, cbr (autonomous case-based) or model "
-                             "(autonomous model-based); autonomous modes follow the path.",
-                             "MODE", "manual");
-  QCommandLineOption velocityOpt(
-      "velocity-source",
-      "Autonomous modes: step lengths and turn rate from the experience, from eq. 3.9 (eq39), "
-      "or eq. 3.9 corrected by the experience (hybrid).",
-      "SOURCE", ebba::app::toString(ebba::app::AutonomousOptions{}.velocity_source));
-  QCommandLineOption shotOpt("screenshot", "Write a PNG of the whole window (with --quit-after).",
-                             "FILE");
-  QCommandLineOption quitOpt("quit-after", "Run S seconds of simulated time, then quit.", "S");
-  QCommandLineOption statsOpt("stats",
-                              "At exit, print JSON frame statistics of the GUI thread and the "
-                              "simulation's real-time factor.");
-  QCommandLineOption perceptionOpt(
-      "perception",
-      "Where the state context comes from: ground-truth (the simulator's terrain) or sensed (the "
-      "range sensors through the surface map; M shows the map, R the rays).",
-      "P", "ground-truth");
-  QCommandLineOption perceptionPoseOpt(
-      "perception-pose",
-      "Sensed perception: place the points with the true pose (truth) or the robot's own "
-      "contact odometry and IMU (odometry).",
-      "POSE", "truth");
-  QCommandLineOption showMapOpt("show-map",
-                                "Show the sensed surface map from the start (key M; with "
-                                "--perception sensed).");
-  QCommandLineOption showRaysOpt("show-rays",
-                                 "Show the sensor rays from the start (key R; with --perception "
-                                 "sensed).");
-  QCommandLineOption speedOpt("speed", "Simulation speed: multiple of real time, 0 = max.", "X",
-                              "1");
-  parser.addOptions({robotOpt, trackOpt, packageOpt, libraryOpt, operatorOpt, recordOpt, followOpt,
-                     modeOpt, velocityOpt, perceptionOpt, perceptionPoseOpt, showMapOpt,
-                     showRaysOpt, shotOpt, quitOpt, speedOpt, statsOpt});
+  const CommandLine cl;
+  cl.addTo(parser);
   parser.process(app);
-
-  bool ok = true;
-  double quitAfter = -1.0;
-  if (parser.isSet(quitOpt)) {
-    quitAfter = parser.value(quitOpt).toDouble(&ok);
-    if (!ok || quitAfter < 0.0) {
-      std::cerr << "ebba-station: error: --quit-after needs a number of seconds >= 0\n";
-      return 2;
-    }
-  }
-  const bool interactive = quitAfter < 0.0;
-  std::vector<std::string> packagePath;
-  for (const QString& v : parser.values(packageOpt)) {
-    for (const QString& d : v.split(':', Qt::SkipEmptyParts))
-      packagePath.push_back(d.toStdString());
-  }
-  if (parser.isSet(packageOpt) && packagePath.empty()) {
-    return refuseToStart("--package-path needs a folder (DIR[:DIR...])", 2, interactive);
-  }
-  ebba::setRobotPackagePath(packagePath);
-  const double speed = parser.value(speedOpt).toDouble(&ok);
-  if (!ok || speed < 0.0) return refuseToStart("--speed needs a number >= 0", 2, interactive);
-  const QString shot = parser.value(shotOpt);
-  ebba::app::Mode mode = ebba::app::Mode::Manual;
-  ebba::app::VelocitySource velocitySource{};
-  try {
-    mode = ebba::app::parseMode(parser.value(modeOpt).toStdString());
-    velocitySource = ebba::app::parseVelocitySource(parser.value(velocityOpt).toStdString());
-  } catch (const ebba::InputError& e) {
-    return refuseToStart(e.what(), 2, interactive);
-  }
-  ebba::app::Perception perception = ebba::app::Perception::GroundTruth;
-  ebba::app::PerceptionPose perceptionPose = ebba::app::PerceptionPose::Truth;
-  if (!ebba::app::parsePerception(parser.value(perceptionOpt).toStdString(), &perception)) {
-    return refuseToStart("--perception must be sensed or ground-truth, not '" +
-                             parser.value(perceptionOpt).toStdString() + "'",
-                         2, interactive);
-  }
-  if (!ebba::app::parsePerceptionPose(parser.value(perceptionPoseOpt).toStdString(),
-                                      &perceptionPose)) {
-    return refuseToStart("--perception-pose must be truth or odometry, not '" +
-                             parser.value(perceptionPoseOpt).toStdString() + "'",
-                         2, interactive);
-  }
-  if ((parser.isSet(showMapOpt) || parser.isSet(showRaysOpt)) &&
-      perception != ebba::app::Perception::Sensed) {
-    return refuseToStart("--show-map and --show-rays need --perception sensed", 2, interactive);
-  }
-  if (!shot.isEmpty() && quitAfter < 0.0) {
-    std::cerr << "ebba-station: error: --screenshot needs --quit-after S\n";
-    return 2;
-  }
-
-  ebba::app::StationWindowOptions opts;
-  // The last robot, track and operator persist; a screenshot run uses the defaults.
-  QSettings settings;
-  const bool batch = !shot.isEmpty();
-  opts.robot = parser.isSet(robotOpt) ? parser.value(robotOpt).toStdString()
-               : batch                ? "hexapod"
-                       : settings.value("station/robot", "hexapod").toString().toStdString();
-  opts.track = parser.isSet(trackOpt) ? parser.value(trackOpt).toStdString()
-               : batch                ? "flat"
-                       : settings.value("station/track", "flat").toString().toStdString();
-  opts.operator_name =
-      parser.isSet(operatorOpt)
-          ? parser.value(operatorOpt).toStdString()
-          : settings.value("station/operator", "operator").toString().toStdString();
-  opts.library = parser.value(libraryOpt).toStdString();
-  opts.velocity_source = velocitySource;
-  opts.mode = mode;
-  opts.perception = perception;
-  opts.perception_pose = perceptionPose;
-  opts.gl = qEnvironmentVariableIntValue("EBBA_NO_GL") == 0;
-  // A screenshot run is a batch job: simulate as fast as possible up to the requested time.
-  opts.speed = shot.isEmpty() ? speed : 0.0;
-  // ... in the default layout and size, the same on every machine.
-  opts.restore_layout = !batch;
+  Launch l;
+  if (const auto refusal = parseLaunch(parser, cl, l))
+    return refuseToStart(refusal->message, refusal->status, l.interactive());
 
   std::unique_ptr<ebba::app::MainWindow> window;
   try {
-    window = std::make_unique<ebba::app::MainWindow>(opts);
+    window = std::make_unique<ebba::app::MainWindow>(l.opts);
   } catch (const ebba::InputError& e) {
-    return refuseToStart(e.what(), 2, interactive);
+    return refuseToStart(e.what(), 2, l.interactive());
   } catch (const std::exception& e) {
-    return refuseToStart(e.what(), 1, interactive);
+    return refuseToStart(e.what(), 1, l.interactive());
   }
-  if (parser.isSet(recordOpt) && !window->canRecord()) {
+  if (l.record && !window->canRecord()) {
     // Asked to record and nothing could be stored: the station must not run for nothing.
-    return refuseToStart("--record: " + window->libraryError(), 2, interactive);
+    return refuseToStart("--record: " + window->libraryError(), 2, l.interactive());
   }
   // The saved size, or 1280x800; never larger than the screen's available area (frame included,
   // which is known once the window is shown).
   window->fitToScreen();
   window->show();
   QTimer::singleShot(0, window.get(), [w = window.get()] { w->fitToScreen(); });
-  if (parser.isSet(recordOpt)) window->setRecording(true);
-  if (parser.isSet(followOpt)) window->setFollowPath(true);
-  if (parser.isSet(showMapOpt)) window->mapAction()->setChecked(true);
-  if (parser.isSet(showRaysOpt)) window->raysAction()->setChecked(true);
-
+  if (l.record) window->setRecording(true);
+  if (l.follow) window->setFollowPath(true);
+  if (l.show_map) window->mapAction()->setChecked(true);
+  if (l.show_rays) window->raysAction()->setChecked(true);
   QSocketNotifier signalNotifier(g_signal_pipe[0], QSocketNotifier::Read);
-  QObject::connect(&signalNotifier, &QSocketNotifier::activated, window.get(), [&window] {
-    unsigned char c = 0;
-    while (::read(g_signal_pipe[0], &c, 1) == 1) {
-    }
-    static bool closing = false;
-    if (closing) return;
-    closing = true;
-    std::cerr << "ebba-station: " << (c == SIGINT ? "SIGINT" : "SIGTERM") << ": closing\n";
-    window->close();
-    QApplication::quit();
-  });
-
-  if (quitAfter >= 0.0) {
-    window->runner().pauseAt(quitAfter);
-    auto* w = window.get();
-    QObject::connect(w, &ebba::app::MainWindow::refreshed, w, [w, quitAfter, shot](double t) {
-      if (t + 1e-9 < quitAfter || !w->runner().paused()) return;
-      static bool done = false;
-      if (done) return;
-      done = true;
-      // One more frame so the view shows the final snapshot, then grab the whole window.
-      QTimer::singleShot(100, w, [w, shot] {
-        int rc = 0;
-        if (!shot.isEmpty()) {
-          const QImage img = w->grab().toImage();
-          if (img.isNull() || !img.save(shot, "PNG")) {
-            std::cerr << "ebba-station: error: cannot write screenshot " << shot.toStdString()
-                      << "\n";
-            rc = 1;
-          } else {
-            std::cout << "screenshot written: " << QFileInfo(shot).absoluteFilePath().toStdString()
-                      << "\n";
-          }
-        }
-        QApplication::exit(rc);
-      });
-    });
-  }
+  closeOnSignals(signalNotifier, window.get());
+  if (!l.interactive()) quitAfter(window.get(), l.quit_after, l.shot);
   QElapsedTimer wall;
   wall.start();
   const double sim0 = window->station().time();
   const int rc = app.exec();
-  if (parser.isSet(statsOpt)) {
-    // The GUI thread's frame statistics and how the simulation kept up meanwhile.
-    const double secs = wall.elapsed() / 1000.0;
-    const int frames = window->sceneView()->framesRendered();
-    const double render = window->sceneView()->renderSeconds();
-    // Frame time percentiles over the last frames (nearest rank), and the 3D view's share of
-    // the window's area.
-    std::vector<double> ms = window->sceneView()->frameIntervalsMs();
-    std::sort(ms.begin(), ms.end());
-    auto pct = [&ms](double q) {
-      if (ms.empty()) return 0.0;
-      const size_t i = static_cast<size_t>(std::ceil(q * static_cast<double>(ms.size()))) - 1;
-      return ms[std::min(i, ms.size() - 1)];
-    };
-    const QSize v = window->sceneView()->size(), w = window->size();
-    const double share = w.isEmpty() ? 0.0
-                                     : static_cast<double>(v.width()) * v.height() /
-                                           (static_cast<double>(w.width()) * w.height());
-    const double simS = window->station().time() - sim0;
-    const std::string requested = opts.speed > 0.0 ? std::to_string(opts.speed)
-                                                   : std::string("null");  // 0: as fast as it can
-    std::printf(
-        "{\"frames\": %d, \"wall_s\": %.3f, \"fps\": %.1f, \"render_ms_per_frame\": %.2f, "
-        "\"frame_ms\": {\"p50\": %.2f, \"p95\": %.2f, \"p99\": %.2f, \"max\": %.2f, \"n\": %zu}, "
-        "\"sim_time_s\": %.3f, \"real_time_factor\": %.3f, \"real_time_factor_requested\": %s, "
-        "\"view_share\": %.3f, \"gl\": %s}\n",
-        frames, secs, frames / std::max(1e-9, secs), frames ? 1000.0 * render / frames : 0.0,
-        pct(0.5), pct(0.95), pct(0.99), ms.empty() ? 0.0 : ms.back(), ms.size(), simS,
-        simS / std::max(1e-9, secs), requested.c_str(), share,
-        window->sceneView()->hasGl() ? "true" : "false");
-  }
+  if (l.stats)
+    printStats(*window, wall.elapsed() / 1000.0, window->station().time() - sim0, l.opts.speed);
   return rc;
 }

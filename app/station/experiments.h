@@ -23,11 +23,12 @@ struct ExperimentRequest {
   ExperimentScale scale = ExperimentScale::Quick;
   int seeds = 0;  // 0: the scale's number of repetitions
   int jobs = 1;
-  std::string out;          // DIR
-  std::string library;      // the knowledge base the configurators draw on
-  std::string robot;        // empty: the experiment's
-  std::string track;        // empty: the experiment's
-  double max_time_s = 0.0;  // simulated seconds per run at most; 0: the experiment's
+  std::string out;                // DIR
+  std::string library;            // the knowledge base the configurators draw on
+  std::vector<std::string> data;  // regression: numeric CSV data sets, "FILE.csv:INPUTS"
+  std::string robot;              // empty: the experiment's
+  std::string track;              // empty: the experiment's
+  double max_time_s = 0.0;        // simulated seconds per run at most; 0: the experiment's
   bool progress = true;
 };
 
@@ -37,8 +38,9 @@ struct ExperimentReport {
   std::vector<std::vector<std::string>> csv_rows;
   std::string markdown;
   ExperimentChart chart;
-  bool interrupted = false;  // no report is written then
-  size_t failed = 0;         // runs that failed (diverged, an error, a killed worker)
+  std::vector<ExperimentChart> more_panels;  // drawn below `chart` in the same NAME.png
+  bool interrupted = false;                  // no report is written then
+  size_t failed = 0;  // runs that failed (diverged, an error, a killed worker)
 };
 
 class Experiment {
