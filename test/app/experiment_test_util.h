@@ -1,16 +1,52 @@
-// What the experiment tests share: the short step track and a small hexapod library recorded on
-// it by a scripted operator.
+// What the experiment tests share: the short step track, a small hexapod library recorded on it
+// by a scripted operator, a scratch folder and readers of the reports.
 #pragma once
+
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include <gtest/gtest.h>
 
 #include "cli_run.h"
 
 namespace experiment_test {
+
+// A fresh folder of the temporary directory for one test.
+inline std::filesystem::path scratch(const std::string& name) {
+  namespace fs = std::filesystem;
+  const fs::path d =
+      fs::temp_directory_path() / ("ebba_harness_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+inline nlohmann::json readJson(const std::filesystem::path& p) {
+  std::ifstream f(p);
+  return nlohmann::json::parse(f);
+}
+
+inline std::string readText(const std::filesystem::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+inline std::vector<std::string> lines(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream s(text);
+  std::string l;
+  while (std::getline(s, l)) out.push_back(l);
+  return out;
+}
 
 // The 0.1 m step of drc (test/app/data/tracks/drc_step.yaml).
 inline const std::string& stepTrack() {

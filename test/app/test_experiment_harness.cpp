@@ -33,14 +33,7 @@ namespace ebba::app {
 namespace {
 
 const std::string& kTrack = experiment_test::stepTrack();
-
-fs::path scratch(const std::string& name) {
-  const fs::path d =
-      fs::temp_directory_path() / ("ebba_harness_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+using experiment_test::scratch;
 
 HarnessOptions options(const fs::path& dir, int jobs = 2) {
   HarnessOptions o;
@@ -177,27 +170,10 @@ TEST(ExperimentHarness, AnInterruptStopsTheWorkersAndKeepsWhatFinished) {
 
 // ---- the experiments through the CLI ----
 
+using experiment_test::lines;
+using experiment_test::readJson;
+using experiment_test::readText;
 using experiment_test::recordLibrary;
-
-json readJson(const fs::path& p) {
-  std::ifstream f(p);
-  return json::parse(f);
-}
-
-std::string readText(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-
-std::vector<std::string> lines(const std::string& text) {
-  std::vector<std::string> out;
-  std::stringstream s(text);
-  std::string l;
-  while (std::getline(s, l)) out.push_back(l);
-  return out;
-}
 
 std::string toyRun(const std::string& name, const std::string& lib, const fs::path& out,
                    int jobs = 2, double max_time = 6.0) {

@@ -1,0 +1,122 @@
+// Shared pieces of the experiments (app/station/experiments*.cpp): number formatting for the
+// reports, medians, the per-scale sizes, one autonomous traversal as a harness job (as `ebba run`
+// does it) and the score columns of 5.3.1.
+#pragma once
+
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "app/station/experiment_chart.h"
+#include "app/station/experiments.h"
+#include "app/station/run_scorer.h"
+
+namespace ebba::app::experiment_util {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+std::string fmt2(double v);
+
+std::string fmt1(double v);
+
+// Quantile q of sorted values (linear between order statistics); NaN for none.
+double quantile(std::vector<double> v, double q);
+
+// "61.2 [55.0, 70.1]": median and range.
+std::string medianRange(const std::vector<double>& v);
+
+// The smallest of 1, 2, 2.5, 5 x 10^k at or above v (v > 0): a round top for a chart's axis.
+double niceCeil(double v);
+
+int seedsFor(const ExperimentRequest& r, int quick, int full);
+
+// A track's name for titles: a shipped name as given, a file by its stem.
+std::string trackTitle(const std::string& track);
+
+double maxTime(const ExperimentRequest& r, double experiments);
+
+const char* scaleName(ExperimentScale s);
+
+void requireLibrary(const Experiment& e, const ExperimentRequest& r);
+
+// ---- one autonomous traversal, as `ebba run` does it ----
+
+struct AutonomousSpec {
+  std::string robot, track, library;
+  std::string mode = "cbr";  // cbr | model
+  int k = 3;
+  std::string prioritization = "path_following";
+  int seed = 1;
+  double max_time_s = 600.0;
+  double max_velocity = 0.1;
+
+  nlohmann::json json() const {
+    return {{"robot", robot},
+            {"track", track},
+            {"library", library},
+            {"mode", mode},
+            {"k", k},
+            {"prioritization", prioritization},
+            {"seed", seed},
+            {"max_time_s", max_time_s},
+            {"max_velocity", max_velocity}};
+  }
+  static AutonomousSpec fromJson(const nlohmann::json& j) {
+    AutonomousSpec s;
+    s.robot = j.at("robot").get<std::string>();
+    s.track = j.at("track").get<std::string>();
+    s.library = j.at("library").get<std::string>();
+    s.mode = j.at("mode").get<std::string>();
+    s.k = j.at("k").get<int>();
+    s.prioritization = j.at("prioritization").get<std::string>();
+    s.seed = j.at("seed").get<int>();
+    s.max_time_s = j.at("max_time_s").get<double>();
+    s.max_velocity = j.at("max_velocity").get<double>();
+    return s;
+  }
+};
+
+// Follows the track's path with a configurator until its end or max_time_s: the options of
+// `ebba run` (a failure sets the robot back to the path, 5.3.1; nothing stored, nothing learned).
+nlohmann::json runAutonomous(const nlohmann::json& input);
+
+std::string autonomousSummary(const nlohmann::json& r);
+
+std::string keyOf(const std::string& a, int b, int seed);
+
+// The score columns of one run under one normalization.
+struct ScoreSet {
+  std::vector<double> accuracy, efficiency, stability, overall;
+  std::vector<double> wh_per_m, dsa;  // the features behind efficiency and stability
+  int completed = 0, failures = 0, runs = 0;
+  void add(const RunScores& s) {
+    wh_per_m.push_back(s.wh_per_m);
+    dsa.push_back(s.mean_dsa_deg);
+    accuracy.push_back(s.accuracy);
+    efficiency.push_back(s.efficiency);
+    stability.push_back(s.stability);
+    overall.push_back(s.overall);
+    completed += s.completed ? 1 : 0;
+    failures += s.failures;
+    ++runs;
+  }
+};
+
+// One category of a chart of the four scores of 5.3.1 (the series made on first use).
+void addScores(ExperimentChart& chart, const std::string& category, const ScoreSet& s);
+
+void csvScores(std::vector<std::string>& row, const RunScores& s);
+
+// The CSV cells of an autonomous run's result after its parameters (ok, completed, failures,
+// time_s and the four scores), and its scores; a failed run gets ok = 0 alone, is counted in
+// the report, and has none.
+std::optional<RunScores> resultCells(const nlohmann::json& res, std::vector<std::string>& row,
+                                     ExperimentReport& rep);
+
+// The experiments beside those of experiments.cpp, for the registry.
+const Experiment& regressionExperiment();
+
+}  // namespace ebba::app::experiment_util
