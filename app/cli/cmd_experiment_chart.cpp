@@ -105,12 +105,14 @@ Frame drawFrame(QPainter& p, const ExperimentChart& c, int width, int origin_y, 
   for (const auto& l : c.lines) names.push_back(l.name);
   double lx = kLeft;
   for (size_t s = 0; s < names.size(); ++s) {
-    const bool dashed = s >= c.series.size() && c.lines[s - c.series.size()].dashed;
-    if (dashed) {
-      p.setPen(QPen(seriesColor(s), 2, Qt::DashLine));
+    const ExperimentChart::Line* line =
+        s >= c.series.size() ? &c.lines[s - c.series.size()] : nullptr;
+    const QColor col = seriesColor(line && line->color >= 0 ? static_cast<size_t>(line->color) : s);
+    if (line && line->dashed) {
+      p.setPen(QPen(col, 2, Qt::DashLine));
       p.drawLine(QPointF(lx, origin_y + 42), QPointF(lx + 12, origin_y + 42));
     } else {
-      p.fillRect(QRectF(lx, origin_y + 36, 12, 12), seriesColor(s));
+      p.fillRect(QRectF(lx, origin_y + 36, 12, 12), col);
     }
     const QString name = QString::fromStdString(names[s]);
     p.setPen(Qt::black);
@@ -224,7 +226,8 @@ void drawLines(QPainter& p, const ExperimentChart& c, const Frame& f) {
   p.setClipRect(f.plot.adjusted(0, -2, 0, 2));
   for (size_t i = 0; i < c.lines.size(); ++i) {
     const auto& l = c.lines[i];
-    const QColor col = seriesColor(c.series.size() + i);
+    const QColor col =
+        seriesColor(l.color >= 0 ? static_cast<size_t>(l.color) : c.series.size() + i);
     if (l.lo.size() == l.x.size() && l.hi.size() == l.x.size() && !l.x.empty()) {
       QPolygonF band;
       for (size_t k = 0; k < l.x.size(); ++k) band << QPointF(xOf(l.x[k]), yOf(l.hi[k]));

@@ -5,8 +5,7 @@
 
 #include "app/cli/cli.h"
 #include "app/cli/physics_args.h"
-#include "app/station/record_schedule.h"
-#include "app/station/session.h"
+#include "app/station/scripted_recording.h"
 #include "core/input_error.h"
 
 namespace ebba::app {
@@ -51,52 +50,14 @@ RecordRequest parse(const std::vector<std::string>& argv) {
   return r;
 }
 
-struct RecordResult {
-  long long stored = 0, behaviors = 0, discarded = 0;
-  int falls = 0;
-  double time_s = 0.0;
-  RunScores scores;
-  bool diverged = false;
-};
+using RecordResult = RecordingResult;
 
-RecordResult compute(RecordRequest r) {
-  const Scenario sc = loadScenario(r.robot, r.track);
-  const control::BehaviorSchema schema = control::BehaviorSchema::fromRobot(*sc.robot);
-  RecordSchedule schedule = RecordSchedule::load(r.schedule, schema);
-  r.session.station.follow.max_velocity_x = schedule.max_velocity;
-  Session session(sc, r.session);
-  session.onStored(printExperience);
-  Station& station = session.station();
-  control::Behavior b = schema.defaults();
-  station.controller().setBehaviorImmediately(b);
-  if (schedule.follow_path) {
-    session.apply(command::FollowPath{true});
-  } else {
-    session.apply(command::Drive{schedule.velocity});
-  }
-  // The scripted operator's behavior changes, at times or path positions. The Station sets
-  // the robot back after a tip-over or a bounds exit (reset_on_failure).
-  const Session::DriveResult res =
-      session.drive(schedule.duration_s, schedule.follow_path, [&](Session& s) {
-        for (const auto& c : schedule.applyDue(s.station(), b)) {
-          std::cerr << "record: " << c.name << " = " << c.requested << " clamped to " << c.applied
-                    << "\n";
-        }
-      });
-  RecordResult out;
-  out.diverged = res.diverged;
-  out.time_s = station.time();
-  const ExperienceRecorder& rec = *session.recorder();
-  adaptation::ExperienceFilter f;
-  f.setup = rec.options().setup;
-  f.operator_name = rec.options().operator_name;
-  f.session = rec.options().session;
-  out.stored = rec.stored();
-  out.behaviors = rec.library().stats(f).behaviors;
-  out.discarded = station.evaluation().cyclesDiscarded();
-  out.falls = station.status().falls;
-  out.scores = session.view()->scores;
-  return out;
+RecordResult compute(const RecordRequest& r) {
+  return recordScripted(loadScenario(r.robot, r.track), r.schedule, r.session, 0.0, printExperience,
+                        [](const control::ClampReport& c) {
+                          std::cerr << "record: " << c.name << " = " << c.requested
+                                    << " clamped to " << c.applied << "\n";
+                        });
 }
 
 void render(const RecordResult& r, const std::string& library) {

@@ -80,6 +80,8 @@ nlohmann::json compute(const RunRequest& r, bool& diverged) {
     const VelocityProfile p = VelocityProfile::load(r.profile);
     endTime = std::min(endTime, p.duration_s);
     profile = std::make_unique<ProfileDriver>(p, station);
+    station.addExperienceListener(
+        [&profile](Station&, const adaptation::Experience& e) { profile->experience(e); });
   } else {
     session.apply(command::FollowPath{true});
   }

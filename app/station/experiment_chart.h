@@ -30,6 +30,7 @@ struct ExperimentChart {
     std::vector<double> x, y;
     std::vector<double> lo, hi;  // empty, or the band at each x
     bool dashed = false;
+    int color = -1;  // the palette's entry, the same in every panel; -1: by position
   };
   std::vector<Line> lines;
   double x_min = 0.0, x_max = 0.0;  // equal: the data's range

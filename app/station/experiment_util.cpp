@@ -101,10 +101,20 @@ nlohmann::json runAutonomous(const nlohmann::json& input) {
              "the physics diverged at t = " + std::to_string(session.station().time()) + " s"}};
   }
   const RunScores s = session.scorer().scores();
+  // The scores along the course (fig 5.5), every 0.5 m of path.
+  nlohmann::json trace = nlohmann::json::array();
+  for (const auto& row : session.scorer().trace()) {
+    nlohmann::json t;
+    for (const char* k : {"s_m", "t_s", "accuracy", "efficiency", "stability", "overall"}) {
+      t[k] = std::round(row.at(k).get<double>() * 1000.0) / 1000.0;
+    }
+    trace.push_back(t);
+  }
   return {{"completed", s.completed},
           {"failures", s.failures},
           {"traversal_time_s", session.station().time()},
-          {"scores", s.json()}};
+          {"scores", s.json()},
+          {"score_trace", trace}};
 }
 
 std::string autonomousSummary(const nlohmann::json& r) {
@@ -147,6 +157,28 @@ std::optional<RunScores> resultCells(const nlohmann::json& res, std::vector<std:
                          fmt1(res.at("traversal_time_s").get<double>())});
   csvScores(row, s);
   return s;
+}
+
+void removeLibraryFiles(const std::string& path) {
+  std::error_code ec;
+  for (const char* suffix : {"", "-wal", "-shm", "-journal"}) {
+    std::filesystem::remove(path + suffix, ec);
+  }
+}
+
+LibraryCopy::LibraryCopy(const std::string& source, const std::string& out)
+    : out_(out), tmp_(out + ".tmp") {
+  removeLibraryFiles(tmp_);
+  std::error_code ec;
+  std::filesystem::copy_file(source, tmp_, ec);
+  if (ec) throw InputError(tmp_, 0, "cannot copy " + source + ": " + ec.message());
+}
+
+void LibraryCopy::commit() {
+  removeLibraryFiles(out_);
+  std::error_code ec;
+  std::filesystem::rename(tmp_, out_, ec);
+  if (ec) throw InputError(out_, 0, "cannot rename " + tmp_ + ": " + ec.message());
 }
 
 }  // namespace ebba::app::experiment_util

@@ -81,6 +81,8 @@ struct AutonomousSpec {
 
 // Follows the track's path with a configurator until its end or max_time_s: the options of
 // `ebba run` (a failure sets the robot back to the path, 5.3.1; nothing stored, nothing learned).
+// The result: completed, failures, traversal_time_s, scores and score_trace (every 0.5 m: s_m,
+// t_s and the four scores).
 nlohmann::json runAutonomous(const nlohmann::json& input);
 
 std::string autonomousSummary(const nlohmann::json& r);
@@ -116,7 +118,26 @@ void csvScores(std::vector<std::string>& row, const RunScores& s);
 std::optional<RunScores> resultCells(const nlohmann::json& res, std::vector<std::string>& row,
                                      ExperimentReport& rep);
 
+// A run that learns into a copy of a library (training runs, learning sessions): the copy is
+// made as OUT.tmp, the run stores into path(), and commit() renames it to OUT once the run's
+// library is closed, so that OUT is there whole or not at all and the source never changes.
+class LibraryCopy {
+ public:
+  LibraryCopy(const std::string& source, const std::string& out);
+  const std::string& path() const { return tmp_; }
+  void commit();
+
+ private:
+  std::string out_, tmp_;
+};
+
+// Removes a library file and SQLite's companions (-wal, -shm, -journal).
+void removeLibraryFiles(const std::string& path);
+
 // The experiments beside those of experiments.cpp, for the registry.
 const Experiment& regressionExperiment();
+const Experiment& cbrVsModelExperiment();
+const Experiment& learningExperiment();
+const Experiment& operatorsExperiment();
 
 }  // namespace ebba::app::experiment_util

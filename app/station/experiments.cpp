@@ -387,8 +387,14 @@ const std::vector<const Experiment*>& experiments() {
   static const FixedVsAdaptiveExperiment fva;
   static const KSweep ks;
   static const PrioritizationStudy pr;
-  static const std::vector<const Experiment*> all = {&fva, &ks, &pr,
-                                                     &experiment_util::regressionExperiment()};
+  // In the thesis' order.
+  static const std::vector<const Experiment*> all = {&experiment_util::operatorsExperiment(),
+                                                     &ks,
+                                                     &pr,
+                                                     &experiment_util::learningExperiment(),
+                                                     &experiment_util::regressionExperiment(),
+                                                     &experiment_util::cbrVsModelExperiment(),
+                                                     &fva};
   return all;
 }
 

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "adaptation/features.h"
 #include "core/input_error.h"
 #include "core/units.h"
 #include "core/yaml_reader.h"
@@ -36,18 +37,50 @@ VelocityProfile VelocityProfile::load(const std::string& file) {
   return p;
 }
 
+ProfileDriver::ProfileDriver(const VelocityProfile& profile, const Station& station)
+    : profile_(profile),
+      step_start_t_(station.time()),
+      step_start_x_(station.status().base.position.x()),
+      last_t_(station.time()),
+      theoretical_(station.status().base.position.head<2>()) {}
+
+void ProfileDriver::experience(const adaptation::Experience& e) {
+  using F = adaptation::PerformanceFeature;
+  const double epd = e.p[static_cast<int>(F::epd)], vib = e.p[static_cast<int>(F::vibration)];
+  if (!std::isfinite(epd) || !std::isfinite(vib)) return;
+  epd_ += epd;
+  vibration_ += vib;
+  ++cycles_;
+}
+
 void ProfileDriver::closeStep(const Station& station, size_t i) {
   const double dt = station.time() - step_start_t_;
   if (i == 0 || dt <= 0.0) return;
+  const Eigen::Vector2d p = station.status().base.position.head<2>();
+  nlohmann::json behavior;
+  const control::Behavior& b = station.controller().appliedBehavior();
+  for (int k = 0; k < control::kBehaviorSize; ++k) behavior[control::paramInfo()[k].name] = b[k];
+  const nlohmann::json none;  // null: no cycle was evaluated in the step
   report_.push_back({{"at_s", profile_.steps[i - 1].at_s},
                      {"commanded_vx", profile_.steps[i - 1].v.vx},
-                     {"actual_vx", (station.status().base.position.x() - step_start_x_) / dt}});
+                     {"actual_vx", (p.x() - step_start_x_) / dt},
+                     {"position_error_m", (p - theoretical_).norm()},
+                     {"cycles", cycles_},
+                     {"mean_epd", cycles_ ? nlohmann::json(epd_ / cycles_) : none},
+                     {"mean_vibration", cycles_ ? nlohmann::json(vibration_ / cycles_) : none},
+                     {"behavior", behavior}});
   step_start_t_ = station.time();
-  step_start_x_ = station.status().base.position.x();
+  step_start_x_ = p.x();
+  epd_ = vibration_ = 0.0;
+  cycles_ = 0;
 }
 
 void ProfileDriver::update(Station& station) {
   const auto& steps = profile_.steps;
+  // The theoretical position advances with the command in force since the last call.
+  const double now = station.time();
+  if (next_ > 0) theoretical_.x() += steps[next_ - 1].v.vx * (now - last_t_);
+  last_t_ = now;
   while (next_ < steps.size() && station.time() >= steps[next_].at_s) {
     closeStep(station, next_);
     ++next_;
@@ -66,6 +99,8 @@ void ProfileDriver::update(Station& station) {
 }
 
 nlohmann::json ProfileDriver::report(const Station& station) {
+  if (next_ > 0) theoretical_.x() += profile_.steps[next_ - 1].v.vx * (station.time() - last_t_);
+  last_t_ = station.time();
   closeStep(station, next_);
   return report_;
 }

@@ -28,15 +28,18 @@ struct VelocityProfile {
   static VelocityProfile load(const std::string& file);
 };
 
-// Follows a profile on a Station: call before every control period.
+// Follows a profile on a Station: call update() before every control period and experience()
+// for every evaluated step cycle.
 class ProfileDriver {
  public:
-  ProfileDriver(const VelocityProfile& profile, const Station& station)
-      : profile_(profile),
-        step_start_t_(station.time()),
-        step_start_x_(station.status().base.position.x()) {}
+  ProfileDriver(const VelocityProfile& profile, const Station& station);
   void update(Station& station);
-  // Closes the last step; the commanded and achieved forward velocity of each step.
+  void experience(const adaptation::Experience& e);
+  // Closes the last step. Per step (command interval, thesis 7.1): the commanded and achieved
+  // forward velocity; the distance between the robot and the theoretical position (the
+  // commanded velocity integrated along the world x axis from the start, whose end the thesis
+  // calls the ideal end point) at the step's end; the mean epd and vibration of the cycles
+  // evaluated in it (null if none); and the behavior applied at its end (fig 7.4).
   nlohmann::json report(const Station& station);
 
  private:
@@ -45,6 +48,10 @@ class ProfileDriver {
   VelocityProfile profile_;
   size_t next_ = 0;
   double step_start_t_ = 0.0, step_start_x_ = 0.0;
+  double last_t_ = 0.0;
+  Eigen::Vector2d theoretical_ = Eigen::Vector2d::Zero();
+  double epd_ = 0.0, vibration_ = 0.0;
+  int cycles_ = 0;
   nlohmann::json report_ = nlohmann::json::array();
 };
 
