@@ -1,6 +1,7 @@
 #include "app/station/experiment.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -227,11 +228,29 @@ ExperimentOutcome FixedVsAdaptive::run(ExperimentHarness& h) const {
   const auto t0 = Clock::now();
   const int N = options_.seeds;
   ExperimentOutcome out;
+  // The key names the track (one harness may hold several courses); the input holds every
+  // option the run depends on, so that a stored run of another library, course or limit is
+  // never taken for this one's.
+  std::string track = std::filesystem::path(options_.track).stem().string();
+  for (char& c : track) {
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_') c = '_';
+  }
   auto job = [&](size_t e, int seed) {
-    return ExperimentJob{"e" + std::to_string(e) + "-seed" + std::to_string(seed),
-                         {{"entry", e}, {"seed", seed}},
-                         std::string(kindName(entries_[e].kind)) + " " + entries_[e].name +
-                             " seed " + std::to_string(seed)};
+    return ExperimentJob{
+        track + "-e" + std::to_string(e) + "-seed" + std::to_string(seed),
+        {{"entry", e},
+         {"name", entries_[e].name},
+         {"kind", kindName(entries_[e].kind)},
+         {"seed", seed},
+         {"robot", options_.robot},
+         {"track", options_.track},
+         {"library", options_.library},
+         {"max_time_s", options_.max_time_s},
+         {"max_velocity", options_.max_velocity},
+         {"perception", perceptionName(options_.evaluation.perception)},
+         {"perception_pose", perceptionPoseName(options_.evaluation.perception_pose)}},
+        std::string(kindName(entries_[e].kind)) + " " + entries_[e].name + " seed " +
+            std::to_string(seed)};
   };
   auto runner = [this](const nlohmann::json& in) {
     return runOne(in.at("entry").get<size_t>(), in.at("seed").get<int>()).json();

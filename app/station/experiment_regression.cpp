@@ -365,7 +365,8 @@ class RegressionExperiment : public Experiment {
     }
     const std::string sogprDefault = "sogpr-M200-dd0.3-a0.9-sw-ft";  // Table 6.1's best values
     // The finding: on the knowledge bases (the noisy locomotion data), the best SOGPR is more
-    // accurate than the bounded-cost baselines (random subset, I-SSGPR).
+    // accurate than the bounded-cost baselines of its size (a GP on 200 random points, I-SSGPR
+    // with 200 basis functions). The best SOGPR is chosen on the same folds, as Table 6.1's.
     bool holds = true, anyKb = false;
     std::ostringstream why;
     for (const DataSet& d : sets) {
@@ -376,8 +377,8 @@ class RegressionExperiment : public Experiment {
       double baseline = 1e300;
       std::string baselineName;
       for (const auto& [name, st] : ms) {
-        if ((name.rfind("subset", 0) == 0 || name.rfind("issgpr", 0) == 0) &&
-            median(st.mse) < baseline) {
+        // The baselines of SOGPR's size: 200 training points or basis functions (M = 200).
+        if ((name == "subset-M200" || name == "issgpr-D100") && median(st.mse) < baseline) {
           baseline = median(st.mse);
           baselineName = name;
         }
@@ -458,6 +459,9 @@ class RegressionExperiment : public Experiment {
           "options: M 200, alpha_mem 0.9, distance delta 0.3 (Charlie 0.5, SpaceClimber 0.4), "
           "sliding window, fixed threshold. EBBA has only the 4449-row Sarcos test split "
           "(../shared/data/README.md).\n\n"
+       << "The best SOGPR options are chosen on the same folds they are scored on, as Table "
+          "6.1's were. The finding compares them with the baselines of the same size (200 points "
+          "or basis functions: subset-M200, issgpr-D100).\n\n"
        << "**Finding (SOGPR is the most accurate method on the noisy locomotion data): "
        << (anyKb ? (holds ? "holds" : "does not hold") : "not measured (no knowledge base given)")
        << "**" << (why.empty() ? "." : " in EBBA: " + why + ".") << "\n";

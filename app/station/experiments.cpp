@@ -325,50 +325,89 @@ class FixedVsAdaptiveExperiment : public Experiment {
   const char* section() const override { return "chapter 7"; }
   const char* summary() const override {
     return "the default, the presets and the library's best behaviors against both "
-           "configurators on one course (chapter 7)";
+           "configurators, on drc (quick) or every shipped course (full) (chapter 7)";
   }
 
   ExperimentReport run(const ExperimentRequest& r, ExperimentHarness& h) const override {
     requireLibrary(*this, r);
-    ExperimentOptions o;
-    o.robot = r.robot.empty() ? "hexapod" : r.robot;
-    o.track = r.track.empty() ? "drc" : r.track;
-    o.library = r.library;
-    o.seeds = seedsFor(r, 3, 5);
-    o.max_time_s = maxTime(r, r.scale == ExperimentScale::Quick ? 300.0 : 600.0);
-    o.progress = r.progress;
-    const FixedVsAdaptive exp(o);
-    const auto& entries = exp.entries();
-    const ExperimentOutcome out = exp.run(h);
+    // Quick: drc; full: every shipped course of the hexapod's thesis chapters.
+    const std::vector<std::string> tracks =
+        !r.track.empty() ? std::vector<std::string>{r.track}
+        : r.scale == ExperimentScale::Quick
+            ? std::vector<std::string>{"drc"}
+            : std::vector<std::string>{"flat", "drc", "indoor", "outdoor"};
     ExperimentReport rep;
-    if (out.interrupted) {
-      rep.interrupted = true;
-      return rep;
+    rep.json = {{"experiment", name()},
+                {"section", section()},
+                {"scale", scaleName(r.scale)},
+                {"library", r.library},
+                {"tracks", nlohmann::json::object()},
+                {"runs", nlohmann::json::array()}};
+    rep.csv_header = {"track",    "kind",   "name",     "seed",       "ok",        "completed",
+                      "failures", "time_s", "accuracy", "efficiency", "stability", "overall"};
+    bool holds = true;
+    for (size_t t = 0; t < tracks.size(); ++t) {
+      const std::string& track = tracks[t];
+      ExperimentOptions o;
+      o.robot = r.robot.empty() ? "hexapod" : r.robot;
+      o.track = track;
+      o.library = r.library;
+      o.seeds = seedsFor(r, 3, 5);
+      o.max_time_s = maxTime(r, r.scale == ExperimentScale::Quick ? 300.0 : 600.0);
+      o.progress = r.progress;
+      const FixedVsAdaptive exp(o);
+      const ExperimentOutcome out = exp.run(h);
+      if (out.interrupted) {
+        ExperimentReport stop;
+        stop.interrupted = true;
+        return stop;
+      }
+      rep.failed += out.failed;
+      nlohmann::json sum = exp.summary(out);
+      const bool here = findingOn(sum);
+      holds = holds && here;
+      for (nlohmann::json run : sum["runs"]) {
+        run["track"] = trackTitle(track);
+        rep.json["runs"].push_back(run);
+      }
+      sum["finding_holds"] = here;
+      rep.json["robot"] = o.robot;
+      rep.json["tracks"][trackTitle(track)] = sum;
+      rep.markdown += (t ? "\n" : "") + exp.markdown(out) +
+                      "\n**Finding (the case-based configurator completes every seed and scores "
+                      "at least 10 points above the best fixed behavior, or completes where no "
+                      "fixed behavior completes every seed): " +
+                      std::string(here ? "holds" : "does not hold") + "** in EBBA on " +
+                      trackTitle(track) + ".\n";
+      csvRows(rep, exp, out, trackTitle(track));
+      (t == 0 ? rep.chart : rep.more_panels.emplace_back()) = exp.chart(out);
     }
-    rep.failed = out.failed;
-    rep.json = exp.summary(out);
-    rep.json["experiment"] = name();
-    rep.json["scale"] = scaleName(r.scale);
-    const bool bestCompleted =
-        !rep.json["best_fixed"].is_null() && rep.json["best_fixed"]["completed_all"].get<bool>();
-    const double best = rep.json["best_fixed"].is_null()
-                            ? 0.0
-                            : rep.json["best_fixed"]["overall_median"].get<double>();
-    const nlohmann::json& cbr = rep.json["cbr"];
-    const bool holds = cbr.is_object() && cbr["completed_all"].get<bool>() &&
-                       (cbr["overall_median"].get<double>() >= best + 10.0 || !bestCompleted);
     rep.json["finding_holds"] = holds;
-    rep.markdown = exp.markdown(out) +
-                   "\n**Finding (the case-based configurator completes every seed and scores at "
-                   "least 10 points above the best fixed behavior, or completes where no fixed "
-                   "behavior completes every seed): " +
-                   std::string(holds ? "holds" : "does not hold") + "** in EBBA on " + o.track +
-                   ".\n";
-    rep.csv_header = {"kind",   "name",     "seed",       "ok",        "completed", "failures",
-                      "time_s", "accuracy", "efficiency", "stability", "overall"};
+    if (tracks.size() > 1) {
+      rep.markdown += std::string("\n**Finding over every course: ") +
+                      (holds ? "holds" : "does not hold") + "**.\n";
+    }
+    return rep;
+  }
+
+ private:
+  static bool findingOn(const nlohmann::json& sum) {
+    const bool bestCompleted =
+        !sum["best_fixed"].is_null() && sum["best_fixed"]["completed_all"].get<bool>();
+    const double best =
+        sum["best_fixed"].is_null() ? 0.0 : sum["best_fixed"]["overall_median"].get<double>();
+    const nlohmann::json& cbr = sum["cbr"];
+    return cbr.is_object() && cbr["completed_all"].get<bool>() &&
+           (cbr["overall_median"].get<double>() >= best + 10.0 || !bestCompleted);
+  }
+
+  static void csvRows(ExperimentReport& rep, const FixedVsAdaptive& exp,
+                      const ExperimentOutcome& out, const std::string& track) {
+    const auto& entries = exp.entries();
     for (const auto& run : out.runs) {
-      std::vector<std::string> row = {kindName(entries[run.entry].kind), entries[run.entry].name,
-                                      std::to_string(run.seed), run.ok ? "1" : "0"};
+      std::vector<std::string> row = {track, kindName(entries[run.entry].kind),
+                                      entries[run.entry].name, std::to_string(run.seed),
+                                      run.ok ? "1" : "0"};
       if (run.ok) {
         row.insert(row.end(), {run.completed ? "1" : "0", std::to_string(run.failures),
                                fmt1(run.traversal_time_s)});
@@ -376,8 +415,6 @@ class FixedVsAdaptiveExperiment : public Experiment {
       }
       rep.csv_rows.push_back(row);
     }
-    rep.chart = exp.chart(out);
-    return rep;
   }
 };
 

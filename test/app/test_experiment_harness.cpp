@@ -291,6 +291,12 @@ TEST(ExperimentCli, PrioritizationAndFixedVsAdaptiveRunEndToEnd) {
   for (const json& r : fj.at("runs")) kinds.insert(r.at("kind").get<std::string>());
   EXPECT_EQ(kinds, (std::set<std::string>{"default", "preset", "library", "cbr", "model"}));
   expectReport(dir / "out", "fixed-vs-adaptive", fj.at("runs").size());
+  for (const json& r : fj.at("runs")) EXPECT_EQ(r.at("track"), "drc_step");
+  // The stored runs are of 4 s: a run of other limits into the same folder is refused, naming
+  // the stored file, instead of reporting them as its own.
+  const CliResult other = runCli(toyRun("fixed-vs-adaptive", lib, dir / "out", 2, 5.0));
+  EXPECT_EQ(other.status, 2) << other.out;
+  EXPECT_NE(other.out.find("fixed-vs-adaptive.runs"), std::string::npos) << other.out;
   fs::remove_all(dir);
 }
 
