@@ -216,9 +216,17 @@ void drawLines(QPainter& p, const ExperimentChart& c, const Frame& f) {
   }
   auto xOf = [&](double x) { return f.plot.left() + f.plot.width() * (x - x0) / (x1 - x0); };
   auto yOf = [&](double v) { return f.yOf(v, c.y_max); };
+  // Ticks at round numbers (1, 2, 2.5 or 5 x 10^k apart), at most about 8.
   p.setPen(Qt::black);
-  for (int k = 0; k <= 5; ++k) {
-    const double x = x0 + (x1 - x0) * k / 5.0;
+  const double raw = (x1 - x0) / 6.0, mag = std::pow(10.0, std::floor(std::log10(raw)));
+  double step = 10.0 * mag;
+  for (double m : {1.0, 2.0, 2.5, 5.0}) {
+    if (m * mag >= raw) {
+      step = m * mag;
+      break;
+    }
+  }
+  for (double x = std::ceil(x0 / step - 1e-9) * step; x <= x1 + 1e-9 * step; x += step) {
     p.drawText(QRectF(xOf(x) - 40, f.plot.bottom() + 4, 80, 16), Qt::AlignCenter,
                QString::number(x, 'g', 4));
   }
