@@ -30,11 +30,7 @@ namespace fs = std::filesystem;
 // becomes `library_out` once the run is over and the library closed.
 nlohmann::json runProfile(const nlohmann::json& in) {
   const std::string source = in.at("library"), out = in.at("library_out");
-  if (!fs::exists(source)) {
-    return {{"error", "the library " + source +
-                          " is missing (a stored training run without its library: remove its "
-                          "run file to train again)"}};
-  }
+  requireMadeLibrary(source);
   const bool learn = !out.empty();
   std::optional<LibraryCopy> copy;
   if (learn) copy.emplace(source, out);

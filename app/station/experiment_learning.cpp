@@ -24,11 +24,6 @@ namespace fs = std::filesystem;
 // One session: from `library` into `library_out` (a copy, committed when the session is over).
 nlohmann::json runSession(const nlohmann::json& in) {
   const std::string source = in.at("library"), out = in.at("library_out");
-  if (!fs::exists(source)) {
-    return {{"error", "the library " + source +
-                          " is missing (a stored session without its library: remove its run "
-                          "file to run it again)"}};
-  }
   LibraryCopy copy(source, out);
   nlohmann::json result;
   {

@@ -166,8 +166,16 @@ void removeLibraryFiles(const std::string& path) {
   }
 }
 
+void requireMadeLibrary(const std::string& path) {
+  if (std::filesystem::exists(path)) return;
+  throw InputError(path, 0,
+                   "the library is missing (an earlier run of the experiment made it: remove that "
+                   "run's file under NAME.runs/ to make it again)");
+}
+
 LibraryCopy::LibraryCopy(const std::string& source, const std::string& out)
     : out_(out), tmp_(out + ".tmp") {
+  requireMadeLibrary(source);
   removeLibraryFiles(tmp_);
   std::error_code ec;
   std::filesystem::copy_file(source, tmp_, ec);

@@ -131,6 +131,10 @@ class LibraryCopy {
   std::string out_, tmp_;
 };
 
+// InputError unless `path` exists: a library an earlier run of the experiment made (a stored run
+// whose library was removed: remove that run's file under NAME.runs/ to make it again).
+void requireMadeLibrary(const std::string& path);
+
 // Removes a library file and SQLite's companions (-wal, -shm, -journal).
 void removeLibraryFiles(const std::string& path);
 
