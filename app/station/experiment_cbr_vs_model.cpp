@@ -291,7 +291,7 @@ class CbrVsModel : public Experiment {
     std::ostringstream t;
     t << "after " << trainN << " training runs the model-based configurator's median mean "
       << "position error is " << fmt2(em) << " m against the case-based " << fmt2(ec)
-      << " m (finer: " << (f.finer ? "yes" : "no") << "); falls " << m.falls << " against "
+      << " m (finer: " << (f.finer ? "yes" : "no") << "); failures " << m.falls << " against "
       << c.falls << ", spread of the error over the seeds " << fmt2(range(m.mean_error))
       << " against " << fmt2(range(c.mean_error))
       << " m (case-based more reliable: " << (f.reliable ? "yes" : "no")
@@ -327,13 +327,13 @@ class CbrVsModel : public Experiment {
        << " training runs (learning on, one chain per configurator). Median [min, max] over the "
           "seeds.\n\n"
        << "| configurator | training runs | mean position error (m) | error at the end (m) | "
-          "mean epd (Wh/m) | mean vibration | peak vx (m/s) | falls |\n"
+          "mean epd (Wh/m) | mean vibration | peak vx (m/s) | failures |\n"
        << "|---|---|---|---|---|---|---|---|\n";
     for (const auto& [key, c] : conds) {
       md << "| " << key.first << " | " << key.second << " | " << medianRange2(c.mean_error) << " | "
          << medianRange2(c.end_error) << " | " << medianRange2(c.epd) << " | "
-         << medianRange2(c.vibration) << " | " << medianRange3(c.peak_vx) << " | " << c.falls << "/"
-         << c.runs << " runs |\n";
+         << medianRange2(c.vibration) << " | " << medianRange3(c.peak_vx) << " | " << c.falls
+         << " in " << c.runs << " runs |\n";
     }
     md << "\nExperiences stored per training run:";
     for (const auto& [mode, v] : stored) md << " " << mode << " " << medianRange(v) << ";";

@@ -18,8 +18,8 @@ namespace ebba::app::experiment_util {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
+// Two and one decimals ('.' whatever the locale); "-" for a value that is not finite.
 std::string fmt2(double v);
-
 std::string fmt1(double v);
 
 // Quantile q of sorted values (linear between order statistics); NaN for none.
@@ -31,15 +31,18 @@ std::string medianRange(const std::vector<double>& v);
 // The smallest of 1, 2, 2.5, 5 x 10^k at or above v (v > 0): a round top for a chart's axis.
 double niceCeil(double v);
 
+// The repetitions: --seeds, else the scale's.
 int seedsFor(const ExperimentRequest& r, int quick, int full);
 
 // A track's name for titles: a shipped name as given, a file by its stem.
 std::string trackTitle(const std::string& track);
 
+// Simulated seconds per run: --max-time, else the experiment's own.
 double maxTime(const ExperimentRequest& r, double experiments);
 
 const char* scaleName(ExperimentScale s);
 
+// InputError unless --library is given and exists.
 void requireLibrary(const Experiment& e, const ExperimentRequest& r);
 
 // ---- one autonomous traversal, as `ebba run` does it ----
@@ -85,8 +88,10 @@ struct AutonomousSpec {
 // t_s and the four scores).
 nlohmann::json runAutonomous(const nlohmann::json& input);
 
+// One line of progress for runAutonomous's result.
 std::string autonomousSummary(const nlohmann::json& r);
 
+// "a-b-seedN": a job key.
 std::string keyOf(const std::string& a, int b, int seed);
 
 // The score columns of one run under one normalization.
@@ -110,6 +115,7 @@ struct ScoreSet {
 // One category of a chart of the four scores of 5.3.1 (the series made on first use).
 void addScores(ExperimentChart& chart, const std::string& category, const ScoreSet& s);
 
+// The four scores of 5.3.1 as CSV cells.
 void csvScores(std::vector<std::string>& row, const RunScores& s);
 
 // The CSV cells of an autonomous run's result after its parameters (ok, completed, failures,
