@@ -185,11 +185,7 @@ class CbrVsModel : public Experiment {
         }
       }
       const auto res = h.run(batch, runProfile, profileSummary);
-      if (h.interrupted()) {
-        ExperimentReport rep;
-        rep.interrupted = true;
-        return rep;
-      }
+      if (h.interrupted()) return interruptedReport();
       results.insert(res.begin(), res.end());
       all.insert(all.end(), batch.begin(), batch.end());
       // A failed training run ends its chain: the later ones would find no library.

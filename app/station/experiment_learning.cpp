@@ -116,11 +116,7 @@ class LearningExperiment : public Experiment {
         batch.push_back({key, in, key});
       }
       const auto res = h.run(batch, runSession, sessionSummary);
-      if (h.interrupted()) {
-        ExperimentReport rep;
-        rep.interrupted = true;
-        return rep;
-      }
+      if (h.interrupted()) return interruptedReport();
       for (const auto& b : batch) {
         // A failed session ends its chain: the next one would find no library.
         if (res.at(b.key).contains("error")) broken[b.input.at("seed").get<size_t>()] = true;

@@ -173,12 +173,6 @@ class OperatorsStudy : public Experiment {
   }
 
  private:
-  static ExperimentReport interruptedReport() {
-    ExperimentReport rep;
-    rep.interrupted = true;
-    return rep;
-  }
-
   ExperimentReport report(const ExperimentRequest& r, const std::string& robot,
                           const std::string& track, int seeds,
                           const std::vector<ExperimentJob>& rec,

@@ -302,9 +302,7 @@ class RegressionExperiment : public Experiment {
       return std::to_string(res.at("rows").get<long long>()) + " samples, hyperparameters in " +
              fmt1(res.at("hyper_fit_ms").get<double>() / 1000.0) + " s";
     });
-    ExperimentReport rep;
-    rep.interrupted = h.interrupted();
-    if (rep.interrupted) return rep;
+    if (h.interrupted()) return interruptedReport();
     return report(r, sets, methods, folds, jobs, results);
   }
 

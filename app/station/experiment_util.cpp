@@ -159,6 +159,12 @@ std::optional<RunScores> resultCells(const nlohmann::json& res, std::vector<std:
   return s;
 }
 
+ExperimentReport interruptedReport() {
+  ExperimentReport rep;
+  rep.interrupted = true;
+  return rep;
+}
+
 void removeLibraryFiles(const std::string& path) {
   std::error_code ec;
   for (const char* suffix : {"", "-wal", "-shm", "-journal"}) {

@@ -112,6 +112,9 @@ struct ScoreSet {
   }
 };
 
+// The report of an interrupted experiment: none is written (the runs stored so far are kept).
+ExperimentReport interruptedReport();
+
 // One category of a chart of the four scores of 5.3.1 (the series made on first use).
 void addScores(ExperimentChart& chart, const std::string& category, const ScoreSet& s);
 

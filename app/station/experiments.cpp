@@ -357,11 +357,7 @@ class FixedVsAdaptiveExperiment : public Experiment {
       o.progress = r.progress;
       const FixedVsAdaptive exp(o);
       const ExperimentOutcome out = exp.run(h);
-      if (out.interrupted) {
-        ExperimentReport stop;
-        stop.interrupted = true;
-        return stop;
-      }
+      if (out.interrupted) return interruptedReport();
       rep.failed += out.failed;
       nlohmann::json sum = exp.summary(out);
       const bool here = findingOn(sum);
