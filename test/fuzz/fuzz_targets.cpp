@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 
 #include "adaptation/experience_csv.h"
 #include "adaptation/knowledge_base.h"
@@ -13,6 +14,7 @@
 #include "app/generation/behavior_generator.h"
 #include "app/generation/scenario_generator.h"
 #include "app/station/record_schedule.h"
+#include "app/station/velocity_profile.h"
 #include "control/behavior.h"
 #include "core/input_error.h"
 #include "core/resources.h"
@@ -85,6 +87,12 @@ void recordSchedule(const std::uint8_t* d, std::size_t n) {
   app::RecordSchedule::load(writeFile("schedule.yaml", d, n), hexapodSchema());
 }
 
+void velocityProfile(const std::uint8_t* d, std::size_t n) {
+  const app::VelocityProfile p = app::VelocityProfile::load(writeFile("profile.yaml", d, n));
+  if (!p.steps.empty() && !(p.duration_s > p.steps.back().at_s))
+    throw std::logic_error("a profile that ends before its last step was accepted");
+}
+
 void generationGrid(const std::uint8_t* d, std::size_t n) {
   const auto g = app::BehaviorGenerator::fromYaml(YamlNode::loadString(text(d, n), "grid.yaml"),
                                                   hexapodSchema());
@@ -136,6 +144,7 @@ const std::vector<TargetInfo>& targets() {
       {"track", track, "sim/track (track YAML)"},
       {"behavior_preset", behaviorPreset, "control/behavior (behavior preset YAML)"},
       {"record_schedule", recordSchedule, "app/station/record_schedule"},
+      {"velocity_profile", velocityProfile, "app/station/velocity_profile (ebba run --profile)"},
       {"generation_grid", generationGrid, "app/generation/behavior_generator"},
       {"generation_scenarios", generationScenarios, "app/generation/scenario_generator"},
       {"experiences_csv", experiencesCsv, "adaptation/experience_csv + validation"},

@@ -20,8 +20,9 @@ struct TargetInfo {
   const char* what;  // the parser it feeds
 };
 
-// Every target: robot_yaml, track, behavior_preset, record_schedule, generation_grid,
-// generation_scenarios, experiences_csv, sogpr_model, performance_model, library_open.
+// Every target: robot_yaml, track, behavior_preset, record_schedule, velocity_profile,
+// generation_grid, generation_scenarios, experiences_csv, sogpr_model, performance_model,
+// library_open.
 const std::vector<TargetInfo>& targets();
 const TargetInfo* findTarget(const std::string& name);
 
