@@ -3,13 +3,16 @@
 // Session's and testable without a display.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <thread>
 
 #include <unistd.h>
 
 #include "adaptation/case_based_configurator.h"
 #include "app/station/session.h"
+#include "app/station/station_runner.h"
 #include "control/velocity_helper.h"
 #include "core/input_error.h"
 
@@ -310,3 +313,48 @@ INSTANTIATE_TEST_SUITE_P(AllSources, VelocitySourceRun,
                          ::testing::Values(VelocitySource::Experience, VelocitySource::Eq39,
                                            VelocitySource::Hybrid),
                          [](const auto& info) { return std::string(toString(info.param)); });
+
+// The station window's threading, headless: a StationRunner steps the Session's Station in its
+// worker thread as fast as it can while this thread posts commands and reads the published
+// views, as the GUI thread does. Every command reaches the station at a step boundary, the
+// views advance and stay whole, and the runner pauses where it was asked to (the base for the
+// ThreadSanitizer run of issue 16).
+TEST(Session, CommandsPostedFromAnotherThreadReachTheRunningStation) {
+  SessionOptions o;
+  o.library = recordedLibrary();
+  o.create_library = false;
+  Session s(loadScenario("hexapod", "flat"), o);
+  StationRunner runner(s.station());
+  runner.setSpeed(0.0);
+  runner.pauseAt(6.0);
+  runner.start();
+  double last = -1.0;
+  int views = 0;
+  bool posted = false, drove = false;
+  for (int i = 0; i < 200000 && !runner.paused(); ++i) {
+    const auto v = s.view();
+    ASSERT_NE(v, nullptr);
+    EXPECT_GE(v->time_s, last);  // views never go back
+    if (v->time_s > last) ++views;
+    last = v->time_s;
+    if (!posted && v->time_s > 1.0) {
+      s.post(command::Drive{{0.08, 0.0, 0.0}});
+      s.post(command::SetPrioritization{adaptation::Prioritization::preset("efficiency")});
+      s.post(command::SetOperator{""});  // refused: reported in a later view
+      posted = true;
+    }
+    if (posted && v->prioritization.name == "efficiency") drove = true;
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
+  }
+  ASSERT_TRUE(runner.paused()) << runner.lastError();
+  EXPECT_TRUE(runner.lastError().empty()) << runner.lastError();
+  runner.stop();
+  EXPECT_NEAR(s.station().time(), 6.0, 0.01);
+  EXPECT_GT(views, 10);  // published every 0.1 s of simulated time
+  EXPECT_TRUE(drove);
+  EXPECT_DOUBLE_EQ(s.station().status().command.vx, 0.08);
+  s.publishView();
+  EXPECT_EQ(s.view()->prioritization.name, "efficiency");
+  EXPECT_GE(s.view()->error_count, 1);
+  EXPECT_FALSE(s.view()->error.empty());
+}
