@@ -19,6 +19,16 @@ option(EBBA_WERROR "Treat warnings as errors" OFF)
 # EBBA_FUZZ (clang only) the code is also instrumented for libFuzzer and ebba_fuzz is built.
 option(EBBA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(EBBA_FUZZ "Build the libFuzzer driver test/fuzz (needs clang)" OFF)
+# ./ebba.sh test --tsan: ThreadSanitizer (build-tsan) for the tests that run the station in its
+# worker thread beside a front end's thread.
+option(EBBA_SANITIZE_THREAD "Build with ThreadSanitizer" OFF)
+if(EBBA_SANITIZE AND EBBA_SANITIZE_THREAD)
+  message(FATAL_ERROR "EBBA_SANITIZE and EBBA_SANITIZE_THREAD exclude each other")
+endif()
+if(EBBA_SANITIZE_THREAD)
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=thread)
+endif()
 if(EBBA_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
                       -fno-omit-frame-pointer -g)

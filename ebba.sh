@@ -7,6 +7,8 @@
 #   ./ebba.sh test         the same set-up, then every test (GUI tests under xvfb-run), and
 #                          the GUI tests and CLI round trips once more under LANG=de_DE.UTF-8
 #   ./ebba.sh test --asan  every headless test in an AddressSanitizer + UBSan build (build-asan)
+#   ./ebba.sh test --tsan  the threaded tests (the station's worker thread beside a front end,
+#                          the experiment harness) in a ThreadSanitizer build (build-tsan)
 #   ./ebba.sh fuzz [TARGET] [--seconds N]
 #                          libFuzzer on every parser (or one), N s each (default 600), in
 #                          build-asan; new inputs are merged into test/fuzz/corpus/TARGET
@@ -127,6 +129,36 @@ run_asan_tests() {
   return $rc
 }
 
+# The ThreadSanitizer build (clang) of the headless app tests: the station's worker thread
+# beside the thread that posts commands and reads views, as in the station window.
+TSAN_DIR="${EBBA_TSAN_BUILD_DIR:-$ROOT/build-tsan}"
+export TSAN_OPTIONS="${TSAN_OPTIONS:-halt_on_error=1:second_deadlock_stack=1}"
+run_tsan_tests() {
+  if [ ! -f "$TSAN_DIR/CMakeCache.txt" ]; then
+    log "configuring the ThreadSanitizer build in $TSAN_DIR (clang-14)"
+    mkdir -p "$TSAN_DIR"
+    local launcher=()
+    command -v ccache >/dev/null 2>&1 && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+    if ! CXX=clang++-14 CC=clang-14 cmake -S "$ROOT" -B "$TSAN_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+        -DEBBA_SANITIZE_THREAD=ON "${launcher[@]}" >"$TSAN_DIR/configure.log" 2>&1; then
+      cat "$TSAN_DIR/configure.log" >&2
+      rm -f "$TSAN_DIR/CMakeCache.txt"
+      log "configure failed"; exit 1
+    fi
+  fi
+  log "building the ThreadSanitizer build (${JOBS} jobs, test_app)"
+  if ! cmake --build "$TSAN_DIR" -j "$JOBS" --target test_app >"$TSAN_DIR/build.log" 2>&1; then
+    grep -E -A5 'error|Error' "$TSAN_DIR/build.log" | head -80 >&2 || tail -50 "$TSAN_DIR/build.log" >&2
+    log "ThreadSanitizer build failed (full log: $TSAN_DIR/build.log)"; exit 1
+  fi
+  local t0=$SECONDS rc=0
+  log "running the threaded tests under ThreadSanitizer"
+  "$TSAN_DIR/test/app/test_app" --gtest_filter='Session.*:Station.*:ExperimentHarness.*' "$@" || rc=1
+  log "ThreadSanitizer tests took $((SECONDS - t0)) s"
+  if [ $rc -ne 0 ]; then log "THREADSANITIZER TESTS FAILED"; else log "all ThreadSanitizer tests passed"; fi
+  return $rc
+}
+
 run_fuzz() {
   local only="" seconds=600
   while [ $# -gt 0 ]; do
@@ -235,7 +267,7 @@ run_demo() {
 cmd="${1:-run}"
 [ $# -gt 0 ] && shift
 case "$cmd" in
-  help|-h|--help) sed -n '2,16p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+  help|-h|--help) sed -n '2,17p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
   build)
     install_missing
     if [ "${1:-}" = "--asan" ]; then build_asan; else build; fi
@@ -244,6 +276,8 @@ case "$cmd" in
     install_missing
     if [ "${1:-}" = "--asan" ]; then
       shift; build_asan; run_asan_tests "$@"
+    elif [ "${1:-}" = "--tsan" ]; then
+      shift; run_tsan_tests "$@"
     else
       build; run_tests "$@"
     fi
