@@ -93,19 +93,26 @@ ensure_locale() {
 # The sanitizer build (clang: ASan + UBSan, instrumented for libFuzzer too, so one build
 # serves `test --asan` and `fuzz`).
 ASAN_DIR="${EBBA_ASAN_BUILD_DIR:-$ROOT/build-asan}"
-build_asan() {
-  if [ ! -f "$ASAN_DIR/CMakeCache.txt" ]; then
-    log "configuring the sanitizer build in $ASAN_DIR (clang-14, ASan + UBSan)"
-    mkdir -p "$ASAN_DIR"
-    local launcher=()
-    command -v ccache >/dev/null 2>&1 && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
-    if ! CXX=clang++-14 CC=clang-14 cmake -S "$ROOT" -B "$ASAN_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-        -DEBBA_SANITIZE=ON -DEBBA_FUZZ=ON "${launcher[@]}" >"$ASAN_DIR/configure.log" 2>&1; then
-      cat "$ASAN_DIR/configure.log" >&2
-      rm -f "$ASAN_DIR/CMakeCache.txt"
-      log "configure failed"; exit 1
-    fi
+# configure_clang DIR WHAT CMAKE_OPTION...: configures a clang-14 RelWithDebInfo build in DIR
+# once (the sanitizer builds), with ccache where there is one.
+configure_clang() {
+  local dir="$1" what="$2"
+  shift 2
+  [ -f "$dir/CMakeCache.txt" ] && return 0
+  log "configuring the $what build in $dir (clang-14)"
+  mkdir -p "$dir"
+  local launcher=()
+  command -v ccache >/dev/null 2>&1 && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+  if ! CXX=clang++-14 CC=clang-14 cmake -S "$ROOT" -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+      "$@" "${launcher[@]}" >"$dir/configure.log" 2>&1; then
+    cat "$dir/configure.log" >&2
+    rm -f "$dir/CMakeCache.txt"
+    log "configure failed"; exit 1
   fi
+}
+
+build_asan() {
+  configure_clang "$ASAN_DIR" "ASan + UBSan sanitizer" -DEBBA_SANITIZE=ON -DEBBA_FUZZ=ON
   # Only what the headless tests and the fuzzer need (not the Qt GUI and the benchmarks).
   local targets=("$@")
   [ ${#targets[@]} -eq 0 ] &&
@@ -134,18 +141,7 @@ run_asan_tests() {
 TSAN_DIR="${EBBA_TSAN_BUILD_DIR:-$ROOT/build-tsan}"
 export TSAN_OPTIONS="${TSAN_OPTIONS:-halt_on_error=1:second_deadlock_stack=1}"
 run_tsan_tests() {
-  if [ ! -f "$TSAN_DIR/CMakeCache.txt" ]; then
-    log "configuring the ThreadSanitizer build in $TSAN_DIR (clang-14)"
-    mkdir -p "$TSAN_DIR"
-    local launcher=()
-    command -v ccache >/dev/null 2>&1 && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
-    if ! CXX=clang++-14 CC=clang-14 cmake -S "$ROOT" -B "$TSAN_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-        -DEBBA_SANITIZE_THREAD=ON "${launcher[@]}" >"$TSAN_DIR/configure.log" 2>&1; then
-      cat "$TSAN_DIR/configure.log" >&2
-      rm -f "$TSAN_DIR/CMakeCache.txt"
-      log "configure failed"; exit 1
-    fi
-  fi
+  configure_clang "$TSAN_DIR" "ThreadSanitizer" -DEBBA_SANITIZE_THREAD=ON
   log "building the ThreadSanitizer build (${JOBS} jobs, test_app)"
   if ! cmake --build "$TSAN_DIR" -j "$JOBS" --target test_app >"$TSAN_DIR/build.log" 2>&1; then
     grep -E -A5 'error|Error' "$TSAN_DIR/build.log" | head -80 >&2 || tail -50 "$TSAN_DIR/build.log" >&2
