@@ -69,6 +69,10 @@ GridParameter readParameter(const std::string& name, const YamlNode& n,
     if (!values.isScalar()) values.fail("with 'range', 'values' is the number of values (>= 1)");
     const int count = values.asInt();
     if (count < 1) values.fail("the number of values must be at least 1, got " + fmt(count));
+    if (count > BehaviorGenerator::kMaxValuesPerParameter) {
+      values.fail("at most " + fmt(BehaviorGenerator::kMaxValuesPerParameter) +
+                  " values per parameter, got " + fmt(count));
+    }
     for (int k = 0; k < count; ++k) {
       g.values.push_back(count == 1 ? 0.5 * (r[0] + r[1])
                                     : r[0] + (r[1] - r[0]) * k / static_cast<double>(count - 1));
@@ -77,6 +81,10 @@ GridParameter readParameter(const std::string& name, const YamlNode& n,
   } else {
     if (!values.isSequence() || values.size() == 0) {
       values.fail("without 'range', 'values' is a non-empty list of values");
+    }
+    if (values.size() > static_cast<size_t>(BehaviorGenerator::kMaxValuesPerParameter)) {
+      values.fail("at most " + fmt(BehaviorGenerator::kMaxValuesPerParameter) +
+                  " values per parameter, got " + fmt(values.size()));
     }
     g.values = values.asDoubles();
     for (size_t k = 0; k < g.values.size(); ++k) {
@@ -131,8 +139,15 @@ BehaviorGenerator BehaviorGenerator::fromYaml(const YamlNode& root, const Behavi
   if (!params.isMap() || params.keys().empty()) {
     params.fail("'parameters' is a non-empty map of parameter name: {range, values}");
   }
+  double behaviors = 1.0;
   for (const auto& name : params.keys()) {
     g.parameters.push_back(readParameter(name, params[name], schema));
+    behaviors *= static_cast<double>(g.parameters.back().values.size());
+    if (behaviors > static_cast<double>(BehaviorGenerator::kMaxBehaviors)) {
+      params[name].fail("the grid has more than " +
+                        std::to_string(BehaviorGenerator::kMaxBehaviors) +
+                        " behaviors (the product of the value counts) by this parameter");
+    }
   }
   g.noise = root.get("noise", 0.0);
   if (!(g.noise >= 0.0 && g.noise <= 1.0)) {
@@ -157,7 +172,10 @@ BehaviorGenerator BehaviorGenerator::fromYaml(const YamlNode& root, const Behavi
     root["evaluation_s"].fail("evaluation_s must be in (0, 3600] seconds");
   }
   g.warmup_cycles = root.get("warmup_cycles", 1);
-  if (g.warmup_cycles < 0) root["warmup_cycles"].fail("warmup_cycles must be >= 0");
+  if (g.warmup_cycles < 0 || g.warmup_cycles > BehaviorGenerator::kMaxWarmupCycles) {
+    root["warmup_cycles"].fail("warmup_cycles must be in [0, " +
+                               fmt(BehaviorGenerator::kMaxWarmupCycles) + "]");
+  }
   return BehaviorGenerator(std::move(g), schema);
 }
 

@@ -35,6 +35,13 @@ struct BehaviorGrid {
 
 class BehaviorGenerator {
  public:
+  // Hard limits of a grid file (resources/generation/README.md): the thesis' largest grid is
+  // 3^8 = 6561 behaviors (Table 7.1); a count beyond these is a typo, not a plan, and would
+  // otherwise allocate or loop for hours before the first pair is evaluated.
+  static constexpr int kMaxValuesPerParameter = 1000;
+  static constexpr long long kMaxBehaviors = 1000000;
+  static constexpr int kMaxWarmupCycles = 100;
+
   BehaviorGenerator(BehaviorGrid grid, control::BehaviorSchema schema);
 
   // Reads and validates a grid file; errors (InputError) name the file and line.

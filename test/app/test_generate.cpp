@@ -162,6 +162,33 @@ TEST(GenerateGrid, MistakesNameTheFileAndLine) {
             3);
   EXPECT_EQ(errorLine([] { grid("parameters:\n  t_cycle: {values: [2]}\nbase: nope.yaml\n"); }), 3);
   EXPECT_GT(errorLine([] { grid("noise: 0.1\n"); }), -1);
+  // Hard limits: the fuzzer's input (a count of 439,917,609 values) and its kin stop at once.
+  EXPECT_EQ(errorLine(
+                [] {
+                  grid(
+                      "parameters:\n  t_cycle: {range: [2.5, 3.0], values: "
+                      "000000000000000000439917609}\n");
+                },
+                &msg),
+            2);
+  EXPECT_NE(msg.find("at most 1000 values"), std::string::npos) << msg;
+  std::string many = "parameters:\n  t_cycle: {values: [";
+  for (int i = 0; i < 1001; ++i) many += (i ? ", " : "") + std::to_string(2.0 + i * 0.001);
+  EXPECT_EQ(errorLine([&] { grid(many + "]}\n"); }, &msg), 2);
+  EXPECT_NE(msg.find("at most 1000 values"), std::string::npos) << msg;
+  EXPECT_EQ(errorLine(
+                [] {
+                  grid(
+                      "parameters:\n  t_cycle: {range: [2, 4], values: 1000}\n"
+                      "  phase_shift: {range: [0.2, 1], values: 1000}\n"
+                      "  step_length_z: {range: [0.04, 0.2], values: 2}\n");
+                },
+                &msg),
+            4);
+  EXPECT_NE(msg.find("more than 1000000 behaviors"), std::string::npos) << msg;
+  EXPECT_EQ(
+      errorLine([] { grid("parameters:\n  t_cycle: {values: [2]}\nwarmup_cycles: 1000000000\n"); }),
+      3);
 }
 
 TEST(GenerateScenarios, ShippedScenesExpandToValidNamedTracks) {
