@@ -112,7 +112,7 @@ std::string schemaSql() {
          "  JOIN setups s ON k.setup_id = s.id JOIN actions a ON k.action_id = a.id\n"
          "  JOIN motion_controllers m ON k.motion_controller_id = m.id\n"
          "  JOIN behaviors b ON e.behavior_id = b.id JOIN sessions se ON e.session_id = se.id;\n" +
-         runsTableSql();
+         runsTableSql() + runTraceTableSql();
 }
 
 }  // namespace
@@ -201,6 +201,8 @@ namespace {
 const char* const kLibraryObjects[] = {
     "meta",      "setups",   "actions",     "motion_controllers", "knowledge_bases",
     "behaviors", "sessions", "experiences", "experience_rows"};
+// The tables the migrations add: checked once the file is at this program's version.
+const char* const kMigratedObjects[] = {"runs", "run_trace"};
 }  // namespace
 
 WrongRobotError::WrongRobotError(const std::string& file, const std::string& library_robot,
@@ -228,6 +230,14 @@ BehaviorLibrary BehaviorLibrary::open(const std::string& path, const std::string
                           " (restore the file from a backup, or recover its rows with "
                           "sqlite3 .recover)");
   };
+  const auto requireObjects = [&](const auto& names) {
+    SqliteStatement obj(impl->db, "SELECT 1 FROM sqlite_master WHERE name = ?", path);
+    for (const char* name : names) {
+      obj.reset();
+      obj.bind(1, std::string(name));
+      if (!obj.step()) throw damaged(std::string("its table '") + name + "' is missing");
+    }
+  };
   try {
     {
       // quick_check reads every page (O(N), without the index cross-checks of
@@ -238,12 +248,7 @@ BehaviorLibrary BehaviorLibrary::open(const std::string& path, const std::string
       while (qc.step() && lines++ < 3) report += (report.empty() ? "" : "; ") + qc.getText(0);
       if (report != "ok") throw damaged("the file is damaged (SQLite quick_check: " + report + ")");
     }
-    SqliteStatement obj(impl->db, "SELECT 1 FROM sqlite_master WHERE name = ?", path);
-    for (const char* name : kLibraryObjects) {
-      obj.reset();
-      obj.bind(1, std::string(name));
-      if (!obj.step()) throw damaged(std::string("its table '") + name + "' is missing");
-    }
+    requireObjects(kLibraryObjects);
   } catch (const InputError&) {
     throw;
   } catch (const std::runtime_error&) {
@@ -261,6 +266,7 @@ BehaviorLibrary BehaviorLibrary::open(const std::string& path, const std::string
                            std::to_string(kSchemaVersion) + "); update EBBA to open it");
     }
     migrateLibrary(impl->db, path, static_cast<int>(*v));
+    requireObjects(kMigratedObjects);
     const std::string robot = impl->meta("robot");
     if (!expected_robot.empty() && robot != expected_robot) {
       throw WrongRobotError(path, robot, expected_robot);

@@ -53,6 +53,18 @@ struct KnowledgeBaseStats {
   double hours = 0.0;            // sum of evaluation cycle durations / 3600
 };
 
+// The scores of a run where it had covered s_m of its path (percent, as RunEntry).
+struct RunTracePoint {
+  double s_m = 0.0;  // path covered
+  double t_s = 0.0;  // simulated time since the start of the run
+  double accuracy = 0.0, efficiency = 0.0, stability = 0.0, overall = 0.0;
+  int failures = 0;
+  bool operator==(const RunTracePoint& o) const {
+    return s_m == o.s_m && t_s == o.t_s && accuracy == o.accuracy && efficiency == o.efficiency &&
+           stability == o.stability && overall == o.overall && failures == o.failures;
+  }
+};
+
 // A scored run (thesis 5.3.1) kept in the library beside the knowledge it scored (table runs).
 struct RunEntry {
   std::int64_t id = 0;
@@ -62,9 +74,10 @@ struct RunEntry {
   double accuracy = 0.0, efficiency = 0.0, stability = 0.0;  // percent
   int failures = 0;
   bool completed = false;
-  double progress = 0.0;        // share of the path, 0..1
-  double overall = 0.0;         // percent
-  std::string settings = "{}";  // JSON object: what the run was started with
+  double progress = 0.0;             // share of the path, 0..1
+  double overall = 0.0;              // percent
+  std::string settings = "{}";       // JSON object: what the run was started with
+  std::vector<RunTracePoint> trace;  // along the path, s_m ascending (runs(): not loaded)
 };
 
 // The content that makes two experiences the same piece of knowledge, whatever file or row id
@@ -154,8 +167,13 @@ class BehaviorLibrary {
 
   // The run history: stores one run in its own transaction (InputError for non-finite scores,
   // an empty robot, track or mode); all runs, oldest first.
+  // The run's trace is stored with it (s_m ascending, every value finite).
   std::int64_t storeRun(const RunEntry& r);
+  // Without their traces (a history may hold thousands of runs): runTrace(id) reads one.
   std::vector<RunEntry> runs() const;
+  // The score trace of run `id` (empty for a run stored before schema version 3); InputError
+  // naming the library for an unknown id or a malformed row.
+  std::vector<RunTracePoint> runTrace(std::int64_t id) const;
 
   // "ok" or SQLite's description of the damage.
   std::string integrityCheck() const;

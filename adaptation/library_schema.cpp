@@ -18,9 +18,19 @@ const char* runsTableSql() {
          "  settings TEXT NOT NULL DEFAULT '{}');\n";
 }
 
+const char* runTraceTableSql() {
+  // The scores of a run along its path (every 0.5 m of progress, RunScorer), so two runs can be
+  // compared where they were, not only how they ended. Scores in percent.
+  return "CREATE TABLE run_trace(run_id INTEGER NOT NULL REFERENCES runs(id),\n"
+         "  s_m REAL NOT NULL, t_s REAL NOT NULL, accuracy REAL, efficiency REAL,\n"
+         "  stability REAL, overall REAL, failures INTEGER NOT NULL);\n"
+         "CREATE INDEX run_trace_by_run ON run_trace(run_id);\n";
+}
+
 const std::vector<SchemaMigration>& schemaMigrations() {
   static const std::vector<SchemaMigration> steps = {
       {1, "the run history (table runs)", runsTableSql()},
+      {2, "the score trace of every run (table run_trace)", runTraceTableSql()},
   };
   return steps;
 }

@@ -19,7 +19,7 @@ struct SchemaMigration {
   const char* sql = "";   // run inside the migration's transaction
 };
 
-constexpr int kLibrarySchemaVersion = 2;
+constexpr int kLibrarySchemaVersion = 3;
 
 // Every migration, oldest first: migrations()[i].from == i + 1.
 const std::vector<SchemaMigration>& schemaMigrations();
@@ -30,5 +30,7 @@ void migrateLibrary(sqlite3* db, const std::string& path, int version);
 
 // The SQL of the tables the migrations added, for new files: kept here beside their migrations.
 const char* runsTableSql();
+// Version 3: the score trace of every run (table run_trace).
+const char* runTraceTableSql();
 
 }  // namespace ebba::adaptation

@@ -78,6 +78,7 @@ ModelSlicePlot::ModelSlicePlot(QWidget* parent) : QwtPlot(parent) {
   points_->setSymbol(
       new QwtSymbol(QwtSymbol::Ellipse, QColor("#d62728"), QPen(Qt::white, 1.0), QSize(8, 8)));
   points_->setZ(mean_->z() + 1);  // the experiences over the mean line
+  points_->setLegendAttribute(QwtPlotCurve::LegendShowSymbol, true);
   points_->attach(this);
   points_->setItemAttribute(QwtPlotItem::Legend, false);  // listed once there are points
   insertLegend(new QwtLegend, QwtPlot::BottomLegend);

@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include "widgets/run_compare_plot.h"
 #include "widgets/scroll_body.h"
 
 namespace ebba::widgets {
@@ -111,6 +112,14 @@ ScoreBoard::ScoreBoard(QWidget* parent) : QWidget(parent) {
   });
   report_layout->addWidget(close, 0, Qt::AlignRight);
   layout->addWidget(report_page, 1);
+
+  compare_page_ = new QGroupBox(tr("Run comparison"));
+  auto* compare_layout = new QVBoxLayout(compare_page_);
+  compare_layout->setContentsMargins(2, 2, 2, 2);
+  compare_ = new RunComparePlot;
+  compare_layout->addWidget(compare_);
+  connect(compare_, &RunComparePlot::closed, this, &ScoreBoard::showLive);
+  layout->addWidget(compare_page_, 2);
   showLive();
 
   auto* past = new QGroupBox(tr("Past runs"));
@@ -123,12 +132,22 @@ ScoreBoard::ScoreBoard(QWidget* parent) : QWidget(parent) {
                                      tr("Compl. %"), tr("Overall %")});
   table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
   table_->setSelectionBehavior(QAbstractItemView::SelectRows);
+  table_->setSelectionMode(QAbstractItemView::ExtendedSelection);  // two rows to compare
   table_->setAlternatingRowColors(true);
   table_->verticalHeader()->hide();
   table_->verticalHeader()->setDefaultSectionSize(table_->fontMetrics().height() + 6);
   table_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
   table_->horizontalHeader()->setStretchLastSection(true);
   past_layout->addWidget(table_);
+  compare_button_ = new QPushButton(tr("Compare the two selected runs"));
+  compare_button_->setObjectName("scoreCompareRuns");
+  past_layout->addWidget(compare_button_, 0, Qt::AlignRight);
+  connect(table_, &QTableWidget::itemSelectionChanged, this, &ScoreBoard::updateCompareButton);
+  connect(compare_button_, &QPushButton::clicked, this, [this] {
+    const std::vector<int> rows = selectedRuns();
+    if (rows.size() == 2) emit compareRequested(rows[0], rows[1]);
+  });
+  updateCompareButton();
   layout->addWidget(past, 1);
   fitScrollBody(this, 140);
 }
@@ -175,12 +194,47 @@ void ScoreBoard::showFinalReport(const RunRecord& run) {
   report_->setHtml(html);
   setScores(s);
   live_->hide();
+  compare_page_->hide();
   report_page_->show();
 }
 
 void ScoreBoard::showLive() {
   report_page_->hide();
+  compare_page_->hide();
   live_->show();
+}
+
+bool ScoreBoard::isShowingComparison() const {
+  return !compare_page_->isHidden();
+}
+
+std::vector<int> ScoreBoard::selectedRuns() const {
+  std::vector<int> out;
+  for (int row = 0; row < table_->rowCount(); ++row) {
+    QTableWidgetItem* item = table_->item(row, 0);
+    if (item && item->isSelected()) out.push_back(item->data(Qt::UserRole).toInt());
+  }
+  return out;
+}
+
+void ScoreBoard::updateCompareButton() {
+  const std::vector<int> rows = selectedRuns();
+  bool traced = rows.size() == 2;
+  for (int r : rows) traced = traced && r >= 0 && r < int(runs_.size()) && !runs_[r].trace.empty();
+  compare_button_->setEnabled(traced);
+  compare_button_->setToolTip(
+      traced ? tr("Both runs' scores along the path in one plot")
+      : rows.size() != 2
+          ? tr("Select two runs in the table (Ctrl+click) to compare their score traces")
+          : tr("A selected run has no score trace (it was stored by an older EBBA)"));
+}
+
+void ScoreBoard::showComparison(int a, int b, const QStringList& leads) {
+  if (a < 0 || b < 0 || a >= int(runs_.size()) || b >= int(runs_.size())) return;
+  compare_->setRuns(runs_[a], runs_[b], leads);
+  live_->hide();
+  report_page_->hide();
+  compare_page_->show();
 }
 
 bool ScoreBoard::isShowingReport() const {
@@ -193,7 +247,9 @@ void ScoreBoard::setPastRuns(const std::vector<RunRecord>& runs) {
   table_->setRowCount(static_cast<int>(runs.size()));
   for (int r = 0; r < static_cast<int>(runs.size()); ++r) {
     const RunRecord& run = runs[r];
-    table_->setItem(r, 0, new QTableWidgetItem(run.date));
+    auto* date = new QTableWidgetItem(run.date);
+    date->setData(Qt::UserRole, r);  // the run's index, whatever the sorting
+    table_->setItem(r, 0, date);
     table_->setItem(r, 1, new QTableWidgetItem(run.operator_name));
     table_->setItem(r, 2, new QTableWidgetItem(run.mode));
     table_->setItem(r, 3, new QTableWidgetItem(run.track));
@@ -209,6 +265,7 @@ void ScoreBoard::setPastRuns(const std::vector<RunRecord>& runs) {
         r, 9, numberItem(run.scores.overall, QString::number(100 * run.scores.overall, 'f', 1)));
   }
   table_->setSortingEnabled(true);
+  updateCompareButton();
 }
 
 }  // namespace ebba::widgets

@@ -1,5 +1,6 @@
 // `ebba kb`: behavior library files (thesis 4.2, 4.4.2): create one, print Table 4.1 statistics,
 // list experiences, merge operator libraries, and export/import CSV.
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -10,6 +11,7 @@
 
 #include "adaptation/experience_csv.h"
 #include "adaptation/knowledge_base.h"
+#include "adaptation/run_trace.h"
 #include "app/cli/cli.h"
 #include "core/input_error.h"
 #include "core/resources.h"
@@ -25,10 +27,13 @@ const char* kUsage =
     "ebba kb SUBCOMMAND [OPTIONS]   behavior library files (resources/libraries/README.md)\n"
     "  create --robot R --library FILE [--config FILE.yaml]\n"
     "      a new, empty library; the configuration defaults to resources/libraries/R.yaml\n"
-    "  stats  --library FILE [filters] [--json] [--runs]\n"
+    "  stats  --library FILE [filters] [--json] [--runs [--compare A,B [--every M=5]\n"
+    "         [--score overall|accuracy|efficiency|stability]]]\n"
     "      Table 4.1 per knowledge base (B, Z, A, experiences, behaviors, average\n"
     "      evaluations per behavior, experience time in h) and a total per setup;\n"
-    "      --runs: the library's run history (scored runs of the station, run, record)\n"
+    "      --runs: the library's run history (scored runs of the station, run, record);\n"
+    "      --compare: runs A and B (ids from --runs) where they were, every M metres of\n"
+    "      the path both covered: time, score, failures, and B's lead in points\n"
     "  list   --library FILE [--limit N (20, 0: all)] [filters]\n"
     "  merge  --into FILE FROM.ebba...\n"
     "      adds every experience of the FROM libraries (same robot); creates FILE with the\n"
@@ -175,11 +180,115 @@ int kbRuns(const BehaviorLibrary& lib, bool as_json) {
   return 0;
 }
 
+const char* traceScoreName(TraceScore s) {
+  switch (s) {
+    case TraceScore::Overall:
+      return "overall";
+    case TraceScore::Accuracy:
+      return "accuracy";
+    case TraceScore::Efficiency:
+      return "efficiency";
+    case TraceScore::Stability:
+      return "stability";
+  }
+  return "overall";
+}
+
+// Two runs' score traces at the same path distance (table run_trace).
+int kbCompareRuns(const BehaviorLibrary& lib, const std::vector<std::int64_t>& ids, double every_m,
+                  TraceScore score, bool as_json) {
+  const auto runs = lib.runs();
+  const auto find = [&](std::int64_t id) -> const RunEntry& {
+    for (const RunEntry& r : runs)
+      if (r.id == id) return r;
+    throw InputError(
+        lib.path(), 0,
+        "no run " + std::to_string(id) + " in the library (kb stats --runs lists them)");
+  };
+  const RunEntry& a = find(ids[0]);
+  const RunEntry& b = find(ids[1]);
+  const auto ta = lib.runTrace(a.id), tb = lib.runTrace(b.id);
+  for (const RunEntry* r : {&a, &b}) {
+    if ((r == &a ? ta : tb).empty())
+      throw InputError(
+          lib.path(), 0,
+          "run " + std::to_string(r->id) + " has no score trace (stored before schema version 3)");
+  }
+  const TraceComparison c = compareTraces(ta, tb, every_m, score);
+  const char* name = traceScoreName(score);
+  if (as_json) {
+    json rows = json::array();
+    for (const TraceComparisonRow& r : c.rows) {
+      rows.push_back(
+          {{"s_m", r.s_m},
+           {"a", {{"t_s", r.a.t_s}, {name, scoreOf(r.a, score)}, {"failures", r.a.failures}}},
+           {"b", {{"t_s", r.b.t_s}, {name, scoreOf(r.b, score)}, {"failures", r.b.failures}}},
+           {"lead", scoreOf(r.b, score) - scoreOf(r.a, score)}});
+    }
+    std::cout << json{{"library", lib.path()},
+                      {"a", a.id},
+                      {"b", b.id},
+                      {"score", name},
+                      {"common_m", c.common_m},
+                      {"mean_lead", c.mean_difference},
+                      {"end_lead", c.end_difference},
+                      {"lead_changes_m", c.lead_changes_m},
+                      {"rows", rows}}
+                     .dump(2)
+              << "\n";
+    return 0;
+  }
+  for (const RunEntry* r : {&a, &b}) {
+    std::printf("%s: run %lld, %s, %s, %s on %s, %.1f s, %s, overall %.1f %%\n",
+                r == &a ? "A" : "B", static_cast<long long>(r->id), r->started.c_str(),
+                r->operator_name.c_str(), r->mode.c_str(), r->track.c_str(), r->duration_s,
+                r->completed ? "completed" : "not completed", r->overall);
+  }
+  std::printf("%8s %8s %8s %9s %9s %7s %6s %6s\n", "s [m]", "A t [s]", "B t [s]", "A %", "B %",
+              "B lead", "A fail", "B fail");
+  for (const TraceComparisonRow& r : c.rows) {
+    std::printf("%8.1f %8.1f %8.1f %9.1f %9.1f %+7.1f %6d %6d\n", r.s_m, r.a.t_s, r.b.t_s,
+                scoreOf(r.a, score), scoreOf(r.b, score), scoreOf(r.b, score) - scoreOf(r.a, score),
+                r.a.failures, r.b.failures);
+  }
+  if (c.rows.empty()) {
+    std::printf("(the two runs share no stretch of path)\n");
+    return 0;
+  }
+  std::printf(
+      "%s over the %.1f m both covered: B leads by %+.1f points on average, %+.1f at %.1f m", name,
+      c.common_m, c.mean_difference, c.end_difference, c.rows.back().s_m);
+  if (!c.lead_changes_m.empty()) {
+    std::printf("; the lead changed at");
+    for (double m : c.lead_changes_m) std::printf(" %.1f", m);
+    std::printf(" m");
+  }
+  std::printf("\n");
+  return 0;
+}
+
 int kbStats(Args& args) {
   const std::string path = args.required("library");
   const bool as_json = args.flag("json");
   const BehaviorLibrary lib = BehaviorLibrary::open(path);
   if (args.flag("runs")) {
+    if (args.has("compare")) {
+      std::vector<std::int64_t> ids;
+      for (double v : args.nums("compare", 2)) {
+        if (!(v >= 1.0 && v <= 9e15 && v == std::floor(v)))
+          throw InputError("kb stats: --compare takes two run ids (kb stats --runs lists them)");
+        ids.push_back(static_cast<std::int64_t>(v));
+      }
+      const double every = args.num("every", 5.0, 0.1, 1000.0);
+      const std::string sc =
+          args.list("score", "overall", {"overall", "accuracy", "efficiency", "stability"})[0];
+      args.finish();
+      const TraceScore score = sc == "accuracy"     ? TraceScore::Accuracy
+                               : sc == "efficiency" ? TraceScore::Efficiency
+                               : sc == "stability"  ? TraceScore::Stability
+                                                    : TraceScore::Overall;
+      return kbCompareRuns(lib, ids, every, score, as_json);
+    }
     args.finish();
     return kbRuns(lib, as_json);
   }

@@ -114,7 +114,7 @@ nlohmann::json compute(const RunRequest& r, bool& diverged) {
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const auto view = session.view();
   const AutonomousMode& a = *session.autonomous();
-  return {
+  nlohmann::json report = {
       {"robot", view->robot},
       {"track", view->track},
       {"mode", modeName(view->mode)},
@@ -131,6 +131,13 @@ nlohmann::json compute(const RunRequest& r, bool& diverged) {
       {"profile", profile ? profile->report(station) : nlohmann::json::array()},
       {"behaviors", behaviors},
   };
+  // A run that stopped short of the end of the path (--max-time, a profile's end) joins the
+  // library's run history as well, as the station's does when it quits.
+  const long long errors = session.view()->error_count;
+  session.apply(command::NewRun{});
+  session.publishView();
+  if (session.view()->error_count != errors) report["store_error"] = session.view()->error;
+  return report;
 }
 
 void render(const nlohmann::json& out, const std::string& reportFile) {
@@ -155,6 +162,10 @@ int cmdRun(const std::vector<std::string>& argv) {
     return 3;
   }
   render(out, r.report);
+  if (out.contains("store_error")) {
+    std::cerr << "run: error: " << out["store_error"].get<std::string>() << "\n";
+    return 1;
+  }
   return 0;
 }
 

@@ -24,6 +24,7 @@
 
 #include "adaptation/experience_csv.h"
 #include "adaptation/features.h"
+#include "adaptation/run_trace.h"
 #include "app/station/autonomous_mode.h"
 #include "app/station/experience_recorder.h"
 #include "app/station/run_scorer.h"
@@ -122,7 +123,50 @@ widgets::RunRecord toWidget(const app::RunRecord& r) {
   w.track = QString::fromStdString(r.track);
   w.scores = toWidget(r.scores);
   w.duration_s = r.duration_s;
+  if (r.trace) {
+    w.trace.reserve(r.trace->size());
+    for (const adaptation::RunTracePoint& p : *r.trace) {
+      w.trace.push_back({p.s_m, p.t_s, p.accuracy / 100.0, p.efficiency / 100.0,
+                         p.stability / 100.0, p.overall / 100.0, p.failures});
+    }
+  }
   return w;
+}
+
+// How run B fared against run A along the path both covered, one line per score (the
+// comparison's order: overall, accuracy, efficiency, stability).
+QStringList leadLines(const app::RunRecord& a, const app::RunRecord& b) {
+  QStringList out;
+  if (!a.trace || !b.trace) return out;
+  using adaptation::TraceScore;
+  const std::pair<TraceScore, const char*> scores[] = {{TraceScore::Overall, "overall"},
+                                                       {TraceScore::Accuracy, "accuracy"},
+                                                       {TraceScore::Efficiency, "efficiency"},
+                                                       {TraceScore::Stability, "stability"}};
+  for (const auto& [score, name] : scores) {
+    const adaptation::TraceComparison c = adaptation::compareTraces(*a.trace, *b.trace, 1.0, score);
+    if (c.rows.empty()) {
+      out << QObject::tr("The two runs share no stretch of path.");
+      continue;
+    }
+    const double mean = c.mean_difference, end = c.end_difference;
+    QString line = QObject::tr(
+                       "Over the %1 m both covered, B's %2 is %3 points %4 A's on average, "
+                       "%5 points %6 at %7 m.")
+                       .arg(c.common_m, 0, 'f', 1)
+                       .arg(name)
+                       .arg(std::abs(mean), 0, 'f', 1)
+                       .arg(mean >= 0 ? QObject::tr("above") : QObject::tr("below"))
+                       .arg(std::abs(end), 0, 'f', 1)
+                       .arg(end >= 0 ? QObject::tr("above") : QObject::tr("below"))
+                       .arg(c.rows.back().s_m, 0, 'f', 1);
+    if (!c.lead_changes_m.empty()) {
+      line += QObject::tr(" The lead changed %n time(s).", nullptr,
+                          static_cast<int>(c.lead_changes_m.size()));
+    }
+    out << line;
+  }
+  return out;
 }
 
 QStringList toList(const std::vector<std::string>& v) {
@@ -200,8 +244,16 @@ MainWindow::MainWindow(const StationWindowOptions& options, QWidget* parent)
     resize(defaultSize(screen ? screen->availableGeometry() : QRect(0, 0, 1280, 800)));
   }
   // Past runs of this library: its run history (the Session adds each run it finishes).
-  for (const app::RunRecord& r : *session_->view()->history) past_runs_.push_back(toWidget(r));
+  for (const app::RunRecord& r : *session_->view()->history) {
+    past_runs_.push_back(toWidget(r));
+    past_app_runs_.push_back(r);
+  }
   scores_->setPastRuns(past_runs_);
+  connect(scores_, &widgets::ScoreBoard::compareRequested, this, [this](int a, int b) {
+    if (a < 0 || b < 0 || a >= int(past_app_runs_.size()) || b >= int(past_app_runs_.size()))
+      return;
+    scores_->showComparison(a, b, leadLines(past_app_runs_[a], past_app_runs_[b]));
+  });
   // A state saved by another version of the layout is refused by restoreState (it compares the
   // version): the default layout stays, rather than docks restored on three sides.
   if (options_.restore_layout) {
@@ -553,6 +605,30 @@ void MainWindow::defaultLayout() {
               Qt::Vertical);
 }
 
+std::string MainWindow::compareRuns(std::int64_t a, std::int64_t b) {
+  int index[2] = {-1, -1};
+  const std::int64_t ids[2] = {a, b};
+  for (int k = 0; k < 2; ++k) {
+    for (size_t i = 0; i < past_app_runs_.size(); ++i) {
+      if (past_app_runs_[i].library_id == ids[k]) index[k] = static_cast<int>(i);
+    }
+    if (index[k] < 0) {
+      return "no run " + std::to_string(ids[k]) + " in " +
+             (library_path_.empty() ? std::string("the library") : library_path_) +
+             " (ebba kb stats --runs lists them)";
+    }
+    const auto& trace = past_app_runs_[index[k]].trace;
+    if (!trace || trace->empty()) {
+      return "run " + std::to_string(ids[k]) +
+             " has no score trace (stored before schema version 3)";
+    }
+  }
+  scores_->showComparison(index[0], index[1],
+                          leadLines(past_app_runs_[index[0]], past_app_runs_[index[1]]));
+  findChild<QDockWidget*>("scoreDock")->raise();
+  return {};
+}
+
 void MainWindow::showPanelsFor(Mode mode) {
   // Manual: the behavior the operator tunes. Autonomous: why the configurator chose what runs
   // (the case ranking, thesis 5.2; the model's slice, thesis fig. 7.3).
@@ -785,6 +861,7 @@ void MainWindow::refreshPanels() {
   if (v->finished_runs.size() > runs_seen_) {
     for (size_t i = runs_seen_; i < v->finished_runs.size(); ++i) {
       past_runs_.push_back(toWidget(v->finished_runs[i]));
+      past_app_runs_.push_back(v->finished_runs[i]);
     }
     runs_seen_ = v->finished_runs.size();
     scores_->setPastRuns(past_runs_);
@@ -812,6 +889,7 @@ void MainWindow::refreshPanels() {
         QString("%1 [%2]").arg(QString::fromStdString(pi.name), QString::fromStdString(pi.unit)),
         QString("%1 [%2]").arg(QString::fromStdString(fi.name), QString::fromStdString(fi.unit)),
         v->slice.x, v->slice.mean, v->slice.std);
+    knowledge_->modelSlice()->setObservations(v->slice.observed_x, v->slice.observed_y);
   }
   if (st->last_experience) {
     widgets::ExperienceView e;

@@ -78,6 +78,9 @@ class MainWindow : public QMainWindow {
   // Why the library cannot be used (empty: it can); checked when the window opens.
   const std::string& libraryError() const { return library_error_; }
   bool canRecord() const { return library_error_.empty(); }
+  // Shows runs a and b of the library's run history (ids of `ebba kb stats --runs`) compared
+  // in the Scores tab; the reason if it cannot (an unknown id, a run without a score trace).
+  std::string compareRuns(std::int64_t a, std::int64_t b);
   // Checks that `path` can hold experiences of `robot` recorded with these tags: the folder
   // exists, the file is (or can be created as) an EBBA library of that robot, and its
   // configuration declares the setup, action and motion controller. Returns the reason it
@@ -186,6 +189,7 @@ class MainWindow : public QMainWindow {
   size_t runs_seen_ = 0;       // finished runs of the Session already shown and stored
   long long errors_seen_ = 0;  // Session errors already shown
   std::vector<widgets::RunRecord> past_runs_;
+  std::vector<app::RunRecord> past_app_runs_;  // the same runs, with the library's traces
   std::string runner_error_seen_;
   Mode mode_ = Mode::Manual;
   // A command posted but not yet seen in the Session's view: the panels keep showing the

@@ -113,13 +113,18 @@ struct CommandLine {
                               "Show the sensor rays from the start (key R; with --perception "
                               "sensed)."};
   QCommandLineOption speed{"speed", "Simulation speed: multiple of real time, 0 = max.", "X", "1"};
+  QCommandLineOption compare{"compare",
+                             "Open the Scores tab with runs A and B of the library's run history "
+                             "compared along the path (ids of `ebba kb stats --runs`).",
+                             "A,B"};
 
   void addTo(QCommandLineParser& parser) const {
     parser.setApplicationDescription(
         "EBBA operator station: drive and tune legged robots, record knowledge bases.");
     parser.addHelpOption();
     parser.addOptions({robot, track, package, library, op, record, follow, mode, velocity,
-                       perception, perceptionPose, showMap, showRays, shot, quit, speed, stats});
+                       perception, perceptionPose, showMap, showRays, shot, quit, speed, stats,
+                       compare});
   }
 };
 
@@ -129,6 +134,7 @@ struct Launch {
   double quit_after = -1.0;  // < 0: interactive
   QString shot;
   bool record = false, follow = false, show_map = false, show_rays = false, stats = false;
+  std::vector<std::int64_t> compare;  // two run ids, or none
   bool interactive() const { return quit_after < 0.0; }
 };
 
@@ -217,6 +223,19 @@ std::optional<Refusal> parseLaunch(const QCommandLineParser& parser, const Comma
   l.show_map = parser.isSet(cl.showMap);
   l.show_rays = parser.isSet(cl.showRays);
   l.stats = parser.isSet(cl.stats);
+  if (parser.isSet(cl.compare)) {
+    const QStringList ids = parser.value(cl.compare).split(',');
+    for (const QString& id : ids) {
+      bool ok = false;
+      const qlonglong v = id.trimmed().toLongLong(&ok);
+      if (!ok || v < 1) break;
+      l.compare.push_back(v);
+    }
+    if (ids.size() != 2 || l.compare.size() != 2)
+      return Refusal{"--compare needs two run ids A,B (ebba kb stats --runs lists them), not '" +
+                     parser.value(cl.compare).toStdString() + "'"};
+    if (o.library.empty()) return Refusal{"--compare needs --library FILE"};
+  }
   return std::nullopt;
 }
 
@@ -337,6 +356,10 @@ int main(int argc, char** argv) {
   window->show();
   QTimer::singleShot(0, window.get(), [w = window.get()] { w->fitToScreen(); });
   if (l.record) window->setRecording(true);
+  if (!l.compare.empty()) {
+    const std::string why = window->compareRuns(l.compare[0], l.compare[1]);
+    if (!why.empty()) return refuseToStart("--compare: " + why, 2, l.interactive());
+  }
   if (l.follow) window->setFollowPath(true);
   if (l.show_map) window->mapAction()->setChecked(true);
   if (l.show_rays) window->raysAction()->setChecked(true);

@@ -76,12 +76,13 @@ AutonomousMode::AutonomousMode(const Station& station, const adaptation::Behavio
     cbr_ = std::make_unique<adaptation::CaseBasedConfigurator>(
         adaptation::CaseBasedConfigurator::fromLibrary(library, options_.setup, o));
   } else {
+    adaptation::ExperienceFilter f;
+    f.setup = options_.setup;
+    f.action = options_.action;
+    model_data_ = library.experiences(f);
     if (!model_) {
       model_ = std::make_unique<adaptation::PerformanceModel>(config_);
-      adaptation::ExperienceFilter f;
-      f.setup = options_.setup;
-      f.action = options_.action;
-      model_->train(library.experiences(f));
+      model_->train(model_data_);
     }
     mbc_ = std::make_unique<adaptation::ModelBasedConfigurator>(*model_, options_.model);
   }
@@ -119,6 +120,7 @@ void AutonomousMode::onExperience(const adaptation::Experience& in) {
     if (cb && cb->contextEvaluationCount() > before) ++new_context_evaluations_;
   } else if (model_ && model_->learn(e)) {
     ++learned_;
+    model_data_.push_back(e);
   }
   experiences_changed_ = true;
 }

@@ -110,6 +110,9 @@ class AutonomousMode {
   const Decision& lastDecision() const { return decision_; }
   const adaptation::CaseBasedConfigurator* caseBased() const { return cbr_.get(); }
   const adaptation::PerformanceModel* model() const { return model_.get(); }
+  // Model-based: the experiences of the library the model stands on, and those it learned
+  // since (the model slice draws the ones near it).
+  const std::vector<adaptation::Experience>& modelExperiences() const { return model_data_; }
 
  private:
   std::array<int, 4> bins(const adaptation::Context& z) const;
@@ -119,6 +122,7 @@ class AutonomousMode {
   std::unique_ptr<adaptation::CaseBasedConfigurator> cbr_;
   std::unique_ptr<adaptation::PerformanceModel> model_;
   std::unique_ptr<adaptation::ModelBasedConfigurator> mbc_;
+  std::vector<adaptation::Experience> model_data_;
   adaptation::Prioritization prio_;
   bool enabled_ = true;
   bool prio_changed_ = true, experiences_changed_ = false;

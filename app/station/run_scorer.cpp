@@ -105,6 +105,8 @@ void RunScorer::sample(const Station& station) {
 }
 
 void RunScorer::sample(const RunSample& s) {
+  if (std::isnan(first_time_s_)) first_time_s_ = s.time_s - s.dt;  // the run's start
+  last_time_s_ = s.time_s;
   progress_m_ = std::max(progress_m_, s.path_s_m);
   // 5.3.1 scores the traversal from start to finish: the samples before the robot sets off (an
   // idle station, an operator still tuning at the start) and after it arrived are no part of
@@ -126,11 +128,39 @@ void RunScorer::sample(const RunSample& s) {
   failures_ = s.failures;
   if (progress_m_ >= next_trace_m_ && (under_way || completed_)) {
     next_trace_m_ += 0.5;
-    nlohmann::json row = scores().json();
+    const RunScores now = scores();
+    nlohmann::json row = now.json();
     row["s_m"] = progress_m_;
     row["t_s"] = s.time_s;
     trace_.push_back(row);
+    adaptation::RunTracePoint p;
+    p.s_m = progress_m_;
+    p.t_s = s.time_s - first_time_s_;
+    p.accuracy = now.accuracy;
+    p.efficiency = now.efficiency;
+    p.stability = now.stability;
+    p.overall = now.overall;
+    p.failures = now.failures;
+    points_.push_back(p);
   }
+}
+
+std::vector<adaptation::RunTracePoint> RunScorer::closedTrace() const {
+  std::vector<adaptation::RunTracePoint> out = points_;
+  if (std::isnan(last_time_s_) || out.empty()) return out;  // never under way: no trace
+  const double t = last_time_s_ - first_time_s_;
+  if (out.back().t_s >= t) return out;
+  const RunScores now = scores();
+  adaptation::RunTracePoint p;
+  p.s_m = progress_m_;
+  p.t_s = t;
+  p.accuracy = now.accuracy;
+  p.efficiency = now.efficiency;
+  p.stability = now.stability;
+  p.overall = now.overall;
+  p.failures = now.failures;
+  out.push_back(p);
+  return out;
 }
 
 RunScores RunScorer::scores() const {

@@ -6,10 +6,12 @@
 #pragma once
 
 #include <array>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <vector>
 
+#include "adaptation/knowledge_base.h"
 #include "app/station/station.h"
 
 namespace ebba::app {
@@ -83,8 +85,17 @@ class RunScorer {
   void sample(const Station& station);
   void sample(const RunSample& s);
   RunScores scores() const;
+  // Every 0.5 m of progress: the scores (json()) with s_m and t_s (the station's time).
   const nlohmann::json& trace() const { return trace_; }
+  // The same points as the library stores them (t_s from the scorer's first sample).
+  const std::vector<adaptation::RunTracePoint>& tracePoints() const { return points_; }
+  // The trace as a closed run keeps it: tracePoints() and, unless it is there already, the
+  // point of the latest sample (the run's end, with the scores the run is reported with).
+  std::vector<adaptation::RunTracePoint> closedTrace() const;
   double energyWh() const { return energy_wh_; }
+  // The run got under way (commanded to move, or kMinProgressM of path covered) at some time:
+  // a run that never did is no run to keep.
+  bool wasUnderWay() const { return n_ > 0 || completed_; }
   const RunLimits& limits() const { return limits_; }
 
  private:
@@ -98,6 +109,9 @@ class RunScorer {
   bool completed_ = false;
   double next_trace_m_ = 0.0;
   nlohmann::json trace_ = nlohmann::json::array();
+  std::vector<adaptation::RunTracePoint> points_;
+  double first_time_s_ = std::numeric_limits<double>::quiet_NaN();
+  double last_time_s_ = std::numeric_limits<double>::quiet_NaN();
   // Station adapter state.
   long long seen_experiences_ = 0;
   int failures_at_start_ = 0;

@@ -163,9 +163,9 @@ void Session::setMode(Mode m) {
 }
 
 void Session::closeRun() {
-  // A run that got anywhere is kept; its end of path may already have been recorded.
-  RunRecord r = currentRun();
-  if (!run_reported_ && (r.scores.completed || r.scores.progress > 0.0)) finishRun(std::move(r));
+  // A run that got under way is kept (a robot swaying at the start is none); its end of path
+  // may already have been recorded.
+  if (!run_reported_ && scorer_->wasUnderWay()) finishRun(currentRun());
   scorer_ = std::make_unique<RunScorer>(*station_);
   run_started_utc_ = adaptation::isoUtcNow();
   run_started_s_ = station_->time();
@@ -182,6 +182,7 @@ RunRecord Session::currentRun() const {
   r.mode = mode_;
   r.scores = scorer_->scores();
   r.duration_s = station_->time() - run_started_s_;
+  r.trace = std::make_shared<const std::vector<adaptation::RunTracePoint>>(scorer_->closedTrace());
   return r;
 }
 
@@ -206,6 +207,8 @@ void Session::loadHistory() {
       r.scores.progress = e.progress;
       r.scores.overall = e.overall;
       r.duration_s = e.duration_s;
+      r.library_id = e.id;
+      r.trace = std::make_shared<const std::vector<adaptation::RunTracePoint>>(lib.runTrace(e.id));
       history->push_back(std::move(r));
     }
   } catch (const std::exception& e) {
@@ -242,7 +245,8 @@ void Session::finishRun(RunRecord r) {
                                   {"learn", options_.autonomous.learn},
                                   {"max_velocity", options_.station.follow.max_velocity_x}}
                        .dump();
-      lib.storeRun(e);
+      if (r.trace) e.trace = *r.trace;
+      r.library_id = lib.storeRun(e);
     } catch (const std::exception& e) {
       error_ = std::string("the run could not be stored: ") + e.what();
       ++error_count_;
@@ -318,6 +322,40 @@ void Session::computeSlice() {
     slice_.x.push_back(pt.value);
     slice_.mean.push_back(pt.prediction.mean[slice_.feature]);
     slice_.std.push_back(pt.prediction.std[slice_.feature]);
+  }
+  sliceObservations(*a->model(), a->modelExperiences(), d);
+}
+
+void Session::sliceObservations(const adaptation::PerformanceModel& model,
+                                const std::vector<adaptation::Experience>& experiences,
+                                const Decision& d) {
+  slice_.observed_x.clear();
+  slice_.observed_y.clear();
+  const auto& adaptable = model.adaptable();
+  const int along = static_cast<int>(std::find(adaptable.begin(), adaptable.end(), slice_.param) -
+                                     adaptable.begin());
+  const Eigen::VectorXd at = model.input(d.behavior, d.z);
+  const Eigen::VectorXd& l = model.sogpr().hyperparameters().lengthscales;
+  // Near: the squared distance in the other inputs, in lengthscales, below 1 (where the kernel
+  // still holds the experience correlated with the slice's points, thesis eq. 6.1).
+  std::vector<std::pair<double, size_t>> near;
+  for (size_t i = 0; i < experiences.size(); ++i) {
+    const adaptation::Experience& e = experiences[i];
+    if (!std::isfinite(e.p[slice_.feature])) continue;
+    const Eigen::VectorXd x = model.input(e.b, e.z);
+    double d2 = 0.0;
+    for (int k = 0; k < x.size(); ++k) {
+      if (k == along) continue;
+      const double u = (x(k) - at(k)) / l(l.size() > 1 ? k : 0);
+      d2 += u * u;
+    }
+    if (std::isfinite(d2) && d2 < 1.0) near.emplace_back(d2, i);
+  }
+  std::sort(near.begin(), near.end());
+  if (near.size() > ModelSliceView::kMaxObservations) near.resize(ModelSliceView::kMaxObservations);
+  for (const auto& [d2, i] : near) {
+    slice_.observed_x.push_back(experiences[i].b[slice_.param]);
+    slice_.observed_y.push_back(experiences[i].p[slice_.feature]);
   }
 }
 

@@ -94,7 +94,10 @@ struct RunRecord {
   std::string robot, track, operator_name;
   Mode mode = Mode::Manual;
   RunScores scores;
-  double duration_s = 0.0;  // simulated
+  double duration_s = 0.0;      // simulated
+  std::int64_t library_id = 0;  // its row in the library's runs table (0: not stored)
+  // The scores along the path (shared: views are copied, traces are not).
+  std::shared_ptr<const std::vector<adaptation::RunTracePoint>> trace;
 };
 
 // The model-based configurator's prediction along one parameter at the behavior and context of
@@ -102,6 +105,11 @@ struct RunRecord {
 struct ModelSliceView {
   int param = -1, feature = 0;
   std::vector<double> x, mean, std;
+  // The experiences near the slice: within one lengthscale of the model's kernel in the other
+  // inputs (parameters and context, normalized), the nearest kMaxObservations; the parameter's
+  // value and the feature's.
+  static constexpr std::size_t kMaxObservations = 200;
+  std::vector<double> observed_x, observed_y;
 };
 
 // What a front end reads: immutable once published.
@@ -180,6 +188,8 @@ class Session {
   AutonomousMode* configuratorOf(Mode m) const;
   AutonomousMode& configurator(Mode m);
   void computeSlice();
+  void sliceObservations(const adaptation::PerformanceModel& model,
+                         const std::vector<adaptation::Experience>& experiences, const Decision& d);
 
   Scenario scenario_;
   SessionOptions options_;

@@ -171,10 +171,24 @@ TEST(Session, FinishedRunsJoinTheLibrarysRunHistory) {
   EXPECT_EQ(runs[0].operator_name, "carol");
   EXPECT_EQ(runs[0].mode, "manual");
   EXPECT_TRUE(runs[0].completed);
-  // The next session starts with it in its view.
+  // Its score trace along the path is stored with it: every 0.5 m, ascending, ending where the
+  // run ended with the run's own scores.
+  const auto trace = adaptation::BehaviorLibrary::open(lib, "hexapod").runTrace(runs[0].id);
+  ASSERT_GE(trace.size(), 3u);
+  for (size_t i = 1; i < trace.size(); ++i) {
+    EXPECT_GT(trace[i].s_m, trace[i - 1].s_m);
+    EXPECT_GE(trace[i].t_s, trace[i - 1].t_s);
+  }
+  EXPECT_LT(trace.front().t_s, 1.0);
+  EXPECT_NEAR(trace.back().t_s, runs[0].duration_s, 0.6);
+  EXPECT_NEAR(trace.back().overall, runs[0].overall, 1.0);
+  // The next session starts with it in its view, trace included.
   Session next(loadScenario("hexapod", shortTrack()), o);
   ASSERT_EQ(next.view()->history->size(), 1u);
   EXPECT_EQ(next.view()->history->front().track, "short");
+  ASSERT_TRUE(next.view()->history->front().trace);
+  EXPECT_EQ(*next.view()->history->front().trace, trace);
+  EXPECT_EQ(next.view()->history->front().library_id, runs[0].id);
   EXPECT_TRUE(next.view()->finished_runs.empty());
 }
 
@@ -219,12 +233,33 @@ TEST(Session, ModelBasedViewCarriesTheSliceAtItsDecision) {
   ASSERT_EQ(v->slice.x.size(), static_cast<size_t>(o.slice_steps));
   EXPECT_EQ(v->slice.param, static_cast<int>(control::Param::t_cycle));
   for (double m : v->slice.mean) EXPECT_TRUE(std::isfinite(m));
+  // The experiences near the slice are the library's own: (t_cycle, feature) of real ones.
+  const auto lib = adaptation::BehaviorLibrary::open(o.library, "hexapod");
+  adaptation::ExperienceFilter all;
+  all.setup = "sim";
+  const auto experiences = lib.experiences(all);
+  const auto isExperience = [&](double x, double y, int feature) {
+    for (const auto& e : experiences) {
+      if (e.b[control::Param::t_cycle] == x && e.p[feature] == y) return true;
+    }
+    return false;
+  };
+  ASSERT_FALSE(v->slice.observed_x.empty());
+  ASSERT_EQ(v->slice.observed_x.size(), v->slice.observed_y.size());
+  EXPECT_LE(v->slice.observed_x.size(), experiences.size());
+  for (size_t i = 0; i < v->slice.observed_x.size(); ++i) {
+    EXPECT_TRUE(isExperience(v->slice.observed_x[i], v->slice.observed_y[i], 0)) << i;
+  }
   // Another feature along the same parameter.
   s.apply(command::SetSliceAxes{static_cast<int>(control::Param::t_cycle), 7});
   s.publishView();
   v = s.view();
   EXPECT_EQ(v->slice.feature, 7);
   ASSERT_EQ(v->slice.x.size(), static_cast<size_t>(o.slice_steps));
+  ASSERT_FALSE(v->slice.observed_y.empty());
+  for (size_t i = 0; i < v->slice.observed_x.size(); ++i) {
+    EXPECT_TRUE(isExperience(v->slice.observed_x[i], v->slice.observed_y[i], 7)) << i;
+  }
   EXPECT_THROW(s.apply(command::SetSliceAxes{control::kBehaviorSize, 0}), InputError);
 }
 

@@ -2,6 +2,7 @@
 // what they show for what they are given. main() is in test_station_window.cpp.
 #include <gtest/gtest.h>
 
+#include <qwt_plot_curve.h>
 #include <QApplication>
 #include <QCheckBox>
 #include <QComboBox>
@@ -29,6 +30,7 @@
 #include "widgets/knowledge_panel.h"
 #include "widgets/model_slice_plot.h"
 #include "widgets/prioritization_panel.h"
+#include "widgets/run_compare_plot.h"
 #include "widgets/run_control.h"
 #include "widgets/score_board.h"
 #include "widgets/telemetry_panel.h"
@@ -356,15 +358,15 @@ TEST(Panels, ScoreBoardShowsValues) {
   EXPECT_TRUE(board.findChild<QLabel*>("scoreOperator")->text().contains("Alice"));
 
   std::vector<RunRecord> runs(3);
-  runs[0] = {"2024-05-01", "Alice", "manual", "outdoor", s, 300};
-  runs[1] = {"2024-05-02", "Bob", "case-based", "outdoor", s, 280};
-  runs[2] = {"2024-05-03", "Carol", "manual", "indoor", s, 200};
+  runs[0] = {"2024-05-01", "Alice", "manual", "outdoor", s, 300, {}};
+  runs[1] = {"2024-05-02", "Bob", "case-based", "outdoor", s, 280, {}};
+  runs[2] = {"2024-05-03", "Carol", "manual", "indoor", s, 200, {}};
   runs[1].scores.overall = 0.9;
   board.setPastRuns(runs);
   EXPECT_EQ(board.pastRunsTable()->rowCount(), 3);
 
   EXPECT_FALSE(board.isShowingReport());
-  board.showFinalReport({"2024-05-04", "Dave", "manual", "outdoor", s, 250});
+  board.showFinalReport({"2024-05-04", "Dave", "manual", "outdoor", s, 250, {}});
   EXPECT_TRUE(board.isShowingReport());
   const QString report = board.reportView()->toPlainText();
   EXPECT_TRUE(report.contains("Dave"));
@@ -374,6 +376,101 @@ TEST(Panels, ScoreBoardShowsValues) {
   board.findChild<QPushButton*>("scoreCloseReport")->click();
   EXPECT_EQ(closed.count(), 1);
   EXPECT_FALSE(board.isShowingReport());
+}
+
+namespace {
+
+// A run whose overall score climbs from `from` to `to` over 10 m in 1 m steps, one failure at
+// 6 m; the time per metre is `s_per_m`.
+RunRecord tracedRun(const QString& who, double from, double to, double s_per_m) {
+  RunRecord r;
+  r.date = "2026-12-20T10:00:00Z";
+  r.operator_name = who;
+  r.mode = "manual";
+  r.track = "drc";
+  for (int i = 0; i <= 10; ++i) {
+    RunTraceSample p;
+    p.s_m = i;
+    p.t_s = i * s_per_m;
+    p.overall = from + (to - from) * i / 10.0;
+    p.accuracy = 0.9;
+    p.efficiency = 0.4;
+    p.stability = 0.7;
+    p.failures = i >= 6 ? 1 : 0;
+    r.trace.push_back(p);
+  }
+  r.scores.overall = to;
+  return r;
+}
+
+}  // namespace
+
+TEST(Panels, ScoreBoardComparesTwoSelectedRunsAlongThePath) {
+  ScoreBoard board;
+  std::vector<RunRecord> runs = {tracedRun("ann", 0.2, 0.6, 10.0), tracedRun("ben", 0.3, 0.8, 8.0),
+                                 tracedRun("old", 0.5, 0.5, 9.0)};
+  runs[2].trace.clear();  // stored by an older EBBA: nothing to compare
+  board.setPastRuns(runs);
+  QTableWidget* table = board.pastRunsTable();
+  QPushButton* compare = board.compareButton();
+  ASSERT_NE(compare, nullptr);
+  EXPECT_FALSE(compare->isEnabled());  // nothing selected
+  table->selectRow(0);
+  EXPECT_FALSE(compare->isEnabled());                          // one run
+  table->setSelectionMode(QAbstractItemView::MultiSelection);  // as Ctrl+click does
+  table->selectRow(2);
+  EXPECT_FALSE(compare->isEnabled());  // the second has no trace
+  table->clearSelection();
+  table->selectRow(0);
+  table->selectRow(1);
+  ASSERT_TRUE(compare->isEnabled());
+  EXPECT_EQ(board.selectedRuns(), (std::vector<int>{0, 1}));
+  // Sorting the table (by overall, descending) keeps the runs the rows stand for.
+  table->sortItems(9, Qt::DescendingOrder);
+  EXPECT_EQ(table->item(0, 1)->text(), "ben");
+  std::vector<int> selected = board.selectedRuns();
+  std::sort(selected.begin(), selected.end());
+  EXPECT_EQ(selected, (std::vector<int>{0, 1}));
+
+  QSignalSpy asked(&board, &ScoreBoard::compareRequested);
+  compare->click();
+  ASSERT_EQ(asked.count(), 1);
+  const int a = asked[0][0].toInt(), b = asked[0][1].toInt();
+  EXPECT_EQ(std::min(a, b), 0);
+  EXPECT_EQ(std::max(a, b), 1);
+  board.showComparison(0, 1, {"overall line", "accuracy line", "efficiency line", "stab line"});
+  ASSERT_TRUE(board.isShowingComparison());
+  RunComparePlot* plot = board.comparePlot();
+  // Both curves in percent along the path, the failure of each marked at 6 m.
+  ASSERT_EQ(plot->curve(0)->dataSize(), 11u);
+  EXPECT_DOUBLE_EQ(plot->curve(0)->sample(10).y(), 60.0);
+  EXPECT_DOUBLE_EQ(plot->curve(1)->sample(10).y(), 80.0);
+  EXPECT_DOUBLE_EQ(plot->curve(1)->sample(10).x(), 10.0);
+  ASSERT_EQ(plot->failureMarks(1)->dataSize(), 1u);
+  EXPECT_DOUBLE_EQ(plot->failureMarks(1)->sample(0).x(), 6.0);
+  EXPECT_TRUE(plot->curve(1)->title().text().contains("ben"));
+  EXPECT_EQ(plot->leadText(), "overall line");
+  // Over time: B's curve ends at 80 s, A's at 100 s.
+  plot->setAxis(RunComparePlot::Axis::Time);
+  EXPECT_DOUBLE_EQ(plot->curve(1)->sample(10).x(), 80.0);
+  EXPECT_DOUBLE_EQ(plot->curve(0)->sample(10).x(), 100.0);
+  const QString readout = plot->readoutAt(48.0);  // B's nearest point 48 s (6 m), A's 50 s (5 m)
+  EXPECT_TRUE(readout.contains("A: 40.0 %")) << readout.toStdString();
+  EXPECT_TRUE(readout.contains("B: 60.0 %")) << readout.toStdString();
+  EXPECT_TRUE(readout.contains("1 failures")) << readout.toStdString();
+  // Another score: the y values and the line follow.
+  board.findChild<QComboBox*>("runCompareScore")->setCurrentIndex(2);
+  EXPECT_EQ(plot->score(), RunComparePlot::Score::Efficiency);
+  EXPECT_DOUBLE_EQ(plot->curve(0)->sample(3).y(), 40.0);
+  EXPECT_EQ(plot->leadText(), "efficiency line");
+  QTemporaryDir dir;
+  const QString png = dir.filePath("cmp.png");
+  ASSERT_TRUE(plot->exportPng(png));
+  QImage image(png);
+  EXPECT_EQ(image.width(), 900);
+  EXPECT_FALSE(plot->exportPng("/nonexistent/dir/cmp.png"));
+  board.findChild<QPushButton*>("runCompareClose")->click();
+  EXPECT_FALSE(board.isShowingComparison());
 }
 
 TEST(Panels, KnowledgePanelRankingRowsAndSignals) {
