@@ -47,6 +47,29 @@ void RegressionEval::score(const Eigen::MatrixXd& truth, const Eigen::MatrixXd& 
   *nmse = (per_output / var.max(1e-300)).mean();
 }
 
+namespace {
+
+// Fold f's rows in the shuffled order: [lo, hi). Sizes as scikit-learn's KFold: the first
+// rows % folds folds get one extra row.
+std::pair<int, int> foldRange(int rows, int folds, int f) {
+  const int base = rows / folds, extra = rows % folds;
+  const int lo = f * base + std::min(f, extra);
+  return {lo, lo + base + (f < extra ? 1 : 0)};
+}
+
+}  // namespace
+
+std::vector<int> RegressionEval::foldOfRows(int rows, int folds, std::uint64_t seed) {
+  if (folds < 2 || folds > rows) throw std::invalid_argument("foldOfRows: bad fold count");
+  const std::vector<int> perm = randomPermutation(rows, seed);
+  std::vector<int> fold(static_cast<size_t>(rows), -1);
+  for (int f = 0; f < folds; ++f) {
+    const auto [lo, hi] = foldRange(rows, folds, f);
+    for (int i = lo; i < hi; ++i) fold[static_cast<size_t>(perm[static_cast<size_t>(i)])] = f;
+  }
+  return fold;
+}
+
 RegressReport RegressionEval::crossValidate(const Eigen::MatrixXd& data, int inputs,
                                             const RegressOptions& o) {
   const int rows = static_cast<int>(data.rows());
@@ -64,10 +87,7 @@ RegressReport RegressionEval::crossValidate(const Eigen::MatrixXd& data, int inp
   RegressReport report;
   for (int f = 0; f < o.folds; ++f) {
     if (o.only_fold >= 0 && f != o.only_fold) continue;
-    // Fold sizes as scikit-learn's KFold: the first rows % folds folds get one extra row.
-    const int base = rows / o.folds, extra = rows % o.folds;
-    const int lo = f * base + std::min(f, extra);
-    const int hi = lo + base + (f < extra ? 1 : 0);
+    const auto [lo, hi] = foldRange(rows, o.folds, f);
     std::vector<int> test(perm.begin() + lo, perm.begin() + hi), train;
     train.insert(train.end(), perm.begin(), perm.begin() + lo);
     train.insert(train.end(), perm.begin() + hi, perm.end());
@@ -108,6 +128,9 @@ RegressReport RegressionEval::crossValidate(const Eigen::MatrixXd& data, int inp
       fr.predict_us_per_sample = usSince(t1) / fr.n_test;
       fr.model_size = gp.size();
       fr.hyper = gp.hyperparameters();
+      const Eigen::MatrixXd yc = ytr.rowwise() - ytr.colwise().mean();
+      fr.log_marginal_likelihood =
+          MarginalLikelihood(xtr.transpose(), yc).evaluate(fr.hyper, false).value;
     } else if (o.model == RegressModel::Issgpr) {
       // Hyperparameters as given (o.optimize_hyper is not I-SSGPR's: fit them beforehand).
       IncrementalSsgpr model(inputs, outs, o.issgpr_features, start, rng.next());

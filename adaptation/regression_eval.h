@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -53,6 +54,10 @@ struct FoldResult {
   double predict_us_per_sample = 0;  // mean and variance of all outputs
   int model_size = 0;
   GpHyperparameters hyper;
+  // Exact GP: log p(Y | X, theta) of the fitted hyperparameters on the whole training fold
+  // (eq. 6.20 summed over the outputs, outputs centred), for comparison with other GP fits;
+  // NaN for the other models.
+  double log_marginal_likelihood = std::numeric_limits<double>::quiet_NaN();
   SogprStats sogpr;
 };
 
@@ -66,6 +71,9 @@ class RegressionEval {
   // data: one sample per row, the first `inputs` columns inputs, the rest outputs.
   static RegressReport crossValidate(const Eigen::MatrixXd& data, int inputs,
                                      const RegressOptions& options);
+  // The fold of each row (0 .. folds-1) as crossValidate assigns them for this seed: a shuffled
+  // KFold (the first rows % folds folds one row longer), so another tool can use the same split.
+  static std::vector<int> foldOfRows(int rows, int folds, std::uint64_t seed);
   // Scores predictions of scaled outputs.
   static void score(const Eigen::MatrixXd& truth, const Eigen::MatrixXd& pred, double* mse,
                     double* nmse);

@@ -27,6 +27,9 @@ const char* kUsage =
     "    --replacement window|importance  --importance distance|variance  --adapt-delta\n"
     "    --check-interval (8) --refactor-interval (0)\n"
     "  exact: --max-train N (random subset of each training fold)  --no-variance\n"
+    "    (the JSON has each fold's log marginal likelihood on its whole training fold)\n"
+    "  --write-folds FILE.csv: the fold of every data row (row,fold; rows from 0), the split\n"
+    "    this run uses, for another tool to fit on the same rows (tools/gp_reference.py)\n"
     "  issgpr (incremental sparse spectrum GP, Gijsberts and Metta 2013): --features D (200)";
 
 json hyperJson(const GpHyperparameters& h) {
@@ -39,6 +42,7 @@ struct RegressRequest {
   std::string path, model, replacement, importance;
   long long inputs = -1;
   RegressOptions options;
+  std::string write_folds;
 };
 
 RegressRequest parse(const std::vector<std::string>& argv) {
@@ -95,6 +99,7 @@ RegressRequest parse(const std::vector<std::string>& argv) {
   o.max_train = static_cast<int>(args.integer("max-train", 0, 0, 1000000000LL));
   o.issgpr_features = static_cast<int>(args.integer("features", 200, 1, 5000));
   o.predict_variance = !args.flag("no-variance");
+  q.write_folds = args.str("write-folds", "");
   args.finish();
 
   if (o.hyper.signal_std <= 0 || o.hyper.noise_std <= 0 || o.hyper.lengthscales(0) <= 0)
@@ -123,6 +128,7 @@ json render(const RegressRequest& q, const Eigen::MatrixXd& data, const RegressR
                {"hyper_fit_ms", f.hyper_us * 1e-3},
                {"predict_us_per_sample", f.predict_us_per_sample},
                {"model_size", f.model_size},
+               {"log_marginal_likelihood", f.log_marginal_likelihood},
                {"hyper", hyperJson(f.hyper)}};
     if (o.model == RegressModel::Sogpr)
       jf["updates"] = {{"sample_learning", f.sogpr.sample_learning},
@@ -169,6 +175,14 @@ int runRegress(const std::vector<std::string>& argv) {
     throw ebba::InputError("regress: --folds must be between 2 and the number of rows");
   if (o.only_fold >= o.folds) throw ebba::InputError("regress: --fold must be < --folds");
 
+  if (!q.write_folds.empty()) {
+    const std::vector<int> fold =
+        RegressionEval::foldOfRows(static_cast<int>(data.rows()), o.folds, o.seed);
+    std::string csv = "row,fold\n";
+    for (size_t i = 0; i < fold.size(); ++i)
+      csv += std::to_string(i) + "," + std::to_string(fold[i]) + "\n";
+    ebba::app::writeReportFile(q.write_folds, csv);
+  }
   const RegressReport r = RegressionEval::crossValidate(data, static_cast<int>(inputs), o);
   std::cout << render(q, data, r).dump(2) << "\n";
   return 0;
