@@ -256,7 +256,7 @@ LibraryConfig LibraryConfig::loadFile(const std::string& file) {
   // A robot folder's own library.yaml names the robot of that folder.
   const std::filesystem::path folder = std::filesystem::path(file).parent_path();
   std::optional<RobotDescription> desc;
-  if (std::filesystem::exists(folder / "robot.yaml")) {
+  if (pathExists(folder / "robot.yaml")) {
     RobotDescription own = loadRobotDescription(folder.empty() ? "." : folder.string());
     if (own.name == name) desc = std::move(own);
   }
@@ -272,12 +272,12 @@ std::string LibraryConfig::fileFor(const std::string& robot) {
   } catch (const InputError&) {
     // Not a robot known here: only a shipped library configuration can name it.
   }
-  if (!dir.empty() && std::filesystem::exists(std::filesystem::path(dir) / "library.yaml")) {
+  if (!dir.empty() && pathExists(std::filesystem::path(dir) / "library.yaml")) {
     return (std::filesystem::path(dir) / "library.yaml").string();
   }
   const std::filesystem::path p =
       std::filesystem::path(resourceRoot()) / "libraries" / (robot + ".yaml");
-  if (!std::filesystem::exists(p)) {
+  if (!pathExists(p)) {
     throw InputError(p.string(), 0,
                      "no library configuration for robot '" + robot +
                          "' (neither shipped here nor a library.yaml in its robot folder" +

@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "core/input_error.h"
+#include "core/resources.h"
 #include "core/text.h"
 
 namespace ebba::adaptation {
@@ -112,7 +113,7 @@ Prioritization Prioritization::presetOrFile(const std::string& name_or_file) {
   for (const auto& n : presetNames()) {
     if (n == name_or_file) return preset(n);
   }
-  if (!std::filesystem::exists(name_or_file)) {
+  if (!pathExists(name_or_file)) {
     throw InputError("prioritization '" + name_or_file + "' is neither a preset (" +
                      joinText(presetNames()) + ") nor an existing YAML file");
   }

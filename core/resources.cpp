@@ -88,13 +88,23 @@ void rememberRobotFolder(const std::string& name, const std::string& dir) {
   g_remembered[name] = fs::absolute(dir).lexically_normal().string();
 }
 
+bool pathExists(const std::filesystem::path& p) {
+  std::error_code ec;
+  return fs::exists(p, ec) && !ec;
+}
+
+bool isDirectory(const std::filesystem::path& p) {
+  std::error_code ec;
+  return fs::is_directory(p, ec) && !ec;
+}
+
 std::string resolveRobotDir(const std::string& nameOrPath) {
   if (nameOrPath.empty()) throw InputError("--robot: empty robot name");
   const bool looksLikePath = nameOrPath.find('/') != std::string::npos || nameOrPath[0] == '.';
   if (looksLikePath) {
     const fs::path p(nameOrPath);
-    if (fs::is_directory(p)) {
-      if (!fs::exists(p / "robot.yaml")) {
+    if (isDirectory(p)) {
+      if (!pathExists(p / "robot.yaml")) {
         throw InputError(nameOrPath, 0, "robot folder has no robot.yaml");
       }
       return p.string();
@@ -102,7 +112,7 @@ std::string resolveRobotDir(const std::string& nameOrPath) {
     throw InputError(nameOrPath, 0, "no such robot folder");
   }
   const fs::path p = fs::path(resourceRoot()) / "robots" / nameOrPath;
-  if (fs::exists(p / "robot.yaml")) return p.string();
+  if (pathExists(p / "robot.yaml")) return p.string();
   {
     const std::lock_guard<std::mutex> lock(g_remembered_mutex);
     const auto it = g_remembered.find(nameOrPath);

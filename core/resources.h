@@ -2,12 +2,18 @@
 // Search order: $EBBA_RESOURCES, then the source tree's resources/ baked in at build time.
 #pragma once
 
+#include <filesystem>
 #include <string>
 #include <vector>
 
 namespace ebba {
 
 std::string resourceRoot();
+// Whether a file or folder named by a user exists: false as well when the name cannot even be
+// looked up (too long, a file used as a folder, no permission), where std::filesystem::exists
+// would throw a filesystem_error that names no file and line of the user's input.
+bool pathExists(const std::filesystem::path& p);
+bool isDirectory(const std::filesystem::path& p);
 // A robot folder: a shipped robot's name ("hexapod"), the name of a robot folder loaded earlier
 // in this process (see rememberRobotFolder), or a path to a folder holding robot.yaml.
 std::string resolveRobotDir(const std::string& nameOrPath);

@@ -79,7 +79,7 @@ Recipe loadRecipe(const std::string& file) {
     rec.schedule = relativeTo(file, e["schedule"].asString());
     rec.seed = e.get("seed", 0);
     if (rec.seed < 0) e["seed"].fail("must be >= 0");
-    if (!fs::exists(rec.schedule)) e["schedule"].fail("no such file: " + rec.schedule);
+    if (!pathExists(rec.schedule)) e["schedule"].fail("no such file: " + rec.schedule);
     for (const auto& o : r.recordings) {
       if (o.operator_name == rec.operator_name) e["operator"].fail("operator named twice");
     }
@@ -88,12 +88,12 @@ Recipe loadRecipe(const std::string& file) {
   const YamlNode g = y["generation"];
   g.requireKnownKeys({"scenarios", "grid"});
   r.scenarios = relativeTo(file, g["scenarios"].asString());
-  if (!fs::exists(r.scenarios)) g["scenarios"].fail("no such file: " + r.scenarios);
+  if (!pathExists(r.scenarios)) g["scenarios"].fail("no such file: " + r.scenarios);
   const YamlNode grid = g["grid"];
   grid.requireKnownKeys({"quick", "full"});
   for (const char* scale : {"quick", "full"}) {
     const std::string f = relativeTo(file, grid[scale].asString());
-    if (!fs::exists(f)) grid[scale].fail("no such file: " + f);
+    if (!pathExists(f)) grid[scale].fail("no such file: " + f);
     r.grids[scale] = f;
   }
   return r;
@@ -186,7 +186,7 @@ StandardRequest parse(const std::vector<std::string>& argv) {
     throw InputError("kb standard: --scale must be quick or full, got '" + r.scale + "'");
   if (r.recipe_file.empty()) {
     r.recipe_file = resourceRoot() + "/standard/" + r.robot_name + ".yaml";
-    if (!fs::exists(r.recipe_file)) {
+    if (!pathExists(r.recipe_file)) {
       throw InputError("kb standard: no standard recipe for robot '" + r.robot_name + "' (" +
                        r.recipe_file + "); give one with --recipe FILE.yaml");
     }

@@ -1,5 +1,6 @@
 #include "app/generation/behavior_generator.h"
 #include "core/number_text.h"
+#include "core/resources.h"
 #include "core/units.h"
 
 #include <algorithm>
@@ -124,7 +125,7 @@ BehaviorGenerator BehaviorGenerator::fromYaml(const YamlNode& root, const Behavi
       if (p.is_relative() && !root.file().empty()) {
         p = std::filesystem::path(root.file()).parent_path() / p;
       }
-      if (!std::filesystem::exists(p)) {
+      if (!pathExists(p)) {
         root["base"].fail("base: no preset file '" + p.string() + "' (or write 'default')");
       }
       std::vector<control::ClampReport> report;

@@ -189,6 +189,16 @@ TEST(GenerateGrid, MistakesNameTheFileAndLine) {
   EXPECT_EQ(
       errorLine([] { grid("parameters:\n  t_cycle: {values: [2]}\nwarmup_cycles: 1000000000\n"); }),
       3);
+  // A base name no file system can look up (the fuzzer's: too long for a path) is a missing
+  // preset at its line, not a filesystem_error without file and line.
+  EXPECT_EQ(
+      errorLine(
+          [] {
+            grid("parameters:\n  t_cycle: {values: [2]}\nbase: " + std::string(5000, 'q') + "\n");
+          },
+          &msg),
+      3);
+  EXPECT_NE(msg.find("no preset file"), std::string::npos) << msg;
 }
 
 TEST(GenerateScenarios, ShippedScenesExpandToValidNamedTracks) {
