@@ -1,14 +1,13 @@
 #include "widgets/run_compare_plot.h"
+#include "widgets/plot_readout.h"
 
 #include <qwt_legend.h>
-#include <qwt_picker_machine.h>
 #include <qwt_plot.h>
 #include <qwt_plot_canvas.h>
 #include <qwt_plot_curve.h>
 #include <qwt_plot_grid.h>
 #include <qwt_plot_magnifier.h>
 #include <qwt_plot_panner.h>
-#include <qwt_plot_picker.h>
 #include <qwt_plot_renderer.h>
 #include <qwt_symbol.h>
 #include <qwt_text.h>
@@ -31,31 +30,6 @@ namespace {
 
 // A and B in the telemetry's first two colours.
 const char* const kRunColours[2] = {"#1f77b4", "#ff7f0e"};
-
-class Readout : public QwtPlotPicker {
- public:
-  Readout(QWidget* canvas, const RunComparePlot* owner)
-      : QwtPlotPicker(QwtPlot::xBottom, QwtPlot::yLeft, QwtPicker::VLineRubberBand,
-                      QwtPicker::AlwaysOn, canvas),
-        owner_(owner) {
-    setStateMachine(new QwtPickerTrackerMachine);
-    setRubberBandPen(QPen(QColor(80, 80, 80, 160), 1, Qt::DashLine));
-    setTrackerPen(QColor("#202020"));
-  }
-
- protected:
-  QwtText trackerTextF(const QPointF& pos) const override {
-    QwtText t(owner_->readoutAt(pos.x()));
-    t.setRenderFlags(Qt::AlignLeft | Qt::AlignTop);
-    t.setBackgroundBrush(QColor(255, 255, 255, 225));
-    t.setBorderPen(QPen(QColor("#999999")));
-    t.setBorderRadius(3);
-    return t;
-  }
-
- private:
-  const RunComparePlot* owner_;
-};
 
 // "A: autonomous case-based, demo, 2026-12-23 17:58" (the date to the minute, as the table).
 QString runLabel(char which, const RunRecord& r) {
@@ -134,7 +108,7 @@ RunComparePlot::RunComparePlot(QWidget* parent) : QWidget(parent) {
   new QwtPlotPanner(canvas);
   auto* magnifier = new QwtPlotMagnifier(canvas);
   magnifier->setWheelModifiers(Qt::ControlModifier);  // the plain wheel scrolls the panel
-  new Readout(canvas, this);
+  new PlotReadout(canvas, [this](double x) { return readoutAt(x); });
   layout->addWidget(plot_, 1);
 
   lead_ = new QLabel;

@@ -37,6 +37,7 @@
 #include <functional>
 
 #include "widgets/input_safety.h"
+#include "widgets/plot_readout.h"
 
 namespace ebba::widgets {
 
@@ -91,32 +92,6 @@ class Magnifier : public QwtPlotMagnifier {
 
  private:
   std::function<void()> changed_;
-};
-
-// The hover readout: time and the values of the plot's series at the mouse.
-class Readout : public QwtPlotPicker {
- public:
-  Readout(QWidget* canvas, std::function<QString(double)> text)
-      : QwtPlotPicker(QwtPlot::xBottom, QwtPlot::yLeft, QwtPicker::VLineRubberBand,
-                      QwtPicker::AlwaysOn, canvas),
-        text_(std::move(text)) {
-    setStateMachine(new QwtPickerTrackerMachine);
-    setRubberBandPen(QPen(QColor(80, 80, 80, 160), 1, Qt::DashLine));
-    setTrackerPen(QColor("#202020"));
-  }
-
- protected:
-  QwtText trackerTextF(const QPointF& pos) const override {
-    QwtText t(text_(pos.x()));
-    t.setRenderFlags(Qt::AlignLeft | Qt::AlignTop);
-    t.setBackgroundBrush(QColor(255, 255, 255, 225));
-    t.setBorderPen(QPen(QColor("#999999")));
-    t.setBorderRadius(3);
-    return t;
-  }
-
- private:
-  std::function<QString(double)> text_;
 };
 
 }  // namespace
@@ -311,7 +286,7 @@ void TelemetryPlot::rebuildPlots() {
               plot->setAxisScale(QwtPlot::yLeft, r.top(), r.bottom());
               setTimeRange(r.left(), r.right());
             });
-    new Readout(canvas, [this, index](double t) { return readoutAt(index, t); });
+    new PlotReadout(canvas, [this, index](double t) { return readoutAt(index, t); });
     group.plot = plot;
   }
   updateAxisTitles();

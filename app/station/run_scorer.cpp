@@ -133,33 +133,27 @@ void RunScorer::sample(const RunSample& s) {
     row["s_m"] = progress_m_;
     row["t_s"] = s.time_s;
     trace_.push_back(row);
-    adaptation::RunTracePoint p;
-    p.s_m = progress_m_;
-    p.t_s = s.time_s - first_time_s_;
-    p.accuracy = now.accuracy;
-    p.efficiency = now.efficiency;
-    p.stability = now.stability;
-    p.overall = now.overall;
-    p.failures = now.failures;
-    points_.push_back(p);
+    points_.push_back(tracePoint(now, s.time_s - first_time_s_));
   }
+}
+
+adaptation::RunTracePoint RunScorer::tracePoint(const RunScores& now, double t_s) const {
+  adaptation::RunTracePoint p;
+  p.s_m = progress_m_;
+  p.t_s = t_s;
+  p.accuracy = now.accuracy;
+  p.efficiency = now.efficiency;
+  p.stability = now.stability;
+  p.overall = now.overall;
+  p.failures = now.failures;
+  return p;
 }
 
 std::vector<adaptation::RunTracePoint> RunScorer::closedTrace() const {
   std::vector<adaptation::RunTracePoint> out = points_;
   if (std::isnan(last_time_s_) || out.empty()) return out;  // never under way: no trace
   const double t = last_time_s_ - first_time_s_;
-  if (out.back().t_s >= t) return out;
-  const RunScores now = scores();
-  adaptation::RunTracePoint p;
-  p.s_m = progress_m_;
-  p.t_s = t;
-  p.accuracy = now.accuracy;
-  p.efficiency = now.efficiency;
-  p.stability = now.stability;
-  p.overall = now.overall;
-  p.failures = now.failures;
-  out.push_back(p);
+  if (out.back().t_s < t) out.push_back(tracePoint(scores(), t));
   return out;
 }
 

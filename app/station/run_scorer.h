@@ -99,6 +99,9 @@ class RunScorer {
   const RunLimits& limits() const { return limits_; }
 
  private:
+  // The scores `now` where the run is (progress_m_), t_s after its start.
+  adaptation::RunTracePoint tracePoint(const RunScores& now, double t_s) const;
+
   RunLimits limits_;
   double path_length_ = 1.0;
   double acc_sum_ = 0.0, dsa_sum_ = 0.0;
