@@ -130,7 +130,8 @@ export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
 run_asan_tests() {
   local t0=$SECONDS rc=0
   log "running headless tests under AddressSanitizer + UBSan"
-  (cd "$ASAN_DIR" && ctest --output-on-failure -j "$JOBS" -LE gui "$@") || rc=1
+  # The sanitizer build has no GUI targets: ctest lists test_gui as test_gui_NOT_BUILT.
+  (cd "$ASAN_DIR" && ctest --output-on-failure -j "$JOBS" -LE gui -E '_NOT_BUILT$' "$@") || rc=1
   log "sanitizer tests took $((SECONDS - t0)) s"
   if [ $rc -ne 0 ]; then log "SANITIZER TESTS FAILED"; else log "all sanitizer tests passed"; fi
   return $rc

@@ -117,7 +117,10 @@ class SurfaceMap {
     size_t operator()(int64_t k) const { return std::hash<int64_t>()(k); }
   };
   static int64_t key(const CellIndex& c) {
-    return (static_cast<int64_t>(c.i) << 32) | static_cast<uint32_t>(c.j);
+    // i in the high, j in the low 32 bits; shifted unsigned (a negative int64 shifted left is
+    // undefined behaviour before C++20), the same bits as before.
+    return static_cast<int64_t>((static_cast<uint64_t>(static_cast<uint32_t>(c.i)) << 32) |
+                                static_cast<uint32_t>(c.j));
   }
   void addToSurface(SurfacePatch& s, double z, double variance) const;
   void mergeLevels(std::vector<SurfacePatch>& cell) const;

@@ -284,8 +284,11 @@ TEST(GenerateScenarios, DescentScenesGiveTheContextOfGroundFallingAhead) {
   ASSERT_EQ(gen.units().size(), 1u);
   const ScenarioGenerator scenes = ScenarioGenerator::load(o.scenarios_file);
   EXPECT_EQ(scenes.scenes()[0].name, "descent20");
-  ASSERT_EQ(scenes.track(0)->elements.size(), 2u);  // the platform and the ramp down from it
-  const auto& ramp = std::get<sim::RampElement>(scenes.track(0)->elements[1].shape);
+  // track() makes the track each time: hold it while its elements are read (ASan found the
+  // reference into a temporary's elements).
+  const std::shared_ptr<const sim::TrackSpec> track = scenes.track(0);
+  ASSERT_EQ(track->elements.size(), 2u);  // the platform and the ramp down from it
+  const auto& ramp = std::get<sim::RampElement>(track->elements[1].shape);
   EXPECT_DOUBLE_EQ(ramp.angle_deg, 20.0);
   EXPECT_DOUBLE_EQ(ramp.yaw_deg, 180.0);
   const PairResult r = gen.evaluate(gen.units()[0]);
