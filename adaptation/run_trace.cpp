@@ -7,6 +7,10 @@
 
 namespace ebba::adaptation {
 
+const char* traceScoreName(TraceScore score) {
+  return kTraceScores[static_cast<size_t>(score)].name;
+}
+
 double scoreOf(const RunTracePoint& p, TraceScore score) {
   switch (score) {
     case TraceScore::Overall:

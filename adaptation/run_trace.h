@@ -2,6 +2,7 @@
 // at the same path distance, for `ebba kb stats --runs --compare` and the station's comparison.
 #pragma once
 
+#include <array>
 #include <optional>
 #include <vector>
 
@@ -10,6 +11,18 @@
 namespace ebba::adaptation {
 
 enum class TraceScore { Overall, Accuracy, Efficiency, Stability };
+
+// Every score with its name ("overall", "accuracy", "efficiency", "stability"), in enum order:
+// the one table the command line, the JSON and the station read.
+struct TraceScoreInfo {
+  TraceScore score;
+  const char* name;
+};
+constexpr std::array<TraceScoreInfo, 4> kTraceScores = {{{TraceScore::Overall, "overall"},
+                                                         {TraceScore::Accuracy, "accuracy"},
+                                                         {TraceScore::Efficiency, "efficiency"},
+                                                         {TraceScore::Stability, "stability"}}};
+const char* traceScoreName(TraceScore score);
 
 double scoreOf(const RunTracePoint& p, TraceScore score);
 

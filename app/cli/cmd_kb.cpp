@@ -180,20 +180,6 @@ int kbRuns(const BehaviorLibrary& lib, bool as_json) {
   return 0;
 }
 
-const char* traceScoreName(TraceScore s) {
-  switch (s) {
-    case TraceScore::Overall:
-      return "overall";
-    case TraceScore::Accuracy:
-      return "accuracy";
-    case TraceScore::Efficiency:
-      return "efficiency";
-    case TraceScore::Stability:
-      return "stability";
-  }
-  return "overall";
-}
-
 // Two runs' score traces at the same path distance (table run_trace).
 int kbCompareRuns(const BehaviorLibrary& lib, const std::vector<std::int64_t>& ids, double every_m,
                   TraceScore score, bool as_json) {
@@ -280,13 +266,13 @@ int kbStats(Args& args) {
         ids.push_back(static_cast<std::int64_t>(v));
       }
       const double every = args.num("every", 5.0, 0.1, 1000.0);
-      const std::string sc =
-          args.list("score", "overall", {"overall", "accuracy", "efficiency", "stability"})[0];
+      std::vector<std::string> names;
+      for (const TraceScoreInfo& t : kTraceScores) names.push_back(t.name);
+      const std::string sc = args.list("score", "overall", names)[0];
       args.finish();
-      const TraceScore score = sc == "accuracy"     ? TraceScore::Accuracy
-                               : sc == "efficiency" ? TraceScore::Efficiency
-                               : sc == "stability"  ? TraceScore::Stability
-                                                    : TraceScore::Overall;
+      TraceScore score = TraceScore::Overall;
+      for (const TraceScoreInfo& t : kTraceScores)
+        if (sc == t.name) score = t.score;
       return kbCompareRuns(lib, ids, every, score, as_json);
     }
     args.finish();

@@ -138,12 +138,7 @@ widgets::RunRecord toWidget(const app::RunRecord& r) {
 QStringList leadLines(const app::RunRecord& a, const app::RunRecord& b) {
   QStringList out;
   if (!a.trace || !b.trace) return out;
-  using adaptation::TraceScore;
-  const std::pair<TraceScore, const char*> scores[] = {{TraceScore::Overall, "overall"},
-                                                       {TraceScore::Accuracy, "accuracy"},
-                                                       {TraceScore::Efficiency, "efficiency"},
-                                                       {TraceScore::Stability, "stability"}};
-  for (const auto& [score, name] : scores) {
+  for (const auto& [score, name] : adaptation::kTraceScores) {
     const adaptation::TraceComparison c = adaptation::compareTraces(*a.trace, *b.trace, 1.0, score);
     if (c.rows.empty()) {
       out << QObject::tr("The two runs share no stretch of path.");

@@ -68,6 +68,9 @@ TEST(RunTrace, ComparesOverTheCommonPathWithTheMeanLeadByDistance) {
   ASSERT_EQ(level.lead_changes_m.size(), 1u);
   EXPECT_DOUBLE_EQ(level.lead_changes_m[0], 1.0);
   // The score chosen: accuracy is 100 - overall here, so the lead turns round.
+  for (size_t i = 0; i < kTraceScores.size(); ++i)
+    EXPECT_EQ(static_cast<size_t>(kTraceScores[i].score), i);  // the table is in enum order
+  EXPECT_STREQ(traceScoreName(TraceScore::Efficiency), "efficiency");
   const TraceComparison acc = compareTraces(a, b, 1.0, TraceScore::Accuracy);
   EXPECT_NEAR(acc.mean_difference, -5.0, 1e-12);
 }
