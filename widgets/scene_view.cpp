@@ -3,10 +3,11 @@
 #include <QLabel>
 #include <QOffscreenSurface>
 #include <QOpenGLContext>
+#include <QPainter>
 #include <QVBoxLayout>
 #include <algorithm>
 
-#include "widgets/osg_widget.h"
+#include "widgets/osg_window.h"
 
 namespace ebba::widgets {
 
@@ -53,8 +54,17 @@ SceneView::SceneView(QWidget* parent, bool gl) : QWidget(parent) {
   layout->setContentsMargins(0, 0, 0, 0);
   QString why = "disabled (EBBA_NO_GL)";
   if (gl && openGlAvailable(&why)) {
-    gl_ = new OsgWidget(this);
-    layout->addWidget(gl_);
+    // The GL window is native: nothing of the widgets is drawn over it. The 3 px around it are
+    // where the focus frame shows that the view has the keyboard focus (it takes it itself; a
+    // click in the GL window gives it).
+    layout->setContentsMargins(3, 3, 3, 3);
+    setFocusPolicy(Qt::StrongFocus);
+    gl_ = new OsgWindow;
+    gl_->setFocusTarget(this);
+    container_ = QWidget::createWindowContainer(gl_, this);
+    container_->setFocusPolicy(Qt::NoFocus);
+    container_->setMinimumSize(320, 240);
+    layout->addWidget(container_);
   } else {
     notice_ = new QLabel(this);
     notice_->setAlignment(Qt::AlignCenter);
@@ -138,7 +148,7 @@ double SceneView::measuredFps() const {
 }
 
 QString SceneView::overlayFontFile() {
-  return OsgWidget::overlayFontFile();
+  return OsgWindow::overlayFontFile();
 }
 
 void SceneView::setCameraMode(CameraMode mode) {
@@ -181,8 +191,21 @@ std::vector<double> SceneView::frameIntervalsMs() const {
 }
 
 QImage SceneView::grabView() {
-  if (gl_) return gl_->grabFramebuffer();
+  if (gl_) return gl_->renderImage();
   return grab().toImage();
+}
+
+QImage SceneView::grabWithView() {
+  QImage img = grab().toImage();
+  if (gl_) {
+    const QImage view = gl_->renderImage();
+    if (!view.isNull()) {
+      QPainter p(&img);
+      // A window on the screen shows no alpha: neither does its image.
+      p.drawImage(container_->geometry(), view.convertToFormat(QImage::Format_RGB32));
+    }
+  }
+  return img;
 }
 
 }  // namespace ebba::widgets

@@ -14,7 +14,7 @@ class QLabel;
 
 namespace ebba::widgets {
 
-class OsgWidget;
+class OsgWindow;
 
 enum class CameraMode { Follow, Orbit, Top };
 
@@ -65,7 +65,7 @@ class SceneView : public QWidget {
   static QString overlayFontFile();
   void setCameraMode(CameraMode mode);
   CameraMode cameraMode() const;
-  // The sensed surface map and the sensor rays of the snapshot (OsgWidget::setShowMap).
+  // The sensed surface map and the sensor rays of the snapshot (OsgWindow::setShowMap).
   void setShowMap(bool on);
   void setShowRays(bool on);
   bool showMap() const { return show_map_; }
@@ -77,12 +77,16 @@ class SceneView : public QWidget {
   double renderSeconds() const;
   std::vector<double> frameIntervalsMs() const;  // the last frames' intervals (none without GL)
   QImage grabView();                             // the rendered 3D image (or the notice)
+  // The widget as shown: grab() leaves the native GL window's area empty, this draws the 3D
+  // image into it.
+  QImage grabWithView();
 
   // Whether this process can create an OpenGL context at all.
   static bool openGlAvailable(QString* why = nullptr);
 
  private:
-  OsgWidget* gl_ = nullptr;
+  OsgWindow* gl_ = nullptr;
+  QWidget* container_ = nullptr;  // holds gl_
   QLabel* notice_ = nullptr;
   QStringList overlay_lines_;
   QString overlay_badge_;

@@ -11,6 +11,7 @@
 #include <QKeyEvent>
 #include <QMenuBar>
 #include <QMessageBox>
+#include <QPainter>
 #include <QPushButton>
 #include <QScreen>
 #include <QSettings>
@@ -233,10 +234,13 @@ MainWindow::MainWindow(const StationWindowOptions& options, QWidget* parent)
 
   const std::unique_ptr<QSettings> settingsFile = openSettings();
   QSettings& settings = *settingsFile;
-  if (!options_.restore_layout ||
+  const bool sized = options_.window_width > 0 && options_.window_height > 0;
+  if (sized || !options_.restore_layout ||
       !restoreGeometry(settings.value("window/geometry").toByteArray())) {
     const QScreen* screen = QGuiApplication::primaryScreen();
-    resize(defaultSize(screen ? screen->availableGeometry() : QRect(0, 0, 1280, 800)));
+    const QRect available = screen ? screen->availableGeometry() : QRect(0, 0, 1280, 800);
+    resize(sized ? QSize(options_.window_width, options_.window_height).boundedTo(available.size())
+                 : defaultSize(available));
   }
   // Past runs of this library: its run history (the Session adds each run it finishes).
   for (const app::RunRecord& r : *session_->view()->history) {
@@ -557,8 +561,35 @@ void MainWindow::buildMenus() {
   });
 }
 
+bool parseWindowSize(const std::string& text, int* width, int* height) {
+  const size_t x = text.find_first_of("xX");
+  if (x == std::string::npos || x == 0 || x + 1 >= text.size() || x > 5 || text.size() - x > 6)
+    return false;
+  auto side = [](const std::string& digits, int* out) {
+    if (digits.find_first_not_of("0123456789") != std::string::npos) return false;
+    const int v = std::stoi(digits);  // at most 5 digits: no overflow
+    if (v < kMinWindowSide || v > kMaxWindowSide) return false;
+    *out = v;
+    return true;
+  };
+  int w = 0, h = 0;
+  if (!side(text.substr(0, x), &w) || !side(text.substr(x + 1), &h)) return false;
+  *width = w;
+  *height = h;
+  return true;
+}
+
 QSize MainWindow::defaultSize(const QRect& available) {
   return QSize(1280, 800).boundedTo(available.size());
+}
+
+QImage MainWindow::screenshot() {
+  QImage img = grab().toImage();
+  if (view_->hasGl() && view_->isVisible()) {
+    QPainter p(&img);
+    p.drawImage(QRect(view_->mapTo(this, QPoint(0, 0)), view_->size()), view_->grabWithView());
+  }
+  return img;
 }
 
 void MainWindow::fitToScreen() {

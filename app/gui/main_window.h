@@ -53,11 +53,18 @@ struct StationWindowOptions {
   // Restore the saved window geometry and dock layout (false: the default layout, e.g. for a
   // screenshot that must look the same on every machine).
   bool restore_layout = true;
+  // The window's size in pixels, bounded by the screen (0: the saved or the default size).
+  int window_width = 0, window_height = 0;
   // Where the state context comes from (ground truth, or the robot's range sensors through the
   // surface map) and the pose that places the sensed points (README: Perception).
   Perception perception = Perception::GroundTruth;
   PerceptionPose perception_pose = PerceptionPose::Truth;
 };
+
+// --window-size: "WxH" in pixels, each side kMinWindowSide to kMaxWindowSide; false (and the
+// outputs untouched) for anything else.
+inline constexpr int kMinWindowSide = 320, kMaxWindowSide = 16384;
+bool parseWindowSize(const std::string& text, int* width, int* height);
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -95,6 +102,9 @@ class MainWindow : public QMainWindow {
   static QSize defaultSize(const QRect& available);
   // Resizes and moves the window (frame included) into the available area of its screen.
   void fitToScreen();
+  // The whole window as shown, the 3D view included (QWidget::grab leaves the native GL
+  // window's area empty).
+  QImage screenshot();
   // Hides all docks (the 3D view gets the whole window) or shows again those hidden that way.
   QAction* panelsAction() const { return panels_action_; }
 

@@ -113,6 +113,10 @@ struct CommandLine {
                               "Show the sensor rays from the start (key R; with --perception "
                               "sensed)."};
   QCommandLineOption speed{"speed", "Simulation speed: multiple of real time, 0 = max.", "X", "1"};
+  QCommandLineOption windowSize{"window-size",
+                                "Open the window W x H pixels (bounded by the screen) instead of "
+                                "the saved or the default size (1280x800).",
+                                "WxH"};
   QCommandLineOption compare{"compare",
                              "Open the Scores tab with runs A and B of the library's run history "
                              "compared along the path (ids of `ebba kb stats --runs`).",
@@ -124,7 +128,7 @@ struct CommandLine {
     parser.addHelpOption();
     parser.addOptions({robot, track, package, library, op, record, follow, mode, velocity,
                        perception, perceptionPose, showMap, showRays, shot, quit, speed, stats,
-                       compare});
+                       windowSize, compare});
   }
 };
 
@@ -223,6 +227,14 @@ std::optional<Refusal> parseLaunch(const QCommandLineParser& parser, const Comma
   l.show_map = parser.isSet(cl.showMap);
   l.show_rays = parser.isSet(cl.showRays);
   l.stats = parser.isSet(cl.stats);
+  if (parser.isSet(cl.windowSize)) {
+    const std::string v = parser.value(cl.windowSize).toStdString();
+    if (!ebba::app::parseWindowSize(v, &o.window_width, &o.window_height))
+      return Refusal{"--window-size needs WIDTHxHEIGHT in pixels, each " +
+                     std::to_string(ebba::app::kMinWindowSide) + " to " +
+                     std::to_string(ebba::app::kMaxWindowSide) + " (e.g. 1280x1024), not '" + v +
+                     "'"};
+  }
   if (parser.isSet(cl.compare)) {
     const QStringList ids = parser.value(cl.compare).split(',');
     for (const QString& id : ids) {
@@ -266,7 +278,7 @@ void quitAfter(ebba::app::MainWindow* w, double quit_after, const QString& shot)
     QTimer::singleShot(100, w, [w, shot] {
       int rc = 0;
       if (!shot.isEmpty()) {
-        const QImage img = w->grab().toImage();
+        const QImage img = w->screenshot();
         if (img.isNull() || !img.save(shot, "PNG")) {
           std::cerr << "ebba-station: error: cannot write screenshot " << shot.toStdString()
                     << "\n";
@@ -304,11 +316,11 @@ void printStats(ebba::app::MainWindow& window, double wall_s, double sim_s, doub
       "{\"frames\": %d, \"wall_s\": %.3f, \"fps\": %.1f, \"render_ms_per_frame\": %.2f, "
       "\"frame_ms\": {\"p50\": %.2f, \"p95\": %.2f, \"p99\": %.2f, \"max\": %.2f, \"n\": %zu}, "
       "\"sim_time_s\": %.3f, \"real_time_factor\": %.3f, \"real_time_factor_requested\": %s, "
-      "\"view_share\": %.3f, \"gl\": %s}\n",
+      "\"view_share\": %.3f, \"window\": [%d, %d], \"view\": [%d, %d], \"gl\": %s}\n",
       frames, wall_s, frames / std::max(1e-9, wall_s), frames ? 1000.0 * render / frames : 0.0,
       pct(0.5), pct(0.95), pct(0.99), ms.empty() ? 0.0 : ms.back(), ms.size(), sim_s,
-      sim_s / std::max(1e-9, wall_s), requested.c_str(), share,
-      window.sceneView()->hasGl() ? "true" : "false");
+      sim_s / std::max(1e-9, wall_s), requested.c_str(), share, w.width(), w.height(), v.width(),
+      v.height(), window.sceneView()->hasGl() ? "true" : "false");
 }
 
 }  // namespace

@@ -219,3 +219,41 @@ TEST(StationLayout, TheWindowFitsTheScreen) {
   EXPECT_TRUE(screen.contains(w.frameGeometry()))
       << w.frameGeometry().x() << "," << w.frameGeometry().y();
 }
+
+TEST(StationLayout, WindowSizeIsParsedAndBadSizesAreRefused) {
+  int w = 0, h = 0;
+  EXPECT_TRUE(app::parseWindowSize("1280x1024", &w, &h));
+  EXPECT_EQ(w, 1280);
+  EXPECT_EQ(h, 1024);
+  EXPECT_TRUE(app::parseWindowSize("1024X700", &w, &h));
+  EXPECT_EQ(w, 1024);
+  EXPECT_EQ(h, 700);
+  for (const char* bad : {"", "1280", "x1024", "1280x", "1280x1024x3", "-1280x1024", "1280 x 1024",
+                          "100x100", "99999x800", "1280x0800000", "12a0x800", "1280,800"}) {
+    w = h = 7;
+    EXPECT_FALSE(app::parseWindowSize(bad, &w, &h)) << bad;
+    EXPECT_EQ(w, 7) << bad;
+    EXPECT_EQ(h, 7) << bad;
+  }
+}
+
+TEST(StationLayout, AWindowSizeWinsOverTheSavedGeometryAndFitsTheScreen) {
+  StationWindowOptions o = options("sized");
+  {
+    MainWindow w(o);
+    ASSERT_TRUE(showAt(w, QSize(1280, 800)));
+    w.close();  // saves a 1280x800 geometry
+  }
+  o.window_width = 1100;
+  o.window_height = 720;
+  {
+    MainWindow w(o);
+    EXPECT_EQ(w.size(), QSize(1100, 720));
+  }
+  o.window_width = 16000;
+  o.window_height = 12000;
+  MainWindow big(o);
+  const QRect screen = QGuiApplication::primaryScreen()->availableGeometry();
+  EXPECT_LE(big.width(), screen.width());
+  EXPECT_LE(big.height(), screen.height());
+}

@@ -5,8 +5,10 @@
 #include <QApplication>
 #include <QElapsedTimer>
 #include <QImage>
+#include <QOpenGLWindow>
 #include <QSignalSpy>
 #include <QTest>
+#include <QWindow>
 #include <cstdlib>
 #include <string>
 
@@ -82,6 +84,50 @@ TEST(StationWindow, ThreeDViewShowsTheRobot) {
   ASSERT_FALSE(img.isNull());
   // The follow camera centres the robot: its body and legs cover much of the centre.
   EXPECT_GT(centreDifference(img), 0.2);
+}
+
+// The 3D view is a native GL window in a container: it never takes the keyboard focus (the
+// station's keys live in the widget world), a click gives the focus to the scene view, and the
+// station's screenshot shows what the GL window shows (QWidget::grab alone leaves it empty).
+TEST(StationWindow, AClickInTheViewGivesItTheKeysAndTheScreenshotShowsIt) {
+  StationWindowOptions o;
+  o.robot = "hexapod";
+  o.track = "flat";
+  o.speed = 0.0;
+  o.restore_layout = false;
+  MainWindow w(o);
+  w.resize(1024, 700);
+  w.show();
+  w.activateWindow();
+  ASSERT_TRUE(QTest::qWaitForWindowActive(&w));
+  ASSERT_TRUE(w.sceneView()->hasGl()) << "no OpenGL context under this display";
+  ASSERT_TRUE(waitForSimTime(w, 0.3));
+  w.runner().setPaused(true);
+  QWindow* gl = nullptr;
+  for (QWindow* win : QGuiApplication::allWindows()) {
+    if (qobject_cast<QOpenGLWindow*>(win)) gl = win;
+  }
+  ASSERT_NE(gl, nullptr);
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(gl));
+  // X11 activates a clicked child window unless it says it takes no focus (QTest's click below
+  // does not go through X11, so the flag is checked itself).
+  EXPECT_TRUE(gl->flags().testFlag(Qt::WindowDoesNotAcceptFocus));
+  QTest::mouseClick(gl, Qt::LeftButton, Qt::NoModifier, QPoint(40, 40));
+  QTest::qWait(50);
+  EXPECT_EQ(QApplication::focusWidget(), w.sceneView());
+  EXPECT_NE(QGuiApplication::focusWindow(), gl);
+  QTest::keyClick(QApplication::focusWidget(), Qt::Key_T);
+  EXPECT_EQ(w.sceneView()->cameraMode(), ebba::widgets::CameraMode::Top);
+  QTest::keyClick(QApplication::focusWidget(), Qt::Key_F);
+  EXPECT_EQ(w.sceneView()->cameraMode(), ebba::widgets::CameraMode::Follow);
+  QTest::qWait(200);
+
+  const QRect view(w.sceneView()->mapTo(&w, QPoint(0, 0)), w.sceneView()->size());
+  const QImage shot = w.screenshot();
+  ASSERT_EQ(shot.size(), w.size() * shot.devicePixelRatio());
+  EXPECT_GT(centreDifference(shot.copy(view)), 0.2);
+  // Without the view drawn in, the same area is empty.
+  EXPECT_LT(centreDifference(w.grab().toImage().copy(view)), 0.05);
 }
 
 TEST(StationWindow, WithoutOpenGlTheViewSaysSoAndTheStationRuns) {

@@ -417,7 +417,7 @@ TEST(OperatorOverlay, TheTextHasNoColouredFringes) {
   view.setOverlayText("t 12.345 s   mode: manual   PAUSED\nspeed: requested as fast as possible");
   QTRY_VERIFY_WITH_TIMEOUT(view.framesRendered() > 1, 3000);
   QTest::qWait(250);  // the overlay is applied at most every 100 ms
-  const QImage img = view.grab().toImage().convertToFormat(QImage::Format_RGB32);
+  const QImage img = view.grabWithView().convertToFormat(QImage::Format_RGB32);
   ASSERT_FALSE(img.isNull());
   int white = 0, coloured = 0;
   for (int y = 0; y < 50; ++y) {

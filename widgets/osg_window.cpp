@@ -1,9 +1,11 @@
-#include "widgets/osg_widget.h"
+#include "widgets/osg_window.h"
 
 #include <QFileInfo>
 #include <QMouseEvent>
+#include <QOpenGLFramebufferObject>
 #include <QTimer>
 #include <QWheelEvent>
+#include <QWidget>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -210,7 +212,7 @@ double nowSeconds() {
 
 }  // namespace
 
-QString OsgWidget::overlayFontFile() {
+QString OsgWindow::overlayFontFile() {
   static const QString file = [] {
     QString f;
     loadOverlayFont(&f);
@@ -219,12 +221,34 @@ QString OsgWidget::overlayFontFile() {
   return file;
 }
 
-OsgWidget::OsgWidget(QWidget* parent) : QOpenGLWidget(parent), camera_mode_(CameraMode::Follow) {
-  setFocusPolicy(Qt::StrongFocus);
-  setMinimumSize(320, 240);
+OsgWindow::OsgWindow()
+    : QOpenGLWindow(QOpenGLWindow::NoPartialUpdate), camera_mode_(CameraMode::Follow) {
+  setFlag(Qt::WindowDoesNotAcceptFocus);
 }
 
-OsgWidget::~OsgWidget() {
+QImage OsgWindow::renderImage() {
+  if (!viewer_ || !context()) return QImage();
+  makeCurrent();
+  const qreal dpr = devicePixelRatio();
+  const QSize px(std::max(1, static_cast<int>(width() * dpr)),
+                 std::max(1, static_cast<int>(height() * dpr)));
+  QOpenGLFramebufferObject fbo(px, QOpenGLFramebufferObject::CombinedDepthStencil);
+  fbo.bind();
+  // The frame goes into this FBO instead of the window's surface (and is not counted in the
+  // frame statistics).
+  window_->setDefaultFboId(fbo.handle());
+  render_to_fbo_ = true;
+  paintGL();
+  render_to_fbo_ = false;
+  QImage img = fbo.toImage();
+  fbo.release();
+  window_->setDefaultFboId(defaultFramebufferObject());
+  doneCurrent();
+  img.setDevicePixelRatio(dpr);
+  return img;
+}
+
+OsgWindow::~OsgWindow() {
   // OSG releases GL objects on destruction: make the context current for it.
   if (viewer_) {
     makeCurrent();
@@ -233,8 +257,8 @@ OsgWidget::~OsgWidget() {
   }
 }
 
-void OsgWidget::initializeGL() {
-  const qreal dpr = devicePixelRatioF();
+void OsgWindow::initializeGL() {
+  const qreal dpr = devicePixelRatio();
   window_ = new osgViewer::GraphicsWindowEmbedded(0, 0, static_cast<int>(width() * dpr),
                                                   static_cast<int>(height() * dpr));
   viewer_ = new osgViewer::Viewer;
@@ -359,9 +383,9 @@ void OsgWidget::initializeGL() {
   viewer_->realize();
 }
 
-void OsgWidget::resizeGL(int w, int h) {
+void OsgWindow::resizeGL(int w, int h) {
   if (!viewer_) return;
-  const qreal dpr = devicePixelRatioF();
+  const qreal dpr = devicePixelRatio();
   const int pw = static_cast<int>(w * dpr), ph = static_cast<int>(h * dpr);
   window_->resized(0, 0, pw, ph);
   window_->getEventQueue()->windowResize(0, 0, pw, ph);
@@ -371,8 +395,8 @@ void OsgWidget::resizeGL(int w, int h) {
   layoutHud(pw, ph);
 }
 
-void OsgWidget::layoutHud(int pw, int ph) {
-  const qreal dpr = devicePixelRatioF();
+void OsgWindow::layoutHud(int pw, int ph) {
+  const qreal dpr = devicePixelRatio();
   const float margin = static_cast<float>(10 * dpr);
   hud_->setProjectionMatrixAsOrtho2D(0, pw, 0, ph);
   overlay_->setPosition(osg::Vec3(margin, ph - margin, 0));
@@ -383,10 +407,10 @@ void OsgWidget::layoutHud(int pw, int ph) {
   placeBadge();
 }
 
-void OsgWidget::placeBadge() {
+void OsgWindow::placeBadge() {
   // Top right beside the status lines where both fit; in a narrow view the badge moves to the
   // bottom right, so that it never covers a status line (e.g. PAUSED).
-  const qreal dpr = devicePixelRatioF();
+  const qreal dpr = devicePixelRatio();
   const float margin = static_cast<float>(10 * dpr), box = badge_->getBoundingBoxMargin();
   auto width = [](const osgText::Text& t) {
     const osg::BoundingBox b = t.computeBoundingBox();
@@ -404,7 +428,7 @@ void OsgWidget::placeBadge() {
   }
 }
 
-void OsgWidget::applyOverlay() {
+void OsgWindow::applyOverlay() {
   if (!overlay_) return;
   overlay_->setText(overlay_text_.toStdString(), osgText::String::ENCODING_UTF8);
   overlay_->setNodeMask(overlay_text_.isEmpty() ? 0 : ~0u);
@@ -417,25 +441,25 @@ void OsgWidget::applyOverlay() {
   overlay_applied_s_ = nowSeconds();
 }
 
-void OsgWidget::setSnapshot(std::shared_ptr<const sim::Snapshot> snapshot) {
+void OsgWindow::setSnapshot(std::shared_ptr<const sim::Snapshot> snapshot) {
   snapshot_ = std::move(snapshot);
   update();
 }
 
-void OsgWidget::setOverlayText(const QString& text) {
+void OsgWindow::setOverlayText(const QString& text) {
   if (text == overlay_text_) return;
   overlay_text_ = text;
   overlayChanged();
 }
 
-void OsgWidget::setOverlayBadge(const QString& text, bool alert) {
+void OsgWindow::setOverlayBadge(const QString& text, bool alert) {
   if (text == badge_text_ && alert == badge_alert_) return;
   badge_text_ = text;
   badge_alert_ = alert;
   overlayChanged();
 }
 
-void OsgWidget::overlayChanged() {
+void OsgWindow::overlayChanged() {
   overlay_dirty_ = true;
   update();
   // Throttled in paintGL: make sure a last change is drawn even if nothing else repaints.
@@ -448,23 +472,23 @@ void OsgWidget::overlayChanged() {
   }
 }
 
-void OsgWidget::setCameraMode(CameraMode mode) {
+void OsgWindow::setCameraMode(CameraMode mode) {
   camera_mode_ = mode;
   camera_initialized_ = false;
   update();
 }
 
-void OsgWidget::setShowMap(bool on) {
+void OsgWindow::setShowMap(bool on) {
   show_map_ = on;
   update();
 }
 
-void OsgWidget::setShowRays(bool on) {
+void OsgWindow::setShowRays(bool on) {
   show_rays_ = on;
   update();
 }
 
-void OsgWidget::buildMap(const sim::MapOverlay& m) {
+void OsgWindow::buildMap(const sim::MapOverlay& m) {
   // One square per patch, 90 % of the cell (the gaps show where cells meet), coloured by
   // height; one batch for the whole map.
   map_group_->removeChildren(0, map_group_->getNumChildren());
@@ -489,7 +513,7 @@ void OsgWidget::buildMap(const sim::MapOverlay& m) {
   map_group_->addChild(geode);
 }
 
-void OsgWidget::buildRays(const sim::RayOverlay& r) {
+void OsgWindow::buildRays(const sim::RayOverlay& r) {
   // A line from the sensor to each point: returns orange, rays without return faint blue-grey
   // (they end at max range); the returns themselves as dots.
   rays_group_->removeChildren(0, rays_group_->getNumChildren());
@@ -531,7 +555,7 @@ void OsgWidget::buildRays(const sim::RayOverlay& r) {
   rays_group_->addChild(geode);
 }
 
-void OsgWidget::buildTerrain(const sim::Snapshot& s) {
+void OsgWindow::buildTerrain(const sim::Snapshot& s) {
   terrain_group_->removeChildren(0, terrain_group_->getNumChildren());
   terrain_batches_ = 0;
   std::map<std::pair<int, int>, TerrainTile> tiles;
@@ -560,7 +584,7 @@ void OsgWidget::buildTerrain(const sim::Snapshot& s) {
   terrain_built_ = s.terrain;
 }
 
-void OsgWidget::buildPath(const sim::Snapshot& s) {
+void OsgWindow::buildPath(const sim::Snapshot& s) {
   path_group_->removeChildren(0, path_group_->getNumChildren());
   path_built_ = s.path.get();
   if (!s.path || s.path->size() < 2) return;
@@ -580,7 +604,7 @@ void OsgWidget::buildPath(const sim::Snapshot& s) {
   path_group_->addChild(geode);
 }
 
-void OsgWidget::updateRobot(const sim::Snapshot& s) {
+void OsgWindow::updateRobot(const sim::Snapshot& s) {
   if (robot_nodes_.size() != s.robot.size()) {
     robot_group_->removeChildren(0, robot_group_->getNumChildren());
     robot_nodes_.clear();
@@ -603,7 +627,7 @@ void OsgWidget::updateRobot(const sim::Snapshot& s) {
   }
 }
 
-void OsgWidget::updateContacts(const sim::Snapshot& s) {
+void OsgWindow::updateContacts(const sim::Snapshot& s) {
   // Red dots at the foot contacts: pooled transforms over one sphere, grown only when more
   // contacts than ever before are shown.
   const size_t n = s.contact_points.size();
@@ -639,7 +663,7 @@ void OsgWidget::updateContacts(const sim::Snapshot& s) {
       osg::Matrixd::translate(s.com_ground.x(), s.com_ground.y(), s.com_ground.z()));
 }
 
-void OsgWidget::updateCamera(const sim::Snapshot& s) {
+void OsgWindow::updateCamera(const sim::Snapshot& s) {
   const osg::Vec3d focus(s.base_position.x(), s.base_position.y(), s.base_position.z());
   if (!camera_initialized_) {
     const double yaw = camera_mode_ == CameraMode::Top ? 0.0 : s.base_yaw;
@@ -659,11 +683,11 @@ void OsgWidget::updateCamera(const sim::Snapshot& s) {
   }
 }
 
-void OsgWidget::paintGL() {
+void OsgWindow::paintGL() {
   if (!viewer_) return;
   const auto t0 = std::chrono::steady_clock::now();
-  // Qt renders this widget into its own framebuffer object; OSG must draw into that one.
-  window_->setDefaultFboId(defaultFramebufferObject());
+  // OSG draws into the window's surface, or the FBO of renderImage().
+  if (!render_to_fbo_) window_->setDefaultFboId(defaultFramebufferObject());
   if (snapshot_) {
     const sim::Snapshot& s = *snapshot_;
     if (s.terrain && s.terrain != terrain_built_) buildTerrain(s);
@@ -688,6 +712,7 @@ void OsgWidget::paintGL() {
   }
   if (overlay_dirty_ && nowSeconds() - overlay_applied_s_ >= 0.1) applyOverlay();
   viewer_->frame();
+  if (render_to_fbo_) return;
   ++frames_;
   const auto t1 = std::chrono::steady_clock::now();
   render_s_ += std::chrono::duration<double>(t1 - t0).count();
@@ -707,7 +732,7 @@ void OsgWidget::paintGL() {
   }
 }
 
-std::vector<double> OsgWidget::frameIntervalsMs() const {
+std::vector<double> OsgWindow::frameIntervalsMs() const {
   const size_t n = std::min(frame_ms_count_, kFrameHistory);
   std::vector<double> out;
   out.reserve(n);
@@ -717,7 +742,7 @@ std::vector<double> OsgWidget::frameIntervalsMs() const {
   return out;
 }
 
-int OsgWidget::buttonOf(Qt::MouseButton b) {
+int OsgWindow::buttonOf(Qt::MouseButton b) {
   switch (b) {
     case Qt::LeftButton:
       return 1;
@@ -730,28 +755,29 @@ int OsgWidget::buttonOf(Qt::MouseButton b) {
   }
 }
 
-void OsgWidget::mousePressEvent(QMouseEvent* e) {
+void OsgWindow::mousePressEvent(QMouseEvent* e) {
+  if (focus_target_) focus_target_->setFocus(Qt::MouseFocusReason);
   if (!window_) return;
-  const qreal dpr = devicePixelRatioF();
+  const qreal dpr = devicePixelRatio();
   window_->getEventQueue()->mouseButtonPress(e->x() * dpr, e->y() * dpr, buttonOf(e->button()));
   update();
 }
 
-void OsgWidget::mouseReleaseEvent(QMouseEvent* e) {
+void OsgWindow::mouseReleaseEvent(QMouseEvent* e) {
   if (!window_) return;
-  const qreal dpr = devicePixelRatioF();
+  const qreal dpr = devicePixelRatio();
   window_->getEventQueue()->mouseButtonRelease(e->x() * dpr, e->y() * dpr, buttonOf(e->button()));
   update();
 }
 
-void OsgWidget::mouseMoveEvent(QMouseEvent* e) {
+void OsgWindow::mouseMoveEvent(QMouseEvent* e) {
   if (!window_) return;
-  const qreal dpr = devicePixelRatioF();
+  const qreal dpr = devicePixelRatio();
   window_->getEventQueue()->mouseMotion(e->x() * dpr, e->y() * dpr);
   update();
 }
 
-void OsgWidget::wheelEvent(QWheelEvent* e) {
+void OsgWindow::wheelEvent(QWheelEvent* e) {
   if (!window_) return;
   window_->getEventQueue()->mouseScroll(e->angleDelta().y() > 0
                                             ? osgGA::GUIEventAdapter::SCROLL_UP

@@ -1,11 +1,19 @@
-// OsgWidget: OpenSceneGraph in a QOpenGLWidget (single-threaded embedded viewer, scene made
-// after initializeGL, devicePixelRatio honoured). It turns snapshots into an OSG scene: the
+// OsgWindow: OpenSceneGraph in a QOpenGLWindow (single-threaded embedded viewer, scene made
+// after initializeGL, devicePixelRatio honoured), shown inside the station through a window
+// container. A native GL window draws straight into its own surface: with a QOpenGLWidget, Qt
+// composes the whole top-level window through OpenGL on every frame (the widgets' backing
+// store uploaded and blended over the view's texture), which under software GL cost more than
+// drawing the scene (README: The station under Xvfb). It turns snapshots into an OSG scene: the
 // static terrain once (merged per ground tile, so the camera culls tiles and draws few
 // batches), the robot's shapes as transforms updated per frame, path and contacts from pooled
 // nodes (no allocation per frame), and a HUD overlay in a vector font.
+//
+// The window never takes the keyboard focus (the station's drive keys, shortcuts and focus
+// frame live in the widget world): a click gives the focus to its focus target instead.
 #pragma once
 
-#include <QOpenGLWidget>
+#include <QOpenGLWindow>
+#include <QPointer>
 #include <QStringList>
 #include <array>
 #include <memory>
@@ -40,10 +48,16 @@ namespace ebba::widgets {
 
 enum class CameraMode;
 
-class OsgWidget : public QOpenGLWidget {
+class OsgWindow : public QOpenGLWindow {
  public:
-  explicit OsgWidget(QWidget* parent = nullptr);
-  ~OsgWidget() override;
+  OsgWindow();
+  ~OsgWindow() override;
+
+  // The widget that takes the keyboard focus when the view is clicked (the scene view).
+  void setFocusTarget(QWidget* target) { focus_target_ = target; }
+  // The current scene rendered into an image of the window's size (device pixels), whether or
+  // not the window is exposed; a null image before the GL context exists.
+  QImage renderImage();
 
   void setSnapshot(std::shared_ptr<const sim::Snapshot> snapshot);
   // The overlay's lines (top left, on a dark box, wrapped to the view's width) and a badge (top
@@ -102,6 +116,7 @@ class OsgWidget : public QOpenGLWidget {
   void placeBadge();
   static int buttonOf(Qt::MouseButton b);
 
+  QPointer<QWidget> focus_target_;
   osg::ref_ptr<osgViewer::Viewer> viewer_;
   osg::ref_ptr<osgViewer::GraphicsWindowEmbedded> window_;
   osg::ref_ptr<osgGA::OrbitManipulator> manipulator_;
@@ -148,6 +163,7 @@ class OsgWidget : public QOpenGLWidget {
   CameraMode camera_mode_;
   bool camera_initialized_ = false;
   Eigen::Vector3d last_focus_ = Eigen::Vector3d::Zero();
+  bool render_to_fbo_ = false;  // renderImage() is drawing
   int frames_ = 0;
   double render_s_ = 0.0;
   std::array<float, kFrameHistory> frame_ms_{};  // a ring: no allocation per frame
