@@ -62,6 +62,9 @@ struct ModelBasedConfigurator::Problem {
   Eigen::VectorXd x;      // model input: adaptable part filled per candidate, then context
   Eigen::VectorXd mean;   // prediction buffer
   int nb = 0;
+  // A whole generation: the model inputs (columns), their means and variances.
+  Eigen::MatrixXd xs, means;
+  Eigen::VectorXd variances;
 };
 
 ModelBasedConfigurator::ModelBasedConfigurator(const PerformanceModel& model,
@@ -94,12 +97,10 @@ ModelBasedConfigurator::Problem ModelBasedConfigurator::prepare(
 
 namespace {
 
-// Eq. 6.5 for the prepared problem; x already holds the candidate.
-CostTerms costOf(const PerformanceModel& model, const ConfiguratorOptions& o,
-                 const Eigen::VectorXd& t, const Eigen::VectorXd& w, double weight_sum,
-                 const Eigen::VectorXd& x, Eigen::VectorXd& mean) {
-  double var = 0;
-  model.predictNormalized(x, mean, &var);
+// Eq. 6.5 of one prediction (normalized mean and variance).
+template <typename Mean>
+CostTerms costFrom(const ConfiguratorOptions& o, const Eigen::VectorXd& t, const Eigen::VectorXd& w,
+                   double weight_sum, const Mean& mean, double var) {
   CostTerms c;
   if (o.error == ErrorFunction::Squared) {
     c.error = w.dot((mean - t).cwiseAbs2());
@@ -110,6 +111,15 @@ CostTerms costOf(const PerformanceModel& model, const ConfiguratorOptions& o,
   }
   c.total = c.error + c.uncertainty;
   return c;
+}
+
+// Eq. 6.5 for the prepared problem; x already holds the candidate.
+CostTerms costOf(const PerformanceModel& model, const ConfiguratorOptions& o,
+                 const Eigen::VectorXd& t, const Eigen::VectorXd& w, double weight_sum,
+                 const Eigen::VectorXd& x, Eigen::VectorXd& mean) {
+  double var = 0;
+  model.predictNormalized(x, mean, &var);
+  return costFrom(o, t, w, weight_sum, mean, var);
 }
 
 }  // namespace
@@ -166,10 +176,20 @@ ConfiguratorResult ModelBasedConfigurator::solve(
     }
   }
 
-  const StopReason why = opt->minimize([&](const Eigen::VectorXd& xb) {
-    p.x.head(nb) = xb;
-    return costOf(model_, opt_, p.t, p.w, p.weight_sum, p.x, p.mean).total;
-  });
+  // A generation (swarm) at a time: one batched prediction for all its candidates.
+  const StopReason why =
+      opt->minimizeBatch([&](const std::vector<Eigen::VectorXd>& xbs, std::vector<double>& f) {
+        const Eigen::Index n = static_cast<Eigen::Index>(xbs.size());
+        if (p.xs.cols() != n) {
+          p.xs = p.x.replicate(1, n);  // the context rows stay as prepared
+          p.means.resize(kPerformanceSize, n);
+          p.variances.resize(n);
+        }
+        for (Eigen::Index j = 0; j < n; ++j) p.xs.col(j).head(nb) = xbs[j];
+        model_.predictNormalizedBatch(p.xs, p.means, p.variances);
+        for (Eigen::Index j = 0; j < n; ++j)
+          f[j] = costFrom(opt_, p.t, p.w, p.weight_sum, p.means.col(j), p.variances(j)).total;
+      });
 
   ConfiguratorResult r;
   r.behavior = c.behavior.defaults();

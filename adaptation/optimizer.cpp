@@ -85,4 +85,16 @@ StopReason AskTellOptimizer::minimize(const std::function<double(const Eigen::Ve
   return stopReason();
 }
 
+StopReason AskTellOptimizer::minimizeBatch(
+    const std::function<void(const std::vector<Eigen::VectorXd>&, std::vector<double>&)>& costs) {
+  std::vector<double> f;
+  while (!done()) {
+    const std::vector<Eigen::VectorXd>& xs = ask();
+    f.resize(xs.size());
+    costs(xs, f);
+    tell(f);
+  }
+  return stopReason();
+}
+
 }  // namespace ebba::adaptation

@@ -57,6 +57,9 @@ class AskTellOptimizer {
 
   // Runs ask/tell until done(); returns the reason it stopped.
   StopReason minimize(const std::function<double(const Eigen::VectorXd&)>& cost);
+  // The same with the costs of a whole ask() at once (costs sized to the candidates).
+  StopReason minimizeBatch(
+      const std::function<void(const std::vector<Eigen::VectorXd>&, std::vector<double>&)>& costs);
 
  protected:
   // Book-keeping shared by all optimizers: counts, best-so-far, budget and target.

@@ -183,6 +183,12 @@ void PerformanceModel::predictNormalized(const Eigen::Ref<const Eigen::VectorXd>
   *variance = var_buf_(0);
 }
 
+void PerformanceModel::predictNormalizedBatch(const Eigen::Ref<const Eigen::MatrixXd>& xs,
+                                              Eigen::Ref<Eigen::MatrixXd> means,
+                                              Eigen::Ref<Eigen::VectorXd> variances) const {
+  gp_.predictBatch(xs, means, variances);
+}
+
 PerformancePrediction PerformanceModel::denormalize(const Eigen::VectorXd& mean,
                                                     double variance) const {
   PerformancePrediction p;

@@ -72,6 +72,10 @@ class PerformanceModel {
   // 6.4). No allocation; not thread-safe (SOGPR's shared buffers).
   void predictNormalized(const Eigen::Ref<const Eigen::VectorXd>& x,
                          Eigen::Ref<Eigen::VectorXd> mean, double* variance) const;
+  // predictNormalized() for the columns of xs at once (Sogpr::predictBatch).
+  void predictNormalizedBatch(const Eigen::Ref<const Eigen::MatrixXd>& xs,
+                              Eigen::Ref<Eigen::MatrixXd> means,
+                              Eigen::Ref<Eigen::VectorXd> variances) const;
   Eigen::VectorXd input(const control::Behavior& b, const Context& z) const;
   // The physical prediction of a normalized one.
   PerformancePrediction denormalize(const Eigen::VectorXd& mean, double variance) const;

@@ -1,5 +1,7 @@
 #include "adaptation/sogpr.h"
 
+#include "adaptation/simd_kernels.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -77,8 +79,7 @@ Eigen::MatrixXd Sogpr::outputs() const {
 
 // Squared Euclidean distances |x - x_i|^2 to every kernel element (eq. 6.6, 6.7) into d2_.
 void Sogpr::rawSqDist(const Eigen::Ref<const Eigen::VectorXd>& x) const {
-  diff_.leftCols(n_) = x_.leftCols(n_).colwise() - x;
-  d2_.head(n_) = diff_.leftCols(n_).colwise().squaredNorm().transpose();
+  squaredDistances(x_.leftCols(n_), x, d2_.head(n_));
 }
 
 // k_s: the noise-free kernel (eq. 6.2, m != n) between x and every kernel element, into ks_.
@@ -87,7 +88,7 @@ void Sogpr::kernelVector(const Eigen::Ref<const Eigen::VectorXd>& x) const {
   const double sf2 = kernel_.signalVariance();
   if (kernel_.shared()) {
     const double c = -0.5 * kernel_.sharedInvL2();
-    ks_.head(n_) = sf2 * (c * d2_.head(n_).array()).exp();
+    rbfValues(d2_.head(n_), c, sf2, ks_.head(n_));
     return;
   }
   kernel_.scale(x, xs_buf_);
@@ -109,9 +110,36 @@ void Sogpr::predict(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen
   // Eq. 6.3: mu = k_*^T K^-1 y for all outputs at once (alpha = K^-1 Y).
   mean.noalias() = alpha_.topRows(n_).transpose() * ks;
   mean += prior_mean_;
-  // Eq. 6.4: sigma^2 = k_** - k_*^T K^-1 k_*.
-  e_.head(n_).noalias() = kinv_.topLeftCorner(n_, n_).selfadjointView<Eigen::Lower>() * ks;
-  variance.setConstant(std::max(0.0, sf2 - ks.dot(e_.head(n_))));
+  // Eq. 6.4: sigma^2 = k_** - k_*^T K^-1 k_* (K^-1 is kept whole and symmetric; the quadratic
+  // form reads its upper triangle, with the CPU's widest kernel).
+  variance.setConstant(std::max(0.0, sf2 - symmetricQuadForm(kinv_.topLeftCorner(n_, n_), ks)));
+}
+
+void Sogpr::predictBatch(const Eigen::Ref<const Eigen::MatrixXd>& xs,
+                         Eigen::Ref<Eigen::MatrixXd> means,
+                         Eigen::Ref<Eigen::VectorXd> variances) const {
+  const Eigen::Index b = xs.cols();
+  if (xs.rows() != d_ || means.rows() != a_ || means.cols() != b || variances.size() != b)
+    throw std::invalid_argument("Sogpr::predictBatch: wrong size");
+  const double sf2 = kernel_.signalVariance();
+  if (n_ == 0) {
+    means.colwise() = prior_mean_;
+    variances.setConstant(sf2);
+    return;
+  }
+  if (ks_batch_.rows() != n_ || ks_batch_.cols() != b) ks_batch_.resize(n_, b);
+  for (Eigen::Index j = 0; j < b; ++j) {
+    if (kernel_.shared()) rawSqDist(xs.col(j));
+    kernelVector(xs.col(j));
+    ks_batch_.col(j) = ks_.head(n_);
+  }
+  // Eq. 6.3 and 6.4 for every column, as in predict() (a product per column: Eigen's blocked
+  // matrix product of 7 x M by M x B spends most of its time packing).
+  for (Eigen::Index j = 0; j < b; ++j)
+    means.col(j).noalias() = alpha_.topRows(n_).transpose() * ks_batch_.col(j);
+  means.colwise() += prior_mean_;
+  symmetricQuadForms(kinv_.topLeftCorner(n_, n_), ks_batch_, variances);
+  variances = (sf2 - variances.array()).cwiseMax(0.0).matrix();
 }
 
 LearnResult Sogpr::learn(const Eigen::Ref<const Eigen::VectorXd>& x,
@@ -331,11 +359,14 @@ void Sogpr::updateNeighbours(int j, bool replaced_j) {
     if (d < best) best = d, best_i = i;
     if (replaced_j && nn_idx_[i] == j) {
       // i lost its nearest neighbour: search again (rare, O(n D)).
+      // The same distance kernel as d2_ (and the loader), so that ties break alike.
+      Eigen::VectorXd dist(n_);
+      squaredDistances(x_.leftCols(n_), x_.col(i), dist);
       double bi = kInf;
       int ii = -1;
       for (int k = 0; k < n_; ++k) {
         if (k == i) continue;
-        const double dk = (x_.col(k) - x_.col(i)).squaredNorm();
+        const double dk = dist(k);
         if (dk < bi) bi = dk, ii = k;
       }
       nn_dist_(i) = bi;

@@ -71,6 +71,12 @@ class Sogpr {
   // outputs because they share one kernel). No allocation; not thread-safe (shared buffers).
   void predict(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> mean,
                Eigen::Ref<Eigen::VectorXd> variance) const;
+  // predict() for the B columns of xs (D x B) at once: means (A x B) and variances (B), with
+  // K^-1 read once for four queries at a time (symmetricQuadForms): the model-based configurator
+  // evaluates a whole CMA-ES generation or PSO swarm this way. Equal to predict() column by
+  // column up to rounding. Allocates only when B changes.
+  void predictBatch(const Eigen::Ref<const Eigen::MatrixXd>& xs, Eigen::Ref<Eigen::MatrixXd> means,
+                    Eigen::Ref<Eigen::VectorXd> variances) const;
 
   // Prior mean of the outputs (subtracted before learning); default 0. Only before learning.
   void setPriorMean(const Eigen::VectorXd& mean);
@@ -151,6 +157,7 @@ class Sogpr {
   Eigen::MatrixXd p_buf_, q_buf_;        // M x 2 for the Woodbury update
   Eigen::MatrixXd pty_buf_;              // 2 x A
   mutable Eigen::VectorXd res_buf_;      // M, residual test
+  mutable Eigen::MatrixXd ks_batch_;     // M x B for predictBatch
 };
 
 const char* toString(LearnResult r);

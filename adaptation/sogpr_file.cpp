@@ -13,6 +13,7 @@
 #include <limits>
 #include <sstream>
 
+#include "adaptation/simd_kernels.h"
 #include "adaptation/sogpr.h"
 #include "core/checksum.h"
 #include "core/input_error.h"
@@ -269,12 +270,17 @@ Sogpr Sogpr::fromBytes(const std::string& bytes, const std::string& path) {
     s.kernel_.scale(x.col(i), s.xs_.col(i));
   }
   s.y_.topRows(n) = y;
-  for (int i = 0; i < n; ++i) {  // rebuild the distance-based importance list
+  // Rebuild the distance-based importance list, with the distances learning computes
+  // (squaredDistances, the same kernel and rounding), so that the loaded model replaces the same
+  // elements as the saved one would have.
+  Eigen::VectorXd dist(n);
+  for (int i = 0; i < n; ++i) {
+    squaredDistances(x.leftCols(n), x.col(i), dist);
     double best = std::numeric_limits<double>::infinity();
     int bi = -1;
     for (int k = 0; k < n; ++k) {
       if (k == i) continue;
-      const double dk = (x.col(k) - x.col(i)).squaredNorm();
+      const double dk = dist(k);
       if (dk < best) best = dk, bi = k;
     }
     s.nn_dist_(i) = best;

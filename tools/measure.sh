@@ -172,8 +172,15 @@ section_model_based() {
 
 section_gui() {
   for r in hexapod quadruped; do
-    row "Station under Xvfb: $r" xvfb-run -a -s "-screen 0 1280x1024x24" \
-      "$BUILD/app/ebba-station" --robot "$r" --speed 1 --quit-after 20 --stats
+    row "Station under Xvfb: $r, default window, real time" xvfb-run -a \
+      -s "-screen 0 1280x1024x24" "$BUILD/app/ebba-station" --robot "$r" --speed 1 \
+      --quit-after 30 --stats
+    row "Station under Xvfb: $r, 1280x1024 window, real time" xvfb-run -a \
+      -s "-screen 0 1280x1024x24" "$BUILD/app/ebba-station" --robot "$r" --speed 1 \
+      --quit-after 30 --stats --window-size 1280x1024
+    row "Station under Xvfb: $r, 1280x1024 window, simulation as fast as possible" xvfb-run -a \
+      -s "-screen 0 1280x1024x24" "$BUILD/app/ebba-station" --robot "$r" --speed 0 \
+      --quit-after 120 --stats --window-size 1280x1024
   done
 }
 

@@ -104,16 +104,19 @@ void solve(benchmark::State& st, bool table71, ConfiguratorOptimizer opt, bool u
   w[kVrot] = 1.0;
   w[kPower] = 0.1;
   long long evals = 0, converged = 0, n = 0;
+  double last_cost = 0;
   for (auto _ : st) {
     o.seed = static_cast<std::uint64_t>(++n);
     const ConfiguratorResult r = ModelBasedConfigurator(m, o).solve("walk", a, {0, 0, 0, 0}, w);
     evals += r.evaluations;
     converged += r.converged ? 1 : 0;
     benchmark::DoNotOptimize(r.cost.total);
+    last_cost = r.cost.total;
   }
   st.counters["evals"] = static_cast<double>(evals) / static_cast<double>(n);
   st.counters["converged"] = static_cast<double>(converged) / static_cast<double>(n);
   st.counters["kernel"] = m.sogpr().size();
+  st.counters["cost"] = last_cost;
 }
 
 void BM_Solve3_Cmaes(benchmark::State& st) {
