@@ -6,6 +6,7 @@
 #   tools/measure.sh                 every section (about an hour on 2 cores)
 #   tools/measure.sh physics walking only these sections
 #   tools/measure.sh --list          the sections
+#   tools/measure.sh --assemble      rewrite docs/measurements.md from the sections' last output
 #
 # Speed figures are ratios of two sides measured interleaved in one run (ebba bench ...), so
 # they hold on a loaded machine; absolute microseconds and real-time factors do not: the
@@ -90,6 +91,7 @@ section_station() {
 }
 
 section_standing() {
+  local r
   for r in hexapod quadruped; do
     row "Standing: $r, 10 s on flat" sim_summary --robot "$r" --track flat --duration 10
   done
@@ -150,9 +152,10 @@ section_operators() {
   row "Operators: op2 records on drc" "$EBBA" record --robot hexapod --track drc \
     --library "$lib" --operator op2 --schedule resources/schedules/drc_operator.yaml
   row "Operators: the knowledge base" "$EBBA" kb stats --library "$lib"
-  for s in 1 2 3 4 5; do
-    row "Autonomous hexapod on drc, seed $s" "$EBBA" run --robot hexapod --track drc --mode cbr \
-      --library "$lib" --seed "$s"
+  local seed  # not the main loop's section variable
+  for seed in 1 2 3 4 5; do
+    row "Autonomous hexapod on drc, seed $seed" "$EBBA" run --robot hexapod --track drc \
+      --mode cbr --library "$lib" --seed "$seed"
   done
 }
 
@@ -171,6 +174,7 @@ section_model_based() {
 }
 
 section_gui() {
+  local r
   for r in hexapod quadruped; do
     row "Station under Xvfb: $r, default window, real time" xvfb-run -a \
       -s "-screen 0 1280x1024x24" "$BUILD/app/ebba-station" --robot "$r" --speed 1 \
@@ -188,6 +192,11 @@ if [ "${1:-}" = "--list" ]; then
   printf '%s\n' "${SECTIONS[@]}"
   exit 0
 fi
+assemble_only=false
+if [ "${1:-}" = "--assemble" ]; then  # write $OUT from the sections' last output, measure nothing
+  assemble_only=true
+  shift
+fi
 [ -x "$EBBA" ] || {
   echo "measure: $EBBA is missing; build first (./ebba.sh build)" >&2
   exit 1
@@ -195,16 +204,17 @@ fi
 printf 'phase_shift: 1.0\n' >"$TMP/wave.yaml"
 todo=("$@")
 [ ${#todo[@]} -eq 0 ] && todo=("${SECTIONS[@]}")
+$assemble_only && todo=()
 mkdir -p "$PARTS"
-for s in "${todo[@]}"; do
-  if ! declare -F "section_$s" >/dev/null; then
-    echo "measure: unknown section '$s' (tools/measure.sh --list)" >&2
+for section in "${todo[@]}"; do
+  if ! declare -F "section_$section" >/dev/null; then
+    echo "measure: unknown section '$section' (tools/measure.sh --list)" >&2
     exit 2
   fi
-  PART="$TMP/$s.md"
+  PART="$TMP/$section.md"
   : >"$PART"
-  "section_$s"
-  mv "$PART" "$PARTS/$s.md"
+  "section_$section"
+  mv "$PART" "$PARTS/$section.md"
 done
 {
   printf '# Measurements\n\n'
@@ -213,10 +223,10 @@ done
     "$(git -C "$ROOT" rev-parse --short HEAD 2>/dev/null || echo unknown)"
   printf 'measured interleaved in one run with their median and [min, max] over the repetitions;\n'
   printf 'absolute times depend on the load of the machine, which is given with every row.\n\n'
-  for s in "${SECTIONS[@]}"; do
-    [ -f "$PARTS/$s.md" ] || continue
-    printf '## %s\n\n' "$s"
-    cat "$PARTS/$s.md"
+  for section in "${SECTIONS[@]}"; do
+    [ -f "$PARTS/$section.md" ] || continue
+    printf '## %s\n\n' "$section"
+    cat "$PARTS/$section.md"
   done
 } >"$OUT"
 echo "measure: wrote $OUT" >&2
