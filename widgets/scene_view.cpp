@@ -54,10 +54,8 @@ SceneView::SceneView(QWidget* parent, bool gl) : QWidget(parent) {
   layout->setContentsMargins(0, 0, 0, 0);
   QString why = "disabled (EBBA_NO_GL)";
   if (gl && openGlAvailable(&why)) {
-    // The GL window is native: nothing of the widgets is drawn over it. The 3 px around it are
-    // where the focus frame shows that the view has the keyboard focus (it takes it itself; a
-    // click in the GL window gives it).
-    layout->setContentsMargins(3, 3, 3, 3);
+    // The GL window is native and never takes the focus: the scene view takes it (a click in
+    // the GL window gives it), and its focus frame is drawn around it, outside the GL window.
     setFocusPolicy(Qt::StrongFocus);
     gl_ = new OsgWindow;
     gl_->setFocusTarget(this);
@@ -197,15 +195,18 @@ QImage SceneView::grabView() {
 
 QImage SceneView::grabWithView() {
   QImage img = grab().toImage();
-  if (gl_) {
-    const QImage view = gl_->renderImage();
-    if (!view.isNull()) {
-      QPainter p(&img);
-      // A window on the screen shows no alpha: neither does its image.
-      p.drawImage(container_->geometry(), view.convertToFormat(QImage::Format_RGB32));
-    }
-  }
+  drawViewInto(img, this);
   return img;
+}
+
+void SceneView::drawViewInto(QImage& img, const QWidget* of) {
+  if (!gl_) return;
+  const QImage view = gl_->renderImage();
+  if (view.isNull()) return;
+  QPainter p(&img);
+  const QRect area(container_->mapTo(of, QPoint(0, 0)), container_->size());
+  // A window on the screen shows no alpha: neither does its image.
+  p.drawImage(area, view.convertToFormat(QImage::Format_RGB32));
 }
 
 }  // namespace ebba::widgets

@@ -80,6 +80,10 @@ class SceneView : public QWidget {
   // The widget as shown: grab() leaves the native GL window's area empty, this draws the 3D
   // image into it.
   QImage grabWithView();
+  // Draws the 3D image into img where the GL window lies, img being a grab of `of` (this widget
+  // or one of its ancestors); nothing without GL. What lies around it (the focus frame) stays
+  // as grabbed.
+  void drawViewInto(QImage& img, const QWidget* of);
 
   // Whether this process can create an OpenGL context at all.
   static bool openGlAvailable(QString* why = nullptr);

@@ -11,7 +11,6 @@
 #include <QKeyEvent>
 #include <QMenuBar>
 #include <QMessageBox>
-#include <QPainter>
 #include <QPushButton>
 #include <QScreen>
 #include <QSettings>
@@ -585,10 +584,7 @@ QSize MainWindow::defaultSize(const QRect& available) {
 
 QImage MainWindow::screenshot() {
   QImage img = grab().toImage();
-  if (view_->hasGl() && view_->isVisible()) {
-    QPainter p(&img);
-    p.drawImage(QRect(view_->mapTo(this, QPoint(0, 0)), view_->size()), view_->grabWithView());
-  }
+  if (view_->isVisible()) view_->drawViewInto(img, this);
   return img;
 }
 

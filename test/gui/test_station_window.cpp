@@ -126,6 +126,12 @@ TEST(StationWindow, AClickInTheViewGivesItTheKeysAndTheScreenshotShowsIt) {
   const QImage shot = w.screenshot();
   ASSERT_EQ(shot.size(), w.size() * shot.devicePixelRatio());
   EXPECT_GT(centreDifference(shot.copy(view)), 0.2);
+  // The focus frame around the view (2 px above its top edge) is in the screenshot too.
+  const QColor frame = shot.pixelColor(view.center().x(), view.top() - 2);
+  EXPECT_LT(
+      std::abs(frame.red() - 0x1f) + std::abs(frame.green() - 0x77) + std::abs(frame.blue() - 0xd4),
+      60)
+      << frame.name().toStdString();
   // Without the view drawn in, the same area is empty.
   EXPECT_LT(centreDifference(w.grab().toImage().copy(view)), 0.05);
 }
