@@ -75,14 +75,9 @@ void AskTellOptimizer::record(const std::vector<Eigen::VectorXd>& xs,
 }
 
 StopReason AskTellOptimizer::minimize(const std::function<double(const Eigen::VectorXd&)>& cost) {
-  std::vector<double> f;
-  while (!done()) {
-    const std::vector<Eigen::VectorXd>& xs = ask();
-    f.resize(xs.size());
+  return minimizeBatch([&cost](const std::vector<Eigen::VectorXd>& xs, std::vector<double>& f) {
     for (size_t i = 0; i < xs.size(); ++i) f[i] = cost(xs[i]);
-    tell(f);
-  }
-  return stopReason();
+  });
 }
 
 StopReason AskTellOptimizer::minimizeBatch(

@@ -25,6 +25,12 @@ double portable(const Eigen::Ref<const Eigen::MatrixXd>& a,
 // The same sum with four lanes per multiply-add. Only intrinsics and lambdas inside the AVX2
 // functions: an inline function of a header compiled here with AVX2 could be the copy the
 // linker keeps for every other caller, on any CPU.
+// The sum of the four lanes of s.
+__attribute__((target("avx2,fma"))) double hsum(__m256d s) {
+  const __m128d h = _mm_add_pd(_mm256_castpd256_pd128(s), _mm256_extractf128_pd(s, 1));
+  return _mm_cvtsd_f64(_mm_add_sd(h, _mm_unpackhi_pd(h, h)));
+}
+
 __attribute__((target("avx2,fma"))) double avx2Fma(const double* a, long lda, const double* k,
                                                    long n) {
   double q = 0;
@@ -42,9 +48,7 @@ __attribute__((target("avx2,fma"))) double avx2Fma(const double* a, long lda, co
     }
     for (; i + 4 <= j; i += 4)
       s0 = _mm256_fmadd_pd(_mm256_loadu_pd(col + i), _mm256_loadu_pd(k + i), s0);
-    const __m256d s = _mm256_add_pd(_mm256_add_pd(s0, s1), _mm256_add_pd(s2, s3));
-    const __m128d h = _mm_add_pd(_mm256_castpd256_pd128(s), _mm256_extractf128_pd(s, 1));
-    double dot = _mm_cvtsd_f64(_mm_add_sd(h, _mm_unpackhi_pd(h, h)));
+    double dot = hsum(_mm256_add_pd(_mm256_add_pd(s0, s1), _mm256_add_pd(s2, s3)));
     for (; i < j; ++i) dot += col[i] * k[i];
     q += k[j] * (col[j] * k[j] + 2.0 * dot);
   }
@@ -139,9 +143,7 @@ __attribute__((target("avx2,fma"))) void distancesAvx2Fma(const double* xs, long
   }
   for (; i < n; ++i) {
     const double* c = xs + i * ld;
-    const __m256d s = column(c);
-    const __m128d h = _mm_add_pd(_mm256_castpd256_pd128(s), _mm256_extractf128_pd(s, 1));
-    out[i] = _mm_cvtsd_f64(_mm_add_sd(h, _mm_unpackhi_pd(h, h))) + tail(c);
+    out[i] = hsum(column(c)) + tail(c);
   }
 }
 
