@@ -62,13 +62,34 @@ Sogpr::Sogpr(int input_dim, int output_dim, const SogprOptions& options,
   pty_buf_.setZero(2, a_);
   res_buf_.setZero(m_);
   q_buf_.setZero(m_, 2);
+  if (opt_.sparse_refresh_interval < 1)
+    throw std::invalid_argument("Sogpr: sparse_refresh_interval must be >= 1");
+  // A sliding window forgets elements but not the samples they explained: that evidence would
+  // then fall on the tails of the elements left (measured: 25x the error of the targets on a
+  // drifting stream). Importance-based replacement keeps the elements spread over the samples.
+  if (sparse() && opt_.replacement != ReplacementType::Importance)
+    throw std::invalid_argument(
+        "Sogpr: the sparse posterior needs importance-based replacement (a sliding window "
+        "forgets the elements but not the samples they explained)");
+  if (sparse()) {
+    sp_p_.setZero(m_, m_);
+    sp_b_.setZero(m_, a_);
+    sp_w_.setZero(m_, a_);
+    sp_s_.setZero(m_);
+    sp_g_.setZero(m_);
+    sp_y_.setZero(a_);
+    sp_r_.setZero(a_);
+  }
 }
 
 void Sogpr::setPriorMean(const Eigen::VectorXd& mean) {
   if (mean.size() != a_) throw std::invalid_argument("Sogpr::setPriorMean: wrong size");
   y_.topRows(n_).rowwise() += (prior_mean_ - mean).transpose();
+  // Sparse posterior: B = sum_n k_n (y_n - prior)^T moves by s (prior_old - prior_new)^T.
+  if (sparse()) sp_b_.topRows(n_).noalias() += sp_s_.head(n_) * (prior_mean_ - mean).transpose();
   prior_mean_ = mean;
   if (n_ > 0) alpha_.topRows(n_).noalias() = kinv_.topLeftCorner(n_, n_) * y_.topRows(n_);
+  if (sparse() && n_ > 0) sparseRefactor();
 }
 
 Eigen::MatrixXd Sogpr::outputs() const {
@@ -107,8 +128,9 @@ void Sogpr::predict(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen
   if (kernel_.shared()) rawSqDist(x);
   kernelVector(x);
   const auto ks = ks_.head(n_);
-  // Eq. 6.3: mu = k_*^T K^-1 y for all outputs at once (alpha = K^-1 Y).
-  mean.noalias() = alpha_.topRows(n_).transpose() * ks;
+  // Eq. 6.3: mu = k_*^T K^-1 y for all outputs at once (alpha = K^-1 Y), or the sparse
+  // posterior's mu = k_*^T W.
+  mean.noalias() = (sparse() ? sp_w_ : alpha_).topRows(n_).transpose() * ks;
   mean += prior_mean_;
   // Eq. 6.4: sigma^2 = k_** - k_*^T K^-1 k_* (K^-1 is kept whole and symmetric; the quadratic
   // form reads its upper triangle, with the CPU's widest kernel).
@@ -135,8 +157,8 @@ void Sogpr::predictBatch(const Eigen::Ref<const Eigen::MatrixXd>& xs,
   }
   // Eq. 6.3 and 6.4 for every column, as in predict() (a matrix-vector product per column: for
   // 7 x M by M x B, 4 % faster per solve than Eigen's blocked matrix product, bench_model).
-  for (Eigen::Index j = 0; j < b; ++j)
-    means.col(j).noalias() = alpha_.topRows(n_).transpose() * ks_batch_.col(j);
+  const auto w = (sparse() ? sp_w_ : alpha_).topRows(n_);
+  for (Eigen::Index j = 0; j < b; ++j) means.col(j).noalias() = w.transpose() * ks_batch_.col(j);
   means.colwise() += prior_mean_;
   symmetricQuadForms(kinv_.topLeftCorner(n_, n_), ks_batch_, variances);
   variances = (sf2 - variances.array()).cwiseMax(0.0).matrix();
@@ -149,6 +171,18 @@ LearnResult Sogpr::learn(const Eigen::Ref<const Eigen::VectorXd>& x,
     throw std::invalid_argument("Sogpr::learn: non-finite sample");
   ++stats_.samples;
   y_buf_ = y - prior_mean_;
+  if (!sparse()) return learnOne(x);
+  sp_y_ = y_buf_;
+  const long long hyper_before = stats_.hyper_optimizations;
+  const LearnResult r = learnOne(x);
+  // A hyperparameter fit rebuilt the posterior from the elements, this sample among them.
+  if (stats_.hyper_optimizations == hyper_before)
+    sparseObserve(x, r != LearnResult::SampleLearning);
+  return r;
+}
+
+// learn() after the checks, with y_buf_ = y - prior mean.
+LearnResult Sogpr::learnOne(const Eigen::Ref<const Eigen::VectorXd>& x) {
   if (n_ == 0) {
     augment(0, x, false);
     return LearnResult::Augmented;
@@ -197,7 +231,8 @@ void Sogpr::caseLearning(const Eigen::Ref<const Eigen::VectorXd>& x, bool have_e
   } else {
     const int j = replacementSlot();
     bool done = false;
-    if (opt_.replacement == ReplacementType::Importance && opt_.sherman_morrison)
+    // (The sparse posterior's projection needs e = K^-1 k_s of augment().)
+    if (opt_.replacement == ReplacementType::Importance && opt_.sherman_morrison && !sparse())
       done = replaceWoodbury(j, x);
     if (!done) {
       // Sliding window (eq. 6.11-6.13, then 6.10): drop element j, append the sample at j (the
@@ -261,6 +296,7 @@ void Sogpr::augment(int j, const Eigen::Ref<const Eigen::VectorXd>& x, bool have
   auto e = e_.head(n);
   if (!have_e || !grow)
     e.noalias() = kinv_.topLeftCorner(n, n).selfadjointView<Eigen::Lower>() * ks;
+  if (sparse()) sparseProject(j, n);
   // g = (k_ss - k_s^T e)^-1: the inverse predictive variance (with noise) at x_s, >= sigma_n^2.
   const double var = kss - ks.dot(e);
   const int next = grow ? n + 1 : n;
@@ -301,6 +337,7 @@ void Sogpr::downdate(int j) {
   kinv_.topLeftCorner(n, n).noalias() -= (f / e) * f.transpose();
   kinv_.col(j).head(n).setZero();
   kinv_.row(j).head(n).setZero();
+  if (sparse()) sparseDrop(j);
   // alpha_r = alpha - f alpha_j / e (row j then vanishes).
   tmp_.head(a_) = alpha_.row(j).transpose() / e;
   alpha_.topRows(n).noalias() -= f * tmp_.head(a_).transpose();
@@ -457,6 +494,7 @@ void Sogpr::setHyperparameters(const GpHyperparameters& hyper) {
   kernel_ = k;
   for (int i = 0; i < m_; ++i) kernel_.scale(x_.col(i), xs_.col(i));
   refactorize();
+  sparseReset();
 }
 
 HyperOptResult Sogpr::optimizeHyperparameters() {
@@ -469,6 +507,92 @@ HyperOptResult Sogpr::optimizeHyperparameters() {
   stats_.hyper_us +=
       std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
   return r;
+}
+
+// Sparse posterior: element j leaves. The sums over the samples restricted to the other
+// elements are exactly the old ones without row and column j.
+void Sogpr::sparseDrop(int j) {
+  sp_p_.col(j).head(n_).setZero();
+  sp_p_.row(j).head(n_).setZero();
+  sp_b_.row(j).setZero();
+  sp_s_(j) = 0.0;
+}
+
+// Sparse posterior: a new element at the empty slot j, with e_ = K^-1 k_s over the n others
+// (e(j) = 0). The samples before it never saw its kernel function; projected onto the others,
+// k(x_j, x_n) ~ e^T k_n, so its row of P is e^T P, its diagonal e^T P e, its row of B e^T B.
+void Sogpr::sparseProject(int j, int n) {
+  const auto e = e_.head(n);
+  auto t = sp_g_.head(n);
+  t.noalias() = sp_p_.topLeftCorner(n, n) * e;  // P is kept whole and symmetric
+  const double pjj = e.dot(t);
+  sp_p_.col(j).head(n) = t;
+  sp_p_.row(j).head(n) = t.transpose();
+  sp_p_(j, j) = pjj;
+  sp_r_.noalias() = sp_b_.topRows(n).transpose() * e;
+  sp_b_.row(j) = sp_r_.transpose();
+  sp_s_(j) = e.dot(sp_s_.head(n));
+}
+
+// Sparse posterior: the sample (sp_y_, centred) joins the sums with its kernel vector to the
+// current elements. Between refactorizations W follows by Sherman-Morrison,
+//   W' = W + g (y - W^T k)^T / (1 + k^T g),  g = (sigma_n^2 K + P)^-1 k,
+// and the Cholesky factor by a rank-one update.
+void Sogpr::sparseObserve(const Eigen::Ref<const Eigen::VectorXd>& x, bool refactor) {
+  const int n = n_;
+  if (kernel_.shared()) rawSqDist(x);
+  kernelVector(x);
+  const auto k = ks_.head(n);
+  const bool incremental =
+      !refactor && sp_llt_.rows() == n && ++sp_since_refactor_ < opt_.sparse_refresh_interval;
+  if (incremental) {
+    auto g = sp_g_.head(n);
+    g = k;
+    sp_llt_.solveInPlace(g);
+    const double c = 1.0 + k.dot(g);
+    sp_r_ = sp_y_;
+    sp_r_.noalias() -= sp_w_.topRows(n).transpose() * k;
+    sp_w_.topRows(n).noalias() += (g / c) * sp_r_.transpose();
+    sp_llt_.rankUpdate(k, 1.0);
+  }
+  sp_p_.topLeftCorner(n, n).noalias() += k * k.transpose();
+  sp_b_.topRows(n).noalias() += k * sp_y_.transpose();
+  sp_s_.head(n) += k;
+  if (!incremental) sparseRefactor();
+}
+
+// Sparse posterior: Cholesky of sigma_n^2 K + P and W from it (O(n^3 / 3 + n^2 A)).
+void Sogpr::sparseRefactor() {
+  sp_since_refactor_ = 0;
+  ++stats_.sparse_factorizations;
+  const int n = n_;
+  Eigen::MatrixXd s = kernel_.noiseVariance() * k_.topLeftCorner(n, n);
+  s += sp_p_.topLeftCorner(n, n);
+  sp_llt_.compute(s);
+  const double scale = s.diagonal().cwiseAbs().maxCoeff();
+  double jitter = 1e-12 * scale;
+  while (sp_llt_.info() != Eigen::Success && jitter < scale) {
+    ++stats_.jitter_factorizations;
+    sp_llt_.compute(s + jitter * Eigen::MatrixXd::Identity(n, n));
+    jitter *= 10.0;
+  }
+  if (sp_llt_.info() != Eigen::Success)
+    throw std::runtime_error("Sogpr: sparse posterior matrix singular");
+  sp_w_.topRows(n) = sp_llt_.solve(sp_b_.topRows(n));
+}
+
+// Sparse posterior after new hyperparameters: the kernel functions changed, so the sums over
+// past samples cannot be carried over; they restart from the elements themselves (each with its
+// stored target), which makes the posterior that of the elements alone.
+void Sogpr::sparseReset() {
+  if (!sparse() || n_ == 0) return;
+  const int n = n_;
+  Eigen::MatrixXd k0 = k_.topLeftCorner(n, n);
+  k0.diagonal().array() -= kernel_.noiseVariance();
+  sp_p_.topLeftCorner(n, n).noalias() = k0 * k0;
+  sp_b_.topRows(n).noalias() = k0 * y_.topRows(n);
+  sp_s_.head(n) = k0.rowwise().sum();
+  sparseRefactor();
 }
 
 }  // namespace ebba::adaptation

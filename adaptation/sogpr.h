@@ -16,6 +16,20 @@ enum class ImportanceType { Distance, Variance };          // type_delta: DD (eq
 enum class ReplacementType { SlidingWindow, Importance };  // type_forget: SW or IB
 enum class LearnResult { SampleLearning, Augmented, Replaced };
 
+// What a prediction rests on. Targets is the thesis' model (eq. 6.3): an exact GP on the kernel
+// elements, whose targets average the samples absorbed by sample learning (eq. 6.8). Sparse keeps
+// the same kernel elements (chosen by the same importance and replacement rules) as the basis of
+// a sparse GP posterior on every sample of the stream (the deterministic training conditional /
+// subset of regressors, Quinonero-Candela and Rasmussen 2005, eq. 20-21):
+//   mu(x) = k_*^T (sigma_n^2 K + P)^-1 B,  P = sum_n k_n k_n^T,  B = sum_n k_n y_n^T,
+// with k_n the noise-free kernel vector of sample n to the elements and K the kernel matrix of
+// eq. 6.2 (its sigma_n^2 on the diagonal a ridge of sigma_n^4). Removing an element is exact
+// (its row and column of P and B drop out); a new element's correlation with the samples before
+// it is projected onto the other elements (its row of P and B is e^T P, e^T B with
+// e = K^-1 k_s, Csato and Opper 2002). Each sample costs O(M^2) (a rank-one Cholesky update),
+// a new element O(M^3 / 3). The variance stays eq. 6.4's. Needs importance-based replacement.
+enum class SogprPosterior { Targets, Sparse };
+
 // Table 6.1; the defaults are its best combination for the manipulation data (M = 200,
 // delta_min = 0.3 with DD, alpha_mem = 0.9, SW, DD, fixed threshold).
 struct SogprOptions {
@@ -44,6 +58,9 @@ struct SogprOptions {
   int refactor_interval = 0;
   double residual_tolerance = 1e-8;
   int alpha_refresh_interval = 512;  // recompute K^-1 Y after this many sample-learning steps
+  SogprPosterior posterior = SogprPosterior::Targets;
+  // Sparse posterior: refactor sigma_n^2 K + P after this many rank-one updates.
+  int sparse_refresh_interval = 256;
 };
 
 struct SogprStats {
@@ -57,6 +74,7 @@ struct SogprStats {
   long long hyper_optimizations = 0;
   double hyper_us = 0;  // wall-clock time spent in optimizeHyperparameters()
   double last_residual = 0;
+  long long sparse_factorizations = 0;  // sparse posterior: sigma_n^2 K + P refactored
 };
 
 class Sogpr {
@@ -94,6 +112,7 @@ class Sogpr {
   int inputDim() const { return d_; }
   int outputDim() const { return a_; }
   double deltaMin() const { return delta_min_; }  // current threshold (eq. 6.19)
+  SogprPosterior posterior() const { return opt_.posterior; }
   const SogprOptions& options() const { return opt_; }
   const SogprStats& stats() const { return stats_; }
   Eigen::MatrixXd inputs() const { return x_.leftCols(n_); }  // D x n
@@ -126,6 +145,13 @@ class Sogpr {
   void afterInverseUpdate(int j);
   double residualLimit() const;
   double columnResidual(int p) const;
+  bool sparse() const { return opt_.posterior == SogprPosterior::Sparse; }
+  LearnResult learnOne(const Eigen::Ref<const Eigen::VectorXd>& x);
+  void sparseDrop(int j);
+  void sparseProject(int j, int n);
+  void sparseObserve(const Eigen::Ref<const Eigen::VectorXd>& x, bool refactor);
+  void sparseRefactor();
+  void sparseReset();
 
   int d_, a_, m_;
   SogprOptions opt_;
@@ -158,6 +184,14 @@ class Sogpr {
   Eigen::MatrixXd pty_buf_;              // 2 x A
   mutable Eigen::VectorXd res_buf_;      // M, residual test
   mutable Eigen::MatrixXd ks_batch_;     // M x B for predictBatch
+
+  // Sparse posterior (SogprPosterior::Sparse), over the same slots as K: P (M x M), B (M x A),
+  // s = sum_n k_n (M, for a change of the prior mean), W = (sigma_n^2 K + P)^-1 B (M x A) and
+  // the Cholesky factor of sigma_n^2 K + P (n x n).
+  Eigen::MatrixXd sp_p_, sp_b_, sp_w_;
+  Eigen::VectorXd sp_s_, sp_g_, sp_y_, sp_r_;
+  Eigen::LLT<Eigen::MatrixXd> sp_llt_;
+  int sp_since_refactor_ = 0;
 };
 
 const char* toString(LearnResult r);

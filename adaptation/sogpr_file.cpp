@@ -1,17 +1,22 @@
 // Save and load of Sogpr (declared in sogpr.h): a versioned little-endian binary file.
 //   "EBBASGPR" | uint32 version | dimensions | options | hyperparameters | prior mean |
-//   stamps | X (D x n) | Y (n x A) | statistics | "ENDSGPR" + NUL | uint64 CRC-64
+//   stamps | X (D x n) | Y (n x A) | [sparse posterior: P (n x n), B (n x A), s (n)] |
+//   statistics | "ENDSGPR" + NUL | uint64 CRC-64
+// Version 3 added the posterior type (after the options) and the sparse posterior's sums;
+// version 2 files (no posterior type: the thesis' targets) are still read.
 // The CRC-64 (core/checksum.h) covers every byte before it. Loading checks, in this order: the
 // magic and version, every size against a hard limit (kMax*), the file's length against the
 // length those sizes imply (before anything is allocated), the checksum, then the values.
-// Only the kernel elements are stored; K and K^-1 are rebuilt by Cholesky on load, so a loaded
-// model is exact to working precision.
+// K and K^-1 (and the sparse posterior's factor) are rebuilt by Cholesky on load, so a loaded
+// model is exact to working precision; the sparse posterior's sums over the whole stream cannot
+// be rebuilt from the elements and are stored.
 #include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <fstream>
 #include <limits>
 #include <sstream>
+#include <stdexcept>
 
 #include "adaptation/simd_kernels.h"
 #include "adaptation/sogpr.h"
@@ -24,7 +29,8 @@ namespace {
 
 constexpr char kMagic[8] = {'E', 'B', 'B', 'A', 'S', 'G', 'P', 'R'};
 constexpr char kEnd[8] = {'E', 'N', 'D', 'S', 'G', 'P', 'R', '\0'};
-constexpr std::uint32_t kVersion = 2;  // 2: CRC-64 at the end
+constexpr std::uint32_t kVersion = 3;  // 2: CRC-64 at the end; 3: posterior type
+constexpr std::uint32_t kOldestVersion = 2;
 }  // namespace
 
 // Hard limits on what a model file may declare (the constructor allocates M x M matrices).
@@ -122,6 +128,8 @@ std::string Sogpr::toBytes() const {
   w.put<std::int32_t>(opt_.refactor_interval);
   w.put<double>(opt_.residual_tolerance);
   w.put<std::int32_t>(opt_.alpha_refresh_interval);
+  w.put<std::int32_t>(static_cast<std::int32_t>(opt_.posterior));
+  w.put<std::int32_t>(opt_.sparse_refresh_interval);
   const HyperOptOptions& h = opt_.hyper_opt;
   w.put<std::int32_t>(h.max_iterations);
   for (double v : {h.initial_step, h.tolerance, h.min_noise_std, h.max_noise_std, h.min_lengthscale,
@@ -141,6 +149,13 @@ std::string Sogpr::toBytes() const {
   const Eigen::MatrixXd y = y_.topRows(n_);
   w.putArray(x.data(), x.size());
   w.putArray(y.data(), y.size());
+  if (sparse()) {
+    const Eigen::MatrixXd p = sp_p_.topLeftCorner(n_, n_);
+    const Eigen::MatrixXd b = sp_b_.topRows(n_);
+    w.putArray(p.data(), p.size());
+    w.putArray(b.data(), b.size());
+    w.putArray(sp_s_.data(), n_);
+  }
   for (long long v : {stats_.samples, stats_.sample_learning, stats_.augmented, stats_.replaced,
                       stats_.refactorizations, stats_.residual_checks, stats_.jitter_factorizations,
                       stats_.hyper_optimizations})
@@ -182,10 +197,11 @@ Sogpr Sogpr::fromBytes(const std::string& bytes, const std::string& path) {
   if (std::memcmp(magic, kMagic, sizeof(magic)) != 0)
     throw InputError(path, 0, "not a SOGPR model file (bad magic)");
   const std::uint32_t version = r.get<std::uint32_t>();
-  if (version != kVersion)
+  if (version < kOldestVersion || version > kVersion)
     throw InputError(path, 0,
                      "SOGPR model file version " + std::to_string(version) +
-                         " is not supported (this build reads version " + std::to_string(kVersion) +
+                         " is not supported (this build reads versions " +
+                         std::to_string(kOldestVersion) + " to " + std::to_string(kVersion) +
                          "; train the model again with `ebba model train`)");
   const int d = r.getInt(1, kMaxSogprDim, "input dimension");
   const int a = r.getInt(1, kMaxSogprDim, "output dimension");
@@ -204,6 +220,12 @@ Sogpr Sogpr::fromBytes(const std::string& bytes, const std::string& path) {
   o.refactor_interval = r.getInt(0, std::numeric_limits<int>::max(), "refactor interval");
   o.residual_tolerance = r.getFinite("residual tolerance");
   o.alpha_refresh_interval = r.getInt(0, std::numeric_limits<int>::max(), "alpha interval");
+  if (version >= 3) {
+    o.posterior = static_cast<SogprPosterior>(r.getInt(0, 1, "posterior type"));
+    o.sparse_refresh_interval =
+        r.getInt(1, std::numeric_limits<int>::max(), "sparse refresh interval");
+  }
+  const bool sparse = o.posterior == SogprPosterior::Sparse;
   HyperOptOptions& h = o.hyper_opt;
   h.max_iterations = r.getInt(0, 1000000, "hyperparameter iterations");
   for (double* v : {&h.initial_step, &h.tolerance, &h.min_noise_std, &h.max_noise_std,
@@ -219,9 +241,11 @@ Sogpr Sogpr::fromBytes(const std::string& bytes, const std::string& path) {
   if (nl != 1 && nl != d) r.fail("bad lengthscale count");
   // Every size is known now: the file must be exactly as long as they say, checked before
   // anything of that size is allocated.
+  const std::uint64_t sparse_doubles =
+      sparse ? static_cast<std::uint64_t>(n) * (static_cast<std::uint64_t>(n) + a + 1) : 0;
   const std::uint64_t rest = 8ull * static_cast<std::uint64_t>(nl + a + n) +
-                             8ull * static_cast<std::uint64_t>(d + a) * n + 8ull * 8 +
-                             sizeof(kEnd) + sizeof(std::uint64_t);
+                             8ull * static_cast<std::uint64_t>(d + a) * n + 8ull * sparse_doubles +
+                             8ull * 8 + sizeof(kEnd) + sizeof(std::uint64_t);
   const std::uint64_t used = r.position();
   if (bytes.size() < used + rest) r.truncated();
   if (bytes.size() > used + rest) r.fail("trailing bytes after the model");
@@ -243,6 +267,20 @@ Sogpr Sogpr::fromBytes(const std::string& bytes, const std::string& path) {
   r.getArray(y.data(), y.size());
   if (!hp.lengthscales.allFinite() || !prior.allFinite() || !x.allFinite() || !y.allFinite()) {
     r.fail("non-finite values in the model");
+  }
+  Eigen::MatrixXd sp_p, sp_b;
+  Eigen::VectorXd sp_s;
+  if (sparse) {
+    sp_p.resize(n, n);
+    sp_b.resize(n, a);
+    sp_s.resize(n);
+    r.getArray(sp_p.data(), sp_p.size());
+    r.getArray(sp_b.data(), sp_b.size());
+    r.getArray(sp_s.data(), n);
+    if (!sp_p.allFinite() || !sp_b.allFinite() || !sp_s.allFinite())
+      r.fail("non-finite values in the sparse posterior");
+    if (!sp_p.isApprox(sp_p.transpose(), 1e-12) && n > 0)
+      r.fail("the sparse posterior's P is not symmetric");
   }
   SogprStats st;
   for (long long* v :
@@ -287,6 +325,17 @@ Sogpr Sogpr::fromBytes(const std::string& bytes, const std::string& path) {
     s.nn_idx_[i] = bi;
   }
   s.refactorize();
+  if (sparse && n > 0) {
+    s.sp_p_.topLeftCorner(n, n) = sp_p;
+    s.sp_b_.topRows(n) = sp_b;
+    s.sp_s_.head(n) = sp_s;
+    try {
+      s.sparseRefactor();
+    } catch (const std::runtime_error&) {
+      r.fail("the sparse posterior's sigma_n^2 K + P is not positive definite");
+    }
+    st.sparse_factorizations = s.stats_.sparse_factorizations;
+  }
   st.last_residual = s.stats_.last_residual;
   s.stats_ = st;
   return s;

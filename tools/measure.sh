@@ -131,6 +131,8 @@ section_regression() {
   local d="$DATA/sarcos_inv_test.csv"
   row "Regression: SOGPR, M = 200" "$EBBA" regress --data "$d" --inputs 21 --model sogpr \
     --budget 200 --optimize-hyper
+  row "Regression: SOGPR, M = 200, sparse posterior" "$EBBA" regress --data "$d" --inputs 21 \
+    --model sogpr --budget 200 --optimize-hyper --posterior sparse --adapt-delta --delta-min 0.2
   row "Regression: exact GP, all training points" "$EBBA" regress --data "$d" --inputs 21 \
     --model exact --optimize-hyper
   row "Regression: exact GP, 200 random points" "$EBBA" regress --data "$d" --inputs 21 \

@@ -28,8 +28,10 @@ const char* kUsage =
     "ebba model SUBCOMMAND [OPTIONS]   the performance model p(b, z) (thesis 6)\n"
     "  train   --library FILE --out MODEL [--setup S] [--action A (walk)] [--controller C]\n"
     "          [--budget M (200)] [--delta-min D (0.5)] [--alpha-mem A (0.9)]\n"
-    "          [--replacement window|importance] [--importance distance|variance]\n"
-    "          [--adapt-delta] [--ard] [--no-hyper] [--signal-std 0.3] [--noise-std 0.05]\n"
+    "          [--replacement window|importance (importance with --posterior sparse)]\n"
+    "          [--importance distance|variance]\n"
+    "          [--adapt-delta] [--posterior targets|sparse] [--ard] [--no-hyper]\n"
+    "          [--signal-std 0.3] [--noise-std 0.05]\n"
     "          [--lengthscale 0.5] [--json]\n"
     "      streams the experiences into SOGPR (defaults: Table 6.1, Charlie); the\n"
     "      hyperparameters are fitted once when the kernel matrix is full\n"
@@ -124,7 +126,11 @@ int modelTrain(Args& args) {
   o.sogpr.budget = static_cast<int>(args.integer("budget", o.sogpr.budget, 1, 5000));
   o.sogpr.delta_min = args.num("delta-min", o.sogpr.delta_min, 0.0, 1e6);
   o.sogpr.alpha_mem = args.num("alpha-mem", o.sogpr.alpha_mem, 0.0, 1.0);
-  const std::string repl = args.str("replacement", "window");
+  const std::string posterior = args.str("posterior", "targets");
+  if (posterior != "targets" && posterior != "sparse")
+    throw InputError("model train: --posterior must be targets or sparse, not '" + posterior + "'");
+  o.sogpr.posterior = posterior == "sparse" ? SogprPosterior::Sparse : SogprPosterior::Targets;
+  const std::string repl = args.str("replacement", posterior == "sparse" ? "importance" : "window");
   if (repl != "window" && repl != "importance")
     throw InputError("model train: --replacement must be window or importance");
   o.sogpr.replacement =
@@ -134,6 +140,11 @@ int modelTrain(Args& args) {
     throw InputError("model train: --importance must be distance or variance");
   o.sogpr.importance = imp == "distance" ? ImportanceType::Distance : ImportanceType::Variance;
   o.sogpr.adapt_delta = args.flag("adapt-delta");
+  if (o.sogpr.posterior == SogprPosterior::Sparse &&
+      o.sogpr.replacement != ReplacementType::Importance)
+    throw InputError(
+        "model train: --posterior sparse needs --replacement importance (a sliding window "
+        "forgets the elements but not the samples they explained)");
   o.ard = args.flag("ard");
   o.optimize_hyper = !args.flag("no-hyper");
   o.hyper.signal_std = args.num("signal-std", o.hyper.signal_std, 1e-9, 1e9);

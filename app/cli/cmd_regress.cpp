@@ -24,8 +24,12 @@ const char* kUsage =
     "    --optimize-hyper (gradient ascent on the log marginal likelihood, eq. 6.20-6.25)\n"
     "    --hyper-iterations (60)  --hyper-subset N (exact: ML fit on N random points, 500)\n"
     "  sogpr (Table 6.1): --budget M (200) --delta-min (0.3) --alpha-mem (0.9)\n"
-    "    --replacement window|importance  --importance distance|variance  --adapt-delta\n"
+    "    --replacement window|importance (window; importance with --posterior sparse)\n"
+    "    --importance distance|variance  --adapt-delta (eq. 6.19)\n"
     "    --check-interval (8) --refactor-interval (0)\n"
+    "    --posterior targets|sparse (targets: eq. 6.3 on the elements' averaged targets;\n"
+    "      sparse: the elements as the basis of a sparse GP posterior on every sample;\n"
+    "      best on Sarcos: --posterior sparse --adapt-delta --delta-min 0.2)\n"
     "  exact: --max-train N (random subset of each training fold)  --no-variance\n"
     "    (the JSON has each fold's log marginal likelihood on its whole training fold)\n"
     "  --write-folds FILE.csv: the fold of every data row (row,fold; rows from 0), the split\n"
@@ -39,7 +43,7 @@ json hyperJson(const GpHyperparameters& h) {
 }
 
 struct RegressRequest {
-  std::string path, model, replacement, importance;
+  std::string path, model, replacement, importance, posterior;
   long long inputs = -1;
   RegressOptions options;
   std::string write_folds;
@@ -75,7 +79,17 @@ RegressRequest parse(const std::vector<std::string>& argv) {
   o.sogpr.budget = static_cast<int>(args.integer("budget", 200, 1, 5000));
   o.sogpr.delta_min = args.num("delta-min", 0.3, 0.0, 1e6);
   o.sogpr.alpha_mem = args.num("alpha-mem", 0.9, 0.0, 1.0);
-  q.replacement = args.str("replacement", "window");
+  q.posterior = args.str("posterior", "targets");
+  if (q.posterior == "targets") {
+    o.sogpr.posterior = SogprPosterior::Targets;
+  } else if (q.posterior == "sparse") {
+    o.sogpr.posterior = SogprPosterior::Sparse;
+  } else {
+    throw ebba::InputError("regress: --posterior must be targets or sparse, not '" + q.posterior +
+                           "'");
+  }
+  const bool sparse = o.sogpr.posterior == SogprPosterior::Sparse;
+  q.replacement = args.str("replacement", sparse ? "importance" : "window");
   const std::string& repl = q.replacement;
   if (repl == "window") {
     o.sogpr.replacement = ReplacementType::SlidingWindow;
@@ -93,6 +107,10 @@ RegressRequest parse(const std::vector<std::string>& argv) {
   } else {
     throw ebba::InputError("regress: --importance must be distance or variance");
   }
+  if (sparse && o.sogpr.replacement != ReplacementType::Importance)
+    throw ebba::InputError(
+        "regress: --posterior sparse needs --replacement importance (a sliding window forgets "
+        "the elements but not the samples they explained)");
   o.sogpr.adapt_delta = args.flag("adapt-delta");
   o.sogpr.check_interval = static_cast<int>(args.integer("check-interval", 8, 1, 1000000));
   o.sogpr.refactor_interval = static_cast<int>(args.integer("refactor-interval", 0, 0, 1000000));
@@ -153,7 +171,8 @@ json render(const RegressRequest& q, const Eigen::MatrixXd& data, const RegressR
   if (o.model == RegressModel::Sogpr) {
     out["sogpr"] = {{"budget", o.sogpr.budget},       {"delta_min", o.sogpr.delta_min},
                     {"alpha_mem", o.sogpr.alpha_mem}, {"replacement", q.replacement},
-                    {"importance", q.importance},     {"adapt_delta", o.sogpr.adapt_delta}};
+                    {"importance", q.importance},     {"adapt_delta", o.sogpr.adapt_delta},
+                    {"posterior", q.posterior}};
   } else {
     out["max_train"] = o.max_train;
     if (o.optimize_hyper) out["hyper_subset"] = o.hyper_subset;

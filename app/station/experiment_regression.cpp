@@ -41,8 +41,9 @@ std::string num(double v) {
 
 std::vector<Method> sogprGrid(ExperimentScale scale) {
   // Table 6.1. quick: the budgets and distance deltas around the thesis' best values with both
-  // replacement types; full: the whole grid of the thesis (1280 models per fold and data set
-  // there, over four data sets; here both delta types, both replacements, both delta modes).
+  // replacement types (and the sparse posterior with importance-based replacement); full: the whole
+  // grid of the thesis (1280 models per fold and data set there, over four data sets; here both
+  // delta types, both replacements, both delta modes).
   struct Delta {
     const char* type;
     std::vector<double> values;
@@ -70,16 +71,19 @@ std::vector<Method> sogprGrid(ExperimentScale scale) {
         for (double a : alphas) {
           for (const char* repl : replacements) {
             for (bool at : adapt) {
-              const std::string name = "sogpr-M" + std::to_string(m) + "-" + d.type + num(delta) +
-                                       "-a" + num(a) + "-" + repl + (at ? "-at" : "-ft");
-              out.push_back({name,
-                             {{"model", "sogpr"},
-                              {"budget", m},
-                              {"delta_type", d.type},
-                              {"delta_min", delta},
-                              {"alpha_mem", a},
-                              {"replacement", repl},
-                              {"adapt_delta", at}}});
+              // EBBA's sparse posterior on the same elements (adaptation/sogpr.h), with the
+              // importance-based replacement it needs.
+              for (const bool sparse : {false, true}) {
+                if (sparse && std::string(repl) != "ib") continue;
+                const std::string name = "sogpr-M" + std::to_string(m) + "-" + d.type + num(delta) +
+                                         "-a" + num(a) + "-" + repl + (at ? "-at" : "-ft") +
+                                         (sparse ? "-sparse" : "");
+                nlohmann::json o = {{"model", "sogpr"},   {"budget", m},    {"delta_type", d.type},
+                                    {"delta_min", delta}, {"alpha_mem", a}, {"replacement", repl},
+                                    {"adapt_delta", at}};
+                if (sparse) o["posterior"] = "sparse";
+                out.push_back({name, o});
+              }
             }
           }
         }
@@ -131,6 +135,9 @@ RegressOptions optionsOf(const nlohmann::json& m, int fold, int folds, std::uint
     o.sogpr.replacement = m.at("replacement") == "ib" ? adaptation::ReplacementType::Importance
                                                       : adaptation::ReplacementType::SlidingWindow;
     o.sogpr.adapt_delta = m.at("adapt_delta").get<bool>();
+    o.sogpr.posterior = m.value("posterior", "targets") == "sparse"
+                            ? adaptation::SogprPosterior::Sparse
+                            : adaptation::SogprPosterior::Targets;
   }
   return o;
 }

@@ -31,6 +31,26 @@ TEST(Sarcos, SogprBudget200TableDefaultsFold0) {
   EXPECT_GT(r.folds[0].sogpr.replaced, 0);
 }
 
+// SOGPR's sparse posterior (the elements as the basis of a posterior on every sample), with
+// importance-based replacement and the adapted threshold (eq. 6.19): the README's figure is
+// 6.51e-4 mean over the 5 folds (6.19e-4 on fold 0) against 9.53e-4 for the thesis' targets.
+TEST(Sarcos, SogprSparsePosteriorBudget200Fold0) {
+  RegressOptions o;
+  o.model = RegressModel::Sogpr;
+  o.sogpr.posterior = SogprPosterior::Sparse;
+  o.sogpr.replacement = ReplacementType::Importance;
+  o.sogpr.adapt_delta = true;
+  o.sogpr.delta_min = 0.2;
+  o.optimize_hyper = true;
+  o.only_fold = 0;
+  const RegressReport r = RegressionEval::crossValidate(sarcosRaw(), 21, o);
+  ASSERT_EQ(r.folds.size(), 1u);
+  EXPECT_EQ(r.folds[0].model_size, 200);
+  EXPECT_GT(r.folds[0].sogpr.replaced, 0);
+  EXPECT_LE(r.mse01, 6.5e-4);
+  EXPECT_GE(r.mse01, 5.5e-4);  // it guards a quoted figure: a large change either way is news
+}
+
 TEST(Sarcos, ExactGpAllTrainingPointsFold0) {
   RegressOptions o;
   o.model = RegressModel::Exact;  // shared lengthscale, ML fit on 500 random training points

@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
+#include <vector>
 
 #include "adaptation/exact_gp.h"
 #include "adaptation/sogpr.h"
@@ -228,9 +230,166 @@ TEST(Sogpr, PredictionBeforeLearningIsThePrior) {
   EXPECT_DOUBLE_EQ(v(0), 0.25);
 }
 
+// The sparse posterior (SogprPosterior::Sparse) after new hyperparameters rests on the elements
+// alone; every later sample that sample learning absorbs must then make it exactly the batch
+// DTC / subset-of-regressors posterior on those elements:
+//   mu(x) = prior + k_*^T (sigma_n^2 K + P)^-1 B,  P = sum k_n k_n^T,  B = sum k_n (y_n - prior)^T
+// over the elements (with their stored targets) and the absorbed samples. 300 absorbed samples
+// with a refresh interval of 64 run both the rank-one updates and the refactorizations.
+TEST(SogprSparse, SampleLearningAfterAResetIsTheBatchPosterior) {
+  SogprOptions o;
+  o.budget = 25;
+  o.delta_min = 0.2;
+  o.replacement = ReplacementType::Importance;
+  o.posterior = SogprPosterior::Sparse;
+  o.sparse_refresh_interval = 64;
+  const GpHyperparameters h = hyper(0.8, 0.05, 0.4);
+  Sogpr m(3, 2, o, h);
+  const Eigen::Vector2d prior(0.1, -0.2);
+  m.setPriorMean(prior);
+  SplitMix64 rng(7);
+  auto uniform = [&] { return rng.uniform(); };
+  for (int i = 0; i < 120; ++i) {  // fills the budget and replaces
+    const Eigen::Vector3d x(uniform(), uniform(), uniform());
+    m.learn(x, target(x));
+  }
+  ASSERT_EQ(m.size(), 25);
+  ASSERT_GT(m.stats().replaced, 0);
+  m.setHyperparameters(h);  // the sums restart from the elements
+  const Eigen::MatrixXd xe = m.inputs();
+  const RbfKernel kern(h, 3);
+  const Eigen::MatrixXd k0 =
+      kern.matrix(kern.scaleColumns(xe)) - kern.noiseVariance() * Eigen::MatrixXd::Identity(25, 25);
+  Eigen::MatrixXd p = k0 * k0;
+  Eigen::MatrixXd b = k0 * (m.outputs().rowwise() - prior.transpose());
+  auto kvec = [&](const Eigen::Vector3d& x) {
+    Eigen::VectorXd k(25);
+    for (int i = 0; i < 25; ++i)
+      k(i) = 0.64 * std::exp(-0.5 * (xe.col(i) - x).squaredNorm() / (0.4 * 0.4));
+    return k;
+  };
+  const long long absorbed_before = m.stats().sample_learning;
+  for (int i = 0; i < 300; ++i) {  // within delta_min of an element: sample learning only
+    Eigen::Vector3d x = xe.col(i % 25);
+    x += 0.05 * Eigen::Vector3d(uniform() - 0.5, uniform() - 0.5, uniform() - 0.5);
+    const Eigen::Vector2d y = target(x) + Eigen::Vector2d(0.01 * (uniform() - 0.5), 0.0);
+    ASSERT_EQ(m.learn(x, y), LearnResult::SampleLearning) << i;
+    const Eigen::VectorXd k = kvec(x);
+    p += k * k.transpose();
+    b += k * (y - prior).transpose();
+  }
+  EXPECT_EQ(m.stats().sample_learning - absorbed_before, 300);
+  EXPECT_EQ(m.inputs(), xe);
+  const Eigen::MatrixXd s =
+      kern.noiseVariance() * (k0 + kern.noiseVariance() * Eigen::MatrixXd::Identity(25, 25)) + p;
+  const Eigen::MatrixXd w = s.llt().solve(b);
+  Eigen::VectorXd mu(2), var(2);
+  double worst = 0;
+  for (int i = 0; i < 40; ++i) {
+    const Eigen::Vector3d x(uniform(), uniform(), uniform());
+    m.predict(x, mu, var);
+    const Eigen::Vector2d batch = prior + w.transpose() * kvec(x);
+    worst = std::max(worst, (mu - batch).cwiseAbs().maxCoeff());
+  }
+  EXPECT_LT(worst, 1e-8);
+}
+
+// The sparse posterior keeps what the targets forget: on a stream that revisits one region with
+// fresh noisy samples, its error at that region keeps falling (more evidence), while eq. 6.8's
+// 10,000 mixed updates in the sparse posterior, with a large and a small noise: K^-1
+// stays exact, and the incrementally updated W = (sigma_n^2 K + P)^-1 B equals the one a loaded
+// copy computes from P and B by a fresh Cholesky factorization.
+TEST(SogprSparse, MixedStreamKeepsTheInverseAndTheWeightsExact) {
+  {
+    for (const double noise : {0.05, 0.003}) {
+      SogprOptions o;
+      o.budget = 60;
+      o.replacement = ReplacementType::Importance;
+      o.delta_min = 0.12;
+      o.posterior = SogprPosterior::Sparse;
+      Sogpr m(3, 2, o, hyper(1.0, noise, 0.3));
+      SogprOptions ot = o;
+      ot.posterior = SogprPosterior::Targets;
+      Sogpr t(3, 2, ot, hyper(1.0, noise, 0.3));
+      SplitMix64 rng(11);
+      for (int i = 0; i < 10000; ++i) {
+        const double shift = 0.5 * std::sin(i * 1e-3);
+        Eigen::Vector3d x;
+        for (int d = 0; d < 3; ++d) x(d) = shift + rng.uniform();
+        Eigen::Vector2d y = target(x);
+        y(0) += 0.05 * rng.normal();
+        m.learn(x, y);
+        t.learn(x, y);
+      }
+      EXPECT_GT(m.stats().replaced, 500);
+      EXPECT_GT(m.stats().sample_learning, 1000);
+      EXPECT_LT(testing::relativeInverseError(m), 1e-8);
+      const Sogpr fresh = Sogpr::fromBytes(m.toBytes(), "copy");
+      Eigen::VectorXd mu(2), v(2), mu2(2), v2(2);
+      double worst = 0, err = 0, err_t = 0;
+      for (int i = 0; i < 50; ++i) {
+        const Eigen::Vector3d x(rng.uniform(), rng.uniform(), rng.uniform());
+        m.predict(x, mu, v);
+        fresh.predict(x, mu2, v2);
+        worst = std::max(worst, (mu - mu2).cwiseAbs().maxCoeff());
+        err += (mu - target(x)).squaredNorm() / 100;
+        t.predict(x, mu2, v2);
+        err_t += (mu2 - target(x)).squaredNorm() / 100;
+      }
+      EXPECT_LT(worst, 1e-7) << "noise " << noise;
+      // It still fits the function: 0.020 at both noise levels where the thesis' targets on the
+      // same elements give 0.0076 (the 60 elements spread over 8 times the queried volume, so
+      // the least-squares weights serve regions the queries do not see); a broken projection
+      // gives errors of order 1.
+      EXPECT_LT(err, 0.05) << "noise " << noise;
+      EXPECT_LT(err_t, 0.05) << "noise " << noise;
+    }
+  }
+}
+
+// averaged targets settle at the error of a 1 - alpha_mem exponential average.
+TEST(SogprSparse, MoreSamplesOfARegionMakeItMoreAccurate) {
+  std::vector<std::pair<double, double>> errors;  // after 100 and after 3000 samples
+  for (const SogprPosterior post : {SogprPosterior::Targets, SogprPosterior::Sparse}) {
+    SogprOptions o;
+    o.budget = 30;
+    o.delta_min = 0.05;
+    o.replacement = ReplacementType::Importance;
+    o.posterior = post;
+    Sogpr m(1, 1, o, hyper(1.0, 0.2, 0.3));
+    SplitMix64 rng(3);
+    Eigen::VectorXd x(1), y(1), mu(1), var(1);
+    auto err = [&] {
+      double e = 0;
+      for (int i = 0; i <= 50; ++i) {
+        x(0) = i / 50.0;
+        m.predict(x, mu, var);
+        e += std::pow(mu(0) - std::sin(6 * x(0)), 2);
+      }
+      return e / 51;
+    };
+    double after_100 = 0;
+    for (int i = 0; i < 3000; ++i) {
+      x(0) = rng.uniform();
+      y(0) = std::sin(6 * x(0)) + 0.2 * (2 * rng.uniform() - 1) * std::sqrt(3.0);
+      m.learn(x, y);
+      if (i == 99) after_100 = err();
+    }
+    errors.push_back({after_100, err()});
+  }
+  const auto& targets = errors[0];
+  const auto& sparse = errors[1];
+  EXPECT_LT(sparse.second, 0.2 * sparse.first) << sparse.first << " -> " << sparse.second;
+  EXPECT_LT(sparse.second, 0.25 * targets.second)
+      << "sparse " << sparse.second << ", targets " << targets.second;
+}
+
 TEST(Sogpr, RejectsBadInput) {
   EXPECT_THROW(Sogpr(0, 1), std::invalid_argument);
   EXPECT_THROW(Sogpr(2, 1, SogprOptions(), hyper(1, 0, 1)), std::invalid_argument);
+  SogprOptions sparse_window;
+  sparse_window.posterior = SogprPosterior::Sparse;  // with the default sliding window
+  EXPECT_THROW(Sogpr(2, 1, sparse_window), std::invalid_argument);
   Sogpr m(2, 1);
   EXPECT_THROW(m.learn(Eigen::Vector3d(0, 0, 0), Eigen::VectorXd::Zero(1)), std::invalid_argument);
   EXPECT_THROW(m.learn(Eigen::Vector2d(NAN, 0), Eigen::VectorXd::Zero(1)), std::invalid_argument);

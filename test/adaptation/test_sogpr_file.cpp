@@ -2,11 +2,13 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 
 #include "adaptation/sogpr.h"
+#include "core/checksum.h"
 #include "core/input_error.h"
 #include "sarcos_fixture.h"
 
@@ -20,10 +22,11 @@ std::string tempPath(const std::string& name) {
       .string();
 }
 
-Sogpr trainedModel(int samples) {
+Sogpr trainedModel(int samples, SogprPosterior posterior = SogprPosterior::Targets) {
   const Eigen::MatrixXd& d = testing::sarcosScaled();
   SogprOptions o;
   o.budget = 50;
+  o.posterior = posterior;
   o.replacement = ReplacementType::Importance;
   GpHyperparameters h;
   h.signal_std = 0.4;
@@ -56,8 +59,10 @@ std::string inputErrorOf(F f) {
   return "(no InputError)";
 }
 
-TEST(SogprFile, RoundTripPredictsAndLearnsIdentically) {
-  Sogpr a = trainedModel(600);
+class SogprFileRoundTrip : public ::testing::TestWithParam<SogprPosterior> {};
+
+TEST_P(SogprFileRoundTrip, PredictsAndLearnsIdentically) {
+  Sogpr a = trainedModel(600, GetParam());
   const std::string p = tempPath("roundtrip.sogpr");
   a.save(p);
   Sogpr b = Sogpr::load(p);
@@ -79,7 +84,60 @@ TEST(SogprFile, RoundTripPredictsAndLearnsIdentically) {
     EXPECT_LT((ma - mb).cwiseAbs().maxCoeff(), 1e-9);
     EXPECT_NEAR(va(0), vb(0), 1e-9);
   }
+  EXPECT_EQ(b.posterior(), GetParam());
   std::remove(p.c_str());
+}
+
+INSTANTIATE_TEST_SUITE_P(Posteriors, SogprFileRoundTrip,
+                         ::testing::Values(SogprPosterior::Targets, SogprPosterior::Sparse),
+                         [](const auto& info) {
+                           return info.param == SogprPosterior::Sparse ? "Sparse" : "Targets";
+                         });
+
+// A sparse posterior whose stored sums are not those of any stream (here P with a large
+// negative diagonal, the checksum made to match) is refused with the file named, not used.
+TEST(SogprFile, ASparsePosteriorThatIsNotPositiveDefiniteIsRefused) {
+  const Sogpr a = trainedModel(300, SogprPosterior::Sparse);
+  std::string bytes = a.toBytes();
+  const std::size_t n = static_cast<std::size_t>(a.size());
+  // ... P (n x n) | B (n x 7) | s (n) | 8 statistics | end marker 8 | CRC 8
+  const std::size_t p_at = bytes.size() - 80 - 8 * (n * n + 7 * n + n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double v = -1e6;
+    std::memcpy(&bytes[p_at + 8 * (i * n + i)], &v, sizeof v);
+  }
+  bytes.resize(bytes.size() - 8);
+  const std::uint64_t crc = crc64(bytes);
+  bytes.append(reinterpret_cast<const char*>(&crc), sizeof crc);
+  const std::string msg = inputErrorOf([&] { Sogpr::fromBytes(bytes, "bad_sparse.sogpr"); });
+  EXPECT_NE(msg.find("bad_sparse.sogpr"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("positive definite"), std::string::npos) << msg;
+}
+
+// A version-2 file (before the posterior type) still loads, as the thesis' posterior: the file
+// is rewritten here the way version 2 laid it out (no posterior type and refresh interval after
+// the options, its own checksum).
+TEST(SogprFile, Version2FileLoadsWithTheTargetsPosterior) {
+  const Sogpr a = trainedModel(300);
+  std::string v3 = a.toBytes();
+  // magic 8 | version 4 | d, a, m, n 16 | delta_min, alpha_mem 16 | 7 int32 | tolerance 8 |
+  // alpha interval 4 -> the posterior type and refresh interval (2 x int32) follow at 84.
+  const std::size_t at = 8 + 4 + 16 + 16 + 7 * 4 + 8 + 4;
+  ASSERT_EQ(v3[at], 0);                                   // Targets
+  ASSERT_EQ(static_cast<unsigned char>(v3[at + 5]), 1u);  // refresh interval 256
+  std::string v2 = v3.substr(0, at) + v3.substr(at + 8, v3.size() - at - 8 - 8);
+  v2[8] = 2;
+  const std::uint64_t crc = crc64(v2);
+  v2.append(reinterpret_cast<const char*>(&crc), sizeof crc);
+  const Sogpr b = Sogpr::fromBytes(v2, "old.sogpr");
+  EXPECT_EQ(b.posterior(), SogprPosterior::Targets);
+  EXPECT_EQ(b.inputs(), a.inputs());
+  EXPECT_EQ(b.outputs(), a.outputs());
+  Eigen::VectorXd ma(7), va(7), mb(7), vb(7);
+  const Eigen::MatrixXd& d = testing::sarcosScaled();
+  a.predict(d.row(400).head(21).transpose(), ma, va);
+  b.predict(d.row(400).head(21).transpose(), mb, vb);
+  EXPECT_LT((ma - mb).cwiseAbs().maxCoeff(), 1e-9);
 }
 
 TEST(SogprFile, OtherVersionIsAClearError) {

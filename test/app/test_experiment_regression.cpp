@@ -49,7 +49,11 @@ TEST(ExperimentCli, RegressionComparesEveryMethodOnTheSameFolds) {
   EXPECT_EQ(j.at("folds"), 2);
   ASSERT_EQ(j.at("runs").size(), 4u);  // 2 data sets x 2 folds
   const size_t methods = j.at("methods").size();
-  EXPECT_EQ(methods, 12u);  // 8 SOGPR option sets, exact, subset, 2 I-SSGPR
+  // 8 SOGPR option sets with the thesis' posterior, 4 with the sparse one (importance-based
+  // replacement only), exact, subset, 2 I-SSGPR.
+  EXPECT_EQ(methods, 16u);
+  EXPECT_EQ(j.at("methods").at("sogpr-M200-dd0.3-a0.9-ib-ft-sparse").at("posterior"), "sparse")
+      << j.at("methods").dump();
   std::set<std::string> datasets;
   for (const json& run : j.at("runs")) {
     datasets.insert(run.at("dataset").get<std::string>());
