@@ -20,6 +20,15 @@ SogprOptions charlieSogprOptions() {
   return o;
 }
 
+SogprOptions performanceModelSogprOptions(SogprPosterior posterior) {
+  SogprOptions o = charlieSogprOptions();
+  if (posterior == SogprPosterior::Sparse) {
+    o.posterior = SogprPosterior::Sparse;
+    o.replacement = ReplacementType::Importance;
+  }
+  return o;
+}
+
 GpHyperparameters defaultModelHyper() {
   GpHyperparameters h;
   h.signal_std = 0.3;

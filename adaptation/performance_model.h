@@ -17,12 +17,18 @@ namespace ebba::adaptation {
 // Table 6.1's best combination for Charlie: M = 200, delta_min = 0.5 with DD, alpha_mem = 0.9,
 // sliding window, fixed threshold.
 SogprOptions charlieSogprOptions();
+// The performance model's SOGPR: Charlie's Table 6.1 budget and threshold with, by default, the
+// sparse posterior on every experience and the importance-based replacement it needs
+// (adaptation/sogpr.h); SogprPosterior::Targets gives Table 6.1's combination itself. Measured
+// on the quick standard knowledge bases (README, `ebba run --model-posterior`): model-based on
+// `drc` (hexapod, 5 seeds) 73.7 % median overall and no failure against 65.2 % and 1 failure.
+SogprOptions performanceModelSogprOptions(SogprPosterior posterior = SogprPosterior::Sparse);
 // Start hyperparameters in normalized units: sigma_f 0.3, sigma_n 0.05, l 0.5.
 GpHyperparameters defaultModelHyper();
 
 // SOGPR settings and the hyperparameter fit of 6.2.4.
 struct PerformanceModelOptions {
-  SogprOptions sogpr = charlieSogprOptions();
+  SogprOptions sogpr = performanceModelSogprOptions();
   // Start values in normalized units (inputs and outputs in [0, 1]).
   GpHyperparameters hyper = defaultModelHyper();
   bool ard = false;  // one lengthscale per input instead of the thesis' shared one

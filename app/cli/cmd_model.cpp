@@ -30,11 +30,12 @@ const char* kUsage =
     "          [--budget M (200)] [--delta-min D (0.5)] [--alpha-mem A (0.9)]\n"
     "          [--replacement window|importance (importance with --posterior sparse)]\n"
     "          [--importance distance|variance]\n"
-    "          [--adapt-delta] [--posterior targets|sparse] [--ard] [--no-hyper]\n"
+    "          [--adapt-delta] [--posterior sparse|targets (sparse)] [--ard] [--no-hyper]\n"
     "          [--signal-std 0.3] [--noise-std 0.05]\n"
     "          [--lengthscale 0.5] [--json]\n"
-    "      streams the experiences into SOGPR (defaults: Table 6.1, Charlie); the\n"
-    "      hyperparameters are fitted once when the kernel matrix is full\n"
+    "      streams the experiences into SOGPR (defaults: Table 6.1, Charlie, with the\n"
+    "      sparse posterior and importance-based replacement; --posterior targets: the\n"
+    "      thesis' own); the hyperparameters are fitted once when the kernel matrix is full\n"
     "  predict --model MODEL [--behavior FILE.yaml|default] [--context slope_x=0,...] [--json]\n"
     "  slice   --model MODEL --param NAME [--steps 50] [--behavior FILE.yaml|default]\n"
     "          [--context ...] [--out FILE.csv]\n"
@@ -123,13 +124,14 @@ int modelTrain(Args& args) {
   f.action = args.str("action", "walk");
   f.motion_controller = args.str("controller", "");
   PerformanceModelOptions o;
+  const std::string posterior = args.str("posterior", "sparse");
+  if (posterior != "targets" && posterior != "sparse")
+    throw InputError("model train: --posterior must be targets or sparse, not '" + posterior + "'");
+  o.sogpr = performanceModelSogprOptions(posterior == "sparse" ? SogprPosterior::Sparse
+                                                               : SogprPosterior::Targets);
   o.sogpr.budget = static_cast<int>(args.integer("budget", o.sogpr.budget, 1, 5000));
   o.sogpr.delta_min = args.num("delta-min", o.sogpr.delta_min, 0.0, 1e6);
   o.sogpr.alpha_mem = args.num("alpha-mem", o.sogpr.alpha_mem, 0.0, 1.0);
-  const std::string posterior = args.str("posterior", "targets");
-  if (posterior != "targets" && posterior != "sparse")
-    throw InputError("model train: --posterior must be targets or sparse, not '" + posterior + "'");
-  o.sogpr.posterior = posterior == "sparse" ? SogprPosterior::Sparse : SogprPosterior::Targets;
   const std::string repl = args.str("replacement", posterior == "sparse" ? "importance" : "window");
   if (repl != "window" && repl != "importance")
     throw InputError("model train: --replacement must be window or importance");

@@ -41,6 +41,11 @@ RunRequest parse(const std::vector<std::string>& argv) {
   ao.model.optimizer =
       adaptation::parseOptimizer(args.str("optimizer", "cmaes"), "run: --optimizer");
   ao.model.use_uncertainty = !args.flag("no-uncertainty");
+  const std::string posterior = args.str("model-posterior", "sparse");
+  if (posterior != "targets" && posterior != "sparse")
+    throw InputError("run: --model-posterior must be targets or sparse, not '" + posterior + "'");
+  ao.model_posterior = posterior == "sparse" ? adaptation::SogprPosterior::Sparse
+                                             : adaptation::SogprPosterior::Targets;
   ao.velocity_source = parseVelocitySource(
       args.str("velocity-source", toString(ao.velocity_source)), "run: --velocity-source");
   so.prioritization = adaptation::Prioritization::presetOrFile(args.str("prio", "path_following"));
@@ -177,11 +182,14 @@ EBBA_COMMAND(
     "         [--k 3] [--learn] [--wait-for-evaluation] [--prio PRESET|FILE]\n"
     "         [--profile FILE.yaml] [--seed N] [--report out.json] [--max-time S=600]\n"
     "         [--max-velocity VX=0.1] [--setup sim] [--operator NAME]\n"
-    "         [--optimizer cmaes|pso] [--no-uncertainty]\n"
+    "         [--optimizer cmaes|pso] [--no-uncertainty] [--model-posterior targets|sparse]\n"
     "         [--velocity-source experience|eq39|hybrid] [--live S]\n"
     "         [--perception sensed|ground-truth] [--perception-pose truth|odometry]\n"
     "  PRESET: path_following (Table 5.2), efficiency, stability, vibration, accuracy.\n"
     "  A profile: steps: [{at_s, velocity: [vx, vy, vrot_deg_s]}], correction_m (eq. 7.1).\n"
+    "  --model-posterior: the performance model trained from the library (without\n"
+    "    --model): SOGPR's sparse posterior on every experience (sparse, the default) or\n"
+    "    the thesis' own (targets: Table 6.1's sliding window on averaged targets).\n"
     "  --live S: the current scores on stderr every S seconds of simulated time.",
     cmdRun);
 

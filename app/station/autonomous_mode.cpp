@@ -81,7 +81,9 @@ AutonomousMode::AutonomousMode(const Station& station, const adaptation::Behavio
     f.action = options_.action;
     model_data_ = library.experiences(f);
     if (!model_) {
-      model_ = std::make_unique<adaptation::PerformanceModel>(config_);
+      adaptation::PerformanceModelOptions po;
+      po.sogpr = adaptation::performanceModelSogprOptions(options_.model_posterior);
+      model_ = std::make_unique<adaptation::PerformanceModel>(config_, po);
       model_->train(model_data_);
     }
     mbc_ = std::make_unique<adaptation::ModelBasedConfigurator>(*model_, options_.model);

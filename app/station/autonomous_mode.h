@@ -47,6 +47,11 @@ struct AutonomousOptions {
   VelocitySource velocity_source = VelocitySource::Eq39;
   int context_bins = 10;
   adaptation::ConfiguratorOptions model;  // model-based solver options
+  // The performance model trained from the library when none is given: the sparse posterior on
+  // every experience (adaptation/sogpr.h; with importance-based replacement) or the thesis' own
+  // (eq. 6.3 on the elements' targets, Table 6.1's sliding window);
+  // adaptation::performanceModelSogprOptions.
+  adaptation::SogprPosterior model_posterior = adaptation::SogprPosterior::Sparse;
 };
 
 // One case of the ranking the configurator used (the expert-system view of thesis 5.2).
