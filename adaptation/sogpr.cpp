@@ -64,6 +64,8 @@ Sogpr::Sogpr(int input_dim, int output_dim, const SogprOptions& options,
   q_buf_.setZero(m_, 2);
   if (opt_.sparse_refresh_interval < 1)
     throw std::invalid_argument("Sogpr: sparse_refresh_interval must be >= 1");
+  if (!(opt_.sparse_memory >= 0) || !std::isfinite(opt_.sparse_memory))
+    throw std::invalid_argument("Sogpr: sparse_memory must be >= 0 (0: every sample)");
   // A sliding window forgets elements but not the samples they explained: that evidence would
   // then fall on the tails of the elements left (measured: 25x the error of the targets on a
   // drifting stream). Importance-based replacement keeps the elements spread over the samples.
@@ -554,10 +556,19 @@ void Sogpr::sparseObserve(const Eigen::Ref<const Eigen::VectorXd>& x, bool refac
     sp_r_.noalias() -= sp_w_.topRows(n).transpose() * k;
     sp_w_.topRows(n).noalias() += (g / c) * sp_r_.transpose();
     sp_llt_.rankUpdate(k, 1.0);
+  } else if (opt_.sparse_memory > 0 && sp_since_decay_ > 0) {
+    // Exponential forgetting with a memory of sparse_memory samples, applied to the sums at
+    // each refactorization (so in chunks of at most sparse_refresh_interval samples).
+    const double f = std::exp(-sp_since_decay_ / opt_.sparse_memory);
+    sp_p_.topLeftCorner(n, n) *= f;
+    sp_b_.topRows(n) *= f;
+    sp_s_.head(n) *= f;
+    sp_since_decay_ = 0;
   }
   sp_p_.topLeftCorner(n, n).noalias() += k * k.transpose();
   sp_b_.topRows(n).noalias() += k * sp_y_.transpose();
   sp_s_.head(n) += k;
+  ++sp_since_decay_;
   if (!incremental) sparseRefactor();
 }
 

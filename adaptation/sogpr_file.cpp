@@ -1,6 +1,7 @@
 // Save and load of Sogpr (declared in sogpr.h): a versioned little-endian binary file.
 //   "EBBASGPR" | uint32 version | dimensions | options | hyperparameters | prior mean |
-//   stamps | X (D x n) | Y (n x A) | [sparse posterior: P (n x n), B (n x A), s (n)] |
+//   stamps | X (D x n) | Y (n x A) | [sparse posterior: P (n x n), B (n x A), s (n), int64
+//   samples since the last forgetting step] |
 //   statistics | "ENDSGPR" + NUL | uint64 CRC-64
 // Version 3 added the posterior type (after the options) and the sparse posterior's sums;
 // version 2 files (no posterior type: the thesis' targets) are still read.
@@ -130,6 +131,7 @@ std::string Sogpr::toBytes() const {
   w.put<std::int32_t>(opt_.alpha_refresh_interval);
   w.put<std::int32_t>(static_cast<std::int32_t>(opt_.posterior));
   w.put<std::int32_t>(opt_.sparse_refresh_interval);
+  w.put<double>(opt_.sparse_memory);
   const HyperOptOptions& h = opt_.hyper_opt;
   w.put<std::int32_t>(h.max_iterations);
   for (double v : {h.initial_step, h.tolerance, h.min_noise_std, h.max_noise_std, h.min_lengthscale,
@@ -155,6 +157,7 @@ std::string Sogpr::toBytes() const {
     w.putArray(p.data(), p.size());
     w.putArray(b.data(), b.size());
     w.putArray(sp_s_.data(), n_);
+    w.put<std::int64_t>(sp_since_decay_);
   }
   for (long long v : {stats_.samples, stats_.sample_learning, stats_.augmented, stats_.replaced,
                       stats_.refactorizations, stats_.residual_checks, stats_.jitter_factorizations,
@@ -224,6 +227,8 @@ Sogpr Sogpr::fromBytes(const std::string& bytes, const std::string& path) {
     o.posterior = static_cast<SogprPosterior>(r.getInt(0, 1, "posterior type"));
     o.sparse_refresh_interval =
         r.getInt(1, std::numeric_limits<int>::max(), "sparse refresh interval");
+    o.sparse_memory = r.getFinite("sparse memory");
+    if (o.sparse_memory < 0) r.fail("negative sparse memory");
   }
   const bool sparse = o.posterior == SogprPosterior::Sparse;
   HyperOptOptions& h = o.hyper_opt;
@@ -242,7 +247,7 @@ Sogpr Sogpr::fromBytes(const std::string& bytes, const std::string& path) {
   // Every size is known now: the file must be exactly as long as they say, checked before
   // anything of that size is allocated.
   const std::uint64_t sparse_doubles =
-      sparse ? static_cast<std::uint64_t>(n) * (static_cast<std::uint64_t>(n) + a + 1) : 0;
+      sparse ? static_cast<std::uint64_t>(n) * (static_cast<std::uint64_t>(n) + a + 1) + 1 : 0;
   const std::uint64_t rest = 8ull * static_cast<std::uint64_t>(nl + a + n) +
                              8ull * static_cast<std::uint64_t>(d + a) * n + 8ull * sparse_doubles +
                              8ull * 8 + sizeof(kEnd) + sizeof(std::uint64_t);
@@ -270,6 +275,7 @@ Sogpr Sogpr::fromBytes(const std::string& bytes, const std::string& path) {
   }
   Eigen::MatrixXd sp_p, sp_b;
   Eigen::VectorXd sp_s;
+  std::int64_t since_decay = 0;
   if (sparse) {
     sp_p.resize(n, n);
     sp_b.resize(n, a);
@@ -277,6 +283,9 @@ Sogpr Sogpr::fromBytes(const std::string& bytes, const std::string& path) {
     r.getArray(sp_p.data(), sp_p.size());
     r.getArray(sp_b.data(), sp_b.size());
     r.getArray(sp_s.data(), n);
+    since_decay = r.get<std::int64_t>();
+    if (since_decay < 0 || since_decay > std::numeric_limits<int>::max())
+      r.fail("bad sample count of the sparse posterior");
     if (!sp_p.allFinite() || !sp_b.allFinite() || !sp_s.allFinite())
       r.fail("non-finite values in the sparse posterior");
     if (!sp_p.isApprox(sp_p.transpose(), 1e-12) && n > 0)
@@ -329,6 +338,7 @@ Sogpr Sogpr::fromBytes(const std::string& bytes, const std::string& path) {
     s.sp_p_.topLeftCorner(n, n) = sp_p;
     s.sp_b_.topRows(n) = sp_b;
     s.sp_s_.head(n) = sp_s;
+    s.sp_since_decay_ = static_cast<int>(since_decay);
     try {
       s.sparseRefactor();
     } catch (const std::runtime_error&) {

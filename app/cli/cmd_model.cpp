@@ -30,7 +30,8 @@ const char* kUsage =
     "          [--budget M (200)] [--delta-min D (0.5)] [--alpha-mem A (0.9)]\n"
     "          [--replacement window|importance (importance with --posterior sparse)]\n"
     "          [--importance distance|variance]\n"
-    "          [--adapt-delta] [--posterior sparse|targets (sparse)] [--ard] [--no-hyper]\n"
+    "          [--adapt-delta] [--posterior sparse|targets (sparse)] [--sparse-memory N (0)]\n"
+    "          [--ard] [--no-hyper]\n"
     "          [--signal-std 0.3] [--noise-std 0.05]\n"
     "          [--lengthscale 0.5] [--json]\n"
     "      streams the experiences into SOGPR (defaults: Table 6.1, Charlie, with the\n"
@@ -142,6 +143,9 @@ int modelTrain(Args& args) {
     throw InputError("model train: --importance must be distance or variance");
   o.sogpr.importance = imp == "distance" ? ImportanceType::Distance : ImportanceType::Variance;
   o.sogpr.adapt_delta = args.flag("adapt-delta");
+  o.sogpr.sparse_memory = args.num("sparse-memory", 0.0, 0.0, 1e12);
+  if (o.sogpr.posterior != SogprPosterior::Sparse && o.sogpr.sparse_memory > 0)
+    throw InputError("model train: --sparse-memory needs --posterior sparse");
   if (o.sogpr.posterior == SogprPosterior::Sparse &&
       o.sogpr.replacement != ReplacementType::Importance)
     throw InputError(

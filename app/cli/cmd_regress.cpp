@@ -30,6 +30,7 @@ const char* kUsage =
     "    --posterior targets|sparse (targets: eq. 6.3 on the elements' averaged targets;\n"
     "      sparse: the elements as the basis of a sparse GP posterior on every sample;\n"
     "      best on Sarcos: --posterior sparse --adapt-delta --delta-min 0.2)\n"
+    "    --sparse-memory N (0: every sample; else exponential forgetting over N samples)\n"
     "  exact: --max-train N (random subset of each training fold)  --no-variance\n"
     "    (the JSON has each fold's log marginal likelihood on its whole training fold)\n"
     "  --write-folds FILE.csv: the fold of every data row (row,fold; rows from 0), the split\n"
@@ -111,6 +112,9 @@ RegressRequest parse(const std::vector<std::string>& argv) {
     throw ebba::InputError(
         "regress: --posterior sparse needs --replacement importance (a sliding window forgets "
         "the elements but not the samples they explained)");
+  o.sogpr.sparse_memory = args.num("sparse-memory", 0.0, 0.0, 1e12);
+  if (!sparse && o.sogpr.sparse_memory > 0)
+    throw ebba::InputError("regress: --sparse-memory needs --posterior sparse");
   o.sogpr.adapt_delta = args.flag("adapt-delta");
   o.sogpr.check_interval = static_cast<int>(args.integer("check-interval", 8, 1, 1000000));
   o.sogpr.refactor_interval = static_cast<int>(args.integer("refactor-interval", 0, 0, 1000000));

@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <initializer_list>
 #include <utility>
 #include <vector>
 
@@ -26,6 +28,21 @@ Eigen::Vector2d target(const Eigen::Vector3d& x) {
   return Eigen::Vector2d(std::sin(4 * x(0)) + x(1) * x(2), std::cos(3 * x(1)) - x(0));
 }
 
+// 10,000 samples of target() (the first output noisy) in a unit cube whose corner drifts by
+// +-0.5, so that augmentation, replacement and sample learning all keep happening; every model
+// learns the same stream.
+void learnDriftingStream(std::uint64_t seed, std::initializer_list<Sogpr*> models) {
+  SplitMix64 rng(seed);
+  for (int i = 0; i < 10000; ++i) {
+    const double shift = 0.5 * std::sin(i * 1e-3);
+    Eigen::Vector3d x;
+    for (int d = 0; d < 3; ++d) x(d) = shift + rng.uniform();
+    Eigen::Vector2d y = target(x);
+    y(0) += 0.05 * rng.normal();
+    for (Sogpr* m : models) m->learn(x, y);
+  }
+}
+
 struct MixedCase {
   ReplacementType replacement;
   ImportanceType importance;
@@ -47,15 +64,7 @@ TEST_P(SogprMixed, InverseMatchesDirectInverseAfter10000MixedUpdates) {
   o.delta_min = c.importance == ImportanceType::Distance ? 0.12 : 0.05;
   o.alpha_mem = 0.8;
   Sogpr m(3, 2, o, hyper(1.0, c.noise_std, 0.3));
-  SplitMix64 rng(7);
-  for (int i = 0; i < 10000; ++i) {
-    const double shift = 0.5 * std::sin(i * 1e-3);
-    Eigen::Vector3d x;
-    for (int d = 0; d < 3; ++d) x(d) = shift + rng.uniform();
-    Eigen::Vector2d y = target(x);
-    y(0) += 0.05 * rng.normal();
-    m.learn(x, y);
-  }
+  learnDriftingStream(7, {&m});
   const SogprStats& s = m.stats();
   EXPECT_EQ(m.size(), 60);
   EXPECT_GT(s.sample_learning, 1000);
@@ -294,60 +303,65 @@ TEST(SogprSparse, SampleLearningAfterAResetIsTheBatchPosterior) {
   EXPECT_LT(worst, 1e-8);
 }
 
-// The sparse posterior keeps what the targets forget: on a stream that revisits one region with
-// fresh noisy samples, its error at that region keeps falling (more evidence), while eq. 6.8's
-// 10,000 mixed updates in the sparse posterior, with a large and a small noise: K^-1
-// stays exact, and the incrementally updated W = (sigma_n^2 K + P)^-1 B equals the one a loaded
-// copy computes from P and B by a fresh Cholesky factorization.
+// 10,000 mixed updates in the sparse posterior, with a large and a small noise: K^-1 stays
+// exact, and the incrementally updated W = (sigma_n^2 K + P)^-1 B equals the one a loaded copy
+// computes from P and B by a fresh Cholesky factorization; with and without forgetting.
+// The stream drifts over 8 times the queried volume and back, and the 60 elements follow it:
+// without forgetting, the sums over elements that came and went outweigh the present ones
+// (measured 0.032 against the targets' 0.0045), with a memory of 1000 samples it is as
+// accurate as the targets (0.0051); a broken projection gives errors of order 1.
 TEST(SogprSparse, MixedStreamKeepsTheInverseAndTheWeightsExact) {
-  {
-    for (const double noise : {0.05, 0.003}) {
-      SogprOptions o;
-      o.budget = 60;
-      o.replacement = ReplacementType::Importance;
-      o.delta_min = 0.12;
-      o.posterior = SogprPosterior::Sparse;
-      Sogpr m(3, 2, o, hyper(1.0, noise, 0.3));
-      SogprOptions ot = o;
-      ot.posterior = SogprPosterior::Targets;
-      Sogpr t(3, 2, ot, hyper(1.0, noise, 0.3));
-      SplitMix64 rng(11);
-      for (int i = 0; i < 10000; ++i) {
-        const double shift = 0.5 * std::sin(i * 1e-3);
-        Eigen::Vector3d x;
-        for (int d = 0; d < 3; ++d) x(d) = shift + rng.uniform();
-        Eigen::Vector2d y = target(x);
-        y(0) += 0.05 * rng.normal();
-        m.learn(x, y);
-        t.learn(x, y);
-      }
-      EXPECT_GT(m.stats().replaced, 500);
-      EXPECT_GT(m.stats().sample_learning, 1000);
-      EXPECT_LT(testing::relativeInverseError(m), 1e-8);
-      const Sogpr fresh = Sogpr::fromBytes(m.toBytes(), "copy");
+  for (const double noise : {0.05, 0.003}) {
+    SogprOptions o;
+    o.budget = 60;
+    o.replacement = ReplacementType::Importance;
+    o.delta_min = 0.12;
+    o.posterior = SogprPosterior::Sparse;
+    Sogpr m(3, 2, o, hyper(1.0, noise, 0.3));
+    o.sparse_memory = 1000;
+    Sogpr mm(3, 2, o, hyper(1.0, noise, 0.3));
+    o.posterior = SogprPosterior::Targets;
+    Sogpr t(3, 2, o, hyper(1.0, noise, 0.3));
+    learnDriftingStream(11, {&m, &mm, &t});
+    double err[3] = {0, 0, 0};
+    for (Sogpr* s : {&m, &mm}) {
+      EXPECT_GT(s->stats().replaced, 500);
+      EXPECT_GT(s->stats().sample_learning, 1000);
+      EXPECT_LT(testing::relativeInverseError(*s), 1e-8);
+      const Sogpr fresh = Sogpr::fromBytes(s->toBytes(), "copy");
+      SplitMix64 rng(12);
       Eigen::VectorXd mu(2), v(2), mu2(2), v2(2);
-      double worst = 0, err = 0, err_t = 0;
+      double worst = 0;
       for (int i = 0; i < 50; ++i) {
         const Eigen::Vector3d x(rng.uniform(), rng.uniform(), rng.uniform());
-        m.predict(x, mu, v);
+        s->predict(x, mu, v);
         fresh.predict(x, mu2, v2);
         worst = std::max(worst, (mu - mu2).cwiseAbs().maxCoeff());
-        err += (mu - target(x)).squaredNorm() / 100;
-        t.predict(x, mu2, v2);
-        err_t += (mu2 - target(x)).squaredNorm() / 100;
       }
       EXPECT_LT(worst, 1e-7) << "noise " << noise;
-      // It still fits the function: 0.020 at both noise levels where the thesis' targets on the
-      // same elements give 0.0076 (the 60 elements spread over 8 times the queried volume, so
-      // the least-squares weights serve regions the queries do not see); a broken projection
-      // gives errors of order 1.
-      EXPECT_LT(err, 0.05) << "noise " << noise;
-      EXPECT_LT(err_t, 0.05) << "noise " << noise;
     }
+    int which = 0;
+    for (Sogpr* s : {&m, &mm, &t}) {
+      SplitMix64 rng(12);
+      Eigen::VectorXd mu(2), v(2);
+      for (int i = 0; i < 50; ++i) {
+        const Eigen::Vector3d x(rng.uniform(), rng.uniform(), rng.uniform());
+        s->predict(x, mu, v);
+        err[which] += (mu - target(x)).squaredNorm() / 100;
+      }
+      ++which;
+    }
+    EXPECT_LT(err[0], 0.1) << "noise " << noise;
+    EXPECT_LT(err[1], 1.5 * err[2])
+        << "noise " << noise << ": forgetting " << err[1] << ", targets " << err[2];
+    EXPECT_LT(err[1], 0.5 * err[0]) << "noise " << noise;
   }
 }
 
-// averaged targets settle at the error of a 1 - alpha_mem exponential average.
+// The sparse posterior keeps what the targets forget: on a noisy stream over one interval its
+// error keeps falling with more samples (measured: 1.5e-3 after 100, 1.1e-4 after 3000), while
+// eq. 6.8's averaged targets settle at the noise of a 1 - alpha_mem exponential average
+// (1.1e-3 after 3000).
 TEST(SogprSparse, MoreSamplesOfARegionMakeItMoreAccurate) {
   std::vector<std::pair<double, double>> errors;  // after 100 and after 3000 samples
   for (const SogprPosterior post : {SogprPosterior::Targets, SogprPosterior::Sparse}) {

@@ -28,6 +28,7 @@ Sogpr trainedModel(int samples, SogprPosterior posterior = SogprPosterior::Targe
   o.budget = 50;
   o.posterior = posterior;
   o.replacement = ReplacementType::Importance;
+  if (posterior == SogprPosterior::Sparse) o.sparse_memory = 400;  // forgetting round-trips too
   GpHyperparameters h;
   h.signal_std = 0.4;
   h.noise_std = 0.03;
@@ -100,8 +101,8 @@ TEST(SogprFile, ASparsePosteriorThatIsNotPositiveDefiniteIsRefused) {
   const Sogpr a = trainedModel(300, SogprPosterior::Sparse);
   std::string bytes = a.toBytes();
   const std::size_t n = static_cast<std::size_t>(a.size());
-  // ... P (n x n) | B (n x 7) | s (n) | 8 statistics | end marker 8 | CRC 8
-  const std::size_t p_at = bytes.size() - 80 - 8 * (n * n + 7 * n + n);
+  // ... P (n x n) | B (n x 7) | s (n) | since 8 | 8 statistics | end marker 8 | CRC 8
+  const std::size_t p_at = bytes.size() - 88 - 8 * (n * n + 7 * n + n);
   for (std::size_t i = 0; i < n; ++i) {
     const double v = -1e6;
     std::memcpy(&bytes[p_at + 8 * (i * n + i)], &v, sizeof v);
@@ -121,11 +122,12 @@ TEST(SogprFile, Version2FileLoadsWithTheTargetsPosterior) {
   const Sogpr a = trainedModel(300);
   std::string v3 = a.toBytes();
   // magic 8 | version 4 | d, a, m, n 16 | delta_min, alpha_mem 16 | 7 int32 | tolerance 8 |
-  // alpha interval 4 -> the posterior type and refresh interval (2 x int32) follow at 84.
+  // alpha interval 4 -> the posterior type, refresh interval (2 x int32) and memory (double)
+  // follow at 84.
   const std::size_t at = 8 + 4 + 16 + 16 + 7 * 4 + 8 + 4;
   ASSERT_EQ(v3[at], 0);                                   // Targets
   ASSERT_EQ(static_cast<unsigned char>(v3[at + 5]), 1u);  // refresh interval 256
-  std::string v2 = v3.substr(0, at) + v3.substr(at + 8, v3.size() - at - 8 - 8);
+  std::string v2 = v3.substr(0, at) + v3.substr(at + 16, v3.size() - at - 16 - 8);
   v2[8] = 2;
   const std::uint64_t crc = crc64(v2);
   v2.append(reinterpret_cast<const char*>(&crc), sizeof crc);
