@@ -1,5 +1,6 @@
 // Speed of SOGPR at M = 200 on the Sarcos data (one core): prediction of the mean and variance
-// of all 7 outputs, a sample-learning update and a case-learning (replacement) update. The
+// of all 7 outputs, a sample-learning update and a case-learning (replacement) update, with the
+// thesis' posterior and the sparse one (adaptation/sogpr.h). The
 // baseline is a plain 200 x 200 matrix-vector product measured in the same run.
 #include <benchmark/benchmark.h>
 
@@ -67,9 +68,18 @@ void BM_SogprPredict(benchmark::State& st) {
 }
 BENCHMARK(BM_SogprPredict);
 
-// Sample learning: every query lies next to a kernel element (distance << delta_min).
-void BM_SogprSampleLearning(benchmark::State& st) {
-  Sogpr m = fullModel(SogprOptions());
+SogprOptions sparseOptions() {
+  SogprOptions o;
+  o.posterior = SogprPosterior::Sparse;
+  o.replacement = ReplacementType::Importance;
+  return o;
+}
+
+// Sample learning: every query lies next to a kernel element (distance << delta_min); the
+// thesis' posterior (eq. 6.8, a rank-one change of alpha) or the sparse one (a rank-one Cholesky
+// update and Sherman-Morrison on the weights, a refactorization every 256 samples).
+void sampleLearning(benchmark::State& st, const SogprOptions& o) {
+  Sogpr m = fullModel(o);
   const Eigen::MatrixXd x = m.inputs().array() + 1e-3;
   const Eigen::MatrixXd y = m.outputs();
   long i = 0;
@@ -80,12 +90,19 @@ void BM_SogprSampleLearning(benchmark::State& st) {
   st.counters["sample_share"] =
       static_cast<double>(m.stats().sample_learning) / static_cast<double>(m.stats().samples);
 }
+void BM_SogprSampleLearning(benchmark::State& st) {
+  sampleLearning(st, SogprOptions());
+}
+void BM_SogprSparseSampleLearning(benchmark::State& st) {
+  sampleLearning(st, sparseOptions());
+}
 BENCHMARK(BM_SogprSampleLearning);
+BENCHMARK(BM_SogprSparseSampleLearning);
 
 // Case learning at n = M: every sample replaces an element (delta_min < 0), sliding window
 // (eq. 6.11-6.13 + 6.10) or importance-based (eq. 6.14-6.16), residual test included.
-void caseLearning(benchmark::State& st, ReplacementType rt) {
-  SogprOptions o;
+void caseLearning(benchmark::State& st, ReplacementType rt, bool sparse = false) {
+  SogprOptions o = sparse ? sparseOptions() : SogprOptions();
   o.delta_min = -1;
   o.replacement = rt;
   Sogpr m = fullModel(o);
@@ -109,8 +126,14 @@ void BM_SogprCaseLearningWindow(benchmark::State& st) {
 void BM_SogprCaseLearningImportance(benchmark::State& st) {
   caseLearning(st, ReplacementType::Importance);
 }
+// The sparse posterior at a replacement: the projection of the new element's history and a
+// refactorization of sigma_n^2 K + P (O(M^3 / 3)).
+void BM_SogprSparseCaseLearningImportance(benchmark::State& st) {
+  caseLearning(st, ReplacementType::Importance, true);
+}
 BENCHMARK(BM_SogprCaseLearningWindow);
 BENCHMARK(BM_SogprCaseLearningImportance);
+BENCHMARK(BM_SogprSparseCaseLearningImportance);
 
 }  // namespace
 
