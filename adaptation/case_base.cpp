@@ -304,7 +304,7 @@ std::vector<RankedCase> CaseBase::rank(const CaseQuery& q, std::size_t limit) co
     r.evaluation = e;
     r.s_z = best_sz[c];
     r.s_a = similarity(weightedError(an, q.w, evals_[e].mean, offset, scale), sum_w);
-    r.s_c = r.s_a * r.s_z;
+    r.s_c = r.s_a * (q.context_exponent == 1.0 ? r.s_z : std::pow(r.s_z, q.context_exponent));
     out.push_back(r);
   }
   const auto better = [](const RankedCase& x, const RankedCase& y) {

@@ -75,6 +75,9 @@ struct CaseQuery {
   Context z{};
   Performance w{};
   Context w_z{1.0, 1.0, 1.0, 1.0};
+  // s_c = s_a s_z^context_exponent (eq. 5.2 with 1). Eq. 5.4's s_z hardly separates contexts
+  // (a case at slope_x -3.5 deg scores 0.97 for a query at -35 deg); an exponent > 1 sharpens it.
+  double context_exponent = 1.0;
 };
 
 class CaseBase {

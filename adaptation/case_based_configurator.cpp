@@ -92,6 +92,7 @@ CaseQuery CaseBasedConfigurator::query(const std::string& action_name, const Per
   q.z = z;
   q.w = prio.w;
   q.w_z = prio.w_z;
+  q.context_exponent = options_.context_exponent;
   return q;
 }
 

@@ -16,6 +16,7 @@ namespace ebba::adaptation {
 struct CaseBasedConfiguratorOptions {
   CaseBaseOptions case_base;
   int k = 3;  // eq. 5.7 (thesis 5.3.2: merging the three to five best is advantageous)
+  double context_exponent = 1.0;  // CaseQuery::context_exponent
 };
 
 // What one motion controller proposes (thesis 4.2: several controllers may realize an action).

@@ -35,6 +35,7 @@ const char* kUsage =
     "  --prio P           a preset (path_following, efficiency, stability, vibration, accuracy)\n"
     "                     or a YAML file `feature: weight` (default path_following)\n"
     "  --k K              cases merged by eq. 5.7 (default 3)\n"
+    "  --context-exponent G   s_c = s_a s_z^G (default 1: eq. 5.2)\n"
     "  --top N            ranked cases shown (default 10, 0: all)\n"
     "  --bins N           context bins per feature (default 10)\n"
     "  --max-counter N    forgetting: counter limit of a context evaluation (default 0: none)\n"
@@ -190,6 +191,7 @@ RankRequest parseRank(Args& args) {
   }
   r.prio = args.str("prio", "path_following");
   r.opt.k = static_cast<int>(args.integer("k", 3, 1, 100000));
+  r.opt.context_exponent = args.num("context-exponent", 1.0, 1.0, 1000.0);
   r.top = args.integer("top", 10, 0, 1000000000LL);
   const long long bins = args.integer("bins", 10, 1, 65535);
   r.opt.case_base.max_counter = static_cast<int>(args.integer("max-counter", 0, 0, 1000000000LL));

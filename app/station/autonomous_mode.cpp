@@ -73,6 +73,7 @@ AutonomousMode::AutonomousMode(const Station& station, const adaptation::Behavio
   if (options_.mode == Mode::CaseBased) {
     adaptation::CaseBasedConfiguratorOptions o;
     o.k = options_.k;
+    o.context_exponent = options_.context_exponent;
     cbr_ = std::make_unique<adaptation::CaseBasedConfigurator>(
         adaptation::CaseBasedConfigurator::fromLibrary(library, options_.setup, o));
   } else {

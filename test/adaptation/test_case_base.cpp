@@ -222,6 +222,31 @@ TEST(CaseBase, SimilaritiesMatchHandComputedEq52To56) {
               1e-12);
 }
 
+// CaseQuery::context_exponent: s_c = s_a s_z^g. A case evaluated on a 30 deg descent that walks
+// slower than commanded against one evaluated on a 10 deg descent that walks as commanded: for
+// a query at 30 deg, eq. 5.2 (g = 1) prefers the other slope's case (s_a 0.992, s_z 0.979
+// against 0.950 and 0.998), g = 20 the case of its own slope.
+TEST(CaseBase, AContextExponentSharpensTheContextSimilarity) {
+  CaseBase cb(hexapodConfig());
+  cb.retain(makeExp(behavior(3.0, 0.08), {-30, 0, 0.01, 0}, perf(0.05, 0.05, 1.5, 1.0)));  // A
+  cb.retain(makeExp(behavior(2.0, 0.1), {-10, 0, 0.01, 0}, perf(0.1, 0.3, 0.5, 0.2)));     // B
+  CaseQuery q = pathQuery({-30, 0, 0.01, 0});
+  const auto plain = cb.rank(q);
+  ASSERT_EQ(plain.size(), 2u);
+  EXPECT_EQ(plain[0].case_index, 1);  // B: the other slope's case
+  EXPECT_GT(plain[0].s_z, 0.9);       // eq. 5.4 hardly tells the contexts apart
+  EXPECT_NEAR(plain[0].s_c, plain[0].s_a * plain[0].s_z, 1e-12);
+  q.context_exponent = 20.0;
+  const auto sharp = cb.rank(q);
+  ASSERT_EQ(sharp.size(), 2u);
+  EXPECT_EQ(sharp[0].case_index, 0);  // A: the descent's own case
+  for (const RankedCase& r : sharp) {
+    const RankedCase& same = plain[0].case_index == r.case_index ? plain[0] : plain[1];
+    EXPECT_DOUBLE_EQ(r.s_z, same.s_z);  // the similarities themselves are eq. 5.4's
+    EXPECT_NEAR(r.s_c, r.s_a * std::pow(r.s_z, 20.0), 1e-12);
+  }
+}
+
 TEST(CaseBase, WeightsTargetsAndOutOfRangeValues) {
   const CaseBase cb = tinyCaseBase();
   CaseQuery q = pathQuery({0, 0, 0, 0});
