@@ -248,7 +248,12 @@ ExperimentOutcome FixedVsAdaptive::run(ExperimentHarness& h) const {
          {"max_time_s", options_.max_time_s},
          {"max_velocity", options_.max_velocity},
          {"perception", perceptionName(options_.evaluation.perception)},
-         {"perception_pose", perceptionPoseName(options_.evaluation.perception_pose)}},
+         {"perception_pose", perceptionPoseName(options_.evaluation.perception_pose)},
+         // The configurators' defaults that runOne() uses (AutonomousOptions).
+         {"model_posterior",
+          AutonomousOptions{}.model_posterior == adaptation::SogprPosterior::Targets ? "targets"
+                                                                                     : "sparse"},
+         {"context_exponent", AutonomousOptions{}.context_exponent}},
         std::string(kindName(entries_[e].kind)) + " " + entries_[e].name + " seed " +
             std::to_string(seed)};
   };

@@ -55,6 +55,11 @@ struct AutonomousSpec {
   int seed = 1;
   double max_time_s = 600.0;
   double max_velocity = 0.1;
+  // The configurators' options that change a run's result, part of its stored input so that a
+  // run stored with other ones is never taken for this one: the model-based performance model's
+  // posterior (`ebba run --model-posterior`) and the case-based context exponent.
+  std::string model_posterior = "sparse";  // sparse | targets
+  double context_exponent = 1.0;
 
   nlohmann::json json() const {
     return {{"robot", robot},
@@ -65,7 +70,9 @@ struct AutonomousSpec {
             {"prioritization", prioritization},
             {"seed", seed},
             {"max_time_s", max_time_s},
-            {"max_velocity", max_velocity}};
+            {"max_velocity", max_velocity},
+            {"model_posterior", model_posterior},
+            {"context_exponent", context_exponent}};
   }
   static AutonomousSpec fromJson(const nlohmann::json& j) {
     AutonomousSpec s;
@@ -78,6 +85,8 @@ struct AutonomousSpec {
     s.seed = j.at("seed").get<int>();
     s.max_time_s = j.at("max_time_s").get<double>();
     s.max_velocity = j.at("max_velocity").get<double>();
+    s.model_posterior = j.at("model_posterior").get<std::string>();
+    s.context_exponent = j.at("context_exponent").get<double>();
     return s;
   }
 };

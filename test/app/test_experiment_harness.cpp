@@ -281,6 +281,10 @@ TEST(ExperimentCli, PrioritizationAndFixedVsAdaptiveRunEndToEnd) {
   for (const json& r : j.at("runs")) {
     seen.insert(r.at("mode").get<std::string>() + " " + r.at("prioritization").get<std::string>());
     EXPECT_EQ(r.at("input").at("k").get<int>(), 5);
+    // The configurators' options that change the result are part of the stored input, so a run
+    // stored with another posterior or context exponent is not taken for this one.
+    EXPECT_EQ(r.at("input").at("model_posterior"), "sparse");
+    EXPECT_EQ(r.at("input").at("context_exponent").get<double>(), 1.0);
   }
   EXPECT_EQ(seen.size(), 10u);
 
