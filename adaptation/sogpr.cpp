@@ -1,6 +1,7 @@
 #include "adaptation/sogpr.h"
 
 #include "adaptation/simd_kernels.h"
+#include "core/input_error.h"
 
 #include <algorithm>
 #include <chrono>
@@ -24,6 +25,16 @@ const char* toString(LearnResult r) {
       return "replaced";
   }
   return "?";
+}
+
+const char* toString(SogprPosterior p) {
+  return p == SogprPosterior::Sparse ? "sparse" : "targets";
+}
+
+SogprPosterior parseSogprPosterior(const std::string& name, const std::string& what) {
+  if (name == "targets") return SogprPosterior::Targets;
+  if (name == "sparse") return SogprPosterior::Sparse;
+  throw InputError(what + " must be targets or sparse, not '" + name + "'");
 }
 
 Sogpr::Sogpr(int input_dim, int output_dim, const SogprOptions& options,

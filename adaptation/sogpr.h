@@ -201,5 +201,10 @@ class Sogpr {
 };
 
 const char* toString(LearnResult r);
+// "targets" / "sparse", the names the command line, the model files' reports and the
+// experiments' stored inputs use.
+const char* toString(SogprPosterior p);
+// The posterior of that name; InputError naming `what` (e.g. "run: --model-posterior") else.
+SogprPosterior parseSogprPosterior(const std::string& name, const std::string& what);
 
 }  // namespace ebba::adaptation

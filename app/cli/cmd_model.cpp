@@ -125,15 +125,14 @@ int modelTrain(Args& args) {
   f.action = args.str("action", "walk");
   f.motion_controller = args.str("controller", "");
   PerformanceModelOptions o;
-  const std::string posterior = args.str("posterior", "sparse");
-  if (posterior != "targets" && posterior != "sparse")
-    throw InputError("model train: --posterior must be targets or sparse, not '" + posterior + "'");
-  o.sogpr = performanceModelSogprOptions(posterior == "sparse" ? SogprPosterior::Sparse
-                                                               : SogprPosterior::Targets);
+  const SogprPosterior posterior = parseSogprPosterior(
+      args.str("posterior", toString(SogprPosterior::Sparse)), "model train: --posterior");
+  o.sogpr = performanceModelSogprOptions(posterior);
   o.sogpr.budget = static_cast<int>(args.integer("budget", o.sogpr.budget, 1, 5000));
   o.sogpr.delta_min = args.num("delta-min", o.sogpr.delta_min, 0.0, 1e6);
   o.sogpr.alpha_mem = args.num("alpha-mem", o.sogpr.alpha_mem, 0.0, 1.0);
-  const std::string repl = args.str("replacement", posterior == "sparse" ? "importance" : "window");
+  const std::string repl =
+      args.str("replacement", posterior == SogprPosterior::Sparse ? "importance" : "window");
   if (repl != "window" && repl != "importance")
     throw InputError("model train: --replacement must be window or importance");
   o.sogpr.replacement =

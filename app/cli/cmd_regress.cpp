@@ -81,14 +81,7 @@ RegressRequest parse(const std::vector<std::string>& argv) {
   o.sogpr.delta_min = args.num("delta-min", 0.3, 0.0, 1e6);
   o.sogpr.alpha_mem = args.num("alpha-mem", 0.9, 0.0, 1.0);
   q.posterior = args.str("posterior", "targets");
-  if (q.posterior == "targets") {
-    o.sogpr.posterior = SogprPosterior::Targets;
-  } else if (q.posterior == "sparse") {
-    o.sogpr.posterior = SogprPosterior::Sparse;
-  } else {
-    throw ebba::InputError("regress: --posterior must be targets or sparse, not '" + q.posterior +
-                           "'");
-  }
+  o.sogpr.posterior = parseSogprPosterior(q.posterior, "regress: --posterior");
   const bool sparse = o.sogpr.posterior == SogprPosterior::Sparse;
   q.replacement = args.str("replacement", sparse ? "importance" : "window");
   const std::string& repl = q.replacement;

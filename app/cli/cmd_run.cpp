@@ -42,11 +42,9 @@ RunRequest parse(const std::vector<std::string>& argv) {
   ao.model.optimizer =
       adaptation::parseOptimizer(args.str("optimizer", "cmaes"), "run: --optimizer");
   ao.model.use_uncertainty = !args.flag("no-uncertainty");
-  const std::string posterior = args.str("model-posterior", "sparse");
-  if (posterior != "targets" && posterior != "sparse")
-    throw InputError("run: --model-posterior must be targets or sparse, not '" + posterior + "'");
-  ao.model_posterior = posterior == "sparse" ? adaptation::SogprPosterior::Sparse
-                                             : adaptation::SogprPosterior::Targets;
+  ao.model_posterior = adaptation::parseSogprPosterior(
+      args.str("model-posterior", adaptation::toString(ao.model_posterior)),
+      "run: --model-posterior");
   ao.velocity_source = parseVelocitySource(
       args.str("velocity-source", toString(ao.velocity_source)), "run: --velocity-source");
   so.prioritization = adaptation::Prioritization::presetOrFile(args.str("prio", "path_following"));

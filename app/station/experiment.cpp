@@ -250,9 +250,7 @@ ExperimentOutcome FixedVsAdaptive::run(ExperimentHarness& h) const {
          {"perception", perceptionName(options_.evaluation.perception)},
          {"perception_pose", perceptionPoseName(options_.evaluation.perception_pose)},
          // The configurators' defaults that runOne() uses (AutonomousOptions).
-         {"model_posterior",
-          AutonomousOptions{}.model_posterior == adaptation::SogprPosterior::Targets ? "targets"
-                                                                                     : "sparse"},
+         {"model_posterior", adaptation::toString(AutonomousOptions{}.model_posterior)},
          {"context_exponent", AutonomousOptions{}.context_exponent}},
         std::string(kindName(entries_[e].kind)) + " " + entries_[e].name + " seed " +
             std::to_string(seed)};

@@ -48,9 +48,8 @@ nlohmann::json runProfile(const nlohmann::json& in) {
     so.recorder.selection = adaptation::Selection::Auto;
     so.autonomous.learn = learn;
     so.autonomous.k = in.at("k").get<int>();
-    so.autonomous.model_posterior = in.at("model_posterior") == "targets"
-                                        ? adaptation::SogprPosterior::Targets
-                                        : adaptation::SogprPosterior::Sparse;
+    so.autonomous.model_posterior = adaptation::parseSogprPosterior(
+        in.at("model_posterior").get<std::string>(), "cbr-vs-model: model_posterior");
     so.mode = in.at("mode") == "model" ? Mode::ModelBased : Mode::CaseBased;
     Session session(loadScenario(in.at("robot"), in.at("track")), so);
     Station& station = session.station();
@@ -164,8 +163,9 @@ class CbrVsModel : public Experiment {
                         : r.track},
           {"profile", (fs::path(resourceRoot()) / "profiles" / "chapter7.yaml").string()},
           {"mode", mode},
-          {"k", 3},                       // 7.1: "K = 3"
-          {"model_posterior", "sparse"},  // stored with the run: `ebba run --model-posterior`
+          {"k", 3},  // 7.1: "K = 3"
+          // Stored with the run: `ebba run --model-posterior`'s default.
+          {"model_posterior", adaptation::toString(AutonomousOptions{}.model_posterior)},
           {"seed", seed},
           {"max_time_s", maxTime(r, 110.0)},  // the profile's 110 s unless shorter
           {"after_training_runs", after},     // of the library the run starts from

@@ -81,7 +81,7 @@ std::vector<Method> sogprGrid(ExperimentScale scale) {
                 nlohmann::json o = {{"model", "sogpr"},   {"budget", m},    {"delta_type", d.type},
                                     {"delta_min", delta}, {"alpha_mem", a}, {"replacement", repl},
                                     {"adapt_delta", at}};
-                if (sparse) o["posterior"] = "sparse";
+                if (sparse) o["posterior"] = toString(adaptation::SogprPosterior::Sparse);
                 out.push_back({name, o});
               }
             }
@@ -135,9 +135,8 @@ RegressOptions optionsOf(const nlohmann::json& m, int fold, int folds, std::uint
     o.sogpr.replacement = m.at("replacement") == "ib" ? adaptation::ReplacementType::Importance
                                                       : adaptation::ReplacementType::SlidingWindow;
     o.sogpr.adapt_delta = m.at("adapt_delta").get<bool>();
-    o.sogpr.posterior = m.value("posterior", "targets") == "sparse"
-                            ? adaptation::SogprPosterior::Sparse
-                            : adaptation::SogprPosterior::Targets;
+    o.sogpr.posterior =
+        adaptation::parseSogprPosterior(m.value("posterior", "targets"), "regression: posterior");
   }
   return o;
 }

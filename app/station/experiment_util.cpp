@@ -92,9 +92,8 @@ nlohmann::json runAutonomous(const nlohmann::json& input) {
   so.autonomous.learn = false;
   so.autonomous.k = a.k;
   so.autonomous.context_exponent = a.context_exponent;
-  so.autonomous.model_posterior = a.model_posterior == "targets"
-                                      ? adaptation::SogprPosterior::Targets
-                                      : adaptation::SogprPosterior::Sparse;
+  so.autonomous.model_posterior =
+      adaptation::parseSogprPosterior(a.model_posterior, "experiment: model_posterior");
   so.prioritization = adaptation::Prioritization::preset(a.prioritization);
   so.mode = a.mode == "model" ? Mode::ModelBased : Mode::CaseBased;
   Session session(sc, so);

@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "app/station/autonomous_mode.h"
 #include "app/station/experiment_chart.h"
 #include "app/station/experiments.h"
 #include "app/station/run_scorer.h"
@@ -58,7 +59,7 @@ struct AutonomousSpec {
   // The configurators' options that change a run's result, part of its stored input so that a
   // run stored with other ones is never taken for this one: the model-based performance model's
   // posterior (`ebba run --model-posterior`) and the case-based context exponent.
-  std::string model_posterior = "sparse";  // sparse | targets
+  std::string model_posterior = adaptation::toString(AutonomousOptions{}.model_posterior);
   double context_exponent = 1.0;
 
   nlohmann::json json() const {

@@ -11,6 +11,7 @@
 #include "adaptation/exact_gp.h"
 #include "adaptation/sogpr.h"
 #include "adaptation/split_mix64.h"
+#include "core/input_error.h"
 #include "sarcos_fixture.h"
 
 namespace ebba::adaptation {
@@ -401,6 +402,15 @@ TEST(SogprSparse, MoreSamplesOfARegionMakeItMoreAccurate) {
 TEST(Sogpr, RejectsBadInput) {
   EXPECT_THROW(Sogpr(0, 1), std::invalid_argument);
   EXPECT_THROW(Sogpr(2, 1, SogprOptions(), hyper(1, 0, 1)), std::invalid_argument);
+  for (const SogprPosterior p : {SogprPosterior::Targets, SogprPosterior::Sparse})
+    EXPECT_EQ(parseSogprPosterior(toString(p), "test"), p);
+  try {
+    parseSogprPosterior("dense", "run: --model-posterior");
+    ADD_FAILURE() << "no error for an unknown posterior";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("run: --model-posterior"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("'dense'"), std::string::npos) << e.what();
+  }
   SogprOptions sparse_window;
   sparse_window.posterior = SogprPosterior::Sparse;  // with the default sliding window
   EXPECT_THROW(Sogpr(2, 1, sparse_window), std::invalid_argument);
