@@ -16,6 +16,8 @@
 #include "app/cli/cli.h"
 #include "core/input_error.h"
 #include "core/number_text.h"
+#include "core/resources.h"
+#include "core/robot_description.h"
 
 namespace ebba::app {
 namespace {
@@ -35,7 +37,8 @@ const char* kUsage =
     "  --prio P           a preset (path_following, efficiency, stability, vibration, accuracy)\n"
     "                     or a YAML file `feature: weight` (default path_following)\n"
     "  --k K              cases merged by eq. 5.7 (default 3)\n"
-    "  --context-exponent G   s_c = s_a s_z^G (default 1: eq. 5.2)\n"
+    "  --context-exponent G   s_c = s_a s_z^G (default: the library's robot's, robot.yaml\n"
+    "                     adaptation; 1 is eq. 5.2)\n"
     "  --top N            ranked cases shown (default 10, 0: all)\n"
     "  --bins N           context bins per feature (default 10)\n"
     "  --max-counter N    forgetting: counter limit of a context evaluation (default 0: none)\n"
@@ -160,6 +163,7 @@ struct RankRequest {
   Performance commanded;
   Context z{};
   CaseBasedConfiguratorOptions opt;
+  std::optional<double> context_exponent;  // none: the library's robot's
   long long top = 10;
   bool as_json = false;
   std::string target_text;
@@ -191,7 +195,9 @@ RankRequest parseRank(Args& args) {
   }
   r.prio = args.str("prio", "path_following");
   r.opt.k = static_cast<int>(args.integer("k", 3, 1, 100000));
-  r.opt.context_exponent = args.num("context-exponent", 1.0, 1.0, 1000.0);
+  if (args.has("context-exponent")) {
+    r.context_exponent = args.num("context-exponent", 1.0, 1.0, 1000.0);
+  }
   r.top = args.integer("top", 10, 0, 1000000000LL);
   const long long bins = args.integer("bins", 10, 1, 65535);
   r.opt.case_base.max_counter = static_cast<int>(args.integer("max-counter", 0, 0, 1000000000LL));
@@ -241,6 +247,19 @@ std::unique_ptr<RankResult> computeRank(RankRequest& req) {
         "--action: unknown action '" + req.action_name + "' (the library declares " + names + ")");
   }
   req.commanded = commandedOf(req, *o.action);
+  if (!req.context_exponent) {
+    // As `ebba run`: the exponent of the robot the library was recorded with.
+    try {
+      req.context_exponent =
+          loadRobotDescription(resolveRobotDir(o.lib.robot())).adaptation.context_exponent;
+    } catch (const InputError& e) {
+      throw InputError(req.path, 0,
+                       "the library's robot '" + o.lib.robot() +
+                           "' gives the default of --context-exponent, but it does not load (" +
+                           e.what() + "); pass --context-exponent");
+    }
+  }
+  req.opt.context_exponent = *req.context_exponent;
   o.prio = Prioritization::presetOrFile(req.prio);
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
@@ -273,6 +292,7 @@ void renderRankJson(const RankRequest& req, const RankResult& o) {
       {"prioritization",
        {{"name", o.prio.name}, {"w", perfJson(o.prio.w)}, {"w_z", contextJson(o.prio.w_z)}}},
       {"k", req.opt.k},
+      {"context_exponent", req.opt.context_exponent},
       {"build_ms", o.build_ms},
       {"infer_ms", o.infer_ms},
       {"case_bases", json::array()},
@@ -362,7 +382,8 @@ void renderRankText(const RankRequest& req, const RankResult& o) {
     for (double v : e.variances()) std::printf(" %12.4g", v);
     std::printf("\n");
   }
-  std::printf("\nmerged behavior (eq. 5.7, K = %d): %s\n", req.opt.k, o.inf.note.c_str());
+  std::printf("\nmerged behavior (eq. 5.7, K = %d, context exponent %g): %s\n", req.opt.k,
+              req.opt.context_exponent, o.inf.note.c_str());
   const control::Behavior def = config.behavior.defaults();
   std::printf("  %-16s %10s %10s %-8s\n", "parameter", "value", "default", "unit");
   for (int i = 0; i < control::kBehaviorSize; ++i) {

@@ -33,7 +33,9 @@ RunRequest parse(const std::vector<std::string>& argv) {
   so.create_library = false;
   AutonomousOptions& ao = so.autonomous;
   ao.k = static_cast<int>(args.integer("k", 3, 1, 50));
-  ao.context_exponent = args.num("context-exponent", 1.0, 1.0, 1000.0);
+  if (args.has("context-exponent")) {
+    ao.context_exponent = args.num("context-exponent", 1.0, 1.0, 1000.0);
+  }
   ao.learn = args.flag("learn");
   ao.wait_for_evaluation = args.flag("wait-for-evaluation");
   ao.setup = args.str("setup", "sim");
@@ -178,7 +180,7 @@ int cmdRun(const std::vector<std::string>& argv) {
 EBBA_COMMAND(
     "run", "an autonomous traversal or velocity profile driven by a configurator",
     "ebba run --robot R --track T --library FILE [--mode cbr|model] [--model FILE]\n"
-    "         [--k 3] [--context-exponent G=1] [--learn] [--wait-for-evaluation]\n"
+    "         [--k 3] [--context-exponent G] [--learn] [--wait-for-evaluation]\n"
     "         [--prio PRESET|FILE]\n"
     "         [--profile FILE.yaml] [--seed N] [--report out.json] [--max-time S=600]\n"
     "         [--max-velocity VX=0.1] [--setup sim] [--operator NAME]\n"
@@ -191,7 +193,8 @@ EBBA_COMMAND(
     "    --model): SOGPR's sparse posterior on every experience (sparse, the default) or\n"
     "    the thesis' own (targets: Table 6.1's sliding window on averaged targets).\n"
     "  --context-exponent G: case-based, s_c = s_a s_z^G (1: the thesis' eq. 5.2; 20\n"
-    "    makes the state context decide between cases, README).\n"
+    "    makes the state context decide between cases, README). Default: the robot's\n"
+    "    (robot.yaml adaptation: context_exponent; hexapod 20, quadruped 1).\n"
     "  --live S: the current scores on stderr every S seconds of simulated time.",
     cmdRun);
 

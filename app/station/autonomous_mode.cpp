@@ -73,7 +73,10 @@ AutonomousMode::AutonomousMode(const Station& station, const adaptation::Behavio
   if (options_.mode == Mode::CaseBased) {
     adaptation::CaseBasedConfiguratorOptions o;
     o.k = options_.k;
-    o.context_exponent = options_.context_exponent;
+    if (!options_.context_exponent) {
+      options_.context_exponent = station.scenario().robot->adaptation.context_exponent;
+    }
+    o.context_exponent = *options_.context_exponent;
     cbr_ = std::make_unique<adaptation::CaseBasedConfigurator>(
         adaptation::CaseBasedConfigurator::fromLibrary(library, options_.setup, o));
   } else {

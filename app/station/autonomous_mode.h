@@ -41,8 +41,9 @@ struct AutonomousOptions {
   Mode mode = Mode::CaseBased;  // an autonomous mode (InputError for Mode::Manual)
   std::string setup = "sim";
   std::string action = "walk";
-  int k = 3;                         // k-NN merge (eq. 5.7)
-  double context_exponent = 1.0;     // case-based: s_c = s_a s_z^exponent (1: eq. 5.2)
+  int k = 3;  // k-NN merge (eq. 5.7)
+  // Case-based: s_c = s_a s_z^exponent (1: eq. 5.2); none: the robot's (robot.yaml adaptation).
+  std::optional<double> context_exponent;
   bool learn = false;                // retain / learn the run's experiences
   bool wait_for_evaluation = false;  // adapt only once the running behavior was evaluated (5.3.4)
   VelocitySource velocity_source = VelocitySource::Eq39;

@@ -235,6 +235,7 @@ ExperimentOutcome FixedVsAdaptive::run(ExperimentHarness& h) const {
   for (char& c : track) {
     if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_') c = '_';
   }
+  const double context_exponent = scenario_.robot->adaptation.context_exponent;
   auto job = [&](size_t e, int seed) {
     return ExperimentJob{
         track + "-e" + std::to_string(e) + "-seed" + std::to_string(seed),
@@ -251,7 +252,7 @@ ExperimentOutcome FixedVsAdaptive::run(ExperimentHarness& h) const {
          {"perception_pose", perceptionPoseName(options_.evaluation.perception_pose)},
          // The configurators' defaults that runOne() uses (AutonomousOptions).
          {"model_posterior", adaptation::toString(AutonomousOptions{}.model_posterior)},
-         {"context_exponent", AutonomousOptions{}.context_exponent}},
+         {"context_exponent", context_exponent}},
         std::string(kindName(entries_[e].kind)) + " " + entries_[e].name + " seed " +
             std::to_string(seed)};
   };

@@ -50,6 +50,7 @@ nlohmann::json runProfile(const nlohmann::json& in) {
     so.autonomous.k = in.at("k").get<int>();
     so.autonomous.model_posterior = adaptation::parseSogprPosterior(
         in.at("model_posterior").get<std::string>(), "cbr-vs-model: model_posterior");
+    so.autonomous.context_exponent = in.at("context_exponent").get<double>();
     so.mode = in.at("mode") == "model" ? Mode::ModelBased : Mode::CaseBased;
     Session session(loadScenario(in.at("robot"), in.at("track")), so);
     Station& station = session.station();
@@ -155,9 +156,11 @@ class CbrVsModel : public Experiment {
     };
     const std::vector<std::string> modes{"cbr", "model"};
     const std::vector<int> evalAfter{0, 1, trainN};
+    const std::string robot = r.robot.empty() ? "quadruped" : r.robot;
+    const double contextExponent = robotContextExponent(robot);
     auto job = [&](const std::string& mode, int after, int seed, bool train) {
       nlohmann::json in = {
-          {"robot", r.robot.empty() ? "quadruped" : r.robot},
+          {"robot", robot},
           {"track", r.track.empty()
                         ? (fs::path(resourceRoot()) / "experiments" / "flat_straight.yaml").string()
                         : r.track},
@@ -166,6 +169,7 @@ class CbrVsModel : public Experiment {
           {"k", 3},  // 7.1: "K = 3"
           // Stored with the run: `ebba run --model-posterior`'s default.
           {"model_posterior", adaptation::toString(AutonomousOptions{}.model_posterior)},
+          {"context_exponent", contextExponent},  // the robot's (robot.yaml adaptation)
           {"seed", seed},
           {"max_time_s", maxTime(r, 110.0)},  // the profile's 110 s unless shorter
           {"after_training_runs", after},     // of the library the run starts from

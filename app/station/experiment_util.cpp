@@ -8,6 +8,8 @@
 #include "adaptation/prioritization.h"
 #include "app/station/session.h"
 #include "core/input_error.h"
+#include "core/resources.h"
+#include "core/robot_description.h"
 
 namespace ebba::app::experiment_util {
 
@@ -77,6 +79,10 @@ void requireLibrary(const Experiment& e, const ExperimentRequest& r) {
   if (!std::filesystem::exists(r.library)) {
     throw InputError(r.library, 0, "--library: no such file");
   }
+}
+
+double robotContextExponent(const std::string& robot) {
+  return loadRobotDescription(resolveRobotDir(robot)).adaptation.context_exponent;
 }
 
 nlohmann::json runAutonomous(const nlohmann::json& input) {

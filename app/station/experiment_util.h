@@ -48,6 +48,10 @@ void requireLibrary(const Experiment& e, const ExperimentRequest& r);
 
 // ---- one autonomous traversal, as `ebba run` does it ----
 
+// The case-based context exponent of a robot (by name or folder) when none is given: its
+// robot.yaml's `adaptation: context_exponent`.
+double robotContextExponent(const std::string& robot);
+
 struct AutonomousSpec {
   std::string robot, track, library;
   std::string mode = "cbr";  // cbr | model
@@ -60,20 +64,23 @@ struct AutonomousSpec {
   // run stored with other ones is never taken for this one: the model-based performance model's
   // posterior (`ebba run --model-posterior`) and the case-based context exponent.
   std::string model_posterior = adaptation::toString(AutonomousOptions{}.model_posterior);
-  double context_exponent = 1.0;
+  std::optional<double> context_exponent;  // none: the robot's (robotContextExponent)
 
+  // The input of a run; the context exponent resolved, so that a stored run keeps its value when
+  // the robot's default changes.
   nlohmann::json json() const {
-    return {{"robot", robot},
-            {"track", track},
-            {"library", library},
-            {"mode", mode},
-            {"k", k},
-            {"prioritization", prioritization},
-            {"seed", seed},
-            {"max_time_s", max_time_s},
-            {"max_velocity", max_velocity},
-            {"model_posterior", model_posterior},
-            {"context_exponent", context_exponent}};
+    return {
+        {"robot", robot},
+        {"track", track},
+        {"library", library},
+        {"mode", mode},
+        {"k", k},
+        {"prioritization", prioritization},
+        {"seed", seed},
+        {"max_time_s", max_time_s},
+        {"max_velocity", max_velocity},
+        {"model_posterior", model_posterior},
+        {"context_exponent", context_exponent ? *context_exponent : robotContextExponent(robot)}};
   }
   static AutonomousSpec fromJson(const nlohmann::json& j) {
     AutonomousSpec s;

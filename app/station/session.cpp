@@ -239,12 +239,15 @@ void Session::finishRun(RunRecord r) {
       e.completed = r.scores.completed;
       e.progress = r.scores.progress;
       e.overall = r.scores.overall;
-      e.settings = nlohmann::json{{"seed", options_.station.sim.seed},
-                                  {"prioritization", prio_.name},
-                                  {"k", options_.autonomous.k},
-                                  {"learn", options_.autonomous.learn},
-                                  {"max_velocity", options_.station.follow.max_velocity_x}}
-                       .dump();
+      e.settings =
+          nlohmann::json{{"seed", options_.station.sim.seed},
+                         {"prioritization", prio_.name},
+                         {"k", options_.autonomous.k},
+                         {"context_exponent", options_.autonomous.context_exponent.value_or(
+                                                  scenario_.robot->adaptation.context_exponent)},
+                         {"learn", options_.autonomous.learn},
+                         {"max_velocity", options_.station.follow.max_velocity_x}}
+              .dump();
       if (r.trace) e.trace = *r.trace;
       r.library_id = lib.storeRun(e);
     } catch (const std::exception& e) {
