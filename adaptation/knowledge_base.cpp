@@ -131,6 +131,37 @@ const LibraryConfig& BehaviorLibrary::config() const {
 std::string BehaviorLibrary::metaValue(const std::string& key) const {
   return impl_->meta(key);
 }
+void BehaviorLibrary::setMetaValue(const std::string& key, const std::string& value) {
+  SqliteStatement s(impl_->db, "INSERT OR REPLACE INTO meta(key, value) VALUES(?, ?)", impl_->path);
+  s.bind(1, key);
+  s.bind(2, value);
+  s.step();
+}
+
+namespace {
+bool validContextExponent(double g) {
+  return g >= 1.0 && g <= 1000.0;  // false for NaN
+}
+}  // namespace
+
+std::optional<double> BehaviorLibrary::contextExponent() const {
+  const std::string text = impl_->meta("context_exponent");
+  if (text.empty()) return std::nullopt;
+  const std::optional<double> g = parseDouble(text);
+  if (!g || !validContextExponent(*g)) {
+    throw InputError(impl_->path, 0,
+                     "meta 'context_exponent' is '" + text + "', not a number in [1, 1000]");
+  }
+  return g;
+}
+
+void BehaviorLibrary::setContextExponent(double g) {
+  if (!validContextExponent(g)) {
+    throw InputError(impl_->path, 0,
+                     "context exponent " + formatDouble(g) + " is not in [1, 1000]");
+  }
+  setMetaValue("context_exponent", formatDouble(g));
+}
 
 BehaviorLibrary BehaviorLibrary::create(const std::string& path, const LibraryConfig& config,
                                         const std::string& config_source) {

@@ -178,6 +178,14 @@ class BehaviorLibrary {
   // "ok" or SQLite's description of the damage.
   std::string integrityCheck() const;
   std::string metaValue(const std::string& key) const;
+  void setMetaValue(const std::string& key, const std::string& value);
+
+  // The case-based configurator's context exponent measured for this knowledge (meta key
+  // context_exponent: s_c = s_a s_z^G, CaseQuery::context_exponent), written by `ebba kb
+  // standard` from its recipe; none when not set (then eq. 5.2's G = 1). InputError naming the
+  // library for a stored value that is not a number in [1, 1000].
+  std::optional<double> contextExponent() const;
+  void setContextExponent(double g);  // InputError outside [1, 1000]
 
  private:
   struct Impl;

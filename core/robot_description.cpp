@@ -338,8 +338,7 @@ RobotDescription loadRobotDescription(const std::string& dir) {
   const YamlNode y = YamlNode::loadFile(r.yaml_file);
   y.requireKnownKeys({"name", "description", "urdf", "base_link", "legs", "stand_pose",
                       "stand_height", "servo", "power", "scoring", "sensors", "contact",
-                      "collision_meshes", "tip_over", "adaptation", "behavior", "features",
-                      "library"});
+                      "collision_meshes", "tip_over", "behavior", "features", "library"});
   r.name = y["name"].asString();
   r.description = y.get("description", "");
   loadUrdfInto((fs::path(dir) / y["urdf"].asString()).string(), robotPackagePath(), r);
@@ -449,13 +448,6 @@ RobotDescription loadRobotDescription(const std::string& dir) {
     t.requireKnownKeys({"max_roll_deg", "max_pitch_deg"});
     r.max_roll_deg = t.get("max_roll_deg", r.max_roll_deg);
     r.max_pitch_deg = t.get("max_pitch_deg", r.max_pitch_deg);
-  }
-  if (y.has("adaptation")) {
-    const YamlNode a = y["adaptation"];
-    a.requireKnownKeys({"context_exponent"});
-    r.adaptation.context_exponent = a.get("context_exponent", r.adaptation.context_exponent);
-    if (!(r.adaptation.context_exponent >= 1.0 && r.adaptation.context_exponent <= 1000.0))
-      a["context_exponent"].fail("must be in [1, 1000] (1: the thesis' eq. 5.2)");
   }
   for (const char* k : {"behavior", "features", "library"}) {
     if (y.has(k)) r.extra.emplace(k, y[k]);

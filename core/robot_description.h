@@ -125,13 +125,6 @@ struct RobotScoringSpec {
   std::optional<std::array<double, 2>> power_w;              // mean power (the power variant)
 };
 
-// The robot's defaults for the configurators, measured per robot and its standard knowledge base
-// (README: Case-based context exponent); a command-line option overrides them.
-struct RobotAdaptationSpec {
-  // Case-based: s_c = s_a s_z^context_exponent (1: the thesis' eq. 5.2).
-  double context_exponent = 1.0;
-};
-
 struct SensorNoiseSpec {  // standard deviations of additive Gaussian noise
   double joint_position_rad = 0.0;
   double joint_velocity_rad_s = 0.0;
@@ -193,7 +186,6 @@ struct RobotDescription {
   ServoSpec servo;
   PowerSpec power;
   RobotScoringSpec scoring;
-  RobotAdaptationSpec adaptation;
   SensorNoiseSpec noise;
   std::vector<RangeSensorSpec> range_sensors;
   ContactSpec foot_contact, body_contact;

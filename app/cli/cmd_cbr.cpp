@@ -16,8 +16,6 @@
 #include "app/cli/cli.h"
 #include "core/input_error.h"
 #include "core/number_text.h"
-#include "core/resources.h"
-#include "core/robot_description.h"
 
 namespace ebba::app {
 namespace {
@@ -37,8 +35,8 @@ const char* kUsage =
     "  --prio P           a preset (path_following, efficiency, stability, vibration, accuracy)\n"
     "                     or a YAML file `feature: weight` (default path_following)\n"
     "  --k K              cases merged by eq. 5.7 (default 3)\n"
-    "  --context-exponent G   s_c = s_a s_z^G (default: the library's robot's, robot.yaml\n"
-    "                     adaptation; 1 is eq. 5.2)\n"
+    "  --context-exponent G   s_c = s_a s_z^G (default: the library's, set by kb standard;\n"
+    "                     else 1, eq. 5.2)\n"
     "  --top N            ranked cases shown (default 10, 0: all)\n"
     "  --bins N           context bins per feature (default 10)\n"
     "  --max-counter N    forgetting: counter limit of a context evaluation (default 0: none)\n"
@@ -163,7 +161,7 @@ struct RankRequest {
   Performance commanded;
   Context z{};
   CaseBasedConfiguratorOptions opt;
-  std::optional<double> context_exponent;  // none: the library's robot's
+  std::optional<double> context_exponent;  // none: the library's
   long long top = 10;
   bool as_json = false;
   std::string target_text;
@@ -247,19 +245,9 @@ std::unique_ptr<RankResult> computeRank(RankRequest& req) {
         "--action: unknown action '" + req.action_name + "' (the library declares " + names + ")");
   }
   req.commanded = commandedOf(req, *o.action);
-  if (!req.context_exponent) {
-    // As `ebba run`: the exponent of the robot the library was recorded with.
-    try {
-      req.context_exponent =
-          loadRobotDescription(resolveRobotDir(o.lib.robot())).adaptation.context_exponent;
-    } catch (const InputError& e) {
-      throw InputError(req.path, 0,
-                       "the library's robot '" + o.lib.robot() +
-                           "' gives the default of --context-exponent, but it does not load (" +
-                           e.what() + "); pass --context-exponent");
-    }
-  }
-  req.opt.context_exponent = *req.context_exponent;
+  // As `ebba run`: the library's own exponent unless --context-exponent gives one.
+  req.opt.context_exponent =
+      req.context_exponent ? *req.context_exponent : o.lib.contextExponent().value_or(1.0);
   o.prio = Prioritization::presetOrFile(req.prio);
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();

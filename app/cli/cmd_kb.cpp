@@ -287,8 +287,10 @@ int kbStats(Args& args) {
   } else {
     setups = lib.setupsInUse();
   }
+  const std::optional<double> g = lib.contextExponent();
   json out = {{"library", path},
               {"robot", lib.robot()},
+              {"context_exponent", g ? json(*g) : json(nullptr)},
               {"knowledge_bases", json::array()},
               {"totals", json::array()}};
   if (!as_json) {
@@ -318,8 +320,9 @@ int kbStats(Args& args) {
   }
   if (as_json) {
     std::cout << out.dump(2) << "\n";
-  } else if (setups.empty()) {
-    std::cout << "(no experiences)\n";
+  } else {
+    if (setups.empty()) std::cout << "(no experiences)\n";
+    if (g) std::printf("case-based context exponent (kb standard's recipe): %g\n", *g);
   }
   return 0;
 }

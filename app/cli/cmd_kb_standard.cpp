@@ -14,6 +14,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include "adaptation/knowledge_base.h"
@@ -54,6 +55,9 @@ struct Recipe {
   std::vector<Recording> recordings;
   std::string scenarios;
   std::map<std::string, std::string> grids;  // scale -> grid file
+  // configurator.context_exponent: measured for this knowledge, stored in the library
+  // (BehaviorLibrary::setContextExponent) for the case-based configurator.
+  std::optional<double> context_exponent;
 };
 
 // Paths in a recipe are relative to its folder (as a schedule's preset paths are).
@@ -64,7 +68,7 @@ std::string relativeTo(const std::string& file, const std::string& path) {
 
 Recipe loadRecipe(const std::string& file) {
   const YamlNode y = YamlNode::loadFile(file);
-  y.requireKnownKeys({"description", "recordings", "generation"});
+  y.requireKnownKeys({"description", "recordings", "generation", "configurator"});
   Recipe r;
   r.file = file;
   r.description = y.get("description", std::string());
@@ -95,6 +99,13 @@ Recipe loadRecipe(const std::string& file) {
     const std::string f = relativeTo(file, grid[scale].asString());
     if (!pathExists(f)) grid[scale].fail("no such file: " + f);
     r.grids[scale] = f;
+  }
+  if (y.has("configurator")) {
+    const YamlNode c = y["configurator"];
+    c.requireKnownKeys({"context_exponent"});
+    const double g = c["context_exponent"].asDouble();
+    if (!(g >= 1.0 && g <= 1000.0)) c["context_exponent"].fail("must be in [1, 1000]");
+    r.context_exponent = g;
   }
   return r;
 }
@@ -343,7 +354,13 @@ int cmdKbStandard(const std::vector<std::string>& argv) {
   }
   adaptation::ExperienceFilter all;
   all.all_setups = true;
-  const long long total = BehaviorLibrary::open(r.library, r.robot_name).experienceCount(all);
+  BehaviorLibrary done = BehaviorLibrary::open(r.library, r.robot_name);
+  if (recipe.context_exponent) {
+    done.setContextExponent(*recipe.context_exponent);
+    std::fprintf(stderr, "kb standard: context exponent %g stored (the recipe's)\n",
+                 *recipe.context_exponent);
+  }
+  const long long total = done.experienceCount(all);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::printf(
       "standard knowledge base (%s, %s): %zu recordings, %lld generated experiences in %zu "

@@ -193,8 +193,8 @@ EBBA_COMMAND(
     "    --model): SOGPR's sparse posterior on every experience (sparse, the default) or\n"
     "    the thesis' own (targets: Table 6.1's sliding window on averaged targets).\n"
     "  --context-exponent G: case-based, s_c = s_a s_z^G (1: the thesis' eq. 5.2; 20\n"
-    "    makes the state context decide between cases, README). Default: the robot's\n"
-    "    (robot.yaml adaptation: context_exponent; hexapod 20, quadruped 1).\n"
+    "    makes the state context decide between cases, README). Default: the library's\n"
+    "    (`ebba kb standard` writes its recipe's; kb stats shows it), else 1.\n"
     "  --live S: the current scores on stderr every S seconds of simulated time.",
     cmdRun);
 

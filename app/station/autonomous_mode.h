@@ -42,7 +42,8 @@ struct AutonomousOptions {
   std::string setup = "sim";
   std::string action = "walk";
   int k = 3;  // k-NN merge (eq. 5.7)
-  // Case-based: s_c = s_a s_z^exponent (1: eq. 5.2); none: the robot's (robot.yaml adaptation).
+  // Case-based: s_c = s_a s_z^exponent (1: eq. 5.2); none: the library's
+  // (BehaviorLibrary::contextExponent, written by `ebba kb standard`), else 1.
   std::optional<double> context_exponent;
   bool learn = false;                // retain / learn the run's experiences
   bool wait_for_evaluation = false;  // adapt only once the running behavior was evaluated (5.3.4)

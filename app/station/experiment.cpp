@@ -15,6 +15,7 @@
 
 #include "adaptation/case_base.h"
 #include "adaptation/knowledge_base.h"
+#include "app/station/experiment_util.h"
 #include "app/station/session.h"
 #include "core/input_error.h"
 #include "core/number_text.h"
@@ -235,7 +236,7 @@ ExperimentOutcome FixedVsAdaptive::run(ExperimentHarness& h) const {
   for (char& c : track) {
     if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_') c = '_';
   }
-  const double context_exponent = scenario_.robot->adaptation.context_exponent;
+  const double context_exponent = experiment_util::libraryContextExponent(options_.library);
   auto job = [&](size_t e, int seed) {
     return ExperimentJob{
         track + "-e" + std::to_string(e) + "-seed" + std::to_string(seed),

@@ -157,7 +157,7 @@ class CbrVsModel : public Experiment {
     const std::vector<std::string> modes{"cbr", "model"};
     const std::vector<int> evalAfter{0, 1, trainN};
     const std::string robot = r.robot.empty() ? "quadruped" : r.robot;
-    const double contextExponent = robotContextExponent(robot);
+    const double contextExponent = libraryContextExponent(r.library);
     auto job = [&](const std::string& mode, int after, int seed, bool train) {
       nlohmann::json in = {
           {"robot", robot},
@@ -169,7 +169,7 @@ class CbrVsModel : public Experiment {
           {"k", 3},  // 7.1: "K = 3"
           // Stored with the run: `ebba run --model-posterior`'s default.
           {"model_posterior", adaptation::toString(AutonomousOptions{}.model_posterior)},
-          {"context_exponent", contextExponent},  // the robot's (robot.yaml adaptation)
+          {"context_exponent", contextExponent},  // the knowledge base's
           {"seed", seed},
           {"max_time_s", maxTime(r, 110.0)},  // the profile's 110 s unless shorter
           {"after_training_runs", after},     // of the library the run starts from

@@ -5,11 +5,10 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "adaptation/knowledge_base.h"
 #include "adaptation/prioritization.h"
 #include "app/station/session.h"
 #include "core/input_error.h"
-#include "core/resources.h"
-#include "core/robot_description.h"
 
 namespace ebba::app::experiment_util {
 
@@ -81,8 +80,9 @@ void requireLibrary(const Experiment& e, const ExperimentRequest& r) {
   }
 }
 
-double robotContextExponent(const std::string& robot) {
-  return loadRobotDescription(resolveRobotDir(robot)).adaptation.context_exponent;
+double libraryContextExponent(const std::string& library) {
+  if (library.empty()) return 1.0;
+  return adaptation::BehaviorLibrary::open(library).contextExponent().value_or(1.0);
 }
 
 nlohmann::json runAutonomous(const nlohmann::json& input) {

@@ -48,9 +48,9 @@ void requireLibrary(const Experiment& e, const ExperimentRequest& r);
 
 // ---- one autonomous traversal, as `ebba run` does it ----
 
-// The case-based context exponent of a robot (by name or folder) when none is given: its
-// robot.yaml's `adaptation: context_exponent`.
-double robotContextExponent(const std::string& robot);
+// The case-based context exponent of a run over `library` when none is given: the library's
+// (BehaviorLibrary::contextExponent), else 1 (eq. 5.2; also for no library).
+double libraryContextExponent(const std::string& library);
 
 struct AutonomousSpec {
   std::string robot, track, library;
@@ -64,23 +64,23 @@ struct AutonomousSpec {
   // run stored with other ones is never taken for this one: the model-based performance model's
   // posterior (`ebba run --model-posterior`) and the case-based context exponent.
   std::string model_posterior = adaptation::toString(AutonomousOptions{}.model_posterior);
-  std::optional<double> context_exponent;  // none: the robot's (robotContextExponent)
+  std::optional<double> context_exponent;  // none: the library's (libraryContextExponent)
 
   // The input of a run; the context exponent resolved, so that a stored run keeps its value when
   // the robot's default changes.
   nlohmann::json json() const {
-    return {
-        {"robot", robot},
-        {"track", track},
-        {"library", library},
-        {"mode", mode},
-        {"k", k},
-        {"prioritization", prioritization},
-        {"seed", seed},
-        {"max_time_s", max_time_s},
-        {"max_velocity", max_velocity},
-        {"model_posterior", model_posterior},
-        {"context_exponent", context_exponent ? *context_exponent : robotContextExponent(robot)}};
+    return {{"robot", robot},
+            {"track", track},
+            {"library", library},
+            {"mode", mode},
+            {"k", k},
+            {"prioritization", prioritization},
+            {"seed", seed},
+            {"max_time_s", max_time_s},
+            {"max_velocity", max_velocity},
+            {"model_posterior", model_posterior},
+            {"context_exponent",
+             context_exponent ? *context_exponent : libraryContextExponent(library)}};
   }
   static AutonomousSpec fromJson(const nlohmann::json& j) {
     AutonomousSpec s;

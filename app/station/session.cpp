@@ -244,7 +244,7 @@ void Session::finishRun(RunRecord r) {
                          {"prioritization", prio_.name},
                          {"k", options_.autonomous.k},
                          {"context_exponent", options_.autonomous.context_exponent.value_or(
-                                                  scenario_.robot->adaptation.context_exponent)},
+                                                  lib.contextExponent().value_or(1.0))},
                          {"learn", options_.autonomous.learn},
                          {"max_velocity", options_.station.follow.max_velocity_x}}
               .dump();

@@ -66,6 +66,37 @@ TEST(BehaviorLibrary, CreateThenOpenIsSelfContained) {
   EXPECT_EQ(lib.experienceCount(setupFilter("sim")), 0);
 }
 
+// The knowledge base's own context exponent (meta context_exponent, `kb standard` writes it):
+// none in a new library, kept across opens, replaced when set again; a stored value that is not
+// a number in [1, 1000] is an InputError naming the library, never a silently wrong ranking.
+TEST(BehaviorLibrary, ContextExponentIsStoredCheckedAndReplaced) {
+  TempDir dir;
+  const std::string path = dir.file("hexapod.ebba");
+  { BehaviorLibrary::create(path, hexapodConfig()); }
+  {
+    BehaviorLibrary lib = BehaviorLibrary::open(path, "hexapod");
+    EXPECT_FALSE(lib.contextExponent().has_value());
+    lib.setContextExponent(20.0);
+    EXPECT_THROW(lib.setContextExponent(0.5), InputError);
+    EXPECT_THROW(lib.setContextExponent(std::nan("")), InputError);
+  }
+  BehaviorLibrary lib = BehaviorLibrary::open(path, "hexapod");
+  ASSERT_TRUE(lib.contextExponent().has_value());
+  EXPECT_EQ(*lib.contextExponent(), 20.0);
+  lib.setContextExponent(4.5);
+  EXPECT_EQ(*lib.contextExponent(), 4.5);
+  for (const char* bad : {"steep", "0.5", "1e9", "nan"}) {
+    lib.setMetaValue("context_exponent", bad);
+    try {
+      (void)lib.contextExponent();
+      ADD_FAILURE() << bad;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("context_exponent"), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(BehaviorLibrary, StoresQueriesAndSharesBehaviorRows) {
   TempDir dir;
   BehaviorLibrary lib = BehaviorLibrary::create(dir.file("kb.ebba"), hexapodConfig());

@@ -11,6 +11,7 @@
 #include <set>
 #include <string>
 
+#include "adaptation/knowledge_base.h"
 #include "cli_run.h"
 #include "core/resources.h"
 
@@ -72,15 +73,13 @@ TEST(DemoLibrary, CbrRankRanksMergesAndRefusesBadTargets) {
   EXPECT_EQ(j["action"], "walk");
   EXPECT_DOUBLE_EQ(j["target"]["velocity_x"].get<double>(), 0.1);
   EXPECT_DOUBLE_EQ(j["context"]["slope_x"].get<double>(), 10.0);
-  // Without --context-exponent the library's robot's (the hexapod's robot.yaml: 20).
-  EXPECT_DOUBLE_EQ(j["context_exponent"].get<double>(), 20.0);
+  // The demo library has no context exponent of its own: eq. 5.2's s_c = s_a s_z.
+  EXPECT_DOUBLE_EQ(j["context_exponent"].get<double>(), 1.0);
   const auto& ranking = j["ranking"];
   ASSERT_EQ(ranking.size(), 4u);
   for (size_t i = 0; i < ranking.size(); ++i) {
     const double sc = ranking[i]["s_c"].get<double>();
-    EXPECT_NEAR(sc,
-                ranking[i]["s_a"].get<double>() * std::pow(ranking[i]["s_z"].get<double>(), 20.0),
-                1e-12);
+    EXPECT_NEAR(sc, ranking[i]["s_a"].get<double>() * ranking[i]["s_z"].get<double>(), 1e-12);
     if (i > 0) {
       EXPECT_LE(sc, ranking[i - 1]["s_c"].get<double>());
     }
@@ -94,17 +93,24 @@ TEST(DemoLibrary, CbrRankRanksMergesAndRefusesBadTargets) {
   ASSERT_EQ(text.status, 0) << text.out;
   EXPECT_NE(text.out.find("#4 "), std::string::npos) << text.out;
   EXPECT_EQ(text.out.find("#5 "), std::string::npos) << text.out;
-  EXPECT_NE(text.out.find("merged behavior (eq. 5.7, K = 3, context exponent 20)"),
+  EXPECT_NE(text.out.find("merged behavior (eq. 5.7, K = 3, context exponent 1)"),
             std::string::npos)
       << text.out;
-  // --context-exponent 1: the thesis' eq. 5.2, s_c = s_a s_z.
+  // A library that stores an exponent (as `kb standard` writes it) ranks with it, and
+  // --context-exponent overrides it.
+  ebba::adaptation::BehaviorLibrary::open(lib, "hexapod").setContextExponent(20.0);
+  const CliResult sharp = runCli(query + " --top 4 --json", false);
+  ASSERT_EQ(sharp.status, 0) << sharp.out;
+  const auto js = nlohmann::json::parse(sharp.out);
+  EXPECT_DOUBLE_EQ(js["context_exponent"].get<double>(), 20.0);
+  for (const auto& c : js["ranking"]) {
+    EXPECT_NEAR(c["s_c"].get<double>(),
+                c["s_a"].get<double>() * std::pow(c["s_z"].get<double>(), 20.0), 1e-12);
+  }
   const CliResult eq52 = runCli(query + " --top 4 --json --context-exponent 1", false);
   ASSERT_EQ(eq52.status, 0) << eq52.out;
-  const auto j52 = nlohmann::json::parse(eq52.out);
-  EXPECT_DOUBLE_EQ(j52["context_exponent"].get<double>(), 1.0);
-  for (const auto& c : j52["ranking"]) {
-    EXPECT_NEAR(c["s_c"].get<double>(), c["s_a"].get<double>() * c["s_z"].get<double>(), 1e-12);
-  }
+  EXPECT_DOUBLE_EQ(nlohmann::json::parse(eq52.out)["context_exponent"].get<double>(), 1.0);
+  EXPECT_EQ(nlohmann::json::parse(eq52.out)["ranking"], j["ranking"]);
   // A meta target cannot be commanded; an unknown action names the library's actions.
   const CliResult meta = runCli("cbr rank --library " + lib + " --target ssm=0.2");
   EXPECT_EQ(meta.status, 2);

@@ -284,8 +284,8 @@ TEST(ExperimentCli, PrioritizationAndFixedVsAdaptiveRunEndToEnd) {
     // The configurators' options that change the result are part of the stored input, so a run
     // stored with another posterior or context exponent is not taken for this one.
     EXPECT_EQ(r.at("input").at("model_posterior"), "sparse");
-    // Not given: the hexapod's own (its robot.yaml's adaptation: context_exponent).
-    EXPECT_EQ(r.at("input").at("context_exponent").get<double>(), 20.0);
+    // Not given: the library's, and this one has none (eq. 5.2).
+    EXPECT_EQ(r.at("input").at("context_exponent").get<double>(), 1.0);
   }
   EXPECT_EQ(seen.size(), 10u);
 

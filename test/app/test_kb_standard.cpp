@@ -57,6 +57,10 @@ TEST(KbStandard, RecordsAndGeneratesIntoOneLibraryAndResumesWithoutDuplicates) {
   EXPECT_GT(opB, 0);
   EXPECT_GT(generated, 0);
   EXPECT_EQ(opA + opB + generated, total);
+  // The recipe's context exponent is the library's (kb stats shows it).
+  const CliResult stats = runCli("kb stats --library " + lib + " --json", false);
+  ASSERT_EQ(stats.status, 0) << stats.out;
+  EXPECT_EQ(nlohmann::json::parse(stats.out)["context_exponent"].get<double>(), 7.5);
   // Again: every recording was done before, every pair too; nothing is stored twice.
   const CliResult second = runCli(cmd);
   ASSERT_EQ(second.status, 0) << second.out;
@@ -146,6 +150,21 @@ TEST(KbStandard, BadRecipesAndLibrariesAreErrors) {
   EXPECT_NE(r.out.find(recipe + ":3"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("missing.yaml"), std::string::npos) << r.out;
   EXPECT_FALSE(fs::exists(d / "x.ebba"));  // nothing created for a recipe that cannot run
+  // A context exponent outside [1, 1000] names the recipe's line and the field.
+  std::ofstream(recipe, std::ios::app) << "configurator: {context_exponent: 0.5}\n";
+  {
+    std::string text;
+    std::ifstream in(recipe);
+    std::getline(in, text, '\0');
+    text.replace(text.find("missing.yaml"), 12, kData + "/short_schedule.yaml");
+    std::ofstream(recipe) << text;
+  }
+  r = runCli("kb standard --robot hexapod --library " + (d / "x.ebba").string() + " --recipe " +
+             recipe);
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find(recipe + ":5"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("configurator.context_exponent"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(d / "x.ebba"));
   // A library of the other robot is refused before anything runs.
   const std::string quad = (d / "quad.ebba").string();
   ASSERT_EQ(runCli("kb create --robot quadruped --library " + quad).status, 0);

@@ -267,26 +267,3 @@ TEST(RobotPower, AJointWithoutADriveIsAnError) {
   }
   fs::remove_all(dir);
 }
-
-// robot.yaml's adaptation section: the configurators' defaults of this robot; without it the
-// thesis' eq. 5.2 (exponent 1); a value outside [1, 1000] or of the wrong type names the field.
-TEST_F(BadRobot, AdaptationSectionIsReadAndChecked) {
-  ASSERT_EQ(load(), "");
-  EXPECT_DOUBLE_EQ(desc_.adaptation.context_exponent, 1.0);
-  const std::string base = yaml_;
-  yaml_ = base + "adaptation:\n  context_exponent: 20\n";
-  ASSERT_EQ(load(), "");
-  EXPECT_DOUBLE_EQ(desc_.adaptation.context_exponent, 20.0);
-  for (const auto& [value, expect] : std::vector<std::pair<std::string, std::string>>{
-           {"0.5", "adaptation.context_exponent"},
-           {".nan", "adaptation.context_exponent"},
-           {"steep", "adaptation.context_exponent"}}) {
-    yaml_ = base + "adaptation:\n  context_exponent: " + value + "\n";
-    const std::string e = load();
-    EXPECT_NE(e.find("robot.yaml:"), std::string::npos) << value << " -> " << e;
-    EXPECT_NE(e.find(expect), std::string::npos) << value << " -> " << e;
-  }
-  yaml_ = base + "adaptation:\n  k: 3\n";
-  const std::string e = load();
-  EXPECT_NE(e.find("unknown field 'adaptation.k'"), std::string::npos) << e;
-}

@@ -89,11 +89,6 @@ power:                     # thesis 3.4, eq. 3.14; sources: resources/robots/REA
 scoring:                   # thesis 5.3.1: [value scoring 100 %, value scoring 0 %]
   efficiency_wh_per_m: [0.7, 1.4]
   power_w: [150.0, 300.0]
-adaptation:                # the configurators' defaults for this robot (README: Case-based)
-  # s_c = s_a s_z^20 instead of eq. 5.2's s_a s_z: measured with the quick standard knowledge
-  # base over 5 seeds, medians drc 74.3 / 72.0 %, indoor 72.3 / 61.4 % (1 / 2 failures),
-  # outdoor 70.1 / 68.7 % against exponent 1.
-  context_exponent: 20
 sensors:                   # standard deviation of additive Gaussian noise (0 = exact)
   joint_position_rad: 0.0005
   joint_velocity_rad_s: 0.005

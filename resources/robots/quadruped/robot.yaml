@@ -74,10 +74,6 @@ power:                     # thesis 3.4, eq. 3.14; sources: resources/robots/REA
       no_load_torque_nm: 0.015     # motor + gear no-load running torque at the motor
 scoring:                   # thesis 5.3.1: [value scoring 100 %, value scoring 0 %]
   efficiency_wh_per_m: [1.15, 2.3]
-adaptation:                # the configurators' defaults for this robot (README: Case-based)
-  # Eq. 5.2 (s_c = s_a s_z): with exponent 20 the quick standard base fell 41 - 89 times per
-  # drc run against 10 - 21 (3 seeds).
-  context_exponent: 1
 sensors:                   # standard deviation of additive Gaussian noise (0 = exact)
   joint_position_rad: 0.0005
   joint_velocity_rad_s: 0.005

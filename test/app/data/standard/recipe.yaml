@@ -9,3 +9,5 @@ generation:
   grid:
     quick: grid.yaml
     full: grid.yaml
+configurator:
+  context_exponent: 7.5
