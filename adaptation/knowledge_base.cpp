@@ -163,6 +163,11 @@ void BehaviorLibrary::setContextExponent(double g) {
   setMetaValue("context_exponent", formatDouble(g));
 }
 
+void BehaviorLibrary::clearContextExponent() {
+  SqliteStatement s(impl_->db, "DELETE FROM meta WHERE key = 'context_exponent'", impl_->path);
+  s.step();
+}
+
 BehaviorLibrary BehaviorLibrary::create(const std::string& path, const LibraryConfig& config,
                                         const std::string& config_source) {
   if (fs::exists(path)) throw InputError(path, 0, "a file of that name already exists");

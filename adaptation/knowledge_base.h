@@ -186,6 +186,7 @@ class BehaviorLibrary {
   // library for a stored value that is not a number in [1, 1000].
   std::optional<double> contextExponent() const;
   void setContextExponent(double g);  // InputError outside [1, 1000]
+  void clearContextExponent();        // back to eq. 5.2
 
  private:
   struct Impl;

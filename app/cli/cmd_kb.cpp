@@ -14,6 +14,7 @@
 #include "adaptation/run_trace.h"
 #include "app/cli/cli.h"
 #include "core/input_error.h"
+#include "core/number_text.h"
 #include "core/resources.h"
 #include "core/robot_description.h"
 
@@ -40,6 +41,9 @@ const char* kUsage =
     "      first one's configuration if it does not exist\n"
     "  export --library FILE --out FILE.csv [filters]\n"
     "  import --library FILE --csv FILE.csv     all rows or none\n"
+    "  set    --library FILE --context-exponent G|none\n"
+    "      the case-based configurator's G of this knowledge (s_c = s_a s_z^G, G in\n"
+    "      [1, 1000]; none: eq. 5.2); kb standard sets its recipe's, kb stats shows it\n"
     "  generate --robot R --grid FILE.yaml --scenarios FILE.yaml --library FILE [--jobs N]\n"
     "      automated behavior evaluation (ebba help 'kb generate'; resources/generation/)\n"
     "  standard --robot R --library FILE [--scale quick|full] [--jobs N]\n"
@@ -322,7 +326,7 @@ int kbStats(Args& args) {
     std::cout << out.dump(2) << "\n";
   } else {
     if (setups.empty()) std::cout << "(no experiences)\n";
-    if (g) std::printf("case-based context exponent (kb standard's recipe): %g\n", *g);
+    if (g) std::printf("case-based context exponent G (s_c = s_a s_z^G): %g\n", *g);
   }
   return 0;
 }
@@ -416,9 +420,26 @@ int kbImport(Args& args) {
   return 0;
 }
 
+int kbSet(Args& args) {
+  const std::string path = args.required("library");
+  const std::string g = args.required("context-exponent");
+  args.finish();
+  BehaviorLibrary lib = BehaviorLibrary::open(path);
+  if (g == "none") {
+    lib.clearContextExponent();
+    std::cout << path << ": no context exponent of its own (eq. 5.2, G = 1)\n";
+    return 0;
+  }
+  const std::optional<double> v = parseDouble(g);
+  if (!v) throw InputError("kb set: --context-exponent must be a number in [1, 1000] or none");
+  lib.setContextExponent(*v);
+  std::cout << path << ": context exponent " << formatDouble(*v) << "\n";
+  return 0;
+}
+
 int cmdKb(const std::vector<std::string>& argv) {
   if (argv.empty() || argv[0].rfind("--", 0) == 0) {
-    throw InputError("kb: missing subcommand (create, stats, list, merge, export, import)");
+    throw InputError("kb: missing subcommand (create, stats, list, merge, export, import, set)");
   }
   const std::string sub = argv[0];
   if (sub == "generate") return commandRegistry()["kb generate"].run({++argv.begin(), argv.end()});
@@ -433,14 +454,15 @@ int cmdKb(const std::vector<std::string>& argv) {
   if (sub == "merge") return kbMerge(args);
   if (sub == "export") return kbExport(args);
   if (sub == "import") return kbImport(args);
+  if (sub == "set") return kbSet(args);
   throw InputError("kb: unknown subcommand '" + sub +
-                   "' (create, stats, list, merge, export, import, generate, standard)");
+                   "' (create, stats, list, merge, export, import, set, generate, standard)");
 }
 
 }  // namespace
 
 EBBA_COMMAND("kb",
-             "behavior library files: create, stats, list, merge, export, import, generate, "
+             "behavior library files: create, stats, list, merge, export, import, set, generate, "
              "standard",
              kUsage, cmdKb);
 

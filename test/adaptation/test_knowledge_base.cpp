@@ -95,6 +95,8 @@ TEST(BehaviorLibrary, ContextExponentIsStoredCheckedAndReplaced) {
       EXPECT_NE(std::string(e.what()).find("context_exponent"), std::string::npos) << e.what();
     }
   }
+  lib.clearContextExponent();
+  EXPECT_FALSE(lib.contextExponent().has_value());
 }
 
 TEST(BehaviorLibrary, StoresQueriesAndSharesBehaviorRows) {

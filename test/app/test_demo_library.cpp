@@ -11,7 +11,6 @@
 #include <set>
 #include <string>
 
-#include "adaptation/knowledge_base.h"
 #include "cli_run.h"
 #include "core/resources.h"
 
@@ -96,9 +95,11 @@ TEST(DemoLibrary, CbrRankRanksMergesAndRefusesBadTargets) {
   EXPECT_NE(text.out.find("merged behavior (eq. 5.7, K = 3, context exponent 1)"),
             std::string::npos)
       << text.out;
-  // A library that stores an exponent (as `kb standard` writes it) ranks with it, and
-  // --context-exponent overrides it.
-  ebba::adaptation::BehaviorLibrary::open(lib, "hexapod").setContextExponent(20.0);
+  // A library that stores an exponent (`kb set`, or `kb standard` from its recipe) ranks with
+  // it, and --context-exponent overrides it; bad values are refused, `none` clears it.
+  EXPECT_EQ(runCli("kb set --library " + lib + " --context-exponent 0.5").status, 2);
+  EXPECT_EQ(runCli("kb set --library " + lib + " --context-exponent sharp").status, 2);
+  ASSERT_EQ(runCli("kb set --library " + lib + " --context-exponent 20").status, 0);
   const CliResult sharp = runCli(query + " --top 4 --json", false);
   ASSERT_EQ(sharp.status, 0) << sharp.out;
   const auto js = nlohmann::json::parse(sharp.out);
@@ -111,6 +112,9 @@ TEST(DemoLibrary, CbrRankRanksMergesAndRefusesBadTargets) {
   ASSERT_EQ(eq52.status, 0) << eq52.out;
   EXPECT_DOUBLE_EQ(nlohmann::json::parse(eq52.out)["context_exponent"].get<double>(), 1.0);
   EXPECT_EQ(nlohmann::json::parse(eq52.out)["ranking"], j["ranking"]);
+  ASSERT_EQ(runCli("kb set --library " + lib + " --context-exponent none").status, 0);
+  const CliResult cleared = runCli(query + " --top 4 --json", false);
+  EXPECT_EQ(nlohmann::json::parse(cleared.out)["ranking"], j["ranking"]);
   // A meta target cannot be commanded; an unknown action names the library's actions.
   const CliResult meta = runCli("cbr rank --library " + lib + " --target ssm=0.2");
   EXPECT_EQ(meta.status, 2);
