@@ -67,6 +67,14 @@ struct MergedBehavior {
   double s_c = 0.0;        // of the best case: the estimate that competes between controllers
 };
 
+// The context exponent G of s_c = s_a s_z^G (CaseQuery::context_exponent): eq. 5.2's is 1, and
+// every place that takes one (command line, library, recipe) accepts [1, 1000].
+inline constexpr double kEq52ContextExponent = 1.0;
+inline constexpr double kMaxContextExponent = 1000.0;
+inline bool validContextExponent(double g) {  // false for NaN
+  return g >= kEq52ContextExponent && g <= kMaxContextExponent;
+}
+
 // The query of a rating (thesis 5.2): the target values a (commanded and meta targets; NaN for
 // features that are not part of the action or not commanded), the state context z, the
 // prioritization w and the context weights w_z.
@@ -77,7 +85,7 @@ struct CaseQuery {
   Context w_z{1.0, 1.0, 1.0, 1.0};
   // s_c = s_a s_z^context_exponent (eq. 5.2 with 1). Eq. 5.4's s_z hardly separates contexts
   // (a case at slope_x -3.5 deg scores 0.97 for a query at -35 deg); an exponent > 1 sharpens it.
-  double context_exponent = 1.0;
+  double context_exponent = kEq52ContextExponent;
 };
 
 class CaseBase {

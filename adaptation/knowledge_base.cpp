@@ -12,6 +12,7 @@
 #include <stdexcept>
 #include <tuple>
 
+#include "adaptation/case_base.h"
 #include "adaptation/knowledge_base_impl.h"
 #include "adaptation/round_trip.h"
 #include "adaptation/sqlite_statement.h"
@@ -138,12 +139,6 @@ void BehaviorLibrary::setMetaValue(const std::string& key, const std::string& va
   s.step();
 }
 
-namespace {
-bool validContextExponent(double g) {
-  return g >= 1.0 && g <= 1000.0;  // false for NaN
-}
-}  // namespace
-
 std::optional<double> BehaviorLibrary::contextExponent() const {
   const std::string text = impl_->meta("context_exponent");
   if (text.empty()) return std::nullopt;
@@ -153,6 +148,10 @@ std::optional<double> BehaviorLibrary::contextExponent() const {
                      "meta 'context_exponent' is '" + text + "', not a number in [1, 1000]");
   }
   return g;
+}
+
+double BehaviorLibrary::effectiveContextExponent() const {
+  return contextExponent().value_or(kEq52ContextExponent);
 }
 
 void BehaviorLibrary::setContextExponent(double g) {

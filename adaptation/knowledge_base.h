@@ -185,8 +185,9 @@ class BehaviorLibrary {
   // standard` from its recipe; none when not set (then eq. 5.2's G = 1). InputError naming the
   // library for a stored value that is not a number in [1, 1000].
   std::optional<double> contextExponent() const;
-  void setContextExponent(double g);  // InputError outside [1, 1000]
-  void clearContextExponent();        // back to eq. 5.2
+  double effectiveContextExponent() const;  // contextExponent(), else eq. 5.2's 1
+  void setContextExponent(double g);        // InputError outside [1, 1000]
+  void clearContextExponent();              // back to eq. 5.2
 
  private:
   struct Impl;

@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "adaptation/case_base.h"
 #include "adaptation/case_based_configurator.h"
 #include "app/cli/cli.h"
 #include "core/input_error.h"
@@ -194,7 +195,8 @@ RankRequest parseRank(Args& args) {
   r.prio = args.str("prio", "path_following");
   r.opt.k = static_cast<int>(args.integer("k", 3, 1, 100000));
   if (args.has("context-exponent")) {
-    r.context_exponent = args.num("context-exponent", 1.0, 1.0, 1000.0);
+    r.context_exponent = args.num("context-exponent", kEq52ContextExponent, kEq52ContextExponent,
+                                  kMaxContextExponent);
   }
   r.top = args.integer("top", 10, 0, 1000000000LL);
   const long long bins = args.integer("bins", 10, 1, 65535);
@@ -247,7 +249,7 @@ std::unique_ptr<RankResult> computeRank(RankRequest& req) {
   req.commanded = commandedOf(req, *o.action);
   // As `ebba run`: the library's own exponent unless --context-exponent gives one.
   req.opt.context_exponent =
-      req.context_exponent ? *req.context_exponent : o.lib.contextExponent().value_or(1.0);
+      req.context_exponent ? *req.context_exponent : o.lib.effectiveContextExponent();
   o.prio = Prioritization::presetOrFile(req.prio);
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();

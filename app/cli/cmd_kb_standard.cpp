@@ -17,6 +17,7 @@
 #include <optional>
 #include <sstream>
 
+#include "adaptation/case_base.h"
 #include "adaptation/knowledge_base.h"
 #include "adaptation/library_config.h"
 #include "app/cli/cli.h"
@@ -104,7 +105,7 @@ Recipe loadRecipe(const std::string& file) {
     const YamlNode c = y["configurator"];
     c.requireKnownKeys({"context_exponent"});
     const double g = c["context_exponent"].asDouble();
-    if (!(g >= 1.0 && g <= 1000.0)) c["context_exponent"].fail("must be in [1, 1000]");
+    if (!adaptation::validContextExponent(g)) c["context_exponent"].fail("must be in [1, 1000]");
     r.context_exponent = g;
   }
   return r;

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <iostream>
 
+#include "adaptation/case_base.h"
 #include "app/cli/cli.h"
 #include "app/cli/physics_args.h"
 #include "app/station/session.h"
@@ -34,7 +35,9 @@ RunRequest parse(const std::vector<std::string>& argv) {
   AutonomousOptions& ao = so.autonomous;
   ao.k = static_cast<int>(args.integer("k", 3, 1, 50));
   if (args.has("context-exponent")) {
-    ao.context_exponent = args.num("context-exponent", 1.0, 1.0, 1000.0);
+    ao.context_exponent =
+        args.num("context-exponent", adaptation::kEq52ContextExponent,
+                 adaptation::kEq52ContextExponent, adaptation::kMaxContextExponent);
   }
   ao.learn = args.flag("learn");
   ao.wait_for_evaluation = args.flag("wait-for-evaluation");

@@ -74,7 +74,7 @@ AutonomousMode::AutonomousMode(const Station& station, const adaptation::Behavio
     adaptation::CaseBasedConfiguratorOptions o;
     o.k = options_.k;
     if (!options_.context_exponent) {
-      options_.context_exponent = library.contextExponent().value_or(1.0);
+      options_.context_exponent = library.effectiveContextExponent();
     }
     o.context_exponent = *options_.context_exponent;
     cbr_ = std::make_unique<adaptation::CaseBasedConfigurator>(

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "adaptation/case_base.h"
 #include "adaptation/knowledge_base.h"
 #include "adaptation/prioritization.h"
 #include "app/station/session.h"
@@ -81,8 +82,8 @@ void requireLibrary(const Experiment& e, const ExperimentRequest& r) {
 }
 
 double libraryContextExponent(const std::string& library) {
-  if (library.empty()) return 1.0;
-  return adaptation::BehaviorLibrary::open(library).contextExponent().value_or(1.0);
+  if (library.empty()) return adaptation::kEq52ContextExponent;
+  return adaptation::BehaviorLibrary::open(library).effectiveContextExponent();
 }
 
 nlohmann::json runAutonomous(const nlohmann::json& input) {

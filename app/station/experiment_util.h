@@ -66,8 +66,8 @@ struct AutonomousSpec {
   std::string model_posterior = adaptation::toString(AutonomousOptions{}.model_posterior);
   std::optional<double> context_exponent;  // none: the library's (libraryContextExponent)
 
-  // The input of a run; the context exponent resolved, so that a stored run keeps its value when
-  // the robot's default changes.
+  // The input of a run; the context exponent resolved, so that a stored run is not taken for one
+  // over a library whose exponent changed since.
   nlohmann::json json() const {
     return {{"robot", robot},
             {"track", track},

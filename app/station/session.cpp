@@ -244,7 +244,7 @@ void Session::finishRun(RunRecord r) {
                          {"prioritization", prio_.name},
                          {"k", options_.autonomous.k},
                          {"context_exponent", options_.autonomous.context_exponent.value_or(
-                                                  lib.contextExponent().value_or(1.0))},
+                                                  lib.effectiveContextExponent())},
                          {"learn", options_.autonomous.learn},
                          {"max_velocity", options_.station.follow.max_velocity_x}}
               .dump();

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <set>
 
+#include "adaptation/case_base.h"
 #include "adaptation/knowledge_base.h"
 #include "core/input_error.h"
 #include "kb_test_util.h"
@@ -76,6 +77,7 @@ TEST(BehaviorLibrary, ContextExponentIsStoredCheckedAndReplaced) {
   {
     BehaviorLibrary lib = BehaviorLibrary::open(path, "hexapod");
     EXPECT_FALSE(lib.contextExponent().has_value());
+    EXPECT_EQ(lib.effectiveContextExponent(), kEq52ContextExponent);
     lib.setContextExponent(20.0);
     EXPECT_THROW(lib.setContextExponent(0.5), InputError);
     EXPECT_THROW(lib.setContextExponent(std::nan("")), InputError);
@@ -83,6 +85,7 @@ TEST(BehaviorLibrary, ContextExponentIsStoredCheckedAndReplaced) {
   BehaviorLibrary lib = BehaviorLibrary::open(path, "hexapod");
   ASSERT_TRUE(lib.contextExponent().has_value());
   EXPECT_EQ(*lib.contextExponent(), 20.0);
+  EXPECT_EQ(lib.effectiveContextExponent(), 20.0);
   lib.setContextExponent(4.5);
   EXPECT_EQ(*lib.contextExponent(), 4.5);
   for (const char* bad : {"steep", "0.5", "1e9", "nan"}) {
