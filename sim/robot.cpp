@@ -181,6 +181,8 @@ Robot::Robot(World& world, const RobotDescription& desc, int robot_index, uint64
   for (auto& s : servos_) dJointSetFeedback(s.id, &s.feedback);
 
   const size_t na = desc_.actuated.size();
+  drive_limits_.speed.assign(na, 0);
+  drive_limits_.torque.assign(na, 0);
   sensors_.joint_position.assign(na, 0.0);
   sensors_.joint_velocity.assign(na, 0.0);
   sensors_.joint_torque.assign(na, 0.0);
@@ -286,6 +288,7 @@ void Robot::applyServos() {
     // Position servo of a real drive: proportional velocity command, limited to the drive's
     // speed, realised by ODE's motor with the drive's torque as the force limit.
     const double vel = std::clamp(gain * err, -js.velocity, js.velocity);
+    if (vel != gain * err) ++drive_limits_.speed[i];
     dJointSetHingeParam(s.id, dParamVel, vel);
     if (js.damping > 0.0 || js.friction > 0.0) {
       const double rate = dJointGetHingeAngleRate(s.id);
@@ -313,8 +316,11 @@ void Robot::updateSensors(const World& world) {
     dJointGetHingeAxis(s.id, axis);
     const Eigen::Vector3d r = vec(anchor) - vec(dBodyGetPosition(bodies_[s.body1].id));
     const Eigen::Vector3d t = vec(s.feedback.t1) - r.cross(vec(s.feedback.f1));
-    sensors_.joint_torque[i] = vec(axis).dot(t) + noise(n.joint_torque_nm);
+    const double tau = vec(axis).dot(t);
+    if (std::fabs(tau) >= 0.99 * desc_.joints[s.joint].effort) ++drive_limits_.torque[i];
+    sensors_.joint_torque[i] = tau + noise(n.joint_torque_nm);
   }
+  ++drive_limits_.steps;
   const dBodyID base = bodies_[0].id;
   const Eigen::Quaterniond q(dBodyGetQuaternion(base)[0], dBodyGetQuaternion(base)[1],
                              dBodyGetQuaternion(base)[2], dBodyGetQuaternion(base)[3]);

@@ -45,6 +45,15 @@ struct SensorReadings {
   ImuReading imu;
 };
 
+// How often each drive ran at a limit, in physics steps: its servo's velocity command clipped
+// to the drive's speed, and its torque at the effort limit. A gait whose trajectories ask more
+// than the drives give shows here (thesis 7.2: "too quick step cycles cause trajectories that
+// cannot be followed by the joints").
+struct DriveLimitCounts {
+  long long steps = 0;
+  std::vector<long long> speed, torque;  // per actuated joint
+};
+
 struct BaseState {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();
@@ -81,6 +90,8 @@ class Robot {
   void updateSensors(const World& world);
 
   const SensorReadings& sensors() const { return sensors_; }
+  // Counted since the robot was built (differences of two readings give a window's).
+  const DriveLimitCounts& driveLimits() const { return drive_limits_; }
   BaseState groundTruth() const;
   // Exact joint angles (no noise), for tests and hashing.
   std::vector<double> trueJointPositions() const;
@@ -145,6 +156,7 @@ class Robot {
   std::vector<Servo> servos_;  // one per actuated joint, same order
   std::vector<double> targets_;
   SensorReadings sensors_;
+  DriveLimitCounts drive_limits_;
   std::vector<Eigen::Vector3d> contact_points_;
   Eigen::Vector3d prev_base_velocity_ = Eigen::Vector3d::Zero();
   bool have_prev_velocity_ = false;

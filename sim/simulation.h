@@ -43,6 +43,7 @@ class Simulation {
   double maxPenetration() const { return max_penetration_; }
 
   World& world() { return *world_; }
+  const World& world() const { return *world_; }
   Robot& robot() { return *robot_; }
   const Robot& robot() const { return *robot_; }
   const Terrain& terrain() const { return *terrain_; }

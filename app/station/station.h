@@ -108,6 +108,7 @@ class Station {
   double time() const { return sim_->time(); }
   bool diverged() const { return sim_->diverged(); }
   sim::Simulation& simulation() { return *sim_; }
+  const sim::Simulation& simulation() const { return *sim_; }
   control::WalkingController& controller() { return *controller_; }
   const control::WalkingController& controller() const { return *controller_; }
   const control::TrajectoryFollower& follower() const { return *follower_; }

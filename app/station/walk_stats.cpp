@@ -28,6 +28,7 @@ void WalkStats::sample(const Station& station) {
   yaw_unwrapped_ += dyaw;
   last_yaw_ = rpy.z();
   if (!steady_ && t >= settle_time_) {
+    limits_at_steady_ = station.simulation().robot().driveLimits();
     steady_ = true;
     t_steady_ = t;
     yaw_steady_ = yaw_unwrapped_;
@@ -43,6 +44,7 @@ void WalkStats::sample(const Station& station) {
     rp2_sum_ += rpy.x() * rpy.x() + rpy.y() * rpy.y();
     ++rp_n_;
   }
+  sampleStance(station, steady_);
   if (follow_) {
     dev_sum_ += station.follower().project(xy).distance;
     ++dev_n_;
@@ -68,6 +70,102 @@ void WalkStats::sample(const Station& station) {
       ++cycle_epd_n_;
     }
   }
+}
+
+void WalkStats::sampleStance(const Station& station, bool steady) {
+  const sim::Robot& robot = station.simulation().robot();
+  const control::RobotKinematics& kin = station.controller().kinematics();
+  const int legs = kin.legCount();
+  const sim::BaseState base = robot.groundTruth();
+  const Eigen::Matrix3d rot = base.orientation.toRotationMatrix();
+  const std::vector<Eigen::Vector3d> feet = kin.footPositions(robot.trueJointPositions());
+  const std::vector<Eigen::Vector3d> targets = kin.footPositions(robot.jointTargets());
+  // Loaded: the controller's contact rule (ControllerOptions::contact_share) on the true force.
+  const double load =
+      station.options().control.contact_share * robot.totalMass() * 9.81 / std::max(1, legs);
+  std::vector<double> fz(legs, 0.0);
+  for (const sim::ContactRecord& c : station.simulation().world().contacts()) {
+    if (c.robot == 0 && c.foot >= 0 && c.foot < legs) fz[c.foot] += c.forceOnRobot().z();
+  }
+  std::vector<FootSample> now(legs);
+  for (int l = 0; l < legs; ++l) {
+    now[l] = {feet[l], base.position + rot * feet[l], targets[l], fz[l] > load};
+  }
+  if (steady && have_feet_ && static_cast<int>(feet_.size()) == legs) {
+    // Heading frame of this period (yaw of the base).
+    const double yaw = base.rpy().z();
+    const Eigen::Matrix2d heading =
+        Eigen::Rotation2Dd(-yaw).toRotationMatrix();  // world -> heading
+    Eigen::Vector3d joints = Eigen::Vector3d::Zero(), tgt = Eigen::Vector3d::Zero(),
+                    turn = Eigen::Vector3d::Zero(), slip = Eigen::Vector3d::Zero();
+    int k = 0;
+    for (int l = 0; l < legs; ++l) {
+      const FootSample& a = feet_[l];
+      const FootSample& b = now[l];
+      if (station.controller().legs()[l].phase == control::LimbPhase::Stance) {
+        ++sv_stance_;
+        sv_loaded_ += b.loaded;
+      }
+      if (!a.loaded || !b.loaded) continue;
+      joints -= rot * (b.robot - a.robot);
+      tgt -= rot * (b.target - a.target);
+      turn -= (rot - last_rotation_) * a.robot;
+      slip += b.world - a.world;
+      ++k;
+    }
+    ++sv_periods_;
+    if (k > 0) {
+      ++sv_supported_;
+      sv_joints_ += heading * joints.head<2>() / k;
+      sv_targets_ += heading * tgt.head<2>() / k;
+      sv_rotation_ += heading * turn.head<2>() / k;
+      sv_slip_ += heading * slip.head<2>() / k;
+    } else {
+      sv_unsupported_ += heading * (base.position - last_base_).head<2>();
+    }
+  }
+  feet_ = std::move(now);
+  last_rotation_ = rot;
+  last_base_ = base.position;
+  have_feet_ = true;
+}
+
+StanceVelocity WalkStats::stanceVelocity() const {
+  StanceVelocity v;
+  if (sv_periods_ == 0 || v_time_ <= 0.0) return v;
+  // Displacements summed over the steady periods, divided by the steady time.
+  v.joints = sv_joints_ / v_time_;
+  v.targets = sv_targets_ / v_time_;
+  v.rotation = sv_rotation_ / v_time_;
+  v.slip = sv_slip_ / v_time_;
+  v.unsupported = sv_unsupported_ / v_time_;
+  v.supported_share = static_cast<double>(sv_supported_) / sv_periods_;
+  v.loaded_share = sv_stance_ ? static_cast<double>(sv_loaded_) / sv_stance_ : 0.0;
+  return v;
+}
+
+namespace {
+std::vector<double> shares(const std::vector<long long>& now, const std::vector<long long>& then,
+                           long long steps) {
+  std::vector<double> out(now.size(), 0.0);
+  if (steps <= 0) return out;
+  for (size_t i = 0; i < now.size(); ++i) {
+    const long long before = i < then.size() ? then[i] : 0;
+    out[i] = static_cast<double>(now[i] - before) / static_cast<double>(steps);
+  }
+  return out;
+}
+}  // namespace
+
+std::vector<double> WalkStats::speedLimitedShare(const Station& station) const {
+  const sim::DriveLimitCounts& c = station.simulation().robot().driveLimits();
+  return shares(c.speed, limits_at_steady_.speed, steady_ ? c.steps - limits_at_steady_.steps : 0);
+}
+
+std::vector<double> WalkStats::torqueLimitedShare(const Station& station) const {
+  const sim::DriveLimitCounts& c = station.simulation().robot().driveLimits();
+  return shares(c.torque, limits_at_steady_.torque,
+                steady_ ? c.steps - limits_at_steady_.steps : 0);
 }
 
 double WalkStats::meanPowerW() const {
@@ -141,6 +239,29 @@ nlohmann::json WalkStats::report(const Station& station) const {
                               {"copper", terms_j_.copper_w / T},
                               {"friction", terms_j_.friction_w / T}};
   }
+  const StanceVelocity sv = stanceVelocity();
+  auto xy = [](const Eigen::Vector2d& v) { return nlohmann::json::array({v.x(), v.y()}); };
+  j["stance_velocity_mps"] = {{"joints", xy(sv.joints)},
+                              {"targets", xy(sv.targets)},
+                              {"rotation", xy(sv.rotation)},
+                              {"slip", xy(sv.slip)},
+                              {"unsupported", xy(sv.unsupported)},
+                              {"sum", xy(sv.joints + sv.rotation + sv.slip + sv.unsupported)},
+                              {"supported_share", sv.supported_share},
+                              {"loaded_share", sv.loaded_share}};
+  // Per joint, the share of the steady part at the drive's speed and torque limits (joints that
+  // never reached one are left out).
+  const auto& desc = station.simulation().robotDescription();
+  const std::vector<double> speed = speedLimitedShare(station);
+  const std::vector<double> torque = torqueLimitedShare(station);
+  nlohmann::json limits = {{"speed", nlohmann::json::object()},
+                           {"torque", nlohmann::json::object()}};
+  for (size_t i = 0; i < desc.actuated.size() && i < speed.size(); ++i) {
+    const std::string& name = desc.joints[desc.actuated[i]].name;
+    if (speed[i] > 0.0) limits["speed"][name] = speed[i];
+    if (torque[i] > 0.0) limits["torque"][name] = torque[i];
+  }
+  j["drive_limit_share"] = limits;
   if (follow_) {
     j["path_deviation_mean_m"] = meanPathDeviation();
     j["path_done"] = station.status().path_done;

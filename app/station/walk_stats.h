@@ -12,6 +12,25 @@
 
 namespace ebba::app {
 
+// Where the body's velocity came from, over the steady part (heading frame, m/s; thesis 3.3.4:
+// eq. 3.9 assumes the body moves exactly with the stance feet). Per control period the feet
+// that carry load in this period and the last give, each, the identity
+//   body displacement = - R d(foot in robot frame) - dR (foot in robot frame) + d(foot in world),
+// averaged over those feet (the four terms add up to the mean velocity): the joints' stance stroke,
+// the body's rotation about them, and the slip of the foot centres on the ground (sliding and
+// rolling). `targets` is the stroke the joint targets asked for in the same periods: joints -
+// targets is what the servos' tracking added on the ground.
+struct StanceVelocity {
+  Eigen::Vector2d joints = Eigen::Vector2d::Zero();
+  Eigen::Vector2d targets = Eigen::Vector2d::Zero();
+  Eigen::Vector2d rotation = Eigen::Vector2d::Zero();
+  Eigen::Vector2d slip = Eigen::Vector2d::Zero();
+  // The body's own motion in the periods without such a foot (a flight or a fall about an edge).
+  Eigen::Vector2d unsupported = Eigen::Vector2d::Zero();
+  double supported_share = 0.0;  // of the steady periods, those with a loaded foot
+  double loaded_share = 0.0;     // of the stance legs' periods, those with the foot loaded
+};
+
 class WalkStats {
  public:
   WalkStats(const Station& station, bool follow_path);
@@ -37,6 +56,11 @@ class WalkStats {
   // (NaN: none).
   double cyclePowerW() const;
   double cycleEpdWhPerM() const;
+  StanceVelocity stanceVelocity() const;
+  // Share of the steady part's physics steps each actuated joint spent at its speed and at its
+  // torque limit.
+  std::vector<double> speedLimitedShare(const Station& station) const;
+  std::vector<double> torqueLimitedShare(const Station& station) const;
 
  private:
   bool follow_;
@@ -56,6 +80,21 @@ class WalkStats {
   long long seen_experiences_ = 0;
   double cycle_power_sum_ = 0.0, cycle_epd_sum_ = 0.0;
   long cycle_power_n_ = 0, cycle_epd_n_ = 0;
+  // Stance velocity: the last period's feet (robot and world frame), targets, loads, rotation.
+  struct FootSample {
+    Eigen::Vector3d robot, world, target;
+    bool loaded = false;
+  };
+  std::vector<FootSample> feet_;
+  Eigen::Matrix3d last_rotation_ = Eigen::Matrix3d::Identity();
+  bool have_feet_ = false;
+  Eigen::Vector2d sv_joints_ = Eigen::Vector2d::Zero(), sv_targets_ = Eigen::Vector2d::Zero(),
+                  sv_rotation_ = Eigen::Vector2d::Zero(), sv_slip_ = Eigen::Vector2d::Zero(),
+                  sv_unsupported_ = Eigen::Vector2d::Zero();
+  Eigen::Vector3d last_base_ = Eigen::Vector3d::Zero();
+  long sv_periods_ = 0, sv_supported_ = 0, sv_stance_ = 0, sv_loaded_ = 0;
+  sim::DriveLimitCounts limits_at_steady_;
+  void sampleStance(const Station& station, bool steady);
 };
 
 }  // namespace ebba::app

@@ -8,9 +8,12 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include "app/station/scenario.h"
 
 namespace fs = std::filesystem;
 
@@ -158,6 +161,25 @@ TEST(Cli, WalkTraceHasARowPerControlPeriodEndingWhereTheReportEnds) {
   }
   EXPECT_TRUE(swung);
   EXPECT_TRUE(stood);
+  // The report's account of the velocity (its physics: the Walking tests) and the drive limits,
+  // keyed by the robot's joint names.
+  for (const char* k : {"joints", "targets", "rotation", "slip", "unsupported", "sum"}) {
+    ASSERT_EQ(report["stance_velocity_mps"][k].size(), 2u) << k;
+  }
+  EXPECT_GE(report["stance_velocity_mps"]["supported_share"].get<double>(), 0.0);
+  EXPECT_LE(report["stance_velocity_mps"]["loaded_share"].get<double>(), 1.0);
+  ASSERT_TRUE(report["drive_limit_share"]["speed"].is_object());
+  ASSERT_TRUE(report["drive_limit_share"]["torque"].is_object());
+  std::set<std::string> driven;
+  const auto robot = ebba::app::loadScenario("hexapod", "flat").robot;
+  for (int j : robot->actuated) driven.insert(robot->joints[j].name);
+  for (const char* limit : {"speed", "torque"}) {
+    for (const auto& [name, share] : report["drive_limit_share"][limit].items()) {
+      EXPECT_EQ(driven.count(name), 1u) << name;
+      EXPECT_GT(share.get<double>(), 0.0);
+      EXPECT_LE(share.get<double>(), 1.0);
+    }
+  }
   fs::remove(trace);
   const Result bad =
       run("walk --robot hexapod --track flat --velocity 0.1,0,0 --duration 1 "

@@ -24,6 +24,8 @@ struct WalkResult {
   double drift_deg = 0.0, deviation = 0.0, rms_deg = 0.0, x = 0.0;
   int falls = 0;
   bool done = false;
+  StanceVelocity stance;
+  double knee_speed_limited = 0.0;  // largest share of a knee joint at its speed limit
 };
 
 WalkResult walk(const std::string& robot, const std::string& track, const std::string& preset,
@@ -56,6 +58,14 @@ WalkResult walk(const std::string& robot, const std::string& track, const std::s
   r.falls = st.status().falls;
   r.done = st.status().path_done;
   r.x = st.status().base.position.x();
+  r.stance = stats.stanceVelocity();
+  const std::vector<double> speed = stats.speedLimitedShare(st);
+  const auto& desc = st.simulation().robotDescription();
+  for (size_t i = 0; i < speed.size(); ++i) {
+    if (desc.joints[desc.actuated[i]].name.find("knee") != std::string::npos) {
+      r.knee_speed_limited = std::max(r.knee_speed_limited, speed[i]);
+    }
+  }
   return r;
 }
 
@@ -70,6 +80,15 @@ TEST(Walking, HexapodTripodFollowsTheCommandedVelocity) {
   EXPECT_NEAR(r.velocity.x(), r.theoretical.vx, 0.15 * r.theoretical.vx);
   EXPECT_LT(std::fabs(r.velocity.y()), 0.01);
   EXPECT_LT(std::fabs(r.drift_deg), 10.0);
+  // The walk eq. 3.9 assumes: the loaded feet's joints make the stroke their targets ask for,
+  // and the feet hardly slip. The terms of the stance velocity add up to the mean velocity.
+  const StanceVelocity& s = r.stance;
+  EXPECT_GT(s.supported_share, 0.99);
+  EXPECT_NEAR(s.targets.x(), r.theoretical.vx, 0.03 * r.theoretical.vx);
+  EXPECT_NEAR(s.joints.x(), s.targets.x(), 0.02 * s.targets.x());
+  EXPECT_LT(std::fabs(s.slip.x()), 0.05 * r.theoretical.vx);
+  EXPECT_NEAR(s.joints.x() + s.rotation.x() + s.slip.x() + s.unsupported.x(), r.velocity.x(),
+              0.02 * r.velocity.x());
 }
 
 TEST(Walking, HexapodWaveGaitWalks) {
@@ -103,10 +122,21 @@ TEST(Walking, QuadrupedSingleLegWalkAndTrot) {
   const control::VelocityCommand trotV{0.06, 0.0, 0.0};
   const WalkResult t = walk("quadruped", "flat", "quadruped_trot.yaml", &trotV, 30.0);
   EXPECT_EQ(t.falls, 0);
-  // The trot runs 32 % faster than eq. 3.9 (0.079 against 0.06 m/s, the README's figure; eq. 3.9
-  // assumes the body moves exactly with the stance feet, and why the trot outruns it is still
-  // open). The test guards the documented figure, so a change either way is seen.
+  // The trot runs 32 % faster than eq. 3.9 (0.079 against 0.06 m/s, the README's figure, guarded
+  // so that a change either way is seen). Why (the README's walking table): its swings of 80 ms
+  // lift and lower the knee faster than Charlie's drives turn (5 rad/s), the knees lag their
+  // targets at the speed limit and land ahead of them, and the servos close that error with the
+  // foot on the ground: the loaded feet's joints outrun their targets' stroke, the feet land
+  // still moving forward (slip), and the body falls forward about the support diagonal while no
+  // foot is loaded.
   EXPECT_NEAR(t.velocity.x(), 0.079, 0.1 * 0.079);
+  const StanceVelocity& s = t.stance;
+  EXPECT_GT(t.knee_speed_limited, 0.08);
+  EXPECT_GT(s.joints.x() - s.targets.x(), 0.15 * t.theoretical.vx);
+  EXPECT_GT(s.slip.x(), 0.05 * t.theoretical.vx);
+  EXPECT_LT(s.targets.x(), t.theoretical.vx);  // eq. 3.9's stroke is not where the excess is
+  EXPECT_NEAR(s.joints.x() + s.rotation.x() + s.slip.x() + s.unsupported.x(), t.velocity.x(),
+              0.03 * t.velocity.x());
 }
 
 // A pure turn_rate turns on the spot at the commanded rotational speed within 20 %.
