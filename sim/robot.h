@@ -71,6 +71,8 @@ class Robot {
   Robot& operator=(const Robot&) = delete;
 
   const RobotDescription& description() const { return desc_; }
+  // Its index in the world (ContactRecord::robot).
+  int index() const { return index_; }
 
   // Teleports the robot: base pose and joint angles, all velocities zero, targets = q.
   void setPose(const Eigen::Isometry3d& base, const std::vector<double>& q);

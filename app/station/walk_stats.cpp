@@ -85,7 +85,7 @@ void WalkStats::sampleStance(const Station& station, bool steady) {
       station.options().control.contact_share * robot.totalMass() * 9.81 / std::max(1, legs);
   std::vector<double> fz(legs, 0.0);
   for (const sim::ContactRecord& c : station.simulation().world().contacts()) {
-    if (c.robot == 0 && c.foot >= 0 && c.foot < legs) fz[c.foot] += c.forceOnRobot().z();
+    if (c.robot == robot.index() && c.foot >= 0 && c.foot < legs) fz[c.foot] += c.forceOnRobot().z();
   }
   std::vector<FootSample> now(legs);
   for (int l = 0; l < legs; ++l) {
