@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "control/velocity_helper.h"
+#include "core/convex_hull.h"
 #include "core/input_error.h"
 #include "core/units.h"
 
@@ -28,6 +30,21 @@ Eigen::Vector2d rotate(const Eigen::Vector2d& p, double a) {
 Eigen::Vector2d rollPitch(const Eigen::Quaterniond& q) {
   const Eigen::Matrix3d r = q.toRotationMatrix();
   return {std::atan2(r(2, 1), r(2, 2)), std::asin(std::clamp(-r(2, 0), -1.0, 1.0))};
+}
+
+// Static stability margin of `com` over the convex hull of `pts` (x-y; positive inside: the
+// distance to the nearest edge; -inf for a degenerate hull, fewer than three feet or a line).
+double staticMargin(const std::vector<Eigen::Vector2d>& pts, const Eigen::Vector2d& com) {
+  std::vector<int> order, hull;
+  convexHullXY(pts, 1e-12, order, hull);
+  if (hull.size() < 3) return -std::numeric_limits<double>::infinity();
+  double margin = std::numeric_limits<double>::infinity();
+  for (size_t i = 0; i < hull.size(); ++i) {
+    const Eigen::Vector2d& a = pts[hull[i]];
+    const Eigen::Vector2d e = pts[hull[(i + 1) % hull.size()]] - a;
+    margin = std::min(margin, (e.x() * (com.y() - a.y()) - e.y() * (com.x() - a.x())) / e.norm());
+  }
+  return margin;
 }
 
 }  // namespace
@@ -142,9 +159,12 @@ const std::vector<double>& WalkingController::update(const ControlInput& in) {
     allStance = allStance && limbs_[l].inStance();
   }
 
-  // CPG: clock (eq. 3.3 and the stop logic) and gait (phase offsets).
+  // CPG: clock (eq. 3.3 and the stop logic) and gait (phase offsets). The lift guard holds the
+  // clock, and the stance motion with it, while a due lift would leave the COM unsupported.
+  const bool hold = liftMustWait(in, b, dt);
+  lift_held_ = hold;
   const auto wasState = coordinator_.state();
-  coordinator_.update(dt, b[Param::t_cycle], walking_, allStance);
+  coordinator_.update(hold ? 0.0 : dt, b[Param::t_cycle], walking_, allStance);
   const double clock = coordinator_.clock();
   if (coordinator_.state() == PeriodCoordinator::State::Stopped &&
       wasState != PeriodCoordinator::State::Stopped) {
@@ -176,7 +196,7 @@ const std::vector<double>& WalkingController::update(const ControlInput& in) {
   // Stance motion of eq. 3.9: the feet on the ground move by the step length over the part of
   // the cycle that is not the shift; turning rotates them by the turn angle.
   StanceMotion motion;
-  if (coordinator_.running()) {
+  if (coordinator_.running() && !hold) {
     const VelocityCommand v = theoreticalVelocity(b);
     motion.v = Eigen::Vector2d(v.vx, v.vy);
     motion.w = v.vrot;
@@ -250,6 +270,48 @@ const std::vector<double>& WalkingController::update(const ControlInput& in) {
     status_[l].ik_ok = l < static_cast<int>(results.size()) ? results[l].error < 0.005 : true;
   }
   return q_target_;
+}
+
+bool WalkingController::liftMustWait(const ControlInput& in, const Behavior& b, double dt) {
+  const int n = legCount();
+  if (!(options_.lift_guard_s > 0.0) || !coordinator_.liftAllowed() ||
+      static_cast<int>(in.joint_position.size()) != kin_.dof()) {
+    hold_s_ = 0.0;
+    return false;
+  }
+  // The legs whose lift-off falls into this period (as the gait generator will decide below).
+  const double next = coordinator_.clock() + PeriodCoordinator::increment(dt, b[Param::t_cycle]);
+  std::vector<bool> due(n, false);
+  bool any = false;
+  for (int l = 0; l < n; ++l) {
+    if (!limbs_[l].inStance()) continue;
+    due[l] = static_cast<long long>(std::floor(next - offsets_[l])) > cycle_index_[l];
+    any = any || due[l];
+  }
+  bool wait = false;
+  if (any) {
+    // The stance legs that stay, and of them the loaded ones, in a gravity-aligned frame.
+    const Eigen::Vector2d rp = rollPitch(in.orientation);
+    const Eigen::Matrix3d level = (Eigen::AngleAxisd(rp.y(), Eigen::Vector3d::UnitY()) *
+                                   Eigen::AngleAxisd(rp.x(), Eigen::Vector3d::UnitX()))
+                                      .toRotationMatrix();
+    int staying = 0;
+    std::vector<Eigen::Vector2d> loaded;
+    for (int m = 0; m < n; ++m) {
+      if (!limbs_[m].inStance() || due[m]) continue;
+      ++staying;
+      if (status_[m].contact) {
+        loaded.push_back((level * kin_.footPosition(m, in.joint_position)).head<2>());
+      }
+    }
+    // Only where the gait leaves a polygon standing: a trot's support is a line by design.
+    if (staying >= 3) {
+      const Eigen::Vector2d com = (level * kin_.centerOfMass(in.joint_position)).head<2>();
+      wait = staticMargin(loaded, com) < options_.lift_guard_margin;
+    }
+  }
+  hold_s_ = wait ? hold_s_ + dt : 0.0;
+  return wait && hold_s_ <= options_.lift_guard_s + 1e-9;
 }
 
 void WalkingController::edrCoordinator(const ControlInput& in, const Behavior& b) {

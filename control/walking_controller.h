@@ -46,6 +46,13 @@ struct ControllerOptions {
   // the inverse kinematics holds the leg straight, so this only bounds the body drop.
   double edr_max_stretch = 0.2;
   double edr_stretch_speed = 0.15;  // m/s a leg without support is stretched
+  // Lift guard (EBBA's addition to 3.3.2 and 3.3.3): a lift that is due waits, with the clock
+  // and the stance motion, while the loaded stance feet that would remain do not hold the
+  // gravity-projected COM inside their support polygon by `lift_guard_margin` (m; 3.3.3: "the
+  // COM projected along the gravity vector g must lay within the support polygon"), at most
+  // `lift_guard_s` (0 switches it off). Only where three or more legs would stay standing.
+  double lift_guard_s = 0.0;
+  double lift_guard_margin = 0.02;
 };
 
 struct LegStatus {
@@ -89,6 +96,8 @@ class WalkingController {
   bool lastCycleConstant() const { return last_cycle_constant_; }
   // Swing portions were scaled down to respect eq. 3.8 in the last period.
   bool swingLimited() const { return swing_limited_; }
+  // The lift guard held the clock in the last period.
+  bool liftHeld() const { return lift_held_; }
   // Measured inclination error of eq. 3.10 (roll, pitch; rad).
   Eigen::Vector2d inclinationError() const { return incl_err_; }
   // The stability controller's COM offsets (LocoFrame, m): the gait's support-polygon
@@ -101,6 +110,7 @@ class WalkingController {
  private:
   SwingParams swingParamsFor(int leg, const Behavior& b) const;
   void edrCoordinator(const ControlInput& in, const Behavior& b);
+  bool liftMustWait(const ControlInput& in, const Behavior& b, double dt);
 
   ControllerOptions options_;
   BehaviorSchema schema_;
@@ -120,6 +130,8 @@ class WalkingController {
   double weight_ = 0.0;
   bool walking_ = false;
   bool swing_limited_ = false;
+  bool lift_held_ = false;
+  double hold_s_ = 0.0;  // how long the lift guard has held the current lift
   long long completed_cycles_ = 0;
   long long global_cycle_ = 0;
   long long cycle_revision_ = -1;

@@ -46,6 +46,7 @@ WalkRequest parse(const std::vector<std::string>& argv) {
   StationOptions& so = r.session.station;
   so.follow.max_velocity_x = args.num("max-velocity", 0.1, 0.01, 1.0);
   perceptionArgs(args, "walk", so.evaluation);
+  liftGuardArgs(args, so.control);
   args.finish();
   if (r.follow == hasVelocity)
     throw InputError("walk: give exactly one of --velocity and --follow-path");
@@ -153,6 +154,8 @@ nlohmann::json compute(const WalkRequest& r, bool& diverged) {
   out["real_time_factor"] = wall > 0.0 ? station.time() / wall : 0.0;
   out["diverged"] = station.diverged();
   out["edr"] = r.edr;
+  out["lift_guard"] = {{"max_hold_s", r.session.station.control.lift_guard_s},
+                       {"margin_m", r.session.station.control.lift_guard_margin}};
   return out;
 }
 
@@ -175,14 +178,17 @@ EBBA_COMMAND("walk", "walk a track at a velocity or along its path; prints JSON"
              "ebba walk --robot R --track T [--behavior default|FILE.yaml]\n"
              "          (--velocity vx,vy,vrot | --follow-path [--max-velocity VX=0.1])\n"
              "          [--duration S=30] [--seed N=0] [--report out.json] [--trace out.csv]\n"
-             "          [--no-edr]\n"
+             "          [--no-edr] [--lift-guard S=0] [--lift-guard-margin M=0.02]\n"
              "          [--perception sensed|ground-truth] [--perception-pose truth|odometry]\n"
              "  vx, vy in m/s, vrot in deg/s. The step lengths and turn rate for the velocity\n"
              "  come from the inverse of eq. 3.9 at the behavior's t_cycle and t_shift.\n"
              "  --trace writes one CSV row per control period: t_s, x, y, z, roll_deg,\n"
              "  pitch_deg, yaw_deg, vx_cmd, vrot_cmd_deg, stance_feet, belly_contact,\n"
              "  leg_contact, tipped, falls, legs (per leg its phase: S stance, L lift, H shift,\n"
-             "  D down; upper case in contact; '!' after it where the IK missed).",
+             "  D down; upper case in contact; '!' after it where the IK missed).\n"
+             "  --lift-guard S: a due lift waits, at most S s, while the loaded stance feet\n"
+             "  that would remain do not hold the gravity-projected COM inside their support\n"
+             "  polygon by M m (where three or more legs stay standing; 0: off, the thesis).",
              cmdWalk);
 
 }  // namespace ebba::app

@@ -81,6 +81,19 @@ std::string perceptionUsage() {
          "] [--perception-pose truth|odometry=" + perceptionPoseName(o.perception_pose) + "]";
 }
 
+void liftGuardArgs(Args& args, control::ControllerOptions& o) {
+  o.lift_guard_s = args.num("lift-guard", o.lift_guard_s, 0.0, 10.0);
+  o.lift_guard_margin = args.num("lift-guard-margin", o.lift_guard_margin, -0.1, 0.2);
+}
+
+std::string liftGuardUsage() {
+  const control::ControllerOptions o;
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "[--lift-guard S=%g] [--lift-guard-margin M=%g]", o.lift_guard_s,
+                o.lift_guard_margin);
+  return buf;
+}
+
 std::string stepperName(sim::Stepper s) {
   return s == sim::Stepper::Exact ? "exact" : "quickstep";
 }

@@ -8,6 +8,7 @@
 
 #include "app/cli/cli.h"
 #include "app/station/evaluation_pipeline.h"
+#include "control/walking_controller.h"
 #include "sim/world.h"
 
 namespace ebba::app {
@@ -30,6 +31,12 @@ void perceptionArgs(Args& args, const std::string& command, EvaluationOptions& o
 std::vector<std::string> perceptionArgList(const EvaluationOptions& o);
 // Their usage line.
 std::string perceptionUsage();
+
+// The lift guard of the walking controller (ControllerOptions::lift_guard_s, README: ebba
+// walk): --lift-guard S (0 .. 10 s, 0 off) and --lift-guard-margin M (-0.1 .. 0.2 m). Throws
+// InputError naming the option.
+void liftGuardArgs(Args& args, control::ControllerOptions& o);
+std::string liftGuardUsage();
 
 // "quickstep" or "exact".
 std::string stepperName(sim::Stepper s);

@@ -186,4 +186,9 @@ TEST(Cli, WalkTraceHasARowPerControlPeriodEndingWhereTheReportEnds) {
           "--trace /nonexistent/dir/t.csv");
   EXPECT_EQ(bad.status, 2) << bad.out;
   EXPECT_NE(bad.out.find("--trace"), std::string::npos) << bad.out;
+  const Result guard =
+      run("walk --robot hexapod --track flat --velocity 0.1,0,0 --duration 1 --lift-guard 11");
+  EXPECT_EQ(guard.status, 2) << guard.out;
+  EXPECT_NE(guard.out.find("--lift-guard: 11 is out of range"), std::string::npos) << guard.out;
+  EXPECT_EQ(report["lift_guard"]["max_hold_s"], 0.0);  // off unless asked for
 }

@@ -29,9 +29,11 @@ struct WalkResult {
 };
 
 WalkResult walk(const std::string& robot, const std::string& track, const std::string& preset,
-                const control::VelocityCommand* v, double seconds, bool edr = true) {
+                const control::VelocityCommand* v, double seconds, bool edr = true,
+                double lift_guard_s = 0.0) {
   StationOptions opt;
   opt.control.edr = edr;
+  opt.control.lift_guard_s = lift_guard_s;
   Station st(loadScenario(robot, track), opt);
   control::Behavior b = st.controller().schema().defaults();
   if (!preset.empty()) b = st.controller().schema().loadPreset(kBehaviors + preset);
@@ -137,6 +139,21 @@ TEST(Walking, QuadrupedSingleLegWalkAndTrot) {
   EXPECT_LT(s.targets.x(), t.theoretical.vx);  // eq. 3.9's stroke is not where the excess is
   EXPECT_NEAR(s.joints.x() + s.rotation.x() + s.slip.x() + s.unsupported.x(), t.velocity.x(),
               0.03 * t.velocity.x());
+}
+
+// The lift guard (ControllerOptions::lift_guard_s): the quadruped's single-leg walk on flat
+// ground stands on two diagonal feet for part of its stance (README: the walking table); with
+// the guard, a lift waits until the staying feet carry the COM, and the walk holds its heading
+// (measured: 4.6 deg of drift in 60 s without, -0.3 with), within 15 % of eq. 3.9.
+TEST(Walking, QuadrupedLiftGuardKeepsTheHeading) {
+  const control::VelocityCommand v{0.05, 0.0, 0.0};
+  const WalkResult off = walk("quadruped", "flat", "", &v, 30.0, true, 0.0);
+  const WalkResult on = walk("quadruped", "flat", "", &v, 30.0, true, 1.0);
+  EXPECT_EQ(on.falls, 0);
+  EXPECT_NEAR(on.velocity.x(), on.theoretical.vx, 0.15 * on.theoretical.vx);
+  EXPECT_LT(std::fabs(on.drift_deg), 0.5 * std::fabs(off.drift_deg));
+  EXPECT_LT(on.rms_deg, off.rms_deg);
+  EXPECT_GT(on.stance.loaded_share, off.stance.loaded_share);
 }
 
 // A pure turn_rate turns on the spot at the commanded rotational speed within 20 %.

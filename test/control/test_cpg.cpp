@@ -315,3 +315,62 @@ TEST(WalkingController, StopsWithinOneCycleAndResumesWithTheNextLeg) {
   }
   EXPECT_EQ(first, expected);
 }
+
+// The lift guard (ControllerOptions::lift_guard_s): on a synthetic quadruped stand, a lift whose
+// remaining support holds the COM lifts when the gait says; with a staying leg unloaded, the
+// due lift waits, clock and stance motion held, for at most lift_guard_s, then goes.
+TEST(WalkingController, LiftGuardHoldsADueLiftThatWouldLeaveTheComUnsupported) {
+  const RobotDescription r = loadRobotDescription(resolveRobotDir("quadruped"));
+  struct FirstLift {
+    int leg = -1, period = -1;
+    double clock_before = 0.0;
+    int held_periods = 0;
+  };
+  auto firstLift = [&](double guard_s, int unloaded) {
+    ControllerOptions o;
+    o.lift_guard_s = guard_s;
+    o.lift_guard_margin = 0.02;
+    WalkingController wc(r, o);
+    ControlInput in;
+    in.joint_position = r.stand_pose;
+    in.foot_force.assign(r.legs.size(), Eigen::Vector3d(0, 0, 70));
+    if (unloaded >= 0) in.foot_force[unloaded].setZero();
+    Behavior b = wc.schema().defaults();
+    b[Param::step_length_x] = 0.1;
+    wc.setBehaviorImmediately(b);
+    wc.setWalking(true);
+    FirstLift f;
+    for (int i = 0; i < 2000 && f.leg < 0; ++i) {
+      const double before = wc.clock().clock();
+      in.joint_position = wc.update(in);
+      if (wc.liftHeld()) {
+        ++f.held_periods;
+        EXPECT_EQ(wc.clock().clock(), before) << i;  // the clock stands while held
+      }
+      for (int l = 0; l < static_cast<int>(r.legs.size()); ++l) {
+        if (wc.legs()[l].phase != LimbPhase::Stance && f.leg < 0) {
+          f.leg = l;
+          f.period = i;
+        }
+      }
+    }
+    return f;
+  };
+  const FirstLift free = firstLift(0.0, -1);
+  ASSERT_GE(free.leg, 0);
+  // All feet loaded: the stability controller has the COM inside the staying triangle in time.
+  const FirstLift supported = firstLift(1.0, -1);
+  EXPECT_EQ(supported.leg, free.leg);
+  EXPECT_EQ(supported.period, free.period);
+  EXPECT_EQ(supported.held_periods, 0);
+  // A staying leg without load: only two loaded feet would remain, the lift waits 1 s (100
+  // periods) and then goes.
+  const int staying = (free.leg + 1) % static_cast<int>(r.legs.size());
+  const FirstLift held = firstLift(1.0, staying);
+  EXPECT_EQ(held.leg, free.leg);
+  EXPECT_EQ(held.held_periods, 100);
+  EXPECT_EQ(held.period, free.period + 100);
+  // Switched off, the unloaded leg changes nothing.
+  const FirstLift off = firstLift(0.0, staying);
+  EXPECT_EQ(off.period, free.period);
+}
