@@ -314,6 +314,36 @@ bool WalkingController::liftMustWait(const ControlInput& in, const Behavior& b, 
   return wait && hold_s_ <= options_.lift_guard_s + 1e-9;
 }
 
+EdrInhibition edrInhibition(int side_x, int side_y, const Eigen::Vector2d& incl_err,
+                            double threshold, EdrInhibitionRule rule) {
+  EdrInhibition r;
+  if (rule == EdrInhibitionRule::Corner) {
+    // How much the leg's corner of the body is too high, as an angle: the pitch error raises the
+    // front (side_x > 0), the roll error the right (side_y < 0).
+    const double c = side_x * incl_err.y() - side_y * incl_err.x();
+    r.no_stretch = c > threshold;
+    r.no_crouch = c < -threshold;
+    return r;
+  }
+  // Tilted back (pitch error > 0): no stretching in front, no crouching behind; and mirrored.
+  if (incl_err.y() > threshold) {
+    r.no_stretch |= side_x > 0;
+    r.no_crouch |= side_x < 0;
+  } else if (incl_err.y() < -threshold) {
+    r.no_stretch |= side_x < 0;
+    r.no_crouch |= side_x > 0;
+  }
+  // Left side low (roll error > 0): no stretching on the right, no crouching on the left.
+  if (incl_err.x() > threshold) {
+    r.no_stretch |= side_y < 0;
+    r.no_crouch |= side_y > 0;
+  } else if (incl_err.x() < -threshold) {
+    r.no_stretch |= side_y > 0;
+    r.no_crouch |= side_y < 0;
+  }
+  return r;
+}
+
 void WalkingController::edrCoordinator(const ControlInput& in, const Behavior& b) {
   const int n = legCount();
   // Eq. 3.10: inclination error = slope + desired body rotation - measured inclination. The
@@ -346,25 +376,9 @@ void WalkingController::edrCoordinator(const ControlInput& in, const Behavior& b
   incl_err_ = slope + body - robot;
   const double thr = deg2rad(options_.inhibit_deg);
   for (int l = 0; l < n; ++l) {
-    bool noCrouch = false, noStretch = false;
-    const int sx = posture_->sideX(l), sy = posture_->sideY(l);
-    // Tilted back (pitch error > 0): no stretching in front, no crouching behind; and mirrored.
-    if (incl_err_.y() > thr) {
-      noStretch |= sx > 0;
-      noCrouch |= sx < 0;
-    } else if (incl_err_.y() < -thr) {
-      noStretch |= sx < 0;
-      noCrouch |= sx > 0;
-    }
-    // Left side low (roll error > 0): no stretching on the right, no crouching on the left.
-    if (incl_err_.x() > thr) {
-      noStretch |= sy < 0;
-      noCrouch |= sy > 0;
-    } else if (incl_err_.x() < -thr) {
-      noStretch |= sy > 0;
-      noCrouch |= sy < 0;
-    }
-    limbs_[l].setInhibit(noCrouch, noStretch);
+    const EdrInhibition i = edrInhibition(posture_->sideX(l), posture_->sideY(l), incl_err_, thr,
+                                          options_.edr_inhibition);
+    limbs_[l].setInhibit(i.no_crouch, i.no_stretch);
   }
   // Body-height compensation: the mean EDR offset of the stance legs is moved out of all legs,
   // so that the body follows the terrain height instead of drifting with the reflexes.

@@ -26,12 +26,33 @@ struct ControlInput {
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  // IMU, robot in world
 };
 
+// The EDR coordinator's inhibition (3.3.4, eq. 3.10). Axes is the thesis' rule: a pitch error
+// beyond the threshold inhibits stretching of the legs in front (or behind) and crouching of the
+// others, a roll error the same for the right and left legs, each axis by itself. Corner (EBBA's)
+// combines the two: a leg's stretching is inhibited when its corner of the body is too high by
+// more than the threshold (side_x * pitch error - side_y * roll error), its crouching when too
+// low. For an error about one axis both rules agree; for a tilt about a diagonal, the legs on the
+// diagonal's axis are free under Corner. A four-legged robot standing on two diagonal feet is
+// tilted about the other diagonal: under Axes each of the two hanging legs is on the high side
+// of one axis and may not stretch to the ground, under Corner they do.
+enum class EdrInhibitionRule { Axes, Corner };
+
+struct EdrInhibition {
+  bool no_crouch = false, no_stretch = false;
+};
+
+// The inhibition of one leg, by its side (side_x: +1 front, -1 rear, 0 middle; side_y: +1 left,
+// -1 right) and the inclination error of eq. 3.10 (roll x, pitch y; rad).
+EdrInhibition edrInhibition(int side_x, int side_y, const Eigen::Vector2d& incl_err,
+                            double threshold, EdrInhibitionRule rule);
+
 struct ControllerOptions {
-  double period_s = 0.01;            // control period
-  double blend_time_s = 2.0;         // behavior interpolator
-  bool edr = true;                   // elevation and depression reflexes
-  double contact_share = 0.15;       // contact when |F_z| > share * weight / legs
-  double inhibit_deg = 2.0;          // EDR inhibition threshold of the inclination error (eq. 3.10)
+  double period_s = 0.01;       // control period
+  double blend_time_s = 2.0;    // behavior interpolator
+  bool edr = true;              // elevation and depression reflexes
+  double contact_share = 0.15;  // contact when |F_z| > share * weight / legs
+  double inhibit_deg = 2.0;     // EDR inhibition threshold of the inclination error (eq. 3.10)
+  EdrInhibitionRule edr_inhibition = EdrInhibitionRule::Axes;  // the thesis' rule
   double height_compensation = 0.5;  // 1/s: EDR coordinator's body-height compensation rate
   // Share of the measured inclination error (eq. 3.10) that the frame transform of eq. 3.1
   // corrects: 0 is the open-loop posture, 1 expresses the foot targets in the measured body

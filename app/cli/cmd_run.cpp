@@ -62,7 +62,7 @@ RunRequest parse(const std::vector<std::string>& argv) {
   so.station.follow.max_velocity_x = args.num("max-velocity", 0.1, 0.01, 1.0);
   so.recorder.operator_name = args.str("operator", "autonomous");
   perceptionArgs(args, "run", so.station.evaluation);
-  liftGuardArgs(args, so.station.control);
+  controllerArgs(args, "run", so.station.control);
   args.finish();
   if (!isAutonomous(so.mode)) throw InputError("run: --mode must be cbr or model");
   so.station.sim.seed = static_cast<uint64_t>(r.seed);
@@ -143,6 +143,7 @@ nlohmann::json compute(const RunRequest& r, bool& diverged) {
       {"lift_guard",
        {{"max_hold_s", r.session.station.control.lift_guard_s},
         {"margin_m", r.session.station.control.lift_guard_margin}}},
+      {"edr_inhibition", edrInhibitionName(r.session.station.control.edr_inhibition)},
   };
   // A run that stopped short of the end of the path (--max-time, a profile's end) joins the
   // library's run history as well, as the station's does when it quits.
@@ -194,7 +195,8 @@ EBBA_COMMAND(
     "         [--optimizer cmaes|pso] [--no-uncertainty] [--model-posterior targets|sparse]\n"
     "         [--velocity-source experience|eq39|hybrid] [--live S]\n"
     "         [--perception sensed|ground-truth] [--perception-pose truth|odometry]\n"
-    "         [--lift-guard S=0] [--lift-guard-margin M=0.02] (ebba walk --help)\n"
+    "         [--edr-inhibition axes|corner] [--lift-guard S=0] [--lift-guard-margin M=0.02]\n"
+    "         (those three: ebba walk --help)\n"
     "  PRESET: path_following (Table 5.2), efficiency, stability, vibration, accuracy.\n"
     "  A profile: steps: [{at_s, velocity: [vx, vy, vrot_deg_s]}], correction_m (eq. 7.1).\n"
     "  --model-posterior: the performance model trained from the library (without\n"

@@ -46,7 +46,7 @@ WalkRequest parse(const std::vector<std::string>& argv) {
   StationOptions& so = r.session.station;
   so.follow.max_velocity_x = args.num("max-velocity", 0.1, 0.01, 1.0);
   perceptionArgs(args, "walk", so.evaluation);
-  liftGuardArgs(args, so.control);
+  controllerArgs(args, "walk", so.control);
   args.finish();
   if (r.follow == hasVelocity)
     throw InputError("walk: give exactly one of --velocity and --follow-path");
@@ -156,6 +156,7 @@ nlohmann::json compute(const WalkRequest& r, bool& diverged) {
   out["edr"] = r.edr;
   out["lift_guard"] = {{"max_hold_s", r.session.station.control.lift_guard_s},
                        {"margin_m", r.session.station.control.lift_guard_margin}};
+  out["edr_inhibition"] = edrInhibitionName(r.session.station.control.edr_inhibition);
   return out;
 }
 
@@ -178,7 +179,8 @@ EBBA_COMMAND("walk", "walk a track at a velocity or along its path; prints JSON"
              "ebba walk --robot R --track T [--behavior default|FILE.yaml]\n"
              "          (--velocity vx,vy,vrot | --follow-path [--max-velocity VX=0.1])\n"
              "          [--duration S=30] [--seed N=0] [--report out.json] [--trace out.csv]\n"
-             "          [--no-edr] [--lift-guard S=0] [--lift-guard-margin M=0.02]\n"
+             "          [--no-edr] [--edr-inhibition axes|corner] [--lift-guard S=0]\n"
+             "          [--lift-guard-margin M=0.02]\n"
              "          [--perception sensed|ground-truth] [--perception-pose truth|odometry]\n"
              "  vx, vy in m/s, vrot in deg/s. The step lengths and turn rate for the velocity\n"
              "  come from the inverse of eq. 3.9 at the behavior's t_cycle and t_shift.\n"
@@ -188,7 +190,10 @@ EBBA_COMMAND("walk", "walk a track at a velocity or along its path; prints JSON"
              "  D down; upper case in contact; '!' after it where the IK missed).\n"
              "  --lift-guard S: a due lift waits, at most S s, while the loaded stance feet\n"
              "  that would remain do not hold the gravity-projected COM inside their support\n"
-             "  polygon by M m (where three or more legs stay standing; 0: off, the thesis).",
+             "  polygon by M m (where three or more legs stay standing; 0: off, the thesis).\n"
+             "  --edr-inhibition: the EDR's inhibition by the inclination error: axes (the\n"
+             "  thesis' eq. 3.10, each axis by itself) or corner (by how high each leg's\n"
+             "  corner of the body is).",
              cmdWalk);
 
 }  // namespace ebba::app

@@ -81,17 +81,21 @@ std::string perceptionUsage() {
          "] [--perception-pose truth|odometry=" + perceptionPoseName(o.perception_pose) + "]";
 }
 
-void liftGuardArgs(Args& args, control::ControllerOptions& o) {
+void controllerArgs(Args& args, const std::string& command, control::ControllerOptions& o) {
   o.lift_guard_s = args.num("lift-guard", o.lift_guard_s, 0.0, 10.0);
   o.lift_guard_margin = args.num("lift-guard-margin", o.lift_guard_margin, -0.1, 0.2);
+  const std::string rule = args.str("edr-inhibition", edrInhibitionName(o.edr_inhibition));
+  if (rule == "axes") {
+    o.edr_inhibition = control::EdrInhibitionRule::Axes;
+  } else if (rule == "corner") {
+    o.edr_inhibition = control::EdrInhibitionRule::Corner;
+  } else {
+    throw InputError(command + ": --edr-inhibition must be axes or corner, got '" + rule + "'");
+  }
 }
 
-std::string liftGuardUsage() {
-  const control::ControllerOptions o;
-  char buf[96];
-  std::snprintf(buf, sizeof buf, "[--lift-guard S=%g] [--lift-guard-margin M=%g]", o.lift_guard_s,
-                o.lift_guard_margin);
-  return buf;
+std::string edrInhibitionName(control::EdrInhibitionRule r) {
+  return r == control::EdrInhibitionRule::Corner ? "corner" : "axes";
 }
 
 std::string stepperName(sim::Stepper s) {

@@ -32,11 +32,12 @@ std::vector<std::string> perceptionArgList(const EvaluationOptions& o);
 // Their usage line.
 std::string perceptionUsage();
 
-// The lift guard of the walking controller (ControllerOptions::lift_guard_s, README: ebba
-// walk): --lift-guard S (0 .. 10 s, 0 off) and --lift-guard-margin M (-0.1 .. 0.2 m). Throws
-// InputError naming the option.
-void liftGuardArgs(Args& args, control::ControllerOptions& o);
-std::string liftGuardUsage();
+// The walking controller's options beyond the thesis (README: ebba walk): the lift guard,
+// --lift-guard S (0 .. 10 s, 0 off) and --lift-guard-margin M (-0.1 .. 0.2 m), and the EDR's
+// inhibition rule, --edr-inhibition axes|corner. Throws InputError naming the option.
+void controllerArgs(Args& args, const std::string& command, control::ControllerOptions& o);
+// "axes" or "corner".
+std::string edrInhibitionName(control::EdrInhibitionRule r);
 
 // "quickstep" or "exact".
 std::string stepperName(sim::Stepper s);

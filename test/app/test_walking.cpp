@@ -30,10 +30,12 @@ struct WalkResult {
 
 WalkResult walk(const std::string& robot, const std::string& track, const std::string& preset,
                 const control::VelocityCommand* v, double seconds, bool edr = true,
-                double lift_guard_s = 0.0) {
+                double lift_guard_s = 0.0,
+                control::EdrInhibitionRule rule = control::EdrInhibitionRule::Axes) {
   StationOptions opt;
   opt.control.edr = edr;
   opt.control.lift_guard_s = lift_guard_s;
+  opt.control.edr_inhibition = rule;
   Station st(loadScenario(robot, track), opt);
   control::Behavior b = st.controller().schema().defaults();
   if (!preset.empty()) b = st.controller().schema().loadPreset(kBehaviors + preset);
@@ -145,7 +147,7 @@ TEST(Walking, QuadrupedSingleLegWalkAndTrot) {
 // ground stands on two diagonal feet for part of its stance (README: the walking table); with
 // the guard, a lift waits until the staying feet carry the COM, and the walk holds its heading
 // (measured: 4.6 deg of drift in 60 s without, -0.3 with), within 15 % of eq. 3.9.
-TEST(Walking, QuadrupedLiftGuardKeepsTheHeading) {
+TEST(Walking, QuadrupedLiftGuardAndCornerRuleSteadyTheWalk) {
   const control::VelocityCommand v{0.05, 0.0, 0.0};
   const WalkResult off = walk("quadruped", "flat", "", &v, 30.0, true, 0.0);
   const WalkResult on = walk("quadruped", "flat", "", &v, 30.0, true, 1.0);
@@ -154,6 +156,15 @@ TEST(Walking, QuadrupedLiftGuardKeepsTheHeading) {
   EXPECT_LT(std::fabs(on.drift_deg), 0.5 * std::fabs(off.drift_deg));
   EXPECT_LT(on.rms_deg, off.rms_deg);
   EXPECT_GT(on.stance.loaded_share, off.stance.loaded_share);
+  // The corner rule of the EDR's inhibition lets the hanging legs of that tilt stretch to the
+  // ground: steadier and with more of the stance loaded (measured in 30 s: RMS roll and pitch
+  // 1.28 against 2.50 deg, 86 against 83 % loaded).
+  const WalkResult corner =
+      walk("quadruped", "flat", "", &v, 30.0, true, 0.0, control::EdrInhibitionRule::Corner);
+  EXPECT_EQ(corner.falls, 0);
+  EXPECT_NEAR(corner.velocity.x(), corner.theoretical.vx, 0.15 * corner.theoretical.vx);
+  EXPECT_LT(corner.rms_deg, 0.7 * off.rms_deg);
+  EXPECT_GT(corner.stance.loaded_share, off.stance.loaded_share);
 }
 
 // A pure turn_rate turns on the spot at the commanded rotational speed within 20 %.

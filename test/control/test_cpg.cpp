@@ -374,3 +374,37 @@ TEST(WalkingController, LiftGuardHoldsADueLiftThatWouldLeaveTheComUnsupported) {
   const FirstLift off = firstLift(0.0, staying);
   EXPECT_EQ(off.period, free.period);
 }
+
+// The EDR's inhibition rules (eq. 3.10): for an error about one axis the corner rule is the
+// thesis' per-axis rule; for a tilt about a diagonal, the legs on the tilt axis are free under
+// the corner rule where the per-axis rule forbids them both to stretch and to crouch.
+TEST(EdrInhibition, CornerRuleIsTheThesisRuleForOneAxisAndFreesTheDiagonal) {
+  const double thr = 2.0 * M_PI / 180.0, e = 3.0 * M_PI / 180.0;
+  for (int sx : {-1, 0, 1}) {
+    for (int sy : {-1, 1}) {
+      for (const Eigen::Vector2d& err :
+           {Eigen::Vector2d(e, 0), Eigen::Vector2d(-e, 0), Eigen::Vector2d(0, e),
+            Eigen::Vector2d(0, -e), Eigen::Vector2d(0.5 * thr, -0.5 * thr)}) {
+        const EdrInhibition a = edrInhibition(sx, sy, err, thr, EdrInhibitionRule::Axes);
+        const EdrInhibition c = edrInhibition(sx, sy, err, thr, EdrInhibitionRule::Corner);
+        EXPECT_EQ(a.no_stretch, c.no_stretch) << sx << " " << sy << " " << err.transpose();
+        EXPECT_EQ(a.no_crouch, c.no_crouch) << sx << " " << sy << " " << err.transpose();
+      }
+    }
+  }
+  // Tilted back and left side low by 3 deg each: the body's front-right corner is high, the
+  // rear-left low, front-left and rear-right on the tilt axis.
+  const Eigen::Vector2d diag(e, e);
+  for (auto [sx, sy] : {std::pair{1, 1}, std::pair{-1, -1}}) {
+    const EdrInhibition a = edrInhibition(sx, sy, diag, thr, EdrInhibitionRule::Axes);
+    EXPECT_TRUE(a.no_stretch && a.no_crouch) << sx << " " << sy;
+    const EdrInhibition c = edrInhibition(sx, sy, diag, thr, EdrInhibitionRule::Corner);
+    EXPECT_FALSE(c.no_stretch || c.no_crouch) << sx << " " << sy;
+  }
+  const EdrInhibition high = edrInhibition(1, -1, diag, thr, EdrInhibitionRule::Corner);
+  EXPECT_TRUE(high.no_stretch);
+  EXPECT_FALSE(high.no_crouch);
+  const EdrInhibition low = edrInhibition(-1, 1, diag, thr, EdrInhibitionRule::Corner);
+  EXPECT_FALSE(low.no_stretch);
+  EXPECT_TRUE(low.no_crouch);
+}
