@@ -72,6 +72,11 @@ void WalkStats::sample(const Station& station) {
   }
 }
 
+namespace {
+// No walking robot covers this in one control period (10 m/s at the 10 ms period).
+constexpr double kSetBackM = 0.1;
+}  // namespace
+
 void WalkStats::sampleStance(const Station& station, bool steady) {
   const sim::Robot& robot = station.simulation().robot();
   const control::RobotKinematics& kin = station.controller().kinematics();
@@ -85,13 +90,16 @@ void WalkStats::sampleStance(const Station& station, bool steady) {
       station.options().control.contact_share * robot.totalMass() * 9.81 / std::max(1, legs);
   std::vector<double> fz(legs, 0.0);
   for (const sim::ContactRecord& c : station.simulation().world().contacts()) {
-    if (c.robot == robot.index() && c.foot >= 0 && c.foot < legs) fz[c.foot] += c.forceOnRobot().z();
+    if (c.robot == robot.index() && c.foot >= 0 && c.foot < legs)
+      fz[c.foot] += c.forceOnRobot().z();
   }
   std::vector<FootSample> now(legs);
   for (int l = 0; l < legs; ++l) {
     now[l] = {feet[l], base.position + rot * feet[l], targets[l], fz[l] > load};
   }
-  if (steady && have_feet_ && static_cast<int>(feet_.size()) == legs) {
+  // A robot set back after a fall moved without walking: that period counts for nothing.
+  const bool setBack = have_feet_ && (base.position - last_base_).norm() > kSetBackM;
+  if (steady && have_feet_ && !setBack && static_cast<int>(feet_.size()) == legs) {
     // Heading frame of this period (yaw of the base).
     const double yaw = base.rpy().z();
     const Eigen::Matrix2d heading =
