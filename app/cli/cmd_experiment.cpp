@@ -44,7 +44,8 @@ const char* kUsage =
     "ebba experiment fixed-vs-adaptive --robot R --track T --library FILE --out DIR\n"
     "                [--seeds N=3] [--jobs N=1] [--max-time S=600] [--max-velocity VX=0.1]\n"
     "                [--quiet] [--perception sensed|ground-truth]\n"
-    "                [--perception-pose truth|odometry]\n"
+    "                [--perception-pose truth|odometry] [--edr-inhibition axes|corner]\n"
+    "                [--lift-guard S=0] [--lift-guard-margin M=0.02] (ebba walk --help)\n"
     "  Runs, each at seeds 1..N and following the track's path until its end or --max-time:\n"
     "    default  the robot's default behavior\n"
     "    preset   every shipped behavior preset of the robot (resources/behaviors/R_*.yaml)\n"
@@ -75,6 +76,7 @@ FixedVsAdaptiveRequest parse(const std::vector<std::string>& argv) {
   o.max_velocity = args.num("max-velocity", 0.1, 0.001, 2.0);
   o.progress = !args.flag("quiet");
   perceptionArgs(args, "experiment", o.evaluation);
+  controllerArgs(args, "experiment fixed-vs-adaptive", o.control);
   args.finish();
   if (!args.positional().empty()) {
     throw InputError("experiment fixed-vs-adaptive: unexpected argument '" +

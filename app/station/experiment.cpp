@@ -186,6 +186,9 @@ ExperimentRunResult FixedVsAdaptive::runOne(size_t index, int seed) const {
   so.station.sim.seed = static_cast<std::uint64_t>(seed);
   so.station.follow.max_velocity_x = options_.max_velocity;
   so.station.evaluation = options_.evaluation;
+  so.station.control.edr_inhibition = options_.control.edr_inhibition;
+  so.station.control.lift_guard_s = options_.control.lift_guard_s;
+  so.station.control.lift_guard_margin = options_.control.lift_guard_margin;
   so.create_library = false;
   so.store_runs = false;
   so.recording = false;
@@ -237,25 +240,38 @@ ExperimentOutcome FixedVsAdaptive::run(ExperimentHarness& h) const {
     if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_') c = '_';
   }
   const double context_exponent = experiment_util::libraryContextExponent(options_.library);
+  // The controller's options beyond the thesis join the runs' inputs only where they differ
+  // from the thesis' controller, so that runs stored before they existed stay valid.
+  const control::ControllerOptions thesis;
+  nlohmann::json controller = nlohmann::json::object();
+  if (options_.control.edr_inhibition != thesis.edr_inhibition) {
+    controller["edr_inhibition"] =
+        options_.control.edr_inhibition == control::EdrInhibitionRule::Corner ? "corner" : "axes";
+  }
+  if (options_.control.lift_guard_s != thesis.lift_guard_s) {
+    controller["lift_guard_s"] = options_.control.lift_guard_s;
+    controller["lift_guard_margin"] = options_.control.lift_guard_margin;
+  }
   auto job = [&](size_t e, int seed) {
-    return ExperimentJob{
-        track + "-e" + std::to_string(e) + "-seed" + std::to_string(seed),
-        {{"entry", e},
-         {"name", entries_[e].name},
-         {"kind", kindName(entries_[e].kind)},
-         {"seed", seed},
-         {"robot", options_.robot},
-         {"track", options_.track},
-         {"library", options_.library},
-         {"max_time_s", options_.max_time_s},
-         {"max_velocity", options_.max_velocity},
-         {"perception", perceptionName(options_.evaluation.perception)},
-         {"perception_pose", perceptionPoseName(options_.evaluation.perception_pose)},
-         // The configurators' defaults that runOne() uses (AutonomousOptions).
-         {"model_posterior", adaptation::toString(AutonomousOptions{}.model_posterior)},
-         {"context_exponent", context_exponent}},
-        std::string(kindName(entries_[e].kind)) + " " + entries_[e].name + " seed " +
-            std::to_string(seed)};
+    ExperimentJob j{track + "-e" + std::to_string(e) + "-seed" + std::to_string(seed),
+                    {{"entry", e},
+                     {"name", entries_[e].name},
+                     {"kind", kindName(entries_[e].kind)},
+                     {"seed", seed},
+                     {"robot", options_.robot},
+                     {"track", options_.track},
+                     {"library", options_.library},
+                     {"max_time_s", options_.max_time_s},
+                     {"max_velocity", options_.max_velocity},
+                     {"perception", perceptionName(options_.evaluation.perception)},
+                     {"perception_pose", perceptionPoseName(options_.evaluation.perception_pose)},
+                     // The configurators' defaults that runOne() uses (AutonomousOptions).
+                     {"model_posterior", adaptation::toString(AutonomousOptions{}.model_posterior)},
+                     {"context_exponent", context_exponent}},
+                    std::string(kindName(entries_[e].kind)) + " " + entries_[e].name + " seed " +
+                        std::to_string(seed)};
+    if (!controller.empty()) j.input["controller"] = controller;
+    return j;
   };
   auto runner = [this](const nlohmann::json& in) {
     return runOne(in.at("entry").get<size_t>(), in.at("seed").get<int>()).json();
@@ -404,15 +420,21 @@ nlohmann::json FixedVsAdaptive::summary(const ExperimentOutcome& o) const {
       best = &g;
     }
   }
-  nlohmann::json j = {{"robot", scenario_.robot->name},
-                      {"track", scenario_.track->name},
-                      {"library", options_.library},
-                      {"seeds", options_.seeds},
-                      {"max_time_s", options_.max_time_s},
-                      {"library_cases", library_cases_},
-                      {"runs", runs},
-                      {"failed_runs", failed},
-                      {"library_screening", screening}};
+  nlohmann::json j = {
+      {"robot", scenario_.robot->name},
+      {"track", scenario_.track->name},
+      {"library", options_.library},
+      {"seeds", options_.seeds},
+      {"max_time_s", options_.max_time_s},
+      {"library_cases", library_cases_},
+      {"runs", runs},
+      {"failed_runs", failed},
+      {"library_screening", screening},
+      {"controller",
+       {{"edr_inhibition",
+         options_.control.edr_inhibition == control::EdrInhibitionRule::Corner ? "corner" : "axes"},
+        {"lift_guard_s", options_.control.lift_guard_s},
+        {"lift_guard_margin", options_.control.lift_guard_margin}}}};
   j["best_fixed"] = best ? nlohmann::json{{"name", entries_[best->entry].name},
                                           {"kind", kindName(entries_[best->entry].kind)},
                                           {"overall_median", best->overall_median()},

@@ -17,6 +17,7 @@
 #include "app/station/run_scorer.h"
 #include "app/station/scenario.h"
 #include "control/behavior.h"
+#include "control/walking_controller.h"
 
 namespace ebba::app {
 
@@ -41,6 +42,9 @@ struct ExperimentOptions {
   int screen_cases = 10;
   int keep_cases = 3;
   EvaluationOptions evaluation;  // every run's self-evaluation (perception)
+  // Every run's walking controller: the options beyond the thesis (EDR inhibition rule, lift
+  // guard) apply to the fixed behaviors and the configurators alike.
+  control::ControllerOptions control;
 };
 
 // One behavior or mode of the experiment (run once per seed).

@@ -222,6 +222,15 @@ TEST(Experiment, EmptyLibraryHasNoLibraryKindAndStillRunsTheModes) {
   std::ifstream md(dir / "out" / "summary.md");
   const std::string text((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find("holds no case"), std::string::npos) << text;
+  // The thesis' controller unless the options say otherwise; the summary names it.
+  EXPECT_EQ(s.at("controller").at("edr_inhibition"), "axes");
+  EXPECT_EQ(s.at("controller").at("lift_guard_s").get<double>(), 0.0);
+  const CliResult o = runCli(experiment(lib, dir / "out2", 1, 2, 2.0) +
+                             " --edr-inhibition corner --lift-guard 1.5");
+  ASSERT_EQ(o.status, 0) << o.out;
+  const json s2 = readJson(dir / "out2" / "summary.json");
+  EXPECT_EQ(s2.at("controller").at("edr_inhibition"), "corner");
+  EXPECT_EQ(s2.at("controller").at("lift_guard_s").get<double>(), 1.5);
   fs::remove_all(dir);
 }
 
@@ -245,6 +254,10 @@ TEST(Experiment, BadInputIsExit2NamingTheOptionOrFile) {
       {base + " --robot hexapod --track flat --library " + lib + " --seeds 0", "--seeds"},
       {base + " --robot hexapod --track flat --library " + lib + " --seeds 101", "--seeds"},
       {base + " --robot hexapod --track flat --library " + lib + " --jobs 0", "--jobs"},
+      {base + " --robot hexapod --track flat --library " + lib + " --edr-inhibition x",
+       "--edr-inhibition"},
+      {base + " --robot hexapod --track flat --library " + lib + " --lift-guard -1",
+       "--lift-guard"},
       {"experiment fixed-vs-adaptive --robot hexapod --track flat --library " + lib, "--out"},
       {"experiment nosuch --robot hexapod", "nosuch"},
   };
