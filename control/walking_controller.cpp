@@ -344,6 +344,20 @@ EdrInhibition edrInhibition(int side_x, int side_y, const Eigen::Vector2d& incl_
   return r;
 }
 
+const char* edrInhibitionName(EdrInhibitionRule rule) {
+  return rule == EdrInhibitionRule::Corner ? "corner" : "axes";
+}
+
+bool parseEdrInhibition(const std::string& text, EdrInhibitionRule* out) {
+  for (EdrInhibitionRule r : {EdrInhibitionRule::Axes, EdrInhibitionRule::Corner}) {
+    if (text == edrInhibitionName(r)) {
+      *out = r;
+      return true;
+    }
+  }
+  return false;
+}
+
 void WalkingController::edrCoordinator(const ControlInput& in, const Behavior& b) {
   const int n = legCount();
   // Eq. 3.10: inclination error = slope + desired body rotation - measured inclination. The

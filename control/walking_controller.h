@@ -7,6 +7,7 @@
 
 #include <Eigen/Geometry>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "control/behavior.h"
@@ -45,6 +46,10 @@ struct EdrInhibition {
 // -1 right) and the inclination error of eq. 3.10 (roll x, pitch y; rad).
 EdrInhibition edrInhibition(int side_x, int side_y, const Eigen::Vector2d& incl_err,
                             double threshold, EdrInhibitionRule rule);
+
+// "axes" or "corner", and back (false for any other text).
+const char* edrInhibitionName(EdrInhibitionRule rule);
+bool parseEdrInhibition(const std::string& text, EdrInhibitionRule* out);
 
 struct ControllerOptions {
   double period_s = 0.01;       // control period

@@ -140,10 +140,7 @@ nlohmann::json compute(const RunRequest& r, bool& diverged) {
       {"score_trace", session.scorer().trace()},
       {"profile", profile ? profile->report(station) : nlohmann::json::array()},
       {"behaviors", behaviors},
-      {"lift_guard",
-       {{"max_hold_s", r.session.station.control.lift_guard_s},
-        {"margin_m", r.session.station.control.lift_guard_margin}}},
-      {"edr_inhibition", edrInhibitionName(r.session.station.control.edr_inhibition)},
+      {"controller", controllerJson(r.session.station.control)},
   };
   // A run that stopped short of the end of the path (--max-time, a profile's end) joins the
   // library's run history as well, as the station's does when it quits.

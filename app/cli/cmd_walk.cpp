@@ -154,9 +154,7 @@ nlohmann::json compute(const WalkRequest& r, bool& diverged) {
   out["real_time_factor"] = wall > 0.0 ? station.time() / wall : 0.0;
   out["diverged"] = station.diverged();
   out["edr"] = r.edr;
-  out["lift_guard"] = {{"max_hold_s", r.session.station.control.lift_guard_s},
-                       {"margin_m", r.session.station.control.lift_guard_margin}};
-  out["edr_inhibition"] = edrInhibitionName(r.session.station.control.edr_inhibition);
+  out["controller"] = controllerJson(r.session.station.control);
   return out;
 }
 

@@ -84,18 +84,10 @@ std::string perceptionUsage() {
 void controllerArgs(Args& args, const std::string& command, control::ControllerOptions& o) {
   o.lift_guard_s = args.num("lift-guard", o.lift_guard_s, 0.0, 10.0);
   o.lift_guard_margin = args.num("lift-guard-margin", o.lift_guard_margin, -0.1, 0.2);
-  const std::string rule = args.str("edr-inhibition", edrInhibitionName(o.edr_inhibition));
-  if (rule == "axes") {
-    o.edr_inhibition = control::EdrInhibitionRule::Axes;
-  } else if (rule == "corner") {
-    o.edr_inhibition = control::EdrInhibitionRule::Corner;
-  } else {
+  const std::string rule = args.str("edr-inhibition", control::edrInhibitionName(o.edr_inhibition));
+  if (!control::parseEdrInhibition(rule, &o.edr_inhibition)) {
     throw InputError(command + ": --edr-inhibition must be axes or corner, got '" + rule + "'");
   }
-}
-
-std::string edrInhibitionName(control::EdrInhibitionRule r) {
-  return r == control::EdrInhibitionRule::Corner ? "corner" : "axes";
 }
 
 std::string stepperName(sim::Stepper s) {

@@ -36,8 +36,6 @@ std::string perceptionUsage();
 // --lift-guard S (0 .. 10 s, 0 off) and --lift-guard-margin M (-0.1 .. 0.2 m), and the EDR's
 // inhibition rule, --edr-inhibition axes|corner. Throws InputError naming the option.
 void controllerArgs(Args& args, const std::string& command, control::ControllerOptions& o);
-// "axes" or "corner".
-std::string edrInhibitionName(control::EdrInhibitionRule r);
 
 // "quickstep" or "exact".
 std::string stepperName(sim::Stepper s);

@@ -186,9 +186,7 @@ ExperimentRunResult FixedVsAdaptive::runOne(size_t index, int seed) const {
   so.station.sim.seed = static_cast<std::uint64_t>(seed);
   so.station.follow.max_velocity_x = options_.max_velocity;
   so.station.evaluation = options_.evaluation;
-  so.station.control.edr_inhibition = options_.control.edr_inhibition;
-  so.station.control.lift_guard_s = options_.control.lift_guard_s;
-  so.station.control.lift_guard_margin = options_.control.lift_guard_margin;
+  so.station.control = options_.control;
   so.create_library = false;
   so.store_runs = false;
   so.recording = false;
@@ -240,18 +238,10 @@ ExperimentOutcome FixedVsAdaptive::run(ExperimentHarness& h) const {
     if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_') c = '_';
   }
   const double context_exponent = experiment_util::libraryContextExponent(options_.library);
-  // The controller's options beyond the thesis join the runs' inputs only where they differ
-  // from the thesis' controller, so that runs stored before they existed stay valid.
-  const control::ControllerOptions thesis;
-  nlohmann::json controller = nlohmann::json::object();
-  if (options_.control.edr_inhibition != thesis.edr_inhibition) {
-    controller["edr_inhibition"] =
-        options_.control.edr_inhibition == control::EdrInhibitionRule::Corner ? "corner" : "axes";
-  }
-  if (options_.control.lift_guard_s != thesis.lift_guard_s) {
-    controller["lift_guard_s"] = options_.control.lift_guard_s;
-    controller["lift_guard_margin"] = options_.control.lift_guard_margin;
-  }
+  // The controller's options beyond the thesis join the runs' inputs only when they are not the
+  // thesis' controller, so that runs stored before they existed stay valid.
+  const nlohmann::json controller = controllerJson(options_.control);
+  const bool thesisController = controller == controllerJson(control::ControllerOptions{});
   auto job = [&](size_t e, int seed) {
     ExperimentJob j{track + "-e" + std::to_string(e) + "-seed" + std::to_string(seed),
                     {{"entry", e},
@@ -270,7 +260,7 @@ ExperimentOutcome FixedVsAdaptive::run(ExperimentHarness& h) const {
                      {"context_exponent", context_exponent}},
                     std::string(kindName(entries_[e].kind)) + " " + entries_[e].name + " seed " +
                         std::to_string(seed)};
-    if (!controller.empty()) j.input["controller"] = controller;
+    if (!thesisController) j.input["controller"] = controller;
     return j;
   };
   auto runner = [this](const nlohmann::json& in) {
@@ -420,21 +410,16 @@ nlohmann::json FixedVsAdaptive::summary(const ExperimentOutcome& o) const {
       best = &g;
     }
   }
-  nlohmann::json j = {
-      {"robot", scenario_.robot->name},
-      {"track", scenario_.track->name},
-      {"library", options_.library},
-      {"seeds", options_.seeds},
-      {"max_time_s", options_.max_time_s},
-      {"library_cases", library_cases_},
-      {"runs", runs},
-      {"failed_runs", failed},
-      {"library_screening", screening},
-      {"controller",
-       {{"edr_inhibition",
-         options_.control.edr_inhibition == control::EdrInhibitionRule::Corner ? "corner" : "axes"},
-        {"lift_guard_s", options_.control.lift_guard_s},
-        {"lift_guard_margin", options_.control.lift_guard_margin}}}};
+  nlohmann::json j = {{"robot", scenario_.robot->name},
+                      {"track", scenario_.track->name},
+                      {"library", options_.library},
+                      {"seeds", options_.seeds},
+                      {"max_time_s", options_.max_time_s},
+                      {"library_cases", library_cases_},
+                      {"runs", runs},
+                      {"failed_runs", failed},
+                      {"library_screening", screening},
+                      {"controller", controllerJson(options_.control)}};
   j["best_fixed"] = best ? nlohmann::json{{"name", entries_[best->entry].name},
                                           {"kind", kindName(entries_[best->entry].kind)},
                                           {"overall_median", best->overall_median()},

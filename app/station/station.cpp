@@ -8,6 +8,12 @@
 
 namespace ebba::app {
 
+nlohmann::json controllerJson(const control::ControllerOptions& o) {
+  return {{"edr_inhibition", control::edrInhibitionName(o.edr_inhibition)},
+          {"lift_guard_s", o.lift_guard_s},
+          {"lift_guard_margin", o.lift_guard_margin}};
+}
+
 Station::Station(const Scenario& scenario, const StationOptions& options)
     : scenario_(scenario), options_(options) {
   sim_ = std::make_unique<sim::Simulation>(scenario_.robot, scenario_.track, options_.sim);

@@ -49,6 +49,10 @@ struct StationOptions {
   double map_overlay_period_s = 0.5;
 };
 
+// The walking controller's options beyond the thesis, as the reports of walk, run and
+// fixed-vs-adaptive give them: {edr_inhibition, lift_guard_s, lift_guard_margin}.
+nlohmann::json controllerJson(const control::ControllerOptions& o);
+
 // Where the robot is and what happened to it (ground truth: for scoring, not for control).
 struct StationStatus {
   double time_s = 0.0;

@@ -190,8 +190,8 @@ TEST(Cli, WalkTraceHasARowPerControlPeriodEndingWhereTheReportEnds) {
       run("walk --robot hexapod --track flat --velocity 0.1,0,0 --duration 1 --lift-guard 11");
   EXPECT_EQ(guard.status, 2) << guard.out;
   EXPECT_NE(guard.out.find("--lift-guard: 11 is out of range"), std::string::npos) << guard.out;
-  EXPECT_EQ(report["lift_guard"]["max_hold_s"], 0.0);  // off unless asked for
-  EXPECT_EQ(report["edr_inhibition"], "axes");         // the thesis' rule unless asked for
+  EXPECT_EQ(report["controller"]["lift_guard_s"], 0.0);       // off unless asked for
+  EXPECT_EQ(report["controller"]["edr_inhibition"], "axes");  // the thesis' rule unless asked for
   const Result rule = run(
       "walk --robot hexapod --track flat --velocity 0.1,0,0 --duration 1 --edr-inhibition diag");
   EXPECT_EQ(rule.status, 2) << rule.out;

@@ -407,4 +407,14 @@ TEST(EdrInhibition, CornerRuleIsTheThesisRuleForOneAxisAndFreesTheDiagonal) {
   const EdrInhibition low = edrInhibition(-1, 1, diag, thr, EdrInhibitionRule::Corner);
   EXPECT_FALSE(low.no_stretch);
   EXPECT_TRUE(low.no_crouch);
+  // The names the options and reports use, and back.
+  for (EdrInhibitionRule r : {EdrInhibitionRule::Axes, EdrInhibitionRule::Corner}) {
+    EdrInhibitionRule back =
+        r == EdrInhibitionRule::Axes ? EdrInhibitionRule::Corner : EdrInhibitionRule::Axes;
+    ASSERT_TRUE(parseEdrInhibition(edrInhibitionName(r), &back));
+    EXPECT_EQ(back, r);
+  }
+  EdrInhibitionRule unchanged = EdrInhibitionRule::Corner;
+  EXPECT_FALSE(parseEdrInhibition("Corner", &unchanged));
+  EXPECT_EQ(unchanged, EdrInhibitionRule::Corner);
 }
