@@ -459,11 +459,16 @@ def build_quadruped():
         tip_over=(45, 45),
         # The 19 behavior parameters as (min, max, default): thesis Table 7.1 (Charlie) where it
         # gives them, except step_length_z (0.1-0.4 m there; this model's legs are 0.44 m long,
-        # so 0.04-0.2 m); the rest chosen for this model. Default: single-leg walk, 4 s cycle.
+        # so 0.04-0.2 m) and the lower end of body_shift_z: Table 7.1's 0.40 - 0.44 m is the
+        # range of its flat-ground generation (quadruped_walk_grid.yaml keeps it), not how low
+        # the legs can carry the body; at 0.30 m (knees bent to 1.6 rad) the legs keep 0.14 m
+        # of stretch for a foot stepping down and the knees room to step up, which the DRC
+        # track's bricks and ridge need (resources/behaviors/quadruped_drc.yaml). The rest
+        # chosen for this model. Default: single-leg walk, 4 s cycle.
         behavior=[
             ("body_rot_roll", -0.2, 0.2, 0.0), ("body_rot_pitch", -0.2, 0.2, 0.0),
             ("body_rot_yaw", -0.2, 0.2, 0.0), ("body_shift_x", -0.06, 0.0, -0.03),
-            ("body_shift_y", -0.06, 0.06, 0.0), ("body_shift_z", 0.40, 0.44, 0.42),
+            ("body_shift_y", -0.06, 0.06, 0.0), ("body_shift_z", 0.30, 0.44, 0.42),
             ("com_cpg_scale", 0.0, 0.5, 0.5), ("phase_shift", 0.2, 1.0, 1.0),
             ("phase_shortage", 0.0, 0.9, 0.0), ("step_length_x", -0.25, 0.25, 0.0),
             ("step_length_y", -0.1, 0.1, 0.0), ("step_length_z", 0.04, 0.2, 0.08),
@@ -1201,7 +1206,7 @@ QUAD_INTRO = (
     "the head and the other of Charlie's 39 DOF. Segments: hip abduction link 0.04 m lateral offset, thigh "
     "0.18 m, shank 0.18 m, ankle segment 0.08 m (ankle axis to foot sphere centre), foot sphere radius "
     "0.025 m. Hips at x = +-0.28 m, y = +-0.125 m. The stand pose follows the thesis' Table 7.1 defaults: "
-    "body height 0.42 m (`body_shift_z` 0.40 .. 0.44), front-to-rear foot distance 0.55 m (`step_base_x`). "
+    "body height 0.42 m (`body_shift_z`: Table 7.1 varies it over 0.40 .. 0.44; the limits reach down to 0.30 m, where the bent legs keep room to step down and up, as the DRC track needs), front-to-rear foot distance 0.55 m (`step_base_x`). "
     "Leg order: fl, fr, rl, rr.")
 
 QUAD_CONV = """Joint frames: all joint frames of a leg are parallel to the body frame (no rotation in the
@@ -1283,6 +1288,17 @@ scoring:
 Without a `power` section the robot spends nothing (test robots). Errors name the file, the line and the
 field, e.g. `robot.yaml:57: field 'power.drives': driven joint 'fl_coxa' has no drive class`; the former
 `copper_loss_w_per_nm2` is rejected with a pointer to `power.drives`.
+
+### `robot.yaml`: mesh collisions (`collision_meshes`)
+
+`collision_meshes: trimesh` (the default) collides a URDF `<collision>` mesh (STL binary or
+ASCII, OBJ, PLY ASCII or binary little-endian, COLLADA: the visual scene's triangles, polylists
+and polygons with the node transforms and the asset's unit; at most 2,000,000 triangles) as an
+ODE trimesh;
+`collision_meshes: convex_hull` by the convex hull of its vertices (an ODE convex; a flat mesh
+has none and is an error), and `collision_meshes: box` by its axis-aligned bounding box in the
+mesh's frame (a fitted primitive). Any other value is an error naming the field. A mesh that cannot be read is an error naming the URDF line, the link and the mesh
+file's own line.
 
 ### `robot.yaml`: range sensors (`sensors.range`)
 

@@ -20,6 +20,7 @@
 #include "adaptation/case_base.h"
 #include "adaptation/knowledge_base.h"
 #include "adaptation/library_config.h"
+#include "adaptation/round_trip.h"
 #include "app/cli/cli.h"
 #include "app/cli/physics_args.h"
 #include "app/generation/knowledge_generation.h"
@@ -44,12 +45,41 @@ const char* kUsage =
     "  its obstacle scenes, all into FILE (created if missing). Progress goes to stderr. Run it\n"
     "  again (with the same options) after an interruption: finished recordings and generated\n"
     "  pairs are kept. The perception options apply to the recordings and the generation\n"
-    "  alike.";
+    "  alike. A recording's `controller: {edr_inhibition, lift_guard_s, lift_guard_margin}`\n"
+    "  gives the controller options its operator drives with (ebba walk --help).";
 
 struct Recording {
   std::string operator_name, track, schedule;
   long long seed = 0;
+  // The controller options the operator drove with (`ebba record` arguments; none: the
+  // thesis' controller).
+  std::vector<std::string> controller_args;
 };
+
+// A recording's optional `controller:` {edr_inhibition, lift_guard_s, lift_guard_margin}, as
+// the `ebba record` arguments, checked as `ebba record` checks them.
+std::vector<std::string> recordingControllerArgs(const YamlNode& c) {
+  c.requireKnownKeys({"edr_inhibition", "lift_guard_s", "lift_guard_margin"});
+  std::vector<std::string> a;
+  if (c.has("edr_inhibition")) a = {"--edr-inhibition", c["edr_inhibition"].asString()};
+  for (const auto& [key, flag] :
+       {std::pair<const char*, const char*>{"lift_guard_s", "--lift-guard"},
+        {"lift_guard_margin", "--lift-guard-margin"}}) {
+    if (c.has(key)) {
+      a.push_back(flag);
+      a.push_back(adaptation::roundTrip(c[key].asDouble()));
+    }
+  }
+  try {
+    Args args(a, "record");
+    control::ControllerOptions o;
+    controllerArgs(args, "record", o);
+    args.finish();
+  } catch (const InputError& e) {
+    c.fail(e.what());
+  }
+  return a;
+}
 
 struct Recipe {
   std::string file, description;
@@ -77,7 +107,7 @@ Recipe loadRecipe(const std::string& file) {
   if (!recs.isSequence() || recs.size() == 0) recs.fail("expected a non-empty list of recordings");
   for (size_t i = 0; i < recs.size(); ++i) {
     const YamlNode e = recs.at(i);
-    e.requireKnownKeys({"operator", "track", "schedule", "seed"});
+    e.requireKnownKeys({"operator", "track", "schedule", "seed", "controller"});
     Recording rec;
     rec.operator_name = e["operator"].asString();
     rec.track = e["track"].asString();
@@ -85,6 +115,7 @@ Recipe loadRecipe(const std::string& file) {
     rec.seed = e.get("seed", 0);
     if (rec.seed < 0) e["seed"].fail("must be >= 0");
     if (!pathExists(rec.schedule)) e["schedule"].fail("no such file: " + rec.schedule);
+    if (e.has("controller")) rec.controller_args = recordingControllerArgs(e["controller"]);
     for (const auto& o : r.recordings) {
       if (o.operator_name == rec.operator_name) e["operator"].fail("operator named twice");
     }
@@ -158,6 +189,7 @@ pid_t startRecording(const std::string& robot, const Recording& rec, const std::
         "--schedule", rec.schedule, "--seed",     std::to_string(rec.seed),
         "--label",    "standard"};
     a.insert(a.end(), perception.begin(), perception.end());
+    a.insert(a.end(), rec.controller_args.begin(), rec.controller_args.end());
     rc = commandRegistry()["record"].run(a);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "record: error: %s\n", e.what());

@@ -45,6 +45,7 @@ RecordRequest parse(const std::vector<std::string>& argv) {
   so.recorder.label = args.str("label", "");
   so.recorder.session = args.str("session", "");
   perceptionArgs(args, "record", so.station.evaluation);
+  controllerArgs(args, "record", so.station.control);
   args.finish();
   so.recording = true;
   return r;
@@ -86,13 +87,16 @@ int cmdRecord(const std::vector<std::string>& argv) {
 
 }  // namespace
 
-EBBA_COMMAND("record", "a scripted operator drives a track; experiences go into a library",
-             "ebba record --robot R --track T --library FILE --operator NAME --schedule FILE.yaml\n"
-             "            [--seed N=0] [--setup sim] [--label L] [--session S]\n"
-             "            [--perception sensed|ground-truth] [--perception-pose truth|odometry]\n"
-             "  The schedule (YAML): drive: follow-path|velocity, velocity: [vx, vy, vrot_deg_s],\n"
-             "  max_velocity, duration_s, changes: [{at_s | at_path_m, behavior: {name: value},\n"
-             "  preset: FILE.yaml, velocity: [..]}]. The library is created if missing.",
-             cmdRecord);
+EBBA_COMMAND(
+    "record", "a scripted operator drives a track; experiences go into a library",
+    "ebba record --robot R --track T --library FILE --operator NAME --schedule FILE.yaml\n"
+    "            [--seed N=0] [--setup sim] [--label L] [--session S]\n"
+    "            [--perception sensed|ground-truth] [--perception-pose truth|odometry]\n"
+    "            [--edr-inhibition axes|corner] [--lift-guard S=0] [--lift-guard-margin M]\n"
+    "  The controller options as ebba walk --help gives them (default: the thesis').\n"
+    "  The schedule (YAML): drive: follow-path|velocity, velocity: [vx, vy, vrot_deg_s],\n"
+    "  max_velocity, duration_s, changes: [{at_s | at_path_m, behavior: {name: value},\n"
+    "  preset: FILE.yaml, velocity: [..]}]. The library is created if missing.",
+    cmdRecord);
 
 }  // namespace ebba::app

@@ -20,9 +20,12 @@ actions:
     maximize: [ssm, dsa]
     minimize: [power, epd, vibration]
 behavior:
-  # Table 7.1: the eight parameters varied for CSA_Full; their robot limits are Table 7.1's.
+  # Table 7.1: the eight parameters varied for CSA_Full (on flat ground), and two an operator
+  # on obstacles needs (the DRC track's presets, resources/behaviors/quadruped_*.yaml): the
+  # stance width against tipping sideways and the body's pitch over the ridge of inclined
+  # bricks. Without them the configurator applies their defaults whatever it draws on.
   adaptable: [step_length_z, turn_rate, t_cycle, phase_shift, step_base_x, body_shift_x,
-              body_shift_z, com_cpg_scale]
+              body_shift_z, com_cpg_scale, step_base_y, body_rot_pitch]
   limits: {}
   defaults: {}
 context_limits:

@@ -3,7 +3,10 @@
 # obstacle scenes; the full scale is Table 7.1's grid (3^8 behaviors, the size of CSA_Walk).
 description: quadruped operator on drc and a grid over obstacle scenes
 recordings:
-  - {operator: drc_quadruped, track: drc, schedule: ../schedules/drc_quadruped.yaml, seed: 1}
+  # The operator drives with the corner rule and the lift guard (ebba walk --help): with the
+  # thesis' controller the quadruped tips over on the ridge of inclined bricks.
+  - {operator: drc_quadruped, track: drc, schedule: ../schedules/drc_quadruped.yaml, seed: 1,
+     controller: {edr_inhibition: corner, lift_guard_s: 1.0}}
 generation:
   scenarios: ../generation/obstacles.yaml
   grid:

@@ -92,12 +92,14 @@ TEST(LibraryConfig, ShippedHexapodHasTable51Limits) {
   EXPECT_EQ(c.behavior.limits(Param::body_shift_z).min, 0.12);
 }
 
-TEST(LibraryConfig, ShippedQuadrupedAdaptsTable71Parameters) {
+// Table 7.1's eight, and the stance width and body pitch of the DRC presets.
+TEST(LibraryConfig, ShippedQuadrupedAdaptsTable71ParametersAndTheObstaclePosture) {
   const LibraryConfig c = LibraryConfig::loadFile(LibraryConfig::fileFor("quadruped"));
   EXPECT_EQ(c.id_prefix, 'C');
-  EXPECT_EQ(c.adaptableCount(), 8);
-  for (const char* name : {"step_length_z", "turn_rate", "t_cycle", "phase_shift", "step_base_x",
-                           "body_shift_x", "body_shift_z", "com_cpg_scale"}) {
+  EXPECT_EQ(c.adaptableCount(), 10);
+  for (const char* name :
+       {"step_length_z", "turn_rate", "t_cycle", "phase_shift", "step_base_x", "body_shift_x",
+        "body_shift_z", "com_cpg_scale", "step_base_y", "body_rot_pitch"}) {
     EXPECT_TRUE(c.adaptable[paramIndex(name)]) << name;
   }
   EXPECT_FALSE(c.adaptable[paramIndex("step_length_x")]);

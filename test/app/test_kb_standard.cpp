@@ -165,6 +165,28 @@ TEST(KbStandard, BadRecipesAndLibrariesAreErrors) {
   EXPECT_NE(r.out.find(recipe + ":5"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("configurator.context_exponent"), std::string::npos) << r.out;
   EXPECT_FALSE(fs::exists(d / "x.ebba"));
+  // A recording's controller options are checked as `ebba record` checks them, naming the
+  // recipe's line and the field.
+  for (const auto& [controller, message] :
+       {std::pair<std::string, std::string>{"{edr_inhibition: diagonal}",
+                                            "--edr-inhibition must be axes or corner"},
+        {"{lift_guard_s: 20}", "--lift-guard"},
+        {"{lift_guard: 1}", "lift_guard"}}) {
+    std::ofstream(recipe) << "recordings:\n"
+                             "  - {operator: a, track: flat, schedule: "
+                          << kData << "/short_schedule.yaml,\n     controller: " << controller
+                          << "}\n"
+                          << "generation: {scenarios: " << kData
+                          << "/scenes.yaml, grid: {quick: " << kData
+                          << "/grid.yaml, full: " << kData << "/grid.yaml}}\n";
+    r = runCli("kb standard --robot hexapod --library " + (d / "x.ebba").string() + " --recipe " +
+               recipe);
+    EXPECT_EQ(r.status, 2) << controller << r.out;
+    EXPECT_NE(r.out.find(recipe + ":3"), std::string::npos) << controller << r.out;
+    EXPECT_NE(r.out.find("controller"), std::string::npos) << controller << r.out;
+    EXPECT_NE(r.out.find(message), std::string::npos) << controller << r.out;
+    EXPECT_FALSE(fs::exists(d / "x.ebba"));
+  }
   // A library of the other robot is refused before anything runs.
   const std::string quad = (d / "quad.ebba").string();
   ASSERT_EQ(runCli("kb create --robot quadruped --library " + quad).status, 0);

@@ -22,8 +22,14 @@ constexpr int kPower = static_cast<int>(PerformanceFeature::power);
 
 LibraryConfig config(bool table71) {
   LibraryConfig c = LibraryConfig::loadFile(LibraryConfig::fileFor("quadruped"));
-  if (table71) return c;  // the shipped library: Table 7.1's eight parameters
   c.adaptable.fill(false);
+  if (table71) {  // Table 7.1's eight parameters (the shipped library adds two more)
+    for (Param p :
+         {Param::step_length_z, Param::turn_rate, Param::t_cycle, Param::phase_shift,
+          Param::step_base_x, Param::body_shift_x, Param::body_shift_z, Param::com_cpg_scale})
+      c.adaptable[static_cast<int>(p)] = true;
+    return c;
+  }
   for (Param p : {Param::step_length_x, Param::t_cycle, Param::step_length_z})
     c.adaptable[static_cast<int>(p)] = true;
   return c;
