@@ -1,6 +1,7 @@
 # The quadruped's quick standard grid (`ebba kb standard --scale quick`): four of Table 7.1's
 # parameters, 2 values each (16 behaviors; the body at 0.30 m, below Table 7.1's range, as the
-# obstacle courses need), 10 % noise, the others from quadruped_walk_base.yaml;
+# obstacle courses need), 10 % noise, the others from quadruped_obstacle_base.yaml (the DRC
+# presets' posture);
 # the full scale uses quadruped_walk_grid.yaml (Table 7.1, 3^8 behaviors, thesis-sized).
 description: quadruped cycle time, gait, foot lift and body height (quick standard)
 parameters:
@@ -9,6 +10,6 @@ parameters:
   step_length_z: {values: [0.08, 0.14]}
   body_shift_z: {values: [0.3, 0.4]}
 noise: 0.1
-base: quadruped_walk_base.yaml
+base: quadruped_obstacle_base.yaml
 evaluation_s: 16
 warmup_cycles: 1
