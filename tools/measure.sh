@@ -25,7 +25,7 @@ TMP="$(mktemp -d "${TMPDIR:-/tmp}/ebba_measure.XXXXXX")"
 trap 'rm -rf "$TMP"' EXIT
 
 SECTIONS=(physics station standing walking generation case_base regression adaptation model
-  operators learning model_based gui)
+  operators learning model_based quadruped_drc gui)
 
 machine() {
   local cpu
@@ -173,6 +173,34 @@ section_model_based() {
     --scenarios resources/generation/flat.yaml --library "$lib" --jobs 2 --quiet
   row "Model-based: follow the velocity profile" "$EBBA" run --robot quadruped --track flat \
     --mode model --library "$lib" --profile resources/profiles/velocity_steps.yaml
+}
+
+section_quadruped_drc() {  # README: The quadruped on drc
+  local std="$TMP/quadruped_std.ebba" empty="$TMP/quadruped_empty.ebba" lib seed
+  local opts=(--edr-inhibition corner --lift-guard 1)
+  for seed in 1 2 3 4 5; do
+    row "Quadruped: the DRC operator records on drc, seed $seed" "$EBBA" record \
+      --robot quadruped --track drc --library "$TMP/op_$seed.ebba" --operator drc_quadruped \
+      --schedule resources/schedules/drc_quadruped.yaml --seed "$seed" "${opts[@]}"
+  done
+  row "Quadruped: the quick standard knowledge base" "$EBBA" kb standard --robot quadruped \
+    --library "$std" --scale quick --jobs 2
+  row "Quadruped: the quick standard knowledge base's figures" "$EBBA" kb stats --library "$std"
+  "$EBBA" kb create --robot quadruped --library "$empty" >/dev/null
+  for seed in 1 2 3 4 5; do
+    lib="$TMP/cbr_$seed.ebba"
+    cp "$std" "$lib"
+    row "Quadruped: case-based on drc, quick standard base, seed $seed" "$EBBA" run \
+      --robot quadruped --track drc --mode cbr --library "$lib" --max-time 900 --seed "$seed" \
+      "${opts[@]}"
+  done
+  for seed in 1 2 3; do
+    lib="$TMP/empty_$seed.ebba"
+    cp "$empty" "$lib"
+    row "Quadruped: case-based on drc, empty library, seed $seed" "$EBBA" run \
+      --robot quadruped --track drc --mode cbr --library "$lib" --max-time 900 --seed "$seed" \
+      "${opts[@]}"
+  done
 }
 
 section_gui() {
