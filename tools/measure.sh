@@ -187,20 +187,19 @@ section_quadruped_drc() {  # README: The quadruped on drc
     --library "$std" --scale quick --jobs 2
   row "Quadruped: the quick standard knowledge base's figures" "$EBBA" kb stats --library "$std"
   "$EBBA" kb create --robot quadruped --library "$empty" >/dev/null
-  for seed in 1 2 3 4 5; do
-    lib="$TMP/cbr_$seed.ebba"
-    cp "$std" "$lib"
-    row "Quadruped: case-based on drc, quick standard base, seed $seed" "$EBBA" run \
-      --robot quadruped --track drc --mode cbr --library "$lib" --max-time 900 --seed "$seed" \
-      "${opts[@]}"
-  done
-  for seed in 1 2 3; do
-    lib="$TMP/empty_$seed.ebba"
-    cp "$empty" "$lib"
-    row "Quadruped: case-based on drc, empty library, seed $seed" "$EBBA" run \
-      --robot quadruped --track drc --mode cbr --library "$lib" --max-time 900 --seed "$seed" \
-      "${opts[@]}"
-  done
+  # quadruped_cbr_runs LIBRARY NAME SEEDS...: one case-based run per seed, each on its own copy
+  quadruped_cbr_runs() {
+    local from="$1" name="$2"
+    shift 2
+    for seed in "$@"; do
+      lib="$TMP/cbr_${seed}_$(basename "$from")"
+      cp "$from" "$lib"
+      row "Quadruped: case-based on drc, $name, seed $seed" "$EBBA" run --robot quadruped \
+        --track drc --mode cbr --library "$lib" --max-time 900 --seed "$seed" "${opts[@]}"
+    done
+  }
+  quadruped_cbr_runs "$std" "quick standard base" 1 2 3 4 5
+  quadruped_cbr_runs "$empty" "empty library" 1 2 3
 }
 
 section_gui() {
