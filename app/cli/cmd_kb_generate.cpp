@@ -29,6 +29,9 @@ const char* kUsage =
     "                 [--shard I/N] [--progress-file FILE.json]\n"
     "                 [--step S] [--iterations N] [--stepper quickstep|exact] (physics)\n"
     "                 [--perception sensed|ground-truth] [--perception-pose truth|odometry]\n"
+    "                 [--edr-inhibition axes|corner] [--lift-guard S=0] [--lift-guard-margin "
+    "M=0.02]\n"
+    "                 (the controller every pair walks with: ebba walk --help)\n"
     "       ebba kb generate ... --library FILE --slurm [--array N=10] [--partition P]\n"
     "                 [--time HH:MM:SS] [--cpus-per-task C=1] [--slurm-dir DIR=FILE.slurm]\n"
     "                 [--max-resubmits N=3] [--poll S=10] [--sbatch-args=\"--opt=v ...\"]\n"
@@ -95,6 +98,7 @@ int runSlurm(Args& args, GenerationOptions o) {
   }
   for (const auto& a : physicsArgList(o.physics)) s.task_command.push_back(a);
   for (const auto& a : perceptionArgList(o.evaluation)) s.task_command.push_back(a);
+  for (const auto& a : controllerArgList(o.control)) s.task_command.push_back(a);
   o.library = absolute(o.library);
   SlurmGeneration slurm(o, s);
   const SlurmSummary r = slurm.run();
@@ -139,6 +143,7 @@ int cmdKbGenerate(const std::vector<std::string>& argv) {
   o.progress_period_s = args.num("progress-every", 1.0, 0.1, 86400.0);
   o.physics = physicsArgs(args, "kb generate");
   perceptionArgs(args, "kb generate", o.evaluation);
+  controllerArgs(args, "kb generate", o.control);
   const std::string shard = args.str("shard", "");
   if (!shard.empty()) parseShard(shard, &o.shard_index, &o.shard_count);
   o.progress_file = args.str("progress-file", "");

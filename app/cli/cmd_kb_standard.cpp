@@ -46,7 +46,8 @@ const char* kUsage =
     "  again (with the same options) after an interruption: finished recordings and generated\n"
     "  pairs are kept. The perception options apply to the recordings and the generation\n"
     "  alike. A recording's `controller: {edr_inhibition, lift_guard_s, lift_guard_margin}`\n"
-    "  gives the controller options its operator drives with (ebba walk --help).";
+    "  gives the controller options its operator drives with (ebba walk --help), the\n"
+    "  generation's `controller:` those every generated pair walks with.";
 
 struct Recording {
   std::string operator_name, track, schedule;
@@ -56,9 +57,9 @@ struct Recording {
   std::vector<std::string> controller_args;
 };
 
-// A recording's optional `controller:` {edr_inhibition, lift_guard_s, lift_guard_margin}, as
-// the `ebba record` arguments, checked as `ebba record` checks them.
-std::vector<std::string> recordingControllerArgs(const YamlNode& c) {
+// A recording's or the generation's optional `controller:` {edr_inhibition, lift_guard_s,
+// lift_guard_margin}, as the `ebba record` arguments, checked as `ebba record` checks them.
+std::vector<std::string> controllerEntryArgs(const YamlNode& c) {
   c.requireKnownKeys({"edr_inhibition", "lift_guard_s", "lift_guard_margin"});
   std::vector<std::string> a;
   if (c.has("edr_inhibition")) a = {"--edr-inhibition", c["edr_inhibition"].asString()};
@@ -86,6 +87,8 @@ struct Recipe {
   std::vector<Recording> recordings;
   std::string scenarios;
   std::map<std::string, std::string> grids;  // scale -> grid file
+  // generation.controller: the controller every generated pair walks with (the thesis' if none).
+  control::ControllerOptions generation_control;
   // configurator.context_exponent: measured for this knowledge, stored in the library
   // (BehaviorLibrary::setContextExponent) for the case-based configurator.
   std::optional<double> context_exponent;
@@ -115,14 +118,14 @@ Recipe loadRecipe(const std::string& file) {
     rec.seed = e.get("seed", 0);
     if (rec.seed < 0) e["seed"].fail("must be >= 0");
     if (!pathExists(rec.schedule)) e["schedule"].fail("no such file: " + rec.schedule);
-    if (e.has("controller")) rec.controller_args = recordingControllerArgs(e["controller"]);
+    if (e.has("controller")) rec.controller_args = controllerEntryArgs(e["controller"]);
     for (const auto& o : r.recordings) {
       if (o.operator_name == rec.operator_name) e["operator"].fail("operator named twice");
     }
     r.recordings.push_back(rec);
   }
   const YamlNode g = y["generation"];
-  g.requireKnownKeys({"scenarios", "grid"});
+  g.requireKnownKeys({"scenarios", "grid", "controller"});
   r.scenarios = relativeTo(file, g["scenarios"].asString());
   if (!pathExists(r.scenarios)) g["scenarios"].fail("no such file: " + r.scenarios);
   const YamlNode grid = g["grid"];
@@ -131,6 +134,11 @@ Recipe loadRecipe(const std::string& file) {
     const std::string f = relativeTo(file, grid[scale].asString());
     if (!pathExists(f)) grid[scale].fail("no such file: " + f);
     r.grids[scale] = f;
+  }
+  if (g.has("controller")) {
+    Args args(controllerEntryArgs(g["controller"]), "kb standard");
+    controllerArgs(args, "kb standard", r.generation_control);
+    args.finish();
   }
   if (y.has("configurator")) {
     const YamlNode c = y["configurator"];
@@ -357,6 +365,7 @@ GenerationSummary generate(const StandardRequest& r, const Recipe& recipe) {
   o.seed = static_cast<std::uint64_t>(r.seed);
   o.label = "standard";
   o.evaluation = r.evaluation;
+  o.control = recipe.generation_control;
   KnowledgeGeneration gen(o);
   std::fprintf(stderr, "kb standard: generating %zu behaviors x %zu scenes (%s, %s)\n",
                gen.behaviors().count(), gen.scenes().count(),

@@ -41,12 +41,15 @@ std::string physicsUsage() {
   return buf;
 }
 
+namespace {
+std::string num(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return std::string(buf);
+}
+}  // namespace
+
 std::vector<std::string> physicsArgList(const sim::PhysicsParams& p) {
-  auto num = [](double v) {
-    char buf[40];
-    std::snprintf(buf, sizeof buf, "%.17g", v);
-    return std::string(buf);
-  };
   return {"--step",          num(p.step_s),
           "--iterations",    std::to_string(p.iterations),
           "--stepper",       stepperName(p.stepper),
@@ -88,6 +91,12 @@ void controllerArgs(Args& args, const std::string& command, control::ControllerO
   if (!control::parseEdrInhibition(rule, &o.edr_inhibition)) {
     throw InputError(command + ": --edr-inhibition must be axes or corner, got '" + rule + "'");
   }
+}
+
+std::vector<std::string> controllerArgList(const control::ControllerOptions& o) {
+  return {"--edr-inhibition",    control::edrInhibitionName(o.edr_inhibition),
+          "--lift-guard",        num(o.lift_guard_s),
+          "--lift-guard-margin", num(o.lift_guard_margin)};
 }
 
 std::string stepperName(sim::Stepper s) {

@@ -36,6 +36,9 @@ std::string perceptionUsage();
 // --lift-guard S (0 .. 10 s, 0 off) and --lift-guard-margin M (-0.1 .. 0.2 m), and the EDR's
 // inhibition rule, --edr-inhibition axes|corner. Throws InputError naming the option.
 void controllerArgs(Args& args, const std::string& command, control::ControllerOptions& o);
+// The options that give o's controller options (those controllerArgs reads, in full precision) to
+// another ebba command.
+std::vector<std::string> controllerArgList(const control::ControllerOptions& o);
 
 // "quickstep" or "exact".
 std::string stepperName(sim::Stepper s);

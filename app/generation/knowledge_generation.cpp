@@ -165,6 +165,12 @@ KnowledgeGeneration::KnowledgeGeneration(const GenerationOptions& options)
     content.precision(17);
     content << base_.robot->name << "|" << options_.setup << "|" << g.evaluation_s << "|"
             << g.warmup_cycles << "|" << options_.seed << "|";
+    // The controller options take part only where they are not the thesis' controller, so that
+    // the keys of libraries generated before they existed stay valid.
+    const nlohmann::json ctrl = controllerJson(options_.control);
+    if (ctrl != controllerJson(control::ControllerOptions{})) {
+      content << "controller " << ctrl.dump() << "|";
+    }
     for (double v : behaviors_[b].values) content << v << ",";
     for (size_t s = 0; s < scenes_.count(); ++s) {
       if (shardOf(b, s, options_.shard_count) != options_.shard_index) continue;
@@ -188,6 +194,7 @@ PairResult KnowledgeGeneration::evaluate(const WorkUnit& unit,
   opt.sim.seed = options_.seed;
   opt.sim.physics = options_.physics;
   opt.evaluation = options_.evaluation;
+  opt.control = options_.control;
   Station st(sc, opt);
   PairResult res;
   int skip = generator_.grid().warmup_cycles;

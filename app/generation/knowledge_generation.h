@@ -15,6 +15,7 @@
 #include "app/generation/scenario_generator.h"
 #include "app/station/evaluation_pipeline.h"
 #include "app/station/scenario.h"
+#include "control/walking_controller.h"
 #include "sim/world.h"
 
 namespace ebba::app {
@@ -34,6 +35,10 @@ struct GenerationOptions {
   long long max_pairs = 0;     // stop after this many pairs of this run (0: all); tests, benchmarks
   sim::PhysicsParams physics;  // step, solver and iterations of every evaluation
   EvaluationOptions evaluation;  // the self-evaluation of every pair (perception)
+  // The walking controller's options beyond the thesis (ebba walk: the EDR's inhibition rule,
+  // the lift guard) every pair is walked with; the thesis' controller by default. A library is
+  // best generated with the controller it is run with.
+  control::ControllerOptions control;
   // Sharding: this run evaluates shard `shard_index` of `shard_count` (shardOf) into its own
   // library; the shards' libraries merged give the library of one unsharded run.
   int shard_index = 0, shard_count = 1;

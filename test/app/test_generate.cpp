@@ -25,6 +25,7 @@
 #include "app/generation/scenario_generator.h"
 #include "app/station/experience_recorder.h"
 #include "app/station/scenario.h"
+#include "cli_run.h"
 #include "core/input_error.h"
 #include "core/resources.h"
 #include "generation_test_util.h"
@@ -369,6 +370,49 @@ TEST(Generate, OnePairIsTaggedAndKeyed) {
   const auto done = gen.doneKeys();
   EXPECT_EQ(done, (std::set<std::string>{gen.units()[0].key, gen.units()[3].key}));
   EXPECT_EQ(readText(gen.sidecarPath()), gen.units()[3].key + "\n");
+}
+
+// The controller options beyond the thesis (the corner rule, the lift guard) reach every pair's
+// walk and its key: a library generated with them is not resumed by a run without them, and
+// the thesis' controller keeps the keys it had before the options existed.
+TEST(Generate, ControllerOptionsReachEveryPairAndItsKey) {
+  GenerationOptions o;
+  o.robot = "quadruped";
+  o.grid_file = writeFile("ebba_gen_ctrl_grid.yaml",
+                          "parameters:\n  t_cycle: {values: [3]}\nvelocity: [0.05, 0, 0]\n"
+                          "evaluation_s: 14\n");
+  o.scenarios_file = writeFile("ebba_gen_ctrl_scenes.yaml",
+                               "length: 4\nscenarios:\n  - {kind: slope, angles_deg: [15]}\n");
+  o.library = freshLibrary("ebba_gen_ctrl.ebba");
+  const KnowledgeGeneration thesis(o);
+  GenerationOptions g = o;
+  g.control.edr_inhibition = control::EdrInhibitionRule::Corner;
+  g.control.lift_guard_s = 1.0;
+  const KnowledgeGeneration guarded(g);
+  ASSERT_EQ(thesis.units().size(), 1u);
+  ASSERT_EQ(guarded.units().size(), 1u);
+  EXPECT_NE(thesis.units()[0].key, guarded.units()[0].key);
+  EXPECT_EQ(KnowledgeGeneration(g).units()[0].key, guarded.units()[0].key);
+  // Options equal to the thesis' controller are no change of content.
+  GenerationOptions same = o;
+  same.control.lift_guard_s = 0.0;
+  EXPECT_EQ(KnowledgeGeneration(same).units()[0].key, thesis.units()[0].key);
+  // The pair walks with them: on the 15 deg slope the walks differ.
+  const PairResult a = thesis.evaluate(thesis.units()[0]);
+  const PairResult b = guarded.evaluate(guarded.units()[0]);
+  ASSERT_FALSE(a.experiences.empty());
+  ASSERT_FALSE(b.experiences.empty());
+  bool differ = a.experiences.size() != b.experiences.size();
+  for (size_t i = 0; !differ && i < a.experiences.size(); ++i) {
+    differ = a.experiences[i].p != b.experiences[i].p;
+  }
+  EXPECT_TRUE(differ);
+  // The CLI names a bad option.
+  const CliResult r =
+      runCli("kb generate --robot quadruped --grid " + o.grid_file + " --scenarios " +
+             o.scenarios_file + " --library " + o.library + " --edr-inhibition diagonal");
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find("--edr-inhibition must be axes or corner"), std::string::npos) << r.out;
 }
 
 namespace {

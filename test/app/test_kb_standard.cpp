@@ -187,6 +187,19 @@ TEST(KbStandard, BadRecipesAndLibrariesAreErrors) {
     EXPECT_NE(r.out.find(message), std::string::npos) << controller << r.out;
     EXPECT_FALSE(fs::exists(d / "x.ebba"));
   }
+  // So are the generation's, naming its line.
+  std::ofstream(recipe) << "recordings:\n"
+                           "  - {operator: a, track: flat, schedule: "
+                        << kData << "/short_schedule.yaml}\n"
+                        << "generation: {scenarios: " << kData
+                        << "/scenes.yaml, grid: {quick: " << kData << "/grid.yaml, full: " << kData
+                        << "/grid.yaml},\n  controller: {lift_guard_s: -1}}\n";
+  r = runCli("kb standard --robot hexapod --library " + (d / "x.ebba").string() + " --recipe " +
+             recipe);
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find(recipe + ":4"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("--lift-guard"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(d / "x.ebba"));
   // A library of the other robot is refused before anything runs.
   const std::string quad = (d / "quad.ebba").string();
   ASSERT_EQ(runCli("kb create --robot quadruped --library " + quad).status, 0);
