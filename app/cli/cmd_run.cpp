@@ -8,6 +8,7 @@
 #include "adaptation/case_base.h"
 #include "app/cli/cli.h"
 #include "app/cli/physics_args.h"
+#include "app/cli/walk_trace.h"
 #include "app/station/session.h"
 #include "app/station/velocity_profile.h"
 #include "core/input_error.h"
@@ -16,7 +17,7 @@ namespace ebba::app {
 namespace {
 
 struct RunRequest {
-  std::string robot, track, profile, report;
+  std::string robot, track, profile, report, trace;
   long long seed = 0;
   double max_time = 600.0;
   double live_s = 0.0;  // > 0: one line of the current scores to stderr every live_s sim seconds
@@ -57,6 +58,7 @@ RunRequest parse(const std::vector<std::string>& argv) {
   so.model_file = args.str("model", "");
   r.seed = args.integer("seed", 0, 0, (1LL << 53));
   r.report = args.str("report", "");
+  r.trace = args.str("trace", "");
   r.max_time = args.num("max-time", 600.0, 1.0, 86400.0);
   r.live_s = args.num("live", 0.0, 0.0, 86400.0);
   so.station.follow.max_velocity_x = args.num("max-velocity", 0.1, 0.01, 1.0);
@@ -103,10 +105,12 @@ nlohmann::json compute(const RunRequest& r, bool& diverged) {
     logged = b;
     behaviors.push_back({{"t_s", s.station().time()}, {"behavior", behaviorJson(b)}});
   };
+  WalkTrace trace(r.trace);
   const auto t0 = std::chrono::steady_clock::now();
   double nextLive = r.live_s;
   const Session::DriveResult res = session.drive(endTime, !useProfile, [&](Session& s) {
     logBehavior(s);
+    trace.sample(s.station());
     if (profile) profile->update(s.station());
     if (r.live_s > 0.0 && s.station().time() >= nextLive) {
       nextLive += r.live_s;
@@ -120,6 +124,8 @@ nlohmann::json compute(const RunRequest& r, bool& diverged) {
     }
   });
   logBehavior(session);
+  trace.sample(station);
+  trace.close();
   diverged = res.diverged;
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const auto view = session.view();
@@ -187,7 +193,8 @@ EBBA_COMMAND(
     "ebba run --robot R --track T --library FILE [--mode cbr|model] [--model FILE]\n"
     "         [--k 3] [--context-exponent G] [--learn] [--wait-for-evaluation]\n"
     "         [--prio PRESET|FILE]\n"
-    "         [--profile FILE.yaml] [--seed N] [--report out.json] [--max-time S=600]\n"
+    "         [--profile FILE.yaml] [--seed N] [--report out.json] [--trace out.csv]\n"
+    "         [--max-time S=600]\n"
     "         [--max-velocity VX=0.1] [--setup sim] [--operator NAME]\n"
     "         [--optimizer cmaes|pso] [--no-uncertainty] [--model-posterior targets|sparse]\n"
     "         [--velocity-source experience|eq39|hybrid] [--live S]\n"
@@ -202,7 +209,8 @@ EBBA_COMMAND(
     "  --context-exponent G: case-based, s_c = s_a s_z^G (1: the thesis' eq. 5.2; 20\n"
     "    makes the state context decide between cases, README). Default: the library's\n"
     "    (`ebba kb standard` writes its recipe's; kb stats shows it), else 1.\n"
-    "  --live S: the current scores on stderr every S seconds of simulated time.",
+    "  --live S: the current scores on stderr every S seconds of simulated time.\n"
+    "  --trace: one CSV row per control period, as ebba walk --trace writes it.",
     cmdRun);
 
 }  // namespace ebba::app

@@ -9,6 +9,7 @@
 
 #include "app/cli/cli.h"
 #include "app/cli/physics_args.h"
+#include "app/cli/walk_trace.h"
 #include "app/station/session.h"
 #include "app/station/walk_stats.h"
 #include "core/input_error.h"
@@ -59,55 +60,6 @@ WalkRequest parse(const std::vector<std::string>& argv) {
   so.reset_on_failure = false;  // report where and how often it fell, without help
   return r;
 }
-
-// The trace of --trace: one CSV row per control period, what a researcher needs to see how and
-// where the robot fell (the base pose, the belly and leg-segment contacts, the tip-over flag).
-class WalkTrace {
- public:
-  explicit WalkTrace(const std::string& path) : path_(path) {
-    if (path.empty()) return;
-    f_.open(path, std::ios::binary | std::ios::trunc);
-    if (!f_)
-      throw InputError(path, 0, std::string("--trace: cannot write: ") + std::strerror(errno));
-    f_ << "t_s,x,y,z,roll_deg,pitch_deg,yaw_deg,vx_cmd,vrot_cmd_deg,stance_feet,belly_contact,"
-          "leg_contact,tipped,falls,legs\n";
-  }
-  void sample(Station& st) {
-    if (!f_.is_open()) return;
-    const StationStatus& s = st.status();
-    const Eigen::Vector3d rpy = s.base.rpy() * rad2deg(1.0);
-    const sim::Robot& robot = st.simulation().robot();
-    int stance = 0;
-    for (const auto& force : robot.sensors().foot_force) stance += force.norm() > 1.0 ? 1 : 0;
-    // One letter per leg: its phase (S stance, L lift, H shift, D down), upper case while the
-    // controller senses its contact, then '!' where its inverse kinematics missed the target.
-    std::string legs;
-    for (const auto& l : st.controller().legs()) {
-      const char c = l.phase == control::LimbPhase::Stance  ? 's'
-                     : l.phase == control::LimbPhase::Lift  ? 'l'
-                     : l.phase == control::LimbPhase::Shift ? 'h'
-                                                            : 'd';
-      legs += l.contact ? static_cast<char>(c - 'a' + 'A') : c;
-      if (!l.ik_ok) legs += '!';
-    }
-    char row[320];
-    std::snprintf(
-        row, sizeof row, "%.3f,%.4f,%.4f,%.4f,%.3f,%.3f,%.3f,%.4f,%.3f,%d,%d,%d,%d,%d,%s\n",
-        st.time(), s.base.position.x(), s.base.position.y(), s.base.position.z(), rpy.x(), rpy.y(),
-        rpy.z(), s.command.vx, rad2deg(s.command.vrot), stance, robot.bodyTouchesGround() ? 1 : 0,
-        robot.legSegmentTouches() ? 1 : 0, s.tipped ? 1 : 0, s.falls, legs.c_str());
-    f_ << row;
-  }
-  void close() {
-    if (!f_.is_open()) return;
-    f_.close();
-    if (!f_) throw InputError(path_, 0, "--trace: the file could not be written in full");
-  }
-
- private:
-  std::string path_;
-  std::ofstream f_;
-};
 
 // The report, and whether the physics diverged.
 nlohmann::json compute(const WalkRequest& r, bool& diverged) {

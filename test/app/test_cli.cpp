@@ -33,6 +33,51 @@ std::string tempFile(const std::string& name, const std::string& text) {
 
 }  // namespace
 
+// `run --trace` writes what `walk --trace` writes, for the configurator's walk: one row per
+// control period to the run's end, where the report says the robot is; a path that cannot be
+// written is refused naming --trace.
+TEST(Cli, RunTraceHasARowPerControlPeriodEndingWhereTheRunEnds) {
+  const fs::path dir = fs::temp_directory_path() / "ebba_run_trace";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string lib = (dir / "empty.ebba").string();
+  ASSERT_EQ(run("kb create --robot hexapod --library " + lib).status, 0);
+  const std::string trace = (dir / "t.csv").string();
+  const std::string report = (dir / "r.json").string();
+  const Result r = run("run --robot hexapod --track flat --mode cbr --library " + lib +
+                       " --max-time 2 --seed 1 --report " + report + " --trace " + trace);
+  ASSERT_EQ(r.status, 0) << r.out;
+  std::ifstream in(trace);
+  std::string line;
+  ASSERT_TRUE(std::getline(in, line));
+  EXPECT_EQ(line,
+            "t_s,x,y,z,roll_deg,pitch_deg,yaw_deg,vx_cmd,vrot_cmd_deg,stance_feet,belly_contact,"
+            "leg_contact,tipped,falls,legs");
+  std::vector<std::string> last;
+  size_t rows = 0;
+  double firstX = 0.0;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
+    ASSERT_EQ(cells.size(), 15u) << line;
+    if (rows == 0) firstX = std::stod(cells[1]);
+    last = cells;
+    ++rows;
+  }
+  // 200 periods of 10 ms, and the final state once more.
+  EXPECT_EQ(rows, 201u);
+  EXPECT_NEAR(std::stod(last[0]), 2.0, 1e-9);
+  EXPECT_NEAR(std::stod(last[7]), 0.1, 1e-9);    // the follower's command, at --max-velocity
+  EXPECT_GT(std::stod(last[1]) - firstX, 0.02);  // walking along the path
+  EXPECT_EQ(last[13], "0");
+  const Result bad =
+      run("run --robot hexapod --track flat --library " + lib + " --trace /nonexistent/dir/t.csv");
+  EXPECT_EQ(bad.status, 2) << bad.out;
+  EXPECT_NE(bad.out.find("--trace"), std::string::npos) << bad.out;
+  fs::remove_all(dir);
+}
+
 TEST(Cli, SimPrintsTheDocumentedJson) {
   const Result r = run("sim --robot quadruped --track flat --duration 0.5 --seed 3", false);
   ASSERT_EQ(r.status, 0) << r.out;
