@@ -198,7 +198,7 @@ section_quadruped_drc() {  # README: The quadruped on drc
         --track drc --mode cbr --library "$lib" --max-time 900 --seed "$seed" "${opts[@]}"
     done
   }
-  quadruped_cbr_runs "$std" "quick standard base" 1 2 3 4 5
+  quadruped_cbr_runs "$std" "quick standard base" 1 2 3 4 5 6 7 8 9 10
   quadruped_cbr_runs "$empty" "empty library" 1 2 3
 }
 

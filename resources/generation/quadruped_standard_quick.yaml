@@ -11,5 +11,7 @@ parameters:
   body_shift_z: {values: [0.3, 0.4]}
 noise: 0.1
 base: quadruped_obstacle_base.yaml
-evaluation_s: 16
+# 24 s: with the lift guard the recipe's pairs walk with, a 5 s cycle's lifts wait for the
+# COM, and 16 s left a third of the pairs without a cycle after the warm-up.
+evaluation_s: 24
 warmup_cycles: 1

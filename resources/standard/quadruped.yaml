@@ -9,6 +9,9 @@ recordings:
      controller: {edr_inhibition: corner, lift_guard_s: 1.0}}
 generation:
   scenarios: ../generation/obstacles.yaml
+  # The pairs walk with the controller the operator drives with and the runs are made with
+  # (README: the quadruped on drc), so that what a behavior scored is what it does there.
+  controller: {edr_inhibition: corner, lift_guard_s: 1.0}
   grid:
     quick: ../generation/quadruped_standard_quick.yaml  # 16 behaviors x 21 scenes
     full: ../generation/quadruped_walk_grid.yaml        # 6561 behaviors x 21 scenes
