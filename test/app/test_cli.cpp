@@ -25,6 +25,26 @@ Result run(const std::string& args, bool with_stderr = true) {
   return runCli(args, with_stderr);
 }
 
+// The walk trace's header (`walk --trace`, `run --trace`).
+const char* kTraceHeader =
+    "t_s,x,y,z,roll_deg,pitch_deg,yaw_deg,vx_cmd,vrot_cmd_deg,stance_feet,belly_contact,"
+    "leg_contact,tipped,falls,legs";
+
+// A CSV file's header line (into `header`) and its rows split at commas.
+std::vector<std::vector<std::string>> readCsv(const std::string& path, std::string* header) {
+  std::ifstream in(path);
+  std::vector<std::vector<std::string>> rows;
+  header->clear();
+  if (!std::getline(in, *header)) return rows;
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
 std::string tempFile(const std::string& name, const std::string& text) {
   const fs::path p = fs::temp_directory_path() / name;
   std::ofstream(p) << text;
@@ -47,26 +67,14 @@ TEST(Cli, RunTraceHasARowPerControlPeriodEndingWhereTheRunEnds) {
   const Result r = run("run --robot hexapod --track flat --mode cbr --library " + lib +
                        " --max-time 2 --seed 1 --report " + report + " --trace " + trace);
   ASSERT_EQ(r.status, 0) << r.out;
-  std::ifstream in(trace);
-  std::string line;
-  ASSERT_TRUE(std::getline(in, line));
-  EXPECT_EQ(line,
-            "t_s,x,y,z,roll_deg,pitch_deg,yaw_deg,vx_cmd,vrot_cmd_deg,stance_feet,belly_contact,"
-            "leg_contact,tipped,falls,legs");
-  std::vector<std::string> last;
-  size_t rows = 0;
-  double firstX = 0.0;
-  while (std::getline(in, line)) {
-    std::vector<std::string> cells;
-    std::stringstream ss(line);
-    for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
-    ASSERT_EQ(cells.size(), 15u) << line;
-    if (rows == 0) firstX = std::stod(cells[1]);
-    last = cells;
-    ++rows;
-  }
+  std::string header;
+  const auto rows = readCsv(trace, &header);
+  EXPECT_EQ(header, kTraceHeader);
+  for (const auto& cells : rows) ASSERT_EQ(cells.size(), 15u);
   // 200 periods of 10 ms, and the final state once more.
-  EXPECT_EQ(rows, 201u);
+  ASSERT_EQ(rows.size(), 201u);
+  const double firstX = std::stod(rows.front()[1]);
+  const std::vector<std::string>& last = rows.back();
   EXPECT_NEAR(std::stod(last[0]), 2.0, 1e-9);
   EXPECT_NEAR(std::stod(last[7]), 0.1, 1e-9);    // the follower's command, at --max-velocity
   EXPECT_GT(std::stod(last[1]) - firstX, 0.02);  // walking along the path
@@ -170,21 +178,10 @@ TEST(Cli, WalkTraceHasARowPerControlPeriodEndingWhereTheReportEnds) {
           false);
   ASSERT_EQ(r.status, 0) << r.out;
   const nlohmann::json report = nlohmann::json::parse(r.out);
-  std::ifstream in(trace);
-  std::string line;
-  ASSERT_TRUE(std::getline(in, line));
-  EXPECT_EQ(line,
-            "t_s,x,y,z,roll_deg,pitch_deg,yaw_deg,vx_cmd,vrot_cmd_deg,stance_feet,belly_contact,"
-            "leg_contact,tipped,falls,legs");
-  std::vector<std::vector<std::string>> rows;
-  while (std::getline(in, line)) {
-    std::vector<std::string> cells;
-    std::stringstream ss(line);
-    std::string c;
-    while (std::getline(ss, c, ',')) cells.push_back(c);
-    ASSERT_EQ(cells.size(), 15u) << line;
-    rows.push_back(cells);
-  }
+  std::string header;
+  const auto rows = readCsv(trace, &header);
+  EXPECT_EQ(header, kTraceHeader);
+  for (const auto& cells : rows) ASSERT_EQ(cells.size(), 15u);
   // 300 periods of 10 ms, and the final state once more.
   ASSERT_EQ(rows.size(), 301u);
   EXPECT_DOUBLE_EQ(std::stod(rows.front()[0]), 0.0);
