@@ -58,8 +58,10 @@ struct Recording {
 };
 
 // A recording's or the generation's optional `controller:` {edr_inhibition, lift_guard_s,
-// lift_guard_margin}, as the `ebba record` arguments, checked as `ebba record` checks them.
-std::vector<std::string> controllerEntryArgs(const YamlNode& c) {
+// lift_guard_margin}, as the `ebba record` arguments, checked as `ebba record` checks them;
+// the options they give into `options` where given.
+std::vector<std::string> controllerEntryArgs(const YamlNode& c,
+                                             control::ControllerOptions* options = nullptr) {
   c.requireKnownKeys({"edr_inhibition", "lift_guard_s", "lift_guard_margin"});
   std::vector<std::string> a;
   if (c.has("edr_inhibition")) a = {"--edr-inhibition", c["edr_inhibition"].asString()};
@@ -76,6 +78,7 @@ std::vector<std::string> controllerEntryArgs(const YamlNode& c) {
     control::ControllerOptions o;
     controllerArgs(args, "record", o);
     args.finish();
+    if (options) *options = o;
   } catch (const InputError& e) {
     c.fail(e.what());
   }
@@ -135,11 +138,7 @@ Recipe loadRecipe(const std::string& file) {
     if (!pathExists(f)) grid[scale].fail("no such file: " + f);
     r.grids[scale] = f;
   }
-  if (g.has("controller")) {
-    Args args(controllerEntryArgs(g["controller"]), "kb standard");
-    controllerArgs(args, "kb standard", r.generation_control);
-    args.finish();
-  }
+  if (g.has("controller")) controllerEntryArgs(g["controller"], &r.generation_control);
   if (y.has("configurator")) {
     const YamlNode c = y["configurator"];
     c.requireKnownKeys({"context_exponent"});

@@ -160,17 +160,16 @@ KnowledgeGeneration::KnowledgeGeneration(const GenerationOptions& options)
   }
   behaviors_ = generator_.behaviors(options_.seed);
   const auto& g = generator_.grid();
+  // The controller options take part only where they are not the thesis' controller, so that
+  // the keys of libraries generated before they existed stay valid.
+  const nlohmann::json ctrl = controllerJson(options_.control);
+  const std::string ctrlKey =
+      ctrl == controllerJson(control::ControllerOptions{}) ? "" : "controller " + ctrl.dump() + "|";
   for (size_t b = 0; b < behaviors_.size(); ++b) {
     std::ostringstream content;
     content.precision(17);
     content << base_.robot->name << "|" << options_.setup << "|" << g.evaluation_s << "|"
-            << g.warmup_cycles << "|" << options_.seed << "|";
-    // The controller options take part only where they are not the thesis' controller, so that
-    // the keys of libraries generated before they existed stay valid.
-    const nlohmann::json ctrl = controllerJson(options_.control);
-    if (ctrl != controllerJson(control::ControllerOptions{})) {
-      content << "controller " << ctrl.dump() << "|";
-    }
+            << g.warmup_cycles << "|" << options_.seed << "|" << ctrlKey;
     for (double v : behaviors_[b].values) content << v << ",";
     for (size_t s = 0; s < scenes_.count(); ++s) {
       if (shardOf(b, s, options_.shard_count) != options_.shard_index) continue;

@@ -8,10 +8,13 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "adaptation/knowledge_base.h"
+#include "app/generation/knowledge_generation.h"
 #include "cli_run.h"
 
 namespace fs = std::filesystem;
@@ -131,6 +134,55 @@ TEST(KbStandard, PerceptionReachesTheRecordingsAndTheGeneration) {
             std::string::npos)
       << bad.out;
   EXPECT_FALSE(fs::exists(d / "x.ebba"));
+  fs::remove_all(d);
+}
+
+// The generation's `controller:` is what every generated pair walks with: the library's
+// generated sessions are the pairs of a generation with those options, none of one without.
+TEST(KbStandard, TheGenerationsControllerReachesEveryPair) {
+  const fs::path d = freshDir("controller");
+  const std::string recipe = (d / "recipe.yaml").string();
+  std::ofstream(recipe) << "recordings:\n  - {operator: a, track: flat, schedule: " << kData
+                        << "/short_schedule.yaml}\n"
+                        << "generation: {scenarios: " << kData
+                        << "/scenes.yaml, grid: {quick: " << kData << "/grid.yaml, full: " << kData
+                        << "/grid.yaml},\n"
+                        << "  controller: {edr_inhibition: corner, lift_guard_s: 1.0}}\n";
+  const std::string lib = (d / "std.ebba").string();
+  const CliResult r =
+      runCli("kb standard --robot hexapod --library " + lib + " --recipe " + recipe + " --jobs 2");
+  ASSERT_EQ(r.status, 0) << r.out;
+  std::set<std::string> stored;
+  {
+    const auto l = ebba::adaptation::BehaviorLibrary::open(lib);
+    ebba::adaptation::ExperienceFilter f;
+    f.setup = "sim";
+    for (const auto& e : l.experiences(f)) {
+      if (e.operator_name == "generator") stored.insert(e.session);
+    }
+  }
+  ASSERT_FALSE(stored.empty());
+  auto keys = [&](bool guarded) {
+    ebba::app::GenerationOptions o;
+    o.robot = "hexapod";
+    o.grid_file = kData + "/grid.yaml";
+    o.scenarios_file = kData + "/scenes.yaml";
+    o.library = (d / "unused.ebba").string();
+    o.label = "standard";
+    if (guarded) {
+      o.control.edr_inhibition = ebba::control::EdrInhibitionRule::Corner;
+      o.control.lift_guard_s = 1.0;
+    }
+    std::set<std::string> k;
+    const ebba::app::KnowledgeGeneration gen(o);
+    for (const auto& u : gen.units()) k.insert(u.key);
+    return k;
+  };
+  const std::set<std::string> guarded = keys(true), thesis = keys(false);
+  for (const auto& s : stored) {
+    EXPECT_EQ(guarded.count(s), 1u) << s;
+    EXPECT_EQ(thesis.count(s), 0u) << s;
+  }
   fs::remove_all(d);
 }
 
