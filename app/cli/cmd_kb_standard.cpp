@@ -45,7 +45,8 @@ const char* kUsage =
     "  its obstacle scenes, all into FILE (created if missing). Progress goes to stderr. Run it\n"
     "  again (with the same options) after an interruption: finished recordings and generated\n"
     "  pairs are kept. The perception options apply to the recordings and the generation\n"
-    "  alike. A recording's `controller: {edr_inhibition, lift_guard_s, lift_guard_margin}`\n"
+    "  alike. A recording's `controller: {edr_inhibition, lift_guard_s, lift_guard_margin,\n"
+    "  attitude_gain, gravity_com_rate}`\n"
     "  gives the controller options its operator drives with (ebba walk --help), the\n"
     "  generation's `controller:` those every generated pair walks with.";
 
@@ -58,16 +59,19 @@ struct Recording {
 };
 
 // A recording's or the generation's optional `controller:` {edr_inhibition, lift_guard_s,
-// lift_guard_margin}, as the `ebba record` arguments, checked as `ebba record` checks them;
-// the options they give into `options` where given.
+// lift_guard_margin, attitude_gain, gravity_com_rate}, as the `ebba record` arguments, checked as
+// `ebba record` checks them; the options they give into `options` where given.
 std::vector<std::string> controllerEntryArgs(const YamlNode& c,
                                              control::ControllerOptions* options = nullptr) {
-  c.requireKnownKeys({"edr_inhibition", "lift_guard_s", "lift_guard_margin"});
+  c.requireKnownKeys(
+      {"edr_inhibition", "lift_guard_s", "lift_guard_margin", "attitude_gain", "gravity_com_rate"});
   std::vector<std::string> a;
   if (c.has("edr_inhibition")) a = {"--edr-inhibition", c["edr_inhibition"].asString()};
   for (const auto& [key, flag] :
        {std::pair<const char*, const char*>{"lift_guard_s", "--lift-guard"},
-        {"lift_guard_margin", "--lift-guard-margin"}}) {
+        {"lift_guard_margin", "--lift-guard-margin"},
+        {"attitude_gain", "--attitude-gain"},
+        {"gravity_com_rate", "--gravity-com-rate"}}) {
     if (c.has(key)) {
       a.push_back(flag);
       a.push_back(adaptation::roundTrip(c[key].asDouble()));

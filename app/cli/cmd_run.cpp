@@ -200,7 +200,7 @@ EBBA_COMMAND(
     "         [--velocity-source experience|eq39|hybrid] [--live S]\n"
     "         [--perception sensed|ground-truth] [--perception-pose truth|odometry]\n"
     "         [--edr-inhibition axes|corner] [--lift-guard S=0] [--lift-guard-margin M=0.02]\n"
-    "         (those three: ebba walk --help)\n"
+    "         [--attitude-gain K=0.25] [--gravity-com-rate R=1] (those five: ebba walk --help)\n"
     "  PRESET: path_following (Table 5.2), efficiency, stability, vibration, accuracy.\n"
     "  A profile: steps: [{at_s, velocity: [vx, vy, vrot_deg_s]}], correction_m (eq. 7.1).\n"
     "  --model-posterior: the performance model trained from the library (without\n"

@@ -130,7 +130,8 @@ EBBA_COMMAND("walk", "walk a track at a velocity or along its path; prints JSON"
              "          (--velocity vx,vy,vrot | --follow-path [--max-velocity VX=0.1])\n"
              "          [--duration S=30] [--seed N=0] [--report out.json] [--trace out.csv]\n"
              "          [--no-edr] [--edr-inhibition axes|corner] [--lift-guard S=0]\n"
-             "          [--lift-guard-margin M=0.02]\n"
+             "          [--lift-guard-margin M=0.02] [--attitude-gain K=0.25]\n"
+             "          [--gravity-com-rate R=1]\n"
              "          [--perception sensed|ground-truth] [--perception-pose truth|odometry]\n"
              "  vx, vy in m/s, vrot in deg/s. The step lengths and turn rate for the velocity\n"
              "  come from the inverse of eq. 3.9 at the behavior's t_cycle and t_shift.\n"
@@ -143,7 +144,12 @@ EBBA_COMMAND("walk", "walk a track at a velocity or along its path; prints JSON"
              "  polygon by M m (where three or more legs stay standing; 0: off, the thesis).\n"
              "  --edr-inhibition: the EDR's inhibition by the inclination error: axes (the\n"
              "  thesis' eq. 3.10, each axis by itself) or corner (by how high each leg's\n"
-             "  corner of the body is).",
+             "  corner of the body is).\n"
+             "  --attitude-gain K: the share of the inclination error (eq. 3.10) the frame\n"
+             "  transform of eq. 3.1 corrects (0: the open-loop posture, 1: the foot targets in\n"
+             "  the measured attitude). --gravity-com-rate R: the rate (1/s; 0 off) of the\n"
+             "  stability controller's feedback that holds the gravity-projected COM over the\n"
+             "  support (3.3.3: the body shifts uphill on an incline).",
              cmdWalk);
 
 }  // namespace ebba::app

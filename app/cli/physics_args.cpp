@@ -87,6 +87,8 @@ std::string perceptionUsage() {
 void controllerArgs(Args& args, const std::string& command, control::ControllerOptions& o) {
   o.lift_guard_s = args.num("lift-guard", o.lift_guard_s, 0.0, 10.0);
   o.lift_guard_margin = args.num("lift-guard-margin", o.lift_guard_margin, -0.1, 0.2);
+  o.attitude_gain = args.num("attitude-gain", o.attitude_gain, 0.0, 1.0);
+  o.gravity_com_rate = args.num("gravity-com-rate", o.gravity_com_rate, 0.0, 20.0);
   const std::string rule = args.str("edr-inhibition", control::edrInhibitionName(o.edr_inhibition));
   if (!control::parseEdrInhibition(rule, &o.edr_inhibition)) {
     throw InputError(command + ": --edr-inhibition must be axes or corner, got '" + rule + "'");
@@ -96,7 +98,9 @@ void controllerArgs(Args& args, const std::string& command, control::ControllerO
 std::vector<std::string> controllerArgList(const control::ControllerOptions& o) {
   return {"--edr-inhibition",    control::edrInhibitionName(o.edr_inhibition),
           "--lift-guard",        num(o.lift_guard_s),
-          "--lift-guard-margin", num(o.lift_guard_margin)};
+          "--lift-guard-margin", num(o.lift_guard_margin),
+          "--attitude-gain",     num(o.attitude_gain),
+          "--gravity-com-rate",  num(o.gravity_com_rate)};
 }
 
 std::string stepperName(sim::Stepper s) {

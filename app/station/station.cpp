@@ -9,9 +9,15 @@
 namespace ebba::app {
 
 nlohmann::json controllerJson(const control::ControllerOptions& o) {
-  return {{"edr_inhibition", control::edrInhibitionName(o.edr_inhibition)},
-          {"lift_guard_s", o.lift_guard_s},
-          {"lift_guard_margin", o.lift_guard_margin}};
+  nlohmann::json j = {{"edr_inhibition", control::edrInhibitionName(o.edr_inhibition)},
+                      {"lift_guard_s", o.lift_guard_s},
+                      {"lift_guard_margin", o.lift_guard_margin}};
+  // The two feedback gains came later: named only where they differ from the defaults, so that
+  // the pair keys of libraries generated before them (which hold this object) stay the same.
+  const control::ControllerOptions d;
+  if (o.attitude_gain != d.attitude_gain) j["attitude_gain"] = o.attitude_gain;
+  if (o.gravity_com_rate != d.gravity_com_rate) j["gravity_com_rate"] = o.gravity_com_rate;
+  return j;
 }
 
 Station::Station(const Scenario& scenario, const StationOptions& options)

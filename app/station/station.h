@@ -50,7 +50,8 @@ struct StationOptions {
 };
 
 // The walking controller's options beyond the thesis, as the reports of walk, run and
-// fixed-vs-adaptive give them: {edr_inhibition, lift_guard_s, lift_guard_margin}.
+// fixed-vs-adaptive give them: {edr_inhibition, lift_guard_s, lift_guard_margin} and, where
+// they are not the defaults, attitude_gain and gravity_com_rate.
 nlohmann::json controllerJson(const control::ControllerOptions& o);
 
 // Where the robot is and what happened to it (ground truth: for scoring, not for control).

@@ -234,6 +234,25 @@ TEST(Cli, WalkTraceHasARowPerControlPeriodEndingWhereTheReportEnds) {
   EXPECT_NE(guard.out.find("--lift-guard: 11 is out of range"), std::string::npos) << guard.out;
   EXPECT_EQ(report["controller"]["lift_guard_s"], 0.0);       // off unless asked for
   EXPECT_EQ(report["controller"]["edr_inhibition"], "axes");  // the thesis' rule unless asked for
+  // The feedback gains are named where they are not the defaults (the pair keys of libraries
+  // generated before them hold this object), and checked like the others.
+  EXPECT_FALSE(report["controller"].contains("attitude_gain"));
+  EXPECT_FALSE(report["controller"].contains("gravity_com_rate"));
+  const Result gain =
+      run("walk --robot hexapod --track flat --velocity 0.1,0,0 --duration 1 --attitude-gain 1.5");
+  EXPECT_EQ(gain.status, 2) << gain.out;
+  EXPECT_NE(gain.out.find("--attitude-gain: 1.5 is out of range"), std::string::npos) << gain.out;
+  const Result rate = run(
+      "walk --robot hexapod --track flat --velocity 0.1,0,0 --duration 1 --gravity-com-rate -1");
+  EXPECT_EQ(rate.status, 2) << rate.out;
+  EXPECT_NE(rate.out.find("--gravity-com-rate"), std::string::npos) << rate.out;
+  const Result tuned =
+      run("walk --robot hexapod --track flat --velocity 0.1,0,0 --duration 1 --attitude-gain 0 "
+          "--gravity-com-rate 2");
+  ASSERT_EQ(tuned.status, 0) << tuned.out;
+  const nlohmann::json tunedReport = nlohmann::json::parse(tuned.out);
+  EXPECT_EQ(tunedReport["controller"]["attitude_gain"], 0.0);
+  EXPECT_EQ(tunedReport["controller"]["gravity_com_rate"], 2.0);
   const Result rule = run(
       "walk --robot hexapod --track flat --velocity 0.1,0,0 --duration 1 --edr-inhibition diag");
   EXPECT_EQ(rule.status, 2) << rule.out;

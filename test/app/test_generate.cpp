@@ -397,6 +397,13 @@ TEST(Generate, ControllerOptionsReachEveryPairAndItsKey) {
   GenerationOptions same = o;
   same.control.lift_guard_s = 0.0;
   EXPECT_EQ(KnowledgeGeneration(same).units()[0].key, thesis.units()[0].key);
+  // The feedback gains are part of the key where they differ from the defaults.
+  GenerationOptions gains = g;
+  gains.control.attitude_gain = 0.0;
+  EXPECT_NE(KnowledgeGeneration(gains).units()[0].key, guarded.units()[0].key);
+  gains.control.attitude_gain = g.control.attitude_gain;
+  gains.control.gravity_com_rate = 2.0;
+  EXPECT_NE(KnowledgeGeneration(gains).units()[0].key, guarded.units()[0].key);
   // The pair walks with them: on the 15 deg slope the walks differ.
   const PairResult a = thesis.evaluate(thesis.units()[0]);
   const PairResult b = guarded.evaluate(guarded.units()[0]);

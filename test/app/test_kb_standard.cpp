@@ -147,7 +147,8 @@ TEST(KbStandard, TheGenerationsControllerReachesEveryPair) {
                         << "generation: {scenarios: " << kData
                         << "/scenes.yaml, grid: {quick: " << kData << "/grid.yaml, full: " << kData
                         << "/grid.yaml},\n"
-                        << "  controller: {edr_inhibition: corner, lift_guard_s: 1.0}}\n";
+                        << "  controller: {edr_inhibition: corner, lift_guard_s: 1.0, "
+                           "attitude_gain: 0.0}}\n";
   const std::string lib = (d / "std.ebba").string();
   const CliResult r =
       runCli("kb standard --robot hexapod --library " + lib + " --recipe " + recipe + " --jobs 2");
@@ -162,25 +163,28 @@ TEST(KbStandard, TheGenerationsControllerReachesEveryPair) {
     }
   }
   ASSERT_FALSE(stored.empty());
-  auto keys = [&](bool guarded) {
+  // 0: the thesis' controller, 1: the corner rule and the guard, 2: those and the attitude gain.
+  auto keys = [&](int options) {
     ebba::app::GenerationOptions o;
     o.robot = "hexapod";
     o.grid_file = kData + "/grid.yaml";
     o.scenarios_file = kData + "/scenes.yaml";
     o.library = (d / "unused.ebba").string();
     o.label = "standard";
-    if (guarded) {
+    if (options >= 1) {
       o.control.edr_inhibition = ebba::control::EdrInhibitionRule::Corner;
       o.control.lift_guard_s = 1.0;
     }
+    if (options >= 2) o.control.attitude_gain = 0.0;
     std::set<std::string> k;
     const ebba::app::KnowledgeGeneration gen(o);
     for (const auto& u : gen.units()) k.insert(u.key);
     return k;
   };
-  const std::set<std::string> guarded = keys(true), thesis = keys(false);
+  const std::set<std::string> recipe_keys = keys(2), guarded = keys(1), thesis = keys(0);
   for (const auto& s : stored) {
-    EXPECT_EQ(guarded.count(s), 1u) << s;
+    EXPECT_EQ(recipe_keys.count(s), 1u) << s;
+    EXPECT_EQ(guarded.count(s), 0u) << s;
     EXPECT_EQ(thesis.count(s), 0u) << s;
   }
   fs::remove_all(d);
@@ -223,6 +227,8 @@ TEST(KbStandard, BadRecipesAndLibrariesAreErrors) {
        {std::pair<std::string, std::string>{"{edr_inhibition: diagonal}",
                                             "--edr-inhibition must be axes or corner"},
         {"{lift_guard_s: 20}", "--lift-guard"},
+        {"{attitude_gain: 1.5}", "--attitude-gain"},
+        {"{gravity_com_rate: fast}", "gravity_com_rate"},
         {"{lift_guard: 1}", "lift_guard"}}) {
     std::ofstream(recipe) << "recordings:\n"
                              "  - {operator: a, track: flat, schedule: "

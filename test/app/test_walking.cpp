@@ -266,6 +266,45 @@ TEST(Walking, QuadrupedRidgePresetCrossesTheInclinedBricksWhereTheLevelBodyStall
   EXPECT_LT(level.base.position.x(), 9.6);  // the COM at the ridge's foot (its edge at 9.0 m)
 }
 
+// Down the DRC track's 15 deg ramp (0.6 m plateau at 0.32 m, then 1.2 m down) the quadruped's
+// DRC preset, with the corner rule and the lift guard, stalls where the plateau ends when the
+// frame transform corrects a quarter of the inclination error (the default attitude gain): its
+// front legs reach beyond their workspace down the descent (their IK misses), the rear legs
+// unload and the body slews about the front feet. Without the attitude correction and with the
+// COM feedback at 2/s (README: the quadruped on drc) it walks down: seeds 1 - 3 in 61 - 74 s
+// (measured; with the defaults seeds 1 and 3 stand at x 4.2 and 4.4 m after 100 s).
+TEST(Walking, QuadrupedDescendsTheDrcRampWithoutTheAttitudeCorrection) {
+  auto descend = [](int seed, bool tuned) {
+    StationOptions opt;
+    opt.control.lift_guard_s = 1.0;
+    opt.control.edr_inhibition = control::EdrInhibitionRule::Corner;
+    if (tuned) {
+      opt.control.attitude_gain = 0.0;
+      opt.control.gravity_com_rate = 2.0;
+    }
+    opt.sim.seed = seed;
+    Station st(loadScenario("quadruped", kTestTracks + "drc_ramp.yaml"), opt);
+    const control::Behavior b =
+        st.controller().schema().loadPreset(kBehaviors + "quadruped_drc.yaml");
+    st.controller().setBehaviorImmediately(b);
+    st.setBehavior(b);
+    st.setFollowPath(true);
+    const long long steps = std::llround(100.0 / st.simulation().world().params().step_s);
+    for (long long i = 0; i < steps && !st.status().path_done; ++i) EXPECT_TRUE(st.step());
+    return std::make_pair(st.status(), st.time());
+  };
+  for (int seed : {1, 2, 3}) {
+    const auto [s, t] = descend(seed, true);
+    EXPECT_TRUE(s.path_done) << "seed " << seed;
+    EXPECT_EQ(s.falls, 0) << "seed " << seed;
+    EXPECT_LT(t, 85.0) << "seed " << seed;
+  }
+  const auto [stalled, t_stalled] = descend(1, false);
+  EXPECT_FALSE(stalled.path_done);
+  EXPECT_GT(stalled.base.position.x(), 3.3);  // past the plateau's end, on the descent
+  EXPECT_LT(stalled.base.position.x(), 4.6);
+}
+
 // On a stepping field the EDR reflexes lower the RMS of body roll and pitch.
 TEST(Walking, EdrReflexSteadiesTheBodyOnASteppingField) {
   const control::VelocityCommand v{0.08, 0.0, 0.0};
