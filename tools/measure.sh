@@ -177,7 +177,7 @@ section_model_based() {
 
 section_quadruped_drc() {  # README: The quadruped on drc
   local std="$TMP/quadruped_std.ebba" empty="$TMP/quadruped_empty.ebba" lib seed
-  local opts=(--edr-inhibition corner --lift-guard 1)
+  local opts=(--edr-inhibition corner --lift-guard 1 --attitude-gain 0 --gravity-com-rate 2)
   for seed in 1 2 3 4 5; do
     row "Quadruped: the DRC operator records on drc, seed $seed" "$EBBA" record \
       --robot quadruped --track drc --library "$TMP/op_$seed.ebba" --operator drc_quadruped \
