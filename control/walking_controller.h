@@ -81,6 +81,13 @@ struct ControllerOptions {
   double lift_guard_margin = 0.02;
 };
 
+// The ranges the command lines (ebba and ebba-station) accept for the options above.
+struct OptionRange {
+  double lo, hi;
+};
+inline constexpr OptionRange kLiftGuardRange{0.0, 10.0}, kLiftGuardMarginRange{-0.1, 0.2},
+    kAttitudeGainRange{0.0, 1.0}, kGravityComRateRange{0.0, 20.0};
+
 struct LegStatus {
   LimbPhase phase = LimbPhase::Stance;
   bool contact = false;

@@ -85,10 +85,14 @@ std::string perceptionUsage() {
 }
 
 void controllerArgs(Args& args, const std::string& command, control::ControllerOptions& o) {
-  o.lift_guard_s = args.num("lift-guard", o.lift_guard_s, 0.0, 10.0);
-  o.lift_guard_margin = args.num("lift-guard-margin", o.lift_guard_margin, -0.1, 0.2);
-  o.attitude_gain = args.num("attitude-gain", o.attitude_gain, 0.0, 1.0);
-  o.gravity_com_rate = args.num("gravity-com-rate", o.gravity_com_rate, 0.0, 20.0);
+  using namespace control;
+  o.lift_guard_s = args.num("lift-guard", o.lift_guard_s, kLiftGuardRange.lo, kLiftGuardRange.hi);
+  o.lift_guard_margin = args.num("lift-guard-margin", o.lift_guard_margin, kLiftGuardMarginRange.lo,
+                                 kLiftGuardMarginRange.hi);
+  o.attitude_gain =
+      args.num("attitude-gain", o.attitude_gain, kAttitudeGainRange.lo, kAttitudeGainRange.hi);
+  o.gravity_com_rate = args.num("gravity-com-rate", o.gravity_com_rate, kGravityComRateRange.lo,
+                                kGravityComRateRange.hi);
   const std::string rule = args.str("edr-inhibition", control::edrInhibitionName(o.edr_inhibition));
   if (!control::parseEdrInhibition(rule, &o.edr_inhibition)) {
     throw InputError(command + ": --edr-inhibition must be axes or corner, got '" + rule + "'");

@@ -59,6 +59,9 @@ struct StationWindowOptions {
   // surface map) and the pose that places the sensed points (README: Perception).
   Perception perception = Perception::GroundTruth;
   PerceptionPose perception_pose = PerceptionPose::Truth;
+  // The walking controller's options (ebba walk --help: the EDR's inhibition rule, the lift
+  // guard, the attitude and COM feedback gains); the thesis' controller by default.
+  control::ControllerOptions control;
 };
 
 // --window-size: "WxH" in pixels, each side kMinWindowSide to kMaxWindowSide; false (and the

@@ -64,6 +64,9 @@ int refuseToStart(const std::string& message, int status, bool interactive) {
   return status;
 }
 
+// The controller options' defaults: the thesis' controller.
+const ebba::control::ControllerOptions kController;
+
 // The command line of ebba-station, one member per option.
 struct CommandLine {
   QCommandLineOption robot{"robot", "Shipped robot name or robot folder (default: the last).", "R"};
@@ -117,6 +120,22 @@ struct CommandLine {
                                 "Open the window W x H pixels (bounded by the screen) instead of "
                                 "the saved or the default size (1280x800).",
                                 "WxH"};
+  // The walking controller's options, as ebba walk takes them.
+  QCommandLineOption edrInhibition{
+      "edr-inhibition", "The EDR's inhibition rule: axes (the thesis') or corner.", "RULE",
+      ebba::control::edrInhibitionName(kController.edr_inhibition)};
+  QCommandLineOption liftGuard{"lift-guard",
+                               "A due lift waits at most S s for the COM over the staying feet "
+                               "(0: off, the thesis).",
+                               "S", QString::number(kController.lift_guard_s)};
+  QCommandLineOption liftGuardMargin{"lift-guard-margin", "The lift guard's margin (m).", "M",
+                                     QString::number(kController.lift_guard_margin)};
+  QCommandLineOption attitudeGain{"attitude-gain",
+                                  "Share of the inclination error the frame transform corrects.",
+                                  "K", QString::number(kController.attitude_gain)};
+  QCommandLineOption gravityComRate{
+      "gravity-com-rate", "Rate (1/s) of the COM feedback on the gravity projection (0: off).", "R",
+      QString::number(kController.gravity_com_rate)};
   QCommandLineOption compare{"compare",
                              "Open the Scores tab with runs A and B of the library's run history "
                              "compared along the path (ids of `ebba kb stats --runs`).",
@@ -126,9 +145,11 @@ struct CommandLine {
     parser.setApplicationDescription(
         "EBBA operator station: drive and tune legged robots, record knowledge bases.");
     parser.addHelpOption();
-    parser.addOptions({robot, track, package, library, op, record, follow, mode, velocity,
-                       perception, perceptionPose, showMap, showRays, shot, quit, speed, stats,
-                       windowSize, compare});
+    parser.addOptions({robot,          track,           package,      library,       op,
+                       record,         follow,          mode,         velocity,      perception,
+                       perceptionPose, showMap,         showRays,     shot,          quit,
+                       speed,          stats,           windowSize,   compare,       edrInhibition,
+                       liftGuard,      liftGuardMargin, attitudeGain, gravityComRate});
   }
 };
 
@@ -198,12 +219,44 @@ std::optional<Refusal> parseModes(const QCommandLineParser& parser, const Comman
   return std::nullopt;
 }
 
+// --edr-inhibition, --lift-guard, --lift-guard-margin, --attitude-gain, --gravity-com-rate:
+// checked against the ranges ebba's commands accept.
+std::optional<Refusal> parseController(const QCommandLineParser& parser, const CommandLine& cl,
+                                       ebba::control::ControllerOptions& o) {
+  using namespace ebba::control;
+  const std::string rule = parser.value(cl.edrInhibition).toStdString();
+  if (!parseEdrInhibition(rule, &o.edr_inhibition))
+    return Refusal{"--edr-inhibition must be axes or corner, not '" + rule + "'"};
+  const struct {
+    const QCommandLineOption& option;
+    OptionRange range;
+    double* value;
+  } numbers[] = {{cl.liftGuard, kLiftGuardRange, &o.lift_guard_s},
+                 {cl.liftGuardMargin, kLiftGuardMarginRange, &o.lift_guard_margin},
+                 {cl.attitudeGain, kAttitudeGainRange, &o.attitude_gain},
+                 {cl.gravityComRate, kGravityComRateRange, &o.gravity_com_rate}};
+  for (const auto& n : numbers) {
+    bool ok = false;
+    const QString text = parser.value(n.option);
+    const double v = text.toDouble(&ok);
+    if (!ok || !(v >= n.range.lo && v <= n.range.hi)) {
+      return Refusal{"--" + n.option.names().front().toStdString() + " needs a number from " +
+                     QString::number(n.range.lo).toStdString() + " to " +
+                     QString::number(n.range.hi).toStdString() + ", not '" + text.toStdString() +
+                     "'"};
+    }
+    *n.value = v;
+  }
+  return std::nullopt;
+}
+
 std::optional<Refusal> parseLaunch(const QCommandLineParser& parser, const CommandLine& cl,
                                    Launch& l) {
   double speed = 1.0;
   if (auto r = parseRun(parser, cl, l, &speed)) return r;
   ebba::app::StationWindowOptions& o = l.opts;
   if (auto r = parseModes(parser, cl, o)) return r;
+  if (auto r = parseController(parser, cl, o.control)) return r;
   // The last robot, track and operator persist; a screenshot run uses the defaults.
   QSettings settings;
   const bool batch = !l.shot.isEmpty();

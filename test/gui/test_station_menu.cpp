@@ -667,6 +667,60 @@ TEST(StationStartUp, BadPerceptionOptionsAreRefusedNamingTheOption) {
   EXPECT_EQ(code, 0) << err;
 }
 
+// The walking controller's options reach the station's controller (an operator records the
+// quadruped's knowledge with the options its standard base is made with), and bad ones are
+// refused at start-up, naming the option and the range ebba's commands accept.
+TEST(StationStartUp, ControllerOptionsReachTheStationAndBadOnesAreRefused) {
+  StationWindowOptions o = options("controller");
+  o.robot = "quadruped";
+  o.track = "drc";
+  o.control.edr_inhibition = control::EdrInhibitionRule::Corner;
+  o.control.lift_guard_s = 1.0;
+  o.control.attitude_gain = 0.0;
+  o.control.gravity_com_rate = 2.0;
+  {
+    MainWindow w(o);
+    const control::ControllerOptions& c = w.station().options().control;
+    EXPECT_EQ(c.edr_inhibition, control::EdrInhibitionRule::Corner);
+    EXPECT_EQ(c.lift_guard_s, 1.0);
+    EXPECT_EQ(c.attitude_gain, 0.0);
+    EXPECT_EQ(c.gravity_com_rate, 2.0);
+    // The overlay names them.
+    w.show();
+    const QString line =
+        "controller: corner rule, lift guard 1 s, 0.02 m, attitude gain 0, COM feedback 2/s";
+    EXPECT_TRUE(waitUntil([&] { return w.sceneView()->overlayLines().contains(line); }, 20000))
+        << w.sceneView()->overlayLines().join(" | ").toStdString();
+  }
+  auto start = [](const QStringList& args) {
+    QProcess p;
+    QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+    env.insert("EBBA_NO_GL", "1");
+    env.insert("XDG_CONFIG_HOME",
+               QString::fromStdString((fs::temp_directory_path() / "ebba_menu_ctrl").string()));
+    p.setProcessEnvironment(env);
+    p.start(EBBA_STATION, args + QStringList{"--quit-after", "0.2"});
+    EXPECT_TRUE(p.waitForFinished(60000));
+    return std::make_pair(p.exitCode(), p.readAllStandardError().toStdString());
+  };
+  for (const auto& [args, message] :
+       {std::pair<QStringList, std::string>{{"--edr-inhibition", "diagonal"},
+                                            "--edr-inhibition must be axes or corner, not "
+                                            "'diagonal'"},
+        {{"--lift-guard", "11"}, "--lift-guard needs a number from 0 to 10, not '11'"},
+        {{"--lift-guard-margin", "0.5"}, "--lift-guard-margin needs a number from -0.1 to 0.2"},
+        {{"--attitude-gain", "half"}, "--attitude-gain needs a number from 0 to 1, not 'half'"},
+        {{"--gravity-com-rate", "-1"}, "--gravity-com-rate needs a number from 0 to 20"}}) {
+    const auto [code, err] = start(args);
+    EXPECT_EQ(code, 2) << message << err;
+    EXPECT_NE(err.find(message), std::string::npos) << err;
+  }
+  const auto [code, err] =
+      start({"--robot", "quadruped", "--track", "drc", "--edr-inhibition", "corner", "--lift-guard",
+             "1", "--attitude-gain", "0", "--gravity-com-rate", "2"});
+  EXPECT_EQ(code, 0) << err;
+}
+
 // --- --stats: the frame statistics of a real station ---------------------------------------
 
 TEST(StationStats, StatsReportFramePercentilesSpeedAndTheViewsShare) {
