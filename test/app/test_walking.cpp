@@ -241,20 +241,31 @@ TEST(Walking, QuadrupedDrcPresetCrossesTheDrcStep) {
 // robot stalls at its foot; quadruped_ridge.yaml (the same, body_rot_pitch -0.2) crosses it. Both
 // with the corner rule and the lift guard (with the thesis' controller the quadruped tips over
 // on the ridge), seed 2 (the crossing is chaotic: seeds 0 and 1 cross with one or two falls).
+namespace {
+
+// The quadruped with the corner rule and the lift guard follows a test track's path with a
+// preset, at most 100 s: its status and the time at the end.
+std::pair<StationStatus, double> quadrupedFollows(const std::string& track,
+                                                  const std::string& preset, StationOptions opt) {
+  opt.control.lift_guard_s = 1.0;
+  opt.control.edr_inhibition = control::EdrInhibitionRule::Corner;
+  Station st(loadScenario("quadruped", kTestTracks + track), opt);
+  const control::Behavior b = st.controller().schema().loadPreset(kBehaviors + preset);
+  st.controller().setBehaviorImmediately(b);
+  st.setBehavior(b);
+  st.setFollowPath(true);
+  const long long steps = std::llround(100.0 / st.simulation().world().params().step_s);
+  for (long long i = 0; i < steps && !st.status().path_done; ++i) EXPECT_TRUE(st.step());
+  return {st.status(), st.time()};
+}
+
+}  // namespace
+
 TEST(Walking, QuadrupedRidgePresetCrossesTheInclinedBricksWhereTheLevelBodyStalls) {
   auto ridge = [](const std::string& preset) {
     StationOptions opt;
-    opt.control.lift_guard_s = 1.0;
-    opt.control.edr_inhibition = control::EdrInhibitionRule::Corner;
     opt.sim.seed = 2;
-    Station st(loadScenario("quadruped", kTestTracks + "drc_ridge.yaml"), opt);
-    const control::Behavior b = st.controller().schema().loadPreset(kBehaviors + preset);
-    st.controller().setBehaviorImmediately(b);
-    st.setBehavior(b);
-    st.setFollowPath(true);
-    const long long steps = std::llround(100.0 / st.simulation().world().params().step_s);
-    for (long long i = 0; i < steps && !st.status().path_done; ++i) EXPECT_TRUE(st.step());
-    return std::make_pair(st.status(), st.time());
+    return quadrupedFollows("drc_ridge.yaml", preset, opt);
   };
   const auto [pitched, t_pitched] = ridge("quadruped_ridge.yaml");
   EXPECT_TRUE(pitched.path_done);
@@ -276,22 +287,12 @@ TEST(Walking, QuadrupedRidgePresetCrossesTheInclinedBricksWhereTheLevelBodyStall
 TEST(Walking, QuadrupedDescendsTheDrcRampWithoutTheAttitudeCorrection) {
   auto descend = [](int seed, bool tuned) {
     StationOptions opt;
-    opt.control.lift_guard_s = 1.0;
-    opt.control.edr_inhibition = control::EdrInhibitionRule::Corner;
     if (tuned) {
       opt.control.attitude_gain = 0.0;
       opt.control.gravity_com_rate = 2.0;
     }
     opt.sim.seed = seed;
-    Station st(loadScenario("quadruped", kTestTracks + "drc_ramp.yaml"), opt);
-    const control::Behavior b =
-        st.controller().schema().loadPreset(kBehaviors + "quadruped_drc.yaml");
-    st.controller().setBehaviorImmediately(b);
-    st.setBehavior(b);
-    st.setFollowPath(true);
-    const long long steps = std::llround(100.0 / st.simulation().world().params().step_s);
-    for (long long i = 0; i < steps && !st.status().path_done; ++i) EXPECT_TRUE(st.step());
-    return std::make_pair(st.status(), st.time());
+    return quadrupedFollows("drc_ramp.yaml", "quadruped_drc.yaml", opt);
   };
   for (int seed : {1, 2, 3}) {
     const auto [s, t] = descend(seed, true);
