@@ -170,6 +170,23 @@ QStringList toList(const std::vector<std::string>& v) {
   return l;
 }
 
+// The overlay's line for a controller other than the thesis' (empty for the thesis'), so that
+// the operator knows what records.
+QString controllerNote(const control::ControllerOptions& c) {
+  const control::ControllerOptions thesis;
+  QStringList parts;
+  if (c.edr_inhibition != thesis.edr_inhibition)
+    parts << MainWindow::tr("%1 rule").arg(
+        QString::fromLatin1(control::edrInhibitionName(c.edr_inhibition)));
+  if (c.lift_guard_s != thesis.lift_guard_s || c.lift_guard_margin != thesis.lift_guard_margin)
+    parts << MainWindow::tr("lift guard %1 s, %2 m").arg(c.lift_guard_s).arg(c.lift_guard_margin);
+  if (c.attitude_gain != thesis.attitude_gain)
+    parts << MainWindow::tr("attitude gain %1").arg(c.attitude_gain);
+  if (c.gravity_com_rate != thesis.gravity_com_rate)
+    parts << MainWindow::tr("COM feedback %1/s").arg(c.gravity_com_rate);
+  return parts.isEmpty() ? QString() : MainWindow::tr("controller: %1").arg(parts.join(", "));
+}
+
 }  // namespace
 
 MainWindow::MainWindow(const StationWindowOptions& options, QWidget* parent)
@@ -194,6 +211,7 @@ MainWindow::MainWindow(const StationWindowOptions& options, QWidget* parent)
   so.station.evaluation.perception_pose = options_.perception_pose;
   so.station.perception_overlays = options_.perception == Perception::Sensed;
   so.station.control = options_.control;
+  controller_note_ = controllerNote(options_.control);
   // The start mode is the Session's from its first step: no run of another mode before it.
   const bool startAutonomous = isAutonomous(options_.mode) && library_error_.empty();
   if (startAutonomous) so.mode = options_.mode;
@@ -851,18 +869,7 @@ void MainWindow::refresh() {
     line += tr("   M map, R rays");
     o.notes << line;
   }
-  // A controller other than the thesis' is named, so that the operator knows what records.
-  const control::ControllerOptions& c = options_.control;
-  const control::ControllerOptions thesis;
-  QStringList ctrl;
-  if (c.edr_inhibition != thesis.edr_inhibition)
-    ctrl << tr("%1 rule").arg(QString::fromLatin1(control::edrInhibitionName(c.edr_inhibition)));
-  if (c.lift_guard_s != thesis.lift_guard_s || c.lift_guard_margin != thesis.lift_guard_margin)
-    ctrl << tr("lift guard %1 s, %2 m").arg(c.lift_guard_s).arg(c.lift_guard_margin);
-  if (c.attitude_gain != thesis.attitude_gain) ctrl << tr("attitude gain %1").arg(c.attitude_gain);
-  if (c.gravity_com_rate != thesis.gravity_com_rate)
-    ctrl << tr("COM feedback %1/s").arg(c.gravity_com_rate);
-  if (!ctrl.isEmpty()) o.notes << tr("controller: %1").arg(ctrl.join(", "));
+  if (!controller_note_.isEmpty()) o.notes << controller_note_;
   view_->setOverlayStatus(o);
   emit refreshed(snap->time_s);
 }

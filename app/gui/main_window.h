@@ -187,6 +187,7 @@ class MainWindow : public QMainWindow {
   std::unique_ptr<StationRunner> runner_;
   std::string library_path_;
   std::string library_error_;
+  QString controller_note_;  // the overlay's controller line (empty: the thesis' controller)
   widgets::SceneView* view_ = nullptr;
   widgets::BehaviorPanel* behavior_ = nullptr;
   widgets::PrioritizationPanel* prio_ = nullptr;

@@ -637,18 +637,26 @@ TEST(StationStartUp, RecordIntoALibraryThatCannotBeUsedIsRefused) {
       << err;
 }
 
+namespace {
+
+// ebba-station with these arguments for 0.2 s of simulated time (no GL, its settings under
+// `config`): the exit code and stderr.
+std::pair<int, std::string> startBriefly(const QStringList& args, const std::string& config) {
+  QProcess p;
+  QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+  env.insert("EBBA_NO_GL", "1");
+  env.insert("XDG_CONFIG_HOME",
+             QString::fromStdString((fs::temp_directory_path() / config).string()));
+  p.setProcessEnvironment(env);
+  p.start(EBBA_STATION, args + QStringList{"--quit-after", "0.2"});
+  EXPECT_TRUE(p.waitForFinished(60000));
+  return {p.exitCode(), p.readAllStandardError().toStdString()};
+}
+
+}  // namespace
+
 TEST(StationStartUp, BadPerceptionOptionsAreRefusedNamingTheOption) {
-  auto start = [](const QStringList& args) {
-    QProcess p;
-    QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
-    env.insert("EBBA_NO_GL", "1");
-    env.insert("XDG_CONFIG_HOME",
-               QString::fromStdString((fs::temp_directory_path() / "ebba_menu_perc").string()));
-    p.setProcessEnvironment(env);
-    p.start(EBBA_STATION, args + QStringList{"--quit-after", "0.2"});
-    EXPECT_TRUE(p.waitForFinished(60000));
-    return std::make_pair(p.exitCode(), p.readAllStandardError().toStdString());
-  };
+  auto start = [](const QStringList& args) { return startBriefly(args, "ebba_menu_perc"); };
   auto [code, err] = start({"--perception", "lidar"});
   EXPECT_EQ(code, 2) << err;
   EXPECT_NE(err.find("--perception must be sensed or ground-truth, not 'lidar'"), std::string::npos)
@@ -692,17 +700,7 @@ TEST(StationStartUp, ControllerOptionsReachTheStationAndBadOnesAreRefused) {
     EXPECT_TRUE(waitUntil([&] { return w.sceneView()->overlayLines().contains(line); }, 20000))
         << w.sceneView()->overlayLines().join(" | ").toStdString();
   }
-  auto start = [](const QStringList& args) {
-    QProcess p;
-    QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
-    env.insert("EBBA_NO_GL", "1");
-    env.insert("XDG_CONFIG_HOME",
-               QString::fromStdString((fs::temp_directory_path() / "ebba_menu_ctrl").string()));
-    p.setProcessEnvironment(env);
-    p.start(EBBA_STATION, args + QStringList{"--quit-after", "0.2"});
-    EXPECT_TRUE(p.waitForFinished(60000));
-    return std::make_pair(p.exitCode(), p.readAllStandardError().toStdString());
-  };
+  auto start = [](const QStringList& args) { return startBriefly(args, "ebba_menu_ctrl"); };
   for (const auto& [args, message] :
        {std::pair<QStringList, std::string>{{"--edr-inhibition", "diagonal"},
                                             "--edr-inhibition must be axes or corner, not "
