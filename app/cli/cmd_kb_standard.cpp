@@ -24,6 +24,7 @@
 #include "app/cli/cli.h"
 #include "app/cli/physics_args.h"
 #include "app/generation/knowledge_generation.h"
+#include "control/controller_file.h"
 #include "core/input_error.h"
 #include "core/resources.h"
 #include "core/yaml_reader.h"
@@ -46,8 +47,8 @@ const char* kUsage =
     "  again (with the same options) after an interruption: finished recordings and generated\n"
     "  pairs are kept. The perception options apply to the recordings and the generation\n"
     "  alike. A recording's `controller: {edr_inhibition, lift_guard_s, lift_guard_margin,\n"
-    "  attitude_gain, gravity_com_rate}`\n"
-    "  gives the controller options its operator drives with (ebba walk --help), the\n"
+    "  attitude_gain, gravity_com_rate}` (or the name of a controller file, relative to the\n"
+    "  recipe) gives the controller options its operator drives with (ebba walk --help), the\n"
     "  generation's `controller:` those every generated pair walks with.";
 
 struct Recording {
@@ -57,37 +58,6 @@ struct Recording {
   // thesis' controller).
   std::vector<std::string> controller_args;
 };
-
-// A recording's or the generation's optional `controller:` {edr_inhibition, lift_guard_s,
-// lift_guard_margin, attitude_gain, gravity_com_rate}, as the `ebba record` arguments, checked as
-// `ebba record` checks them; the options they give into `options` where given.
-std::vector<std::string> controllerEntryArgs(const YamlNode& c,
-                                             control::ControllerOptions* options = nullptr) {
-  c.requireKnownKeys(
-      {"edr_inhibition", "lift_guard_s", "lift_guard_margin", "attitude_gain", "gravity_com_rate"});
-  std::vector<std::string> a;
-  if (c.has("edr_inhibition")) a = {"--edr-inhibition", c["edr_inhibition"].asString()};
-  for (const auto& [key, flag] :
-       {std::pair<const char*, const char*>{"lift_guard_s", "--lift-guard"},
-        {"lift_guard_margin", "--lift-guard-margin"},
-        {"attitude_gain", "--attitude-gain"},
-        {"gravity_com_rate", "--gravity-com-rate"}}) {
-    if (c.has(key)) {
-      a.push_back(flag);
-      a.push_back(adaptation::roundTrip(c[key].asDouble()));
-    }
-  }
-  try {
-    Args args(a, "record");
-    control::ControllerOptions o;
-    controllerArgs(args, "record", o);
-    args.finish();
-    if (options) *options = o;
-  } catch (const InputError& e) {
-    c.fail(e.what());
-  }
-  return a;
-}
 
 struct Recipe {
   std::string file, description;
@@ -105,6 +75,38 @@ struct Recipe {
 std::string relativeTo(const std::string& file, const std::string& path) {
   const fs::path p(path);
   return p.is_absolute() ? path : (fs::path(file).parent_path() / p).lexically_normal().string();
+}
+
+// A recording's or the generation's optional `controller:`: a map {edr_inhibition, lift_guard_s,
+// lift_guard_margin, attitude_gain, gravity_com_rate} or the name of a controller file (README:
+// Controller files; relative to the recipe), checked as `ebba record` checks them (errors name
+// the recipe's or the file's line and field). Returns the `ebba record` arguments that give it;
+// the options it gives into `options`.
+std::vector<std::string> controllerEntryArgs(const std::string& recipe, const YamlNode& c,
+                                             control::ControllerOptions* options = nullptr) {
+  control::ControllerOptions o;
+  std::vector<std::string> a;
+  if (c.isScalar()) {
+    const std::string f = relativeTo(recipe, c.asString());
+    if (!pathExists(f)) c.fail("no such controller file: " + f);
+    control::applyControllerFile(f, o);
+    a = {"--controller", f};
+  } else {
+    control::applyControllerYaml(c, o);
+    if (c.has("edr_inhibition")) a = {"--edr-inhibition", c["edr_inhibition"].asString()};
+    for (const auto& [key, flag] :
+         {std::pair<const char*, const char*>{"lift_guard_s", "--lift-guard"},
+          {"lift_guard_margin", "--lift-guard-margin"},
+          {"attitude_gain", "--attitude-gain"},
+          {"gravity_com_rate", "--gravity-com-rate"}}) {
+      if (c.has(key)) {
+        a.push_back(flag);
+        a.push_back(adaptation::roundTrip(c[key].asDouble()));
+      }
+    }
+  }
+  if (options) *options = o;
+  return a;
 }
 
 Recipe loadRecipe(const std::string& file) {
@@ -125,7 +127,7 @@ Recipe loadRecipe(const std::string& file) {
     rec.seed = e.get("seed", 0);
     if (rec.seed < 0) e["seed"].fail("must be >= 0");
     if (!pathExists(rec.schedule)) e["schedule"].fail("no such file: " + rec.schedule);
-    if (e.has("controller")) rec.controller_args = controllerEntryArgs(e["controller"]);
+    if (e.has("controller")) rec.controller_args = controllerEntryArgs(file, e["controller"]);
     for (const auto& o : r.recordings) {
       if (o.operator_name == rec.operator_name) e["operator"].fail("operator named twice");
     }
@@ -142,7 +144,7 @@ Recipe loadRecipe(const std::string& file) {
     if (!pathExists(f)) grid[scale].fail("no such file: " + f);
     r.grids[scale] = f;
   }
-  if (g.has("controller")) controllerEntryArgs(g["controller"], &r.generation_control);
+  if (g.has("controller")) controllerEntryArgs(file, g["controller"], &r.generation_control);
   if (y.has("configurator")) {
     const YamlNode c = y["configurator"];
     c.requireKnownKeys({"context_exponent"});

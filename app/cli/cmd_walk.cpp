@@ -131,7 +131,7 @@ EBBA_COMMAND("walk", "walk a track at a velocity or along its path; prints JSON"
              "          [--duration S=30] [--seed N=0] [--report out.json] [--trace out.csv]\n"
              "          [--no-edr] [--edr-inhibition axes|corner] [--lift-guard S=0]\n"
              "          [--lift-guard-margin M=0.02] [--attitude-gain K=0.25]\n"
-             "          [--gravity-com-rate R=1]\n"
+             "          [--gravity-com-rate R=1] [--controller FILE]\n"
              "          [--perception sensed|ground-truth] [--perception-pose truth|odometry]\n"
              "  vx, vy in m/s, vrot in deg/s. The step lengths and turn rate for the velocity\n"
              "  come from the inverse of eq. 3.9 at the behavior's t_cycle and t_shift.\n"
@@ -149,7 +149,10 @@ EBBA_COMMAND("walk", "walk a track at a velocity or along its path; prints JSON"
              "  transform of eq. 3.1 corrects (0: the open-loop posture, 1: the foot targets in\n"
              "  the measured attitude). --gravity-com-rate R: the rate (1/s; 0 off) of the\n"
              "  stability controller's feedback that holds the gravity-projected COM over the\n"
-             "  support (3.3.3: the body shifts uphill on an incline).",
+             "  support (3.3.3: the body shifts uphill on an incline).\n"
+             "  --controller FILE: a controller file, a YAML map of edr_inhibition,\n"
+             "  lift_guard_s, lift_guard_margin, attitude_gain and gravity_com_rate (e.g.\n"
+             "  resources/controllers/quadruped_rough.yaml); the options above override it.",
              cmdWalk);
 
 }  // namespace ebba::app

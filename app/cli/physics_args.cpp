@@ -2,6 +2,7 @@
 
 #include <cstdio>
 
+#include "control/controller_file.h"
 #include "core/input_error.h"
 
 namespace ebba::app {
@@ -86,6 +87,9 @@ std::string perceptionUsage() {
 
 void controllerArgs(Args& args, const std::string& command, control::ControllerOptions& o) {
   using namespace control;
+  // A controller file first, then the options given one by one on top of it.
+  const std::string file = args.str("controller", "");
+  if (!file.empty()) applyControllerFile(file, o);
   o.lift_guard_s = args.num("lift-guard", o.lift_guard_s, kLiftGuardRange.lo, kLiftGuardRange.hi);
   o.lift_guard_margin = args.num("lift-guard-margin", o.lift_guard_margin, kLiftGuardMarginRange.lo,
                                  kLiftGuardMarginRange.hi);

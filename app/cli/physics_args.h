@@ -35,8 +35,9 @@ std::string perceptionUsage();
 // The walking controller's options beyond the thesis (README: ebba walk): the lift guard,
 // --lift-guard S (0 .. 10 s, 0 off) and --lift-guard-margin M (-0.1 .. 0.2 m), the EDR's
 // inhibition rule, --edr-inhibition axes|corner, and the attitude and COM feedback gains,
-// --attitude-gain K (0 .. 1) and --gravity-com-rate R (0 .. 20 1/s, 0 off). Throws InputError
-// naming the option.
+// --attitude-gain K (0 .. 1) and --gravity-com-rate R (0 .. 20 1/s, 0 off), and --controller FILE,
+// a controller file (control/controller_file.h) applied before the single options, which override
+// it. Throws InputError naming the option, or the file, line and field.
 void controllerArgs(Args& args, const std::string& command, control::ControllerOptions& o);
 // The options that give o's controller options (those controllerArgs reads, in full precision) to
 // another ebba command.

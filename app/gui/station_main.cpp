@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "app/gui/main_window.h"
+#include "control/controller_file.h"
 #include "core/input_error.h"
 #include "core/resources.h"
 #include "widgets/run_control.h"
@@ -136,6 +137,12 @@ struct CommandLine {
   QCommandLineOption gravityComRate{
       "gravity-com-rate", "Rate (1/s) of the COM feedback on the gravity projection (0: off).", "R",
       QString::number(kController.gravity_com_rate)};
+  QCommandLineOption controller{"controller",
+                                "A controller file (YAML: edr_inhibition, lift_guard_s, "
+                                "lift_guard_margin, attitude_gain, gravity_com_rate), e.g. "
+                                "resources/controllers/quadruped_rough.yaml; the five options "
+                                "above override it.",
+                                "FILE"};
   QCommandLineOption compare{"compare",
                              "Open the Scores tab with runs A and B of the library's run history "
                              "compared along the path (ids of `ebba kb stats --runs`).",
@@ -145,11 +152,11 @@ struct CommandLine {
     parser.setApplicationDescription(
         "EBBA operator station: drive and tune legged robots, record knowledge bases.");
     parser.addHelpOption();
-    parser.addOptions({robot,          track,           package,      library,       op,
-                       record,         follow,          mode,         velocity,      perception,
-                       perceptionPose, showMap,         showRays,     shot,          quit,
-                       speed,          stats,           windowSize,   compare,       edrInhibition,
-                       liftGuard,      liftGuardMargin, attitudeGain, gravityComRate});
+    parser.addOptions({robot,          track,           package,      library,        op,
+                       record,         follow,          mode,         velocity,       perception,
+                       perceptionPose, showMap,         showRays,     shot,           quit,
+                       speed,          stats,           windowSize,   compare,        edrInhibition,
+                       liftGuard,      liftGuardMargin, attitudeGain, gravityComRate, controller});
   }
 };
 
@@ -219,12 +226,21 @@ std::optional<Refusal> parseModes(const QCommandLineParser& parser, const Comman
   return std::nullopt;
 }
 
-// --edr-inhibition, --lift-guard, --lift-guard-margin, --attitude-gain, --gravity-com-rate:
-// checked against the ranges ebba's commands accept.
+// --controller FILE, then --edr-inhibition, --lift-guard, --lift-guard-margin, --attitude-gain,
+// --gravity-com-rate on top of it: checked against the ranges ebba's commands accept.
 std::optional<Refusal> parseController(const QCommandLineParser& parser, const CommandLine& cl,
                                        ebba::control::ControllerOptions& o) {
   using namespace ebba::control;
-  const std::string rule = parser.value(cl.edrInhibition).toStdString();
+  if (parser.isSet(cl.controller)) {
+    try {
+      applyControllerFile(parser.value(cl.controller).toStdString(), o);
+    } catch (const ebba::InputError& e) {
+      return Refusal{std::string("--controller: ") + e.what()};
+    }
+  }
+  const std::string rule = parser.isSet(cl.edrInhibition)
+                               ? parser.value(cl.edrInhibition).toStdString()
+                               : edrInhibitionName(o.edr_inhibition);
   if (!parseEdrInhibition(rule, &o.edr_inhibition))
     return Refusal{"--edr-inhibition must be axes or corner, not '" + rule + "'"};
   const struct {
@@ -236,6 +252,7 @@ std::optional<Refusal> parseController(const QCommandLineParser& parser, const C
                  {cl.attitudeGain, kAttitudeGainRange, &o.attitude_gain},
                  {cl.gravityComRate, kGravityComRateRange, &o.gravity_com_rate}};
   for (const auto& n : numbers) {
+    if (!parser.isSet(n.option)) continue;  // the file's value, or the thesis'
     bool ok = false;
     const QString text = parser.value(n.option);
     const double v = text.toDouble(&ok);
@@ -365,15 +382,19 @@ void printStats(ebba::app::MainWindow& window, double wall_s, double sim_s, doub
                                          (static_cast<double>(w.width()) * w.height());
   const std::string requested =
       speed > 0.0 ? std::to_string(speed) : std::string("null");  // 0: as fast as it can
+  // What the walking controller ran with, as ebba's reports name it.
+  const std::string controller =
+      ebba::app::controllerJson(window.station().options().control).dump();
   std::printf(
       "{\"frames\": %d, \"wall_s\": %.3f, \"fps\": %.1f, \"render_ms_per_frame\": %.2f, "
       "\"frame_ms\": {\"p50\": %.2f, \"p95\": %.2f, \"p99\": %.2f, \"max\": %.2f, \"n\": %zu}, "
       "\"sim_time_s\": %.3f, \"real_time_factor\": %.3f, \"real_time_factor_requested\": %s, "
-      "\"view_share\": %.3f, \"window\": [%d, %d], \"view\": [%d, %d], \"gl\": %s}\n",
+      "\"view_share\": %.3f, \"window\": [%d, %d], \"view\": [%d, %d], \"gl\": %s, "
+      "\"controller\": %s}\n",
       frames, wall_s, frames / std::max(1e-9, wall_s), frames ? 1000.0 * render / frames : 0.0,
       pct(0.5), pct(0.95), pct(0.99), ms.empty() ? 0.0 : ms.back(), ms.size(), sim_s,
       sim_s / std::max(1e-9, wall_s), requested.c_str(), share, w.width(), w.height(), v.width(),
-      v.height(), window.sceneView()->hasGl() ? "true" : "false");
+      v.height(), window.sceneView()->hasGl() ? "true" : "false", controller.c_str());
 }
 
 }  // namespace

@@ -258,4 +258,29 @@ TEST(Cli, WalkTraceHasARowPerControlPeriodEndingWhereTheReportEnds) {
   EXPECT_EQ(rule.status, 2) << rule.out;
   EXPECT_NE(rule.out.find("--edr-inhibition must be axes or corner, got 'diag'"), std::string::npos)
       << rule.out;
+  // A controller file gives them at once, by a shipped file's name; single options override it.
+  const Result file =
+      run("walk --robot hexapod --track flat --velocity 0.1,0,0 --duration 1 --controller "
+          "quadruped_rough --attitude-gain 0.5");
+  ASSERT_EQ(file.status, 0) << file.out;
+  const nlohmann::json fileReport = nlohmann::json::parse(file.out)["controller"];
+  EXPECT_EQ(fileReport["edr_inhibition"], "corner");
+  EXPECT_EQ(fileReport["lift_guard_s"], 1.0);
+  EXPECT_EQ(fileReport["gravity_com_rate"], 2.0);
+  EXPECT_EQ(fileReport["attitude_gain"], 0.5);  // the option, not the file's 0
+  const std::string badFile = (fs::temp_directory_path() / "ebba_cli_controller.yaml").string();
+  std::ofstream(badFile) << "edr_inhibition: corner\ngravity_com_rate: 30\n";
+  const Result bad2 =
+      run("walk --robot hexapod --track flat --velocity 0.1,0,0 --duration 1 "
+          "--controller " +
+          badFile + " --gravity-com-rate 2");
+  EXPECT_EQ(bad2.status, 2) << bad2.out;
+  EXPECT_NE(bad2.out.find(badFile + ":2: field 'gravity_com_rate': must be a number from 0 to 20"),
+            std::string::npos)
+      << bad2.out;
+  fs::remove(badFile);
+  const Result none =
+      run("walk --robot hexapod --track flat --velocity 0.1,0,0 --duration 1 --controller nope");
+  EXPECT_EQ(none.status, 2) << none.out;
+  EXPECT_NE(none.out.find("nope: cannot open file"), std::string::npos) << none.out;
 }

@@ -142,13 +142,16 @@ TEST(KbStandard, PerceptionReachesTheRecordingsAndTheGeneration) {
 TEST(KbStandard, TheGenerationsControllerReachesEveryPair) {
   const fs::path d = freshDir("controller");
   const std::string recipe = (d / "recipe.yaml").string();
+  // The generation's controller as a controller file, named relative to the recipe.
+  fs::create_directories(d / "controllers");
+  std::ofstream(d / "controllers" / "rough.yaml")
+      << "edr_inhibition: corner\nlift_guard_s: 1.0\nattitude_gain: 0.0\n";
   std::ofstream(recipe) << "recordings:\n  - {operator: a, track: flat, schedule: " << kData
                         << "/short_schedule.yaml}\n"
                         << "generation: {scenarios: " << kData
                         << "/scenes.yaml, grid: {quick: " << kData << "/grid.yaml, full: " << kData
                         << "/grid.yaml},\n"
-                        << "  controller: {edr_inhibition: corner, lift_guard_s: 1.0, "
-                           "attitude_gain: 0.0}}\n";
+                        << "  controller: controllers/rough.yaml}\n";
   const std::string lib = (d / "std.ebba").string();
   const CliResult r =
       runCli("kb standard --robot hexapod --library " + lib + " --recipe " + recipe + " --jobs 2");
@@ -222,14 +225,15 @@ TEST(KbStandard, BadRecipesAndLibrariesAreErrors) {
   EXPECT_NE(r.out.find("configurator.context_exponent"), std::string::npos) << r.out;
   EXPECT_FALSE(fs::exists(d / "x.ebba"));
   // A recording's controller options are checked as `ebba record` checks them, naming the
-  // recipe's line and the field.
+  // recipe's line and the field; a controller file that is not there names the recipe's line.
   for (const auto& [controller, message] :
        {std::pair<std::string, std::string>{"{edr_inhibition: diagonal}",
-                                            "--edr-inhibition must be axes or corner"},
-        {"{lift_guard_s: 20}", "--lift-guard"},
-        {"{attitude_gain: 1.5}", "--attitude-gain"},
+                                            "edr_inhibition': must be axes or corner"},
+        {"{lift_guard_s: 20}", "lift_guard_s': must be a number from 0 to 10"},
+        {"{attitude_gain: 1.5}", "attitude_gain': must be a number from 0 to 1"},
         {"{gravity_com_rate: fast}", "gravity_com_rate"},
-        {"{lift_guard: 1}", "lift_guard"}}) {
+        {"{lift_guard: 1}", "lift_guard"},
+        {"no_such_controller.yaml", "no such controller file"}}) {
     std::ofstream(recipe) << "recordings:\n"
                              "  - {operator: a, track: flat, schedule: "
                           << kData << "/short_schedule.yaml,\n     controller: " << controller
@@ -256,8 +260,30 @@ TEST(KbStandard, BadRecipesAndLibrariesAreErrors) {
              recipe);
   EXPECT_EQ(r.status, 2) << r.out;
   EXPECT_NE(r.out.find(recipe + ":4"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("--lift-guard"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("lift_guard_s': must be a number from 0 to 10"), std::string::npos) << r.out;
   EXPECT_FALSE(fs::exists(d / "x.ebba"));
+  // A controller file's own errors name the file's line.
+  const std::string bad = (d / "bad_controller.yaml").string();
+  std::ofstream(bad) << "lift_guard_s: 1\nattitude_gain: 3\n";
+  std::ofstream(recipe) << "recordings:\n"
+                           "  - {operator: a, track: flat, schedule: "
+                        << kData << "/short_schedule.yaml, controller: bad_controller.yaml}\n"
+                        << "generation: {scenarios: " << kData
+                        << "/scenes.yaml, grid: {quick: " << kData << "/grid.yaml, full: " << kData
+                        << "/grid.yaml}}\n";
+  r = runCli("kb standard --robot hexapod --library " + (d / "x.ebba").string() + " --recipe " +
+             recipe);
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find(bad + ":2: field 'attitude_gain'"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(d / "x.ebba"));
+  // The shipped recipes load (their controller files with them): what stops these is the
+  // library of the other robot, not the recipe.
+  const std::string hex = (d / "hex.ebba").string();
+  ASSERT_EQ(runCli("kb create --robot hexapod --library " + hex).status, 0);
+  r = runCli("kb standard --robot quadruped --library " + hex);
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find("the library is for robot 'hexapod', not 'quadruped'"), std::string::npos)
+      << r.out;
   // A library of the other robot is refused before anything runs.
   const std::string quad = (d / "quad.ebba").string();
   ASSERT_EQ(runCli("kb create --robot quadruped --library " + quad).status, 0);

@@ -16,6 +16,7 @@
 #include "app/station/record_schedule.h"
 #include "app/station/velocity_profile.h"
 #include "control/behavior.h"
+#include "control/controller_file.h"
 #include "core/input_error.h"
 #include "core/resources.h"
 #include "core/robot_description.h"
@@ -83,6 +84,27 @@ void behaviorPreset(const std::uint8_t* d, std::size_t n) {
   s.fromPreset(YamlNode::loadString(text(d, n), "preset.yaml"), s.defaults(), &report);
 }
 
+// A controller file (--controller FILE): accepted values lie in the command lines' ranges, and
+// a refused file changes nothing.
+void controllerFile(const std::uint8_t* d, std::size_t n) {
+  using namespace control;
+  ControllerOptions o;
+  const ControllerOptions before = o;
+  try {
+    applyControllerYaml(YamlNode::loadString(text(d, n), "controller.yaml"), o);
+  } catch (const InputError&) {
+    if (o.edr_inhibition != before.edr_inhibition || o.lift_guard_s != before.lift_guard_s ||
+        o.lift_guard_margin != before.lift_guard_margin ||
+        o.attitude_gain != before.attitude_gain || o.gravity_com_rate != before.gravity_com_rate)
+      throw std::logic_error("a refused controller file changed the options");
+    throw;
+  }
+  const auto in = [](double v, OptionRange r) { return v >= r.lo && v <= r.hi; };
+  if (!in(o.lift_guard_s, kLiftGuardRange) || !in(o.lift_guard_margin, kLiftGuardMarginRange) ||
+      !in(o.attitude_gain, kAttitudeGainRange) || !in(o.gravity_com_rate, kGravityComRateRange))
+    throw std::logic_error("a controller file with a value out of its range was accepted");
+}
+
 void recordSchedule(const std::uint8_t* d, std::size_t n) {
   app::RecordSchedule::load(writeFile("schedule.yaml", d, n), hexapodSchema());
 }
@@ -143,6 +165,7 @@ const std::vector<TargetInfo>& targets() {
       {"robot_yaml", robotYaml, "core/robot_description (robot.yaml) + behavior schema"},
       {"track", track, "sim/track (track YAML)"},
       {"behavior_preset", behaviorPreset, "control/behavior (behavior preset YAML)"},
+      {"controller_file", controllerFile, "control/controller_file (--controller FILE)"},
       {"record_schedule", recordSchedule, "app/station/record_schedule"},
       {"velocity_profile", velocityProfile, "app/station/velocity_profile (ebba run --profile)"},
       {"generation_grid", generationGrid, "app/generation/behavior_generator"},

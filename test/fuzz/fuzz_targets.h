@@ -20,7 +20,8 @@ struct TargetInfo {
   const char* what;  // the parser it feeds
 };
 
-// Every target: robot_yaml, track, behavior_preset, record_schedule, velocity_profile,
+// Every target: robot_yaml, track, behavior_preset, controller_file, record_schedule,
+// velocity_profile,
 // generation_grid, generation_scenarios, experiences_csv, sogpr_model, performance_model,
 // library_open.
 const std::vector<TargetInfo>& targets();

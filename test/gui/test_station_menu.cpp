@@ -717,6 +717,40 @@ TEST(StationStartUp, ControllerOptionsReachTheStationAndBadOnesAreRefused) {
       start({"--robot", "quadruped", "--track", "drc", "--edr-inhibition", "corner", "--lift-guard",
              "1", "--attitude-gain", "0", "--gravity-com-rate", "2"});
   EXPECT_EQ(code, 0) << err;
+  // A controller file, with a single option on top of it: --stats names what the controller ran
+  // with.
+  const std::string file = (fs::temp_directory_path() / "ebba_menu_ctrl.yaml").string();
+  std::ofstream(file) << "edr_inhibition: corner\nlift_guard_s: 2\nattitude_gain: 0.1\n";
+  QProcess p;
+  QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+  env.insert("EBBA_NO_GL", "1");
+  env.insert("XDG_CONFIG_HOME",
+             QString::fromStdString((fs::temp_directory_path() / "ebba_menu_ctrl").string()));
+  p.setProcessEnvironment(env);
+  p.start(EBBA_STATION, {"--robot", "quadruped", "--controller", QString::fromStdString(file),
+                         "--gravity-com-rate", "3", "--quit-after", "0.2", "--stats"});
+  ASSERT_TRUE(p.waitForFinished(60000));
+  ASSERT_EQ(p.exitCode(), 0) << p.readAllStandardError().toStdString();
+  const QByteArray out = p.readAllStandardOutput().trimmed();
+  const QJsonObject c =
+      QJsonDocument::fromJson(out.mid(out.lastIndexOf('\n') + 1)).object()["controller"].toObject();
+  EXPECT_EQ(c["edr_inhibition"].toString(), "corner") << out.toStdString();
+  EXPECT_EQ(c["lift_guard_s"].toDouble(), 2.0);
+  EXPECT_EQ(c["attitude_gain"].toDouble(), 0.1);
+  EXPECT_EQ(c["gravity_com_rate"].toDouble(), 3.0);  // the option over the file's default
+  // A bad file is refused naming its line and field; a missing one naming it.
+  std::ofstream(file) << "lift_guard_s: 1\nattitude_gain: 3\n";
+  const auto [badCode, badErr] = start({"--controller", QString::fromStdString(file)});
+  EXPECT_EQ(badCode, 2) << badErr;
+  EXPECT_NE(badErr.find("--controller: " + file +
+                        ":2: field 'attitude_gain': must be a number "
+                        "from 0 to 1"),
+            std::string::npos)
+      << badErr;
+  fs::remove(file);
+  const auto [noCode, noErr] = start({"--controller", QString::fromStdString(file)});
+  EXPECT_EQ(noCode, 2) << noErr;
+  EXPECT_NE(noErr.find(file + ": cannot open file"), std::string::npos) << noErr;
 }
 
 // --- --stats: the frame statistics of a real station ---------------------------------------
