@@ -341,6 +341,7 @@ namespace {
 struct Group {
   size_t entry = 0;
   std::vector<double> overall, time;
+  std::vector<double> accuracy, efficiency, stability;  // the parts of overall (5.3.1)
   int completed = 0, failures = 0, failed = 0;
   double overall_median() const { return median(overall); }
   bool completedAll(int seeds) const { return completed == seeds; }
@@ -361,6 +362,9 @@ std::vector<Group> groups(const ExperimentOutcome& o) {
       continue;
     }
     x.overall.push_back(r.scores.overall);
+    x.accuracy.push_back(r.scores.accuracy);
+    x.efficiency.push_back(r.scores.efficiency);
+    x.stability.push_back(r.scores.stability);
     x.time.push_back(r.traversal_time_s);
     x.completed += r.completed ? 1 : 0;
     x.failures += r.failures;
@@ -370,6 +374,13 @@ std::vector<Group> groups(const ExperimentOutcome& o) {
 
 nlohmann::json numberOrNull(double v) {
   return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
+
+// The medians of the scores the overall one is made of: where a lead comes from.
+nlohmann::json scoresMedian(const Group& g) {
+  return {{"accuracy", numberOrNull(median(g.accuracy))},
+          {"efficiency", numberOrNull(median(g.efficiency))},
+          {"stability", numberOrNull(median(g.stability))}};
 }
 
 }  // namespace
@@ -423,12 +434,14 @@ nlohmann::json FixedVsAdaptive::summary(const ExperimentOutcome& o) const {
   j["best_fixed"] = best ? nlohmann::json{{"name", entries_[best->entry].name},
                                           {"kind", kindName(entries_[best->entry].kind)},
                                           {"overall_median", best->overall_median()},
+                                          {"scores_median", scoresMedian(*best)},
                                           {"completed_all", best->completedAll(options_.seeds)}}
                          : nlohmann::json(nullptr);
   for (const Group& g : gs) {
     const ExperimentKind k = entries_[g.entry].kind;
     if (isFixed(k)) continue;
     j[kindName(k)] = {{"overall_median", numberOrNull(g.overall_median())},
+                      {"scores_median", scoresMedian(g)},
                       {"completed_all", g.completedAll(options_.seeds)},
                       {"failures_total", g.failures}};
   }
@@ -445,19 +458,22 @@ std::string FixedVsAdaptive::markdown(const ExperimentOutcome& o) const {
   s << "Seeds 1.." << N << ", at most " << options_.max_time_s << " s simulated per run; library "
     << options_.library << " (" << library_cases_
     << " cases). Scores: thesis 5.3.1 (overall in %).\n\n";
-  s << "| kind | name | median overall | [min, max] | completed | failures | median time (s) |\n";
-  s << "|---|---|---|---|---|---|---|\n";
+  s << "| kind | name | median overall | [min, max] | accuracy | efficiency | stability | "
+       "completed | failures | median time (s) |\n";
+  s << "|---|---|---|---|---|---|---|---|---|---|\n";
   for (const Group& g : groups(o)) {
     const ExperimentEntry& e = entries_[g.entry];
     if (g.overall.empty()) {
-      std::snprintf(buf, sizeof buf, "| %s | %s | - | - | 0/%d | - | - |\n", kindName(e.kind),
-                    e.name.c_str(), N);
+      std::snprintf(buf, sizeof buf, "| %s | %s | - | - | - | - | - | 0/%d | - | - |\n",
+                    kindName(e.kind), e.name.c_str(), N);
     } else {
-      std::snprintf(buf, sizeof buf, "| %s | %s | %.1f | [%.1f, %.1f] | %d/%d | %d | %.1f |\n",
+      std::snprintf(buf, sizeof buf,
+                    "| %s | %s | %.1f | [%.1f, %.1f] | %.1f | %.1f | %.1f | %d/%d | %d | %.1f |\n",
                     kindName(e.kind), e.name.c_str(), g.overall_median(),
                     *std::min_element(g.overall.begin(), g.overall.end()),
-                    *std::max_element(g.overall.begin(), g.overall.end()), g.completed, N,
-                    g.failures, finiteOr(median(g.time)));
+                    *std::max_element(g.overall.begin(), g.overall.end()), median(g.accuracy),
+                    median(g.efficiency), median(g.stability), g.completed, N, g.failures,
+                    finiteOr(median(g.time)));
     }
     s << buf;
   }
@@ -473,9 +489,22 @@ std::string FixedVsAdaptive::markdown(const ExperimentOutcome& o) const {
     for (const char* mode : {"cbr", "model"}) {
       if (!j.contains(mode) || j[mode]["overall_median"].is_null()) continue;
       const double m = j[mode]["overall_median"].get<double>();
-      std::snprintf(buf, sizeof buf, "%s: median overall %.1f %% (%+.1f points against it)%s.\n",
-                    mode, m, m - j["best_fixed"]["overall_median"].get<double>(),
-                    j[mode]["completed_all"].get<bool>() ? ", completed every seed" : "");
+      const nlohmann::json& a = j[mode]["scores_median"];
+      const nlohmann::json& b = j["best_fixed"]["scores_median"];
+      // The medians of the parts against the best fixed behavior's (the medians of the parts do
+      // not add up to the median of overall, but they say where a lead comes from).
+      std::string parts;
+      for (const char* score : {"accuracy", "efficiency", "stability"}) {
+        if (!a[score].is_number() || !b[score].is_number()) continue;
+        char p[64];
+        std::snprintf(p, sizeof p, "%s%s %+.1f", parts.empty() ? "" : ", ", score,
+                      a[score].get<double>() - b[score].get<double>());
+        parts += p;
+      }
+      std::snprintf(
+          buf, sizeof buf, "%s: median overall %.1f %% (%+.1f points against it%s%s)%s.\n", mode, m,
+          m - j["best_fixed"]["overall_median"].get<double>(), parts.empty() ? "" : "; median ",
+          parts.c_str(), j[mode]["completed_all"].get<bool>() ? ", completed every seed" : "");
       s << buf;
     }
     s << "\n";

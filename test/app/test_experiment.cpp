@@ -105,6 +105,7 @@ TEST(Experiment, SummaryHasEveryKindIsConsistentAndDoesNotDependOnJobs) {
 
   std::map<std::string, std::map<std::string, std::set<int>>> seedsOf;  // kind -> name -> seeds
   std::map<std::string, std::vector<double>> overallOf;                 // name -> overall
+  std::map<std::string, std::map<std::string, std::vector<double>>> partsOf;  // name -> score
   std::map<std::string, int> completedOf, failuresOf;
   std::map<std::string, std::string> kindOf;
   for (const json& r : a.at("runs")) {
@@ -125,6 +126,8 @@ TEST(Experiment, SummaryHasEveryKindIsConsistentAndDoesNotDependOnJobs) {
     const std::string name = r.at("name"), kind = r.at("kind");
     EXPECT_TRUE(seedsOf[kind][name].insert(r.at("seed").get<int>()).second) << "twice: " << name;
     overallOf[name].push_back(s.at("overall").get<double>());
+    for (const char* k : {"accuracy", "efficiency", "stability"})
+      partsOf[name][k].push_back(s.at(k).get<double>());
     completedOf[name] += r.at("completed").get<bool>() ? 1 : 0;
     failuresOf[name] += r.at("failures").get<int>();
     kindOf[name] = kind;
@@ -168,8 +171,17 @@ TEST(Experiment, SummaryHasEveryKindIsConsistentAndDoesNotDependOnJobs) {
   EXPECT_DOUBLE_EQ(median(overallOf[bf.at("name").get<std::string>()]), median(overallOf[best]));
   EXPECT_EQ(bf.at("completed_all").get<bool>(),
             completedOf[bf.at("name").get<std::string>()] == seeds);
+  // Each summary names the medians of the scores its overall one is made of.
+  const auto partsMatch = [&](const json& summary, const std::string& name) {
+    for (const char* k : {"accuracy", "efficiency", "stability"}) {
+      EXPECT_DOUBLE_EQ(summary.at("scores_median").at(k).get<double>(), median(partsOf[name][k]))
+          << name << " " << k;
+    }
+  };
+  partsMatch(bf, bf.at("name").get<std::string>());
   for (const char* mode : {"cbr", "model"}) {
     const json& m = a.at(mode);
+    partsMatch(m, mode);
     EXPECT_DOUBLE_EQ(m.at("overall_median").get<double>(), median(overallOf[mode])) << mode;
     EXPECT_EQ(m.at("completed_all").get<bool>(), completedOf[mode] == seeds) << mode;
     EXPECT_EQ(m.at("failures_total").get<int>(), failuresOf[mode]) << mode;
@@ -178,9 +190,20 @@ TEST(Experiment, SummaryHasEveryKindIsConsistentAndDoesNotDependOnJobs) {
   // summary.md: a row per behavior or mode.
   std::ifstream md(dir / "jobs1" / "summary.md");
   const std::string table((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
+  EXPECT_NE(table.find("| [min, max] | accuracy | efficiency | stability |"), std::string::npos)
+      << table;
   for (const auto& [name, v] : overallOf) {
-    EXPECT_NE(table.find("| " + kindOf[name] + " | " + name + " |"), std::string::npos) << name;
+    char row[160];
+    std::snprintf(row, sizeof row, "| %s | %s | %.1f | [", kindOf[name].c_str(), name.c_str(),
+                  median(v));
+    const size_t at = table.find(row);
+    ASSERT_NE(at, std::string::npos) << row << "\n" << table;
+    // The parts' medians follow the overall's spread.
+    std::snprintf(row, sizeof row, "] | %.1f | %.1f | %.1f | ", median(partsOf[name]["accuracy"]),
+                  median(partsOf[name]["efficiency"]), median(partsOf[name]["stability"]));
+    EXPECT_NE(table.find(row, at), std::string::npos) << name << ": " << row << "\n" << table;
   }
+  EXPECT_NE(table.find("points against it; median accuracy "), std::string::npos) << table;
 
   // summary.png: a PNG (signature, IHDR) of a real size, not an empty canvas.
   const fs::path png = dir / "jobs1" / "summary.png";
