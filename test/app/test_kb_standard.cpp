@@ -224,6 +224,21 @@ TEST(KbStandard, BadRecipesAndLibrariesAreErrors) {
   EXPECT_NE(r.out.find(recipe + ":5"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("configurator.context_exponent"), std::string::npos) << r.out;
   EXPECT_FALSE(fs::exists(d / "x.ebba"));
+  // One recording and the generation, each with `extra` inside its braces; then kb standard.
+  const auto writeRecipe = [&](const std::string& recordingExtra,
+                               const std::string& generationExtra) {
+    std::ofstream(recipe) << "recordings:\n"
+                             "  - {operator: a, track: flat, schedule: "
+                          << kData << "/short_schedule.yaml" << recordingExtra << "}\n"
+                          << "generation: {scenarios: " << kData
+                          << "/scenes.yaml, grid: {quick: " << kData
+                          << "/grid.yaml, full: " << kData << "/grid.yaml}" << generationExtra
+                          << "}\n";
+  };
+  const auto standard = [&] {
+    return runCli("kb standard --robot hexapod --library " + (d / "x.ebba").string() +
+                  " --recipe " + recipe);
+  };
   // A recording's controller options are checked as `ebba record` checks them, naming the
   // recipe's line and the field; a controller file that is not there names the recipe's line.
   for (const auto& [controller, message] :
@@ -234,15 +249,8 @@ TEST(KbStandard, BadRecipesAndLibrariesAreErrors) {
         {"{gravity_com_rate: fast}", "gravity_com_rate"},
         {"{lift_guard: 1}", "lift_guard"},
         {"no_such_controller.yaml", "no such controller file"}}) {
-    std::ofstream(recipe) << "recordings:\n"
-                             "  - {operator: a, track: flat, schedule: "
-                          << kData << "/short_schedule.yaml,\n     controller: " << controller
-                          << "}\n"
-                          << "generation: {scenarios: " << kData
-                          << "/scenes.yaml, grid: {quick: " << kData
-                          << "/grid.yaml, full: " << kData << "/grid.yaml}}\n";
-    r = runCli("kb standard --robot hexapod --library " + (d / "x.ebba").string() + " --recipe " +
-               recipe);
+    writeRecipe(",\n     controller: " + controller, "");
+    r = standard();
     EXPECT_EQ(r.status, 2) << controller << r.out;
     EXPECT_NE(r.out.find(recipe + ":3"), std::string::npos) << controller << r.out;
     EXPECT_NE(r.out.find("controller"), std::string::npos) << controller << r.out;
@@ -250,14 +258,8 @@ TEST(KbStandard, BadRecipesAndLibrariesAreErrors) {
     EXPECT_FALSE(fs::exists(d / "x.ebba"));
   }
   // So are the generation's, naming its line.
-  std::ofstream(recipe) << "recordings:\n"
-                           "  - {operator: a, track: flat, schedule: "
-                        << kData << "/short_schedule.yaml}\n"
-                        << "generation: {scenarios: " << kData
-                        << "/scenes.yaml, grid: {quick: " << kData << "/grid.yaml, full: " << kData
-                        << "/grid.yaml},\n  controller: {lift_guard_s: -1}}\n";
-  r = runCli("kb standard --robot hexapod --library " + (d / "x.ebba").string() + " --recipe " +
-             recipe);
+  writeRecipe("", ",\n  controller: {lift_guard_s: -1}");
+  r = standard();
   EXPECT_EQ(r.status, 2) << r.out;
   EXPECT_NE(r.out.find(recipe + ":4"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("lift_guard_s': must be a number from 0 to 10"), std::string::npos) << r.out;
@@ -265,14 +267,8 @@ TEST(KbStandard, BadRecipesAndLibrariesAreErrors) {
   // A controller file's own errors name the file's line.
   const std::string bad = (d / "bad_controller.yaml").string();
   std::ofstream(bad) << "lift_guard_s: 1\nattitude_gain: 3\n";
-  std::ofstream(recipe) << "recordings:\n"
-                           "  - {operator: a, track: flat, schedule: "
-                        << kData << "/short_schedule.yaml, controller: bad_controller.yaml}\n"
-                        << "generation: {scenarios: " << kData
-                        << "/scenes.yaml, grid: {quick: " << kData << "/grid.yaml, full: " << kData
-                        << "/grid.yaml}}\n";
-  r = runCli("kb standard --robot hexapod --library " + (d / "x.ebba").string() + " --recipe " +
-             recipe);
+  writeRecipe(", controller: bad_controller.yaml", "");
+  r = standard();
   EXPECT_EQ(r.status, 2) << r.out;
   EXPECT_NE(r.out.find(bad + ":2: field 'attitude_gain'"), std::string::npos) << r.out;
   EXPECT_FALSE(fs::exists(d / "x.ebba"));

@@ -640,8 +640,9 @@ TEST(StationStartUp, RecordIntoALibraryThatCannotBeUsedIsRefused) {
 namespace {
 
 // ebba-station with these arguments for 0.2 s of simulated time (no GL, its settings under
-// `config`): the exit code and stderr.
-std::pair<int, std::string> startBriefly(const QStringList& args, const std::string& config) {
+// `config`): the exit code and stderr (and stdout into `out`).
+std::pair<int, std::string> startBriefly(const QStringList& args, const std::string& config,
+                                         QByteArray* out = nullptr) {
   QProcess p;
   QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
   env.insert("EBBA_NO_GL", "1");
@@ -650,6 +651,7 @@ std::pair<int, std::string> startBriefly(const QStringList& args, const std::str
   p.setProcessEnvironment(env);
   p.start(EBBA_STATION, args + QStringList{"--quit-after", "0.2"});
   EXPECT_TRUE(p.waitForFinished(60000));
+  if (out) *out = p.readAllStandardOutput().trimmed();
   return {p.exitCode(), p.readAllStandardError().toStdString()};
 }
 
@@ -721,17 +723,12 @@ TEST(StationStartUp, ControllerOptionsReachTheStationAndBadOnesAreRefused) {
   // with.
   const std::string file = (fs::temp_directory_path() / "ebba_menu_ctrl.yaml").string();
   std::ofstream(file) << "edr_inhibition: corner\nlift_guard_s: 2\nattitude_gain: 0.1\n";
-  QProcess p;
-  QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
-  env.insert("EBBA_NO_GL", "1");
-  env.insert("XDG_CONFIG_HOME",
-             QString::fromStdString((fs::temp_directory_path() / "ebba_menu_ctrl").string()));
-  p.setProcessEnvironment(env);
-  p.start(EBBA_STATION, {"--robot", "quadruped", "--controller", QString::fromStdString(file),
-                         "--gravity-com-rate", "3", "--quit-after", "0.2", "--stats"});
-  ASSERT_TRUE(p.waitForFinished(60000));
-  ASSERT_EQ(p.exitCode(), 0) << p.readAllStandardError().toStdString();
-  const QByteArray out = p.readAllStandardOutput().trimmed();
+  QByteArray out;
+  const auto [fileCode, fileErr] =
+      startBriefly({"--robot", "quadruped", "--controller", QString::fromStdString(file),
+                    "--gravity-com-rate", "3", "--stats"},
+                   "ebba_menu_ctrl", &out);
+  ASSERT_EQ(fileCode, 0) << fileErr;
   const QJsonObject c =
       QJsonDocument::fromJson(out.mid(out.lastIndexOf('\n') + 1)).object()["controller"].toObject();
   EXPECT_EQ(c["edr_inhibition"].toString(), "corner") << out.toStdString();
