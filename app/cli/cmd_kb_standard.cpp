@@ -79,15 +79,20 @@ std::string relativeTo(const std::string& file, const std::string& path) {
 
 // A recording's or the generation's optional `controller:`: a map {edr_inhibition, lift_guard_s,
 // lift_guard_margin, attitude_gain, gravity_com_rate} or the name of a controller file (README:
-// Controller files; relative to the recipe), checked as `ebba record` checks them (errors name
-// the recipe's or the file's line and field). Returns the `ebba record` arguments that give it;
-// the options it gives into `options`.
+// Controller files; relative to the recipe, or a shipped one by its name), checked as `ebba record`
+// checks them (errors name the recipe's or the file's line and field). Returns the `ebba record`
+// arguments that give it; the options it gives into `options`.
 std::vector<std::string> controllerEntryArgs(const std::string& recipe, const YamlNode& c,
                                              control::ControllerOptions* options = nullptr) {
   control::ControllerOptions o;
   std::vector<std::string> a;
   if (c.isScalar()) {
-    const std::string f = relativeTo(recipe, c.asString());
+    std::string f = relativeTo(recipe, c.asString());
+    // A bare name that is no file beside the recipe names a shipped one, as --controller does.
+    if (!pathExists(f) && c.asString().find('/') == std::string::npos) {
+      const std::string shipped = control::controllerFilePath(c.asString());
+      if (shipped != c.asString()) f = shipped;
+    }
     if (!pathExists(f)) c.fail("no such controller file: " + f);
     control::applyControllerFile(f, o);
     a = {"--controller", f};

@@ -272,6 +272,13 @@ TEST(KbStandard, BadRecipesAndLibrariesAreErrors) {
   EXPECT_EQ(r.status, 2) << r.out;
   EXPECT_NE(r.out.find(bad + ":2: field 'attitude_gain'"), std::string::npos) << r.out;
   EXPECT_FALSE(fs::exists(d / "x.ebba"));
+  // A bare name finds a shipped controller file: what stops this recipe is the line after it.
+  writeRecipe(", controller: quadruped_rough", "");
+  std::ofstream(recipe, std::ios::app) << "configurator: {context_exponent: 0.5}\n";
+  r = standard();
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find(recipe + ":4"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("configurator.context_exponent"), std::string::npos) << r.out;
   // The shipped recipes load (their controller files with them): what stops these is the
   // library of the other robot, not the recipe.
   const std::string hex = (d / "hex.ebba").string();
