@@ -1,6 +1,5 @@
 #include "control/controller_file.h"
 
-#include <cmath>
 #include <cstdio>
 
 #include "core/resources.h"
@@ -42,7 +41,7 @@ void applyControllerYaml(const YamlNode& map, ControllerOptions& out) {
     if (!map.has(n.key)) continue;
     const YamlNode v = map[n.key];
     const double x = v.asDouble();  // names the field when it is not a number
-    if (!std::isfinite(x) || x < n.range.lo || x > n.range.hi) v.fail(rangeText(n.range));
+    if (!(x >= n.range.lo && x <= n.range.hi)) v.fail(rangeText(n.range));
     *n.value = x;
   }
   out = o;

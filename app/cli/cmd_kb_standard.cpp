@@ -20,7 +20,6 @@
 #include "adaptation/case_base.h"
 #include "adaptation/knowledge_base.h"
 #include "adaptation/library_config.h"
-#include "adaptation/round_trip.h"
 #include "app/cli/cli.h"
 #include "app/cli/physics_args.h"
 #include "app/generation/knowledge_generation.h"
@@ -79,13 +78,13 @@ std::string relativeTo(const std::string& file, const std::string& path) {
 
 // A recording's or the generation's optional `controller:`: a map {edr_inhibition, lift_guard_s,
 // lift_guard_margin, attitude_gain, gravity_com_rate} or the name of a controller file (README:
-// Controller files; relative to the recipe, or a shipped one by its name), checked as `ebba record`
-// checks them (errors name the recipe's or the file's line and field). Returns the `ebba record`
-// arguments that give it; the options it gives into `options`.
+// Controller files; relative to the recipe, or a shipped one by its name), over the thesis'
+// controller and checked as `ebba record` checks them (errors name the recipe's or the file's
+// line and field). The options go into `options`; returned are the `ebba record` arguments that
+// give them (controllerArgList: every option, resolved, so the recording needs no file).
 std::vector<std::string> controllerEntryArgs(const std::string& recipe, const YamlNode& c,
                                              control::ControllerOptions* options = nullptr) {
   control::ControllerOptions o;
-  std::vector<std::string> a;
   if (c.isScalar()) {
     std::string f = relativeTo(recipe, c.asString());
     // A bare name that is no file beside the recipe names a shipped one, as --controller does.
@@ -95,23 +94,11 @@ std::vector<std::string> controllerEntryArgs(const std::string& recipe, const Ya
     }
     if (!pathExists(f)) c.fail("no such controller file: " + f);
     control::applyControllerFile(f, o);
-    a = {"--controller", f};
   } else {
     control::applyControllerYaml(c, o);
-    if (c.has("edr_inhibition")) a = {"--edr-inhibition", c["edr_inhibition"].asString()};
-    for (const auto& [key, flag] :
-         {std::pair<const char*, const char*>{"lift_guard_s", "--lift-guard"},
-          {"lift_guard_margin", "--lift-guard-margin"},
-          {"attitude_gain", "--attitude-gain"},
-          {"gravity_com_rate", "--gravity-com-rate"}}) {
-      if (c.has(key)) {
-        a.push_back(flag);
-        a.push_back(adaptation::roundTrip(c[key].asDouble()));
-      }
-    }
   }
   if (options) *options = o;
-  return a;
+  return controllerArgList(o);
 }
 
 Recipe loadRecipe(const std::string& file) {
