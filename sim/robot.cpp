@@ -11,6 +11,9 @@ namespace ebba::sim {
 
 namespace {
 
+// Within this of a joint stop (rad) a drive's torque is not carried over to the next step.
+constexpr double kWarmStopMargin = 0.01;
+
 void setBodyPose(dBodyID b, const Eigen::Isometry3d& t) {
   dBodySetPosition(b, t.translation().x(), t.translation().y(), t.translation().z());
   const Eigen::Quaterniond q(t.linear());
@@ -242,6 +245,12 @@ void Robot::setPose(const Eigen::Isometry3d& base, const std::vector<double>& q)
   }
   setJointTargets(q);
   have_prev_velocity_ = false;
+  // The last step's constraint forces belong to the old pose.
+  for (Servo& sv : servos_) {
+    sv.warm_force.setZero();
+    sv.warm_torque.setZero();
+    sv.warm_drive = 0.0;
+  }
 }
 
 void Robot::placeStanding(double x, double y, double yaw_rad,
@@ -289,12 +298,53 @@ void Robot::applyServos() {
     // speed, realised by ODE's motor with the drive's torque as the force limit.
     const double vel = std::clamp(gain * err, -js.velocity, js.velocity);
     if (vel != gain * err) ++drive_limits_.speed[i];
-    dJointSetHingeParam(s.id, dParamVel, vel);
+    // Warm start of the motor row (see applyWarmStart): the drive's last torque tw is applied
+    // as an external torque and the row solves for the rest. Its bounds +-FMax then hold the
+    // rest, so FMax becomes effort - |tw| (|tw| at most half the effort): the sum never exceeds
+    // the drive's torque, and a step can still swing it by at least half the effort. ODE's soft
+    // motor row gives rate = vel - CFM tau for the row's torque tau; with tw outside the row,
+    // vel - CFM tw keeps the velocity loop's damping on the whole torque. Near a stop the
+    // reported axial torque is partly the stop's, which is not the drive's to carry over.
+    double tw = 0.0;
+    if (world_.params().warm_start) {
+      const double q = dJointGetHingeAngle(s.id);
+      const bool nearStop = js.kind == JointKind::Revolute &&
+                            (q < js.lower + kWarmStopMargin || q > js.upper - kWarmStopMargin);
+      if (!nearStop) tw = std::clamp(s.warm_drive, -0.5 * js.effort, 0.5 * js.effort);
+      dJointSetHingeParam(s.id, dParamFMax, js.effort - std::fabs(tw));
+      if (tw != 0.0) dJointAddHingeTorque(s.id, tw);
+    }
+    dJointSetHingeParam(s.id, dParamVel, vel - tw / world_.params().servo_damping);
+    servos_[i].warm_drive_applied = tw;
     if (js.damping > 0.0 || js.friction > 0.0) {
       const double rate = dJointGetHingeAngleRate(s.id);
       const double tau = -js.damping * rate - js.friction * std::tanh(rate / 0.01);
       dJointAddHingeTorque(s.id, tau);
     }
+  }
+  if (world_.params().warm_start) applyWarmStart();
+}
+
+void Robot::applyWarmStart() {
+  // Quickstep's sweeps start every step from zero constraint forces (ODE is built without
+  // WARM_STARTING), so at a fixed number of sweeps the load the legs carry is never fully
+  // built up. A hinge's three anchor rows and two rows normal to its axis are unbounded: their
+  // last wrench, applied as an external wrench on both bodies, shifts the solution by exactly
+  // that much, so the sweeps solve for the change alone (the converged solution is the same up
+  // to the rows' CFM, 1e-6 of the diagonal). The motor row is warm-started in applyServos;
+  // the stop rows (one-sided) and the contacts (normal force >= 0) keep starting from zero.
+  for (const Servo& s : servos_) {
+    if (s.warm_force.isZero() && s.warm_torque.isZero()) continue;
+    dVector3 a1, a2;
+    dJointGetHingeAnchor(s.id, a1);
+    dJointGetHingeAnchor2(s.id, a2);
+    const dBodyID b1 = bodies_[s.body1].id, b2 = bodies_[s.body2].id;
+    const Eigen::Vector3d& f = s.warm_force;
+    const Eigen::Vector3d& t = s.warm_torque;
+    dBodyAddForceAtPos(b1, f.x(), f.y(), f.z(), a1[0], a1[1], a1[2]);
+    dBodyAddTorque(b1, t.x(), t.y(), t.z());
+    dBodyAddForceAtPos(b2, -f.x(), -f.y(), -f.z(), a2[0], a2[1], a2[2]);
+    dBodyAddTorque(b2, -t.x(), -t.y(), -t.z());
   }
 }
 
@@ -315,8 +365,17 @@ void Robot::updateSensors(const World& world) {
     dJointGetHingeAnchor(s.id, anchor);
     dJointGetHingeAxis(s.id, axis);
     const Eigen::Vector3d r = vec(anchor) - vec(dBodyGetPosition(bodies_[s.body1].id));
-    const Eigen::Vector3d t = vec(s.feedback.t1) - r.cross(vec(s.feedback.f1));
-    const double tau = vec(axis).dot(t);
+    const Eigen::Vector3d ax = vec(axis);
+    // With the warm start the feedback is the sweeps' change: the wrench is the sum.
+    const Eigen::Vector3d force = s.warm_force + vec(s.feedback.f1);
+    const Eigen::Vector3d t = s.warm_torque + vec(s.feedback.t1) - r.cross(vec(s.feedback.f1));
+    const double tau = ax.dot(t) + s.warm_drive_applied;
+    if (world.params().warm_start) {
+      Servo& w = servos_[i];
+      w.warm_force = force;
+      w.warm_torque = t - ax.dot(t) * ax;
+      w.warm_drive = tau;
+    }
     if (std::fabs(tau) >= 0.99 * desc_.joints[s.joint].effort) ++drive_limits_.torque[i];
     sensors_.joint_torque[i] = tau + noise(n.joint_torque_nm);
   }

@@ -140,10 +140,17 @@ class Robot {
     int body1 = -1;  // child body (ODE body1) and parent body (body2)
     int body2 = -1;
     dJointFeedback feedback{};
+    // Warm start (PhysicsParams::warm_start): the wrench of the hinge's position rows on the
+    // child (world frame): the force at the anchor and the torque normal to the axis.
+    Eigen::Vector3d warm_force = Eigen::Vector3d::Zero();
+    Eigen::Vector3d warm_torque = Eigen::Vector3d::Zero();
+    double warm_drive = 0.0;  // the drive's torque of the last step (N m)
+    double warm_drive_applied = 0.0;
   };
 
   Eigen::Isometry3d bodyPose(int b) const;
   void buildVisuals();
+  void applyWarmStart();
   double noise(double sigma);
 
   World& world_;

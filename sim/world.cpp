@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 #include <mutex>
+#include <stdexcept>
+#include <string>
 
 namespace ebba::sim {
 
@@ -21,6 +23,10 @@ Eigen::Vector3d ContactRecord::forceOnRobot() const {
 }
 
 World::World(const PhysicsParams& params) : params_(params) {
+  if (params_.warm_start && params_.servo_damping > kWarmStartMaxServoDamping) {
+    throw std::invalid_argument("World: the warm start needs a servo damping of at most " +
+                                std::to_string(kWarmStartMaxServoDamping) + " N m s/rad");
+  }
   ensureOdeInitialized();
   // Quickstep reorders constraints with ODE's global random generator: reseed it so that the
   // same inputs give bit-identical results whatever ran before in this process.

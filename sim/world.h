@@ -30,6 +30,9 @@ enum class Stepper {
   Exact,      // direct LCP (dWorldStep): the converged reference of fidelity studies
 };
 
+// The stiffest velocity loop (N m s/rad) the warm start is measured stable with.
+constexpr double kWarmStartMaxServoDamping = 30.0;
+
 struct PhysicsParams {
   double step_s = 0.001;  // fixed physics step
   int iterations = 40;    // quickstep iterations
@@ -41,6 +44,14 @@ struct PhysicsParams {
   // The drives' velocity loop as a damper (N m s/rad): a servo's motor row is a velocity
   // constraint, whose CFM is 1 / damping at every step.
   double servo_damping = 1e6;
+  // Warm start of the hinges' five position rows: the constraint wrench they applied in the
+  // last step is applied again as an external wrench, so the solver's sweeps start from it and
+  // solve for the change (see Robot::applyWarmStart). The bounded rows (motors, stops,
+  // contacts) still start from zero. Needs the compliant velocity loop (servo_damping at most
+  // kWarmStartMaxServoDamping): with stiffer motor rows the truncated sweeps, started from the
+  // last step's torques, feed their error back from step to step (measured in docs/physics.md:
+  // at 100 N m s/rad the hexapod's power doubles, at 1e6 it fails).
+  bool warm_start = false;
   Eigen::Vector3d gravity{0.0, 0.0, -9.81};
   int max_contacts = 4;  // contact points per geometry pair
   // Divergence guard: a body faster than these is treated as exploded physics.

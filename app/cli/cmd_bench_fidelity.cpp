@@ -38,10 +38,11 @@ struct Figures {
 };
 
 Figures walk(const std::string& robot, const std::string& track, const sim::PhysicsParams& p,
-             double seconds) {
+             double seconds, std::uint64_t seed) {
   const Scenario sc = loadScenario(robot, track);
   StationOptions opt;
   opt.sim.physics = p;
+  opt.sim.seed = seed;
   opt.reset_on_failure = false;  // the raw falls, as ebba walk reports them
   Station st(sc, opt);
   st.setVelocity({robot == "hexapod" ? 0.1 : 0.05, 0.0, 0.0});
@@ -104,6 +105,8 @@ struct FidelityOptions {
   double tolerance = 0.05;
   sim::PhysicsParams ref;  // the reference: the physics options with a ref- prefix
   double sor = 0.0;
+  bool warm_start = false;
+  std::uint64_t seed = 0;  // the sensor noise's seed of every run
   bool json = false;
 };
 
@@ -124,6 +127,14 @@ FidelityOptions parseFidelity(const std::vector<std::string>& argv) {
   o.ref.iterations = static_cast<int>(args.integer("ref-iterations", 200, 1, 10000));
   o.ref.servo_damping = args.num("servo-damping", o.ref.servo_damping);
   o.sor = args.num("sor", o.ref.sor_w);
+  const std::string warm = args.str("warm-start", o.ref.warm_start ? "on" : "off");
+  if (warm != "on" && warm != "off")
+    throw InputError("bench fidelity: --warm-start must be on or off, got '" + warm + "'");
+  o.warm_start = warm == "on";
+  if (o.warm_start && o.ref.servo_damping > sim::kWarmStartMaxServoDamping)
+    throw InputError("bench fidelity: --warm-start on needs --servo-damping " +
+                     std::to_string(static_cast<int>(sim::kWarmStartMaxServoDamping)) + " or less");
+  o.seed = static_cast<std::uint64_t>(args.integer("seed", 0, 0, (1LL << 53)));
   o.json = args.flag("json");
   args.finish();
   for (const double it : o.iterations) {
@@ -153,10 +164,10 @@ struct FidelityResult {
 std::vector<FidelityRow> compareOnTrack(const FidelityOptions& o, const std::string& robot,
                                         const std::string& track,
                                         const std::function<void(const FidelityRow&)>& onRow) {
-  const Figures r = walk(robot, track, o.ref, o.seconds);
+  const Figures r = walk(robot, track, o.ref, o.seconds, o.seed);
   sim::PhysicsParams half = o.ref;
   half.step_s = o.ref.step_s / 2.0;
-  const Figures r2 = walk(robot, track, half, o.seconds);
+  const Figures r2 = walk(robot, track, half, o.seconds, o.seed);
   Deviations allowed = deviations(r2, r);
   for (double& a : allowed) a = std::max(a, o.tolerance);
   std::vector<FidelityRow> rows;
@@ -177,9 +188,10 @@ std::vector<FidelityRow> compareOnTrack(const FidelityOptions& o, const std::str
       p.stepper = sim::Stepper::QuickStep;
       p.servo_damping = o.ref.servo_damping;
       p.sor_w = o.sor;
+      p.warm_start = o.warm_start;
       p.step_s = ms / 1000.0;
       p.iterations = static_cast<int>(it);
-      add(p, walk(robot, track, p, o.seconds), false);
+      add(p, walk(robot, track, p, o.seconds, o.seed), false);
     }
   }
   return rows;
@@ -220,6 +232,8 @@ nlohmann::json rowJson(const FidelityRow& row) {
           {"stepper", stepperName(row.physics.stepper)},
           {"step_s", row.physics.step_s},
           {"iterations", row.physics.iterations},
+          {"warm_start", row.physics.warm_start},
+          {"servo_damping", row.physics.servo_damping},
           {"velocity_mps", f.vx},
           {"velocity_over_eq_3_9", f.vx_ratio},
           {"heading_drift_deg", f.drift_deg},
@@ -269,8 +283,9 @@ int benchFidelity(const std::vector<std::string>& argv) {
     }
     std::cout << out.dump(2) << std::endl;
   } else if (res.cheapest) {
-    std::printf("cheapest setting within %.0f %% everywhere: --step %g --iterations %d\n",
-                o.tolerance * 100.0, res.cheapest->first, res.cheapest->second);
+    std::printf("cheapest setting within %.0f %% everywhere: --step %g --iterations %d%s\n",
+                o.tolerance * 100.0, res.cheapest->first, res.cheapest->second,
+                o.warm_start ? " --warm-start on" : "");
   } else {
     std::printf("no setting is within %.0f %% everywhere\n", o.tolerance * 100.0);
   }
@@ -284,7 +299,8 @@ EBBA_BENCH("fidelity",
            "reference, both robots on flat and drc [--seconds S=40] [--robots hexapod,quadruped] "
            "[--tracks flat,drc] [--iterations 10,20,40,80] [--steps-ms 0.5,1,2] "
            "[--ref-stepper exact|quickstep] [--ref-step S=0.0005] [--ref-iterations N=200] "
-           "[--tolerance F=0.05] [--json]",
+           "[--tolerance F=0.05] [--servo-damping D] [--sor W=1.3] [--warm-start on|off=off] "
+           "[--seed N=0] [--json]",
            benchFidelity);
 
 }  // namespace ebba::app

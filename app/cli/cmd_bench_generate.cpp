@@ -89,6 +89,15 @@ GenerateBenchOptions parseGenerateBench(const std::vector<std::string>& argv) {
   o.baseline.step_s = args.num("baseline-step", 0.001, 1e-5, 0.01);
   o.baseline.iterations = static_cast<int>(args.integer("baseline-iterations", 40, 1, 1000));
   o.baseline.stepper = sim::Stepper::QuickStep;
+  o.baseline.servo_damping =
+      args.num("baseline-servo-damping", o.physics.servo_damping, 1e-9, 1e12);
+  const std::string warm = args.str("baseline-warm-start", "off");
+  if (warm != "on" && warm != "off")
+    throw InputError("bench generate: --baseline-warm-start must be on or off, got '" + warm + "'");
+  o.baseline.warm_start = warm == "on";
+  if (o.baseline.warm_start && o.baseline.servo_damping > sim::kWarmStartMaxServoDamping)
+    throw InputError("bench generate: --baseline-warm-start on needs --baseline-servo-damping " +
+                     std::to_string(static_cast<int>(sim::kWarmStartMaxServoDamping)) + " or less");
   o.json = args.flag("json");
   args.finish();
   return o;
@@ -164,16 +173,27 @@ nlohmann::json rowJson(const GenerateBenchOptions& o, const GenerateBenchRow& ro
           {"iterations", o.physics.iterations},
           {"baseline_step_s", o.baseline.step_s},
           {"baseline_iterations", o.baseline.iterations},
+          {"servo_damping", o.physics.servo_damping},
+          {"warm_start", o.physics.warm_start},
+          {"baseline_servo_damping", o.baseline.servo_damping},
+          {"baseline_warm_start", o.baseline.warm_start},
           {"sim_s_per_cpu_s", row.sim_per_cpu}};
 }
 
 void printGenerateHeader(const GenerateBenchOptions& o) {
+  auto loop = [](const sim::PhysicsParams& p) {
+    char buf[80];
+    std::snprintf(buf, sizeof buf, "servo damping %g%s", p.servo_damping,
+                  p.warm_start ? ", warm start" : "");
+    return std::string(buf);
+  };
   std::printf(
-      "physics: step %g s, %d iterations (%s) against step %g s, %d iterations; CPU "
+      "physics: step %g s, %d iterations (%s, %s) against step %g s, %d iterations (%s); CPU "
       "time of the parent and its workers, %lld interleaved repetitions, median "
       "[min, max]\n",
       o.physics.step_s, o.physics.iterations, stepperName(o.physics.stepper).c_str(),
-      o.baseline.step_s, o.baseline.iterations, o.reps);
+      loop(o.physics).c_str(), o.baseline.step_s, o.baseline.iterations, loop(o.baseline).c_str(),
+      o.reps);
   std::printf("%-10s %6s %12s %26s %26s %22s %10s\n", "robot", "pairs", "experiences",
               "exp/cpu-hour", "baseline exp/cpu-hour", "ratio", "sim_x_cpu");
 }
@@ -210,7 +230,9 @@ EBBA_BENCH("generate",
            "experiences per CPU-hour of kb generate at the default physics against a baseline "
            "setting, interleaved, both robots (4 behaviors x 3 scenes, 1 job) [--seconds S=20 "
            "per pair] [--reps N=5] [--robots hexapod,quadruped] [--step S] [--iterations N] "
-           "[--baseline-step S=0.001] [--baseline-iterations N=40] [--json]",
+           "[--servo-damping D] [--warm-start on|off] [--baseline-step S=0.001] "
+           "[--baseline-iterations N=40] [--baseline-servo-damping D=--servo-damping's] "
+           "[--baseline-warm-start on|off=off] [--json]",
            benchGenerate);
 
 }  // namespace ebba::app

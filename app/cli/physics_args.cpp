@@ -14,6 +14,18 @@ sim::PhysicsParams physicsArgs(Args& args, const std::string& command) {
   const std::string stepper = args.str("stepper", stepperName(p.stepper));
   p.servo_damping = args.num("servo-damping", p.servo_damping);
   p.sor_w = args.num("sor", p.sor_w);
+  const std::string warm = args.str("warm-start", p.warm_start ? "on" : "off");
+  if (warm != "on" && warm != "off")
+    throw InputError(command + ": --warm-start must be on or off, got '" + warm + "'");
+  p.warm_start = warm == "on";
+  if (p.warm_start && p.servo_damping > sim::kWarmStartMaxServoDamping) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf,
+                  ": --warm-start on needs the compliant velocity loop, --servo-damping %g or "
+                  "less (got %g)",
+                  sim::kWarmStartMaxServoDamping, p.servo_damping);
+    throw InputError(command + buf);
+  }
   if (!(p.sor_w > 0.0) || p.sor_w >= 2.0) throw InputError(command + ": --sor must be in (0, 2)");
   if (!(p.servo_damping > 0.0))
     throw InputError(command + ": --servo-damping must be > 0 (N m s/rad)");
@@ -34,11 +46,11 @@ sim::PhysicsParams physicsArgs(Args& args, const std::string& command) {
 
 std::string physicsUsage() {
   const sim::PhysicsParams p;
-  char buf[160];
+  char buf[200];
   std::snprintf(buf, sizeof buf,
                 "[--step S=%g] [--iterations N=%d] [--stepper quickstep|exact] "
-                "[--servo-damping D=%g] [--sor W=%g]",
-                p.step_s, p.iterations, p.servo_damping, p.sor_w);
+                "[--servo-damping D=%g] [--sor W=%g] [--warm-start on|off=%s]",
+                p.step_s, p.iterations, p.servo_damping, p.sor_w, p.warm_start ? "on" : "off");
   return buf;
 }
 
@@ -51,11 +63,9 @@ std::string num(double v) {
 }  // namespace
 
 std::vector<std::string> physicsArgList(const sim::PhysicsParams& p) {
-  return {"--step",          num(p.step_s),
-          "--iterations",    std::to_string(p.iterations),
-          "--stepper",       stepperName(p.stepper),
-          "--servo-damping", num(p.servo_damping),
-          "--sor",           num(p.sor_w)};
+  return {"--step",    num(p.step_s),          "--iterations",    std::to_string(p.iterations),
+          "--stepper", stepperName(p.stepper), "--servo-damping", num(p.servo_damping),
+          "--sor",     num(p.sor_w),           "--warm-start",    p.warm_start ? "on" : "off"};
 }
 
 void perceptionArgs(Args& args, const std::string& command, EvaluationOptions& o) {

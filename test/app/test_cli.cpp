@@ -154,6 +154,17 @@ TEST(Cli, BadOptionsAreRejected) {
   EXPECT_NE(r.out.find("missing option --robot"), std::string::npos) << r.out;
   r = run("frobnicate");
   EXPECT_EQ(r.status, 2);
+  // The warm start: on or off, and only with the compliant velocity loop.
+  r = run("sim --robot hexapod --track flat --warm-start yes");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.out.find("--warm-start must be on or off, got 'yes'"), std::string::npos) << r.out;
+  r = run("sim --robot hexapod --track flat --warm-start on");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.out.find("--warm-start on needs the compliant velocity loop, --servo-damping 30"),
+            std::string::npos)
+      << r.out;
+  r = run("sim --robot hexapod --track flat --duration 0.2 --warm-start on --servo-damping 30");
+  EXPECT_EQ(r.status, 0) << r.out;
 }
 
 // Physics that explodes is reported in the JSON and stops with a non-zero status.

@@ -148,3 +148,38 @@ TEST(ShippedRobots, SnapshotHasSupportPolygonAndProjectedCom) {
   }
   EXPECT_NEAR(snap.com_ground.z(), 0.0, 0.01);
 }
+
+// The warm start of the hinges (PhysicsParams::warm_start) changes where the solver's sweeps
+// start, not the solution: with the exact stepper the standing hexapod is where it is without
+// it (a wrong sign, frame or missing CFM correction of the carried-over wrench moves it by
+// millimetres), and at 10 quickstep sweeps it stands closer to that solution than without.
+TEST(ShippedRobots, WarmStartChangesTheSweepsNotTheSolution) {
+  auto stand = [](Stepper stepper, int iterations, bool warm) {
+    SimulationOptions o;
+    o.physics.stepper = stepper;
+    o.physics.iterations = iterations;
+    o.physics.servo_damping = kWarmStartMaxServoDamping;
+    o.physics.warm_start = warm;
+    Simulation s(robot("hexapod"), track("flat"), o);
+    EXPECT_TRUE(s.run(3.0));
+    return s.robot().groundTruth();
+  };
+  const BaseState exact = stand(Stepper::Exact, 0, false);
+  const BaseState exactWarm = stand(Stepper::Exact, 0, true);
+  EXPECT_NEAR((exactWarm.position - exact.position).norm(), 0.0, 1e-5);
+  EXPECT_NEAR(exactWarm.orientation.angularDistance(exact.orientation), 0.0, 1e-5);
+  const double cold =
+      std::fabs(stand(Stepper::QuickStep, 10, false).position.z() - exact.position.z());
+  const double warm =
+      std::fabs(stand(Stepper::QuickStep, 10, true).position.z() - exact.position.z());
+  EXPECT_GT(cold, 1e-3);  // the sag of 10 cold sweeps: the legs' load never fully built up
+  EXPECT_LT(warm, 0.5 * cold);
+}
+
+// Stiffer velocity loops than the one measured stable are refused, not simulated.
+TEST(ShippedRobots, WarmStartNeedsTheCompliantVelocityLoop) {
+  SimulationOptions o;
+  o.physics.warm_start = true;
+  o.physics.servo_damping = 1e6;
+  EXPECT_THROW(Simulation(robot("hexapod"), track("flat"), o), std::invalid_argument);
+}
