@@ -31,6 +31,19 @@
 namespace ebba::app {
 namespace {
 
+// Every setting of the physics that changes a walk, as text (full precision).
+std::string physicsKey(const sim::PhysicsParams& p) {
+  std::ostringstream k;
+  k.precision(17);
+  k << p.step_s << "," << p.iterations << ","
+    << (p.stepper == sim::Stepper::Exact ? "exact" : "quickstep") << "," << p.sor_w << ","
+    << p.joint.stiffness << "," << p.joint.damping << "," << p.servo_damping << ","
+    << (p.warm_start ? "warm" : "cold") << "," << p.gravity.x() << "," << p.gravity.y() << ","
+    << p.gravity.z() << "," << p.max_contacts << "," << p.max_linear_speed << ","
+    << p.max_angular_speed;
+  return k.str();
+}
+
 volatile std::sig_atomic_t g_stop = 0;
 extern "C" void onStopSignal(int) {
   g_stop = 1;
@@ -165,11 +178,16 @@ KnowledgeGeneration::KnowledgeGeneration(const GenerationOptions& options)
   const nlohmann::json ctrl = controllerJson(options_.control);
   const std::string ctrlKey =
       ctrl == controllerJson(control::ControllerOptions{}) ? "" : "controller " + ctrl.dump() + "|";
+  // The physics likewise: a pair walked with another step, other sweeps, another velocity loop
+  // or the warm start is another pair (kept beside the first, never taken for it).
+  const std::string physKey = physicsKey(options_.physics) == physicsKey(sim::PhysicsParams{})
+                                  ? ""
+                                  : "physics " + physicsKey(options_.physics) + "|";
   for (size_t b = 0; b < behaviors_.size(); ++b) {
     std::ostringstream content;
     content.precision(17);
     content << base_.robot->name << "|" << options_.setup << "|" << g.evaluation_s << "|"
-            << g.warmup_cycles << "|" << options_.seed << "|" << ctrlKey;
+            << g.warmup_cycles << "|" << options_.seed << "|" << ctrlKey << physKey;
     for (double v : behaviors_[b].values) content << v << ",";
     for (size_t s = 0; s < scenes_.count(); ++s) {
       if (shardOf(b, s, options_.shard_count) != options_.shard_index) continue;

@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iterator>
 #include <map>
 #include <optional>
@@ -370,6 +371,38 @@ TEST(Generate, OnePairIsTaggedAndKeyed) {
   const auto done = gen.doneKeys();
   EXPECT_EQ(done, (std::set<std::string>{gen.units()[0].key, gen.units()[3].key}));
   EXPECT_EQ(readText(gen.sidecarPath()), gen.units()[3].key + "\n");
+}
+
+// The physics reach the key where they are not the default: a pair walked with the warm start,
+// other sweeps or another velocity loop is not the pair walked with the default physics, and
+// the default physics keep the keys generated libraries have (resuming them relies on it).
+TEST(Generate, PhysicsOtherThanTheDefaultReachThePairsKey) {
+  GenerationOptions o;
+  o.robot = "quadruped";
+  o.grid_file = writeFile("ebba_gen_phys_grid.yaml",
+                          "parameters:\n  t_cycle: {values: [3]}\nvelocity: [0.05, 0, 0]\n"
+                          "evaluation_s: 8\n");
+  o.scenarios_file =
+      writeFile("ebba_gen_phys_scenes.yaml", "length: 4\nscenarios:\n  - {kind: flat}\n");
+  o.library = freshLibrary("ebba_gen_phys.ebba");
+  const std::string key = KnowledgeGeneration(o).units().at(0).key;
+  EXPECT_EQ(key, "gen:auto:05e10efb6f954ede:flat");
+  std::set<std::string> keys{key};
+  for (auto change : std::vector<std::function<void(sim::PhysicsParams&)>>{
+           [](sim::PhysicsParams& p) { p.iterations = 10; },
+           [](sim::PhysicsParams& p) { p.step_s = 0.002; },
+           [](sim::PhysicsParams& p) { p.servo_damping = 30; },
+           [](sim::PhysicsParams& p) {
+             p.servo_damping = 30;
+             p.warm_start = true;
+           },
+           [](sim::PhysicsParams& p) { p.stepper = sim::Stepper::Exact; },
+           [](sim::PhysicsParams& p) { p.sor_w = 1.0; }}) {
+    GenerationOptions g = o;
+    change(g.physics);
+    keys.insert(KnowledgeGeneration(g).units().at(0).key);
+  }
+  EXPECT_EQ(keys.size(), 7u);
 }
 
 // The controller options beyond the thesis (the corner rule, the lift guard) reach every pair's
