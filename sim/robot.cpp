@@ -367,12 +367,11 @@ void Robot::updateSensors(const World& world) {
     const Eigen::Vector3d r = vec(anchor) - vec(dBodyGetPosition(bodies_[s.body1].id));
     const Eigen::Vector3d ax = vec(axis);
     // With the warm start the feedback is the sweeps' change: the wrench is the sum.
-    const Eigen::Vector3d force = s.warm_force + vec(s.feedback.f1);
     const Eigen::Vector3d t = s.warm_torque + vec(s.feedback.t1) - r.cross(vec(s.feedback.f1));
     const double tau = ax.dot(t) + s.warm_drive_applied;
     if (world.params().warm_start) {
       Servo& w = servos_[i];
-      w.warm_force = force;
+      w.warm_force += vec(s.feedback.f1);
       w.warm_torque = t - ax.dot(t) * ax;
       w.warm_drive = tau;
     }

@@ -111,6 +111,13 @@ std::string Args::str(const std::string& name, const std::string& def) {
   return it->second;
 }
 
+bool Args::onOff(const std::string& name, bool def) {
+  const std::string v = str(name, def ? "on" : "off");
+  if (v != "on" && v != "off")
+    throw InputError(command_ + ": --" + name + " must be on or off, got '" + v + "'");
+  return v == "on";
+}
+
 std::string Args::required(const std::string& name) {
   if (!has(name)) throw InputError(command_ + ": missing option --" + name);
   return str(name, "");

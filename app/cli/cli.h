@@ -50,6 +50,8 @@ class Args {
   bool has(const std::string& name) const;
   std::string str(const std::string& name, const std::string& def);
   std::string required(const std::string& name);
+  // --name on|off; anything else is an InputError naming the option and the value.
+  bool onOff(const std::string& name, bool def);
   double num(const std::string& name, double def);
   long long integer(const std::string& name, long long def);
   // Range-checked: a value outside [min, max] is an InputError naming the option and the range

@@ -127,10 +127,7 @@ FidelityOptions parseFidelity(const std::vector<std::string>& argv) {
   o.ref.iterations = static_cast<int>(args.integer("ref-iterations", 200, 1, 10000));
   o.ref.servo_damping = args.num("servo-damping", o.ref.servo_damping);
   o.sor = args.num("sor", o.ref.sor_w);
-  const std::string warm = args.str("warm-start", o.ref.warm_start ? "on" : "off");
-  if (warm != "on" && warm != "off")
-    throw InputError("bench fidelity: --warm-start must be on or off, got '" + warm + "'");
-  o.warm_start = warm == "on";
+  o.warm_start = args.onOff("warm-start", false);
   if (o.warm_start && o.ref.servo_damping > sim::kWarmStartMaxServoDamping)
     throw InputError("bench fidelity: --warm-start on needs --servo-damping " +
                      std::to_string(static_cast<int>(sim::kWarmStartMaxServoDamping)) + " or less");

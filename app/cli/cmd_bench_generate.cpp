@@ -91,10 +91,7 @@ GenerateBenchOptions parseGenerateBench(const std::vector<std::string>& argv) {
   o.baseline.stepper = sim::Stepper::QuickStep;
   o.baseline.servo_damping =
       args.num("baseline-servo-damping", o.physics.servo_damping, 1e-9, 1e12);
-  const std::string warm = args.str("baseline-warm-start", "off");
-  if (warm != "on" && warm != "off")
-    throw InputError("bench generate: --baseline-warm-start must be on or off, got '" + warm + "'");
-  o.baseline.warm_start = warm == "on";
+  o.baseline.warm_start = args.onOff("baseline-warm-start", false);
   if (o.baseline.warm_start && o.baseline.servo_damping > sim::kWarmStartMaxServoDamping)
     throw InputError("bench generate: --baseline-warm-start on needs --baseline-servo-damping " +
                      std::to_string(static_cast<int>(sim::kWarmStartMaxServoDamping)) + " or less");

@@ -14,10 +14,7 @@ sim::PhysicsParams physicsArgs(Args& args, const std::string& command) {
   const std::string stepper = args.str("stepper", stepperName(p.stepper));
   p.servo_damping = args.num("servo-damping", p.servo_damping);
   p.sor_w = args.num("sor", p.sor_w);
-  const std::string warm = args.str("warm-start", p.warm_start ? "on" : "off");
-  if (warm != "on" && warm != "off")
-    throw InputError(command + ": --warm-start must be on or off, got '" + warm + "'");
-  p.warm_start = warm == "on";
+  p.warm_start = args.onOff("warm-start", p.warm_start);
   if (p.warm_start && p.servo_damping > sim::kWarmStartMaxServoDamping) {
     char buf[200];
     std::snprintf(buf, sizeof buf,
