@@ -222,6 +222,22 @@ TEST(Slurm, DryRunWritesTheArrayScriptAndSubmitsNothing) {
   EXPECT_EQ(std::system(("bash -n " + dir + "/generate.sbatch").c_str()), 0);
 }
 
+// Every task walks with the physics of the run that submitted it (and so keys its pairs alike).
+TEST(Slurm, TasksGetThePhysicsOfTheRun) {
+  const SmallGrid g;
+  const std::string lib = (tmpDir() / "dry-phys.ebba").string();
+  const std::string dir = (tmpDir() / "dry-phys-slurm").string();
+  const CliResult dry =
+      runShell("env PATH=/nonexistent " + std::string(EBBA_CLI) + " " + g.cli(lib) +
+               " --servo-damping 30 --warm-start on --iterations 10 --slurm "
+               "--array 2 --slurm-dir " +
+               dir + " --dry-run");
+  ASSERT_EQ(dry.status, 0) << dry.out;
+  const std::string script = readText(dir + "/generate.sbatch");
+  for (const char* want : {"'--warm-start' 'on'", "'--iterations' '10'", "'--servo-damping' '30'"})
+    EXPECT_NE(script.find(want), std::string::npos) << want << "\n" << script;
+}
+
 TEST(Slurm, BadOptionsAreRefusedBeforeAnythingIsSubmitted) {
   const SmallGrid g;
   const std::string lib = (tmpDir() / "refused.ebba").string();
