@@ -144,8 +144,8 @@ class Robot {
     // child (world frame): the force at the anchor and the torque normal to the axis.
     Eigen::Vector3d warm_force = Eigen::Vector3d::Zero();
     Eigen::Vector3d warm_torque = Eigen::Vector3d::Zero();
-    double warm_drive = 0.0;  // the drive's torque of the last step (N m)
-    double warm_drive_applied = 0.0;
+    double warm_drive = 0.0;          // the drive's torque of the last step (N m)
+    double warm_drive_applied = 0.0;  // of it, what this step applies outside the motor row
   };
 
   Eigen::Isometry3d bodyPose(int b) const;
