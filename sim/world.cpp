@@ -22,8 +22,12 @@ Eigen::Vector3d ContactRecord::forceOnRobot() const {
   return {f[0], f[1], f[2]};
 }
 
+bool warmStartAllowed(const PhysicsParams& p) {
+  return !p.warm_start || p.servo_damping <= kWarmStartMaxServoDamping;
+}
+
 World::World(const PhysicsParams& params) : params_(params) {
-  if (params_.warm_start && params_.servo_damping > kWarmStartMaxServoDamping) {
+  if (!warmStartAllowed(params_)) {
     throw std::invalid_argument("World: the warm start needs a servo damping of at most " +
                                 std::to_string(kWarmStartMaxServoDamping) + " N m s/rad");
   }

@@ -33,6 +33,10 @@ enum class Stepper {
 // The stiffest velocity loop (N m s/rad) the warm start is measured stable with.
 constexpr double kWarmStartMaxServoDamping = 30.0;
 
+struct PhysicsParams;
+// True unless `p` asks for the warm start with a stiffer velocity loop than it is stable with.
+bool warmStartAllowed(const PhysicsParams& p);
+
 struct PhysicsParams {
   double step_s = 0.001;  // fixed physics step
   int iterations = 40;    // quickstep iterations

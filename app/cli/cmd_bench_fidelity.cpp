@@ -128,9 +128,11 @@ FidelityOptions parseFidelity(const std::vector<std::string>& argv) {
   o.ref.servo_damping = args.num("servo-damping", o.ref.servo_damping);
   o.sor = args.num("sor", o.ref.sor_w);
   o.warm_start = args.onOff("warm-start", false);
-  if (o.warm_start && o.ref.servo_damping > sim::kWarmStartMaxServoDamping)
-    throw InputError("bench fidelity: --warm-start on needs --servo-damping " +
-                     std::to_string(static_cast<int>(sim::kWarmStartMaxServoDamping)) + " or less");
+  {
+    sim::PhysicsParams rows = o.ref;  // the quickstep rows' velocity loop is the reference's
+    rows.warm_start = o.warm_start;
+    checkWarmStart(rows, "bench fidelity");
+  }
   o.seed = static_cast<std::uint64_t>(args.integer("seed", 0, 0, (1LL << 53)));
   o.json = args.flag("json");
   args.finish();

@@ -92,9 +92,7 @@ GenerateBenchOptions parseGenerateBench(const std::vector<std::string>& argv) {
   o.baseline.servo_damping =
       args.num("baseline-servo-damping", o.physics.servo_damping, 1e-9, 1e12);
   o.baseline.warm_start = args.onOff("baseline-warm-start", false);
-  if (o.baseline.warm_start && o.baseline.servo_damping > sim::kWarmStartMaxServoDamping)
-    throw InputError("bench generate: --baseline-warm-start on needs --baseline-servo-damping " +
-                     std::to_string(static_cast<int>(sim::kWarmStartMaxServoDamping)) + " or less");
+  checkWarmStart(o.baseline, "bench generate", "baseline-");
   o.json = args.flag("json");
   args.finish();
   return o;

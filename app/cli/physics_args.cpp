@@ -15,14 +15,7 @@ sim::PhysicsParams physicsArgs(Args& args, const std::string& command) {
   p.servo_damping = args.num("servo-damping", p.servo_damping);
   p.sor_w = args.num("sor", p.sor_w);
   p.warm_start = args.onOff("warm-start", p.warm_start);
-  if (p.warm_start && p.servo_damping > sim::kWarmStartMaxServoDamping) {
-    char buf[200];
-    std::snprintf(buf, sizeof buf,
-                  ": --warm-start on needs the compliant velocity loop, --servo-damping %g or "
-                  "less (got %g)",
-                  sim::kWarmStartMaxServoDamping, p.servo_damping);
-    throw InputError(command + buf);
-  }
+  checkWarmStart(p, command);
   if (!(p.sor_w > 0.0) || p.sor_w >= 2.0) throw InputError(command + ": --sor must be in (0, 2)");
   if (!(p.servo_damping > 0.0))
     throw InputError(command + ": --servo-damping must be > 0 (N m s/rad)");
@@ -39,6 +32,17 @@ sim::PhysicsParams physicsArgs(Args& args, const std::string& command) {
     throw InputError(command + ": --stepper must be quickstep or exact, got '" + stepper + "'");
   }
   return p;
+}
+
+void checkWarmStart(const sim::PhysicsParams& p, const std::string& command,
+                    const std::string& prefix) {
+  if (sim::warmStartAllowed(p)) return;
+  char buf[240];
+  std::snprintf(buf, sizeof buf,
+                ": --%swarm-start on needs the compliant velocity loop, --%sservo-damping %g or "
+                "less (got %g)",
+                prefix.c_str(), prefix.c_str(), sim::kWarmStartMaxServoDamping, p.servo_damping);
+  throw InputError(command + buf);
 }
 
 std::string physicsUsage() {

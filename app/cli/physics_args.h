@@ -1,5 +1,5 @@
 // The physics options every command that simulates accepts: --step, --iterations, --stepper,
-// --servo-damping.
+// --servo-damping, --sor, --warm-start.
 // Their defaults are sim::PhysicsParams' own, so that a command states only what it changes.
 #pragma once
 
@@ -13,10 +13,15 @@
 
 namespace ebba::app {
 
-// Reads --step S (s), --iterations N (quickstep), --stepper quickstep|exact and
-// --servo-damping D (N m s/rad); throws InputError naming the option when a value is out of
-// range.
+// Reads --step S (s), --iterations N (quickstep), --stepper quickstep|exact, --servo-damping D
+// (N m s/rad), --sor W and --warm-start on|off; throws InputError naming the option when a
+// value is out of range or the warm start is asked for with a stiffer loop than it allows.
 sim::PhysicsParams physicsArgs(Args& args, const std::string& command);
+
+// InputError from `command` unless sim::warmStartAllowed(p); `prefix` is that of the options
+// that gave p ("" or "baseline-").
+void checkWarmStart(const sim::PhysicsParams& p, const std::string& command,
+                    const std::string& prefix = "");
 
 // The options that give `p` to another ebba command (every one, in full precision).
 std::vector<std::string> physicsArgList(const sim::PhysicsParams& p);

@@ -165,6 +165,18 @@ TEST(Cli, BadOptionsAreRejected) {
       << r.out;
   r = run("sim --robot hexapod --track flat --duration 0.2 --warm-start on --servo-damping 30");
   EXPECT_EQ(r.status, 0) << r.out;
+  // The benchmarks refuse it before they measure anything, naming their own options.
+  r = run("bench fidelity --warm-start on");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.out.find("--warm-start on needs the compliant velocity loop, --servo-damping 30"),
+            std::string::npos)
+      << r.out;
+  r = run("bench generate --baseline-warm-start on");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.out.find("--baseline-warm-start on needs the compliant velocity loop, "
+                       "--baseline-servo-damping 30"),
+            std::string::npos)
+      << r.out;
 }
 
 // Physics that explodes is reported in the JSON and stops with a non-zero status.
