@@ -59,6 +59,19 @@ Robot::Robot(World& world, const RobotDescription& desc, int robot_index, uint64
     }
   }
   link_in_body_.assign(nl, Eigen::Isometry3d::Identity());
+  // The order the ODE bodies are created in decides the order quickstep sweeps the rows in (for
+  // its first eight sweeps; it shuffles them from the eighth on). ODE lists a world's bodies newest
+  // first and builds each island by a depth-first search from the first body of that list
+  // (util.cpp, dxProcessIslands). Created root first (SweepOrder::Creation) the search starts at
+  // the last link's body, for the shipped robots the last leg's foot: that leg's rows come first,
+  // foot to trunk, every other leg's after them, trunk to foot, an asymmetry that truncated sweeps
+  // turn into a steady turn (the hexapod on flat at 10 sweeps: -0.65 deg of heading in 60 s
+  // warm-started, +0.52 cold). Created leaves first, the root link's body last (SweepOrder::Trunk),
+  // the search starts at the trunk and every leg's chain is swept alike, trunk to foot (-0.11 and
+  // -0.19 deg; docs/physics.md).
+  if (world_.params().sweep_order == SweepOrder::Trunk) {
+    for (size_t bi = bodies_.size(); bi-- > 0;) bodies_[bi].id = dBodyCreate(world_.id());
+  }
   for (size_t bi = 0; bi < bodies_.size(); ++bi) {
     Body& b = bodies_[bi];
     const Eigen::Isometry3d rootInv = p0[b.root_link].inverse();
@@ -89,7 +102,7 @@ Robot::Robot(World& world, const RobotDescription& desc, int robot_index, uint64
     }
     // ODE wants the centre of mass at the body origin: the body frame is the root link frame
     // moved to the combined COM, and every geometry and link is offset by -com.
-    b.id = dBodyCreate(world_.id());
+    if (world_.params().sweep_order == SweepOrder::Creation) b.id = dBodyCreate(world_.id());
     dMass mass;
     dMassSetParameters(&mass, m, 0, 0, 0, inertia(0, 0), inertia(1, 1), inertia(2, 2),
                        inertia(0, 1), inertia(0, 2), inertia(1, 2));

@@ -33,6 +33,16 @@ enum class Stepper {
 // The stiffest velocity loop (N m s/rad) the warm start is measured stable with.
 constexpr double kWarmStartMaxServoDamping = 30.0;
 
+// The order of the rows in quickstep's sweeps, which it keeps for its first eight sweeps (it
+// shuffles them from the eighth on). ODE searches each island from the body created last and
+// orders the rows as it finds them; a robot's bodies are created so that this body is:
+enum class SweepOrder {
+  Creation,  // the default: the last link's in the URDF's order (the shipped robots' last foot),
+             // its leg first, foot to trunk, then the other legs trunk to foot (the order the
+             // robots were tuned and the README's figures measured in)
+  Trunk,     // the trunk's: every leg's chain alike, trunk to foot (see Robot::Robot)
+};
+
 struct PhysicsParams;
 // True unless `p` asks for the warm start with a stiffer velocity loop than it is stable with.
 bool warmStartAllowed(const PhysicsParams& p);
@@ -56,6 +66,7 @@ struct PhysicsParams {
   // last step's torques, feed their error back from step to step (measured in docs/physics.md:
   // at 100 N m s/rad the hexapod's power doubles, at 1e6 it fails).
   bool warm_start = false;
+  SweepOrder sweep_order = SweepOrder::Creation;
   Eigen::Vector3d gravity{0.0, 0.0, -9.81};
   int max_contacts = 4;  // contact points per geometry pair
   // Divergence guard: a body faster than these is treated as exploded physics.

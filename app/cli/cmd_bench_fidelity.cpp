@@ -106,7 +106,8 @@ struct FidelityOptions {
   sim::PhysicsParams ref;  // the reference: the physics options with a ref- prefix
   double sor = 0.0;
   bool warm_start = false;
-  std::uint64_t seed = 0;  // the sensor noise's seed of every run
+  sim::SweepOrder sweep_order = sim::SweepOrder::Creation;  // of the quickstep rows
+  std::uint64_t seed = 0;                                   // the sensor noise's seed of every run
   bool json = false;
 };
 
@@ -128,6 +129,7 @@ FidelityOptions parseFidelity(const std::vector<std::string>& argv) {
   o.ref.servo_damping = args.num("servo-damping", o.ref.servo_damping);
   o.sor = args.num("sor", o.ref.sor_w);
   o.warm_start = args.onOff("warm-start", false);
+  o.sweep_order = sweepOrderArg(args, "sweep-order", o.sweep_order, "bench fidelity");
   {
     sim::PhysicsParams rows = o.ref;  // the quickstep rows' velocity loop is the reference's
     rows.warm_start = o.warm_start;
@@ -188,6 +190,7 @@ std::vector<FidelityRow> compareOnTrack(const FidelityOptions& o, const std::str
       p.servo_damping = o.ref.servo_damping;
       p.sor_w = o.sor;
       p.warm_start = o.warm_start;
+      p.sweep_order = o.sweep_order;
       p.step_s = ms / 1000.0;
       p.iterations = static_cast<int>(it);
       add(p, walk(robot, track, p, o.seconds, o.seed), false);
@@ -232,6 +235,7 @@ nlohmann::json rowJson(const FidelityRow& row) {
           {"step_s", row.physics.step_s},
           {"iterations", row.physics.iterations},
           {"warm_start", row.physics.warm_start},
+          {"sweep_order", sweepOrderName(row.physics.sweep_order)},
           {"servo_damping", row.physics.servo_damping},
           {"velocity_mps", f.vx},
           {"velocity_over_eq_3_9", f.vx_ratio},
@@ -282,9 +286,10 @@ int benchFidelity(const std::vector<std::string>& argv) {
     }
     std::cout << out.dump(2) << std::endl;
   } else if (res.cheapest) {
-    std::printf("cheapest setting within %.0f %% everywhere: --step %g --iterations %d%s\n",
+    std::printf("cheapest setting within %.0f %% everywhere: --step %g --iterations %d%s%s\n",
                 o.tolerance * 100.0, res.cheapest->first, res.cheapest->second,
-                o.warm_start ? " --warm-start on" : "");
+                o.warm_start ? " --warm-start on" : "",
+                o.sweep_order == sim::SweepOrder::Trunk ? " --sweep-order trunk" : "");
   } else {
     std::printf("no setting is within %.0f %% everywhere\n", o.tolerance * 100.0);
   }
@@ -299,7 +304,7 @@ EBBA_BENCH("fidelity",
            "[--tracks flat,drc] [--iterations 10,20,40,80] [--steps-ms 0.5,1,2] "
            "[--ref-stepper exact|quickstep] [--ref-step S=0.0005] [--ref-iterations N=200] "
            "[--tolerance F=0.05] [--servo-damping D] [--sor W=1.3] [--warm-start on|off=off] "
-           "[--seed N=0] [--json]",
+           "[--sweep-order creation|trunk=creation] [--seed N=0] [--json]",
            benchFidelity);
 
 }  // namespace ebba::app

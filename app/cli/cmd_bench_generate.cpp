@@ -92,6 +92,8 @@ GenerateBenchOptions parseGenerateBench(const std::vector<std::string>& argv) {
   o.baseline.servo_damping =
       args.num("baseline-servo-damping", o.physics.servo_damping, 1e-9, 1e12);
   o.baseline.warm_start = args.onOff("baseline-warm-start", false);
+  o.baseline.sweep_order =
+      sweepOrderArg(args, "baseline-sweep-order", sim::SweepOrder::Creation, "bench generate");
   checkWarmStart(o.baseline, "bench generate", "baseline-");
   o.json = args.flag("json");
   args.finish();
@@ -172,14 +174,17 @@ nlohmann::json rowJson(const GenerateBenchOptions& o, const GenerateBenchRow& ro
           {"warm_start", o.physics.warm_start},
           {"baseline_servo_damping", o.baseline.servo_damping},
           {"baseline_warm_start", o.baseline.warm_start},
+          {"sweep_order", sweepOrderName(o.physics.sweep_order)},
+          {"baseline_sweep_order", sweepOrderName(o.baseline.sweep_order)},
           {"sim_s_per_cpu_s", row.sim_per_cpu}};
 }
 
 void printGenerateHeader(const GenerateBenchOptions& o) {
   auto loop = [](const sim::PhysicsParams& p) {
-    char buf[80];
-    std::snprintf(buf, sizeof buf, "servo damping %g%s", p.servo_damping,
-                  p.warm_start ? ", warm start" : "");
+    char buf[100];
+    std::snprintf(buf, sizeof buf, "servo damping %g%s%s", p.servo_damping,
+                  p.warm_start ? ", warm start" : "",
+                  p.sweep_order == sim::SweepOrder::Trunk ? ", swept from the trunk" : "");
     return std::string(buf);
   };
   std::printf(
@@ -225,9 +230,10 @@ EBBA_BENCH("generate",
            "experiences per CPU-hour of kb generate at the default physics against a baseline "
            "setting, interleaved, both robots (4 behaviors x 3 scenes, 1 job) [--seconds S=20 "
            "per pair] [--reps N=5] [--robots hexapod,quadruped] [--step S] [--iterations N] "
-           "[--servo-damping D] [--warm-start on|off] [--baseline-step S=0.001] "
-           "[--baseline-iterations N=40] [--baseline-servo-damping D=--servo-damping's] "
-           "[--baseline-warm-start on|off=off] [--json]",
+           "[--servo-damping D] [--warm-start on|off] [--sweep-order creation|trunk] "
+           "[--baseline-step S=0.001] [--baseline-iterations N=40] "
+           "[--baseline-servo-damping D=--servo-damping's] [--baseline-warm-start on|off=off] "
+           "[--baseline-sweep-order creation|trunk=creation] [--json]",
            benchGenerate);
 
 }  // namespace ebba::app

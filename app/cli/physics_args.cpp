@@ -15,6 +15,7 @@ sim::PhysicsParams physicsArgs(Args& args, const std::string& command) {
   p.servo_damping = args.num("servo-damping", p.servo_damping);
   p.sor_w = args.num("sor", p.sor_w);
   p.warm_start = args.onOff("warm-start", p.warm_start);
+  p.sweep_order = sweepOrderArg(args, "sweep-order", p.sweep_order, command);
   checkWarmStart(p, command);
   if (!(p.sor_w > 0.0) || p.sor_w >= 2.0) throw InputError(command + ": --sor must be in (0, 2)");
   if (!(p.servo_damping > 0.0))
@@ -47,11 +48,13 @@ void checkWarmStart(const sim::PhysicsParams& p, const std::string& command,
 
 std::string physicsUsage() {
   const sim::PhysicsParams p;
-  char buf[200];
+  char buf[260];
   std::snprintf(buf, sizeof buf,
                 "[--step S=%g] [--iterations N=%d] [--stepper quickstep|exact] "
-                "[--servo-damping D=%g] [--sor W=%g] [--warm-start on|off=%s]",
-                p.step_s, p.iterations, p.servo_damping, p.sor_w, p.warm_start ? "on" : "off");
+                "[--servo-damping D=%g] [--sor W=%g] [--warm-start on|off=%s] "
+                "[--sweep-order creation|trunk=%s]",
+                p.step_s, p.iterations, p.servo_damping, p.sor_w, p.warm_start ? "on" : "off",
+                sweepOrderName(p.sweep_order).c_str());
   return buf;
 }
 
@@ -64,9 +67,13 @@ std::string num(double v) {
 }  // namespace
 
 std::vector<std::string> physicsArgList(const sim::PhysicsParams& p) {
-  return {"--step",    num(p.step_s),          "--iterations",    std::to_string(p.iterations),
-          "--stepper", stepperName(p.stepper), "--servo-damping", num(p.servo_damping),
-          "--sor",     num(p.sor_w),           "--warm-start",    p.warm_start ? "on" : "off"};
+  return {"--step",          num(p.step_s),
+          "--iterations",    std::to_string(p.iterations),
+          "--stepper",       stepperName(p.stepper),
+          "--servo-damping", num(p.servo_damping),
+          "--sor",           num(p.sor_w),
+          "--warm-start",    p.warm_start ? "on" : "off",
+          "--sweep-order",   sweepOrderName(p.sweep_order)};
 }
 
 void perceptionArgs(Args& args, const std::string& command, EvaluationOptions& o) {
@@ -124,6 +131,18 @@ std::vector<std::string> controllerArgList(const control::ControllerOptions& o) 
 
 std::string stepperName(sim::Stepper s) {
   return s == sim::Stepper::Exact ? "exact" : "quickstep";
+}
+
+std::string sweepOrderName(sim::SweepOrder o) {
+  return o == sim::SweepOrder::Trunk ? "trunk" : "creation";
+}
+
+sim::SweepOrder sweepOrderArg(Args& args, const std::string& option, sim::SweepOrder fallback,
+                              const std::string& command) {
+  const std::string v = args.str(option, sweepOrderName(fallback));
+  if (v == "creation") return sim::SweepOrder::Creation;
+  if (v == "trunk") return sim::SweepOrder::Trunk;
+  throw InputError(command + ": --" + option + " must be creation or trunk, got '" + v + "'");
 }
 
 }  // namespace ebba::app

@@ -1,5 +1,5 @@
 // The physics options every command that simulates accepts: --step, --iterations, --stepper,
-// --servo-damping, --sor, --warm-start.
+// --servo-damping, --sor, --warm-start, --sweep-order.
 // Their defaults are sim::PhysicsParams' own, so that a command states only what it changes.
 #pragma once
 
@@ -14,8 +14,9 @@
 namespace ebba::app {
 
 // Reads --step S (s), --iterations N (quickstep), --stepper quickstep|exact, --servo-damping D
-// (N m s/rad), --sor W and --warm-start on|off; throws InputError naming the option when a
-// value is out of range or the warm start is asked for with a stiffer loop than it allows.
+// (N m s/rad), --sor W, --warm-start on|off and --sweep-order creation|trunk; throws InputError
+// naming the option when a value is out of range or the warm start is asked for with a stiffer loop
+// than it allows.
 sim::PhysicsParams physicsArgs(Args& args, const std::string& command);
 
 // InputError from `command` unless sim::warmStartAllowed(p); `prefix` is that of the options
@@ -50,5 +51,12 @@ std::vector<std::string> controllerArgList(const control::ControllerOptions& o);
 
 // "quickstep" or "exact".
 std::string stepperName(sim::Stepper s);
+
+// "creation" or "trunk" (sim::SweepOrder).
+std::string sweepOrderName(sim::SweepOrder o);
+// Reads --OPTION creation|trunk (`fallback` when it is not given); InputError from `command`
+// naming the option for any other value.
+sim::SweepOrder sweepOrderArg(Args& args, const std::string& option, sim::SweepOrder fallback,
+                              const std::string& command);
 
 }  // namespace ebba::app

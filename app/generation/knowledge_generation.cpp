@@ -41,6 +41,9 @@ std::string physicsKey(const sim::PhysicsParams& p) {
     << (p.warm_start ? "warm" : "cold") << "," << p.gravity.x() << "," << p.gravity.y() << ","
     << p.gravity.z() << "," << p.max_contacts << "," << p.max_linear_speed << ","
     << p.max_angular_speed;
+  // Added after the keys above were in use: the default order adds nothing, so that the pairs
+  // of libraries generated before keep their keys.
+  if (p.sweep_order == sim::SweepOrder::Trunk) k << ",trunk";
   return k.str();
 }
 

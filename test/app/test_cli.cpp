@@ -177,6 +177,33 @@ TEST(Cli, BadOptionsAreRejected) {
                        "--baseline-servo-damping 30"),
             std::string::npos)
       << r.out;
+  // The sweep order: one of two names, on every command that simulates and on the benchmarks.
+  r = run("sim --robot hexapod --track flat --sweep-order sideways");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.out.find("sim: --sweep-order must be creation or trunk, got 'sideways'"),
+            std::string::npos)
+      << r.out;
+  r = run("bench fidelity --sweep-order Trunk");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.out.find("bench fidelity: --sweep-order must be creation or trunk, got 'Trunk'"),
+            std::string::npos)
+      << r.out;
+  r = run("bench generate --baseline-sweep-order leaves");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.out.find("--baseline-sweep-order must be creation or trunk, got 'leaves'"),
+            std::string::npos)
+      << r.out;
+  r = run("sim --robot hexapod --track flat --duration 0.2 --sweep-order trunk");
+  EXPECT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("\"sweep_order\": \"trunk\""), std::string::npos) << r.out;
+  // Another order is other physics (the rows' order changes the truncated sweeps' solution).
+  const CliResult creation = run("sim --robot hexapod --track flat --duration 0.2");
+  const auto hash = [](const std::string& out) {
+    const size_t at = out.find("\"state_hash\"");
+    return at == std::string::npos ? std::string() : out.substr(at, out.find('\n', at) - at);
+  };
+  EXPECT_FALSE(hash(r.out).empty()) << r.out;
+  EXPECT_NE(hash(r.out), hash(creation.out));
 }
 
 // Physics that explodes is reported in the JSON and stops with a non-zero status.

@@ -397,12 +397,19 @@ TEST(Generate, PhysicsOtherThanTheDefaultReachThePairsKey) {
              p.warm_start = true;
            },
            [](sim::PhysicsParams& p) { p.stepper = sim::Stepper::Exact; },
-           [](sim::PhysicsParams& p) { p.sor_w = 1.0; }}) {
+           [](sim::PhysicsParams& p) { p.sor_w = 1.0; },
+           [](sim::PhysicsParams& p) { p.sweep_order = sim::SweepOrder::Trunk; }}) {
     GenerationOptions g = o;
     change(g.physics);
     keys.insert(KnowledgeGeneration(g).units().at(0).key);
   }
-  EXPECT_EQ(keys.size(), 7u);
+  EXPECT_EQ(keys.size(), 8u);
+  // A setting added later adds nothing at its default: a library generated with the warm start
+  // before the sweep order existed keeps its keys.
+  GenerationOptions warm = o;
+  warm.physics.servo_damping = 30;
+  warm.physics.warm_start = true;
+  EXPECT_EQ(KnowledgeGeneration(warm).units().at(0).key, "gen:auto:7c9a1e37e43405cd:flat");
 }
 
 // The controller options beyond the thesis (the corner rule, the lift guard) reach every pair's

@@ -229,12 +229,13 @@ TEST(Slurm, TasksGetThePhysicsOfTheRun) {
   const std::string dir = (tmpDir() / "dry-phys-slurm").string();
   const CliResult dry =
       runShell("env PATH=/nonexistent " + std::string(EBBA_CLI) + " " + g.cli(lib) +
-               " --servo-damping 30 --warm-start on --iterations 10 --slurm "
+               " --servo-damping 30 --warm-start on --iterations 10 --sweep-order trunk --slurm "
                "--array 2 --slurm-dir " +
                dir + " --dry-run");
   ASSERT_EQ(dry.status, 0) << dry.out;
   const std::string script = readText(dir + "/generate.sbatch");
-  for (const char* want : {"'--warm-start' 'on'", "'--iterations' '10'", "'--servo-damping' '30'"})
+  for (const char* want : {"'--warm-start' 'on'", "'--iterations' '10'", "'--servo-damping' '30'",
+                           "'--sweep-order' 'trunk'"})
     EXPECT_NE(script.find(want), std::string::npos) << want << "\n" << script;
 }
 

@@ -95,6 +95,36 @@ TEST(Walking, HexapodTripodFollowsTheCommandedVelocity) {
               0.02 * r.velocity.x());
 }
 
+// The order of quickstep's sweeps (sim::SweepOrder): searched from the last link created, the
+// last leg's rows come first, foot to trunk, the others' trunk to foot, and 10 warm-started
+// sweeps turn the straight-walking hexapod steadily right (measured -0.29 deg in 30 s, the exact
+// stepper 0.00). Searched from the trunk, every leg is swept alike and the turn goes (-0.04).
+TEST(Walking, HexapodSweptFromTheTrunkWalksStraightAtTenSweeps) {
+  auto drift = [](sim::SweepOrder order) {
+    StationOptions opt;
+    opt.sim.physics.servo_damping = sim::kWarmStartMaxServoDamping;
+    opt.sim.physics.warm_start = true;
+    opt.sim.physics.iterations = 10;
+    opt.sim.physics.sweep_order = order;
+    opt.reset_on_failure = false;
+    Station st(loadScenario("hexapod", "flat"), opt);
+    st.setVelocity({0.1, 0.0, 0.0});
+    WalkStats stats(st, false);
+    for (long long i = 0; i < 30000; ++i) {
+      EXPECT_TRUE(st.step());
+      if (i % st.controlEvery() == 0) stats.sample(st);
+    }
+    EXPECT_EQ(st.status().falls, 0);
+    return stats.headingDriftDeg(st);
+  };
+  const double creation = drift(sim::SweepOrder::Creation);
+  const double trunk = drift(sim::SweepOrder::Trunk);
+  RecordProperty("drift_creation_deg", std::to_string(creation));
+  RecordProperty("drift_trunk_deg", std::to_string(trunk));
+  EXPECT_LT(creation, -0.2);
+  EXPECT_LT(std::fabs(trunk), 0.1);
+}
+
 TEST(Walking, HexapodWaveGaitWalks) {
   const control::VelocityCommand v{0.05, 0.0, 0.0};
   StationOptions opt;
