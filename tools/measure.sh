@@ -121,8 +121,8 @@ section_walking() {
 section_generation() {
   row "Knowledge-base generation: experiences per CPU-hour, default physics against 1 ms / 40 iterations" \
     "$EBBA" bench generate --reps 5
-  row "Knowledge-base generation: the warm start at 10 sweeps against 40 cold ones, compliant servo loop" \
-    "$EBBA" bench generate --reps 5 --servo-damping 30 --warm-start on --iterations 10
+  row "Knowledge-base generation: the warm start at 10 sweeps from the trunk against 40 cold ones, compliant servo loop" \
+    "$EBBA" bench generate --reps 5 --servo-damping 30 --warm-start on --iterations 10 --sweep-order trunk
 }
 
 section_case_base() {
