@@ -69,8 +69,9 @@ Robot::Robot(World& world, const RobotDescription& desc, int robot_index, uint64
   // warm-started, +0.52 cold). Created leaves first, the root link's body last (SweepOrder::Trunk),
   // the search starts at the trunk and every leg's chain is swept alike, trunk to foot (-0.11 and
   // -0.19 deg; docs/physics.md).
-  if (world_.params().sweep_order == SweepOrder::Trunk) {
-    for (size_t bi = bodies_.size(); bi-- > 0;) bodies_[bi].id = dBodyCreate(world_.id());
+  const bool trunkLast = world_.params().sweep_order == SweepOrder::Trunk;
+  for (size_t k = 0; k < bodies_.size(); ++k) {
+    bodies_[trunkLast ? bodies_.size() - 1 - k : k].id = dBodyCreate(world_.id());
   }
   for (size_t bi = 0; bi < bodies_.size(); ++bi) {
     Body& b = bodies_[bi];
@@ -102,7 +103,6 @@ Robot::Robot(World& world, const RobotDescription& desc, int robot_index, uint64
     }
     // ODE wants the centre of mass at the body origin: the body frame is the root link frame
     // moved to the combined COM, and every geometry and link is offset by -com.
-    if (world_.params().sweep_order == SweepOrder::Creation) b.id = dBodyCreate(world_.id());
     dMass mass;
     dMassSetParameters(&mass, m, 0, 0, 0, inertia(0, 0), inertia(1, 1), inertia(2, 2),
                        inertia(0, 1), inertia(0, 2), inertia(1, 2));
