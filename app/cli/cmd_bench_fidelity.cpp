@@ -104,10 +104,10 @@ struct FidelityOptions {
   std::vector<double> iterations, steps_ms;
   double tolerance = 0.05;
   sim::PhysicsParams ref;  // the reference: the physics options with a ref- prefix
-  double sor = 0.0;
-  bool warm_start = false;
-  sim::SweepOrder sweep_order = sim::SweepOrder::Creation;  // of the quickstep rows
-  std::uint64_t seed = 0;                                   // the sensor noise's seed of every run
+  // The quickstep rows' physics but for their step and iterations: the reference's velocity
+  // loop, --sor, --warm-start and --sweep-order.
+  sim::PhysicsParams rows;
+  std::uint64_t seed = 0;  // the sensor noise's seed of every run
   bool json = false;
 };
 
@@ -127,14 +127,11 @@ FidelityOptions parseFidelity(const std::vector<std::string>& argv) {
   o.ref.step_s = args.num("ref-step", 0.0005, 1e-6, 0.01);
   o.ref.iterations = static_cast<int>(args.integer("ref-iterations", 200, 1, 10000));
   o.ref.servo_damping = args.num("servo-damping", o.ref.servo_damping);
-  o.sor = args.num("sor", o.ref.sor_w);
-  o.warm_start = args.onOff("warm-start", false);
-  o.sweep_order = sweepOrderArg(args, "sweep-order", o.sweep_order, "bench fidelity");
-  {
-    sim::PhysicsParams rows = o.ref;  // the quickstep rows' velocity loop is the reference's
-    rows.warm_start = o.warm_start;
-    checkWarmStart(rows, "bench fidelity");
-  }
+  o.rows.servo_damping = o.ref.servo_damping;
+  o.rows.sor_w = args.num("sor", o.rows.sor_w);
+  o.rows.warm_start = args.onOff("warm-start", false);
+  o.rows.sweep_order = sweepOrderArg(args, "sweep-order", o.rows.sweep_order, "bench fidelity");
+  checkWarmStart(o.rows, "bench fidelity");
   o.seed = static_cast<std::uint64_t>(args.integer("seed", 0, 0, (1LL << 53)));
   o.json = args.flag("json");
   args.finish();
@@ -185,12 +182,7 @@ std::vector<FidelityRow> compareOnTrack(const FidelityOptions& o, const std::str
   add(half, r2, true);
   for (const double ms : o.steps_ms) {
     for (const double it : o.iterations) {
-      sim::PhysicsParams p;
-      p.stepper = sim::Stepper::QuickStep;
-      p.servo_damping = o.ref.servo_damping;
-      p.sor_w = o.sor;
-      p.warm_start = o.warm_start;
-      p.sweep_order = o.sweep_order;
+      sim::PhysicsParams p = o.rows;
       p.step_s = ms / 1000.0;
       p.iterations = static_cast<int>(it);
       add(p, walk(robot, track, p, o.seconds, o.seed), false);
@@ -288,8 +280,8 @@ int benchFidelity(const std::vector<std::string>& argv) {
   } else if (res.cheapest) {
     std::printf("cheapest setting within %.0f %% everywhere: --step %g --iterations %d%s%s\n",
                 o.tolerance * 100.0, res.cheapest->first, res.cheapest->second,
-                o.warm_start ? " --warm-start on" : "",
-                o.sweep_order == sim::SweepOrder::Trunk ? " --sweep-order trunk" : "");
+                o.rows.warm_start ? " --warm-start on" : "",
+                o.rows.sweep_order == sim::SweepOrder::Trunk ? " --sweep-order trunk" : "");
   } else {
     std::printf("no setting is within %.0f %% everywhere\n", o.tolerance * 100.0);
   }

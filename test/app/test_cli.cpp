@@ -154,45 +154,32 @@ TEST(Cli, BadOptionsAreRejected) {
   EXPECT_NE(r.out.find("missing option --robot"), std::string::npos) << r.out;
   r = run("frobnicate");
   EXPECT_EQ(r.status, 2);
+  // Refused with exit status 2 and a message that names the option.
+  const auto refused = [](const std::string& command, const std::string& message) {
+    const Result res = run(command);
+    EXPECT_EQ(res.status, 2) << command;
+    EXPECT_NE(res.out.find(message), std::string::npos) << command << "\n" << res.out;
+  };
   // The warm start: on or off, and only with the compliant velocity loop.
-  r = run("sim --robot hexapod --track flat --warm-start yes");
-  EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.out.find("--warm-start must be on or off, got 'yes'"), std::string::npos) << r.out;
-  r = run("sim --robot hexapod --track flat --warm-start on");
-  EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.out.find("--warm-start on needs the compliant velocity loop, --servo-damping 30"),
-            std::string::npos)
-      << r.out;
+  refused("sim --robot hexapod --track flat --warm-start yes",
+          "--warm-start must be on or off, got 'yes'");
+  refused("sim --robot hexapod --track flat --warm-start on",
+          "--warm-start on needs the compliant velocity loop, --servo-damping 30");
   r = run("sim --robot hexapod --track flat --duration 0.2 --warm-start on --servo-damping 30");
   EXPECT_EQ(r.status, 0) << r.out;
   // The benchmarks refuse it before they measure anything, naming their own options.
-  r = run("bench fidelity --warm-start on");
-  EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.out.find("--warm-start on needs the compliant velocity loop, --servo-damping 30"),
-            std::string::npos)
-      << r.out;
-  r = run("bench generate --baseline-warm-start on");
-  EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.out.find("--baseline-warm-start on needs the compliant velocity loop, "
-                       "--baseline-servo-damping 30"),
-            std::string::npos)
-      << r.out;
+  refused("bench fidelity --warm-start on",
+          "--warm-start on needs the compliant velocity loop, --servo-damping 30");
+  refused("bench generate --baseline-warm-start on",
+          "--baseline-warm-start on needs the compliant velocity loop, "
+          "--baseline-servo-damping 30");
   // The sweep order: one of two names, on every command that simulates and on the benchmarks.
-  r = run("sim --robot hexapod --track flat --sweep-order sideways");
-  EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.out.find("sim: --sweep-order must be creation or trunk, got 'sideways'"),
-            std::string::npos)
-      << r.out;
-  r = run("bench fidelity --sweep-order Trunk");
-  EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.out.find("bench fidelity: --sweep-order must be creation or trunk, got 'Trunk'"),
-            std::string::npos)
-      << r.out;
-  r = run("bench generate --baseline-sweep-order leaves");
-  EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.out.find("--baseline-sweep-order must be creation or trunk, got 'leaves'"),
-            std::string::npos)
-      << r.out;
+  refused("sim --robot hexapod --track flat --sweep-order sideways",
+          "sim: --sweep-order must be creation or trunk, got 'sideways'");
+  refused("bench fidelity --sweep-order Trunk",
+          "bench fidelity: --sweep-order must be creation or trunk, got 'Trunk'");
+  refused("bench generate --baseline-sweep-order leaves",
+          "--baseline-sweep-order must be creation or trunk, got 'leaves'");
   r = run("sim --robot hexapod --track flat --duration 0.2 --sweep-order trunk");
   EXPECT_EQ(r.status, 0) << r.out;
   EXPECT_NE(r.out.find("\"sweep_order\": \"trunk\""), std::string::npos) << r.out;
