@@ -236,6 +236,14 @@ run_demo() {
   local dir="${EBBA_DEMO_DIR:-$BUILD_DIR/demo}" ebba="$BUILD_DIR/app/ebba"
   local lib="$dir/demo_hexapod.ebba" csv="$ROOT/resources/libraries/demo_hexapod.csv"
   mkdir -p "$dir"
+  if [ -f "$lib" ] && [ "$csv" -nt "$lib" ]; then
+    # The shipped knowledge changed (recorded again): import it anew, keeping the old library.
+    log "the demo knowledge base changed; the previous import is kept as $lib.old"
+    local ext
+    for ext in "" -wal -shm; do
+      if [ -f "$lib$ext" ]; then mv -f "$lib$ext" "$lib.old$ext"; fi
+    done
+  fi
   if [ ! -f "$lib" ]; then
     log "importing the demo knowledge base $csv into $lib"
     rm -f "$lib.part" "$lib.part-wal" "$lib.part-shm"

@@ -316,6 +316,40 @@ void applyMeshCollision(const YamlNode& y, RobotDescription& r) {
   }
 }
 
+void readPhysics(const YamlNode& n, PhysicsSpec& p) {
+  n.requireKnownKeys(
+      {"step_s", "iterations", "stepper", "servo_damping", "sor", "warm_start", "sweep_order"});
+  p.line = n.line();
+  if (n.has("step_s")) {
+    p.step_s = n["step_s"].asDouble();
+    if (!(*p.step_s > 0.0) || *p.step_s > 0.01) n["step_s"].fail("must be in (0, 0.01] s");
+  }
+  if (n.has("iterations")) {
+    p.iterations = n["iterations"].asInt();
+    if (*p.iterations < 1 || *p.iterations > 1000) n["iterations"].fail("must be 1 .. 1000");
+  }
+  if (n.has("stepper")) {
+    p.stepper = n["stepper"].asString();
+    if (*p.stepper != "quickstep" && *p.stepper != "exact")
+      n["stepper"].fail("must be quickstep or exact, got '" + *p.stepper + "'");
+  }
+  if (n.has("servo_damping")) {
+    p.servo_damping = n["servo_damping"].asDouble();
+    if (!(*p.servo_damping > 0.0) || !std::isfinite(*p.servo_damping))
+      n["servo_damping"].fail("must be > 0 (N m s/rad)");
+  }
+  if (n.has("sor")) {
+    p.sor = n["sor"].asDouble();
+    if (!(*p.sor > 0.0) || *p.sor >= 2.0) n["sor"].fail("must be in (0, 2)");
+  }
+  if (n.has("warm_start")) p.warm_start = n["warm_start"].asBool();
+  if (n.has("sweep_order")) {
+    p.sweep_order = n["sweep_order"].asString();
+    if (*p.sweep_order != "creation" && *p.sweep_order != "trunk")
+      n["sweep_order"].fail("must be creation or trunk, got '" + *p.sweep_order + "'");
+  }
+}
+
 }  // namespace
 
 RobotDescription loadUrdfDescription(const std::string& urdf_file) {
@@ -337,7 +371,7 @@ RobotDescription loadRobotDescription(const std::string& dir) {
   r.yaml_file = (fs::path(dir) / "robot.yaml").string();
   const YamlNode y = YamlNode::loadFile(r.yaml_file);
   y.requireKnownKeys({"name", "description", "urdf", "base_link", "legs", "stand_pose",
-                      "stand_height", "servo", "power", "scoring", "sensors", "contact",
+                      "stand_height", "servo", "physics", "power", "scoring", "sensors", "contact",
                       "collision_meshes", "tip_over", "behavior", "features", "library"});
   r.name = y["name"].asString();
   r.description = y.get("description", "");
@@ -414,6 +448,7 @@ RobotDescription loadRobotDescription(const std::string& dir) {
     r.servo.position_gain = s.get("position_gain", r.servo.position_gain);
     if (r.servo.position_gain <= 0.0) s["position_gain"].fail("must be > 0");
   }
+  if (y.has("physics")) readPhysics(y["physics"], r.physics);
   if (y.has("power")) readPower(y["power"], r);
   if (y.has("scoring")) {
     const YamlNode s = y["scoring"];

@@ -95,6 +95,25 @@ struct ServoSpec {
   double position_gain = 40.0;  // 1/s: commanded velocity = gain * position error
 };
 
+// The solver settings a robot's simulation was measured at (robot.yaml `physics:`, the fidelity
+// study of docs/physics.md). Each field given replaces sim::PhysicsParams' default for this robot
+// (sim::robotPhysics); a command's PHYSICS options replace them in turn. A robot without the
+// section simulates at the defaults, the setting every robot was first tuned at.
+struct PhysicsSpec {
+  std::optional<double> step_s;         // s, (0, 0.01]
+  std::optional<int> iterations;        // quickstep sweeps, 1 .. 1000
+  std::optional<std::string> stepper;   // "quickstep" or "exact"
+  std::optional<double> servo_damping;  // N m s/rad, > 0
+  std::optional<double> sor;            // (0, 2)
+  std::optional<bool> warm_start;
+  std::optional<std::string> sweep_order;  // "creation" or "trunk"
+  int line = 0;                            // of the section in robot.yaml (0: none)
+  bool empty() const {
+    return !step_s && !iterations && !stepper && !servo_damping && !sor && !warm_start &&
+           !sweep_order;
+  }
+};
+
 // One class of joint drive (brushless DC motor + harmonic drive + joint electronics), in the
 // terms of its datasheets; the power model of eq. 3.14 evaluates it per joint (see
 // adaptation/performance_evaluator.h).
@@ -184,6 +203,7 @@ struct RobotDescription {
   std::vector<double> stand_pose;  // per actuated joint (rad)
   double stand_height = 0.0;       // body origin above ground in the stand pose (m)
   ServoSpec servo;
+  PhysicsSpec physics;
   PowerSpec power;
   RobotScoringSpec scoring;
   SensorNoiseSpec noise;

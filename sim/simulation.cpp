@@ -12,7 +12,7 @@ namespace ebba::sim {
 Simulation::Simulation(std::shared_ptr<const RobotDescription> robot,
                        std::shared_ptr<const TrackSpec> track, const SimulationOptions& options)
     : robot_desc_(std::move(robot)), track_(std::move(track)) {
-  world_ = std::make_unique<World>(options.physics);
+  world_ = std::make_unique<World>(options.physics ? *options.physics : robotPhysics(*robot_desc_));
   terrain_ = std::make_unique<Terrain>(*world_, *track_);
   robot_ = std::make_unique<Robot>(*world_, *robot_desc_, 0, options.seed);
   placeRobotAtStart();

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 
 #include "core/robot_description.h"
 #include "sim/robot.h"
@@ -16,7 +17,9 @@
 namespace ebba::sim {
 
 struct SimulationOptions {
-  PhysicsParams physics;
+  // The physics; unset, the robot's own (robotPhysics: robot.yaml's `physics:` section over the
+  // defaults).
+  std::optional<PhysicsParams> physics;
   uint64_t seed = 0;  // sensor noise
 };
 

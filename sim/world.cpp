@@ -3,9 +3,12 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <mutex>
 #include <stdexcept>
 #include <string>
+
+#include "core/input_error.h"
 
 namespace ebba::sim {
 
@@ -24,6 +27,31 @@ Eigen::Vector3d ContactRecord::forceOnRobot() const {
 
 bool warmStartAllowed(const PhysicsParams& p) {
   return !p.warm_start || p.servo_damping <= kWarmStartMaxServoDamping;
+}
+
+PhysicsParams applyPhysicsSpec(PhysicsParams p, const PhysicsSpec& s) {
+  if (s.step_s) p.step_s = *s.step_s;
+  if (s.iterations) p.iterations = *s.iterations;
+  if (s.stepper) p.stepper = *s.stepper == "exact" ? Stepper::Exact : Stepper::QuickStep;
+  if (s.servo_damping) p.servo_damping = *s.servo_damping;
+  if (s.sor) p.sor_w = *s.sor;
+  if (s.warm_start) p.warm_start = *s.warm_start;
+  if (s.sweep_order)
+    p.sweep_order = *s.sweep_order == "trunk" ? SweepOrder::Trunk : SweepOrder::Creation;
+  return p;
+}
+
+PhysicsParams robotPhysics(const RobotDescription& robot) {
+  const PhysicsParams p = applyPhysicsSpec(PhysicsParams{}, robot.physics);
+  if (!warmStartAllowed(p)) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf,
+                  "physics: warm_start needs the compliant velocity loop, servo_damping %g or "
+                  "less (got %g)",
+                  kWarmStartMaxServoDamping, p.servo_damping);
+    throw InputError(robot.yaml_file, robot.physics.line, buf);
+  }
+  return p;
 }
 
 World::World(const PhysicsParams& params) : params_(params) {

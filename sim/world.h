@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "core/mesh_file.h"
+#include "core/robot_description.h"
 
 namespace ebba::sim {
 
@@ -73,6 +74,13 @@ struct PhysicsParams {
   double max_linear_speed = 50.0;    // m/s
   double max_angular_speed = 500.0;  // rad/s
 };
+
+// The physics a robot is simulated at: PhysicsParams' defaults with the fields robot.yaml's
+// `physics:` section gives (core PhysicsSpec). Throws InputError naming robot.yaml when the
+// section asks for the warm start with a stiffer velocity loop than it allows.
+PhysicsParams robotPhysics(const RobotDescription& robot);
+// `base` with the fields of `spec` that are given.
+PhysicsParams applyPhysicsSpec(PhysicsParams base, const PhysicsSpec& spec);
 
 // Contact parameters of one geometry; a contact uses the smaller friction and the smaller
 // stiffness and damping of the two geometries involved. The default normal softness gives

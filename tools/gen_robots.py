@@ -270,6 +270,13 @@ def build_hexapod():
                     "pitch), point feet, 23 kg, body 0.50 x 0.30 m",
         stand_height=p["stand_height"],
         position_gain=40.0,
+        # The physics the fidelity study of docs/physics.md ("The sweep order") measured the
+        # hexapod at: within 5 % of the exact stepper on every walking figure at 2.4x the
+        # generation throughput of 40 cold sweeps with the rigid loop.
+        physics=[("servo_damping", "30.0", "N m s/rad: the drives' velocity loop as a damper"),
+                 ("warm_start", "true", "the hinges' rows start from the last step's wrench"),
+                 ("iterations", "10", "quickstep sweeps"),
+                 ("sweep_order", "trunk", "every leg's chain swept alike, trunk to foot")],
         # Range sensor (thesis 3.2: SpaceClimber's sensor head sweeps a horizontal 2D laser
         # scanner with a servo): a Hokuyo URG-04LX-class scanner on the body front, nodding
         # 5-60 deg down; the figures are justified in resources/robots/README.md.
@@ -821,6 +828,11 @@ def yaml_text(rb):
           "servo:",
           "  position_gain: %s      # 1/s" % fy(e["position_gain"]),
           ]
+    if e.get("physics"):
+        o.append("physics:                   # the solver settings measured for this robot (docs/physics.md);"
+                 " the PHYSICS options override them")
+        for key, value, note in e["physics"]:
+            o.append("  %s %s# %s" % ((key + ":").ljust(15), value.ljust(8), note))
     o += power_yaml(rb)
     o += ["sensors:                   # standard deviation of additive Gaussian noise (0 = exact)",
           "  joint_position_rad: 0.0005",

@@ -100,6 +100,8 @@ section_standing() {
 section_walking() {
   row "Walking: hexapod, default tripod" walk_summary --robot hexapod --track flat \
     --velocity 0.1,0,0 --duration 60
+  row "Walking: hexapod, default tripod, at the defaults (--physics rigid)" walk_summary \
+    --robot hexapod --track flat --velocity 0.1,0,0 --duration 60 --physics rigid
   row "Walking: hexapod, wave gait" walk_summary --robot hexapod --track flat \
     --behavior "$TMP/wave.yaml" --velocity 0.05,0,0 --duration 60
   row "Walking: quadruped, default single-leg walk" walk_summary --robot quadruped \
@@ -119,10 +121,8 @@ section_walking() {
 }
 
 section_generation() {
-  row "Knowledge-base generation: experiences per CPU-hour, default physics against 1 ms / 40 iterations" \
+  row "Knowledge-base generation: experiences per CPU-hour, each robot's own physics against the defaults (1 ms, 40 cold sweeps, rigid loop)" \
     "$EBBA" bench generate --reps 5
-  row "Knowledge-base generation: the warm start at 10 sweeps from the trunk against 40 cold ones, compliant servo loop" \
-    "$EBBA" bench generate --reps 5 --servo-damping 30 --warm-start on --iterations 10 --sweep-order trunk
 }
 
 section_case_base() {

@@ -42,7 +42,7 @@ int benchCollisions(const std::vector<std::string>& argv) {
   const double seconds = args.num("seconds", 3.0, 0.01, 3600.0);
   const long long reps = args.integer("reps", 5, 1, 1000);
   const long long levels = args.integer("levels", 2, 0, 6);
-  const sim::PhysicsParams physics = physicsArgs(args, "bench collisions");
+  const PhysicsChoice choice = physicsArgs(args, "bench collisions");
   const bool json = args.flag("json");
   args.finish();
   const fs::path tmp =
@@ -55,6 +55,9 @@ int benchCollisions(const std::vector<std::string>& argv) {
     }
   } cleanup{tmp};
   const int triangles = 8 << (2 * static_cast<int>(levels));
+  // The mesh-footed robots are the quadruped with other feet: its physics for every side.
+  const sim::PhysicsParams physics =
+      choice.forRobot(*loadScenario("quadruped", "flat").robot, "bench collisions");
   nlohmann::json rows = nlohmann::json::array();
   if (!json) {
     std::printf(

@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <tuple>
 
 #include <nlohmann/json.hpp>
 
@@ -19,6 +20,8 @@
 #include "app/cli/physics_args.h"
 #include "app/generation/knowledge_generation.h"
 #include "core/input_error.h"
+#include "core/resources.h"
+#include "core/robot_description.h"
 
 namespace ebba::app {
 namespace {
@@ -73,7 +76,9 @@ struct GenerateBenchOptions {
   double seconds = 20.0;  // per pair
   long long reps = 5;
   std::vector<std::string> robots;
-  sim::PhysicsParams physics, baseline;
+  // Each side's options over each robot's own physics (the baseline's over the rigid
+  // setting, --baseline-physics rigid, unless told otherwise).
+  PhysicsChoice physics, baseline;
   bool json = false;
 };
 
@@ -85,16 +90,7 @@ GenerateBenchOptions parseGenerateBench(const std::vector<std::string>& argv) {
   o.robots = args.list("robots", "hexapod,quadruped", {"hexapod", "quadruped"});
   o.physics = physicsArgs(args, "bench generate");
   // The other side: the physics setting to compare with (the one the robots were tuned at).
-  o.baseline = o.physics;
-  o.baseline.step_s = args.num("baseline-step", 0.001, 1e-5, 0.01);
-  o.baseline.iterations = static_cast<int>(args.integer("baseline-iterations", 40, 1, 1000));
-  o.baseline.stepper = sim::Stepper::QuickStep;
-  o.baseline.servo_damping =
-      args.num("baseline-servo-damping", o.physics.servo_damping, 1e-9, 1e12);
-  o.baseline.warm_start = args.onOff("baseline-warm-start", false);
-  o.baseline.sweep_order =
-      sweepOrderArg(args, "baseline-sweep-order", sim::SweepOrder::Creation, "bench generate");
-  checkWarmStart(o.baseline, "bench generate", "baseline-");
+  o.baseline = physicsArgs(args, "bench generate", "baseline-", true);
   o.json = args.flag("json");
   args.finish();
   return o;
@@ -119,10 +115,19 @@ void writeGrid(const std::string& path, const std::string& robot, double seconds
 
 struct GenerateBenchRow {
   std::string robot;
-  GenerateRun last, last_baseline;  // the last repetition of each side
+  sim::PhysicsParams physics, baseline;  // of this robot
+  GenerateRun last, last_baseline;       // the last repetition of each side
   Spread per_hour, baseline_per_hour, ratio;
   double sim_per_cpu = 0.0;
 };
+
+// The two sides' physics of `robot`.
+std::pair<sim::PhysicsParams, sim::PhysicsParams> sidesOf(const GenerateBenchOptions& o,
+                                                          const std::string& robot) {
+  const RobotDescription d = loadRobotDescription(resolveRobotDir(robot));
+  return {o.physics.forRobot(d, "bench generate"),
+          o.baseline.forRobot(d, "bench generate", "baseline-")};
+}
 
 GenerateBenchRow benchRobot(const GenerateBenchOptions& o, const std::string& robot,
                             const fs::path& dir) {
@@ -135,11 +140,12 @@ GenerateBenchRow benchRobot(const GenerateBenchOptions& o, const std::string& ro
   g.library = (dir / (robot + ".ebba")).string();
   g.jobs = 1;
   g.progress = false;
-  g.physics = o.physics;
-  GenerationOptions gb = g;
-  gb.physics = o.baseline;
   GenerateBenchRow row;
   row.robot = robot;
+  std::tie(row.physics, row.baseline) = sidesOf(o, robot);
+  g.physics = row.physics;
+  GenerationOptions gb = g;
+  gb.physics = row.baseline;
   const AbResult r = interleaved(
       static_cast<int>(o.reps),
       [&] {
@@ -157,7 +163,8 @@ GenerateBenchRow benchRobot(const GenerateBenchOptions& o, const std::string& ro
   return row;
 }
 
-nlohmann::json rowJson(const GenerateBenchOptions& o, const GenerateBenchRow& row) {
+nlohmann::json rowJson(const GenerateBenchRow& row) {
+  const sim::PhysicsParams &p = row.physics, &b = row.baseline;
   return {{"robot", row.robot},
           {"pairs", row.last.pairs},
           {"pairs_empty", row.last.empty},
@@ -166,33 +173,29 @@ nlohmann::json rowJson(const GenerateBenchOptions& o, const GenerateBenchRow& ro
           {"experiences_per_cpu_hour", spreadJson(row.per_hour)},
           {"baseline_experiences_per_cpu_hour", spreadJson(row.baseline_per_hour)},
           {"ratio", spreadJson(row.ratio)},
-          {"step_s", o.physics.step_s},
-          {"iterations", o.physics.iterations},
-          {"baseline_step_s", o.baseline.step_s},
-          {"baseline_iterations", o.baseline.iterations},
-          {"servo_damping", o.physics.servo_damping},
-          {"warm_start", o.physics.warm_start},
-          {"baseline_servo_damping", o.baseline.servo_damping},
-          {"baseline_warm_start", o.baseline.warm_start},
-          {"sweep_order", sweepOrderName(o.physics.sweep_order)},
-          {"baseline_sweep_order", sweepOrderName(o.baseline.sweep_order)},
+          {"step_s", p.step_s},
+          {"iterations", p.iterations},
+          {"stepper", stepperName(p.stepper)},
+          {"baseline_step_s", b.step_s},
+          {"baseline_iterations", b.iterations},
+          {"baseline_stepper", stepperName(b.stepper)},
+          {"servo_damping", p.servo_damping},
+          {"warm_start", p.warm_start},
+          {"baseline_servo_damping", b.servo_damping},
+          {"baseline_warm_start", b.warm_start},
+          {"sweep_order", sweepOrderName(p.sweep_order)},
+          {"baseline_sweep_order", sweepOrderName(b.sweep_order)},
           {"sim_s_per_cpu_s", row.sim_per_cpu}};
 }
 
 void printGenerateHeader(const GenerateBenchOptions& o) {
-  auto loop = [](const sim::PhysicsParams& p) {
-    char buf[100];
-    std::snprintf(buf, sizeof buf, "servo damping %g%s%s", p.servo_damping,
-                  p.warm_start ? ", warm start" : "",
-                  p.sweep_order == sim::SweepOrder::Trunk ? ", swept from the trunk" : "");
-    return std::string(buf);
-  };
+  for (const std::string& robot : o.robots) {
+    const auto [p, b] = sidesOf(o, robot);
+    std::printf("physics of %s: %s against %s\n", robot.c_str(), physicsSummary(p).c_str(),
+                physicsSummary(b).c_str());
+  }
   std::printf(
-      "physics: step %g s, %d iterations (%s, %s) against step %g s, %d iterations (%s); CPU "
-      "time of the parent and its workers, %lld interleaved repetitions, median "
-      "[min, max]\n",
-      o.physics.step_s, o.physics.iterations, stepperName(o.physics.stepper).c_str(),
-      loop(o.physics).c_str(), o.baseline.step_s, o.baseline.iterations, loop(o.baseline).c_str(),
+      "CPU time of the parent and its workers, %lld interleaved repetitions, median [min, max]\n",
       o.reps);
   std::printf("%-10s %6s %12s %26s %26s %22s %10s\n", "robot", "pairs", "experiences",
               "exp/cpu-hour", "baseline exp/cpu-hour", "ratio", "sim_x_cpu");
@@ -216,7 +219,7 @@ int benchGenerate(const std::vector<std::string>& argv) {
   nlohmann::json rows = nlohmann::json::array();
   for (const std::string& robot : o.robots) {
     const GenerateBenchRow row = benchRobot(o, robot, dir);
-    rows.push_back(rowJson(o, row));
+    rows.push_back(rowJson(row));
     if (!o.json) printGenerateRow(row);
   }
   fs::remove_all(dir);
@@ -227,13 +230,13 @@ int benchGenerate(const std::vector<std::string>& argv) {
 }  // namespace
 
 EBBA_BENCH("generate",
-           "experiences per CPU-hour of kb generate at the default physics against a baseline "
+           "experiences per CPU-hour of kb generate at each robot's physics against a baseline "
            "setting, interleaved, both robots (4 behaviors x 3 scenes, 1 job) [--seconds S=20 "
-           "per pair] [--reps N=5] [--robots hexapod,quadruped] [--step S] [--iterations N] "
-           "[--servo-damping D] [--warm-start on|off] [--sweep-order creation|trunk] "
-           "[--baseline-step S=0.001] [--baseline-iterations N=40] "
-           "[--baseline-servo-damping D=--servo-damping's] [--baseline-warm-start on|off=off] "
-           "[--baseline-sweep-order creation|trunk=creation] [--json]",
+           "per pair] [--reps N=5] [--robots hexapod,quadruped] [PHYSICS: the robot's own by "
+           "default] [--baseline-physics robot|rigid=rigid] [--baseline-step S] "
+           "[--baseline-iterations N] [--baseline-stepper quickstep|exact] "
+           "[--baseline-servo-damping D] [--baseline-sor W] [--baseline-warm-start on|off] "
+           "[--baseline-sweep-order creation|trunk] [--json]",
            benchGenerate);
 
 }  // namespace ebba::app

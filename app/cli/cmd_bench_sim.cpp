@@ -20,19 +20,24 @@ int benchSim(const std::vector<std::string>& argv) {
   Args args(argv, "bench sim");
   const double seconds = args.num("seconds", 5.0, 0.01, 3600.0);
   const long long reps = args.integer("reps", 5, 1, 1000);
-  const sim::PhysicsParams physics = physicsArgs(args, "bench sim");
+  const PhysicsChoice choice = physicsArgs(args, "bench sim");
   const bool json = args.flag("json");
   args.finish();
   nlohmann::json rows = nlohmann::json::array();
+  const std::vector<std::string> robots = {"hexapod", "quadruped"};
+  std::vector<sim::PhysicsParams> physicsOf;
+  for (const std::string& robot : robots)
+    physicsOf.push_back(choice.forRobot(*loadScenario(robot, "flat").robot, "bench sim"));
   if (!json) {
-    std::printf(
-        "physics: step %g s, %s, %d iterations; CPU time, %lld interleaved repetitions, "
-        "median [min, max]\n",
-        physics.step_s, stepperName(physics.stepper).c_str(), physics.iterations, reps);
+    for (size_t k = 0; k < robots.size(); ++k)
+      std::printf("physics of %s: %s\n", robots[k].c_str(), physicsSummary(physicsOf[k]).c_str());
+    std::printf("CPU time, %lld interleaved repetitions, median [min, max]\n", reps);
     std::printf("%-10s %-8s %24s %24s %22s %14s\n", "robot", "track", "full_us", "bare_us", "ratio",
                 "sim_s/cpu_s");
   }
-  for (const std::string robot : {"hexapod", "quadruped"}) {
+  for (size_t k = 0; k < robots.size(); ++k) {
+    const std::string& robot = robots[k];
+    const sim::PhysicsParams& physics = physicsOf[k];
     for (const std::string track : {"flat", "outdoor"}) {
       const Scenario sc = loadScenario(robot, track);
       const AbResult r = interleaved(
@@ -65,8 +70,8 @@ int benchSim(const std::vector<std::string>& argv) {
 
 EBBA_BENCH("sim",
            "CPU us per physics step vs a bare ODE loop, both robots standing on flat and outdoor, "
-           "interleaved [--seconds S=5] [--reps N=5] [--step S] [--iterations N] "
-           "[--stepper quickstep|exact] [--json]",
+           "interleaved [--seconds S=5] [--reps N=5] [PHYSICS: each robot's own by default] "
+           "[--json]",
            benchSim);
 
 }  // namespace ebba::app

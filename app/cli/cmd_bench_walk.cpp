@@ -63,22 +63,27 @@ int benchWalk(const std::vector<std::string>& argv) {
   const double seconds = args.num("seconds", 10.0, 0.1, 3600.0);
   const std::string track = args.str("track", "flat");
   const long long reps = args.integer("reps", 5);
-  const sim::PhysicsParams physics = physicsArgs(args, "bench walk");
+  const PhysicsChoice choice = physicsArgs(args, "bench walk");
   const bool json = args.flag("json");
   args.finish();
   if (!(seconds > 0.0) || seconds > 1e4)
     throw InputError("bench walk: --seconds must be in (0, 1e4]");
   if (reps < 1 || reps > 1000) throw InputError("bench walk: --reps must be 1..1000");
   nlohmann::json rows = nlohmann::json::array();
+  const std::vector<std::string> robots = {"hexapod", "quadruped"};
+  std::vector<sim::PhysicsParams> physicsOf;
+  for (const std::string& robot : robots)
+    physicsOf.push_back(choice.forRobot(*loadScenario(robot, track).robot, "bench walk"));
   if (!json) {
-    std::printf(
-        "physics: step %g s, %s, %d iterations; CPU time, %lld interleaved repetitions, "
-        "median [min, max]\n",
-        physics.step_s, stepperName(physics.stepper).c_str(), physics.iterations, reps);
+    for (size_t k = 0; k < robots.size(); ++k)
+      std::printf("physics of %s: %s\n", robots[k].c_str(), physicsSummary(physicsOf[k]).c_str());
+    std::printf("CPU time, %lld interleaved repetitions, median [min, max]\n", reps);
     std::printf("%-10s %-8s %24s %24s %22s %12s %10s %6s\n", "robot", "track", "station_us",
                 "bare_us", "ratio", "rtf_station", "rtf_bare", "same");
   }
-  for (const std::string robot : {"hexapod", "quadruped"}) {
+  for (size_t k = 0; k < robots.size(); ++k) {
+    const std::string& robot = robots[k];
+    const sim::PhysicsParams& physics = physicsOf[k];
     Walk w;
     w.scenario = loadScenario(robot, track);
     w.options.sim.physics = physics;
@@ -126,7 +131,7 @@ int benchWalk(const std::vector<std::string>& argv) {
 EBBA_BENCH("walk",
            "CPU cost of a full station step vs the bare physics replaying the same joint "
            "targets, both robots walking, interleaved [--seconds S=10] [--track T=flat] "
-           "[--reps N=5] [--step S] [--iterations N] [--stepper quickstep|exact] [--json]",
+           "[--reps N=5] [PHYSICS: each robot's own by default] [--json]",
            benchWalk);
 
 }  // namespace ebba::app

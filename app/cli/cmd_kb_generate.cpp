@@ -15,6 +15,8 @@
 #include "app/generation/knowledge_generation.h"
 #include "app/generation/slurm_generation.h"
 #include "core/input_error.h"
+#include "core/resources.h"
+#include "core/robot_description.h"
 #include "core/text.h"
 
 namespace ebba::app {
@@ -27,7 +29,10 @@ const char* kUsage =
     "                 [--jobs N=1] [--seed N=0] [--label L=auto] [--setup S=sim]\n"
     "                 [--max-pairs N (0: all)] [--quiet] [--progress-every S=1]\n"
     "                 [--shard I/N] [--progress-file FILE.json]\n"
-    "                 [--step S] [--iterations N] [--stepper quickstep|exact] (physics)\n"
+    "                 [--physics robot|rigid] [--step S] [--iterations N] [--stepper "
+    "quickstep|exact]\n"
+    "                 [--servo-damping D] [--sor W] [--warm-start on|off]\n"
+    "                 [--sweep-order creation|trunk] (physics: the robot's robot.yaml by default)\n"
     "                 [--perception sensed|ground-truth] [--perception-pose truth|odometry]\n"
     "                 [--edr-inhibition axes|corner] [--lift-guard S=0] [--lift-guard-margin "
     "M=0.02]\n"
@@ -97,7 +102,7 @@ int runSlurm(Args& args, GenerationOptions o) {
            std::to_string(o.seed), "--label", o.label, "--setup", o.setup}) {
     s.task_command.push_back(a);
   }
-  for (const auto& a : physicsArgList(o.physics)) s.task_command.push_back(a);
+  for (const auto& a : physicsArgList(*o.physics)) s.task_command.push_back(a);
   for (const auto& a : perceptionArgList(o.evaluation)) s.task_command.push_back(a);
   for (const auto& a : controllerArgList(o.control)) s.task_command.push_back(a);
   o.library = absolute(o.library);
@@ -142,7 +147,9 @@ int cmdKbGenerate(const std::vector<std::string>& argv) {
   if (o.max_pairs < 0) throw InputError("kb generate: --max-pairs must be >= 0");
   o.progress = !args.flag("quiet");
   o.progress_period_s = args.num("progress-every", 1.0, 0.1, 86400.0);
-  o.physics = physicsArgs(args, "kb generate");
+  // Every pair is walked at the robot's own physics (robot.yaml) with the options given over it.
+  o.physics = physicsArgs(args, "kb generate")
+                  .forRobot(loadRobotDescription(resolveRobotDir(o.robot)), "kb generate");
   perceptionArgs(args, "kb generate", o.evaluation);
   controllerArgs(args, "kb generate", o.control);
   const std::string shard = args.str("shard", "");

@@ -28,6 +28,7 @@ void printExperience(const adaptation::Experience& e) {
 
 struct RecordRequest {
   std::string robot, track, schedule;
+  PhysicsChoice physics;
   SessionOptions session;
 };
 
@@ -46,6 +47,7 @@ RecordRequest parse(const std::vector<std::string>& argv) {
   so.recorder.session = args.str("session", "");
   perceptionArgs(args, "record", so.station.evaluation);
   controllerArgs(args, "record", so.station.control);
+  r.physics = physicsArgs(args, "record");
   args.finish();
   so.recording = true;
   return r;
@@ -54,7 +56,10 @@ RecordRequest parse(const std::vector<std::string>& argv) {
 using RecordResult = RecordingResult;
 
 RecordResult compute(const RecordRequest& r) {
-  return recordScripted(loadScenario(r.robot, r.track), r.schedule, r.session, 0.0, printExperience,
+  const Scenario sc = loadScenario(r.robot, r.track);
+  SessionOptions so = r.session;
+  so.station.sim.physics = r.physics.forRobot(*sc.robot, "record");
+  return recordScripted(sc, r.schedule, so, 0.0, printExperience,
                         [](const control::ClampReport& c) {
                           std::cerr << "record: " << c.name << " = " << c.requested
                                     << " clamped to " << c.applied << "\n";
@@ -94,6 +99,7 @@ EBBA_COMMAND(
     "            [--perception sensed|ground-truth] [--perception-pose truth|odometry]\n"
     "            [--edr-inhibition axes|corner] [--lift-guard S=0] [--lift-guard-margin M]\n"
     "            [--attitude-gain K=0.25] [--gravity-com-rate R=1] [--controller FILE]\n"
+    "            [PHYSICS: --physics robot|rigid, --step ... as ebba sim --help]\n"
     "  The controller options as ebba walk --help gives them (default: the thesis').\n"
     "  The schedule (YAML): drive: follow-path|velocity, velocity: [vx, vy, vrot_deg_s],\n"
     "  max_velocity, duration_s, changes: [{at_s | at_path_m, behavior: {name: value},\n"

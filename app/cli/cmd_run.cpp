@@ -21,6 +21,7 @@ struct RunRequest {
   long long seed = 0;
   double max_time = 600.0;
   double live_s = 0.0;  // > 0: one line of the current scores to stderr every live_s sim seconds
+  PhysicsChoice physics;
   SessionOptions session;
 };
 
@@ -65,6 +66,7 @@ RunRequest parse(const std::vector<std::string>& argv) {
   so.recorder.operator_name = args.str("operator", "autonomous");
   perceptionArgs(args, "run", so.station.evaluation);
   controllerArgs(args, "run", so.station.control);
+  r.physics = physicsArgs(args, "run");
   args.finish();
   if (!isAutonomous(so.mode)) throw InputError("run: --mode must be cbr or model");
   so.station.sim.seed = static_cast<uint64_t>(r.seed);
@@ -83,7 +85,10 @@ nlohmann::json behaviorJson(const control::Behavior& b) {
 
 // Returns the report, or throws; `diverged` tells the caller to exit 3.
 nlohmann::json compute(const RunRequest& r, bool& diverged) {
-  Session session(loadScenario(r.robot, r.track), r.session);
+  const Scenario sc = loadScenario(r.robot, r.track);
+  SessionOptions so = r.session;
+  so.station.sim.physics = r.physics.forRobot(*sc.robot, "run");
+  Session session(sc, so);
   Station& station = session.station();
   const bool useProfile = !r.profile.empty();
   std::unique_ptr<ProfileDriver> profile;
@@ -147,6 +152,7 @@ nlohmann::json compute(const RunRequest& r, bool& diverged) {
       {"profile", profile ? profile->report(station) : nlohmann::json::array()},
       {"behaviors", behaviors},
       {"controller", controllerJson(r.session.station.control)},
+      {"physics", physicsJson(*so.station.sim.physics)},
   };
   // A run that stopped short of the end of the path (--max-time, a profile's end) joins the
   // library's run history as well, as the station's does when it quits.
@@ -202,6 +208,7 @@ EBBA_COMMAND(
     "         [--edr-inhibition axes|corner] [--lift-guard S=0] [--lift-guard-margin M=0.02]\n"
     "         [--attitude-gain K=0.25] [--gravity-com-rate R=1] [--controller FILE]\n"
     "         (those six: ebba walk --help)\n"
+    "         [PHYSICS: --physics robot|rigid, --step ... as ebba sim --help]\n"
     "  PRESET: path_following (Table 5.2), efficiency, stability, vibration, accuracy.\n"
     "  A profile: steps: [{at_s, velocity: [vx, vy, vrot_deg_s]}], correction_m (eq. 7.1).\n"
     "  --model-posterior: the performance model trained from the library (without\n"

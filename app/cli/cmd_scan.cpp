@@ -20,7 +20,7 @@ struct ScanRequest {
   std::string robot, track, only, out;
   double time = 1.0, window = 0.0;
   long long seed = 0;
-  sim::PhysicsParams physics;
+  PhysicsChoice physics;
 };
 
 ScanRequest parseScan(const std::vector<std::string>& argv) {
@@ -66,7 +66,7 @@ bool collectScans(const ScanRequest& r, sim::Simulation& simulation, sim::RangeS
   };
   take();
   const double end = simulation.time() + r.window;
-  while (r.window > 0.0 && simulation.time() + 0.5 * r.physics.step_s < end) {
+  while (r.window > 0.0 && simulation.time() + 0.5 * simulation.world().params().step_s < end) {
     if (!simulation.step()) return false;
     take();
   }
@@ -122,7 +122,7 @@ int cmdScan(const std::vector<std::string>& argv) {
   }
   sim::SimulationOptions opt;
   opt.seed = static_cast<uint64_t>(r.seed);
-  opt.physics = r.physics;
+  opt.physics = r.physics.forRobot(*sc.robot, "scan");
   sim::Simulation simulation(sc.robot, sc.track, opt);
   sim::RangeSensors sensors(simulation, opt.seed);
   const int chosen = chooseSensor(sensors, r.only, sc.robot->name);
@@ -143,7 +143,7 @@ int benchScan(const std::vector<std::string>& argv) {
   const double seconds = args.num("seconds", 4.0, 0.1, 3600.0);
   const long long reps = args.integer("reps", 3, 1, 1000);
   const std::string track = args.str("track", "outdoor");
-  const sim::PhysicsParams physics = physicsArgs(args, "bench scan");
+  const PhysicsChoice choice = physicsArgs(args, "bench scan");
   const bool json = args.flag("json");
   args.finish();
   nlohmann::json rows = nlohmann::json::array();
@@ -157,6 +157,7 @@ int benchScan(const std::vector<std::string>& argv) {
   }
   for (const std::string robot : {"hexapod", "quadruped"}) {
     const Scenario sc = loadScenario(robot, track);
+    const sim::PhysicsParams physics = choice.forRobot(*sc.robot, "bench scan");
     for (size_t k = 0; k < sc.robot->range_sensors.size(); ++k) {
       // The robot with this one sensor, so that the time measured is its own.
       auto one = std::make_shared<RobotDescription>(*sc.robot);
@@ -222,8 +223,8 @@ EBBA_COMMAND(
 
 EBBA_BENCH("scan",
            "CPU us per range-sensor scan at the default rates and its share of the physics "
-           "time, both robots [--seconds S=4] [--reps N=3] [--track T=outdoor] [--step S] "
-           "[--iterations N] [--json]",
+           "time, both robots [--seconds S=4] [--reps N=3] [--track T=outdoor] [PHYSICS] "
+           "[--json]",
            benchScan);
 
 }  // namespace ebba::app

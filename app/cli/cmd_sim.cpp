@@ -18,11 +18,12 @@ int cmdSim(const std::vector<std::string>& argv) {
   const std::string track = args.required("track");
   const double duration = args.num("duration", 5.0, 0.001, 86400.0);
   const long long seed = args.integer("seed", 0, 0, (1LL << 53));
-  const sim::PhysicsParams physics = physicsArgs(args, "sim");
-  const double step = physics.step_s;
+  const PhysicsChoice choice = physicsArgs(args, "sim");
   args.finish();
 
   const Scenario sc = loadScenario(robot, track);
+  const sim::PhysicsParams physics = choice.forRobot(*sc.robot, "sim");
+  const double step = physics.step_s;
   // The stand needs no behavior, so a robot folder without one (an arm, a physics test rig) is
   // simulated, with a warning that it cannot walk; an invalid behavior section (a NaN limit) is
   // an error here rather than on the first walk.

@@ -25,6 +25,7 @@ struct WalkRequest {
   double duration = 30.0;
   long long seed = 0;
   bool edr = true;
+  PhysicsChoice physics;
   SessionOptions session;
 };
 
@@ -48,6 +49,7 @@ WalkRequest parse(const std::vector<std::string>& argv) {
   so.follow.max_velocity_x = args.num("max-velocity", 0.1, 0.01, 1.0);
   perceptionArgs(args, "walk", so.evaluation);
   controllerArgs(args, "walk", so.control);
+  r.physics = physicsArgs(args, "walk");
   args.finish();
   if (r.follow == hasVelocity)
     throw InputError("walk: give exactly one of --velocity and --follow-path");
@@ -64,7 +66,9 @@ WalkRequest parse(const std::vector<std::string>& argv) {
 // The report, and whether the physics diverged.
 nlohmann::json compute(const WalkRequest& r, bool& diverged) {
   const Scenario sc = loadScenario(r.robot, r.track);
-  Session session(sc, r.session);
+  SessionOptions so = r.session;
+  so.station.sim.physics = r.physics.forRobot(*sc.robot, "walk");
+  Session session(sc, so);
   Station& station = session.station();
   const auto& schema = station.controller().schema();
   control::Behavior behavior = schema.defaults();
@@ -107,6 +111,7 @@ nlohmann::json compute(const WalkRequest& r, bool& diverged) {
   out["diverged"] = station.diverged();
   out["edr"] = r.edr;
   out["controller"] = controllerJson(r.session.station.control);
+  out["physics"] = physicsJson(*so.station.sim.physics);
   return out;
 }
 
@@ -133,6 +138,7 @@ EBBA_COMMAND("walk", "walk a track at a velocity or along its path; prints JSON"
              "          [--lift-guard-margin M=0.02] [--attitude-gain K=0.25]\n"
              "          [--gravity-com-rate R=1] [--controller FILE]\n"
              "          [--perception sensed|ground-truth] [--perception-pose truth|odometry]\n"
+             "          [PHYSICS: --physics robot|rigid, --step ... as ebba sim --help]\n"
              "  vx, vy in m/s, vrot in deg/s. The step lengths and turn rate for the velocity\n"
              "  come from the inverse of eq. 3.9 at the behavior's t_cycle and t_shift.\n"
              "  --trace writes one CSV row per control period: t_s, x, y, z, roll_deg,\n"

@@ -7,32 +7,74 @@
 
 namespace ebba::app {
 
-sim::PhysicsParams physicsArgs(Args& args, const std::string& command) {
-  sim::PhysicsParams p;
-  p.step_s = args.num("step", p.step_s, 1e-5, 0.01);
-  const long long iterations = args.integer("iterations", p.iterations, 1, 1000);
-  const std::string stepper = args.str("stepper", stepperName(p.stepper));
-  p.servo_damping = args.num("servo-damping", p.servo_damping);
-  p.sor_w = args.num("sor", p.sor_w);
-  p.warm_start = args.onOff("warm-start", p.warm_start);
-  p.sweep_order = sweepOrderArg(args, "sweep-order", p.sweep_order, command);
-  checkWarmStart(p, command);
-  if (!(p.sor_w > 0.0) || p.sor_w >= 2.0) throw InputError(command + ": --sor must be in (0, 2)");
-  if (!(p.servo_damping > 0.0))
-    throw InputError(command + ": --servo-damping must be > 0 (N m s/rad)");
-  if (!(p.step_s > 0.0) || p.step_s > 0.01)
-    throw InputError(command + ": --step must be in (0, 0.01] s");
-  if (iterations < 1 || iterations > 1000)
-    throw InputError(command + ": --iterations must be 1..1000");
-  p.iterations = static_cast<int>(iterations);
-  if (stepper == "quickstep") {
-    p.stepper = sim::Stepper::QuickStep;
-  } else if (stepper == "exact") {
-    p.stepper = sim::Stepper::Exact;
-  } else {
-    throw InputError(command + ": --stepper must be quickstep or exact, got '" + stepper + "'");
+PhysicsChoice physicsArgs(Args& args, const std::string& command, const std::string& prefix,
+                          bool rigid_by_default) {
+  PhysicsChoice c;
+  const auto opt = [&](const char* name) { return prefix + name; };
+  const std::string base = args.str(opt("physics"), rigid_by_default ? "rigid" : "robot");
+  if (base != "robot" && base != "rigid") {
+    throw InputError(command + ": --" + opt("physics") + " must be robot or rigid, got '" + base +
+                     "'");
   }
-  return p;
+  c.rigid = base == "rigid";
+  if (args.has(opt("step"))) {
+    c.step_s = args.num(opt("step"), 0.0, 1e-5, 0.01);
+    if (!(*c.step_s > 0.0) || *c.step_s > 0.01)
+      throw InputError(command + ": --" + opt("step") + " must be in (0, 0.01] s");
+  }
+  if (args.has(opt("iterations"))) {
+    const long long it = args.integer(opt("iterations"), 0, 1, 1000);
+    if (it < 1 || it > 1000)
+      throw InputError(command + ": --" + opt("iterations") + " must be 1..1000");
+    c.iterations = static_cast<int>(it);
+  }
+  if (args.has(opt("stepper"))) {
+    const std::string s = args.str(opt("stepper"), "");
+    if (s == "quickstep") {
+      c.stepper = sim::Stepper::QuickStep;
+    } else if (s == "exact") {
+      c.stepper = sim::Stepper::Exact;
+    } else {
+      throw InputError(command + ": --" + opt("stepper") + " must be quickstep or exact, got '" +
+                       s + "'");
+    }
+  }
+  if (args.has(opt("servo-damping"))) {
+    c.servo_damping = args.num(opt("servo-damping"), 0.0);
+    if (!(*c.servo_damping > 0.0))
+      throw InputError(command + ": --" + opt("servo-damping") + " must be > 0 (N m s/rad)");
+  }
+  if (args.has(opt("sor"))) {
+    c.sor_w = args.num(opt("sor"), 0.0);
+    if (!(*c.sor_w > 0.0) || *c.sor_w >= 2.0)
+      throw InputError(command + ": --" + opt("sor") + " must be in (0, 2)");
+  }
+  if (args.has(opt("warm-start"))) c.warm_start = args.onOff(opt("warm-start"), false);
+  if (args.has(opt("sweep-order")))
+    c.sweep_order = sweepOrderArg(args, opt("sweep-order"), sim::SweepOrder::Creation, command);
+  return c;
+}
+
+sim::PhysicsParams PhysicsChoice::over(const sim::PhysicsParams& base, const std::string& command,
+                                       const std::string& prefix) const {
+  sim::PhysicsParams p = base;
+  if (step_s) p.step_s = *step_s;
+  if (iterations) p.iterations = *iterations;
+  if (stepper) p.stepper = *stepper;
+  if (servo_damping) p.servo_damping = *servo_damping;
+  if (sor_w) p.sor_w = *sor_w;
+  if (warm_start) p.warm_start = *warm_start;
+  if (sweep_order) p.sweep_order = *sweep_order;
+  if (sim::warmStartAllowed(p)) return p;
+  if (warm_start) checkWarmStart(p, command, prefix);
+  char buf[320];
+  // The warm start comes from the robot's physics and the loop from the command line.
+  std::snprintf(buf, sizeof buf,
+                ": --%sservo-damping %g is stiffer than the warm start of the robot's physics "
+                "allows (%g or less); add --%swarm-start off, or --%sphysics rigid",
+                prefix.c_str(), p.servo_damping, sim::kWarmStartMaxServoDamping, prefix.c_str(),
+                prefix.c_str());
+  throw InputError(command + buf);
 }
 
 void checkWarmStart(const sim::PhysicsParams& p, const std::string& command,
@@ -46,13 +88,40 @@ void checkWarmStart(const sim::PhysicsParams& p, const std::string& command,
   throw InputError(command + buf);
 }
 
+sim::PhysicsParams PhysicsChoice::forRobot(const RobotDescription& robot,
+                                           const std::string& command,
+                                           const std::string& prefix) const {
+  return over(rigid ? sim::PhysicsParams{} : sim::robotPhysics(robot), command, prefix);
+}
+
+std::string physicsSummary(const sim::PhysicsParams& p) {
+  char buf[200];
+  std::snprintf(buf, sizeof buf, "step %g s, %d iterations (%s, servo damping %g%s%s)", p.step_s,
+                p.iterations, stepperName(p.stepper).c_str(), p.servo_damping,
+                p.warm_start ? ", warm start" : "",
+                p.sweep_order == sim::SweepOrder::Trunk ? ", swept from the trunk" : "");
+  return buf;
+}
+
+nlohmann::json physicsJson(const sim::PhysicsParams& p) {
+  return {{"step_s", p.step_s},
+          {"iterations", p.iterations},
+          {"stepper", stepperName(p.stepper)},
+          {"servo_damping", p.servo_damping},
+          {"sor", p.sor_w},
+          {"warm_start", p.warm_start},
+          {"sweep_order", sweepOrderName(p.sweep_order)}};
+}
+
 std::string physicsUsage() {
   const sim::PhysicsParams p;
-  char buf[260];
+  char buf[420];
   std::snprintf(buf, sizeof buf,
-                "[--step S=%g] [--iterations N=%d] [--stepper quickstep|exact] "
-                "[--servo-damping D=%g] [--sor W=%g] [--warm-start on|off=%s] "
-                "[--sweep-order creation|trunk=%s]",
+                "[--physics robot|rigid=robot] [--step S] [--iterations N] "
+                "[--stepper quickstep|exact] [--servo-damping D] [--sor W] [--warm-start on|off] "
+                "[--sweep-order creation|trunk] (each over the robot's robot.yaml physics; rigid: "
+                "--step %g --iterations %d --servo-damping %g --sor %g --warm-start %s "
+                "--sweep-order %s)",
                 p.step_s, p.iterations, p.servo_damping, p.sor_w, p.warm_start ? "on" : "off",
                 sweepOrderName(p.sweep_order).c_str());
   return buf;

@@ -1,8 +1,10 @@
-// The physics options every command that simulates accepts: --step, --iterations, --stepper,
-// --servo-damping, --sor, --warm-start, --sweep-order.
-// Their defaults are sim::PhysicsParams' own, so that a command states only what it changes.
+// The physics options every command that simulates accepts: --physics, --step, --iterations,
+// --stepper, --servo-damping, --sor, --warm-start, --sweep-order. Their defaults are the
+// robot's own physics (robot.yaml `physics:`), so that a command states only what it changes.
 #pragma once
 
+#include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -13,21 +15,52 @@
 
 namespace ebba::app {
 
-// Reads --step S (s), --iterations N (quickstep), --stepper quickstep|exact, --servo-damping D
-// (N m s/rad), --sor W, --warm-start on|off and --sweep-order creation|trunk; throws InputError
-// naming the option when a value is out of range or the warm start is asked for with a stiffer loop
-// than it allows.
-sim::PhysicsParams physicsArgs(Args& args, const std::string& command);
+// The PHYSICS options as a command was given them. Each replaces one field of the robot's own
+// physics (sim::robotPhysics: robot.yaml's `physics:` section over sim::PhysicsParams' defaults)
+// or, with --physics rigid, of those defaults alone: 1 ms, 40 cold quickstep sweeps, the rigid
+// velocity loop, the creation order, the setting every robot was first tuned and measured at.
+struct PhysicsChoice {
+  bool rigid = false;
+  std::optional<double> step_s, servo_damping, sor_w;
+  std::optional<int> iterations;
+  std::optional<sim::Stepper> stepper;
+  std::optional<bool> warm_start;
+  std::optional<sim::SweepOrder> sweep_order;
+
+  // `base` with the options given; InputError from `command` naming the options (with `prefix`,
+  // "" or "baseline-") when the result asks for the warm start with a stiffer loop than it allows.
+  sim::PhysicsParams over(const sim::PhysicsParams& base, const std::string& command,
+                          const std::string& prefix = "") const;
+  // The physics `robot` is simulated at by this command.
+  sim::PhysicsParams forRobot(const RobotDescription& robot, const std::string& command,
+                              const std::string& prefix = "") const;
+};
+
+// Reads --physics robot|rigid, --step S (s), --iterations N (quickstep), --stepper
+// quickstep|exact, --servo-damping D (N m s/rad), --sor W, --warm-start on|off and --sweep-order
+// creation|trunk (each with `prefix` before its name); throws InputError naming the option when
+// a value is out of range.
+// `rigid_by_default`: --physics defaults to rigid (a benchmark's baseline side).
+PhysicsChoice physicsArgs(Args& args, const std::string& command, const std::string& prefix = "",
+                          bool rigid_by_default = false);
 
 // InputError from `command` unless sim::warmStartAllowed(p); `prefix` is that of the options
 // that gave p ("" or "baseline-").
 void checkWarmStart(const sim::PhysicsParams& p, const std::string& command,
                     const std::string& prefix = "");
 
+// One line: "step 0.001 s, 10 iterations (quickstep, servo damping 30, warm start, swept from the
+// trunk)".
+std::string physicsSummary(const sim::PhysicsParams& p);
+
+// The settings of `p` as a report records them (step_s, iterations, stepper, servo_damping, sor,
+// warm_start, sweep_order).
+nlohmann::json physicsJson(const sim::PhysicsParams& p);
+
 // The options that give `p` to another ebba command (every one, in full precision).
 std::vector<std::string> physicsArgList(const sim::PhysicsParams& p);
 
-// The usage line of those options, with the current defaults.
+// The usage line of those options.
 std::string physicsUsage();
 
 // The perception options of every command that evaluates: --perception sensed|ground-truth and

@@ -174,6 +174,7 @@ KnowledgeGeneration::KnowledgeGeneration(const GenerationOptions& options)
                      std::to_string(options_.shard_count) +
                      ": expected I/N with N >= 1 and 0 <= I < N");
   }
+  if (!options_.physics) options_.physics = sim::robotPhysics(*base_.robot);
   behaviors_ = generator_.behaviors(options_.seed);
   const auto& g = generator_.grid();
   // The controller options take part only where they are not the thesis' controller, so that
@@ -183,9 +184,11 @@ KnowledgeGeneration::KnowledgeGeneration(const GenerationOptions& options)
       ctrl == controllerJson(control::ControllerOptions{}) ? "" : "controller " + ctrl.dump() + "|";
   // The physics likewise: a pair walked with another step, other sweeps, another velocity loop
   // or the warm start is another pair (kept beside the first, never taken for it).
-  const std::string physKey = physicsKey(options_.physics) == physicsKey(sim::PhysicsParams{})
+  // Keys compare with the rigid setting, not with the robot's physics: a library generated
+  // before a robot's robot.yaml set its physics keeps its keys, which then no longer match.
+  const std::string physKey = physicsKey(*options_.physics) == physicsKey(sim::PhysicsParams{})
                                   ? ""
-                                  : "physics " + physicsKey(options_.physics) + "|";
+                                  : "physics " + physicsKey(*options_.physics) + "|";
   for (size_t b = 0; b < behaviors_.size(); ++b) {
     std::ostringstream content;
     content.precision(17);

@@ -5,6 +5,7 @@
 
 #include <csignal>
 #include <cstdint>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -32,8 +33,9 @@ struct GenerationOptions {
   std::string operator_name = "generator";
   bool progress = true;  // progress and time left on stderr
   double progress_period_s = 1.0;
-  long long max_pairs = 0;     // stop after this many pairs of this run (0: all); tests, benchmarks
-  sim::PhysicsParams physics;  // step, solver and iterations of every evaluation
+  long long max_pairs = 0;  // stop after this many pairs of this run (0: all); tests, benchmarks
+  // Step, solver and iterations of every evaluation; unset, the robot's own (sim::robotPhysics).
+  std::optional<sim::PhysicsParams> physics;
   EvaluationOptions evaluation;  // the self-evaluation of every pair (perception)
   // The walking controller's options beyond the thesis (ebba walk: the EDR's inhibition rule,
   // the lift guard) every pair is walked with; the thesis' controller by default. A library is

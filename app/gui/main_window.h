@@ -62,6 +62,9 @@ struct StationWindowOptions {
   // The walking controller's options (ebba walk --help: the EDR's inhibition rule, the lift
   // guard, the attitude and COM feedback gains); the thesis' controller by default.
   control::ControllerOptions control;
+  // --physics rigid: the defaults every robot was first tuned at, rather than the robot's own
+  // physics (robot.yaml `physics:`).
+  bool rigid_physics = false;
 };
 
 // --window-size: "WxH" in pixels, each side kMinWindowSide to kMaxWindowSide; false (and the

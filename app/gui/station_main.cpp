@@ -110,6 +110,11 @@ struct CommandLine {
       "Sensed perception: place the points with the true pose (truth) or the robot's own "
       "contact odometry and IMU (odometry).",
       "POSE", "truth"};
+  QCommandLineOption physics{"physics",
+                             "The physics: robot (the robot's own, robot.yaml's physics: section) "
+                             "or rigid (the defaults every robot was first tuned at: 1 ms, 40 "
+                             "quickstep sweeps, the rigid velocity loop).",
+                             "P", "robot"};
   QCommandLineOption showMap{"show-map",
                              "Show the sensed surface map from the start (key M; with "
                              "--perception sensed)."};
@@ -156,7 +161,8 @@ struct CommandLine {
                        record,         follow,          mode,         velocity,       perception,
                        perceptionPose, showMap,         showRays,     shot,           quit,
                        speed,          stats,           windowSize,   compare,        edrInhibition,
-                       liftGuard,      liftGuardMargin, attitudeGain, gravityComRate, controller});
+                       liftGuard,      liftGuardMargin, attitudeGain, gravityComRate, controller,
+                       physics});
   }
 };
 
@@ -205,7 +211,8 @@ std::optional<Refusal> parseRun(const QCommandLineParser& parser, const CommandL
   return std::nullopt;
 }
 
-// --mode, --velocity-source, --perception, --perception-pose, --show-map and --show-rays.
+// --mode, --velocity-source, --perception, --perception-pose, --physics, --show-map and
+// --show-rays.
 std::optional<Refusal> parseModes(const QCommandLineParser& parser, const CommandLine& cl,
                                   ebba::app::StationWindowOptions& o) {
   try {
@@ -220,6 +227,10 @@ std::optional<Refusal> parseModes(const QCommandLineParser& parser, const Comman
   const std::string pose = parser.value(cl.perceptionPose).toStdString();
   if (!ebba::app::parsePerceptionPose(pose, &o.perception_pose))
     return Refusal{"--perception-pose must be truth or odometry, not '" + pose + "'"};
+  const std::string physics = parser.value(cl.physics).toStdString();
+  if (physics != "robot" && physics != "rigid")
+    return Refusal{"--physics must be robot or rigid, not '" + physics + "'"};
+  o.rigid_physics = physics == "rigid";
   if ((parser.isSet(cl.showMap) || parser.isSet(cl.showRays)) &&
       o.perception != ebba::app::Perception::Sensed)
     return Refusal{"--show-map and --show-rays need --perception sensed"};

@@ -160,12 +160,23 @@ TEST(Cli, BadOptionsAreRejected) {
     EXPECT_EQ(res.status, 2) << command;
     EXPECT_NE(res.out.find(message), std::string::npos) << command << "\n" << res.out;
   };
-  // The warm start: on or off, and only with the compliant velocity loop.
+  // The warm start: on or off, and only with the compliant velocity loop, whether the stiff
+  // loop comes from the rigid setting, the robot's physics or the command line.
   refused("sim --robot hexapod --track flat --warm-start yes",
           "--warm-start must be on or off, got 'yes'");
-  refused("sim --robot hexapod --track flat --warm-start on",
+  refused("sim --robot hexapod --track flat --physics rigid --warm-start on",
           "--warm-start on needs the compliant velocity loop, --servo-damping 30");
-  r = run("sim --robot hexapod --track flat --duration 0.2 --warm-start on --servo-damping 30");
+  refused("sim --robot quadruped --track flat --warm-start on",
+          "--warm-start on needs the compliant velocity loop, --servo-damping 30");
+  refused("sim --robot hexapod --track flat --servo-damping 1e6",
+          "--servo-damping 1e+06 is stiffer than the warm start of the robot's physics allows");
+  refused("sim --robot hexapod --track flat --physics soft",
+          "sim: --physics must be robot or rigid, got 'soft'");
+  r =
+      run("sim --robot hexapod --track flat --duration 0.2 --physics rigid --warm-start on "
+          "--servo-damping 30");
+  EXPECT_EQ(r.status, 0) << r.out;
+  r = run("sim --robot hexapod --track flat --duration 0.2 --servo-damping 1e6 --warm-start off");
   EXPECT_EQ(r.status, 0) << r.out;
   // The benchmarks refuse it before they measure anything, naming their own options.
   refused("bench fidelity --warm-start on",
@@ -180,11 +191,14 @@ TEST(Cli, BadOptionsAreRejected) {
           "bench fidelity: --sweep-order must be creation or trunk, got 'Trunk'");
   refused("bench generate --baseline-sweep-order leaves",
           "--baseline-sweep-order must be creation or trunk, got 'leaves'");
-  r = run("sim --robot hexapod --track flat --duration 0.2 --sweep-order trunk");
+  // The hexapod's own physics (robot.yaml) is swept from the trunk; the creation order, asked
+  // for, is other physics (the rows' order changes the truncated sweeps' solution).
+  r = run("sim --robot hexapod --track flat --duration 0.2");
   EXPECT_EQ(r.status, 0) << r.out;
   EXPECT_NE(r.out.find("\"sweep_order\": \"trunk\""), std::string::npos) << r.out;
-  // Another order is other physics (the rows' order changes the truncated sweeps' solution).
-  const CliResult creation = run("sim --robot hexapod --track flat --duration 0.2");
+  const CliResult creation =
+      run("sim --robot hexapod --track flat --duration 0.2 --sweep-order creation");
+  EXPECT_NE(creation.out.find("\"sweep_order\": \"creation\""), std::string::npos) << creation.out;
   const auto hash = [](const std::string& out) {
     const size_t at = out.find("\"state_hash\"");
     return at == std::string::npos ? std::string() : out.substr(at, out.find('\n', at) - at);

@@ -34,7 +34,7 @@ TEST(DemoLibrary, ImportsWholeAndDrivesTheHexapod) {
   for (const auto& kb : j["knowledge_bases"]) ids.insert(kb["id"].get<std::string>());
   EXPECT_EQ(ids, (std::set<std::string>{"SSM_Op1", "SSM_Op2"}));
   ASSERT_EQ(j["totals"].size(), 1u);
-  EXPECT_EQ(j["totals"][0]["experiences"].get<long long>(), 59);
+  EXPECT_EQ(j["totals"][0]["experiences"].get<long long>(), 48);
   // A short autonomous stretch of the demo course from it: no failure, inferences made.
   const std::string report = (dir / "run.json").string();
   const CliResult run = runCli("run --robot hexapod --track drc --mode cbr --library " + lib +

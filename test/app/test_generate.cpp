@@ -400,16 +400,33 @@ TEST(Generate, PhysicsOtherThanTheDefaultReachThePairsKey) {
            [](sim::PhysicsParams& p) { p.sor_w = 1.0; },
            [](sim::PhysicsParams& p) { p.sweep_order = sim::SweepOrder::Trunk; }}) {
     GenerationOptions g = o;
-    change(g.physics);
+    sim::PhysicsParams p;
+    change(p);
+    g.physics = p;
     keys.insert(KnowledgeGeneration(g).units().at(0).key);
   }
   EXPECT_EQ(keys.size(), 8u);
   // A setting added later adds nothing at its default: a library generated with the warm start
   // before the sweep order existed keeps its keys.
   GenerationOptions warm = o;
-  warm.physics.servo_damping = 30;
-  warm.physics.warm_start = true;
+  warm.physics = sim::PhysicsParams{};
+  warm.physics->servo_damping = 30;
+  warm.physics->warm_start = true;
   EXPECT_EQ(KnowledgeGeneration(warm).units().at(0).key, "gen:auto:7c9a1e37e43405cd:flat");
+  // Unset, the physics are the robot's own (robot.yaml): the quadruped's are the rigid setting,
+  // the hexapod's its measured fast one, whose pairs are other pairs than the rigid setting's.
+  GenerationOptions rigid = o;
+  rigid.physics = sim::PhysicsParams{};
+  EXPECT_EQ(KnowledgeGeneration(rigid).units().at(0).key, key);
+  GenerationOptions hex = o;
+  hex.robot = "hexapod";
+  const KnowledgeGeneration own(hex);
+  EXPECT_TRUE(own.options().physics->warm_start);
+  EXPECT_EQ(own.options().physics->iterations, 10);
+  hex.physics = sim::robotPhysics(*loadScenario("hexapod", "flat").robot);
+  EXPECT_EQ(KnowledgeGeneration(hex).units().at(0).key, own.units().at(0).key);
+  hex.physics = sim::PhysicsParams{};
+  EXPECT_NE(KnowledgeGeneration(hex).units().at(0).key, own.units().at(0).key);
 }
 
 // The controller options beyond the thesis (the corner rule, the lift guard) reach every pair's

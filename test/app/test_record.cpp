@@ -108,9 +108,13 @@ TEST(Record, SigkillLosesAtMostTheCycleInProgress) {
   kill(pid, SIGKILL);
   int status = 0;
   waitpid(pid, &status, 0);
-  std::fclose(out);
   ASSERT_TRUE(WIFSIGNALED(status));
   ASSERT_EQ(printed, 5);
+  // What it printed before it died (however fast it walked in the 300 ms): the pipe holds it.
+  while (std::fgets(line, sizeof line, out)) {
+    if (std::string(line).rfind("experience ", 0) == 0) ++printed;
+  }
+  std::fclose(out);
   BehaviorLibrary l = BehaviorLibrary::open(lib, "hexapod");
   EXPECT_EQ(l.integrityCheck(), "ok");
   const auto n = l.experienceCount(simSetup());

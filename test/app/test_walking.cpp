@@ -102,10 +102,12 @@ TEST(Walking, HexapodTripodFollowsTheCommandedVelocity) {
 TEST(Walking, HexapodSweptFromTheTrunkWalksStraightAtTenSweeps) {
   auto drift = [](sim::SweepOrder order) {
     StationOptions opt;
-    opt.sim.physics.servo_damping = sim::kWarmStartMaxServoDamping;
-    opt.sim.physics.warm_start = true;
-    opt.sim.physics.iterations = 10;
-    opt.sim.physics.sweep_order = order;
+    sim::PhysicsParams p;
+    p.servo_damping = sim::kWarmStartMaxServoDamping;
+    p.warm_start = true;
+    p.iterations = 10;
+    p.sweep_order = order;
+    opt.sim.physics = p;
     opt.reset_on_failure = false;
     Station st(loadScenario("hexapod", "flat"), opt);
     st.setVelocity({0.1, 0.0, 0.0});

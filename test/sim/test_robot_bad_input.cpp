@@ -8,6 +8,7 @@
 #include "core/input_error.h"
 #include "core/resources.h"
 #include "core/robot_description.h"
+#include "sim/world.h"
 
 #include "robot_copy_fixture.h"
 
@@ -266,4 +267,72 @@ TEST(RobotPower, AJointWithoutADriveIsAnError) {
     EXPECT_NE(std::string(e.what()).find("power.drives"), std::string::npos) << e.what();
   }
   fs::remove_all(dir);
+}
+
+// robot.yaml's `physics:` section: the solver settings measured for the robot. Given fields
+// replace the defaults (sim::robotPhysics), the others keep them; every bad value names the
+// field and its line, and the warm start with a stiffer loop than it allows names robot.yaml.
+TEST_F(BadRobot, PhysicsSectionSetsTheRobotsPhysics) {
+  const std::string base = yaml_;
+  yaml_ = base + "physics:\n  servo_damping: 20\n  warm_start: true\n  iterations: 12\n";
+  ASSERT_EQ(load(), "");
+  const sim::PhysicsParams p = sim::robotPhysics(desc_);
+  EXPECT_DOUBLE_EQ(p.servo_damping, 20.0);
+  EXPECT_TRUE(p.warm_start);
+  EXPECT_EQ(p.iterations, 12);
+  const sim::PhysicsParams defaults;
+  EXPECT_DOUBLE_EQ(p.step_s, defaults.step_s);
+  EXPECT_EQ(p.sweep_order, defaults.sweep_order);
+  EXPECT_EQ(p.stepper, defaults.stepper);
+  // Without the section, the defaults.
+  yaml_ = base;
+  ASSERT_EQ(load(), "");
+  EXPECT_EQ(sim::robotPhysics(desc_).iterations, defaults.iterations);
+  EXPECT_FALSE(sim::robotPhysics(desc_).warm_start);
+  // The shipped robots: the hexapod at its measured fast setting, the quadruped at the defaults.
+  const sim::PhysicsParams hex =
+      sim::robotPhysics(loadRobotDescription(resolveRobotDir("hexapod")));
+  EXPECT_TRUE(hex.warm_start);
+  EXPECT_EQ(hex.iterations, 10);
+  EXPECT_EQ(hex.sweep_order, sim::SweepOrder::Trunk);
+  EXPECT_LE(hex.servo_damping, sim::kWarmStartMaxServoDamping);
+  EXPECT_FALSE(sim::robotPhysics(loadRobotDescription(resolveRobotDir("quadruped"))).warm_start);
+}
+
+TEST_F(BadRobot, PhysicsErrorsNameTheField) {
+  struct Case {
+    std::string section, expect;
+  };
+  const std::vector<Case> cases = {
+      {"  iterations: 0\n", "robot.yaml:15: field 'physics.iterations': must be 1 .. 1000"},
+      {"  iterations: many\n", "physics.iterations"},
+      {"  step_s: 0.1\n", "'physics.step_s': must be in (0, 0.01] s"},
+      {"  stepper: direct\n", "must be quickstep or exact, got 'direct'"},
+      {"  servo_damping: -1\n", "'physics.servo_damping': must be > 0"},
+      {"  sor: 2\n", "'physics.sor': must be in (0, 2)"},
+      {"  warm_start: sometimes\n", "expected true or false, got 'sometimes'"},
+      {"  sweep_order: leaves\n", "must be creation or trunk, got 'leaves'"},
+      {"  iteratons: 10\n", "unknown field 'physics.iteratons'"},
+  };
+  const std::string base = yaml_;
+  for (const auto& c : cases) {
+    yaml_ = base + "physics:\n" + c.section;
+    const std::string e = load();
+    EXPECT_NE(e.find("robot.yaml:"), std::string::npos) << c.section << " -> " << e;
+    EXPECT_NE(e.find(c.expect), std::string::npos) << c.section << " -> " << e;
+  }
+  // A section that loads but asks for the warm start with the rigid loop: refused when the robot
+  // is simulated, naming robot.yaml, the section's line and both fields.
+  yaml_ = base + "physics:\n  warm_start: true\n";
+  ASSERT_EQ(load(), "");
+  try {
+    sim::robotPhysics(desc_);
+    ADD_FAILURE() << "the warm start with the rigid loop was accepted";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("robot.yaml:15"), std::string::npos) << m;
+    EXPECT_NE(m.find("warm_start needs the compliant velocity loop, servo_damping 30"),
+              std::string::npos)
+        << m;
+  }
 }

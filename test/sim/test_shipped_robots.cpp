@@ -67,7 +67,7 @@ TEST(ShippedRobots, SimulatedMassEqualsUrdfSum) {
 // figures, standing) at their precision: height to 0.1 mm, level within 0.01 deg, penetration
 // 0.5 mm (ODE's 0.5 mm surface layer plus the contact spring's few micrometres).
 TEST(ShippedRobots, HoldStandPoseOnFlatFor10s) {
-  const std::map<std::string, double> height{{"hexapod", 0.2187}, {"quadruped", 0.4194}};
+  const std::map<std::string, double> height{{"hexapod", 0.2176}, {"quadruped", 0.4194}};
   for (const char* name : {"hexapod", "quadruped"}) {
     const auto d = robot(name);
     Simulation s(d, track("flat"));
@@ -156,10 +156,11 @@ TEST(ShippedRobots, SnapshotHasSupportPolygonAndProjectedCom) {
 TEST(ShippedRobots, WarmStartChangesTheSweepsNotTheSolution) {
   auto stand = [](Stepper stepper, int iterations, bool warm) {
     SimulationOptions o;
-    o.physics.stepper = stepper;
-    o.physics.iterations = iterations;
-    o.physics.servo_damping = kWarmStartMaxServoDamping;
-    o.physics.warm_start = warm;
+    o.physics.emplace();
+    o.physics->stepper = stepper;
+    o.physics->iterations = iterations;
+    o.physics->servo_damping = kWarmStartMaxServoDamping;
+    o.physics->warm_start = warm;
     Simulation s(robot("hexapod"), track("flat"), o);
     EXPECT_TRUE(s.run(3.0));
     return s.robot().groundTruth();
@@ -179,7 +180,8 @@ TEST(ShippedRobots, WarmStartChangesTheSweepsNotTheSolution) {
 // Stiffer velocity loops than the one measured stable are refused, not simulated.
 TEST(ShippedRobots, WarmStartNeedsTheCompliantVelocityLoop) {
   SimulationOptions o;
-  o.physics.warm_start = true;
-  o.physics.servo_damping = 1e6;
+  o.physics.emplace();
+  o.physics->warm_start = true;
+  o.physics->servo_damping = 1e6;
   EXPECT_THROW(Simulation(robot("hexapod"), track("flat"), o), std::invalid_argument);
 }

@@ -51,6 +51,11 @@ stand_pose:                # joint name -> angle (rad); all feet on z = -stand_h
 stand_height: 0.22         # body origin height above ground in the stand pose (m)
 servo:
   position_gain: 40.0      # 1/s
+physics:                   # the solver settings measured for this robot (docs/physics.md); the PHYSICS options override them
+  servo_damping:  30.0    # N m s/rad: the drives' velocity loop as a damper
+  warm_start:     true    # the hinges' rows start from the last step's wrench
+  iterations:     10      # quickstep sweeps
+  sweep_order:    trunk   # every leg's chain swept alike, trunk to foot
 power:                     # thesis 3.4, eq. 3.14; sources: resources/robots/README.md
   electronics_w: 40.0        # central electronics (W)
   drives:                   # per drive class: its joints and datasheet values
