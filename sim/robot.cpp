@@ -365,6 +365,36 @@ double Robot::noise(double sigma) {
   return sigma > 0.0 ? sigma * normal_(rng_) : 0.0;
 }
 
+double Robot::lastStepWrench(size_t i, Eigen::Vector3d* torque, Eigen::Vector3d* axis) const {
+  const Servo& s = servos_[i];
+  // Drive torque: the joint's torque on the child about its axis, without the moment of the
+  // joint's constraint force (ODE reports the torque about the child's COM).
+  dVector3 anchor, ax;
+  dJointGetHingeAnchor(s.id, anchor);
+  dJointGetHingeAxis(s.id, ax);
+  const Eigen::Vector3d r = vec(anchor) - vec(dBodyGetPosition(bodies_[s.body1].id));
+  *axis = vec(ax);
+  // With the warm start the feedback is the sweeps' change: the wrench is the sum.
+  *torque = s.warm_torque + vec(s.feedback.t1) - r.cross(vec(s.feedback.f1));
+  return axis->dot(*torque) + s.warm_drive_applied;
+}
+
+void Robot::carryOver(size_t i, const Eigen::Vector3d& t, const Eigen::Vector3d& ax, double tau) {
+  Servo& w = servos_[i];
+  w.warm_force += vec(w.feedback.f1);
+  w.warm_torque = t - ax.dot(t) * ax;
+  w.warm_drive = tau;
+}
+
+void Robot::carryWarmStart() {
+  if (!world_.params().warm_start) return;
+  for (size_t i = 0; i < servos_.size(); ++i) {
+    Eigen::Vector3d t, ax;
+    const double tau = lastStepWrench(i, &t, &ax);
+    carryOver(i, t, ax, tau);
+  }
+}
+
 void Robot::updateSensors(const World& world) {
   const SensorNoiseSpec& n = desc_.noise;
   sensors_.time_s = world.time();
@@ -372,22 +402,9 @@ void Robot::updateSensors(const World& world) {
     const Servo& s = servos_[i];
     sensors_.joint_position[i] = dJointGetHingeAngle(s.id) + noise(n.joint_position_rad);
     sensors_.joint_velocity[i] = dJointGetHingeAngleRate(s.id) + noise(n.joint_velocity_rad_s);
-    // Drive torque: the joint's torque on the child about its axis, without the moment of the
-    // joint's constraint force (ODE reports the torque about the child's COM).
-    dVector3 anchor, axis;
-    dJointGetHingeAnchor(s.id, anchor);
-    dJointGetHingeAxis(s.id, axis);
-    const Eigen::Vector3d r = vec(anchor) - vec(dBodyGetPosition(bodies_[s.body1].id));
-    const Eigen::Vector3d ax = vec(axis);
-    // With the warm start the feedback is the sweeps' change: the wrench is the sum.
-    const Eigen::Vector3d t = s.warm_torque + vec(s.feedback.t1) - r.cross(vec(s.feedback.f1));
-    const double tau = ax.dot(t) + s.warm_drive_applied;
-    if (world.params().warm_start) {
-      Servo& w = servos_[i];
-      w.warm_force += vec(s.feedback.f1);
-      w.warm_torque = t - ax.dot(t) * ax;
-      w.warm_drive = tau;
-    }
+    Eigen::Vector3d t, ax;
+    const double tau = lastStepWrench(i, &t, &ax);
+    if (world.params().warm_start) carryOver(i, t, ax, tau);
     if (std::fabs(tau) >= 0.99 * desc_.joints[s.joint].effort) ++drive_limits_.torque[i];
     sensors_.joint_torque[i] = tau + noise(n.joint_torque_nm);
   }

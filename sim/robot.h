@@ -90,6 +90,10 @@ class Robot {
   void applyServos();
   // After every physics step: reads the sensors from the world's state and contact feedback.
   void updateSensors(const World& world);
+  // With the warm start on: what updateSensors carries from a step to the next one (the hinges'
+  // last wrenches), without the sensors. A loop that steps the bare physics (World::stepBare,
+  // the benchmarks' baseline) calls it after each step, so that it walks the same motion.
+  void carryWarmStart();
 
   const SensorReadings& sensors() const { return sensors_; }
   // Counted since the robot was built (differences of two readings give a window's).
@@ -151,6 +155,11 @@ class Robot {
   Eigen::Isometry3d bodyPose(int b) const;
   void buildVisuals();
   void applyWarmStart();
+  // Servo i's wrench of the last step on its child (world frame): the torque (into `torque`)
+  // and the hinge axis (into `axis`); returns the drive's torque about the axis.
+  double lastStepWrench(size_t i, Eigen::Vector3d* torque, Eigen::Vector3d* axis) const;
+  // The warm start's wrenches for the next step from servo i's last one.
+  void carryOver(size_t i, const Eigen::Vector3d& t, const Eigen::Vector3d& ax, double tau);
   double noise(double sigma);
 
   World& world_;

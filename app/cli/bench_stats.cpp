@@ -69,6 +69,7 @@ double standingUsPerStep(const Scenario& scenario, const sim::PhysicsParams& phy
     if (bare) {
       s.robot().applyServos();
       s.world().stepBare();
+      s.robot().carryWarmStart();  // the warm start is physics, not bookkeeping
     } else {
       s.step();
     }

@@ -47,6 +47,7 @@ int benchSim(const std::vector<std::string>& argv) {
       const double rtf = physics.step_s * 1e6 / full.median;
       rows.push_back({{"robot", robot},
                       {"track", track},
+                      {"physics", physicsJson(physics)},
                       {"step_s", physics.step_s},
                       {"iterations", physics.iterations},
                       {"stepper", stepperName(physics.stepper)},

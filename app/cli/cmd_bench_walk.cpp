@@ -52,6 +52,7 @@ double bareUs(Walk& w) {
     s.robot().setJointTargets(w.targets[static_cast<size_t>(i)]);
     s.robot().applyServos();
     s.world().stepBare();
+    s.robot().carryWarmStart();  // the warm start is physics, not bookkeeping
   }
   const double us = (threadCpuSeconds() - c0) * 1e6 / static_cast<double>(w.steps);
   w.bare_hash = s.stateHash();
@@ -105,6 +106,7 @@ int benchWalk(const std::vector<std::string>& argv) {
     const double stepUs = physics.step_s * 1e6;
     rows.push_back({{"robot", robot},
                     {"track", track},
+                    {"physics", physicsJson(physics)},
                     {"step_s", physics.step_s},
                     {"iterations", physics.iterations},
                     {"stepper", stepperName(physics.stepper)},

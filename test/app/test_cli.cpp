@@ -207,6 +207,21 @@ TEST(Cli, BadOptionsAreRejected) {
   EXPECT_NE(hash(r.out), hash(creation.out));
 }
 
+// bench walk's bare side replays the walking controller's joint targets through the bare physics
+// and must walk the same motion bit for bit, also at the hexapod's own physics, whose warm start
+// carries each step's wrenches to the next (a bare loop without Robot::carryWarmStart walks
+// another motion and the comparison is void); the report names each robot's physics.
+TEST(Cli, BenchWalkBareSideWalksTheSameMotionAtEachRobotsPhysics) {
+  const Result r = run("bench walk --reps 1 --seconds 0.3 --json");
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto rows = nlohmann::json::parse(r.out.substr(r.out.find('[')));
+  ASSERT_EQ(rows.size(), 2u) << r.out;
+  for (const auto& row : rows) EXPECT_TRUE(row["same_motion"].get<bool>()) << row.dump();
+  EXPECT_EQ(rows[0]["physics"]["iterations"], 10) << rows[0].dump();
+  EXPECT_EQ(rows[0]["physics"]["warm_start"], true) << rows[0].dump();
+  EXPECT_EQ(rows[1]["physics"]["warm_start"], false) << rows[1].dump();
+}
+
 // Physics that explodes is reported in the JSON and stops with a non-zero status.
 TEST(Cli, DivergedPhysicsStopsWithNonZeroStatus) {
   const Result r = run("sim --robot " + std::string(EBBA_TEST_DATA_DIR) +

@@ -677,6 +677,32 @@ TEST(StationStartUp, BadPerceptionOptionsAreRefusedNamingTheOption) {
   EXPECT_EQ(code, 0) << err;
 }
 
+// The station simulates the robot at its own physics (the hexapod's robot.yaml: the warm start
+// at 10 sweeps), or with --physics rigid at the defaults; another value is refused at start-up.
+TEST(StationStartUp, PhysicsOptionChoosesTheRobotsOrTheRigidSetting) {
+  StationWindowOptions o = options("physics");
+  {
+    MainWindow w(o);
+    const sim::PhysicsParams& p = w.station().simulation().world().params();
+    EXPECT_TRUE(p.warm_start);
+    EXPECT_EQ(p.iterations, 10);
+    EXPECT_EQ(p.sweep_order, sim::SweepOrder::Trunk);
+  }
+  o.rigid_physics = true;
+  {
+    MainWindow w(o);
+    const sim::PhysicsParams& p = w.station().simulation().world().params();
+    EXPECT_FALSE(p.warm_start);
+    EXPECT_EQ(p.iterations, 40);
+    EXPECT_EQ(p.sweep_order, sim::SweepOrder::Creation);
+  }
+  auto [code, err] = startBriefly({"--physics", "soft"}, "ebba_menu_physics");
+  EXPECT_EQ(code, 2) << err;
+  EXPECT_NE(err.find("--physics must be robot or rigid, not 'soft'"), std::string::npos) << err;
+  std::tie(code, err) = startBriefly({"--physics", "rigid"}, "ebba_menu_physics");
+  EXPECT_EQ(code, 0) << err;
+}
+
 // The walking controller's options reach the station's controller (an operator records the
 // quadruped's knowledge with the options its standard base is made with), and bad ones are
 // refused at start-up, naming the option and the range ebba's commands accept.
