@@ -24,7 +24,7 @@ DATA="$ROOT/../shared/data"
 TMP="$(mktemp -d "${TMPDIR:-/tmp}/ebba_measure.XXXXXX")"
 trap 'rm -rf "$TMP"' EXIT
 
-SECTIONS=(physics station standing walking generation case_base regression adaptation model
+SECTIONS=(physics fidelity station standing walking generation case_base regression adaptation model
   operators learning model_based quadruped_drc gui)
 
 machine() {
@@ -81,6 +81,9 @@ print(json.dumps({"robot": j["robot"], "height_m": e["z"], "roll_deg": e["roll_d
 section_physics() {
   row "Physics: full simulation step against the bare ODE loop (standing)" \
     "$EBBA" bench sim --reps 5
+}
+
+section_fidelity() {  # about 40 minutes: the exact stepper is the reference
   row "Physics fidelity: walking figures per step and quickstep iterations against the exact stepper" \
     "$EBBA" bench fidelity --seconds 40
 }
