@@ -10,6 +10,7 @@
 #include "app/cli/cli.h"
 #include "app/cli/physics_args.h"
 #include "app/station/scenario.h"
+#include "app/station/station.h"
 #include "core/input_error.h"
 #include "sim/simulation.h"
 

@@ -20,6 +20,8 @@
 #include "app/station/experiment.h"
 #include "app/station/experiments.h"
 #include "core/input_error.h"
+#include "core/resources.h"
+#include "core/robot_description.h"
 
 namespace ebba::app {
 namespace {
@@ -48,6 +50,7 @@ const char* kUsage =
     "                [--lift-guard S=0] [--lift-guard-margin M=0.02]\n"
     "                [--attitude-gain K=0.25] [--gravity-com-rate R=1] [--controller FILE]\n"
     "                (those six: ebba walk --help)\n"
+    "                [PHYSICS: --physics robot|rigid, --step ... as ebba sim --help]\n"
     "  Runs, each at seeds 1..N and following the track's path until its end or --max-time:\n"
     "    default  the robot's default behavior\n"
     "    preset   every shipped behavior preset of the robot (resources/behaviors/R_*.yaml)\n"
@@ -79,7 +82,10 @@ FixedVsAdaptiveRequest parse(const std::vector<std::string>& argv) {
   o.progress = !args.flag("quiet");
   perceptionArgs(args, "experiment", o.evaluation);
   controllerArgs(args, "experiment fixed-vs-adaptive", o.control);
+  const PhysicsChoice physics = physicsArgs(args, "experiment fixed-vs-adaptive");
   args.finish();
+  o.physics = physics.forRobot(loadRobotDescription(resolveRobotDir(o.robot)),
+                               "experiment fixed-vs-adaptive");
   if (!args.positional().empty()) {
     throw InputError("experiment fixed-vs-adaptive: unexpected argument '" +
                      args.positional().front() + "'");

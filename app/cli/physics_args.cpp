@@ -103,16 +103,6 @@ std::string physicsSummary(const sim::PhysicsParams& p) {
   return buf;
 }
 
-nlohmann::json physicsJson(const sim::PhysicsParams& p) {
-  return {{"step_s", p.step_s},
-          {"iterations", p.iterations},
-          {"stepper", stepperName(p.stepper)},
-          {"servo_damping", p.servo_damping},
-          {"sor", p.sor_w},
-          {"warm_start", p.warm_start},
-          {"sweep_order", sweepOrderName(p.sweep_order)}};
-}
-
 std::string physicsUsage() {
   const sim::PhysicsParams p;
   char buf[420];

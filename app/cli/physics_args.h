@@ -53,10 +53,6 @@ void checkWarmStart(const sim::PhysicsParams& p, const std::string& command,
 // trunk)".
 std::string physicsSummary(const sim::PhysicsParams& p);
 
-// The settings of `p` as a report records them (step_s, iterations, stepper, servo_damping, sor,
-// warm_start, sweep_order).
-nlohmann::json physicsJson(const sim::PhysicsParams& p);
-
 // The options that give `p` to another ebba command (every one, in full precision).
 std::vector<std::string> physicsArgList(const sim::PhysicsParams& p);
 

@@ -187,6 +187,7 @@ ExperimentRunResult FixedVsAdaptive::runOne(size_t index, int seed) const {
   so.station.follow.max_velocity_x = options_.max_velocity;
   so.station.evaluation = options_.evaluation;
   so.station.control = options_.control;
+  so.station.sim.physics = options_.physics;
   so.create_library = false;
   so.store_runs = false;
   so.recording = false;
@@ -242,6 +243,9 @@ ExperimentOutcome FixedVsAdaptive::run(ExperimentHarness& h) const {
   // thesis' controller, so that runs stored before they existed stay valid.
   const nlohmann::json controller = controllerJson(options_.control);
   const bool thesisController = controller == controllerJson(control::ControllerOptions{});
+  // The physics likewise, where they are not the defaults (the robot's own or the options').
+  const nlohmann::json physics = physicsJson(physicsInUse());
+  const bool defaultPhysics = physics == physicsJson(sim::PhysicsParams{});
   auto job = [&](size_t e, int seed) {
     ExperimentJob j{track + "-e" + std::to_string(e) + "-seed" + std::to_string(seed),
                     {{"entry", e},
@@ -261,6 +265,7 @@ ExperimentOutcome FixedVsAdaptive::run(ExperimentHarness& h) const {
                     std::string(kindName(entries_[e].kind)) + " " + entries_[e].name + " seed " +
                         std::to_string(seed)};
     if (!thesisController) j.input["controller"] = controller;
+    if (!defaultPhysics) j.input["physics"] = physics;
     return j;
   };
   auto runner = [this](const nlohmann::json& in) {
@@ -430,7 +435,8 @@ nlohmann::json FixedVsAdaptive::summary(const ExperimentOutcome& o) const {
                       {"runs", runs},
                       {"failed_runs", failed},
                       {"library_screening", screening},
-                      {"controller", controllerJson(options_.control)}};
+                      {"controller", controllerJson(options_.control)},
+                      {"physics", physicsJson(physicsInUse())}};
   j["best_fixed"] = best ? nlohmann::json{{"name", entries_[best->entry].name},
                                           {"kind", kindName(entries_[best->entry].kind)},
                                           {"overall_median", best->overall_median()},

@@ -18,6 +18,7 @@
 #include "app/station/scenario.h"
 #include "control/behavior.h"
 #include "control/walking_controller.h"
+#include "sim/world.h"
 
 namespace ebba::app {
 
@@ -45,6 +46,8 @@ struct ExperimentOptions {
   // Every run's walking controller: the options beyond the thesis (EDR inhibition rule, lift
   // guard) apply to the fixed behaviors and the configurators alike.
   control::ControllerOptions control;
+  // Every run's physics; unset, the robot's own (sim::robotPhysics: robot.yaml `physics:`).
+  std::optional<sim::PhysicsParams> physics;
 };
 
 // One behavior or mode of the experiment (run once per seed).
@@ -87,6 +90,10 @@ class FixedVsAdaptive {
 
   const ExperimentOptions& options() const { return options_; }
   const Scenario& scenario() const { return scenario_; }
+  // The physics every run simulates at: the options' or the robot's own.
+  sim::PhysicsParams physicsInUse() const {
+    return options_.physics ? *options_.physics : sim::robotPhysics(*scenario_.robot);
+  }
   // Default, presets, the screened library cases, cbr, model, in that order.
   const std::vector<ExperimentEntry>& entries() const { return entries_; }
   bool libraryEmpty() const { return library_cases_ == 0; }

@@ -8,6 +8,16 @@
 
 namespace ebba::app {
 
+nlohmann::json physicsJson(const sim::PhysicsParams& p) {
+  return {{"step_s", p.step_s},
+          {"iterations", p.iterations},
+          {"stepper", p.stepper == sim::Stepper::Exact ? "exact" : "quickstep"},
+          {"servo_damping", p.servo_damping},
+          {"sor", p.sor_w},
+          {"warm_start", p.warm_start},
+          {"sweep_order", p.sweep_order == sim::SweepOrder::Trunk ? "trunk" : "creation"}};
+}
+
 nlohmann::json controllerJson(const control::ControllerOptions& o) {
   nlohmann::json j = {{"edr_inhibition", control::edrInhibitionName(o.edr_inhibition)},
                       {"lift_guard_s", o.lift_guard_s},

@@ -54,6 +54,10 @@ struct StationOptions {
 // they are not the defaults, attitude_gain and gravity_com_rate.
 nlohmann::json controllerJson(const control::ControllerOptions& o);
 
+// The physics a run simulated at, as the reports give them: {step_s, iterations, stepper,
+// servo_damping, sor, warm_start, sweep_order}.
+nlohmann::json physicsJson(const sim::PhysicsParams& p);
+
 // Where the robot is and what happened to it (ground truth: for scoring, not for control).
 struct StationStatus {
   double time_s = 0.0;

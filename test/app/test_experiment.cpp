@@ -103,6 +103,18 @@ TEST(Experiment, SummaryHasEveryKindIsConsistentAndDoesNotDependOnJobs) {
   EXPECT_EQ(a.at("runs").dump(), b.at("runs").dump());
   EXPECT_EQ(a.at("best_fixed"), b.at("best_fixed"));
 
+  // Every run at the robot's own physics (the hexapod's warm start), named in the summary;
+  // --physics rigid runs them at the defaults, which walk other trajectories.
+  EXPECT_EQ(a.at("physics").at("warm_start"), true) << a.at("physics").dump();
+  EXPECT_EQ(a.at("physics").at("iterations"), 10) << a.at("physics").dump();
+  const CliResult rigid = runCli(experiment(lib, dir / "rigid", 1, 2, 3.0) + " --physics rigid");
+  ASSERT_EQ(rigid.status, 0) << rigid.out;
+  const json c = readJson(dir / "rigid" / "summary.json");
+  EXPECT_EQ(c.at("physics").at("warm_start"), false) << c.at("physics").dump();
+  EXPECT_EQ(c.at("physics").at("iterations"), 40) << c.at("physics").dump();
+  ASSERT_FALSE(c.at("runs").empty());
+  EXPECT_NE(c.at("runs").at(0).at("scores").dump(), a.at("runs").at(0).at("scores").dump());
+
   std::map<std::string, std::map<std::string, std::set<int>>> seedsOf;  // kind -> name -> seeds
   std::map<std::string, std::vector<double>> overallOf;                 // name -> overall
   std::map<std::string, std::map<std::string, std::vector<double>>> partsOf;  // name -> score
