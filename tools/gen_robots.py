@@ -1071,6 +1071,14 @@ def robot_section(rb, a, title, intro, conventions):
     out += ["", "All revolute joints have `damping=\"%s\"` N m s/rad. The drives are modelled as position "
             "servos: commanded velocity = %.0f 1/s x (target - angle), clamped to the velocity limit, torque "
             "clamped to the effort limit." % (f6(rb.joint(leg0["joints"][0]).damping), e["position_gain"]), ""]
+    if e.get("physics"):
+        ph = dict((k, v) for k, v, _ in e["physics"])
+        out += ["Simulated at its own physics (robot.yaml `physics:`, chosen by the fidelity study of "
+                "docs/physics.md): the velocity loop is a damper of %s N m s/rad rather than rigid, so a "
+                "loaded joint lags its target by torque / (%s x %.0f 1/s) (about 1 mm of sag standing), "
+                "and quickstep runs %s warm-started sweeps ordered from the trunk. `--physics rigid` "
+                "simulates it at the defaults (rigid loop, 40 cold sweeps)."
+                % (ph["servo_damping"], ph["servo_damping"], e["position_gain"], ph["iterations"]), ""]
     out += ["### Stand pose", ""]
     out.append("Body origin at **%.3f m** above the ground, body level; every foot sphere touches the ground "
                "(checked by forward kinematics, error < 1 mm). Foot sphere centres in the body frame:"
