@@ -1,6 +1,7 @@
 #include "core/robot_description.h"
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <set>
 
@@ -319,7 +320,6 @@ void applyMeshCollision(const YamlNode& y, RobotDescription& r) {
 void readPhysics(const YamlNode& n, PhysicsSpec& p) {
   n.requireKnownKeys(
       {"step_s", "iterations", "stepper", "servo_damping", "sor", "warm_start", "sweep_order"});
-  p.line = n.line();
   if (n.has("step_s")) {
     p.step_s = n["step_s"].asDouble();
     if (!(*p.step_s > 0.0) || *p.step_s > 0.01) n["step_s"].fail("must be in (0, 0.01] s");
@@ -342,7 +342,17 @@ void readPhysics(const YamlNode& n, PhysicsSpec& p) {
     p.sor = n["sor"].asDouble();
     if (!(*p.sor > 0.0) || *p.sor >= 2.0) n["sor"].fail("must be in (0, 2)");
   }
-  if (n.has("warm_start")) p.warm_start = n["warm_start"].asBool();
+  if (n.has("warm_start")) {
+    p.warm_start = n["warm_start"].asBool();
+    // The defaults' loop is rigid (1e6 N m s/rad): the warm start needs the section's own.
+    if (*p.warm_start && !(p.servo_damping && *p.servo_damping <= kWarmStartMaxServoDamping)) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf,
+                    "needs the compliant velocity loop: servo_damping %g or less in this section",
+                    kWarmStartMaxServoDamping);
+      n["warm_start"].fail(buf);
+    }
+  }
   if (n.has("sweep_order")) {
     p.sweep_order = n["sweep_order"].asString();
     if (*p.sweep_order != "creation" && *p.sweep_order != "trunk")

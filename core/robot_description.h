@@ -95,6 +95,10 @@ struct ServoSpec {
   double position_gain = 40.0;  // 1/s: commanded velocity = gain * position error
 };
 
+// The stiffest velocity loop (N m s/rad) the warm start is measured stable with
+// (docs/physics.md: at 100 N m s/rad the hexapod's power doubles, at 1e6 it fails).
+inline constexpr double kWarmStartMaxServoDamping = 30.0;
+
 // The solver settings a robot's simulation was measured at (robot.yaml `physics:`, the fidelity
 // study of docs/physics.md). Each field given replaces sim::PhysicsParams' default for this robot
 // (sim::robotPhysics); a command's PHYSICS options replace them in turn. A robot without the
@@ -107,11 +111,6 @@ struct PhysicsSpec {
   std::optional<double> sor;            // (0, 2)
   std::optional<bool> warm_start;
   std::optional<std::string> sweep_order;  // "creation" or "trunk"
-  int line = 0;                            // of the section in robot.yaml (0: none)
-  bool empty() const {
-    return !step_s && !iterations && !stepper && !servo_damping && !sor && !warm_start &&
-           !sweep_order;
-  }
 };
 
 // One class of joint drive (brushless DC motor + harmonic drive + joint electronics), in the

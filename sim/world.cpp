@@ -3,12 +3,9 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <mutex>
 #include <stdexcept>
 #include <string>
-
-#include "core/input_error.h"
 
 namespace ebba::sim {
 
@@ -42,16 +39,8 @@ PhysicsParams applyPhysicsSpec(PhysicsParams p, const PhysicsSpec& s) {
 }
 
 PhysicsParams robotPhysics(const RobotDescription& robot) {
-  const PhysicsParams p = applyPhysicsSpec(PhysicsParams{}, robot.physics);
-  if (!warmStartAllowed(p)) {
-    char buf[200];
-    std::snprintf(buf, sizeof buf,
-                  "physics: warm_start needs the compliant velocity loop, servo_damping %g or "
-                  "less (got %g)",
-                  kWarmStartMaxServoDamping, p.servo_damping);
-    throw InputError(robot.yaml_file, robot.physics.line, buf);
-  }
-  return p;
+  // loadRobotDescription refused a section whose warm start lacks the compliant loop.
+  return applyPhysicsSpec(PhysicsParams{}, robot.physics);
 }
 
 World::World(const PhysicsParams& params) : params_(params) {

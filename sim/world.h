@@ -31,8 +31,9 @@ enum class Stepper {
   Exact,      // direct LCP (dWorldStep): the converged reference of fidelity studies
 };
 
-// The stiffest velocity loop (N m s/rad) the warm start is measured stable with.
-constexpr double kWarmStartMaxServoDamping = 30.0;
+// The stiffest velocity loop (N m s/rad) the warm start is measured stable with (robot.yaml's
+// physics section is checked against the same value when it loads).
+using ::ebba::kWarmStartMaxServoDamping;
 
 // The order of the rows in quickstep's sweeps, which it keeps for its first eight sweeps (it
 // shuffles them from the eighth on). ODE searches each island from the body created last and
@@ -76,8 +77,7 @@ struct PhysicsParams {
 };
 
 // The physics a robot is simulated at: PhysicsParams' defaults with the fields robot.yaml's
-// `physics:` section gives (core PhysicsSpec). Throws InputError naming robot.yaml when the
-// section asks for the warm start with a stiffer velocity loop than it allows.
+// `physics:` section gives (core PhysicsSpec, checked when it loads).
 PhysicsParams robotPhysics(const RobotDescription& robot);
 // `base` with the fields of `spec` that are given.
 PhysicsParams applyPhysicsSpec(PhysicsParams base, const PhysicsSpec& spec);

@@ -313,6 +313,11 @@ TEST_F(BadRobot, PhysicsErrorsNameTheField) {
       {"  warm_start: sometimes\n", "expected true or false, got 'sometimes'"},
       {"  sweep_order: leaves\n", "must be creation or trunk, got 'leaves'"},
       {"  iteratons: 10\n", "unknown field 'physics.iteratons'"},
+      // The warm start with the defaults' rigid loop, or a stiffer one than it allows.
+      {"  warm_start: true\n",
+       "robot.yaml:15: field 'physics.warm_start': needs the compliant velocity loop: "
+       "servo_damping 30 or less in this section"},
+      {"  servo_damping: 31\n  warm_start: on\n", "'physics.warm_start': needs the compliant"},
   };
   const std::string base = yaml_;
   for (const auto& c : cases) {
@@ -320,19 +325,5 @@ TEST_F(BadRobot, PhysicsErrorsNameTheField) {
     const std::string e = load();
     EXPECT_NE(e.find("robot.yaml:"), std::string::npos) << c.section << " -> " << e;
     EXPECT_NE(e.find(c.expect), std::string::npos) << c.section << " -> " << e;
-  }
-  // A section that loads but asks for the warm start with the rigid loop: refused when the robot
-  // is simulated, naming robot.yaml, the section's line and both fields.
-  yaml_ = base + "physics:\n  warm_start: true\n";
-  ASSERT_EQ(load(), "");
-  try {
-    sim::robotPhysics(desc_);
-    ADD_FAILURE() << "the warm start with the rigid loop was accepted";
-  } catch (const InputError& e) {
-    const std::string m = e.what();
-    EXPECT_NE(m.find("robot.yaml:15"), std::string::npos) << m;
-    EXPECT_NE(m.find("warm_start needs the compliant velocity loop, servo_damping 30"),
-              std::string::npos)
-        << m;
   }
 }
