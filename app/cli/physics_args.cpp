@@ -17,56 +17,40 @@ PhysicsChoice physicsArgs(Args& args, const std::string& command, const std::str
                      "'");
   }
   c.rigid = base == "rigid";
-  if (args.has(opt("step"))) {
-    c.step_s = args.num(opt("step"), 0.0, 1e-5, 0.01);
-    if (!(*c.step_s > 0.0) || *c.step_s > 0.01)
-      throw InputError(command + ": --" + opt("step") + " must be in (0, 0.01] s");
-  }
-  if (args.has(opt("iterations"))) {
-    const long long it = args.integer(opt("iterations"), 0, 1, 1000);
-    if (it < 1 || it > 1000)
-      throw InputError(command + ": --" + opt("iterations") + " must be 1..1000");
-    c.iterations = static_cast<int>(it);
-  }
+  PhysicsSpec& p = c.spec;
+  if (args.has(opt("step"))) p.step_s = args.num(opt("step"), 0.0, 1e-5, 0.01);
+  if (args.has(opt("iterations")))
+    p.iterations = static_cast<int>(args.integer(opt("iterations"), 0, 1, 1000));
   if (args.has(opt("stepper"))) {
-    const std::string s = args.str(opt("stepper"), "");
-    if (s == "quickstep") {
-      c.stepper = sim::Stepper::QuickStep;
-    } else if (s == "exact") {
-      c.stepper = sim::Stepper::Exact;
-    } else {
+    p.stepper = args.str(opt("stepper"), "");
+    if (*p.stepper != "quickstep" && *p.stepper != "exact") {
       throw InputError(command + ": --" + opt("stepper") + " must be quickstep or exact, got '" +
-                       s + "'");
+                       *p.stepper + "'");
     }
   }
   if (args.has(opt("servo-damping"))) {
-    c.servo_damping = args.num(opt("servo-damping"), 0.0);
-    if (!(*c.servo_damping > 0.0))
+    p.servo_damping = args.num(opt("servo-damping"), 0.0);
+    if (!(*p.servo_damping > 0.0))
       throw InputError(command + ": --" + opt("servo-damping") + " must be > 0 (N m s/rad)");
   }
   if (args.has(opt("sor"))) {
-    c.sor_w = args.num(opt("sor"), 0.0);
-    if (!(*c.sor_w > 0.0) || *c.sor_w >= 2.0)
+    p.sor = args.num(opt("sor"), 0.0);
+    if (!(*p.sor > 0.0) || *p.sor >= 2.0)
       throw InputError(command + ": --" + opt("sor") + " must be in (0, 2)");
   }
-  if (args.has(opt("warm-start"))) c.warm_start = args.onOff(opt("warm-start"), false);
-  if (args.has(opt("sweep-order")))
-    c.sweep_order = sweepOrderArg(args, opt("sweep-order"), sim::SweepOrder::Creation, command);
+  if (args.has(opt("warm-start"))) p.warm_start = args.onOff(opt("warm-start"), false);
+  if (args.has(opt("sweep-order"))) {
+    p.sweep_order =
+        sweepOrderName(sweepOrderArg(args, opt("sweep-order"), sim::SweepOrder::Creation, command));
+  }
   return c;
 }
 
 sim::PhysicsParams PhysicsChoice::over(const sim::PhysicsParams& base, const std::string& command,
                                        const std::string& prefix) const {
-  sim::PhysicsParams p = base;
-  if (step_s) p.step_s = *step_s;
-  if (iterations) p.iterations = *iterations;
-  if (stepper) p.stepper = *stepper;
-  if (servo_damping) p.servo_damping = *servo_damping;
-  if (sor_w) p.sor_w = *sor_w;
-  if (warm_start) p.warm_start = *warm_start;
-  if (sweep_order) p.sweep_order = *sweep_order;
+  const sim::PhysicsParams p = sim::applyPhysicsSpec(base, spec);
   if (sim::warmStartAllowed(p)) return p;
-  if (warm_start) checkWarmStart(p, command, prefix);
+  if (spec.warm_start) checkWarmStart(p, command, prefix);
   char buf[320];
   // The warm start comes from the robot's physics and the loop from the command line.
   std::snprintf(buf, sizeof buf,

@@ -21,11 +21,8 @@ namespace ebba::app {
 // velocity loop, the creation order, the setting every robot was first tuned and measured at.
 struct PhysicsChoice {
   bool rigid = false;
-  std::optional<double> step_s, servo_damping, sor_w;
-  std::optional<int> iterations;
-  std::optional<sim::Stepper> stepper;
-  std::optional<bool> warm_start;
-  std::optional<sim::SweepOrder> sweep_order;
+  // The options given, in the form of robot.yaml's section: applied with sim::applyPhysicsSpec.
+  PhysicsSpec spec;
 
   // `base` with the options given; InputError from `command` naming the options (with `prefix`,
   // "" or "baseline-") when the result asks for the warm start with a stiffer loop than it allows.
