@@ -1,5 +1,6 @@
 #include "adaptation/case_based_configurator.h"
 
+#include <cmath>
 #include <cstdio>
 #include <limits>
 
@@ -7,6 +8,43 @@
 #include "core/text.h"
 
 namespace ebba::adaptation {
+
+const char* toString(MergeRule r) {
+  return r == MergeRule::AllGaits ? "all" : "same-gait";
+}
+
+MergeRule parseMergeRule(const std::string& name, const std::string& field) {
+  if (name == "all") return MergeRule::AllGaits;
+  if (name == "same-gait") return MergeRule::SameGait;
+  throw InputError(field + ": unknown merge rule '" + name + "' (one of all, same-gait)");
+}
+
+namespace {
+
+// How many more than K cases MergeRule::SameGait ranks to find K of the best case's gait.
+constexpr std::size_t kGaitSearchFactor = 8;
+
+// The ranking's first K cases of the gait of its first (MergeRule::SameGait), and how many
+// better cases of other gaits were passed over on the way.
+std::vector<RankedCase> sameGait(const CaseBase& cb, const std::vector<RankedCase>& ranking, int K,
+                                 double tolerance, int* other_gaits) {
+  std::vector<RankedCase> out;
+  *other_gaits = 0;
+  if (ranking.empty()) return out;
+  constexpr auto kPhase = static_cast<std::size_t>(control::Param::phase_shift);
+  const double gait = cb.at(ranking.front().case_index).b[kPhase];
+  for (const RankedCase& r : ranking) {
+    if (static_cast<int>(out.size()) >= K) break;
+    if (std::fabs(cb.at(r.case_index).b[kPhase] - gait) <= tolerance) {
+      out.push_back(r);
+    } else {
+      ++*other_gaits;
+    }
+  }
+  return out;
+}
+
+}  // namespace
 
 CaseBasedConfigurator::CaseBasedConfigurator(const LibraryConfig& config, const std::string& setup,
                                              const CaseBasedConfiguratorOptions& options)
@@ -18,6 +56,10 @@ CaseBasedConfigurator::CaseBasedConfigurator(const LibraryConfig& config, const 
                      "' (the library declares " + joinText(names) + ")");
   }
   if (options_.k < 1) throw InputError("case-based configurator: k must be >= 1");
+  if (!(options_.gait_tolerance >= 0.0 && options_.gait_tolerance <= 1.0)) {
+    throw InputError("case-based configurator: the gait tolerance must be within [0, 1], not " +
+                     std::to_string(options_.gait_tolerance));
+  }
   for (const auto& a : config_.actions) {
     for (const auto& mc : a.motion_controllers) {
       case_bases_.emplace(std::make_pair(a.name, mc), CaseBase(config_, options_.case_base));
@@ -118,11 +160,15 @@ Inference CaseBasedConfigurator::infer(const std::string& action_name, const Per
   int winner = -1;
   for (const auto& mc : a.motion_controllers) {
     const CaseBase* cb = caseBase(action_name, mc);
-    // Eq. 5.7 needs only the K best: a partial sort.
-    const auto ranking = cb->rank(q, static_cast<std::size_t>(options_.k));
+    // Eq. 5.7 needs only the K best: a partial sort (of more for the same gait's K best).
+    const bool same_gait = options_.merge == MergeRule::SameGait;
+    const auto k = static_cast<std::size_t>(options_.k);
+    auto ranking = cb->rank(q, same_gait ? k * kGaitSearchFactor : k);
     ControllerEstimate est;
     est.motion_controller = mc;
     est.usable_cases = ranking.size();
+    if (same_gait)
+      ranking = sameGait(*cb, ranking, options_.k, options_.gait_tolerance, &est.other_gaits);
     est.merged = cb->merge(ranking, options_.k);
     inf.controllers.push_back(est);
     const int i = static_cast<int>(inf.controllers.size()) - 1;
@@ -145,11 +191,14 @@ Inference CaseBasedConfigurator::infer(const std::string& action_name, const Per
   inf.motion_controller = w.motion_controller;
   inf.s_c = w.merged.s_c;
   inf.k = w.merged.k;
+  inf.other_gaits = w.other_gaits;
   char buf[160];
   std::snprintf(buf, sizeof buf,
                 "k-NN merge of %d case(s) of motion controller '%s' (best s_c %.4f)", w.merged.k,
                 w.motion_controller.c_str(), w.merged.s_c);
   inf.note = buf;
+  if (inf.other_gaits > 0)
+    inf.note += ", " + std::to_string(inf.other_gaits) + " better case(s) of other gaits left out";
   if (inf.controllers.size() > 1)
     inf.note +=
         ", the best estimate of " + std::to_string(inf.controllers.size()) + " motion controllers";

@@ -13,17 +13,35 @@
 
 namespace ebba::adaptation {
 
+// Which of the best cases eq. 5.7 merges.
+enum class MergeRule {
+  // The K best cases whatever their gait: eq. 5.7 as the thesis states it.
+  AllGaits,
+  // The K best cases of the best case's gait: phase_shift within gait_tolerance of the best
+  // case's. EBBA's refinement: the mean of a tripod (phase_shift 0) and a wave gait (1) is a gait
+  // nobody experienced, with the centre of mass outside the support polygon in the hexapod's
+  // mid-cycle (the 0.17 of a tripod and a climbing gait gave ssm -0.07 m). Cases of the other
+  // gaits are left out, so fewer than K may be merged.
+  SameGait,
+};
+const char* toString(MergeRule r);
+// "all" or "same-gait"; InputError naming `field` otherwise.
+MergeRule parseMergeRule(const std::string& name, const std::string& field);
+
 struct CaseBasedConfiguratorOptions {
   CaseBaseOptions case_base;
   int k = 3;  // eq. 5.7 (thesis 5.3.2: merging the three to five best is advantageous)
   double context_exponent = 1.0;  // CaseQuery::context_exponent
+  MergeRule merge = MergeRule::SameGait;
+  double gait_tolerance = 0.1;  // phase_shift, of its [0, 1]: the same gait for MergeRule::SameGait
 };
 
 // What one motion controller proposes (thesis 4.2: several controllers may realize an action).
 struct ControllerEstimate {
   std::string motion_controller;
-  std::size_t usable_cases = 0;
-  MergedBehavior merged;  // merged.k == 0: no usable case
+  std::size_t usable_cases = 0;  // among those ranked: up to k (times 8 for SameGait)
+  MergedBehavior merged;         // merged.k == 0: no usable case
+  int other_gaits = 0;           // better cases of other gaits left out (MergeRule::SameGait)
 };
 
 struct Inference {
@@ -32,6 +50,7 @@ struct Inference {
   std::string motion_controller;  // the winner; the action's first one with the defaults
   double s_c = 0.0;               // the winner's best case similarity
   int k = 0;                      // cases merged
+  int other_gaits = 0;            // better cases of other gaits left out (MergeRule::SameGait)
   bool is_default = false;        // no usable case: the library's default behavior
   std::string note;               // how the behavior was chosen, for logs and the CLI
   std::vector<ControllerEstimate> controllers;

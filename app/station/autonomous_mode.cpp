@@ -73,6 +73,7 @@ AutonomousMode::AutonomousMode(const Station& station, const adaptation::Behavio
   if (options_.mode == Mode::CaseBased) {
     adaptation::CaseBasedConfiguratorOptions o;
     o.k = options_.k;
+    o.merge = options_.merge;
     if (!options_.context_exponent) {
       options_.context_exponent = library.effectiveContextExponent();
     }

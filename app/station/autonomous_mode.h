@@ -45,6 +45,8 @@ struct AutonomousOptions {
   // Case-based: s_c = s_a s_z^exponent (1: eq. 5.2); none: the library's
   // (BehaviorLibrary::contextExponent, written by `ebba kb standard`), else 1.
   std::optional<double> context_exponent;
+  // Case-based: which of the best cases eq. 5.7 merges (adaptation::MergeRule).
+  adaptation::MergeRule merge = adaptation::MergeRule::SameGait;
   bool learn = false;                // retain / learn the run's experiences
   bool wait_for_evaluation = false;  // adapt only once the running behavior was evaluated (5.3.4)
   VelocitySource velocity_source = VelocitySource::Eq39;

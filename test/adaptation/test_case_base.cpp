@@ -416,6 +416,74 @@ TEST(CaseBasedConfigurator, FromALibraryFileRetainAndDefaults) {
   EXPECT_EQ(inf.k, 2);  // K = 3 but cpg has two cases
 }
 
+// MergeRule::SameGait (EBBA's refinement of eq. 5.7): of the K best cases only those of the best
+// case's gait (phase_shift within the tolerance) are merged; AllGaits is eq. 5.7 over all K.
+TEST(CaseBasedConfigurator, SameGaitMergesOnlyTheBestCasesGait) {
+  Performance commanded;
+  commanded.fill(kNaN);
+  commanded[0] = 0.1;
+  commanded[2] = 0.0;
+  const Prioritization prio = Prioritization::preset("path_following");
+  const auto gait = [](double phase_shift, double t_cycle) {
+    control::Behavior b = behavior(t_cycle, 0.1);
+    b[Param::phase_shift] = phase_shift;
+    return b;
+  };
+  // A tripod that tracks best, a wave gait nearly as good, and a second tripod.
+  const std::vector<Experience> es = {
+      makeExp(gait(0.0, 2.0), {0, 0, 0, 0}, perf(0.100, 0.3, 1.0, 1.0)),
+      makeExp(gait(1.0, 4.0), {0, 0, 0, 0}, perf(0.098, 0.3, 1.0, 1.0)),
+      makeExp(gait(0.05, 3.0), {0, 0, 0, 0}, perf(0.095, 0.3, 1.0, 1.0)),
+  };
+  CaseBasedConfiguratorOptions all;
+  all.merge = MergeRule::AllGaits;
+  const CaseBasedConfigurator eq57(hexapodConfig(), "sim", es, all);
+  const Inference a = eq57.infer("walk", commanded, {0, 0, 0, 0}, prio);
+  ASSERT_EQ(a.k, 3);
+  EXPECT_EQ(a.other_gaits, 0);
+  // The ranking the test relies on: the tripod, the wave gait, the second tripod.
+  const auto ranking = eq57.rank("walk", commanded, {0, 0, 0, 0}, prio).front().ranking;
+  ASSERT_EQ(ranking.size(), 3u);
+  const CaseBase& cb = *eq57.caseBase("walk", "cpg");
+  EXPECT_EQ(cb.at(ranking[0].case_index).b[Param::phase_shift], 0.0);
+  EXPECT_EQ(cb.at(ranking[1].case_index).b[Param::phase_shift], 1.0);
+  EXPECT_GT(a.behavior[Param::phase_shift], 0.3);  // an in-between gait nobody walked
+
+  const CaseBasedConfigurator same(hexapodConfig(), "sim", es);  // the default rule
+  EXPECT_EQ(same.options().merge, MergeRule::SameGait);
+  const Inference g = same.infer("walk", commanded, {0, 0, 0, 0}, prio);
+  EXPECT_EQ(g.k, 2);
+  EXPECT_EQ(g.other_gaits, 1);
+  const double w0 = ranking[0].s_c, w2 = ranking[2].s_c;
+  EXPECT_NEAR(g.behavior[Param::phase_shift], w2 * 0.05 / (w0 + w2), 1e-12);
+  EXPECT_NEAR(g.behavior[Param::t_cycle], (w0 * 2.0 + w2 * 3.0) / (w0 + w2), 1e-12);
+  EXPECT_NE(g.note.find("1 better case(s) of other gaits left out"), std::string::npos);
+  // A tolerance of 0: the best case alone.
+  CaseBasedConfiguratorOptions exact;
+  exact.gait_tolerance = 0.0;
+  const Inference e = CaseBasedConfigurator(hexapodConfig(), "sim", es, exact)
+                          .infer("walk", commanded, {0, 0, 0, 0}, prio);
+  EXPECT_EQ(e.k, 1);
+  EXPECT_EQ(e.behavior, gait(0.0, 2.0));
+  EXPECT_EQ(e.other_gaits, 2);
+
+  for (double bad : {-0.1, 1.5, kNaN}) {
+    CaseBasedConfiguratorOptions o;
+    o.gait_tolerance = bad;
+    EXPECT_THROW(CaseBasedConfigurator(hexapodConfig(), "sim", es, o), InputError) << bad;
+  }
+  EXPECT_EQ(parseMergeRule("all", "--merge"), MergeRule::AllGaits);
+  EXPECT_EQ(parseMergeRule(toString(MergeRule::SameGait), "--merge"), MergeRule::SameGait);
+  try {
+    parseMergeRule("tripod", "run: --merge");
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& err) {
+    EXPECT_NE(std::string(err.what()).find("run: --merge: unknown merge rule 'tripod'"),
+              std::string::npos)
+        << err.what();
+  }
+}
+
 TEST(Prioritization, PresetsFollowTheThesis) {
   const Prioritization p = Prioritization::preset("path_following");
   const Performance table52 = {0.8, 0.2, 1.0, 0.0, 0.0, 0.1, 0.0, 0.0, 0.1, 0.1};
