@@ -41,6 +41,8 @@ RunRequest parse(const std::vector<std::string>& argv) {
         args.num("context-exponent", adaptation::kEq52ContextExponent,
                  adaptation::kEq52ContextExponent, adaptation::kMaxContextExponent);
   }
+  ao.merge =
+      adaptation::parseMergeRule(args.str("merge", adaptation::toString(ao.merge)), "run: --merge");
   ao.learn = args.flag("learn");
   ao.wait_for_evaluation = args.flag("wait-for-evaluation");
   ao.setup = args.str("setup", "sim");
@@ -66,6 +68,7 @@ RunRequest parse(const std::vector<std::string>& argv) {
   so.recorder.operator_name = args.str("operator", "autonomous");
   perceptionArgs(args, "run", so.station.evaluation);
   controllerArgs(args, "run", so.station.control);
+  followArgs(args, so.station);
   r.physics = physicsArgs(args, "run");
   args.finish();
   if (!isAutonomous(so.mode)) throw InputError("run: --mode must be cbr or model");
@@ -140,6 +143,7 @@ nlohmann::json compute(const RunRequest& r, bool& diverged) {
       {"track", view->track},
       {"mode", modeName(view->mode)},
       {"velocity_source", toString(r.session.autonomous.velocity_source)},
+      {"merge", adaptation::toString(r.session.autonomous.merge)},
       {"seed", r.seed},
       {"scores", view->scores.json()},
       {"traversal_time_s", station.time()},
@@ -152,6 +156,8 @@ nlohmann::json compute(const RunRequest& r, bool& diverged) {
       {"profile", profile ? profile->report(station) : nlohmann::json::array()},
       {"behaviors", behaviors},
       {"controller", controllerJson(r.session.station.control)},
+      {"follow_hold_cycles", station.evaluating() ? station.options().follow_hold_cycles
+                                                  : station.options().follow_hold_driving_cycles},
       {"physics", physicsJson(*so.station.sim.physics)},
   };
   // A run that stopped short of the end of the path (--max-time, a profile's end) joins the
@@ -197,11 +203,12 @@ int cmdRun(const std::vector<std::string>& argv) {
 EBBA_COMMAND(
     "run", "an autonomous traversal or velocity profile driven by a configurator",
     "ebba run --robot R --track T --library FILE [--mode cbr|model] [--model FILE]\n"
-    "         [--k 3] [--context-exponent G] [--learn] [--wait-for-evaluation]\n"
+    "         [--k 3] [--merge same-gait|all] [--context-exponent G] [--learn]\n"
+    "         [--wait-for-evaluation]\n"
     "         [--prio PRESET|FILE]\n"
     "         [--profile FILE.yaml] [--seed N] [--report out.json] [--trace out.csv]\n"
     "         [--max-time S=600]\n"
-    "         [--max-velocity VX=0.1] [--setup sim] [--operator NAME]\n"
+    "         [--max-velocity VX=0.1] [--follow-hold C=0.5] [--setup sim] [--operator NAME]\n"
     "         [--optimizer cmaes|pso] [--no-uncertainty] [--model-posterior targets|sparse]\n"
     "         [--velocity-source experience|eq39|hybrid] [--live S]\n"
     "         [--perception sensed|ground-truth] [--perception-pose truth|odometry]\n"
@@ -217,6 +224,10 @@ EBBA_COMMAND(
     "  --context-exponent G: case-based, s_c = s_a s_z^G (1: the thesis' eq. 5.2; 20\n"
     "    makes the state context decide between cases, README). Default: the library's\n"
     "    (`ebba kb standard` writes its recipe's; kb stats shows it), else 1.\n"
+    "  --merge: case-based, which of the k best cases eq. 5.7 merges: those of the best\n"
+    "    case's gait (same-gait, the default: phase_shift within 0.1; README) or all.\n"
+    "  --follow-hold C: each follower command is held C step cycles plus the blend while\n"
+    "    nothing is kept (with --learn or --wait-for-evaluation: 2, whole evaluated cycles).\n"
     "  --live S: the current scores on stderr every S seconds of simulated time.\n"
     "  --trace: one CSV row per control period, as ebba walk --trace writes it.",
     cmdRun);

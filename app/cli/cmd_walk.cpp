@@ -49,6 +49,7 @@ WalkRequest parse(const std::vector<std::string>& argv) {
   so.follow.max_velocity_x = args.num("max-velocity", 0.1, 0.01, 1.0);
   perceptionArgs(args, "walk", so.evaluation);
   controllerArgs(args, "walk", so.control);
+  followArgs(args, so);
   r.physics = physicsArgs(args, "walk");
   args.finish();
   if (r.follow == hasVelocity)
@@ -106,6 +107,7 @@ nlohmann::json compute(const WalkRequest& r, bool& diverged) {
   out["track"] = sc.track->name;
   out["seed"] = r.seed;
   out["mode"] = r.follow ? "follow-path" : "velocity";
+  if (r.follow) out["follow_hold_cycles"] = station.options().follow_hold_driving_cycles;
   out["wall_time_s"] = wall;
   out["real_time_factor"] = wall > 0.0 ? station.time() / wall : 0.0;
   out["diverged"] = station.diverged();
@@ -132,13 +134,16 @@ int cmdWalk(const std::vector<std::string>& argv) {
 
 EBBA_COMMAND("walk", "walk a track at a velocity or along its path; prints JSON",
              "ebba walk --robot R --track T [--behavior default|FILE.yaml]\n"
-             "          (--velocity vx,vy,vrot | --follow-path [--max-velocity VX=0.1])\n"
+             "          (--velocity vx,vy,vrot | --follow-path [--max-velocity VX=0.1]\n"
+             "          [--follow-hold C=0.5])\n"
              "          [--duration S=30] [--seed N=0] [--report out.json] [--trace out.csv]\n"
              "          [--no-edr] [--edr-inhibition axes|corner] [--lift-guard S=0]\n"
              "          [--lift-guard-margin M=0.02] [--attitude-gain K=0.25]\n"
              "          [--gravity-com-rate R=1] [--controller FILE]\n"
              "          [--perception sensed|ground-truth] [--perception-pose truth|odometry]\n"
              "          [PHYSICS: --physics robot|rigid, --step ... as ebba sim --help]\n"
+             "  --follow-hold C: each follower command is held C step cycles plus the blend\n"
+             "  (2 while recording: whole cycles of one behavior are evaluated).\n"
              "  vx, vy in m/s, vrot in deg/s. The step lengths and turn rate for the velocity\n"
              "  come from the inverse of eq. 3.9 at the behavior's t_cycle and t_shift.\n"
              "  --trace writes one CSV row per control period: t_s, x, y, z, roll_deg,\n"

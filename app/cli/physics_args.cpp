@@ -146,6 +146,10 @@ std::string perceptionUsage() {
          "] [--perception-pose truth|odometry=" + perceptionPoseName(o.perception_pose) + "]";
 }
 
+void followArgs(Args& args, StationOptions& o) {
+  o.follow_hold_driving_cycles = args.num("follow-hold", o.follow_hold_driving_cycles, 0.0, 10.0);
+}
+
 void controllerArgs(Args& args, const std::string& command, control::ControllerOptions& o) {
   using namespace control;
   // A controller file first, then the options given one by one on top of it.

@@ -10,6 +10,7 @@
 
 #include "app/cli/cli.h"
 #include "app/station/evaluation_pipeline.h"
+#include "app/station/station.h"
 #include "control/walking_controller.h"
 #include "sim/world.h"
 
@@ -74,6 +75,11 @@ void controllerArgs(Args& args, const std::string& command, control::ControllerO
 // The options that give o's controller options (those controllerArgs reads, in full precision) to
 // another ebba command.
 std::vector<std::string> controllerArgList(const control::ControllerOptions& o);
+
+// --follow-hold C (0 .. 10): the step cycles the trajectory follower holds each command for while
+// no experience is kept (StationOptions::follow_hold_driving_cycles; recording and learning hold
+// follow_hold_cycles, 2). Throws InputError naming the option.
+void followArgs(Args& args, StationOptions& o);
 
 // "quickstep" or "exact".
 std::string stepperName(sim::Stepper s);

@@ -259,6 +259,7 @@ void EvaluationPipeline::update(double time_s, double dt, const sim::SensorReadi
   if (controller.completedCycles() != last_cycle_count_) {
     last_cycle_count_ = controller.completedCycles();
     const adaptation::PerformanceValues p = evaluator_.finishCycle();
+    last_cycle_p_ = p;
     const adaptation::Context z = cycle_context_.context();
     cycle_context_.reset();
     const double duration = time_s - cycle_start_time_;

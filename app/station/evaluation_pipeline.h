@@ -102,6 +102,10 @@ class EvaluationPipeline {
   static double motionDirection(double vx, double vy);
   long long cyclesEvaluated() const { return cycles_; }
   long long cyclesDiscarded() const { return discarded_; }
+  // Every completed step cycle, evaluated or discarded (its behavior changed), and the features
+  // of the latest one: what the robot did, for scoring a run whose behavior keeps changing.
+  long long cyclesCompleted() const { return cycles_ + discarded_; }
+  const adaptation::PerformanceValues& lastCyclePerformance() const { return last_cycle_p_; }
   void reset();
 
  private:
@@ -127,6 +131,7 @@ class EvaluationPipeline {
   double cycle_start_time_ = 0.0;
   long long last_cycle_count_ = 0;
   long long cycles_ = 0, discarded_ = 0;
+  adaptation::PerformanceValues last_cycle_p_;
   // Sensed perception.
   adaptation::SurfaceMap map_;
   adaptation::LegOdometry odometry_;

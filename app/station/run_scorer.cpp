@@ -80,7 +80,7 @@ RunScorer::RunScorer(const Station& station)
     : RunScorer(runLimits(*station.scenario().track, *station.scenario().robot),
                 station.follower().length()) {
   failures_at_start_ = station.status().failures;
-  seen_experiences_ = station.experiencesEvaluated();
+  seen_cycles_ = station.evaluation().cyclesCompleted();
 }
 
 void RunScorer::sample(const Station& station) {
@@ -92,10 +92,14 @@ void RunScorer::sample(const Station& station) {
   s.distance_to_path_m = p.distance;
   s.path_s_m = p.s;
   s.power_w = station.evaluation().instantPower();
-  // Stability: the mean dsa of the evaluated step cycles (thesis 5.3.1: the average dsa).
-  if (station.experiencesEvaluated() != seen_experiences_ && station.lastExperience()) {
-    seen_experiences_ = station.experiencesEvaluated();
-    s.cycle_dsa_deg = station.lastExperience()->p[6];
+  // Stability: the mean dsa of the step cycles walked (thesis 5.3.1: the average dsa). Every
+  // completed cycle counts, the ones whose behavior changed too: those are not evaluated as
+  // experiences, but a run whose configurator adapts at every cycle walked them all the same
+  // (counting only the evaluated ones scored such a run 0 %, or by its few unchanged cycles).
+  const EvaluationPipeline& ev = station.evaluation();
+  if (ev.cyclesCompleted() != seen_cycles_) {
+    seen_cycles_ = ev.cyclesCompleted();
+    s.cycle_dsa_deg = ev.lastCyclePerformance().dsa;
   }
   s.failures = station.status().failures - failures_at_start_;
   s.path_done = station.status().path_done;

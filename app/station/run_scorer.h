@@ -36,7 +36,7 @@ struct RunSample {
   double distance_to_path_m = 0.0;      // of the robot's base
   double path_s_m = 0.0;                // arc length of the base's projection onto the path
   double power_w = 0.0;                 // the evaluation's power feature (eq. 3.14); NaN: none
-  std::optional<double> cycle_dsa_deg;  // mean dsa of a step cycle evaluated in this period
+  std::optional<double> cycle_dsa_deg;  // mean dsa of a step cycle completed in this period
   int failures = 0;                     // since the start of the run
   bool path_done = false;
   bool commanded = false;  // a non-zero velocity command is in force
@@ -52,7 +52,7 @@ struct RunScores {
   double energy_wh = 0.0;                  // spent while the run was under way
   double wh_per_m = 0.0;                   // energy per metre of path covered (NaN: no progress)
   double mean_power_w = 0.0;               // while under way (NaN: never under way)
-  double mean_dsa_deg = 0.0;               // of the evaluated step cycles (NaN: none)
+  double mean_dsa_deg = 0.0;               // of the step cycles walked (NaN: none)
   std::optional<double> efficiency_power;  // percent, the power variant (robot's power_w)
   nlohmann::json json() const;
   // The inverse of json() (null numbers read as NaN); throws nlohmann's errors on a missing
@@ -116,7 +116,7 @@ class RunScorer {
   double first_time_s_ = std::numeric_limits<double>::quiet_NaN();
   double last_time_s_ = std::numeric_limits<double>::quiet_NaN();
   // Station adapter state.
-  long long seen_experiences_ = 0;
+  long long seen_cycles_ = 0;
   int failures_at_start_ = 0;
 };
 

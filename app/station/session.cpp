@@ -32,7 +32,17 @@ Session::Session(const Scenario& scenario, const SessionOptions& options)
   loadHistory();
   if (options_.recording) setRecording(true);
   if (options_.mode != Mode::Manual) setMode(options_.mode);
+  updateEvaluating();
   publishView();
+}
+
+void Session::updateEvaluating() {
+  // Experiences are kept when recorded, or learned by the configurator that drives (and
+  // --wait-for-evaluation needs them evaluated): only then must the follower hold its commands
+  // for whole evaluation cycles.
+  const bool learning =
+      isAutonomous(mode_) && (options_.autonomous.learn || options_.autonomous.wait_for_evaluation);
+  station_->setEvaluating(recording_ || learning);
 }
 
 Session::~Session() {
@@ -75,6 +85,7 @@ void Session::apply(const SessionCommand& c) {
             options_.autonomous.learn = x.on;
             if (cbr_) cbr_->setLearning(x.on);
             if (model_) model_->setLearning(x.on);
+            updateEvaluating();
           },
           [&](const command::SetPrioritization& x) {
             x.prioritization.validate();
@@ -124,6 +135,7 @@ void Session::setRecording(bool on) {
     options_.recorder.label = recorder_->options().label;
   }
   recording_ = on;
+  updateEvaluating();
 }
 
 AutonomousMode& Session::configurator(Mode m) {
@@ -160,6 +172,7 @@ void Session::setMode(Mode m) {
   // sources the configurator's choice stands until it infers again.
   station_->setConfiguratorDrives(isAutonomous(m) &&
                                   options_.autonomous.velocity_source != VelocitySource::Eq39);
+  updateEvaluating();
 }
 
 void Session::closeRun() {
@@ -243,6 +256,7 @@ void Session::finishRun(RunRecord r) {
           nlohmann::json{{"seed", options_.station.sim.seed},
                          {"prioritization", prio_.name},
                          {"k", options_.autonomous.k},
+                         {"merge", adaptation::toString(options_.autonomous.merge)},
                          {"context_exponent", options_.autonomous.context_exponent.value_or(
                                                   lib.effectiveContextExponent())},
                          {"learn", options_.autonomous.learn},

@@ -180,6 +180,8 @@ class Session {
   void onExperience(const adaptation::Experience& e);
   void setMode(Mode m);
   void setRecording(bool on);
+  // Station::setEvaluating from recording, the mode and learning.
+  void updateEvaluating();
   void closeRun();
   RunRecord currentRun() const;
   void finishRun(RunRecord r);

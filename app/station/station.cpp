@@ -108,6 +108,10 @@ void Station::resetToNearestPathPoint() {
   input_.joint_position = scenario_.robot->stand_pose;
   was_tipped_ = false;
   belly_time_ = 0.0;
+  // The command held from before the failure was meant for where the robot was (off the path,
+  // turning back to it): set back onto the path, the follower's next command is taken at once
+  // (it had kept turning a robot placed on the path, heading along it, away from it again).
+  follow_changed_at_ = -1e9;
 }
 
 void Station::restartAtStart() {
@@ -128,6 +132,13 @@ void Station::restartAtStart() {
   publishSnapshot();
 }
 
+double Station::followHold() const {
+  const double cycles =
+      evaluating_ ? options_.follow_hold_cycles : options_.follow_hold_driving_cycles;
+  return cycles * controller_->appliedBehavior()[control::Param::t_cycle] +
+         options_.control.blend_time_s;
+}
+
 bool Station::checkTipOver() {
   const sim::BaseState& b = status_.base;
   const Eigen::Vector3d rpy = b.rpy() * rad2deg(1.0);
@@ -141,9 +152,7 @@ void Station::controlStep() {
   status_.base = sim_->robot().groundTruth();
   if (status_.following) {
     const double yaw = status_.base.rpy().z();
-    const double hold =
-        options_.follow_hold_cycles * controller_->appliedBehavior()[control::Param::t_cycle] +
-        options_.control.blend_time_s;
+    const double hold = followHold();
     follower_->setCommandHold(hold);  // commands are held this long: keeps the heading loop stable
     control::VelocityCommand c = follower_->command(status_.base.position.head<2>(), yaw);
     status_.path_done = follower_->done();

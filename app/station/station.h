@@ -34,8 +34,15 @@ struct StationOptions {
   double follow_vrot_step_deg = 2.0;  // deg/s
   // A follower command is held at least this many step cycles (plus the blend), so that its
   // behavior can be evaluated before the next correction (the thesis' operators were told the
-  // same, 4.4.2).
+  // same, 4.4.2): while experiences are evaluated for keeping (Station::setEvaluating: recording,
+  // learning).
   double follow_hold_cycles = 2.0;
+  // The same while nothing is kept (an autonomous run without learning, a fixed behavior
+  // walked for its score): the heading loop is tighter. Measured on `indoor` and `outdoor` with
+  // the case-based configurator (README, Measured figures): at 2 cycles the robot strayed
+  // 0.4 m off the path onto the edges of the 35 deg ramps and fell 5 times in 10 runs, at 0.5
+  // cycles none.
+  double follow_hold_driving_cycles = 0.5;
   // The base body resting on the terrain this long counts as a failure (a brush does not).
   double belly_contact_s = 0.5;
   // A failure (tip-over, or leaving the track's bounds) sets the robot back, standing, to the
@@ -103,6 +110,13 @@ class Station {
   // Manual driving: velocity command through the inverse of eq. 3.9; zero stops (stop logic).
   std::vector<control::ClampReport> setVelocity(const control::VelocityCommand& v);
   void setFollowPath(bool on);
+  // Whether the experiences evaluated now are kept (recorded or learned): the follower's commands
+  // are then held follow_hold_cycles, else follow_hold_driving_cycles. True from the start.
+  void setEvaluating(bool on) { evaluating_ = on; }
+  bool evaluating() const { return evaluating_; }
+  // The hold of the follower's commands in force (s): the hold in cycles of the applied t_cycle,
+  // plus the blend.
+  double followHold() const;
   // A configurator chooses the behavior (autonomous modes): velocity commands then set only the
   // command and the walking state, not the step lengths (the configurator's choice stands).
   void setConfiguratorDrives(bool on);
@@ -174,6 +188,7 @@ class Station {
   control::Behavior manual_behavior_;  // the operator's behavior (velocity parts set by commands)
   control::VelocityCommand applied_velocity_;
   bool configurator_drives_ = false;
+  bool evaluating_ = true;
   StationStatus status_;
   int control_every_ = 10;
   long long physics_steps_ = 0;

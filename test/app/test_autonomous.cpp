@@ -140,18 +140,14 @@ TEST(Autonomous, ModelBasedQuadrupedFollowsAVelocityProfile) {
 
 // The shipped demo knowledge over the DRC course's 0.1 m step (thesis 5.3): the case-based
 // configurator, given the two scripted operators' knowledge (the shipped demo library), chooses
-// other behaviors than the defaults, and completes the step without a failure on every one of five
-// seeds, as the empty library (the default tripod) does. Whether the knowledge also walks more
-// stably is a property of the trajectories, not yet of the knowledge (issue: adaptation that
-// pays), so the leads are recorded, not asserted. Measured (gcc Release): with the library
-// recorded at the rigid physics and the hexapod at it, seeds 1-5, stability 51.7 / 90.7 / 52.5 /
-// 68.7 / 20.7 % against 17.6 / 56.3 / 0.0 / 30.2 / 36.5 % (median lead +34.4 points), while the
-// clang build walked other trajectories from the same seeds and lost (-19.3). With the library
-// recorded at the hexapod's own physics (robot.yaml) and run at it, the knowledge loses on every
-// seed: overall 50.0 % against 63.0 / 58.6 / 60.9 / 57.6 / 58.2 %, its stability unmeasured (0 %:
-// not one cycle evaluated, the hybrid step lengths change with the follower's command in every
-// cycle) and its merge of the flat operator's tripods with the climbing operator's gait 0.5
-// (phase_shift 0.17) keeping the centre of mass outside the support polygon (ssm -0.07 m).
+// other behaviors than the defaults, completes the step without a failure on every one of five
+// seeds, as the empty library (the default tripod) does, and scores higher overall (median of the
+// five leads). That lead needs the same-gait merge (MergeRule::SameGait): measured (gcc Release,
+// the hexapod's physics), the knowledge scores 70.3 / 69.2 / 69.6 / 68.7 / 71.3 % against
+// 59.7 / 62.9 / 58.8 / 61.3 / 63.2 % (median lead +8.1 points), while eq. 5.7 over all gaits
+// (`--merge all`) merged the flat operator's tripods with the climbing operator's gait 0.5 into
+// phase_shift 0.17 (the centre of mass outside the support polygon) and scored 57.0 - 64.9 %
+// (median 59.6, below the empty library's 61.3).
 TEST(Autonomous, CaseBasedOverAStepWithTheDemoKnowledgeCompletesIt) {
   const std::string cli = EBBA_CLI;
   const std::string demo = (tmpDir() / "ebba_auto_demo.ebba").string();
@@ -195,4 +191,5 @@ TEST(Autonomous, CaseBasedOverAStepWithTheDemoKnowledgeCompletesIt) {
   };
   RecordProperty("median_stability_lead", std::to_string(median(stability_lead)));
   RecordProperty("median_overall_lead", std::to_string(median(overall_lead)));
+  EXPECT_GT(median(overall_lead), 3.0) << "the knowledge does not pay over the step";
 }

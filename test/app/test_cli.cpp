@@ -312,6 +312,16 @@ TEST(Cli, WalkTraceHasARowPerControlPeriodEndingWhereTheReportEnds) {
       "walk --robot hexapod --track flat --velocity 0.1,0,0 --duration 1 --gravity-com-rate -1");
   EXPECT_EQ(rate.status, 2) << rate.out;
   EXPECT_NE(rate.out.find("--gravity-com-rate"), std::string::npos) << rate.out;
+  // The follower's hold while nothing is recorded: checked, and named in the report.
+  const Result hold =
+      run("walk --robot hexapod --track flat --follow-path --duration 1 "
+          "--follow-hold 11");
+  EXPECT_EQ(hold.status, 2) << hold.out;
+  EXPECT_NE(hold.out.find("--follow-hold: 11 is out of range"), std::string::npos) << hold.out;
+  const Result held =
+      run("walk --robot hexapod --track flat --follow-path --duration 1 --follow-hold 1.5");
+  ASSERT_EQ(held.status, 0) << held.out;
+  EXPECT_EQ(nlohmann::json::parse(held.out)["follow_hold_cycles"], 1.5);
   const Result tuned =
       run("walk --robot hexapod --track flat --velocity 0.1,0,0 --duration 1 --attitude-gain 0 "
           "--gravity-com-rate 2");

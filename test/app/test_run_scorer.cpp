@@ -3,6 +3,7 @@
 // failure handling as the scores see it (a tipped robot counts once, is set back, walks on).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -268,4 +269,69 @@ TEST(Station, ATippedRobotCountsOneFailureIsSetBackAndWalksOn) {
   EXPECT_EQ(s.failures, 1);
   EXPECT_NEAR((s.accuracy + s.efficiency + s.stability + 100.0 * s.progress) / 4.0 - s.overall,
               RunScorer::kFailurePenaltyPoints, 1e-9);
+}
+
+// Stability is the mean dsa of every step cycle walked (5.3.1), the ones whose behavior changed
+// and which are therefore not evaluated as experiences too: a configurator that adapts at every
+// cycle is scored by what the robot did, not 0 % for want of evaluated cycles.
+TEST(RunScorer, StabilityCountsTheCyclesWhoseBehaviorChanged) {
+  Station st(loadScenario("hexapod", "flat"));
+  RunScorer scorer(st);
+  st.setVelocity({0.1, 0.0, 0.0});
+  control::Behavior b = st.controller().commandedBehavior();
+  const double z0 = b[control::Param::body_shift_z];
+  long long cycles = st.evaluation().cyclesCompleted();
+  double dsa_sum = 0.0;
+  int dsa_n = 0, changes = 0;
+  for (int i = 0; i < 30000; ++i) {  // 30 s
+    ASSERT_TRUE(st.step());
+    if (i % st.controlEvery() != 0) continue;
+    scorer.sample(st);
+    if (st.evaluation().cyclesCompleted() != cycles) {
+      cycles = st.evaluation().cyclesCompleted();
+      dsa_sum += st.evaluation().lastCyclePerformance().dsa;
+      ++dsa_n;
+      // A new body height in every cycle: none of them is constant.
+      b[control::Param::body_shift_z] = z0 + ((++changes % 2) ? 0.01 : -0.01);
+      st.setBehavior(b);
+    }
+  }
+  ASSERT_GE(dsa_n, 6);
+  EXPECT_EQ(st.experiencesEvaluated(), 0);  // every cycle discarded
+  EXPECT_EQ(st.evaluation().cyclesDiscarded(), dsa_n);
+  const RunScores s = scorer.scores();
+  ASSERT_TRUE(std::isfinite(s.mean_dsa_deg));
+  EXPECT_NEAR(s.mean_dsa_deg, dsa_sum / dsa_n, 1e-9);
+  EXPECT_GT(s.mean_dsa_deg, 5.0);  // a walking hexapod, not the 0 of no cycle
+  EXPECT_NEAR(s.stability, 100.0 * std::clamp(s.mean_dsa_deg / 30.0, 0.0, 1.0), 1e-9);
+}
+
+// After a failure the robot is set back onto the path, heading along it: the follower's next
+// command is taken at once, not the one held from before (which turned it back towards the
+// path and would turn the set-back robot off it again).
+TEST(Station, ASetBackRobotTakesTheFollowersNextCommandAtOnce) {
+  Station st(loadScenario("hexapod", "flat"));
+  st.setFollowPath(true);
+  ASSERT_TRUE(st.run(4.0));
+  // Upright 0.4 m left of the path, heading 40 deg away from it: the follower turns it right.
+  const Eigen::Vector3d at(st.status().base.position.x(), 0.4, 0.3);
+  Eigen::Isometry3d off = Eigen::Isometry3d::Identity();
+  off.translation() = at;
+  off.linear() = Eigen::AngleAxisd(40.0 * M_PI / 180.0, Eigen::Vector3d::UnitZ()).matrix();
+  st.simulation().robot().setPose(off, st.scenario().robot->stand_pose);
+  ASSERT_TRUE(st.run(6.0));
+  ASSERT_EQ(st.status().failures, 0);
+  ASSERT_LT(st.status().command.vrot * 180.0 / M_PI, -5.0) << "not turning back to the path";
+  // Tipped onto its side there: one failure, set back onto the path.
+  Eigen::Isometry3d tipped = Eigen::Isometry3d::Identity();
+  tipped.translation() = st.status().base.position;
+  tipped.linear() = Eigen::AngleAxisd(100.0 * M_PI / 180.0, Eigen::Vector3d::UnitX()).matrix();
+  st.simulation().robot().setPose(tipped, st.scenario().robot->stand_pose);
+  for (int i = 0; i < 50 && st.status().failures == 0; ++i) ASSERT_TRUE(st.step());
+  ASSERT_EQ(st.status().failures, 1);
+  ASSERT_NEAR(st.status().base.position.y(), 0.0, 0.05);
+  ASSERT_TRUE(st.run(0.05));
+  // On the path, heading along it: hardly any turn (the held command was below -5 deg/s).
+  EXPECT_LT(std::fabs(st.status().command.vrot) * 180.0 / M_PI, 2.5);
+  EXPECT_GT(st.status().command.vx, 0.05);
 }

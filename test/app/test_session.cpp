@@ -393,3 +393,61 @@ TEST(Session, CommandsPostedFromAnotherThreadReachTheRunningStation) {
   EXPECT_GE(s.view()->error_count, 1);
   EXPECT_FALSE(s.view()->error.empty());
 }
+
+// The follower holds its commands for whole evaluation cycles only while experiences are kept
+// (recorded, or learned by the configurator that drives); otherwise for half a cycle, which keeps
+// the robot closer to the path. Both holds are kept between the command changes of a drive.
+TEST(Session, TheFollowerHoldsItsCommandsLongerWhileExperiencesAreKept) {
+  SessionOptions o;
+  o.library = tempLibrary("hold_" + std::to_string(::getpid()));
+  o.recorder.operator_name = "hold";
+  Session s(loadScenario("hexapod", "flat"), o);
+  const Station& st = s.station();
+  const StationOptions& so = st.options();
+  const auto holdOf = [&](double cycles) {
+    return cycles * st.controller().appliedBehavior()[control::Param::t_cycle] +
+           so.control.blend_time_s;
+  };
+  EXPECT_FALSE(st.evaluating());
+  EXPECT_DOUBLE_EQ(st.followHold(), holdOf(so.follow_hold_driving_cycles));
+  s.apply(command::SetRecording{true});
+  EXPECT_TRUE(st.evaluating());
+  EXPECT_DOUBLE_EQ(st.followHold(), holdOf(so.follow_hold_cycles));
+  EXPECT_GT(holdOf(so.follow_hold_cycles), holdOf(so.follow_hold_driving_cycles) + 1.0);
+
+  // The shortest time between two command changes of the follower over the flat track's turn
+  // (with the default t_cycle 2 s and the blend of 2 s: 6 s recorded, 3 s driven).
+  const auto shortestChange = [&](double seconds) {
+    control::VelocityCommand last = st.status().command;
+    double changed_at = -1.0, shortest = 1e9;
+    s.drive(st.time() + seconds, false, [&](Session&) {
+      const control::VelocityCommand& c = st.status().command;
+      if (c.vx != last.vx || c.vrot != last.vrot) {
+        const bool stop = c.vx == 0.0 && c.vrot == 0.0;  // at the path's end: not held
+        if (changed_at >= 0.0 && !stop) shortest = std::min(shortest, st.time() - changed_at);
+        changed_at = st.time();
+        last = c;
+      }
+    });
+    return shortest;
+  };
+  s.apply(command::FollowPath{true});
+  const double recorded = shortestChange(60.0);
+  EXPECT_GE(recorded, holdOf(so.follow_hold_cycles) - 0.02);
+  EXPECT_GT(s.view()->recorded, 5);  // whole cycles of one behavior were evaluated and kept
+
+  s.apply(command::SetRecording{false});
+  EXPECT_FALSE(st.evaluating());
+  s.apply(command::ResetToPath{});
+  const double driven = shortestChange(30.0);
+  EXPECT_GE(driven, holdOf(so.follow_hold_driving_cycles) - 0.02);
+  EXPECT_LT(driven, holdOf(so.follow_hold_cycles) - 0.5) << "the short hold was never used";
+
+  // The case-based configurator: learning keeps experiences, driving alone does not.
+  s.apply(command::SetMode{Mode::CaseBased});
+  EXPECT_FALSE(st.evaluating());
+  s.apply(command::SetLearning{true});
+  EXPECT_TRUE(st.evaluating());
+  s.apply(command::SetLearning{false});
+  EXPECT_FALSE(st.evaluating());
+}
