@@ -261,7 +261,11 @@ ExperimentOutcome FixedVsAdaptive::run(ExperimentHarness& h) const {
                      {"perception_pose", perceptionPoseName(options_.evaluation.perception_pose)},
                      // The configurators' defaults that runOne() uses (AutonomousOptions).
                      {"model_posterior", adaptation::toString(AutonomousOptions{}.model_posterior)},
-                     {"context_exponent", context_exponent}},
+                     {"context_exponent", context_exponent},
+                     // The merge rule and the follower's hold runOne() uses (the defaults); runs
+                     // stored before they were inputs were scored with the earlier rules.
+                     {"merge", adaptation::toString(AutonomousOptions{}.merge)},
+                     {"follow_hold_cycles", StationOptions{}.follow_hold_driving_cycles}},
                     std::string(kindName(entries_[e].kind)) + " " + entries_[e].name + " seed " +
                         std::to_string(seed)};
     if (!thesisController) j.input["controller"] = controller;

@@ -51,6 +51,8 @@ nlohmann::json runProfile(const nlohmann::json& in) {
     so.autonomous.model_posterior = adaptation::parseSogprPosterior(
         in.at("model_posterior").get<std::string>(), "cbr-vs-model: model_posterior");
     so.autonomous.context_exponent = in.at("context_exponent").get<double>();
+    so.autonomous.merge =
+        adaptation::parseMergeRule(in.at("merge").get<std::string>(), "cbr-vs-model: merge");
     so.mode = in.at("mode") == "model" ? Mode::ModelBased : Mode::CaseBased;
     Session session(loadScenario(in.at("robot"), in.at("track")), so);
     Station& station = session.station();
@@ -169,7 +171,8 @@ class CbrVsModel : public Experiment {
           {"k", 3},  // 7.1: "K = 3"
           // Stored with the run: `ebba run --model-posterior`'s default.
           {"model_posterior", adaptation::toString(AutonomousOptions{}.model_posterior)},
-          {"context_exponent", contextExponent},  // the knowledge base's
+          {"context_exponent", contextExponent},                       // the knowledge base's
+          {"merge", adaptation::toString(AutonomousOptions{}.merge)},  // `ebba run --merge`'s
           {"seed", seed},
           {"max_time_s", maxTime(r, 110.0)},  // the profile's 110 s unless shorter
           {"after_training_runs", after},     // of the library the run starts from

@@ -99,6 +99,8 @@ nlohmann::json runAutonomous(const nlohmann::json& input) {
   so.autonomous.learn = false;
   so.autonomous.k = a.k;
   so.autonomous.context_exponent = a.context_exponent;
+  so.autonomous.merge = adaptation::parseMergeRule(a.merge, "experiment: merge");
+  so.station.follow_hold_driving_cycles = a.follow_hold_cycles;
   so.autonomous.model_posterior =
       adaptation::parseSogprPosterior(a.model_posterior, "experiment: model_posterior");
   so.prioritization = adaptation::Prioritization::preset(a.prioritization);

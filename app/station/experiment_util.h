@@ -65,6 +65,11 @@ struct AutonomousSpec {
   // posterior (`ebba run --model-posterior`) and the case-based context exponent.
   std::string model_posterior = adaptation::toString(AutonomousOptions{}.model_posterior);
   std::optional<double> context_exponent;  // none: the library's (libraryContextExponent)
+  // The case-based merge rule and the follower's hold (StationOptions::follow_hold_driving_cycles)
+  // as `ebba run` has them by default; runs stored before they were inputs lack them and are run
+  // again (they were scored with the earlier rules, README: Measured figures).
+  std::string merge = adaptation::toString(AutonomousOptions{}.merge);
+  double follow_hold_cycles = StationOptions{}.follow_hold_driving_cycles;
 
   // The input of a run; the context exponent resolved, so that a stored run is not taken for one
   // over a library whose exponent changed since.
@@ -80,7 +85,9 @@ struct AutonomousSpec {
             {"max_velocity", max_velocity},
             {"model_posterior", model_posterior},
             {"context_exponent",
-             context_exponent ? *context_exponent : libraryContextExponent(library)}};
+             context_exponent ? *context_exponent : libraryContextExponent(library)},
+            {"merge", merge},
+            {"follow_hold_cycles", follow_hold_cycles}};
   }
   static AutonomousSpec fromJson(const nlohmann::json& j) {
     AutonomousSpec s;
@@ -95,6 +102,8 @@ struct AutonomousSpec {
     s.max_velocity = j.at("max_velocity").get<double>();
     s.model_posterior = j.at("model_posterior").get<std::string>();
     s.context_exponent = j.at("context_exponent").get<double>();
+    s.merge = j.at("merge").get<std::string>();
+    s.follow_hold_cycles = j.at("follow_hold_cycles").get<double>();
     return s;
   }
 };

@@ -286,6 +286,9 @@ TEST(ExperimentCli, PrioritizationAndFixedVsAdaptiveRunEndToEnd) {
     EXPECT_EQ(r.at("input").at("model_posterior"), "sparse");
     // Not given: the library's, and this one has none (eq. 5.2).
     EXPECT_EQ(r.at("input").at("context_exponent").get<double>(), 1.0);
+    // And the merge rule and the follower's hold the runs used (`ebba run`'s defaults).
+    EXPECT_EQ(r.at("input").at("merge"), "same-gait");
+    EXPECT_EQ(r.at("input").at("follow_hold_cycles").get<double>(), 0.5);
   }
   EXPECT_EQ(seen.size(), 10u);
 
