@@ -382,7 +382,8 @@ RobotDescription loadRobotDescription(const std::string& dir) {
   const YamlNode y = YamlNode::loadFile(r.yaml_file);
   y.requireKnownKeys({"name", "description", "urdf", "base_link", "legs", "stand_pose",
                       "stand_height", "servo", "physics", "power", "scoring", "sensors", "contact",
-                      "collision_meshes", "tip_over", "behavior", "features", "library"});
+                      "collision_meshes", "tip_over", "follower", "behavior", "features",
+                      "library"});
   r.name = y["name"].asString();
   r.description = y.get("description", "");
   loadUrdfInto((fs::path(dir) / y["urdf"].asString()).string(), robotPackagePath(), r);
@@ -493,6 +494,13 @@ RobotDescription loadRobotDescription(const std::string& dir) {
     t.requireKnownKeys({"max_roll_deg", "max_pitch_deg"});
     r.max_roll_deg = t.get("max_roll_deg", r.max_roll_deg);
     r.max_pitch_deg = t.get("max_pitch_deg", r.max_pitch_deg);
+  }
+  if (y.has("follower")) {
+    const YamlNode f = y["follower"];
+    f.requireKnownKeys({"hold_cycles"});
+    r.follow_hold_cycles = f.get("hold_cycles", r.follow_hold_cycles);
+    if (!(r.follow_hold_cycles >= 0.0 && r.follow_hold_cycles <= 10.0))
+      f["hold_cycles"].fail("must be 0 .. 10 step cycles");
   }
   for (const char* k : {"behavior", "features", "library"}) {
     if (y.has(k)) r.extra.emplace(k, y[k]);

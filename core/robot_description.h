@@ -210,6 +210,11 @@ struct RobotDescription {
   ContactSpec foot_contact, body_contact;
   MeshCollision mesh_collision = MeshCollision::Trimesh;
   double max_roll_deg = 50.0, max_pitch_deg = 50.0;
+  // robot.yaml `follower: {hold_cycles}`: the step cycles the trajectory follower holds each of
+  // its commands for while no experience is kept (app StationOptions::follow_hold_driving_cycles
+  // when that is unset; 0 .. 10). Each command change blends the behavior anew: a robot that
+  // falls more when its commands change often declares a longer hold.
+  double follow_hold_cycles = 0.5;
   // Sections read by higher layers (behavior schema, feature limits), kept as parsed YAML.
   std::map<std::string, YamlNode> extra;
 

@@ -464,6 +464,9 @@ def build_quadruped():
             "the ground standing), pitched 35 deg down: the image sees the ground from 0.40 m to 1.63 m ahead of "
             "the sensor, just beyond the front feet."],
         tip_over=(45, 45),
+        # Measured (README, ebba run: the follower's hold): on drc the case-based quadruped fell
+        # 6 times in 5 seeds with its commands held half a step cycle, once with 2 cycles.
+        follow_hold_cycles=2,
         # The 19 behavior parameters as (min, max, default): thesis Table 7.1 (Charlie) where it
         # gives them, except step_length_z (0.1-0.4 m there; this model's legs are 0.44 m long,
         # so 0.04-0.2 m) and the lower end of body_shift_z: Table 7.1's 0.40 - 0.44 m is the
@@ -849,6 +852,11 @@ def yaml_text(rb):
           "tip_over:",
           "  max_roll_deg: %d" % e["tip_over"][0],
           "  max_pitch_deg: %d" % e["tip_over"][1],
+]
+    if "follow_hold_cycles" in e:
+        o += ["follower:                  # the trajectory follower's hold while nothing is kept",
+              "  hold_cycles: %s           # step cycles per command (default 0.5)" % fy(e["follow_hold_cycles"])]
+    o += [
           "behavior:                  # thesis Appendix, 19 parameters: [min, max, default]"]
     for name, lo, hi, default in e["behavior"]:
         o.append("  %s: [%s, %s, %s]" % (name, fy(lo), fy(hi), fy(default)))
@@ -1308,6 +1316,16 @@ scoring:
 Without a `power` section the robot spends nothing (test robots). Errors name the file, the line and the
 field, e.g. `robot.yaml:57: field 'power.drives': driven joint 'fl_coxa' has no drive class`; the former
 `copper_loss_w_per_nm2` is rejected with a pointer to `power.drives`.
+
+### `robot.yaml`: the follower's hold (`follower`)
+
+`follower: {hold_cycles: C}` (0 - 10, default 0.5) is how many step cycles the trajectory follower holds each
+of its commands for (plus the behavior blend) while no experience is kept: autonomous runs without learning
+and fixed behaviors walked for their score (`ebba run`, `ebba walk --follow-path`, `ebba experiment`).
+Recording and learning always hold 2 cycles, so that whole cycles of one behavior are evaluated, and
+`--follow-hold C` overrides the robot's. Each command change blends the behavior anew; the hexapod keeps the
+default, and the quadruped declares 2: on `drc` its case-based runs fell 6 times in 5 seeds at 0.5 cycles and
+once at 2 (the main README, *The follower's hold*).
 
 ### `robot.yaml`: mesh collisions (`collision_meshes`)
 

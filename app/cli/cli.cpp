@@ -228,6 +228,10 @@ void Args::finish() const {
   for (const auto& [k, used] : used_) {
     if (!used) throw InputError(command_ + ": unknown option --" + k);
   }
+  if (!positional_allowed_ && !positional_.empty()) {
+    throw InputError(command_ + ": unexpected argument '" + positional_.front() +
+                     "' (options start with --)");
+  }
 }
 
 void writeReportFile(const std::string& path, const std::string& text) {

@@ -67,7 +67,11 @@ class Args {
   std::vector<double> numList(const std::string& name, const std::string& def, double min,
                               double max);
   std::vector<std::string> positional() const { return positional_; }
-  // Call after reading every option: any option not consumed is an error.
+  // The command takes positional arguments (kb merge's FROM libraries): finish() lets them be.
+  void allowPositional() { positional_allowed_ = true; }
+  // Call after reading every option: any option not consumed is an error, and so is a positional
+  // argument unless allowed (a value without its option, or a flag given a value, would
+  // otherwise be ignored without a word).
   void finish() const;
 
  private:
@@ -75,6 +79,7 @@ class Args {
   std::map<std::string, std::string> values_;
   std::map<std::string, bool> used_;
   std::vector<std::string> positional_;
+  bool positional_allowed_ = false;
 };
 
 // Writes a report (JSON text) to `path` and checks the stream after closing it, so a full disk

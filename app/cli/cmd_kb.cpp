@@ -362,6 +362,7 @@ int kbList(Args& args) {
 
 int kbMerge(Args& args) {
   const std::string into = args.required("into");
+  args.allowPositional();
   args.finish();
   const auto from = args.positional();
   if (from.empty()) throw InputError("kb merge: name at least one library to merge FROM");

@@ -156,8 +156,7 @@ nlohmann::json compute(const RunRequest& r, bool& diverged) {
       {"profile", profile ? profile->report(station) : nlohmann::json::array()},
       {"behaviors", behaviors},
       {"controller", controllerJson(r.session.station.control)},
-      {"follow_hold_cycles", station.evaluating() ? station.options().follow_hold_cycles
-                                                  : station.options().follow_hold_driving_cycles},
+      {"follow_hold_cycles", station.followHoldCycles()},
       {"physics", physicsJson(*so.station.sim.physics)},
   };
   // A run that stopped short of the end of the path (--max-time, a profile's end) joins the
@@ -208,7 +207,7 @@ EBBA_COMMAND(
     "         [--prio PRESET|FILE]\n"
     "         [--profile FILE.yaml] [--seed N] [--report out.json] [--trace out.csv]\n"
     "         [--max-time S=600]\n"
-    "         [--max-velocity VX=0.1] [--follow-hold C=0.5] [--setup sim] [--operator NAME]\n"
+    "         [--max-velocity VX=0.1] [--follow-hold C] [--setup sim] [--operator NAME]\n"
     "         [--optimizer cmaes|pso] [--no-uncertainty] [--model-posterior targets|sparse]\n"
     "         [--velocity-source experience|eq39|hybrid] [--live S]\n"
     "         [--perception sensed|ground-truth] [--perception-pose truth|odometry]\n"
@@ -227,7 +226,8 @@ EBBA_COMMAND(
     "  --merge: case-based, which of the k best cases eq. 5.7 merges: those of the best\n"
     "    case's gait (same-gait, the default: phase_shift within 0.1; README) or all.\n"
     "  --follow-hold C: each follower command is held C step cycles plus the blend while\n"
-    "    nothing is kept (with --learn or --wait-for-evaluation: 2, whole evaluated cycles).\n"
+    "    nothing is kept (default: the robot's, robot.yaml follower: hold_cycles, 0.5;\n"
+    "    with --learn or --wait-for-evaluation: 2, whole evaluated cycles).\n"
     "  --live S: the current scores on stderr every S seconds of simulated time.\n"
     "  --trace: one CSV row per control period, as ebba walk --trace writes it.",
     cmdRun);

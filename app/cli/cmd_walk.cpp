@@ -107,7 +107,7 @@ nlohmann::json compute(const WalkRequest& r, bool& diverged) {
   out["track"] = sc.track->name;
   out["seed"] = r.seed;
   out["mode"] = r.follow ? "follow-path" : "velocity";
-  if (r.follow) out["follow_hold_cycles"] = station.options().follow_hold_driving_cycles;
+  if (r.follow) out["follow_hold_cycles"] = station.followHoldCycles();
   out["wall_time_s"] = wall;
   out["real_time_factor"] = wall > 0.0 ? station.time() / wall : 0.0;
   out["diverged"] = station.diverged();
@@ -135,7 +135,7 @@ int cmdWalk(const std::vector<std::string>& argv) {
 EBBA_COMMAND("walk", "walk a track at a velocity or along its path; prints JSON",
              "ebba walk --robot R --track T [--behavior default|FILE.yaml]\n"
              "          (--velocity vx,vy,vrot | --follow-path [--max-velocity VX=0.1]\n"
-             "          [--follow-hold C=0.5])\n"
+             "          [--follow-hold C])\n"
              "          [--duration S=30] [--seed N=0] [--report out.json] [--trace out.csv]\n"
              "          [--no-edr] [--edr-inhibition axes|corner] [--lift-guard S=0]\n"
              "          [--lift-guard-margin M=0.02] [--attitude-gain K=0.25]\n"
@@ -143,7 +143,8 @@ EBBA_COMMAND("walk", "walk a track at a velocity or along its path; prints JSON"
              "          [--perception sensed|ground-truth] [--perception-pose truth|odometry]\n"
              "          [PHYSICS: --physics robot|rigid, --step ... as ebba sim --help]\n"
              "  --follow-hold C: each follower command is held C step cycles plus the blend\n"
-             "  (2 while recording: whole cycles of one behavior are evaluated).\n"
+             "  (default: the robot's, robot.yaml follower: hold_cycles, 0.5; 2 while\n"
+             "  recording: whole cycles of one behavior are evaluated).\n"
              "  vx, vy in m/s, vrot in deg/s. The step lengths and turn rate for the velocity\n"
              "  come from the inverse of eq. 3.9 at the behavior's t_cycle and t_shift.\n"
              "  --trace writes one CSV row per control period: t_s, x, y, z, roll_deg,\n"

@@ -147,7 +147,8 @@ std::string perceptionUsage() {
 }
 
 void followArgs(Args& args, StationOptions& o) {
-  o.follow_hold_driving_cycles = args.num("follow-hold", o.follow_hold_driving_cycles, 0.0, 10.0);
+  if (args.has("follow-hold"))
+    o.follow_hold_driving_cycles = args.num("follow-hold", 0.5, 0.0, 10.0);
 }
 
 void controllerArgs(Args& args, const std::string& command, control::ControllerOptions& o) {

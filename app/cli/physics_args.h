@@ -77,8 +77,9 @@ void controllerArgs(Args& args, const std::string& command, control::ControllerO
 std::vector<std::string> controllerArgList(const control::ControllerOptions& o);
 
 // --follow-hold C (0 .. 10): the step cycles the trajectory follower holds each command for while
-// no experience is kept (StationOptions::follow_hold_driving_cycles; recording and learning hold
-// follow_hold_cycles, 2). Throws InputError naming the option.
+// no experience is kept (StationOptions::follow_hold_driving_cycles; not given: the robot's,
+// robot.yaml `follower: hold_cycles`; recording and learning hold follow_hold_cycles, 2). Throws
+// InputError naming the option.
 void followArgs(Args& args, StationOptions& o);
 
 // "quickstep" or "exact".

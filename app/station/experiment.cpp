@@ -265,7 +265,7 @@ ExperimentOutcome FixedVsAdaptive::run(ExperimentHarness& h) const {
                      // The merge rule and the follower's hold runOne() uses (the defaults); runs
                      // stored before they were inputs were scored with the earlier rules.
                      {"merge", adaptation::toString(AutonomousOptions{}.merge)},
-                     {"follow_hold_cycles", StationOptions{}.follow_hold_driving_cycles}},
+                     {"follow_hold_cycles", scenario_.robot->follow_hold_cycles}},
                     std::string(kindName(entries_[e].kind)) + " " + entries_[e].name + " seed " +
                         std::to_string(seed)};
     if (!thesisController) j.input["controller"] = controller;

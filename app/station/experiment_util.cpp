@@ -4,12 +4,16 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
+#include <mutex>
 
 #include "adaptation/case_base.h"
 #include "adaptation/knowledge_base.h"
 #include "adaptation/prioritization.h"
 #include "app/station/session.h"
 #include "core/input_error.h"
+#include "core/resources.h"
+#include "core/robot_description.h"
 
 namespace ebba::app::experiment_util {
 
@@ -81,6 +85,18 @@ void requireLibrary(const Experiment& e, const ExperimentRequest& r) {
   }
 }
 
+double robotFollowHold(const std::string& robot) {
+  // Read once per robot and process: an experiment asks for every one of its runs.
+  static std::mutex mutex;
+  static std::map<std::string, double> holds;
+  std::lock_guard<std::mutex> lock(mutex);
+  const auto it = holds.find(robot);
+  if (it != holds.end()) return it->second;
+  const double h = loadRobotDescription(resolveRobotDir(robot)).follow_hold_cycles;
+  holds.emplace(robot, h);
+  return h;
+}
+
 double libraryContextExponent(const std::string& library) {
   if (library.empty()) return adaptation::kEq52ContextExponent;
   return adaptation::BehaviorLibrary::open(library).effectiveContextExponent();
@@ -100,7 +116,7 @@ nlohmann::json runAutonomous(const nlohmann::json& input) {
   so.autonomous.k = a.k;
   so.autonomous.context_exponent = a.context_exponent;
   so.autonomous.merge = adaptation::parseMergeRule(a.merge, "experiment: merge");
-  so.station.follow_hold_driving_cycles = a.follow_hold_cycles;
+  so.station.follow_hold_driving_cycles = a.follow_hold_cycles;  // set: fromJson reads it
   so.autonomous.model_posterior =
       adaptation::parseSogprPosterior(a.model_posterior, "experiment: model_posterior");
   so.prioritization = adaptation::Prioritization::preset(a.prioritization);

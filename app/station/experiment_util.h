@@ -51,6 +51,8 @@ void requireLibrary(const Experiment& e, const ExperimentRequest& r);
 // The case-based context exponent of a run over `library` when none is given: the library's
 // (BehaviorLibrary::contextExponent), else 1 (eq. 5.2; also for no library).
 double libraryContextExponent(const std::string& library);
+// The robot's follower hold while nothing is kept (robot.yaml `follower: hold_cycles`).
+double robotFollowHold(const std::string& robot);
 
 struct AutonomousSpec {
   std::string robot, track, library;
@@ -69,25 +71,26 @@ struct AutonomousSpec {
   // as `ebba run` has them by default; runs stored before they were inputs lack them and are run
   // again (they were scored with the earlier rules, README: Measured figures).
   std::string merge = adaptation::toString(AutonomousOptions{}.merge);
-  double follow_hold_cycles = StationOptions{}.follow_hold_driving_cycles;
+  std::optional<double> follow_hold_cycles;  // none: the robot's (robotFollowHold)
 
   // The input of a run; the context exponent resolved, so that a stored run is not taken for one
   // over a library whose exponent changed since.
   nlohmann::json json() const {
-    return {{"robot", robot},
-            {"track", track},
-            {"library", library},
-            {"mode", mode},
-            {"k", k},
-            {"prioritization", prioritization},
-            {"seed", seed},
-            {"max_time_s", max_time_s},
-            {"max_velocity", max_velocity},
-            {"model_posterior", model_posterior},
-            {"context_exponent",
-             context_exponent ? *context_exponent : libraryContextExponent(library)},
-            {"merge", merge},
-            {"follow_hold_cycles", follow_hold_cycles}};
+    return {
+        {"robot", robot},
+        {"track", track},
+        {"library", library},
+        {"mode", mode},
+        {"k", k},
+        {"prioritization", prioritization},
+        {"seed", seed},
+        {"max_time_s", max_time_s},
+        {"max_velocity", max_velocity},
+        {"model_posterior", model_posterior},
+        {"context_exponent",
+         context_exponent ? *context_exponent : libraryContextExponent(library)},
+        {"merge", merge},
+        {"follow_hold_cycles", follow_hold_cycles ? *follow_hold_cycles : robotFollowHold(robot)}};
   }
   static AutonomousSpec fromJson(const nlohmann::json& j) {
     AutonomousSpec s;

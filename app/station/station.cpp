@@ -132,10 +132,14 @@ void Station::restartAtStart() {
   publishSnapshot();
 }
 
+double Station::followHoldCycles() const {
+  return evaluating_
+             ? options_.follow_hold_cycles
+             : options_.follow_hold_driving_cycles.value_or(scenario_.robot->follow_hold_cycles);
+}
+
 double Station::followHold() const {
-  const double cycles =
-      evaluating_ ? options_.follow_hold_cycles : options_.follow_hold_driving_cycles;
-  return cycles * controller_->appliedBehavior()[control::Param::t_cycle] +
+  return followHoldCycles() * controller_->appliedBehavior()[control::Param::t_cycle] +
          options_.control.blend_time_s;
 }
 

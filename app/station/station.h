@@ -38,11 +38,12 @@ struct StationOptions {
   // learning).
   double follow_hold_cycles = 2.0;
   // The same while nothing is kept (an autonomous run without learning, a fixed behavior
-  // walked for its score): the heading loop is tighter. Measured on `indoor` and `outdoor` with
-  // the case-based configurator (README, Measured figures): at 2 cycles the robot strayed
-  // 0.4 m off the path onto the edges of the 35 deg ramps and fell 5 times in 10 runs, at 0.5
-  // cycles none.
-  double follow_hold_driving_cycles = 0.5;
+  // walked for its score): the heading loop is tighter. Unset: the robot's (robot.yaml
+  // `follower: hold_cycles`, 0.5 unless it declares another). Measured on `indoor` and
+  // `outdoor` with the case-based hexapod (README, ebba run): at 2 cycles it strayed 0.4 m off
+  // the path onto the edges of the 35 deg ramps and fell 5 times in 10 runs, at 0.5 cycles
+  // none; the quadruped on `drc` fell 6 times in 5 runs at 0.5 and once at 2, and declares 2.
+  std::optional<double> follow_hold_driving_cycles;
   // The base body resting on the terrain this long counts as a failure (a brush does not).
   double belly_contact_s = 0.5;
   // A failure (tip-over, or leaving the track's bounds) sets the robot back, standing, to the
@@ -117,6 +118,9 @@ class Station {
   // The hold of the follower's commands in force (s): the hold in cycles of the applied t_cycle,
   // plus the blend.
   double followHold() const;
+  // The hold in step cycles in force: follow_hold_cycles while evaluating, else the driving one
+  // (the option's or the robot's).
+  double followHoldCycles() const;
   // A configurator chooses the behavior (autonomous modes): velocity commands then set only the
   // command and the walking state, not the step lengths (the configurator's choice stands).
   void setConfiguratorDrives(bool on);

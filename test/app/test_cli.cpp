@@ -312,6 +312,17 @@ TEST(Cli, WalkTraceHasARowPerControlPeriodEndingWhereTheReportEnds) {
       "walk --robot hexapod --track flat --velocity 0.1,0,0 --duration 1 --gravity-com-rate -1");
   EXPECT_EQ(rate.status, 2) << rate.out;
   EXPECT_NE(rate.out.find("--gravity-com-rate"), std::string::npos) << rate.out;
+  // A value without its option, or a flag given a value, is an error naming it (it was ignored:
+  // `--follow-hold 2 0.5` walked at 2 and said nothing of the 0.5).
+  const Result stray =
+      run("walk --robot hexapod --track flat --follow-path --duration 1 --follow-hold 2 0.5");
+  EXPECT_EQ(stray.status, 2) << stray.out;
+  EXPECT_NE(stray.out.find("walk: unexpected argument '0.5'"), std::string::npos) << stray.out;
+  const Result flagValue =
+      run("walk --robot hexapod --track flat --velocity 0.1,0,0 --duration 1 --no-edr yes");
+  EXPECT_EQ(flagValue.status, 2) << flagValue.out;
+  EXPECT_NE(flagValue.out.find("walk: unexpected argument 'yes'"), std::string::npos)
+      << flagValue.out;
   // The follower's hold while nothing is recorded: checked, and named in the report.
   const Result hold =
       run("walk --robot hexapod --track flat --follow-path --duration 1 "

@@ -409,11 +409,14 @@ TEST(Session, TheFollowerHoldsItsCommandsLongerWhileExperiencesAreKept) {
            so.control.blend_time_s;
   };
   EXPECT_FALSE(st.evaluating());
-  EXPECT_DOUBLE_EQ(st.followHold(), holdOf(so.follow_hold_driving_cycles));
+  EXPECT_FALSE(so.follow_hold_driving_cycles);  // the robot's
+  EXPECT_DOUBLE_EQ(st.scenario().robot->follow_hold_cycles, 0.5);
+  EXPECT_DOUBLE_EQ(st.followHoldCycles(), 0.5);
+  EXPECT_DOUBLE_EQ(st.followHold(), holdOf(0.5));
   s.apply(command::SetRecording{true});
   EXPECT_TRUE(st.evaluating());
   EXPECT_DOUBLE_EQ(st.followHold(), holdOf(so.follow_hold_cycles));
-  EXPECT_GT(holdOf(so.follow_hold_cycles), holdOf(so.follow_hold_driving_cycles) + 1.0);
+  EXPECT_GT(holdOf(so.follow_hold_cycles), holdOf(0.5) + 1.0);
 
   // The shortest time between two command changes of the follower over the flat track's turn
   // (with the default t_cycle 2 s and the blend of 2 s: 6 s recorded, 3 s driven).
@@ -440,7 +443,7 @@ TEST(Session, TheFollowerHoldsItsCommandsLongerWhileExperiencesAreKept) {
   EXPECT_FALSE(st.evaluating());
   s.apply(command::ResetToPath{});
   const double driven = shortestChange(30.0);
-  EXPECT_GE(driven, holdOf(so.follow_hold_driving_cycles) - 0.02);
+  EXPECT_GE(driven, holdOf(0.5) - 0.02);
   EXPECT_LT(driven, holdOf(so.follow_hold_cycles) - 0.5) << "the short hold was never used";
 
   // The case-based configurator: learning keeps experiences, driving alone does not.

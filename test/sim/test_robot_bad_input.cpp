@@ -299,6 +299,29 @@ TEST_F(BadRobot, PhysicsSectionSetsTheRobotsPhysics) {
   EXPECT_FALSE(sim::robotPhysics(loadRobotDescription(resolveRobotDir("quadruped"))).warm_start);
 }
 
+// robot.yaml's `follower: hold_cycles`: the trajectory follower's hold while nothing is kept.
+// 0.5 step cycles unless the robot declares another (the quadruped: 2); bad values name the field.
+TEST_F(BadRobot, FollowerHoldIsTheRobotsAndChecked) {
+  const std::string base = yaml_;
+  ASSERT_EQ(load(), "");
+  EXPECT_DOUBLE_EQ(desc_.follow_hold_cycles, 0.5);
+  yaml_ = base + "follower:\n  hold_cycles: 1.5\n";
+  ASSERT_EQ(load(), "");
+  EXPECT_DOUBLE_EQ(desc_.follow_hold_cycles, 1.5);
+  EXPECT_DOUBLE_EQ(loadRobotDescription(resolveRobotDir("quadruped")).follow_hold_cycles, 2.0);
+  EXPECT_DOUBLE_EQ(loadRobotDescription(resolveRobotDir("hexapod")).follow_hold_cycles, 0.5);
+  for (const auto& [section, expect] : std::vector<std::pair<std::string, std::string>>{
+           {"  hold_cycles: 11\n", "field 'follower.hold_cycles': must be 0 .. 10 step cycles"},
+           {"  hold_cycles: -1\n", "must be 0 .. 10"},
+           {"  hold_cycles: long\n", "follower.hold_cycles"},
+           {"  hold: 2\n", "unknown field 'follower.hold'"}}) {
+    yaml_ = base + "follower:\n" + section;
+    const std::string e = load();
+    EXPECT_NE(e.find("robot.yaml:"), std::string::npos) << section << " -> " << e;
+    EXPECT_NE(e.find(expect), std::string::npos) << section << " -> " << e;
+  }
+}
+
 TEST_F(BadRobot, PhysicsErrorsNameTheField) {
   struct Case {
     std::string section, expect;

@@ -101,6 +101,8 @@ contact:                   # normal softness as a spring-damper: stiffness N/m, 
 tip_over:
   max_roll_deg: 45
   max_pitch_deg: 45
+follower:                  # the trajectory follower's hold while nothing is kept
+  hold_cycles: 2.0           # step cycles per command (default 0.5)
 behavior:                  # thesis Appendix, 19 parameters: [min, max, default]
   body_rot_roll: [-0.2, 0.2, 0.0]
   body_rot_pitch: [-0.2, 0.2, 0.0]
