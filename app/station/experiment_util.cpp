@@ -116,7 +116,9 @@ nlohmann::json runAutonomous(const nlohmann::json& input) {
   so.autonomous.k = a.k;
   so.autonomous.context_exponent = a.context_exponent;
   so.autonomous.merge = adaptation::parseMergeRule(a.merge, "experiment: merge");
-  so.station.follow_hold_driving_cycles = a.follow_hold_cycles;  // set: fromJson reads it
+  // The stored input always names the hold (the robot's, resolved when the run was made), so the
+  // run walks at the hold it is stored under even if the robot's robot.yaml changes later.
+  so.station.follow_hold_driving_cycles = a.follow_hold_cycles;
   so.autonomous.model_posterior =
       adaptation::parseSogprPosterior(a.model_posterior, "experiment: model_posterior");
   so.prioritization = adaptation::Prioritization::preset(a.prioritization);
