@@ -42,7 +42,7 @@ double readWeight(const YamlNode& n) {
 
 const std::vector<std::string>& Prioritization::presetNames() {
   static const std::vector<std::string> names = {"path_following", "efficiency", "stability",
-                                                 "vibration", "accuracy"};
+                                                 "vibration",      "accuracy",   "scores"};
   return names;
 }
 
@@ -60,6 +60,11 @@ Prioritization Prioritization::preset(const std::string& name) {
     set(p.w, PF::ssm, 0.0);
     set(p.w, PF::epd, 0.0);
     set(p.w, PF::vibration, 0.0);
+  } else if (name == "scores") {
+    // The features behind the run's scores (5.3.1): the velocities behind position accuracy as
+    // in Table 5.2, and dsa (stability) and epd (efficiency) weighed as much as velocity_x.
+    set(p.w, PF::dsa, 1.0);
+    set(p.w, PF::epd, 1.0);
   } else {
     throw InputError("unknown prioritization preset '" + name +
                      "' (presets: " + joinText(presetNames()) + ")");

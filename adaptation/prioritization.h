@@ -22,6 +22,8 @@ struct Prioritization {
   //  stability       as path_following with w_ssm 1.0 (5.3.3)
   //  vibration       as path_following with w_vibe 1.0 (7.2 vib_prio)
   //  accuracy        as path_following with w_ssm, w_epd, w_vibe 0 (7.2 acc_prio)
+  //  scores          as path_following with w_dsa 1.0 and w_epd 1.0: EBBA's, ranking by the
+  //                  features behind the run's scores (5.3.1: accuracy, efficiency, stability)
   // InputError listing the presets for another name.
   static Prioritization preset(const std::string& name);
   static const std::vector<std::string>& presetNames();

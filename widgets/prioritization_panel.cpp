@@ -37,18 +37,18 @@ std::vector<PrioritizationPreset> PrioritizationPanel::builtinPresets() {
   // w_epd = 0.1, w_vibe = 0.1. Thesis 5.3.3 derives the efficiency and stability weightings by
   // raising w_epd resp. w_ssm to 1.0; the vibration weighting does the same for w_vibe, and the
   // accuracy weighting of 7.2 (acc_prio) keeps only the velocity weights (w_ssm = w_epd =
-  // w_vibe = 0). The same table as adaptation::Prioritization::preset (a GUI test compares).
+  // w_vibe = 0). EBBA's scores weighting ranks by the features behind the run's scores (5.3.1):
+  // w_dsa = w_epd = 1.0 on top of Table 5.2. The same table as adaptation::Prioritization::preset
+  // (a GUI test compares).
   const Weights path = {0.8, 0.2, 1.0, 0.0, 0.0, 0.1, 0.0, 0.0, 0.1, 0.1};
-  Weights efficiency = path, stability = path, vibration = path, accuracy = path;
+  Weights efficiency = path, stability = path, vibration = path, accuracy = path, scores = path;
   efficiency[8] = 1.0;
   stability[5] = 1.0;
   vibration[9] = 1.0;
   accuracy[5] = accuracy[8] = accuracy[9] = 0.0;
-  return {{"path_following", path},
-          {"efficiency", efficiency},
-          {"stability", stability},
-          {"vibration", vibration},
-          {"accuracy", accuracy}};
+  scores[6] = scores[8] = 1.0;
+  return {{"path_following", path}, {"efficiency", efficiency}, {"stability", stability},
+          {"vibration", vibration}, {"accuracy", accuracy},     {"scores", scores}};
 }
 
 PrioritizationPanel::PrioritizationPanel(const std::vector<FeatureSpec>& features, QWidget* parent)

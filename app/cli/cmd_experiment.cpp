@@ -45,6 +45,7 @@ const char* kUsage =
     "  knowledge bases (--library A.ebba,B.ebba); --seeds is its number of folds (5).\n"
     "ebba experiment fixed-vs-adaptive --robot R --track T --library FILE --out DIR\n"
     "                [--seeds N=3] [--jobs N=1] [--max-time S=600] [--max-velocity VX=0.1]\n"
+    "                [--prio PRESET|FILE] [--k 3] [--merge same-gait|all] [--follow-hold C]\n"
     "                [--quiet] [--perception sensed|ground-truth]\n"
     "                [--perception-pose truth|odometry] [--edr-inhibition axes|corner]\n"
     "                [--lift-guard S=0] [--lift-guard-margin M=0.02]\n"
@@ -57,6 +58,8 @@ const char* kUsage =
     "    library  the 3 best of the library's 10 most evaluated cases (screened at seed 1)\n"
     "    cbr      the case-based configurator over the library (as ebba run --mode cbr)\n"
     "    model    the model-based configurator over the library (as ebba run --mode model)\n"
+    "  --prio, --k and --merge are the configurators' (as ebba run's); --follow-hold is every\n"
+    "  run's (default: the robot's, robot.yaml follower: hold_cycles).\n"
     "  scored as ebba run scores (thesis 5.3.1). Writes DIR/summary.json, DIR/summary.md and\n"
     "  DIR/summary.png; progress on stderr. --jobs runs that many worker processes; the results\n"
     "  do not depend on it. Exit 4 if a run failed (diverged, a killed worker), 130 on Ctrl-C\n"
@@ -80,6 +83,12 @@ FixedVsAdaptiveRequest parse(const std::vector<std::string>& argv) {
   o.max_time_s = args.num("max-time", 600.0, 0.001, 86400.0);
   o.max_velocity = args.num("max-velocity", 0.1, 0.001, 2.0);
   o.progress = !args.flag("quiet");
+  o.prioritization =
+      adaptation::Prioritization::presetOrFile(args.str("prio", o.prioritization.name));
+  o.k = static_cast<int>(args.integer("k", o.k, 1, 50));
+  o.merge = adaptation::parseMergeRule(args.str("merge", adaptation::toString(o.merge)),
+                                       "experiment fixed-vs-adaptive: --merge");
+  if (args.has("follow-hold")) o.follow_hold_cycles = args.num("follow-hold", 0.5, 0.0, 10.0);
   perceptionArgs(args, "experiment", o.evaluation);
   controllerArgs(args, "experiment fixed-vs-adaptive", o.control);
   const PhysicsChoice physics = physicsArgs(args, "experiment fixed-vs-adaptive");

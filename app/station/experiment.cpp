@@ -29,6 +29,19 @@ double finiteOr(double v) {
   return std::isfinite(v) ? v : 0.0;
 }
 
+// A prioritization as the runs' inputs and the summary keep it: its name (a preset's or the
+// file it came from) and every weight by feature name.
+nlohmann::json prioritizationJson(const adaptation::Prioritization& p) {
+  nlohmann::json w = nlohmann::json::object(), wz = nlohmann::json::object();
+  for (int i = 0; i < adaptation::kPerformanceSize; ++i) {
+    w[adaptation::performanceInfo()[i].name] = p.w[i];
+  }
+  for (int i = 0; i < adaptation::kContextSize; ++i) {
+    wz[adaptation::contextInfo()[i].name] = p.w_z[i];
+  }
+  return {{"name", p.name}, {"w", w}, {"w_z", wz}};
+}
+
 }  // namespace
 
 const char* kindName(ExperimentKind k) {
@@ -188,6 +201,7 @@ ExperimentRunResult FixedVsAdaptive::runOne(size_t index, int seed) const {
   so.station.evaluation = options_.evaluation;
   so.station.control = options_.control;
   so.station.sim.physics = options_.physics;
+  so.station.follow_hold_driving_cycles = options_.follow_hold_cycles;
   so.create_library = false;
   so.store_runs = false;
   so.recording = false;
@@ -195,6 +209,9 @@ ExperimentRunResult FixedVsAdaptive::runOne(size_t index, int seed) const {
   if (!isFixed(entry.kind)) {
     so.library = options_.library;
     so.mode = entry.kind == ExperimentKind::Cbr ? Mode::CaseBased : Mode::ModelBased;
+    so.prioritization = options_.prioritization;
+    so.autonomous.k = options_.k;
+    so.autonomous.merge = options_.merge;
   }
   Session session(scenario_, so);
   Station& station = session.station();
@@ -246,6 +263,9 @@ ExperimentOutcome FixedVsAdaptive::run(ExperimentHarness& h) const {
   // The physics likewise, where they are not the defaults (the robot's own or the options').
   const nlohmann::json physics = physicsJson(physicsInUse());
   const bool defaultPhysics = physics == physicsJson(sim::PhysicsParams{});
+  const nlohmann::json prioritization = prioritizationJson(options_.prioritization);
+  const bool defaultPrioritization =
+      prioritization == prioritizationJson(adaptation::Prioritization::preset("path_following"));
   auto job = [&](size_t e, int seed) {
     ExperimentJob j{track + "-e" + std::to_string(e) + "-seed" + std::to_string(seed),
                     {{"entry", e},
@@ -262,12 +282,19 @@ ExperimentOutcome FixedVsAdaptive::run(ExperimentHarness& h) const {
                      // The configurators' defaults that runOne() uses (AutonomousOptions).
                      {"model_posterior", adaptation::toString(AutonomousOptions{}.model_posterior)},
                      {"context_exponent", context_exponent},
-                     // The merge rule and the follower's hold runOne() uses (the defaults); runs
-                     // stored before they were inputs were scored with the earlier rules.
-                     {"merge", adaptation::toString(AutonomousOptions{}.merge)},
-                     {"follow_hold_cycles", scenario_.robot->follow_hold_cycles}},
+                     // The merge rule and the follower's hold runOne() uses; runs stored
+                     // before they were inputs were scored with the earlier rules.
+                     {"merge", adaptation::toString(options_.merge)},
+                     {"follow_hold_cycles",
+                      options_.follow_hold_cycles.value_or(scenario_.robot->follow_hold_cycles)}},
                     std::string(kindName(entries_[e].kind)) + " " + entries_[e].name + " seed " +
                         std::to_string(seed)};
+    // The configurators' prioritization and K where they are not `ebba run`'s defaults, so
+    // that runs stored before they were options stay valid; a fixed behavior depends on neither.
+    if (!isFixed(entries_[e].kind)) {
+      if (!defaultPrioritization) j.input["prioritization"] = prioritization;
+      if (options_.k != AutonomousOptions{}.k) j.input["k"] = options_.k;
+    }
     if (!thesisController) j.input["controller"] = controller;
     if (!defaultPhysics) j.input["physics"] = physics;
     return j;
@@ -440,7 +467,12 @@ nlohmann::json FixedVsAdaptive::summary(const ExperimentOutcome& o) const {
                       {"failed_runs", failed},
                       {"library_screening", screening},
                       {"controller", controllerJson(options_.control)},
-                      {"physics", physicsJson(physicsInUse())}};
+                      {"physics", physicsJson(physicsInUse())},
+                      {"prioritization", prioritizationJson(options_.prioritization)},
+                      {"k", options_.k},
+                      {"merge", adaptation::toString(options_.merge)},
+                      {"follow_hold_cycles",
+                       options_.follow_hold_cycles.value_or(scenario_.robot->follow_hold_cycles)}};
   j["best_fixed"] = best ? nlohmann::json{{"name", entries_[best->entry].name},
                                           {"kind", kindName(entries_[best->entry].kind)},
                                           {"overall_median", best->overall_median()},
@@ -466,8 +498,11 @@ std::string FixedVsAdaptive::markdown(const ExperimentOutcome& o) const {
   s << "# Fixed vs adaptive: " << scenario_.robot->name << " on " << scenario_.track->name
     << "\n\n";
   s << "Seeds 1.." << N << ", at most " << options_.max_time_s << " s simulated per run; library "
-    << options_.library << " (" << library_cases_
-    << " cases). Scores: thesis 5.3.1 (overall in %).\n\n";
+    << options_.library << " (" << library_cases_ << " cases). Configurators: prioritization "
+    << options_.prioritization.name << ", K " << options_.k << ", merge "
+    << adaptation::toString(options_.merge) << "; the follower holds each command "
+    << options_.follow_hold_cycles.value_or(scenario_.robot->follow_hold_cycles)
+    << " step cycles. Scores: thesis 5.3.1 (overall in %).\n\n";
   s << "| kind | name | median overall | [min, max] | accuracy | efficiency | stability | "
        "completed | failures | median time (s) |\n";
   s << "|---|---|---|---|---|---|---|---|---|---|\n";

@@ -11,6 +11,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "adaptation/case_based_configurator.h"
+#include "adaptation/prioritization.h"
 #include "app/station/evaluation_pipeline.h"
 #include "app/station/experiment_chart.h"
 #include "app/station/experiment_harness.h"
@@ -48,6 +50,14 @@ struct ExperimentOptions {
   control::ControllerOptions control;
   // Every run's physics; unset, the robot's own (sim::robotPhysics: robot.yaml `physics:`).
   std::optional<sim::PhysicsParams> physics;
+  // The configurators' options, as `ebba run` takes them: the prioritization (Table 5.2 unless
+  // given), K of eq. 5.7 and the case-based merge rule.
+  adaptation::Prioritization prioritization = adaptation::Prioritization::preset("path_following");
+  int k = 3;
+  adaptation::MergeRule merge = adaptation::MergeRule::SameGait;
+  // Every run's follower hold in step cycles (fixed behaviors and configurators alike); unset,
+  // the robot's (robot.yaml follower: hold_cycles).
+  std::optional<double> follow_hold_cycles;
 };
 
 // One behavior or mode of the experiment (run once per seed).

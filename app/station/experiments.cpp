@@ -182,7 +182,9 @@ class PrioritizationStudy : public Experiment {
                   .string()
             : r.track;
     const int seeds = seedsFor(r, 2, 5);
-    const std::vector<std::string>& presets = adaptation::Prioritization::presetNames();
+    // The thesis' presets (Table 5.2 and its variants of 5.3.3 and 7.2), not EBBA's scores.
+    const std::vector<std::string> presets = {"path_following", "efficiency", "stability",
+                                              "vibration", "accuracy"};
     std::vector<ExperimentJob> jobs;
     for (const char* mode : {"cbr", "model"}) {
       for (size_t p = 0; p < presets.size(); ++p) {

@@ -496,6 +496,9 @@ TEST(Prioritization, PresetsFollowTheThesis) {
   EXPECT_EQ(Prioritization::preset("accuracy").w[5] + Prioritization::preset("accuracy").w[8] +
                 Prioritization::preset("accuracy").w[9],
             0.0);
+  // EBBA's scores preset: Table 5.2 with w_dsa and w_epd 1.0.
+  const Performance scores = {0.8, 0.2, 1.0, 0.0, 0.0, 0.1, 1.0, 0.0, 1.0, 0.1};
+  EXPECT_EQ(Prioritization::preset("scores").w, scores);
   for (const auto& n : Prioritization::presetNames()) {
     EXPECT_NO_THROW(Prioritization::preset(n).validate()) << n;
   }

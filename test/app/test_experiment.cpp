@@ -269,6 +269,71 @@ TEST(Experiment, EmptyLibraryHasNoLibraryKindAndStillRunsTheModes) {
   fs::remove_all(dir);
 }
 
+// --prio, --k and --merge reach the configurators and --follow-hold every run: the case-based
+// run of the experiment is `ebba run`'s with the same options, bit for bit, and the summary
+// names them.
+TEST(Experiment, TheConfiguratorsOptionsAreEbbaRunsAndNamed) {
+  const fs::path dir = scratch("options");
+  const std::string lib = recordLibrary(dir);
+  const std::string opts = " --prio scores --k 1 --merge all --follow-hold 1";
+  const CliResult given = runCli(experiment(lib, dir / "given", 1, 2, 12.0) + opts);
+  ASSERT_EQ(given.status, 0) << given.out;
+  const CliResult plain = runCli(experiment(lib, dir / "plain", 1, 2, 12.0));
+  ASSERT_EQ(plain.status, 0) << plain.out;
+  const json a = readJson(dir / "given" / "summary.json");
+  const json b = readJson(dir / "plain" / "summary.json");
+  EXPECT_EQ(a.at("prioritization").at("name"), "scores");
+  EXPECT_EQ(a.at("prioritization").at("w").at("dsa").get<double>(), 1.0);
+  EXPECT_EQ(a.at("prioritization").at("w").at("epd").get<double>(), 1.0);
+  EXPECT_EQ(a.at("k").get<int>(), 1);
+  EXPECT_EQ(a.at("merge"), "all");
+  EXPECT_EQ(a.at("follow_hold_cycles").get<double>(), 1.0);
+  // Not given: ebba run's defaults and the robot's hold.
+  EXPECT_EQ(b.at("prioritization").at("name"), "path_following");
+  EXPECT_EQ(b.at("k").get<int>(), 3);
+  EXPECT_EQ(b.at("merge"), "same-gait");
+  EXPECT_EQ(b.at("follow_hold_cycles").get<double>(), 0.5);
+  std::ifstream md(dir / "given" / "summary.md");
+  const std::string text((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("prioritization scores, K 1, merge all; the follower holds each command 1 "
+                      "step cycles"),
+            std::string::npos)
+      << text;
+
+  const auto runOf = [](const json& s, const std::string& name) {
+    for (const json& r : s.at("runs")) {
+      if (r.at("name") == name) return r;
+    }
+    ADD_FAILURE() << "no run " << name;
+    return json();
+  };
+  const auto run = [&](const std::string& extra, const std::string& report) {
+    const CliResult r =
+        runCli("run --robot hexapod --track " + kTrack + " --library " + lib +
+               " --mode cbr --seed 1 --max-time 12 --report " + (dir / report).string() + extra);
+    EXPECT_EQ(r.status, 0) << r.out;
+    return readJson(dir / report);
+  };
+  // The scores the summary keeps (its schema), to compare with a report's.
+  const auto scores = [](const json& r) {
+    json s;
+    for (const char* k :
+         {"accuracy", "efficiency", "stability", "failures", "completed", "overall"}) {
+      s[k] = r.at("scores").at(k);
+    }
+    return s.dump();
+  };
+  const json withOptions = run(opts, "given.json"), withDefaults = run("", "plain.json");
+  // The options change the case-based run (else the comparison below could not fail) ...
+  ASSERT_NE(scores(withOptions), scores(withDefaults));
+  // ... and the experiment's is ebba run's with the same options.
+  EXPECT_EQ(scores(runOf(a, "cbr")), scores(withOptions));
+  EXPECT_EQ(scores(runOf(b, "cbr")), scores(withDefaults));
+  // The hold is every run's: the default behavior follows the path otherwise.
+  EXPECT_NE(scores(runOf(a, "default")), scores(runOf(b, "default")));
+  fs::remove_all(dir);
+}
+
 TEST(Experiment, BadInputIsExit2NamingTheOptionOrFile) {
   const fs::path dir = scratch("bad");
   const std::string lib = (dir / "h.ebba").string();
@@ -293,6 +358,12 @@ TEST(Experiment, BadInputIsExit2NamingTheOptionOrFile) {
        "--edr-inhibition"},
       {base + " --robot hexapod --track flat --library " + lib + " --lift-guard -1",
        "--lift-guard"},
+      {base + " --robot hexapod --track flat --library " + lib + " --prio fastest", "fastest"},
+      {base + " --robot hexapod --track flat --library " + lib + " --k 0", "--k"},
+      {base + " --robot hexapod --track flat --library " + lib + " --merge tripod",
+       "--merge: unknown merge rule 'tripod'"},
+      {base + " --robot hexapod --track flat --library " + lib + " --follow-hold 11",
+       "--follow-hold"},
       {"experiment fixed-vs-adaptive --robot hexapod --track flat --library " + lib, "--out"},
       {"experiment nosuch --robot hexapod", "nosuch"},
   };
