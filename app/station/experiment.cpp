@@ -285,8 +285,7 @@ ExperimentOutcome FixedVsAdaptive::run(ExperimentHarness& h) const {
                      // The merge rule and the follower's hold runOne() uses; runs stored
                      // before they were inputs were scored with the earlier rules.
                      {"merge", adaptation::toString(options_.merge)},
-                     {"follow_hold_cycles",
-                      options_.follow_hold_cycles.value_or(scenario_.robot->follow_hold_cycles)}},
+                     {"follow_hold_cycles", followHoldInUse()}},
                     std::string(kindName(entries_[e].kind)) + " " + entries_[e].name + " seed " +
                         std::to_string(seed)};
     // The configurators' prioritization and K where they are not `ebba run`'s defaults, so
@@ -471,8 +470,7 @@ nlohmann::json FixedVsAdaptive::summary(const ExperimentOutcome& o) const {
                       {"prioritization", prioritizationJson(options_.prioritization)},
                       {"k", options_.k},
                       {"merge", adaptation::toString(options_.merge)},
-                      {"follow_hold_cycles",
-                       options_.follow_hold_cycles.value_or(scenario_.robot->follow_hold_cycles)}};
+                      {"follow_hold_cycles", followHoldInUse()}};
   j["best_fixed"] = best ? nlohmann::json{{"name", entries_[best->entry].name},
                                           {"kind", kindName(entries_[best->entry].kind)},
                                           {"overall_median", best->overall_median()},
@@ -501,8 +499,7 @@ std::string FixedVsAdaptive::markdown(const ExperimentOutcome& o) const {
     << options_.library << " (" << library_cases_ << " cases). Configurators: prioritization "
     << options_.prioritization.name << ", K " << options_.k << ", merge "
     << adaptation::toString(options_.merge) << "; the follower holds each command "
-    << options_.follow_hold_cycles.value_or(scenario_.robot->follow_hold_cycles)
-    << " step cycles. Scores: thesis 5.3.1 (overall in %).\n\n";
+    << followHoldInUse() << " step cycles. Scores: thesis 5.3.1 (overall in %).\n\n";
   s << "| kind | name | median overall | [min, max] | accuracy | efficiency | stability | "
        "completed | failures | median time (s) |\n";
   s << "|---|---|---|---|---|---|---|---|---|---|\n";

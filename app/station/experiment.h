@@ -104,6 +104,10 @@ class FixedVsAdaptive {
   sim::PhysicsParams physicsInUse() const {
     return options_.physics ? *options_.physics : sim::robotPhysics(*scenario_.robot);
   }
+  // The follower's hold every run uses (step cycles): the options' or the robot's own.
+  double followHoldInUse() const {
+    return options_.follow_hold_cycles.value_or(scenario_.robot->follow_hold_cycles);
+  }
   // Default, presets, the screened library cases, cbr, model, in that order.
   const std::vector<ExperimentEntry>& entries() const { return entries_; }
   bool libraryEmpty() const { return library_cases_ == 0; }
