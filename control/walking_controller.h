@@ -61,8 +61,11 @@ struct ControllerOptions {
   double height_compensation = 0.5;  // 1/s: EDR coordinator's body-height compensation rate
   // Share of the measured inclination error (eq. 3.10) that the frame transform of eq. 3.1
   // corrects: 0 is the open-loop posture, 1 expresses the foot targets in the measured body
-  // attitude (the legs on the low side extend, which rights the body).
-  double attitude_gain = 0.25;
+  // attitude (the legs on the low side extend, which rights the body). Off by default: on an
+  // incline correcting towards the stance feet's plane unloads the stance legs (on the DRC
+  // ramp a ripple gait stood on three of its five stance feet with the COM outside them), and
+  // on flat ground both robots walk as steadily without it (README: the attitude correction).
+  double attitude_gain = 0.0;
   // Stability controller's feedback on the gravity-projected COM (3.3.3): rate of the loop
   // (1/s, 0 switches it off) and the largest body shift it may command (m).
   double gravity_com_rate = 1.0;

@@ -49,7 +49,7 @@ const char* kUsage =
     "                [--quiet] [--perception sensed|ground-truth]\n"
     "                [--perception-pose truth|odometry] [--edr-inhibition axes|corner]\n"
     "                [--lift-guard S=0] [--lift-guard-margin M=0.02]\n"
-    "                [--attitude-gain K=0.25] [--gravity-com-rate R=1] [--controller FILE]\n"
+    "                [--attitude-gain K=0] [--gravity-com-rate R=1] [--controller FILE]\n"
     "                (those six: ebba walk --help)\n"
     "                [PHYSICS: --physics robot|rigid, --step ... as ebba sim --help]\n"
     "  Runs, each at seeds 1..N and following the track's path until its end or --max-time:\n"

@@ -36,7 +36,7 @@ const char* kUsage =
     "                 [--perception sensed|ground-truth] [--perception-pose truth|odometry]\n"
     "                 [--edr-inhibition axes|corner] [--lift-guard S=0] [--lift-guard-margin "
     "M=0.02]\n"
-    "                 [--attitude-gain K=0.25] [--gravity-com-rate R=1] [--controller FILE]\n"
+    "                 [--attitude-gain K=0] [--gravity-com-rate R=1] [--controller FILE]\n"
     "                 (the controller every pair walks with: ebba walk --help)\n"
     "       ebba kb generate ... --library FILE --slurm [--array N=10] [--partition P]\n"
     "                 [--time HH:MM:SS] [--cpus-per-task C=1] [--slurm-dir DIR=FILE.slurm]\n"

@@ -98,7 +98,7 @@ EBBA_COMMAND(
     "            [--seed N=0] [--setup sim] [--label L] [--session S]\n"
     "            [--perception sensed|ground-truth] [--perception-pose truth|odometry]\n"
     "            [--edr-inhibition axes|corner] [--lift-guard S=0] [--lift-guard-margin M]\n"
-    "            [--attitude-gain K=0.25] [--gravity-com-rate R=1] [--controller FILE]\n"
+    "            [--attitude-gain K=0] [--gravity-com-rate R=1] [--controller FILE]\n"
     "            [PHYSICS: --physics robot|rigid, --step ... as ebba sim --help]\n"
     "  The controller options as ebba walk --help gives them (default: the thesis').\n"
     "  The schedule (YAML): drive: follow-path|velocity, velocity: [vx, vy, vrot_deg_s],\n"

@@ -177,11 +177,11 @@ KnowledgeGeneration::KnowledgeGeneration(const GenerationOptions& options)
   if (!options_.physics) options_.physics = sim::robotPhysics(*base_.robot);
   behaviors_ = generator_.behaviors(options_.seed);
   const auto& g = generator_.grid();
-  // The controller options take part only where they are not the thesis' controller, so that
-  // the keys of libraries generated before they existed stay valid.
+  // The controller options take part only where they are not the controller walked before
+  // they existed (keylessController()), so that the keys of libraries generated then stay valid.
   const nlohmann::json ctrl = controllerJson(options_.control);
   const std::string ctrlKey =
-      ctrl == controllerJson(control::ControllerOptions{}) ? "" : "controller " + ctrl.dump() + "|";
+      ctrl == controllerJson(keylessController()) ? "" : "controller " + ctrl.dump() + "|";
   // The physics likewise: a pair walked with another step, other sweeps, another velocity loop
   // or the warm start is another pair (kept beside the first, never taken for it).
   // Keys compare with the rigid setting, not with the robot's physics: a library generated

@@ -259,7 +259,7 @@ ExperimentOutcome FixedVsAdaptive::run(ExperimentHarness& h) const {
   // The controller's options beyond the thesis join the runs' inputs only when they are not the
   // thesis' controller, so that runs stored before they existed stay valid.
   const nlohmann::json controller = controllerJson(options_.control);
-  const bool thesisController = controller == controllerJson(control::ControllerOptions{});
+  const bool thesisController = controller == controllerJson(keylessController());
   // The physics likewise, where they are not the defaults (the robot's own or the options').
   const nlohmann::json physics = physicsJson(physicsInUse());
   const bool defaultPhysics = physics == physicsJson(sim::PhysicsParams{});

@@ -178,6 +178,7 @@ class CbrVsModel : public Experiment {
           {"after_training_runs", after},     // of the library the run starts from
           {"library", trained(mode, after)},
           {"library_out", train ? trained(mode, after + 1) : ""}};
+      addWalkingController(in);
       const std::string key =
           train ? mode + "-train-" + std::to_string(after + 1)
                 : mode + "-after-" + std::to_string(after) + "-seed" + std::to_string(seed);

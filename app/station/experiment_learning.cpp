@@ -105,13 +105,14 @@ class LearningExperiment : public Experiment {
       std::vector<ExperimentJob> batch;
       for (int c = 1; c <= chains; ++c) {
         if (broken[static_cast<size_t>(c)]) continue;
-        const nlohmann::json in = {{"robot", robot},
-                                   {"track", track},
-                                   {"seed", c},
-                                   {"session", s},
-                                   {"max_time_s", maxTime},
-                                   {"library", library(c, s - 1)},
-                                   {"library_out", library(c, s)}};
+        nlohmann::json in = {{"robot", robot},
+                             {"track", track},
+                             {"seed", c},
+                             {"session", s},
+                             {"max_time_s", maxTime},
+                             {"library", library(c, s - 1)},
+                             {"library_out", library(c, s)}};
+        addWalkingController(in);
         const std::string key = "seed" + std::to_string(c) + "-session-" + std::to_string(s);
         batch.push_back({key, in, key});
       }

@@ -106,17 +106,17 @@ class OperatorsStudy : public Experiment {
       for (const std::string& st : styles()) {
         const std::string key = std::string(course) + "-" + st;
         libOf[key] = libs + "/" + key + ".ebba";
-        rec.push_back(
-            {"record-" + key,
-             {{"robot", robot},
-              {"track", course},
-              {"operator", st},
-              {"schedule",
-               (schedules / (key.substr(0, key.find('-')) + "_" + st + ".yaml")).string()},
-              {"seed", 1},
-              {"max_time_s", r.max_time_s},  // 0: the schedule's duration
-              {"library_out", libOf[key]}},
-             "record " + key});
+        nlohmann::json in = {
+            {"robot", robot},
+            {"track", course},
+            {"operator", st},
+            {"schedule",
+             (schedules / (key.substr(0, key.find('-')) + "_" + st + ".yaml")).string()},
+            {"seed", 1},
+            {"max_time_s", r.max_time_s},  // 0: the schedule's duration
+            {"library_out", libOf[key]}};
+        addWalkingController(in);
+        rec.push_back({"record-" + key, in, "record " + key});
       }
     }
     const auto recorded = h.run(rec, runRecording, recordingSummary);

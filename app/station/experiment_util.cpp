@@ -17,6 +17,11 @@
 
 namespace ebba::app::experiment_util {
 
+void addWalkingController(nlohmann::json& input) {
+  const nlohmann::json c = controllerJson(control::ControllerOptions{});
+  if (c != controllerJson(keylessController())) input["controller"] = c;
+}
+
 std::string fmt2(double v) {
   if (!std::isfinite(v)) return "-";
   char b[64];

@@ -54,6 +54,11 @@ double libraryContextExponent(const std::string& library);
 // The robot's follower hold while nothing is kept (robot.yaml `follower: hold_cycles`).
 double robotFollowHold(const std::string& robot);
 
+// The walking controller an experiment's runs walk with (the defaults), as "controller" in a
+// run's input where it is not keylessController() (app/station/station.h): a run stored before
+// the default attitude gain went from 0.25 to 0 is run again, never taken for today's.
+void addWalkingController(nlohmann::json& input);
+
 struct AutonomousSpec {
   std::string robot, track, library;
   std::string mode = "cbr";  // cbr | model
@@ -76,7 +81,7 @@ struct AutonomousSpec {
   // The input of a run; the context exponent resolved, so that a stored run is not taken for one
   // over a library whose exponent changed since.
   nlohmann::json json() const {
-    return {
+    nlohmann::json j = {
         {"robot", robot},
         {"track", track},
         {"library", library},
@@ -91,6 +96,8 @@ struct AutonomousSpec {
          context_exponent ? *context_exponent : libraryContextExponent(library)},
         {"merge", merge},
         {"follow_hold_cycles", follow_hold_cycles ? *follow_hold_cycles : robotFollowHold(robot)}};
+    addWalkingController(j);
+    return j;
   }
   static AutonomousSpec fromJson(const nlohmann::json& j) {
     AutonomousSpec s;

@@ -18,13 +18,21 @@ nlohmann::json physicsJson(const sim::PhysicsParams& p) {
           {"sweep_order", p.sweep_order == sim::SweepOrder::Trunk ? "trunk" : "creation"}};
 }
 
+control::ControllerOptions keylessController() {
+  control::ControllerOptions o;
+  o.attitude_gain = 0.25;
+  o.gravity_com_rate = 1.0;
+  return o;
+}
+
 nlohmann::json controllerJson(const control::ControllerOptions& o) {
   nlohmann::json j = {{"edr_inhibition", control::edrInhibitionName(o.edr_inhibition)},
                       {"lift_guard_s", o.lift_guard_s},
                       {"lift_guard_margin", o.lift_guard_margin}};
-  // The two feedback gains came later: named only where they differ from the defaults, so that
-  // the pair keys of libraries generated before them (which hold this object) stay the same.
-  const control::ControllerOptions d;
+  // The two feedback gains came later: named only where they differ from the values walked
+  // before they were options, so that the pair keys of libraries generated before them (which
+  // hold this object) stay the same. Today's default attitude gain (0) is named.
+  const control::ControllerOptions d = keylessController();
   if (o.attitude_gain != d.attitude_gain) j["attitude_gain"] = o.attitude_gain;
   if (o.gravity_com_rate != d.gravity_com_rate) j["gravity_com_rate"] = o.gravity_com_rate;
   return j;

@@ -59,8 +59,15 @@ struct StationOptions {
 
 // The walking controller's options beyond the thesis, as the reports of walk, run and
 // fixed-vs-adaptive give them: {edr_inhibition, lift_guard_s, lift_guard_margin} and, where
-// they are not the defaults, attitude_gain and gravity_com_rate.
+// they are not those of keylessController(), attitude_gain and gravity_com_rate.
 nlohmann::json controllerJson(const control::ControllerOptions& o);
+
+// The controller that stored pairs and runs without a controller in their keys walked with:
+// the thesis' controller with the feedback gains as they were before they were options
+// (attitude gain 0.25, COM feedback 1/s). A generated pair or an experiment's run names its
+// controller where it is not this one, so that what was stored under the former default
+// attitude gain is never taken for a walk with today's (0).
+control::ControllerOptions keylessController();
 
 // The physics a run simulated at, as the reports give them: {step_s, iterations, stepper,
 // servo_damping, sor, warm_start, sweep_order}.

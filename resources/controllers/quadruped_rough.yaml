@@ -11,9 +11,10 @@ edr_inhibition: corner
 # A due lift waits up to 1 s while the staying feet do not hold the gravity-projected COM (3.3.3):
 # with the thesis' controller the quadruped tips over on the ridge of inclined bricks.
 lift_guard_s: 1.0
-# No attitude correction in the frame transform of eq. 3.1: correcting a quarter of the
-# inclination error (the default, tuned with the hexapod) asks the front legs for more than their
-# reach where the ramp's plateau ends, and the robot tips over there.
+# No attitude correction in the frame transform of eq. 3.1 (the default since it was found to
+# unload the stance legs on inclines; kept here so that the file stands on its own): correcting a
+# quarter of the inclination error asks the front legs for more than their reach where the
+# ramp's plateau ends, and the robot tips over there.
 attitude_gain: 0.0
 # The COM feedback on the gravity projection twice as fast as the default (1/s): with the
 # attitude correction off it is what keeps the body over the feet on the inclines.

@@ -300,9 +300,10 @@ TEST(Cli, WalkTraceHasARowPerControlPeriodEndingWhereTheReportEnds) {
   EXPECT_NE(guard.out.find("--lift-guard: 11 is out of range"), std::string::npos) << guard.out;
   EXPECT_EQ(report["controller"]["lift_guard_s"], 0.0);       // off unless asked for
   EXPECT_EQ(report["controller"]["edr_inhibition"], "axes");  // the thesis' rule unless asked for
-  // The feedback gains are named where they are not the defaults (the pair keys of libraries
-  // generated before them hold this object), and checked like the others.
-  EXPECT_FALSE(report["controller"].contains("attitude_gain"));
+  // The feedback gains are named where they are not those walked before they were options (the
+  // pair keys of libraries generated before them hold this object), and checked like the
+  // others: today's default attitude gain (0, not the 0.25 of then) is named.
+  EXPECT_EQ(report["controller"]["attitude_gain"], 0.0);
   EXPECT_FALSE(report["controller"].contains("gravity_com_rate"));
   const Result gain =
       run("walk --robot hexapod --track flat --velocity 0.1,0,0 --duration 1 --attitude-gain 1.5");
@@ -334,11 +335,11 @@ TEST(Cli, WalkTraceHasARowPerControlPeriodEndingWhereTheReportEnds) {
   ASSERT_EQ(held.status, 0) << held.out;
   EXPECT_EQ(nlohmann::json::parse(held.out)["follow_hold_cycles"], 1.5);
   const Result tuned =
-      run("walk --robot hexapod --track flat --velocity 0.1,0,0 --duration 1 --attitude-gain 0 "
+      run("walk --robot hexapod --track flat --velocity 0.1,0,0 --duration 1 --attitude-gain 0.5 "
           "--gravity-com-rate 2");
   ASSERT_EQ(tuned.status, 0) << tuned.out;
   const nlohmann::json tunedReport = nlohmann::json::parse(tuned.out);
-  EXPECT_EQ(tunedReport["controller"]["attitude_gain"], 0.0);
+  EXPECT_EQ(tunedReport["controller"]["attitude_gain"], 0.5);
   EXPECT_EQ(tunedReport["controller"]["gravity_com_rate"], 2.0);
   const Result rule = run(
       "walk --robot hexapod --track flat --velocity 0.1,0,0 --duration 1 --edr-inhibition diag");

@@ -386,7 +386,9 @@ TEST(Generate, PhysicsOtherThanTheDefaultReachThePairsKey) {
       writeFile("ebba_gen_phys_scenes.yaml", "length: 4\nscenarios:\n  - {kind: flat}\n");
   o.library = freshLibrary("ebba_gen_phys.ebba");
   const std::string key = KnowledgeGeneration(o).units().at(0).key;
-  EXPECT_EQ(key, "gen:auto:05e10efb6f954ede:flat");
+  // (Before the default attitude gain went from 0.25 to 0, whose pairs are other pairs:
+  // "gen:auto:05e10efb6f954ede:flat".)
+  EXPECT_EQ(key, "gen:auto:e1efc5f4db7417db:flat");
   std::set<std::string> keys{key};
   for (auto change : std::vector<std::function<void(sim::PhysicsParams&)>>{
            [](sim::PhysicsParams& p) { p.iterations = 10; },
@@ -412,7 +414,8 @@ TEST(Generate, PhysicsOtherThanTheDefaultReachThePairsKey) {
   warm.physics = sim::PhysicsParams{};
   warm.physics->servo_damping = 30;
   warm.physics->warm_start = true;
-  EXPECT_EQ(KnowledgeGeneration(warm).units().at(0).key, "gen:auto:7c9a1e37e43405cd:flat");
+  EXPECT_EQ(KnowledgeGeneration(warm).units().at(0).key,
+            "gen:auto:78fa95591cf9d1ce:flat");  // with 0.25: 7c9a1e37e43405cd
   // Unset, the physics are the robot's own (robot.yaml): the quadruped's are the rigid setting,
   // the hexapod's its measured fast one, whose pairs are other pairs than the rigid setting's.
   GenerationOptions rigid = o;
@@ -456,7 +459,7 @@ TEST(Generate, ControllerOptionsReachEveryPairAndItsKey) {
   EXPECT_EQ(KnowledgeGeneration(same).units()[0].key, thesis.units()[0].key);
   // The feedback gains are part of the key where they differ from the defaults.
   GenerationOptions gains = g;
-  gains.control.attitude_gain = 0.0;
+  gains.control.attitude_gain = 0.5;
   EXPECT_NE(KnowledgeGeneration(gains).units()[0].key, guarded.units()[0].key);
   gains.control.attitude_gain = g.control.attitude_gain;
   gains.control.gravity_com_rate = 2.0;

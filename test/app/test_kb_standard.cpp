@@ -145,7 +145,7 @@ TEST(KbStandard, TheGenerationsControllerReachesEveryPair) {
   // The generation's controller as a controller file, named relative to the recipe.
   fs::create_directories(d / "controllers");
   std::ofstream(d / "controllers" / "rough.yaml")
-      << "edr_inhibition: corner\nlift_guard_s: 1.0\nattitude_gain: 0.0\n";
+      << "edr_inhibition: corner\nlift_guard_s: 1.0\nattitude_gain: 0.5\n";
   std::ofstream(recipe) << "recordings:\n  - {operator: a, track: flat, schedule: " << kData
                         << "/short_schedule.yaml}\n"
                         << "generation: {scenarios: " << kData
@@ -178,7 +178,7 @@ TEST(KbStandard, TheGenerationsControllerReachesEveryPair) {
       o.control.edr_inhibition = ebba::control::EdrInhibitionRule::Corner;
       o.control.lift_guard_s = 1.0;
     }
-    if (options >= 2) o.control.attitude_gain = 0.0;
+    if (options >= 2) o.control.attitude_gain = 0.5;
     std::set<std::string> k;
     const ebba::app::KnowledgeGeneration gen(o);
     for (const auto& u : gen.units()) k.insert(u.key);

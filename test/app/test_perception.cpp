@@ -105,6 +105,9 @@ TEST(SensedContext, SnapshotsCarryTheMapAndTheRaysForTheView) {
   o.perception_overlays = true;
   o.map_overlay_period_s = 0.0;        // a new map overlay with every snapshot
   const auto st = standOnDrc(2.1, o);  // on the 15 deg ramp
+  // The laser nods from 5 to 60 deg down at 0.25 Hz; with the body pitched up the ramp's 15 deg
+  // it looks over the ramp at the top of its nod. Half a nod later it looks down at the ramp.
+  st->run(2.0);
   st->publishSnapshot();
   const auto snap = st->snapshot();
   ASSERT_TRUE(snap->map);

@@ -31,9 +31,11 @@ struct WalkResult {
 WalkResult walk(const std::string& robot, const std::string& track, const std::string& preset,
                 const control::VelocityCommand* v, double seconds, bool edr = true,
                 double lift_guard_s = 0.0,
-                control::EdrInhibitionRule rule = control::EdrInhibitionRule::Axes) {
+                control::EdrInhibitionRule rule = control::EdrInhibitionRule::Axes,
+                double attitude_gain = 0.0) {
   StationOptions opt;
   opt.control.edr = edr;
+  opt.control.attitude_gain = attitude_gain;
   opt.control.lift_guard_s = lift_guard_s;
   opt.control.edr_inhibition = rule;
   Station st(loadScenario(robot, track), opt);
@@ -178,11 +180,15 @@ TEST(Walking, QuadrupedSingleLegWalkAndTrot) {
 // The lift guard (ControllerOptions::lift_guard_s): the quadruped's single-leg walk on flat
 // ground stands on two diagonal feet for part of its stance (README: the walking table); with
 // the guard, a lift waits until the staying feet carry the COM, and the walk holds its heading
-// (measured: 4.6 deg of drift in 60 s without, -0.3 with), within 15 % of eq. 3.9.
+// (measured: 4.6 deg of drift in 60 s without, -0.3 with), within 15 % of eq. 3.9. Both under
+// the attitude correction of 0.25 (the default before): without it the thesis' controller walks
+// as steadily by itself (RMS roll and pitch 1.05 deg, measured), which the last part checks.
 TEST(Walking, QuadrupedLiftGuardAndCornerRuleSteadyTheWalk) {
   const control::VelocityCommand v{0.05, 0.0, 0.0};
-  const WalkResult off = walk("quadruped", "flat", "", &v, 30.0, true, 0.0);
-  const WalkResult on = walk("quadruped", "flat", "", &v, 30.0, true, 1.0);
+  constexpr double kCorrected = 0.25;
+  const auto axes = control::EdrInhibitionRule::Axes;
+  const WalkResult off = walk("quadruped", "flat", "", &v, 30.0, true, 0.0, axes, kCorrected);
+  const WalkResult on = walk("quadruped", "flat", "", &v, 30.0, true, 1.0, axes, kCorrected);
   EXPECT_EQ(on.falls, 0);
   EXPECT_NEAR(on.velocity.x(), on.theoretical.vx, 0.15 * on.theoretical.vx);
   EXPECT_LT(std::fabs(on.drift_deg), 0.5 * std::fabs(off.drift_deg));
@@ -191,12 +197,18 @@ TEST(Walking, QuadrupedLiftGuardAndCornerRuleSteadyTheWalk) {
   // The corner rule of the EDR's inhibition lets the hanging legs of that tilt stretch to the
   // ground: steadier and with more of the stance loaded (measured in 30 s: RMS roll and pitch
   // 1.28 against 2.50 deg, 86 against 83 % loaded).
-  const WalkResult corner =
-      walk("quadruped", "flat", "", &v, 30.0, true, 0.0, control::EdrInhibitionRule::Corner);
+  const WalkResult corner = walk("quadruped", "flat", "", &v, 30.0, true, 0.0,
+                                 control::EdrInhibitionRule::Corner, kCorrected);
   EXPECT_EQ(corner.falls, 0);
   EXPECT_NEAR(corner.velocity.x(), corner.theoretical.vx, 0.15 * corner.theoretical.vx);
   EXPECT_LT(corner.rms_deg, 0.7 * off.rms_deg);
   EXPECT_GT(corner.stance.loaded_share, off.stance.loaded_share);
+  // The default controller, without the attitude correction, is at least as steady as the
+  // corrected one with the corner rule, and walks at eq. 3.9's speed.
+  const WalkResult plain = walk("quadruped", "flat", "", &v, 30.0, true, 0.0);
+  EXPECT_EQ(plain.falls, 0);
+  EXPECT_NEAR(plain.velocity.x(), plain.theoretical.vx, 0.15 * plain.theoretical.vx);
+  EXPECT_LT(plain.rms_deg, 0.7 * off.rms_deg);
 }
 
 // A pure turn_rate turns on the spot at the commanded rotational speed within 20 %.
@@ -270,9 +282,10 @@ TEST(Walking, QuadrupedDrcPresetCrossesTheDrcStep) {
 // Over the DRC track's ridge of inclined bricks (0.1 m edge, 15 deg up to 0.3 m and down, a 0.1 m
 // drop) the quadruped pitches its body nose-up: with the level body of quadruped_drc.yaml the
 // rear legs cannot reach the ground behind the ridge while the front feet stand on it, and the
-// robot stalls at its foot; quadruped_ridge.yaml (the same, body_rot_pitch -0.2) crosses it. Both
-// with the corner rule and the lift guard (with the thesis' controller the quadruped tips over
-// on the ridge), seed 2 (the crossing is chaotic: seeds 0 and 1 cross with one or two falls).
+// robot stalls at its foot; quadruped_ridge.yaml (the same, body_rot_pitch -0.2) crosses it. That
+// holds with the attitude correction of 0.25 (the default before); without it (today's default)
+// the level body crosses as well. All with the corner rule and the lift guard, seed 2 (the
+// crossing is chaotic: seeds 0 and 1 cross with one or two falls).
 namespace {
 
 // The quadruped with the corner rule and the lift guard follows a test track's path with a
@@ -294,24 +307,31 @@ std::pair<StationStatus, double> quadrupedFollows(const std::string& track,
 }  // namespace
 
 TEST(Walking, QuadrupedRidgePresetCrossesTheInclinedBricksWhereTheLevelBodyStalls) {
-  auto ridge = [](const std::string& preset) {
+  auto ridge = [](const std::string& preset, double attitude_gain) {
     StationOptions opt;
     opt.sim.seed = 2;
+    opt.control.attitude_gain = attitude_gain;
     return quadrupedFollows("drc_ridge.yaml", preset, opt);
   };
-  const auto [pitched, t_pitched] = ridge("quadruped_ridge.yaml");
+  const auto [pitched, t_pitched] = ridge("quadruped_ridge.yaml", 0.25);
   EXPECT_TRUE(pitched.path_done);
   EXPECT_EQ(pitched.falls, 0);
   EXPECT_LT(t_pitched, 90.0);
-  const auto [level, t_level] = ridge("quadruped_drc.yaml");
+  // The level body stalls where the frame transform corrects a quarter of the inclination error
+  // (the default before): that correction is what unloads its rear legs behind the ridge.
+  const auto [level, t_level] = ridge("quadruped_drc.yaml", 0.25);
   EXPECT_FALSE(level.path_done);
   EXPECT_EQ(level.falls, 0);
   EXPECT_LT(level.base.position.x(), 9.6);  // the COM at the ridge's foot (its edge at 9.0 m)
+  // Without it (the default) the level body crosses too.
+  const auto [uncorrected, t_uncorrected] = ridge("quadruped_drc.yaml", 0.0);
+  EXPECT_TRUE(uncorrected.path_done);
+  EXPECT_EQ(uncorrected.falls, 0);
 }
 
 // Down the DRC track's 15 deg ramp (0.6 m plateau at 0.32 m, then 1.2 m down) the quadruped's
 // DRC preset, with the corner rule and the lift guard, stalls where the plateau ends when the
-// frame transform corrects a quarter of the inclination error (the default attitude gain): its
+// frame transform corrects a quarter of the inclination error (attitude gain 0.25): its
 // front legs reach beyond their workspace down the descent (their IK misses), the rear legs
 // unload and the body slews about the front feet. Without the attitude correction and with the
 // COM feedback at 2/s (README: the quadruped on drc) it walks down: seeds 1 - 3 in 61 - 74 s
@@ -319,10 +339,10 @@ TEST(Walking, QuadrupedRidgePresetCrossesTheInclinedBricksWhereTheLevelBodyStall
 TEST(Walking, QuadrupedDescendsTheDrcRampWithoutTheAttitudeCorrection) {
   auto descend = [](int seed, bool tuned) {
     StationOptions opt;
-    if (tuned) {
-      opt.control.attitude_gain = 0.0;
-      opt.control.gravity_com_rate = 2.0;
-    }
+    // Tuned: the default attitude gain (0, no correction) and the COM feedback at 2/s; else
+    // the gain 0.25 that was the default before (README: the attitude correction).
+    opt.control.attitude_gain = tuned ? 0.0 : 0.25;
+    if (tuned) opt.control.gravity_com_rate = 2.0;
     opt.sim.seed = seed;
     return quadrupedFollows("drc_ramp.yaml", "quadruped_drc.yaml", opt);
   };
@@ -413,4 +433,60 @@ TEST(Walking, ContextAheadLooksInTheDirectionOfMotion) {
       EXPECT_NEAR(h, 0.0, 0.01) << "walking forwards";
     }
   }
+}
+
+// The attitude correction unloads the stance legs on an incline (README: the attitude
+// correction off by default). Up and over the DRC track's 15 deg ramp (x 1.5 - 4.5 m) with the
+// indoor preset, the frame transform correcting a quarter of the inclination error (the default
+// before) leaves the ripple gait on three of its five stance feet for much of the climb (cycles
+// with the COM outside them, dsa below 0); without it (the default) the feet stay loaded.
+// Measured, seed 1: mean dsa of the ramp's cycles 12.6 deg and 73 % of the stance legs in
+// contact with the correction, 30.6 deg and 88 % without.
+TEST(Walking, WithoutTheAttitudeCorrectionTheStanceFeetStayLoadedOnTheRamp) {
+  struct Ramp {
+    double dsa_deg = 0.0, loaded_share = 0.0;
+    int cycles = 0;
+  };
+  auto ramp = [](double attitude_gain) {
+    StationOptions opt;
+    opt.sim.seed = 1;
+    opt.control.attitude_gain = attitude_gain;
+    Station st(loadScenario("hexapod", "drc"), opt);
+    const control::Behavior b =
+        st.controller().schema().loadPreset(kBehaviors + "hexapod_indoor.yaml");
+    st.controller().setBehaviorImmediately(b);
+    st.setBehavior(b);
+    st.setFollowPath(true);
+    Ramp r;
+    long long stance = 0, loaded = 0;
+    long long seen = st.evaluation().cyclesCompleted();
+    while (st.time() < 60.0 && st.status().base.position.x() < 4.5) {
+      EXPECT_TRUE(st.step());
+      const double x = st.status().base.position.x();
+      if (x < 1.7) continue;
+      for (const auto& l : st.controller().legs()) {
+        if (l.phase != control::LimbPhase::Stance) continue;
+        ++stance;
+        loaded += l.contact ? 1 : 0;
+      }
+      if (st.evaluation().cyclesCompleted() != seen) {
+        seen = st.evaluation().cyclesCompleted();
+        const double dsa = st.evaluation().lastCyclePerformance().dsa;
+        if (std::isfinite(dsa)) {
+          r.dsa_deg += dsa;
+          ++r.cycles;
+        }
+      }
+    }
+    EXPECT_EQ(st.status().falls, 0);
+    EXPECT_GE(st.status().base.position.x(), 4.5);  // over the ramp within 60 s
+    r.dsa_deg /= std::max(1, r.cycles);
+    r.loaded_share = stance ? static_cast<double>(loaded) / static_cast<double>(stance) : 0.0;
+    return r;
+  };
+  const Ramp corrected = ramp(0.25), plain = ramp(0.0);
+  ASSERT_GE(corrected.cycles, 5);
+  ASSERT_GE(plain.cycles, 5);
+  EXPECT_GT(plain.dsa_deg, corrected.dsa_deg + 10.0);
+  EXPECT_GT(plain.loaded_share, corrected.loaded_share + 0.1);
 }

@@ -712,19 +712,19 @@ TEST(StationStartUp, ControllerOptionsReachTheStationAndBadOnesAreRefused) {
   o.track = "drc";
   o.control.edr_inhibition = control::EdrInhibitionRule::Corner;
   o.control.lift_guard_s = 1.0;
-  o.control.attitude_gain = 0.0;
+  o.control.attitude_gain = 0.5;  // not the default (0), so that the overlay names it
   o.control.gravity_com_rate = 2.0;
   {
     MainWindow w(o);
     const control::ControllerOptions& c = w.station().options().control;
     EXPECT_EQ(c.edr_inhibition, control::EdrInhibitionRule::Corner);
     EXPECT_EQ(c.lift_guard_s, 1.0);
-    EXPECT_EQ(c.attitude_gain, 0.0);
+    EXPECT_EQ(c.attitude_gain, 0.5);
     EXPECT_EQ(c.gravity_com_rate, 2.0);
     // The overlay names them.
     w.show();
     const QString line =
-        "controller: corner rule, lift guard 1 s, 0.02 m, attitude gain 0, COM feedback 2/s";
+        "controller: corner rule, lift guard 1 s, 0.02 m, attitude gain 0.5, COM feedback 2/s";
     EXPECT_TRUE(waitUntil([&] { return w.sceneView()->overlayLines().contains(line); }, 20000))
         << w.sceneView()->overlayLines().join(" | ").toStdString();
   }
