@@ -151,6 +151,17 @@ ConfiguratorResult ModelBasedConfigurator::solve(
   Eigen::VectorXd x0(nb);
   for (int k = 0; k < nb; ++k)
     x0(k) = std::min(1.0, std::max(0.0, model_.normalizeParam(idx[k], start[idx[k]])));
+  // A step up ahead: the foot lift clears it (ConfiguratorOptions::obstacle_clearance_m).
+  // (The optimizers need a box of some width: beyond the limit the lift is set to it below.)
+  const int lift = static_cast<int>(control::Param::step_length_z);
+  const double obstacle = z[static_cast<int>(ContextFeature::obstacle_height)];
+  const bool clear = opt_.obstacle_clearance_m >= 0.0 && std::isfinite(obstacle) && obstacle > 0.0;
+  const double min_lift = clear ? obstacle + opt_.obstacle_clearance_m : 0.0;
+  for (int k = 0; k < nb && clear; ++k) {
+    if (idx[k] != lift) continue;
+    box.lower(k) = std::min(1.0 - 1e-6, std::max(0.0, model_.normalizeParam(lift, min_lift)));
+    x0(k) = std::max(x0(k), box.lower(k));
+  }
 
   std::unique_ptr<AskTellOptimizer> opt;
   switch (opt_.optimizer) {
@@ -195,6 +206,7 @@ ConfiguratorResult ModelBasedConfigurator::solve(
   r.behavior = c.behavior.defaults();
   const Eigen::VectorXd& best = opt->best();
   for (int k = 0; k < nb; ++k) r.behavior[idx[k]] = model_.denormalizeParam(idx[k], best(k));
+  if (clear && c.adaptable[lift]) r.behavior[lift] = std::max(r.behavior[lift], min_lift);
   // Exactly the limits, in spite of rounding in denormalize.
   r.behavior = c.behavior.clamp(r.behavior);
   p.x = model_.input(r.behavior, z);

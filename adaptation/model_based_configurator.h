@@ -51,6 +51,12 @@ struct ConfiguratorOptions {
   std::uint64_t seed = 1;
   // CMA-ES start mean; empty: the library defaults of the adaptable parameters.
   std::optional<control::Behavior> start;
+  // EBBA's addition to 6.1: where the state context reports a step up ahead (obstacle_height
+  // > 0, Algorithm 1), step_length_z is searched from that height plus this clearance (m) up to
+  // its limit, so that the swing clears the obstacle whatever the model predicts for lower ones
+  // (a swing below the edge stalls the robot at it: the walk's cycles there are no experience the
+  // model could learn the cost from). Negative: off, the whole range as in the thesis.
+  double obstacle_clearance_m = 0.05;
 };
 
 // The three terms of the cost of one candidate (all in normalized units).

@@ -51,6 +51,10 @@ RunRequest parse(const std::vector<std::string>& argv) {
   ao.model.optimizer =
       adaptation::parseOptimizer(args.str("optimizer", "cmaes"), "run: --optimizer");
   ao.model.use_uncertainty = !args.flag("no-uncertainty");
+  // The foot lift over a step ahead (ConfiguratorOptions::obstacle_clearance_m; off: the thesis).
+  ao.model.obstacle_clearance_m =
+      args.num("obstacle-clearance", ao.model.obstacle_clearance_m, 0.0, 0.3);
+  if (args.flag("no-obstacle-clearance")) ao.model.obstacle_clearance_m = -1.0;
   ao.model_posterior = adaptation::parseSogprPosterior(
       args.str("model-posterior", adaptation::toString(ao.model_posterior)),
       "run: --model-posterior");
@@ -144,6 +148,9 @@ nlohmann::json compute(const RunRequest& r, bool& diverged) {
       {"mode", modeName(view->mode)},
       {"velocity_source", toString(r.session.autonomous.velocity_source)},
       {"merge", adaptation::toString(r.session.autonomous.merge)},
+      {"obstacle_clearance_m", r.session.autonomous.model.obstacle_clearance_m >= 0.0
+                                   ? nlohmann::json(r.session.autonomous.model.obstacle_clearance_m)
+                                   : nlohmann::json(nullptr)},
       {"seed", r.seed},
       {"scores", view->scores.json()},
       {"traversal_time_s", station.time()},
@@ -209,10 +216,11 @@ EBBA_COMMAND(
     "         [--max-time S=600]\n"
     "         [--max-velocity VX=0.1] [--follow-hold C] [--setup sim] [--operator NAME]\n"
     "         [--optimizer cmaes|pso] [--no-uncertainty] [--model-posterior targets|sparse]\n"
+    "         [--obstacle-clearance M=0.05 | --no-obstacle-clearance]\n"
     "         [--velocity-source experience|eq39|hybrid] [--live S]\n"
     "         [--perception sensed|ground-truth] [--perception-pose truth|odometry]\n"
     "         [--edr-inhibition axes|corner] [--lift-guard S=0] [--lift-guard-margin M=0.02]\n"
-    "         [--attitude-gain K=0.25] [--gravity-com-rate R=1] [--controller FILE]\n"
+    "         [--attitude-gain K=0] [--gravity-com-rate R=1] [--controller FILE]\n"
     "         (those six: ebba walk --help)\n"
     "         [PHYSICS: --physics robot|rigid, --step ... as ebba sim --help]\n"
     "  PRESET: path_following (Table 5.2), efficiency, stability, vibration, accuracy,\n"
@@ -229,6 +237,9 @@ EBBA_COMMAND(
     "  --follow-hold C: each follower command is held C step cycles plus the blend while\n"
     "    nothing is kept (default: the robot's, robot.yaml follower: hold_cycles, 0.5;\n"
     "    with --learn or --wait-for-evaluation: 2, whole evaluated cycles).\n"
+    "  --obstacle-clearance M: model-based, where the state context has a step up ahead\n"
+    "    the foot lift is searched from its height plus M (m); --no-obstacle-clearance:\n"
+    "    the whole range, as the thesis (README).\n"
     "  --live S: the current scores on stderr every S seconds of simulated time.\n"
     "  --trace: one CSV row per control period, as ebba walk --trace writes it.",
     cmdRun);

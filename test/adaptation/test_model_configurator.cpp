@@ -384,3 +384,30 @@ TEST(PerformanceModel, SliceShapeAndUncertaintyGrowsAwayFromTheData) {
 
 }  // namespace
 }  // namespace ebba::adaptation
+
+namespace ebba::adaptation {
+namespace {
+
+// A step up ahead in the state context: the foot lift is searched from the obstacle's height
+// plus the clearance, though the model (trained on flat ground only) predicts the least power
+// at a lift of 0.12 m; without a step, or with the clearance off, the optimum is the model's.
+TEST(ModelBasedConfigurator, TheFootLiftClearsTheStepAhead) {
+  const PerformanceModel& m = denseModel();
+  const auto lift = [&](double obstacle, double clearance) {
+    ConfiguratorOptions o;
+    o.obstacle_clearance_m = clearance;
+    return ModelBasedConfigurator(m, o)
+        .solve("walk", commandedVx(0.1), {0, 0, obstacle, 0}, weights(1, 0.3))
+        .behavior[Param::step_length_z];
+  };
+  EXPECT_NEAR(lift(0.0, 0.05), 0.12, 0.02);   // no step: the model's optimum
+  EXPECT_NEAR(lift(-0.1, 0.05), 0.12, 0.02);  // a step down is no obstacle to the swing
+  EXPECT_GE(lift(0.1, 0.05), 0.15 - 1e-9);
+  EXPECT_LT(lift(0.1, 0.05), 0.17);          // at the bound, the model's optimum below it
+  EXPECT_NEAR(lift(0.1, -1.0), 0.12, 0.02);  // off: the thesis' search over the whole range
+  // Beyond the limit (0.2 m): the largest lift there is.
+  EXPECT_NEAR(lift(0.3, 0.05), 0.2, 1e-9);
+}
+
+}  // namespace
+}  // namespace ebba::adaptation

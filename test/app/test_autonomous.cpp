@@ -2,12 +2,14 @@
 // case-based configurator drive the hexapod over the DRC track; the run is scored (5.3.1).
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
 #include <unistd.h>
 #include <algorithm>
 
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <vector>
 
@@ -192,4 +194,34 @@ TEST(Autonomous, CaseBasedOverAStepWithTheDemoKnowledgeCompletesIt) {
   RecordProperty("median_stability_lead", std::to_string(median(stability_lead)));
   RecordProperty("median_overall_lead", std::to_string(median(overall_lead)));
   EXPECT_GT(median(overall_lead), 3.0) << "the knowledge does not pay over the step";
+}
+
+// `ebba run --obstacle-clearance M` / `--no-obstacle-clearance` (the model-based configurator's
+// foot lift over a step ahead): the report names what was in force (null: off, the thesis), and
+// a value out of its range is exit 2 naming the option.
+TEST(Autonomous, ObstacleClearanceIsAnOptionTheReportNames) {
+  const std::string cli = EBBA_CLI;
+  const std::string lib = (tmpDir() / "ebba_auto_clearance.ebba").string();
+  for (const char* ext : {"", "-wal", "-shm"}) fs::remove(lib + ext);
+  ASSERT_EQ(sh(cli + " kb create --robot hexapod --library " + lib + " > /dev/null"), 0);
+  const std::string report = (tmpDir() / "ebba_auto_clearance.json").string();
+  auto clearance = [&](const std::string& option) {
+    fs::remove(report);
+    EXPECT_EQ(sh(cli + " run --robot hexapod --track flat --mode cbr --max-time 1 --library " +
+                 lib + " " + option + " --report " + report + " > /dev/null"),
+              0)
+        << option;
+    std::ifstream in(report);
+    return nlohmann::json::parse(in).at("obstacle_clearance_m");
+  };
+  EXPECT_EQ(clearance(""), 0.05);
+  EXPECT_EQ(clearance("--obstacle-clearance 0.1"), 0.1);
+  EXPECT_TRUE(clearance("--no-obstacle-clearance").is_null());
+  const std::string out = (tmpDir() / "ebba_auto_clearance.txt").string();
+  EXPECT_EQ(WEXITSTATUS(sh(cli + " run --robot hexapod --track flat --mode cbr --max-time 1 " +
+                           "--library " + lib + " --obstacle-clearance 0.5 > " + out + " 2>&1")),
+            2);
+  std::ifstream in(out);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("--obstacle-clearance: 0.5 is out of range"), std::string::npos) << text;
 }
