@@ -14,6 +14,7 @@
 // ConfiguratorOptions::uncertainty_weight (1), 0 when use_uncertainty is off (eq. 6.1).
 #include "adaptation/model_based_configurator.h"
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 
@@ -155,10 +156,11 @@ ConfiguratorResult ModelBasedConfigurator::solve(
   // (The optimizers need a box of some width: beyond the limit the lift is set to it below.)
   const int lift = static_cast<int>(control::Param::step_length_z);
   const double obstacle = z[static_cast<int>(ContextFeature::obstacle_height)];
-  const bool clear = opt_.obstacle_clearance_m >= 0.0 && std::isfinite(obstacle) && obstacle > 0.0;
+  const bool clear = opt_.obstacle_clearance_m >= 0.0 && std::isfinite(obstacle) &&
+                     obstacle > 0.0 && c.adaptable[lift];
   const double min_lift = clear ? obstacle + opt_.obstacle_clearance_m : 0.0;
-  for (int k = 0; k < nb && clear; ++k) {
-    if (idx[k] != lift) continue;
+  if (clear) {
+    const int k = static_cast<int>(std::find(idx.begin(), idx.end(), lift) - idx.begin());
     box.lower(k) = std::min(1.0 - 1e-6, std::max(0.0, model_.normalizeParam(lift, min_lift)));
     x0(k) = std::max(x0(k), box.lower(k));
   }
@@ -206,7 +208,7 @@ ConfiguratorResult ModelBasedConfigurator::solve(
   r.behavior = c.behavior.defaults();
   const Eigen::VectorXd& best = opt->best();
   for (int k = 0; k < nb; ++k) r.behavior[idx[k]] = model_.denormalizeParam(idx[k], best(k));
-  if (clear && c.adaptable[lift]) r.behavior[lift] = std::max(r.behavior[lift], min_lift);
+  if (clear) r.behavior[lift] = std::max(r.behavior[lift], min_lift);
   // Exactly the limits, in spite of rounding in denormalize.
   r.behavior = c.behavior.clamp(r.behavior);
   p.x = model_.input(r.behavior, z);

@@ -179,9 +179,8 @@ KnowledgeGeneration::KnowledgeGeneration(const GenerationOptions& options)
   const auto& g = generator_.grid();
   // The controller options take part only where they are not the controller walked before
   // they existed (keylessController()), so that the keys of libraries generated then stay valid.
-  const nlohmann::json ctrl = controllerJson(options_.control);
-  const std::string ctrlKey =
-      ctrl == controllerJson(keylessController()) ? "" : "controller " + ctrl.dump() + "|";
+  const nlohmann::json ctrl = controllerKey(options_.control);
+  const std::string ctrlKey = ctrl.is_null() ? "" : "controller " + ctrl.dump() + "|";
   // The physics likewise: a pair walked with another step, other sweeps, another velocity loop
   // or the warm start is another pair (kept beside the first, never taken for it).
   // Keys compare with the rigid setting, not with the robot's physics: a library generated

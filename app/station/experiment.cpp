@@ -256,10 +256,9 @@ ExperimentOutcome FixedVsAdaptive::run(ExperimentHarness& h) const {
     if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_') c = '_';
   }
   const double context_exponent = experiment_util::libraryContextExponent(options_.library);
-  // The controller's options beyond the thesis join the runs' inputs only when they are not the
-  // thesis' controller, so that runs stored before they existed stay valid.
-  const nlohmann::json controller = controllerJson(options_.control);
-  const bool thesisController = controller == controllerJson(keylessController());
+  // The controller joins the runs' inputs only where it is not the one walked before its
+  // options existed (controllerKey), so that runs stored then stay valid.
+  const nlohmann::json controller = controllerKey(options_.control);
   // The physics likewise, where they are not the defaults (the robot's own or the options').
   const nlohmann::json physics = physicsJson(physicsInUse());
   const bool defaultPhysics = physics == physicsJson(sim::PhysicsParams{});
@@ -294,7 +293,7 @@ ExperimentOutcome FixedVsAdaptive::run(ExperimentHarness& h) const {
       if (!defaultPrioritization) j.input["prioritization"] = prioritization;
       if (options_.k != AutonomousOptions{}.k) j.input["k"] = options_.k;
     }
-    if (!thesisController) j.input["controller"] = controller;
+    if (!controller.is_null()) j.input["controller"] = controller;
     if (!defaultPhysics) j.input["physics"] = physics;
     return j;
   };

@@ -18,8 +18,8 @@
 namespace ebba::app::experiment_util {
 
 void addWalkingController(nlohmann::json& input) {
-  const nlohmann::json c = controllerJson(control::ControllerOptions{});
-  if (c != controllerJson(keylessController())) input["controller"] = c;
+  const nlohmann::json c = controllerKey(control::ControllerOptions{});
+  if (!c.is_null()) input["controller"] = c;
 }
 
 std::string fmt2(double v) {

@@ -25,6 +25,11 @@ control::ControllerOptions keylessController() {
   return o;
 }
 
+nlohmann::json controllerKey(const control::ControllerOptions& o) {
+  const nlohmann::json j = controllerJson(o);
+  return j == controllerJson(keylessController()) ? nlohmann::json(nullptr) : j;
+}
+
 nlohmann::json controllerJson(const control::ControllerOptions& o) {
   nlohmann::json j = {{"edr_inhibition", control::edrInhibitionName(o.edr_inhibition)},
                       {"lift_guard_s", o.lift_guard_s},

@@ -69,6 +69,10 @@ nlohmann::json controllerJson(const control::ControllerOptions& o);
 // attitude gain is never taken for a walk with today's (0).
 control::ControllerOptions keylessController();
 
+// The controller as a stored key's "controller" entry: controllerJson(o), or null where o walks as
+// keylessController() does (a key without a controller stands for that one).
+nlohmann::json controllerKey(const control::ControllerOptions& o);
+
 // The physics a run simulated at, as the reports give them: {step_s, iterations, stepper,
 // servo_damping, sor, warm_start, sweep_order}.
 nlohmann::json physicsJson(const sim::PhysicsParams& p);
