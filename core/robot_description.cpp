@@ -497,10 +497,13 @@ RobotDescription loadRobotDescription(const std::string& dir) {
   }
   if (y.has("follower")) {
     const YamlNode f = y["follower"];
-    f.requireKnownKeys({"hold_cycles"});
+    f.requireKnownKeys({"hold_cycles", "max_velocity_x"});
     r.follow_hold_cycles = f.get("hold_cycles", r.follow_hold_cycles);
     if (!(r.follow_hold_cycles >= 0.0 && r.follow_hold_cycles <= 10.0))
       f["hold_cycles"].fail("must be 0 .. 10 step cycles");
+    r.follow_max_velocity_x = f.get("max_velocity_x", r.follow_max_velocity_x);
+    if (!(r.follow_max_velocity_x >= 0.01 && r.follow_max_velocity_x <= 1.0))
+      f["max_velocity_x"].fail("must be 0.01 .. 1 m/s");
   }
   for (const char* k : {"behavior", "features", "library"}) {
     if (y.has(k)) r.extra.emplace(k, y[k]);

@@ -215,6 +215,11 @@ struct RobotDescription {
   // when that is unset; 0 .. 10). Each command change blends the behavior anew: a robot that
   // falls more when its commands change often declares a longer hold.
   double follow_hold_cycles = 0.5;
+  // robot.yaml `follower: {max_velocity_x}`: the trajectory follower's top forward speed (m/s,
+  // 0.01 .. 1), the velocity_x it commands on a straight path where no --max-velocity is given
+  // (app StationOptions::follow_max_velocity_x unset). The thesis' follower for SpaceClimber
+  // commanded 0 .. 0.15 m/s (5.3.1); 0.1 for a robot that declares none.
+  double follow_max_velocity_x = 0.1;
   // Sections read by higher layers (behavior schema, feature limits), kept as parsed YAML.
   std::map<std::string, YamlNode> extra;
 

@@ -44,7 +44,7 @@ const char* kUsage =
     "  regression takes numeric CSV data sets (--data FILE.csv:N, N input columns) and/or\n"
     "  knowledge bases (--library A.ebba,B.ebba); --seeds is its number of folds (5).\n"
     "ebba experiment fixed-vs-adaptive --robot R --track T --library FILE --out DIR\n"
-    "                [--seeds N=3] [--jobs N=1] [--max-time S=600] [--max-velocity VX=0.1]\n"
+    "                [--seeds N=3] [--jobs N=1] [--max-time S=600] [--max-velocity VX]\n"
     "                [--prio PRESET|FILE] [--k 3] [--merge same-gait|all] [--follow-hold C]\n"
     "                [--quiet] [--perception sensed|ground-truth]\n"
     "                [--perception-pose truth|odometry] [--edr-inhibition axes|corner]\n"
@@ -58,8 +58,9 @@ const char* kUsage =
     "    library  the 3 best of the library's 10 most evaluated cases (screened at seed 1)\n"
     "    cbr      the case-based configurator over the library (as ebba run --mode cbr)\n"
     "    model    the model-based configurator over the library (as ebba run --mode model)\n"
-    "  --prio, --k and --merge are the configurators' (as ebba run's); --follow-hold is every\n"
-    "  run's (default: the robot's, robot.yaml follower: hold_cycles).\n"
+    "  --prio, --k and --merge are the configurators' (as ebba run's); --follow-hold and\n"
+    "  --max-velocity are every run's (default: the robot's, robot.yaml follower: hold_cycles,\n"
+    "  max_velocity_x).\n"
     "  scored as ebba run scores (thesis 5.3.1). Writes DIR/summary.json, DIR/summary.md and\n"
     "  DIR/summary.png; progress on stderr. --jobs runs that many worker processes; the results\n"
     "  do not depend on it. Exit 4 if a run failed (diverged, a killed worker), 130 on Ctrl-C\n"
@@ -81,7 +82,7 @@ FixedVsAdaptiveRequest parse(const std::vector<std::string>& argv) {
   o.seeds = static_cast<int>(args.integer("seeds", 3, 1, 100));
   o.jobs = static_cast<int>(args.integer("jobs", 1, 1, 256));
   o.max_time_s = args.num("max-time", 600.0, 0.001, 86400.0);
-  o.max_velocity = args.num("max-velocity", 0.1, 0.001, 2.0);
+  if (args.has("max-velocity")) o.max_velocity = args.num("max-velocity", 0.1, 0.001, 2.0);
   o.progress = !args.flag("quiet");
   o.prioritization =
       adaptation::Prioritization::presetOrFile(args.str("prio", o.prioritization.name));

@@ -34,7 +34,7 @@ EvalRequest parse(const std::vector<std::string>& argv) {
   r.report = args.str("report", "");
   r.behavior = args.str("behavior", "default");
   StationOptions& so = r.session.station;
-  so.follow.max_velocity_x = args.num("max-velocity", 0.1, 0.01, 1.0);
+  if (args.has("max-velocity")) so.follow_max_velocity_x = args.num("max-velocity", 0.1, 0.01, 1.0);
   const std::string pose = args.str("perception-pose", "truth");
   if (!parsePerceptionPose(pose, &so.evaluation.perception_pose)) {
     throw InputError("perception eval: --perception-pose must be truth or odometry, got '" + pose +
@@ -220,7 +220,7 @@ EBBA_COMMAND(
     "perception", "sensed state context against ground truth along a track's path, and its cost",
     "ebba perception eval --robot R --track T [--perception-pose truth|odometry]\n"
     "          [--behavior default|FILE.yaml] [--seed N=0] [--max-time S=600]\n"
-    "          [--max-velocity VX=0.1] [--json] [--report out.json]\n"
+    "          [--max-velocity VX (the robot's)] [--json] [--report out.json]\n"
     "          [--map-max-age S=60 (0: never forget)]\n"
     "  The robot follows the track's path with the behavior (default: the robot's\n"
     "  defaults; the follower sets its step lengths and turn rate) and builds its\n"

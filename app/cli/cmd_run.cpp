@@ -68,7 +68,6 @@ RunRequest parse(const std::vector<std::string>& argv) {
   r.trace = args.str("trace", "");
   r.max_time = args.num("max-time", 600.0, 1.0, 86400.0);
   r.live_s = args.num("live", 0.0, 0.0, 86400.0);
-  so.station.follow.max_velocity_x = args.num("max-velocity", 0.1, 0.01, 1.0);
   so.recorder.operator_name = args.str("operator", "autonomous");
   perceptionArgs(args, "run", so.station.evaluation);
   controllerArgs(args, "run", so.station.control);
@@ -164,6 +163,7 @@ nlohmann::json compute(const RunRequest& r, bool& diverged) {
       {"behaviors", behaviors},
       {"controller", controllerJson(r.session.station.control)},
       {"follow_hold_cycles", station.followHoldCycles()},
+      {"max_velocity", station.options().follow.max_velocity_x},
       {"physics", physicsJson(*so.station.sim.physics)},
   };
   // A run that stopped short of the end of the path (--max-time, a profile's end) joins the
@@ -214,7 +214,7 @@ EBBA_COMMAND(
     "         [--prio PRESET|FILE]\n"
     "         [--profile FILE.yaml] [--seed N] [--report out.json] [--trace out.csv]\n"
     "         [--max-time S=600]\n"
-    "         [--max-velocity VX=0.1] [--follow-hold C] [--setup sim] [--operator NAME]\n"
+    "         [--max-velocity VX] [--follow-hold C] [--setup sim] [--operator NAME]\n"
     "         [--optimizer cmaes|pso] [--no-uncertainty] [--model-posterior targets|sparse]\n"
     "         [--obstacle-clearance M=0.05 | --no-obstacle-clearance]\n"
     "         [--velocity-source experience|eq39|hybrid] [--live S]\n"
@@ -234,6 +234,8 @@ EBBA_COMMAND(
     "    (`ebba kb standard` writes its recipe's; kb stats shows it), else 1.\n"
     "  --merge: case-based, which of the k best cases eq. 5.7 merges: those of the best\n"
     "    case's gait (same-gait, the default: phase_shift within 0.1; README) or all.\n"
+    "  --max-velocity VX: the follower's top forward speed, m/s (default: the robot's,\n"
+    "    robot.yaml follower: max_velocity_x; the hexapod's 0.15 as the thesis' 5.3.1, else 0.1).\n"
     "  --follow-hold C: each follower command is held C step cycles plus the blend while\n"
     "    nothing is kept (default: the robot's, robot.yaml follower: hold_cycles, 0.5;\n"
     "    with --learn or --wait-for-evaluation: 2, whole evaluated cycles).\n"

@@ -46,7 +46,6 @@ WalkRequest parse(const std::vector<std::string>& argv) {
   r.trace = args.str("trace", "");
   r.edr = !args.flag("no-edr");
   StationOptions& so = r.session.station;
-  so.follow.max_velocity_x = args.num("max-velocity", 0.1, 0.01, 1.0);
   perceptionArgs(args, "walk", so.evaluation);
   controllerArgs(args, "walk", so.control);
   followArgs(args, so);
@@ -107,7 +106,10 @@ nlohmann::json compute(const WalkRequest& r, bool& diverged) {
   out["track"] = sc.track->name;
   out["seed"] = r.seed;
   out["mode"] = r.follow ? "follow-path" : "velocity";
-  if (r.follow) out["follow_hold_cycles"] = station.followHoldCycles();
+  if (r.follow) {
+    out["follow_hold_cycles"] = station.followHoldCycles();
+    out["max_velocity"] = station.options().follow.max_velocity_x;
+  }
   out["wall_time_s"] = wall;
   out["real_time_factor"] = wall > 0.0 ? station.time() / wall : 0.0;
   out["diverged"] = station.diverged();
@@ -134,7 +136,7 @@ int cmdWalk(const std::vector<std::string>& argv) {
 
 EBBA_COMMAND("walk", "walk a track at a velocity or along its path; prints JSON",
              "ebba walk --robot R --track T [--behavior default|FILE.yaml]\n"
-             "          (--velocity vx,vy,vrot | --follow-path [--max-velocity VX=0.1]\n"
+             "          (--velocity vx,vy,vrot | --follow-path [--max-velocity VX]\n"
              "          [--follow-hold C])\n"
              "          [--duration S=30] [--seed N=0] [--report out.json] [--trace out.csv]\n"
              "          [--no-edr] [--edr-inhibition axes|corner] [--lift-guard S=0]\n"
@@ -142,6 +144,8 @@ EBBA_COMMAND("walk", "walk a track at a velocity or along its path; prints JSON"
              "          [--gravity-com-rate R=1] [--controller FILE]\n"
              "          [--perception sensed|ground-truth] [--perception-pose truth|odometry]\n"
              "          [PHYSICS: --physics robot|rigid, --step ... as ebba sim --help]\n"
+             "  --max-velocity VX: the follower's top forward speed, m/s (default: the robot's,\n"
+             "  robot.yaml follower: max_velocity_x; the hexapod's 0.15, else 0.1).\n"
              "  --follow-hold C: each follower command is held C step cycles plus the blend\n"
              "  (default: the robot's, robot.yaml follower: hold_cycles, 0.5; 2 while\n"
              "  recording: whole cycles of one behavior are evaluated).\n"

@@ -197,7 +197,7 @@ ExperimentRunResult FixedVsAdaptive::runOne(size_t index, int seed) const {
   // robot back to the path (5.3.1), runs are not stored in the library, nothing is learned.
   SessionOptions so;
   so.station.sim.seed = static_cast<std::uint64_t>(seed);
-  so.station.follow.max_velocity_x = options_.max_velocity;
+  so.station.follow_max_velocity_x = maxVelocityInUse();
   so.station.evaluation = options_.evaluation;
   so.station.control = options_.control;
   so.station.sim.physics = options_.physics;
@@ -275,7 +275,7 @@ ExperimentOutcome FixedVsAdaptive::run(ExperimentHarness& h) const {
                      {"track", options_.track},
                      {"library", options_.library},
                      {"max_time_s", options_.max_time_s},
-                     {"max_velocity", options_.max_velocity},
+                     {"max_velocity", maxVelocityInUse()},
                      {"perception", perceptionName(options_.evaluation.perception)},
                      {"perception_pose", perceptionPoseName(options_.evaluation.perception_pose)},
                      // The configurators' defaults that runOne() uses (AutonomousOptions).
@@ -469,7 +469,8 @@ nlohmann::json FixedVsAdaptive::summary(const ExperimentOutcome& o) const {
                       {"prioritization", prioritizationJson(options_.prioritization)},
                       {"k", options_.k},
                       {"merge", adaptation::toString(options_.merge)},
-                      {"follow_hold_cycles", followHoldInUse()}};
+                      {"follow_hold_cycles", followHoldInUse()},
+                      {"max_velocity", maxVelocityInUse()}};
   j["best_fixed"] = best ? nlohmann::json{{"name", entries_[best->entry].name},
                                           {"kind", kindName(entries_[best->entry].kind)},
                                           {"overall_median", best->overall_median()},
@@ -498,7 +499,8 @@ std::string FixedVsAdaptive::markdown(const ExperimentOutcome& o) const {
     << options_.library << " (" << library_cases_ << " cases). Configurators: prioritization "
     << options_.prioritization.name << ", K " << options_.k << ", merge "
     << adaptation::toString(options_.merge) << "; the follower holds each command "
-    << followHoldInUse() << " step cycles. Scores: thesis 5.3.1 (overall in %).\n\n";
+    << followHoldInUse() << " step cycles, at up to " << maxVelocityInUse()
+    << " m/s. Scores: thesis 5.3.1 (overall in %).\n\n";
   s << "| kind | name | median overall | [min, max] | accuracy | efficiency | stability | "
        "completed | failures | median time (s) |\n";
   s << "|---|---|---|---|---|---|---|---|---|---|\n";

@@ -38,7 +38,9 @@ struct ExperimentOptions {
   int seeds = 3;            // seeds 1..seeds, 1..100
   int jobs = 1;             // worker processes
   double max_time_s = 600;  // simulated time per run
-  double max_velocity = 0.1;
+  // The follower's top forward speed (m/s) of every run; unset, the robot's (robot.yaml
+  // follower: max_velocity_x).
+  std::optional<double> max_velocity;
   bool progress = true;  // one line per finished run on stderr
   // Library behaviors: the `screen_cases` most evaluated cases are run once (seed 1), the best
   // `keep_cases` of them for every seed.
@@ -107,6 +109,10 @@ class FixedVsAdaptive {
   // The follower's hold every run uses (step cycles): the options' or the robot's own.
   double followHoldInUse() const {
     return options_.follow_hold_cycles.value_or(scenario_.robot->follow_hold_cycles);
+  }
+  // The follower's top speed every run uses (m/s): the options' or the robot's own.
+  double maxVelocityInUse() const {
+    return options_.max_velocity.value_or(scenario_.robot->follow_max_velocity_x);
   }
   // Default, presets, the screened library cases, cbr, model, in that order.
   const std::vector<ExperimentEntry>& entries() const { return entries_; }

@@ -29,7 +29,7 @@ nlohmann::json runSession(const nlohmann::json& in) {
   {
     SessionOptions so;
     so.station.sim.seed = in.at("seed").get<std::uint64_t>();
-    so.station.follow.max_velocity_x = 0.1;
+    so.station.follow_max_velocity_x = 0.1;
     so.library = copy.path();
     so.create_library = false;
     so.store_runs = false;

@@ -112,7 +112,7 @@ nlohmann::json runAutonomous(const nlohmann::json& input) {
   const Scenario sc = loadScenario(a.robot, a.track);
   SessionOptions so;
   so.station.sim.seed = static_cast<std::uint64_t>(a.seed);
-  so.station.follow.max_velocity_x = a.max_velocity;
+  so.station.follow_max_velocity_x = a.max_velocity;
   so.library = a.library;
   so.create_library = false;
   so.store_runs = false;

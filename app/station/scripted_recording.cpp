@@ -12,7 +12,7 @@ RecordingResult recordScripted(const Scenario& sc, const std::string& schedule_f
                                const std::function<void(const control::ClampReport&)>& on_clamp) {
   const control::BehaviorSchema schema = control::BehaviorSchema::fromRobot(*sc.robot);
   RecordSchedule schedule = RecordSchedule::load(schedule_file, schema);
-  so.station.follow.max_velocity_x = schedule.max_velocity;
+  so.station.follow_max_velocity_x = schedule.max_velocity;
   so.recording = true;
   Session session(sc, so);
   if (on_stored) session.onStored(on_stored);

@@ -50,6 +50,8 @@ Station::Station(const Scenario& scenario, const StationOptions& options)
   control_every_ = std::max(1, static_cast<int>(std::lround(options_.control.period_s / dt)));
   options_.control.period_s = control_every_ * dt;
   controller_ = std::make_unique<control::WalkingController>(*scenario_.robot, options_.control);
+  options_.follow.max_velocity_x =
+      options_.follow_max_velocity_x.value_or(scenario_.robot->follow_max_velocity_x);
   follower_ = std::make_unique<control::TrajectoryFollower>(scenario_.track->path, options_.follow);
   options_.evaluation.odometry.gravity = sim_->world().params().gravity;
   evaluation_ = std::make_unique<EvaluationPipeline>(*scenario_.robot, options_.evaluation);
@@ -173,10 +175,13 @@ void Station::controlStep() {
     follower_->setCommandHold(hold);  // commands are held this long: keeps the heading loop stable
     control::VelocityCommand c = follower_->command(status_.base.position.head<2>(), yaw);
     status_.path_done = follower_->done();
-    // Quantized so that the behavior only changes when the command really does.
+    // Quantized so that the behavior only changes when the command really does, and never past
+    // the follower's limits (0.15 m/s is not a multiple of the 0.02 m/s step).
     const double qv = options_.follow_vx_step, qr = deg2rad(options_.follow_vrot_step_deg);
-    c.vx = std::round(c.vx / qv) * qv;
-    c.vrot = std::round(c.vrot / qr) * qr;
+    const double vmax = options_.follow.max_velocity_x;
+    const double rmax = deg2rad(options_.follow.max_velocity_rot_deg);
+    c.vx = std::clamp(std::round(c.vx / qv) * qv, -vmax, vmax);
+    c.vrot = std::clamp(std::round(c.vrot / qr) * qr, -rmax, rmax);
     const bool stopping = c.vx == 0.0 && c.vrot == 0.0;
     if ((c.vx != applied_velocity_.vx || c.vrot != applied_velocity_.vrot ||
          c.vy != applied_velocity_.vy) &&

@@ -25,7 +25,11 @@ namespace ebba::app {
 struct StationOptions {
   sim::SimulationOptions sim;
   control::ControllerOptions control;
-  control::FollowerOptions follow;
+  control::FollowerOptions follow;  // its max_velocity_x: follow_max_velocity_x's, resolved
+  // The follower's top forward speed (m/s). Unset: the robot's (robot.yaml `follower:
+  // max_velocity_x`; the hexapod's 0.15 m/s is the thesis' follower's, 5.3.1). Station::options()
+  // gives the one in force as follow.max_velocity_x.
+  std::optional<double> follow_max_velocity_x;
   EvaluationOptions evaluation;
   double snapshot_period_s = 0.01;  // render snapshot refresh (sim time)
   // Follower commands are quantized so that the behavior stays constant between changes

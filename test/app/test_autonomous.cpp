@@ -86,8 +86,8 @@ TEST(Autonomous, LearningOverAnObstacleNeedsFewerNewContexts) {
     const std::string report =
         (tmpDir() / ("ebba_learn_" + std::to_string(run) + ".json")).string();
     ASSERT_EQ(sh(cli + " run --robot hexapod --track " + track + " --mode cbr --library " + lib +
-                 " --learn --max-time 200 --seed " + std::to_string(run) + " --report " + report +
-                 " > /dev/null"),
+                 " --learn --max-velocity 0.1 --max-time 200 --seed " + std::to_string(run) +
+                 " --report " + report + " > /dev/null"),
               0);
     std::ifstream in(report);
     const auto j = nlohmann::json::parse(in);
@@ -102,7 +102,8 @@ TEST(Autonomous, LearningOverAnObstacleNeedsFewerNewContexts) {
   EXPECT_LE(contexts[3] + contexts[4], contexts[0] + contexts[1]);
   // Fig. 5.8's crossing time falls because the first session's flat-ground behaviors stumble
   // over the rails. Here the stability controller (3.3.3) carries even the flat-ground behaviors
-  // over the 0.08 m step at the commanded pace, so there is no time left to learn: every run,
+  // over the 0.08 m step at the commanded pace (0.1 m/s here, the follower's top speed before
+  // the hexapod's became the thesis' 0.15), so there is no time left to learn: every run,
   // the first included, must keep within 15 % of path length / commanded velocity (5 m at
   // 0.1 m/s), and learning must not cost pace.
   for (int run = 0; run < 5; ++run) EXPECT_LE(times[run], 1.15 * 50.0) << run + 1;

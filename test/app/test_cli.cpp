@@ -76,7 +76,9 @@ TEST(Cli, RunTraceHasARowPerControlPeriodEndingWhereTheRunEnds) {
   const double firstX = std::stod(rows.front()[1]);
   const std::vector<std::string>& last = rows.back();
   EXPECT_NEAR(std::stod(last[0]), 2.0, 1e-9);
-  EXPECT_NEAR(std::stod(last[7]), 0.1, 1e-9);    // the follower's command, at --max-velocity
+  // The follower's command at its top speed: the hexapod's (robot.yaml follower: max_velocity_x),
+  // not the 0.16 the command's 0.02 m/s quantization rounds it to.
+  EXPECT_NEAR(std::stod(last[7]), 0.15, 1e-9);
   EXPECT_GT(std::stod(last[1]) - firstX, 0.02);  // walking along the path
   EXPECT_EQ(last[13], "0");
   const Result bad =

@@ -32,13 +32,14 @@ WalkResult walk(const std::string& robot, const std::string& track, const std::s
                 const control::VelocityCommand* v, double seconds, bool edr = true,
                 double lift_guard_s = 0.0,
                 control::EdrInhibitionRule rule = control::EdrInhibitionRule::Axes,
-                double attitude_gain = 0.0) {
+                double attitude_gain = 0.0, bool evaluating = true) {
   StationOptions opt;
   opt.control.edr = edr;
   opt.control.attitude_gain = attitude_gain;
   opt.control.lift_guard_s = lift_guard_s;
   opt.control.edr_inhibition = rule;
   Station st(loadScenario(robot, track), opt);
+  st.setEvaluating(evaluating);
   control::Behavior b = st.controller().schema().defaults();
   if (!preset.empty()) b = st.controller().schema().loadPreset(kBehaviors + preset);
   st.controller().setBehaviorImmediately(b);
@@ -368,12 +369,24 @@ TEST(Walking, EdrReflexSteadiesTheBodyOnASteppingField) {
   EXPECT_LT(on.rms_deg, off.rms_deg);
 }
 
-// The trajectory follower keeps the hexapod on the flat track's path with its 90 deg turn.
+// The trajectory follower keeps the hexapod on the flat track's path with its 90 deg turn, at
+// the robot's top speed (robot.yaml follower: max_velocity_x, 0.15 m/s as the thesis' 5.3.1):
+// with each command held half a cycle as `ebba walk --follow-path` holds it, and with the two
+// cycles of a recording (StationOptions::follow_hold_cycles), where the heading loop is slower.
 TEST(Walking, FollowPathOnFlat) {
-  const WalkResult r = walk("hexapod", "flat", "", nullptr, 120.0);
-  EXPECT_TRUE(r.done);
-  EXPECT_EQ(r.falls, 0);
-  EXPECT_LT(r.deviation, 0.15);
+  const auto follow = [](bool recording) {
+    return walk("hexapod", "flat", "", nullptr, 120.0, true, 0.0, control::EdrInhibitionRule::Axes,
+                0.0, recording);
+  };
+  const WalkResult driving = follow(false);
+  EXPECT_TRUE(driving.done);
+  EXPECT_EQ(driving.falls, 0);
+  EXPECT_LT(driving.deviation, 0.1);  // position accuracy 100 % (5.3.1)
+  const WalkResult recording = follow(true);
+  EXPECT_TRUE(recording.done);
+  EXPECT_EQ(recording.falls, 0);
+  EXPECT_LT(recording.deviation, 0.25);
+  EXPECT_LT(driving.deviation, recording.deviation);
 }
 
 // Leaving the track's bounds is a failure: the Station counts it and sets the robot back,

@@ -322,6 +322,30 @@ TEST_F(BadRobot, FollowerHoldIsTheRobotsAndChecked) {
   }
 }
 
+// robot.yaml's `follower: max_velocity_x`: the follower's top forward speed, 0.1 m/s unless the
+// robot declares another (the hexapod: 0.15, the thesis' 5.3.1); bad values name the field.
+TEST_F(BadRobot, FollowerTopSpeedIsTheRobotsAndChecked) {
+  const std::string base = yaml_;
+  ASSERT_EQ(load(), "");
+  EXPECT_DOUBLE_EQ(desc_.follow_max_velocity_x, 0.1);
+  yaml_ = base + "follower:\n  max_velocity_x: 0.2\n";
+  ASSERT_EQ(load(), "");
+  EXPECT_DOUBLE_EQ(desc_.follow_max_velocity_x, 0.2);
+  EXPECT_DOUBLE_EQ(desc_.follow_hold_cycles, 0.5);  // the other key keeps its default
+  EXPECT_DOUBLE_EQ(loadRobotDescription(resolveRobotDir("hexapod")).follow_max_velocity_x, 0.15);
+  EXPECT_DOUBLE_EQ(loadRobotDescription(resolveRobotDir("quadruped")).follow_max_velocity_x, 0.1);
+  for (const auto& [section, expect] : std::vector<std::pair<std::string, std::string>>{
+           {"  max_velocity_x: 0\n", "field 'follower.max_velocity_x': must be 0.01 .. 1 m/s"},
+           {"  max_velocity_x: 1.5\n", "must be 0.01 .. 1 m/s"},
+           {"  max_velocity_x: fast\n", "follower.max_velocity_x"},
+           {"  max_velocity: 0.1\n", "unknown field 'follower.max_velocity'"}}) {
+    yaml_ = base + "follower:\n" + section;
+    const std::string e = load();
+    EXPECT_NE(e.find("robot.yaml:"), std::string::npos) << section << " -> " << e;
+    EXPECT_NE(e.find(expect), std::string::npos) << section << " -> " << e;
+  }
+}
+
 TEST_F(BadRobot, PhysicsErrorsNameTheField) {
   struct Case {
     std::string section, expect;

@@ -122,6 +122,8 @@ contact:                   # normal softness as a spring-damper: stiffness N/m, 
 tip_over:
   max_roll_deg: 50
   max_pitch_deg: 50
+follower:                  # the trajectory follower (thesis 5.3.1)
+  max_velocity_x: 0.15       # m/s, its top forward speed: 0 .. 0.15 m/s as SpaceClimber's (default 0.1)
 behavior:                  # thesis Appendix, 19 parameters: [min, max, default]
   body_rot_roll: [-0.2, 0.2, 0.0]
   body_rot_pitch: [-0.3, 0.3, 0.0]

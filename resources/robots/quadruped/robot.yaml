@@ -103,6 +103,7 @@ tip_over:
   max_pitch_deg: 45
 follower:                  # the trajectory follower's hold while nothing is kept
   hold_cycles: 2.0           # step cycles per command (default 0.5)
+  max_velocity_x: 0.1        # m/s, its top forward speed (the default)
 behavior:                  # thesis Appendix, 19 parameters: [min, max, default]
   body_rot_roll: [-0.2, 0.2, 0.0]
   body_rot_pitch: [-0.2, 0.2, 0.0]
