@@ -212,6 +212,7 @@ MainWindow::MainWindow(const StationWindowOptions& options, QWidget* parent)
   so.station.perception_overlays = options_.perception == Perception::Sensed;
   so.station.control = options_.control;
   if (options_.rigid_physics) so.station.sim.physics = sim::PhysicsParams{};
+  so.station.follow_max_velocity_x = options_.max_velocity;
   controller_note_ = controllerNote(options_.control);
   // The start mode is the Session's from its first step: no run of another mode before it.
   const bool startAutonomous = isAutonomous(options_.mode) && library_error_.empty();

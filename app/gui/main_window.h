@@ -65,6 +65,9 @@ struct StationWindowOptions {
   // --physics rigid: the defaults every robot was first tuned at, rather than the robot's own
   // physics (robot.yaml `physics:`).
   bool rigid_physics = false;
+  // --max-velocity: the trajectory follower's top forward speed (m/s); unset: the robot's
+  // (robot.yaml follower: max_velocity_x), also after a switch to another robot.
+  std::optional<double> max_velocity;
 };
 
 // --window-size: "WxH" in pixels, each side kMinWindowSide to kMaxWindowSide; false (and the

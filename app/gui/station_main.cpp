@@ -121,6 +121,10 @@ struct CommandLine {
   QCommandLineOption showRays{"show-rays",
                               "Show the sensor rays from the start (key R; with --perception "
                               "sensed)."};
+  QCommandLineOption maxVelocity{"max-velocity",
+                                 "The path follower's top forward speed, m/s (0.01 - 1; default: "
+                                 "the robot's, robot.yaml follower: max_velocity_x).",
+                                 "VX"};
   QCommandLineOption speed{"speed", "Simulation speed: multiple of real time, 0 = max.", "X", "1"};
   QCommandLineOption windowSize{"window-size",
                                 "Open the window W x H pixels (bounded by the screen) instead of "
@@ -162,7 +166,7 @@ struct CommandLine {
                        perceptionPose, showMap,         showRays,     shot,           quit,
                        speed,          stats,           windowSize,   compare,        edrInhibition,
                        liftGuard,      liftGuardMargin, attitudeGain, gravityComRate, controller,
-                       physics});
+                       physics,        maxVelocity});
   }
 };
 
@@ -211,8 +215,8 @@ std::optional<Refusal> parseRun(const QCommandLineParser& parser, const CommandL
   return std::nullopt;
 }
 
-// --mode, --velocity-source, --perception, --perception-pose, --physics, --show-map and
-// --show-rays.
+// --mode, --velocity-source, --perception, --perception-pose, --physics, --max-velocity,
+// --show-map and --show-rays.
 std::optional<Refusal> parseModes(const QCommandLineParser& parser, const CommandLine& cl,
                                   ebba::app::StationWindowOptions& o) {
   try {
@@ -231,6 +235,15 @@ std::optional<Refusal> parseModes(const QCommandLineParser& parser, const Comman
   if (physics != "robot" && physics != "rigid")
     return Refusal{"--physics must be robot or rigid, not '" + physics + "'"};
   o.rigid_physics = physics == "rigid";
+  if (parser.isSet(cl.maxVelocity)) {
+    bool ok = false;
+    const QString text = parser.value(cl.maxVelocity);
+    const double v = text.toDouble(&ok);
+    if (!ok || !(v >= 0.01 && v <= 1.0))
+      return Refusal{"--max-velocity needs a speed from 0.01 to 1 m/s, not '" + text.toStdString() +
+                     "'"};
+    o.max_velocity = v;
+  }
   if ((parser.isSet(cl.showMap) || parser.isSet(cl.showRays)) &&
       o.perception != ebba::app::Perception::Sensed)
     return Refusal{"--show-map and --show-rays need --perception sensed"};

@@ -776,6 +776,38 @@ TEST(StationStartUp, ControllerOptionsReachTheStationAndBadOnesAreRefused) {
   EXPECT_NE(noErr.find(file + ": cannot open file"), std::string::npos) << noErr;
 }
 
+// The follower's top speed is the robot's (robot.yaml follower: max_velocity_x: the hexapod's
+// 0.15 m/s, the quadruped's 0.1) unless --max-velocity sets another; a bad one is refused at
+// start-up naming the option and its range.
+TEST(StationStartUp, FollowerTopSpeedIsTheRobotsUnlessGiven) {
+  StationWindowOptions o = options("maxvel");
+  {
+    MainWindow w(o);
+    EXPECT_DOUBLE_EQ(w.station().options().follow.max_velocity_x, 0.15);
+  }
+  o.robot = "quadruped";
+  {
+    MainWindow w(o);
+    EXPECT_DOUBLE_EQ(w.station().options().follow.max_velocity_x, 0.1);
+  }
+  o.max_velocity = 0.06;
+  {
+    MainWindow w(o);
+    EXPECT_DOUBLE_EQ(w.station().options().follow.max_velocity_x, 0.06);
+  }
+  auto start = [](const QStringList& args) { return startBriefly(args, "ebba_menu_maxvel"); };
+  for (const QString bad : {"2", "0", "fast"}) {
+    const auto [code, err] = start({"--max-velocity", bad});
+    EXPECT_EQ(code, 2) << err;
+    EXPECT_NE(err.find("--max-velocity needs a speed from 0.01 to 1 m/s, not '" +
+                       bad.toStdString() + "'"),
+              std::string::npos)
+        << err;
+  }
+  const auto [code, err] = start({"--max-velocity", "0.12", "--follow-path"});
+  EXPECT_EQ(code, 0) << err;
+}
+
 // --- --stats: the frame statistics of a real station ---------------------------------------
 
 TEST(StationStats, StatsReportFramePercentilesSpeedAndTheViewsShare) {
