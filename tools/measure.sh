@@ -25,7 +25,7 @@ TMP="$(mktemp -d "${TMPDIR:-/tmp}/ebba_measure.XXXXXX")"
 trap 'rm -rf "$TMP"' EXIT
 
 SECTIONS=(physics fidelity station standing walking generation case_base regression adaptation model
-  operators learning model_based quadruped_drc gui)
+  operators learning model_based quadruped_drc follower_speed gui)
 
 machine() {
   local cpu
@@ -168,7 +168,7 @@ section_operators() {
 
 section_learning() {
   row "Learning over an obstacle" "$BUILD/test/app/test_app" \
-    --gtest_filter=Autonomous.LearningOverAnObstacleNeedsFewerNewContextsAndGetsFaster
+    --gtest_filter=Autonomous.LearningOverAnObstacleNeedsFewerNewContexts
 }
 
 section_model_based() {
@@ -205,6 +205,28 @@ section_quadruped_drc() {  # README: The quadruped on drc
   }
   quadruped_cbr_runs "$std" "quick standard base" 1 2 3 4 5 6 7 8 9 10
   quadruped_cbr_runs "$empty" "empty library" 1 2 3
+}
+
+section_follower_speed() {  # README: The hexapod's follower at 0.15 m/s (about 25 minutes)
+  local std="$TMP/hexapod_std.ebba" v mode track seed
+  row "Follower speed: the hexapod's quick standard knowledge base" "$EBBA" kb standard \
+    --robot hexapod --library "$std" --scale quick --jobs 2
+  for v in 0.1 0.15; do
+    for mode in cbr model; do
+      for track in drc indoor outdoor; do
+        for seed in 1 2 3 4 5; do
+          row "Follower speed: hexapod $mode on $track at $v m/s, seed $seed" "$EBBA" run \
+            --robot hexapod --track "$track" --mode "$mode" --library "$std" --max-time 900 \
+            --max-velocity "$v" --seed "$seed"
+        done
+      done
+    done
+  done
+  for track in drc indoor outdoor; do
+    row "Follower speed: fixed behaviors against the configurators on $track, --prio efficiency" \
+      "$EBBA" experiment fixed-vs-adaptive --robot hexapod --track "$track" --library "$std" \
+      --seeds 3 --jobs 2 --max-time 900 --prio efficiency --out "$TMP/fva_$track" --quiet
+  done
 }
 
 section_gui() {

@@ -51,6 +51,9 @@ RunRequest parse(const std::vector<std::string>& argv) {
   ao.model.optimizer =
       adaptation::parseOptimizer(args.str("optimizer", "cmaes"), "run: --optimizer");
   ao.model.use_uncertainty = !args.flag("no-uncertainty");
+  // The search's wall-clock limit (thesis 7.1: 1 s). It makes a model-based run depend on the
+  // machine's load; 0 leaves only the evaluation limit, and the run is the same at every load.
+  ao.model.max_seconds = args.num("budget-s", ao.model.max_seconds, 0.0, 3600.0);
   // The foot lift over a step ahead (ConfiguratorOptions::obstacle_clearance_m; off: the thesis).
   ao.model.obstacle_clearance_m =
       args.num("obstacle-clearance", ao.model.obstacle_clearance_m, 0.0, 0.3);
@@ -150,6 +153,7 @@ nlohmann::json compute(const RunRequest& r, bool& diverged) {
       {"obstacle_clearance_m", r.session.autonomous.model.obstacle_clearance_m >= 0.0
                                    ? nlohmann::json(r.session.autonomous.model.obstacle_clearance_m)
                                    : nlohmann::json(nullptr)},
+      {"search_budget_s", r.session.autonomous.model.max_seconds},
       {"seed", r.seed},
       {"scores", view->scores.json()},
       {"traversal_time_s", station.time()},
@@ -216,6 +220,7 @@ EBBA_COMMAND(
     "         [--max-time S=600]\n"
     "         [--max-velocity VX] [--follow-hold C] [--setup sim] [--operator NAME]\n"
     "         [--optimizer cmaes|pso] [--no-uncertainty] [--model-posterior targets|sparse]\n"
+    "         [--budget-s S=1]\n"
     "         [--obstacle-clearance M=0.05 | --no-obstacle-clearance]\n"
     "         [--velocity-source experience|eq39|hybrid] [--live S]\n"
     "         [--perception sensed|ground-truth] [--perception-pose truth|odometry]\n"
@@ -242,6 +247,9 @@ EBBA_COMMAND(
     "  --obstacle-clearance M: model-based, where the state context has a step up ahead\n"
     "    the foot lift is searched from its height plus M (m); --no-obstacle-clearance:\n"
     "    the whole range, as the thesis (README).\n"
+    "  --budget-s S: model-based, each search's wall-clock limit (thesis 7.1: 1 s); with it\n"
+    "    a run depends on the machine's load, 0: only the evaluation limit, the same run at\n"
+    "    every load.\n"
     "  --live S: the current scores on stderr every S seconds of simulated time.\n"
     "  --trace: one CSV row per control period, as ebba walk --trace writes it.",
     cmdRun);

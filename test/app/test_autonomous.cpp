@@ -139,6 +139,21 @@ TEST(Autonomous, ModelBasedQuadrupedFollowsAVelocityProfile) {
   // Up and down again: the fastest step is the fastest command.
   EXPECT_GT(p[2]["actual_vx"].get<double>(), p[0]["actual_vx"].get<double>() + 0.02);
   EXPECT_GT(p[2]["actual_vx"].get<double>(), p[4]["actual_vx"].get<double>() + 0.02);
+  EXPECT_EQ(j["search_budget_s"].get<double>(), 1.0);  // thesis 7.1
+  // Without the search's wall-clock limit (--budget-s 0) the run depends on the seed alone: two
+  // runs side by side, each slowing the other, apply the same behaviors at the same times.
+  const std::string a = (tmpDir() / "ebba_model_run_a.json").string();
+  const std::string b = (tmpDir() / "ebba_model_run_b.json").string();
+  const std::string run = cli + " run --robot quadruped --track flat --mode model --library " +
+                          lib + " --profile " + ebba::resourceRoot() +
+                          "/profiles/velocity_steps.yaml --budget-s 0 --report ";
+  ASSERT_EQ(sh("(" + run + a + " > /dev/null & p=$!; " + run + b + " > /dev/null && wait $p)"), 0);
+  std::ifstream fa(a), fb(b);
+  const auto ja = nlohmann::json::parse(fa), jb = nlohmann::json::parse(fb);
+  EXPECT_EQ(ja["search_budget_s"].get<double>(), 0.0);
+  ASSERT_FALSE(ja["behaviors"].empty());
+  EXPECT_EQ(ja["behaviors"], jb["behaviors"]);
+  EXPECT_EQ(ja["scores"], jb["scores"]);
 }
 
 // The shipped demo knowledge over the DRC course's 0.1 m step (thesis 5.3): the case-based
