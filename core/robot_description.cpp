@@ -502,7 +502,8 @@ RobotDescription loadRobotDescription(const std::string& dir) {
     if (!(r.follow_hold_cycles >= 0.0 && r.follow_hold_cycles <= 10.0))
       f["hold_cycles"].fail("must be 0 .. 10 step cycles");
     r.follow_max_velocity_x = f.get("max_velocity_x", r.follow_max_velocity_x);
-    if (!(r.follow_max_velocity_x >= 0.01 && r.follow_max_velocity_x <= 1.0))
+    if (!(r.follow_max_velocity_x >= RobotDescription::kMinFollowVelocity &&
+          r.follow_max_velocity_x <= RobotDescription::kMaxFollowVelocity))
       f["max_velocity_x"].fail("must be 0.01 .. 1 m/s");
   }
   for (const char* k : {"behavior", "features", "library"}) {

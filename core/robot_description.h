@@ -220,6 +220,8 @@ struct RobotDescription {
   // (app StationOptions::follow_max_velocity_x unset). The thesis' follower for SpaceClimber
   // commanded 0 .. 0.15 m/s (5.3.1); 0.1 for a robot that declares none.
   double follow_max_velocity_x = 0.1;
+  // The speeds robot.yaml and every --max-velocity accept for it (m/s).
+  static constexpr double kMinFollowVelocity = 0.01, kMaxFollowVelocity = 1.0;
   // Sections read by higher layers (behavior schema, feature limits), kept as parsed YAML.
   std::map<std::string, YamlNode> extra;
 

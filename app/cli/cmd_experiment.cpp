@@ -82,7 +82,7 @@ FixedVsAdaptiveRequest parse(const std::vector<std::string>& argv) {
   o.seeds = static_cast<int>(args.integer("seeds", 3, 1, 100));
   o.jobs = static_cast<int>(args.integer("jobs", 1, 1, 256));
   o.max_time_s = args.num("max-time", 600.0, 0.001, 86400.0);
-  if (args.has("max-velocity")) o.max_velocity = args.num("max-velocity", 0.1, 0.01, 1.0);
+  o.max_velocity = maxVelocityArg(args);
   o.progress = !args.flag("quiet");
   o.prioritization =
       adaptation::Prioritization::presetOrFile(args.str("prio", o.prioritization.name));

@@ -34,7 +34,7 @@ EvalRequest parse(const std::vector<std::string>& argv) {
   r.report = args.str("report", "");
   r.behavior = args.str("behavior", "default");
   StationOptions& so = r.session.station;
-  if (args.has("max-velocity")) so.follow_max_velocity_x = args.num("max-velocity", 0.1, 0.01, 1.0);
+  so.follow_max_velocity_x = maxVelocityArg(args);
   const std::string pose = args.str("perception-pose", "truth");
   if (!parsePerceptionPose(pose, &so.evaluation.perception_pose)) {
     throw InputError("perception eval: --perception-pose must be truth or odometry, got '" + pose +

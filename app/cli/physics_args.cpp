@@ -149,7 +149,13 @@ std::string perceptionUsage() {
 void followArgs(Args& args, StationOptions& o) {
   if (args.has("follow-hold"))
     o.follow_hold_driving_cycles = args.num("follow-hold", 0.5, 0.0, 10.0);
-  if (args.has("max-velocity")) o.follow_max_velocity_x = args.num("max-velocity", 0.1, 0.01, 1.0);
+  o.follow_max_velocity_x = maxVelocityArg(args);
+}
+
+std::optional<double> maxVelocityArg(Args& args) {
+  if (!args.has("max-velocity")) return std::nullopt;
+  return args.num("max-velocity", 0.1, RobotDescription::kMinFollowVelocity,
+                  RobotDescription::kMaxFollowVelocity);
 }
 
 void controllerArgs(Args& args, const std::string& command, control::ControllerOptions& o) {

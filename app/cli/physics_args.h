@@ -81,6 +81,9 @@ std::vector<std::string> controllerArgList(const control::ControllerOptions& o);
 // robot.yaml `follower: hold_cycles`; recording and learning hold follow_hold_cycles, 2). Throws
 // InputError naming the option.
 void followArgs(Args& args, StationOptions& o);
+// --max-velocity VX (RobotDescription::kMinFollowVelocity .. kMaxFollowVelocity m/s): the
+// follower's top speed; not given: nullopt, the robot's (robot.yaml `follower: max_velocity_x`).
+std::optional<double> maxVelocityArg(Args& args);
 
 // "quickstep" or "exact".
 std::string stepperName(sim::Stepper s);

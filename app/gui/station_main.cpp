@@ -239,7 +239,8 @@ std::optional<Refusal> parseModes(const QCommandLineParser& parser, const Comman
     bool ok = false;
     const QString text = parser.value(cl.maxVelocity);
     const double v = text.toDouble(&ok);
-    if (!ok || !(v >= 0.01 && v <= 1.0))
+    if (!ok || !(v >= ebba::RobotDescription::kMinFollowVelocity &&
+                 v <= ebba::RobotDescription::kMaxFollowVelocity))
       return Refusal{"--max-velocity needs a speed from 0.01 to 1 m/s, not '" + text.toStdString() +
                      "'"};
     o.max_velocity = v;
