@@ -46,6 +46,10 @@ const char* kUsage =
     "ebba experiment fixed-vs-adaptive --robot R --track T --library FILE --out DIR\n"
     "                [--seeds N=3] [--jobs N=1] [--max-time S=600] [--max-velocity VX]\n"
     "                [--prio PRESET|FILE] [--k 3] [--merge same-gait|all] [--follow-hold C]\n"
+    "                [--context-exponent G] [--velocity-source experience|eq39|hybrid]\n"
+    "                [--optimizer cmaes|pso] [--no-uncertainty] [--budget-s S=1]\n"
+    "                [--obstacle-clearance M=0.05 | --no-obstacle-clearance]\n"
+    "                [--model-posterior targets|sparse]\n"
     "                [--quiet] [--perception sensed|ground-truth]\n"
     "                [--perception-pose truth|odometry] [--edr-inhibition axes|corner]\n"
     "                [--lift-guard S=0] [--lift-guard-margin M=0.02]\n"
@@ -58,7 +62,9 @@ const char* kUsage =
     "    library  the 3 best of the library's 10 most evaluated cases (screened at seed 1)\n"
     "    cbr      the case-based configurator over the library (as ebba run --mode cbr)\n"
     "    model    the model-based configurator over the library (as ebba run --mode model)\n"
-    "  --prio, --k and --merge are the configurators' (as ebba run's); --follow-hold and\n"
+    "  --prio, --k, --merge, --context-exponent, --velocity-source and the model-based\n"
+    "  search's options are the configurators' (as ebba run's; --budget-s 0 makes the\n"
+    "  model-based runs independent of the machine's load); --follow-hold and\n"
     "  --max-velocity are every run's (default: the robot's, robot.yaml follower: hold_cycles,\n"
     "  max_velocity_x).\n"
     "  scored as ebba run scores (thesis 5.3.1). Writes DIR/summary.json, DIR/summary.md and\n"
@@ -86,9 +92,7 @@ FixedVsAdaptiveRequest parse(const std::vector<std::string>& argv) {
   o.progress = !args.flag("quiet");
   o.prioritization =
       adaptation::Prioritization::presetOrFile(args.str("prio", o.prioritization.name));
-  o.k = static_cast<int>(args.integer("k", o.k, 1, 50));
-  o.merge = adaptation::parseMergeRule(args.str("merge", adaptation::toString(o.merge)),
-                                       "experiment fixed-vs-adaptive: --merge");
+  configuratorArgs(args, "experiment fixed-vs-adaptive", o.configurator);
   if (args.has("follow-hold")) o.follow_hold_cycles = args.num("follow-hold", 0.5, 0.0, 10.0);
   perceptionArgs(args, "experiment", o.evaluation);
   controllerArgs(args, "experiment fixed-vs-adaptive", o.control);

@@ -35,34 +35,10 @@ RunRequest parse(const std::vector<std::string>& argv) {
   so.library = args.required("library");
   so.create_library = false;
   AutonomousOptions& ao = so.autonomous;
-  ao.k = static_cast<int>(args.integer("k", 3, 1, 50));
-  if (args.has("context-exponent")) {
-    ao.context_exponent =
-        args.num("context-exponent", adaptation::kEq52ContextExponent,
-                 adaptation::kEq52ContextExponent, adaptation::kMaxContextExponent);
-  }
-  ao.merge =
-      adaptation::parseMergeRule(args.str("merge", adaptation::toString(ao.merge)), "run: --merge");
+  configuratorArgs(args, "run", ao);
   ao.learn = args.flag("learn");
   ao.wait_for_evaluation = args.flag("wait-for-evaluation");
   ao.setup = args.str("setup", "sim");
-  // The model-based configurator's search (thesis 6.1): the optimizer, and eq. 6.1 (no
-  // uncertainty term) instead of eq. 6.5.
-  ao.model.optimizer =
-      adaptation::parseOptimizer(args.str("optimizer", "cmaes"), "run: --optimizer");
-  ao.model.use_uncertainty = !args.flag("no-uncertainty");
-  // The search's wall-clock limit (thesis 7.1: 1 s). It makes a model-based run depend on the
-  // machine's load; 0 leaves only the evaluation limit, and the run is the same at every load.
-  ao.model.max_seconds = args.num("budget-s", ao.model.max_seconds, 0.0, 3600.0);
-  // The foot lift over a step ahead (ConfiguratorOptions::obstacle_clearance_m; off: the thesis).
-  ao.model.obstacle_clearance_m =
-      args.num("obstacle-clearance", ao.model.obstacle_clearance_m, 0.0, 0.3);
-  if (args.flag("no-obstacle-clearance")) ao.model.obstacle_clearance_m = -1.0;
-  ao.model_posterior = adaptation::parseSogprPosterior(
-      args.str("model-posterior", adaptation::toString(ao.model_posterior)),
-      "run: --model-posterior");
-  ao.velocity_source = parseVelocitySource(
-      args.str("velocity-source", toString(ao.velocity_source)), "run: --velocity-source");
   so.prioritization = adaptation::Prioritization::presetOrFile(args.str("prio", "path_following"));
   r.profile = args.str("profile", "");
   so.model_file = args.str("model", "");
@@ -154,6 +130,7 @@ nlohmann::json compute(const RunRequest& r, bool& diverged) {
                                    ? nlohmann::json(r.session.autonomous.model.obstacle_clearance_m)
                                    : nlohmann::json(nullptr)},
       {"search_budget_s", r.session.autonomous.model.max_seconds},
+      {"configurator", configuratorJson(r.session.autonomous)},
       {"seed", r.seed},
       {"scores", view->scores.json()},
       {"traversal_time_s", station.time()},

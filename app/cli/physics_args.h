@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "app/cli/cli.h"
+#include "app/station/autonomous_mode.h"
 #include "app/station/evaluation_pipeline.h"
 #include "app/station/station.h"
 #include "control/walking_controller.h"
@@ -84,6 +85,15 @@ void followArgs(Args& args, StationOptions& o);
 // --max-velocity VX (RobotDescription::kMinFollowVelocity .. kMaxFollowVelocity m/s): the
 // follower's top speed; not given: nullopt, the robot's (robot.yaml `follower: max_velocity_x`).
 std::optional<double> maxVelocityArg(Args& args);
+
+// The configurators' options of `ebba run` and `experiment fixed-vs-adaptive` (README: ebba
+// run): --k K (1 .. 50), --context-exponent G, --merge same-gait|all,
+// --velocity-source experience|eq39|hybrid, and the model-based search's --optimizer cmaes|pso,
+// --no-uncertainty, --budget-s S (0 .. 3600), --obstacle-clearance M (0 .. 0.3) or
+// --no-obstacle-clearance, and --model-posterior sparse|targets. Options not given keep o's
+// values (--wait-for-evaluation is `ebba run`'s alone: it changes the follower's hold). Throws
+// InputError from `command` naming the option.
+void configuratorArgs(Args& args, const std::string& command, AutonomousOptions& o);
 
 // "quickstep" or "exact".
 std::string stepperName(sim::Stepper s);

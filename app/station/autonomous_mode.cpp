@@ -38,6 +38,22 @@ VelocitySource parseVelocitySource(const std::string& name, const std::string& f
   throw InputError(field + ": unknown velocity source '" + name + "' (one of " + names + ")");
 }
 
+nlohmann::json configuratorJson(const AutonomousOptions& o) {
+  return {{"k", o.k},
+          {"merge", adaptation::toString(o.merge)},
+          {"context_exponent",
+           o.context_exponent ? nlohmann::json(*o.context_exponent) : nlohmann::json(nullptr)},
+          {"wait_for_evaluation", o.wait_for_evaluation},
+          {"velocity_source", toString(o.velocity_source)},
+          {"optimizer", adaptation::toString(o.model.optimizer)},
+          {"uncertainty", o.model.use_uncertainty},
+          {"search_budget_s", o.model.max_seconds},
+          {"obstacle_clearance_m", o.model.obstacle_clearance_m >= 0.0
+                                       ? nlohmann::json(o.model.obstacle_clearance_m)
+                                       : nlohmann::json(nullptr)},
+          {"model_posterior", adaptation::toString(o.model_posterior)}};
+}
+
 namespace {
 
 // Achieved over theoretical velocity, per axis, from what the experiences expect of `b`; 1 where

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 
@@ -58,6 +59,12 @@ struct AutonomousOptions {
   // adaptation::performanceModelSogprOptions.
   adaptation::SogprPosterior model_posterior = adaptation::SogprPosterior::Sparse;
 };
+
+// The configurators' options a run depends on, as reports and summaries name them: k, merge,
+// context_exponent (null: the library's), wait_for_evaluation, velocity_source, and the
+// model-based search's optimizer, uncertainty (eq. 6.5; false: eq. 6.1), search_budget_s,
+// obstacle_clearance_m (null: off) and model_posterior. Not the mode, learning or the setup.
+nlohmann::json configuratorJson(const AutonomousOptions& o);
 
 // One case of the ranking the configurator used (the expert-system view of thesis 5.2).
 struct RankedCaseView {

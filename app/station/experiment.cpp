@@ -42,6 +42,42 @@ nlohmann::json prioritizationJson(const adaptation::Prioritization& p) {
   return {{"name", p.name}, {"w", w}, {"w_z", wz}};
 }
 
+// The configurators' options that are not `ebba run`'s defaults, for the summary's header line:
+// ", velocity source hybrid, optimizer pso, ..." ("" when every one is the default).
+std::string configuratorDifferences(const AutonomousOptions& o) {
+  const AutonomousOptions d;
+  std::ostringstream s;
+  s.imbue(std::locale::classic());
+  if (o.context_exponent) s << ", context exponent " << *o.context_exponent;
+  if (o.velocity_source != d.velocity_source) {
+    s << ", velocity source " << toString(o.velocity_source);
+  }
+  if (o.model.optimizer != d.model.optimizer) {
+    s << ", optimizer " << adaptation::toString(o.model.optimizer);
+  }
+  if (o.model.use_uncertainty != d.model.use_uncertainty) s << ", no uncertainty (eq. 6.1)";
+  if (o.model.max_seconds != d.model.max_seconds) {
+    s << ", search budget ";
+    if (o.model.max_seconds > 0.0) {
+      s << o.model.max_seconds << " s";
+    } else {
+      s << "unlimited (evaluations only)";
+    }
+  }
+  if (o.model.obstacle_clearance_m != d.model.obstacle_clearance_m) {
+    s << ", obstacle clearance ";
+    if (o.model.obstacle_clearance_m >= 0.0) {
+      s << o.model.obstacle_clearance_m << " m";
+    } else {
+      s << "off";
+    }
+  }
+  if (o.model_posterior != d.model_posterior) {
+    s << ", model posterior " << adaptation::toString(o.model_posterior);
+  }
+  return s.str();
+}
+
 }  // namespace
 
 const char* kindName(ExperimentKind k) {
@@ -205,14 +241,13 @@ ExperimentRunResult FixedVsAdaptive::runOne(size_t index, int seed) const {
   so.create_library = false;
   so.store_runs = false;
   so.recording = false;
-  so.autonomous.learn = false;
   if (!isFixed(entry.kind)) {
     so.library = options_.library;
     so.mode = entry.kind == ExperimentKind::Cbr ? Mode::CaseBased : Mode::ModelBased;
     so.prioritization = options_.prioritization;
-    so.autonomous.k = options_.k;
-    so.autonomous.merge = options_.merge;
+    so.autonomous = options_.configurator;
   }
+  so.autonomous.learn = false;
   Session session(scenario_, so);
   Station& station = session.station();
   if (isFixed(entry.kind)) {
@@ -255,7 +290,9 @@ ExperimentOutcome FixedVsAdaptive::run(ExperimentHarness& h) const {
   for (char& c : track) {
     if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_') c = '_';
   }
-  const double context_exponent = experiment_util::libraryContextExponent(options_.library);
+  const AutonomousOptions& conf = options_.configurator;
+  const double context_exponent =
+      conf.context_exponent.value_or(experiment_util::libraryContextExponent(options_.library));
   // The controller joins the runs' inputs only where it is not the one walked before its
   // options existed (controllerKey), so that runs stored then stay valid.
   const nlohmann::json controller = controllerKey(options_.control);
@@ -279,19 +316,26 @@ ExperimentOutcome FixedVsAdaptive::run(ExperimentHarness& h) const {
                      {"perception", perceptionName(options_.evaluation.perception)},
                      {"perception_pose", perceptionPoseName(options_.evaluation.perception_pose)},
                      // The configurators' defaults that runOne() uses (AutonomousOptions).
-                     {"model_posterior", adaptation::toString(AutonomousOptions{}.model_posterior)},
+                     {"model_posterior", adaptation::toString(conf.model_posterior)},
                      {"context_exponent", context_exponent},
                      // The merge rule and the follower's hold runOne() uses; runs stored
                      // before they were inputs were scored with the earlier rules.
-                     {"merge", adaptation::toString(options_.merge)},
+                     {"merge", adaptation::toString(conf.merge)},
                      {"follow_hold_cycles", followHoldInUse()}},
                     std::string(kindName(entries_[e].kind)) + " " + entries_[e].name + " seed " +
                         std::to_string(seed)};
-    // The configurators' prioritization and K where they are not `ebba run`'s defaults, so
-    // that runs stored before they were options stay valid; a fixed behavior depends on neither.
+    // The configurators' prioritization, K and their other options where they are not `ebba
+    // run`'s defaults, so that runs stored before they were options stay valid; a fixed
+    // behavior depends on none of them.
     if (!isFixed(entries_[e].kind)) {
       if (!defaultPrioritization) j.input["prioritization"] = prioritization;
-      if (options_.k != AutonomousOptions{}.k) j.input["k"] = options_.k;
+      const nlohmann::json given = configuratorJson(conf);
+      const nlohmann::json defaults = configuratorJson(AutonomousOptions{});
+      for (const auto& [name, value] : given.items()) {
+        // merge and model_posterior are keyed above; the context exponent as used.
+        if (name == "merge" || name == "model_posterior" || name == "context_exponent") continue;
+        if (value != defaults.at(name)) j.input[name] = value;
+      }
     }
     if (!controller.is_null()) j.input["controller"] = controller;
     if (!defaultPhysics) j.input["physics"] = physics;
@@ -467,8 +511,9 @@ nlohmann::json FixedVsAdaptive::summary(const ExperimentOutcome& o) const {
                       {"controller", controllerJson(options_.control)},
                       {"physics", physicsJson(physicsInUse())},
                       {"prioritization", prioritizationJson(options_.prioritization)},
-                      {"k", options_.k},
-                      {"merge", adaptation::toString(options_.merge)},
+                      {"k", options_.configurator.k},
+                      {"merge", adaptation::toString(options_.configurator.merge)},
+                      {"configurator", configuratorJson(options_.configurator)},
                       {"follow_hold_cycles", followHoldInUse()},
                       {"max_velocity", maxVelocityInUse()}};
   j["best_fixed"] = best ? nlohmann::json{{"name", entries_[best->entry].name},
@@ -497,8 +542,9 @@ std::string FixedVsAdaptive::markdown(const ExperimentOutcome& o) const {
     << "\n\n";
   s << "Seeds 1.." << N << ", at most " << options_.max_time_s << " s simulated per run; library "
     << options_.library << " (" << library_cases_ << " cases). Configurators: prioritization "
-    << options_.prioritization.name << ", K " << options_.k << ", merge "
-    << adaptation::toString(options_.merge) << "; the follower holds each command "
+    << options_.prioritization.name << ", K " << options_.configurator.k << ", merge "
+    << adaptation::toString(options_.configurator.merge)
+    << configuratorDifferences(options_.configurator) << "; the follower holds each command "
     << followHoldInUse() << " step cycles, at up to " << maxVelocityInUse()
     << " m/s. Scores: thesis 5.3.1 (overall in %).\n\n";
   s << "| kind | name | median overall | [min, max] | accuracy | efficiency | stability | "

@@ -13,6 +13,7 @@
 
 #include "adaptation/case_based_configurator.h"
 #include "adaptation/prioritization.h"
+#include "app/station/autonomous_mode.h"
 #include "app/station/evaluation_pipeline.h"
 #include "app/station/experiment_chart.h"
 #include "app/station/experiment_harness.h"
@@ -53,10 +54,11 @@ struct ExperimentOptions {
   // Every run's physics; unset, the robot's own (sim::robotPhysics: robot.yaml `physics:`).
   std::optional<sim::PhysicsParams> physics;
   // The configurators' options, as `ebba run` takes them: the prioritization (Table 5.2 unless
-  // given), K of eq. 5.7 and the case-based merge rule.
+  // given), and K of eq. 5.7, the case-based merge rule, the velocity source and the
+  // model-based search's options (its optimizer, eq. 6.1 or 6.5, its wall-clock budget, ...).
+  // The mode and learning are the experiment's own (each configurator in turn, nothing learned).
   adaptation::Prioritization prioritization = adaptation::Prioritization::preset("path_following");
-  int k = 3;
-  adaptation::MergeRule merge = adaptation::MergeRule::SameGait;
+  AutonomousOptions configurator;
   // Every run's follower hold in step cycles (fixed behaviors and configurators alike); unset,
   // the robot's (robot.yaml follower: hold_cycles).
   std::optional<double> follow_hold_cycles;

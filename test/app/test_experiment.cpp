@@ -275,7 +275,11 @@ TEST(Experiment, EmptyLibraryHasNoLibraryKindAndStillRunsTheModes) {
 TEST(Experiment, TheConfiguratorsOptionsAreEbbaRunsAndNamed) {
   const fs::path dir = scratch("options");
   const std::string lib = recordLibrary(dir);
-  const std::string opts = " --prio scores --k 1 --merge all --follow-hold 1";
+  // The model-based search unlimited by the clock (--budget-s 0), so that its runs here and in
+  // ebba run below are the same whatever the machine's load.
+  const std::string opts =
+      " --prio scores --k 1 --merge all --follow-hold 1 --velocity-source hybrid --optimizer pso "
+      "--budget-s 0";
   const CliResult given = runCli(experiment(lib, dir / "given", 1, 2, 12.0) + opts);
   ASSERT_EQ(given.status, 0) << given.out;
   const CliResult plain = runCli(experiment(lib, dir / "plain", 1, 2, 12.0));
@@ -288,17 +292,31 @@ TEST(Experiment, TheConfiguratorsOptionsAreEbbaRunsAndNamed) {
   EXPECT_EQ(a.at("k").get<int>(), 1);
   EXPECT_EQ(a.at("merge"), "all");
   EXPECT_EQ(a.at("follow_hold_cycles").get<double>(), 1.0);
+  EXPECT_EQ(a.at("configurator").at("velocity_source"), "hybrid");
+  EXPECT_EQ(a.at("configurator").at("optimizer"), "pso");
+  EXPECT_EQ(a.at("configurator").at("search_budget_s").get<double>(), 0.0);
+  EXPECT_EQ(a.at("configurator").at("k").get<int>(), 1);
   // Not given: ebba run's defaults and the robot's hold.
   EXPECT_EQ(b.at("prioritization").at("name"), "path_following");
   EXPECT_EQ(b.at("k").get<int>(), 3);
   EXPECT_EQ(b.at("merge"), "same-gait");
   EXPECT_EQ(b.at("follow_hold_cycles").get<double>(), 0.5);
+  EXPECT_EQ(b.at("configurator").at("velocity_source"), "eq39");
+  EXPECT_EQ(b.at("configurator").at("optimizer"), "cmaes");
+  EXPECT_EQ(b.at("configurator").at("uncertainty"), true);
+  EXPECT_EQ(b.at("configurator").at("search_budget_s").get<double>(), 1.0);
+  EXPECT_EQ(b.at("configurator").at("obstacle_clearance_m").get<double>(), 0.05);
   std::ifstream md(dir / "given" / "summary.md");
   const std::string text((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
-  EXPECT_NE(text.find("prioritization scores, K 1, merge all; the follower holds each command 1 "
-                      "step cycles"),
+  EXPECT_NE(text.find("prioritization scores, K 1, merge all, velocity source hybrid, optimizer "
+                      "pso, search budget unlimited (evaluations only); the follower holds each "
+                      "command 1 step cycles"),
             std::string::npos)
       << text;
+  std::ifstream mdPlain(dir / "plain" / "summary.md");
+  const std::string plainText((std::istreambuf_iterator<char>(mdPlain)),
+                              std::istreambuf_iterator<char>());
+  EXPECT_NE(plainText.find("K 3, merge same-gait; the follower"), std::string::npos) << plainText;
 
   const auto runOf = [](const json& s, const std::string& name) {
     for (const json& r : s.at("runs")) {
@@ -307,10 +325,11 @@ TEST(Experiment, TheConfiguratorsOptionsAreEbbaRunsAndNamed) {
     ADD_FAILURE() << "no run " << name;
     return json();
   };
-  const auto run = [&](const std::string& extra, const std::string& report) {
+  const auto run = [&](const std::string& extra, const std::string& report,
+                       const std::string& mode = "cbr") {
     const CliResult r =
-        runCli("run --robot hexapod --track " + kTrack + " --library " + lib +
-               " --mode cbr --seed 1 --max-time 12 --report " + (dir / report).string() + extra);
+        runCli("run --robot hexapod --track " + kTrack + " --library " + lib + " --mode " + mode +
+               " --seed 1 --max-time 12 --report " + (dir / report).string() + extra);
     EXPECT_EQ(r.status, 0) << r.out;
     return readJson(dir / report);
   };
@@ -329,6 +348,13 @@ TEST(Experiment, TheConfiguratorsOptionsAreEbbaRunsAndNamed) {
   // ... and the experiment's is ebba run's with the same options.
   EXPECT_EQ(scores(runOf(a, "cbr")), scores(withOptions));
   EXPECT_EQ(scores(runOf(b, "cbr")), scores(withDefaults));
+  // The report of ebba run names the same configurator as the summary.
+  EXPECT_EQ(withOptions.at("configurator"), a.at("configurator"));
+  EXPECT_EQ(withDefaults.at("configurator"), b.at("configurator"));
+  // The model-based search's options reach the experiment's model-based runs: its run is ebba
+  // run's with the same options (both unlimited by the clock, so the comparison is exact).
+  const json modelRun = run(opts, "model.json", "model");
+  EXPECT_EQ(scores(runOf(a, "model")), scores(modelRun));
   // The hold is every run's: the default behavior follows the path otherwise.
   EXPECT_NE(scores(runOf(a, "default")), scores(runOf(b, "default")));
   fs::remove_all(dir);
@@ -364,6 +390,14 @@ TEST(Experiment, BadInputIsExit2NamingTheOptionOrFile) {
        "--merge: unknown merge rule 'tripod'"},
       {base + " --robot hexapod --track flat --library " + lib + " --follow-hold 11",
        "--follow-hold"},
+      {base + " --robot hexapod --track flat --library " + lib + " --optimizer simplex",
+       "--optimizer: unknown optimizer 'simplex'"},
+      {base + " --robot hexapod --track flat --library " + lib + " --budget-s -1", "--budget-s"},
+      {base + " --robot hexapod --track flat --library " + lib + " --velocity-source x",
+       "--velocity-source"},
+      {base + " --robot hexapod --track flat --library " + lib +
+           " --obstacle-clearance 0.1 --no-obstacle-clearance",
+       "exclude each other"},
       {"experiment fixed-vs-adaptive --robot hexapod --track flat --library " + lib, "--out"},
       {"experiment nosuch --robot hexapod", "nosuch"},
   };
