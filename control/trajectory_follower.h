@@ -39,7 +39,6 @@ class TrajectoryFollower {
   Eigen::Vector2d pointAt(double s) const;
   double headingAt(double s) const;
   const FollowerOptions& options() const { return options_; }
-  void setMaxVelocity(double vx) { options_.max_velocity_x = vx; }
   // How long the user keeps each command before it takes a new one (s; a zero-order hold, e.g.
   // until the behavior interpolator has blended the last one in). The heading loop through such
   // a hold overshoots for heading_gain * hold > 1 and oscillates with growing amplitude (up to

@@ -144,7 +144,7 @@ nlohmann::json compute(const RunRequest& r, bool& diverged) {
       {"behaviors", behaviors},
       {"controller", controllerJson(r.session.station.control)},
       {"follow_hold_cycles", station.followHoldCycles()},
-      {"max_velocity", station.options().follow.max_velocity_x},
+      {"max_velocity", station.follower().options().max_velocity_x},
       {"physics", physicsJson(*so.station.sim.physics)},
   };
   // A run that stopped short of the end of the path (--max-time, a profile's end) joins the

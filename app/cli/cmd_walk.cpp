@@ -108,7 +108,7 @@ nlohmann::json compute(const WalkRequest& r, bool& diverged) {
   out["mode"] = r.follow ? "follow-path" : "velocity";
   if (r.follow) {
     out["follow_hold_cycles"] = station.followHoldCycles();
-    out["max_velocity"] = station.options().follow.max_velocity_x;
+    out["max_velocity"] = station.follower().options().max_velocity_x;
   }
   out["wall_time_s"] = wall;
   out["real_time_factor"] = wall > 0.0 ? station.time() / wall : 0.0;

@@ -260,7 +260,7 @@ void Session::finishRun(RunRecord r) {
                          {"context_exponent", options_.autonomous.context_exponent.value_or(
                                                   lib.effectiveContextExponent())},
                          {"learn", options_.autonomous.learn},
-                         {"max_velocity", station_->options().follow.max_velocity_x}}
+                         {"max_velocity", station_->follower().options().max_velocity_x}}
               .dump();
       if (r.trace) e.trace = *r.trace;
       r.library_id = lib.storeRun(e);

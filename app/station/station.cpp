@@ -50,9 +50,10 @@ Station::Station(const Scenario& scenario, const StationOptions& options)
   control_every_ = std::max(1, static_cast<int>(std::lround(options_.control.period_s / dt)));
   options_.control.period_s = control_every_ * dt;
   controller_ = std::make_unique<control::WalkingController>(*scenario_.robot, options_.control);
-  options_.follow.max_velocity_x =
+  control::FollowerOptions follow;
+  follow.max_velocity_x =
       options_.follow_max_velocity_x.value_or(scenario_.robot->follow_max_velocity_x);
-  follower_ = std::make_unique<control::TrajectoryFollower>(scenario_.track->path, options_.follow);
+  follower_ = std::make_unique<control::TrajectoryFollower>(scenario_.track->path, follow);
   options_.evaluation.odometry.gravity = sim_->world().params().gravity;
   evaluation_ = std::make_unique<EvaluationPipeline>(*scenario_.robot, options_.evaluation);
   if (options_.evaluation.perception == Perception::Sensed) {
@@ -132,7 +133,8 @@ void Station::resetToNearestPathPoint() {
 void Station::restartAtStart() {
   sim_->placeRobotAtStart();
   // The follower remembers how far along the path it got: a new one starts from the beginning.
-  follower_ = std::make_unique<control::TrajectoryFollower>(scenario_.track->path, options_.follow);
+  const control::FollowerOptions follow = follower_->options();
+  follower_ = std::make_unique<control::TrajectoryFollower>(scenario_.track->path, follow);
   follow_changed_at_ = -1e9;
   controller_->reset();
   evaluation_->reset();
@@ -178,8 +180,8 @@ void Station::controlStep() {
     // Quantized so that the behavior only changes when the command really does, and never past
     // the follower's limits (0.15 m/s is not a multiple of the 0.02 m/s step).
     const double qv = options_.follow_vx_step, qr = deg2rad(options_.follow_vrot_step_deg);
-    const double vmax = options_.follow.max_velocity_x;
-    const double rmax = deg2rad(options_.follow.max_velocity_rot_deg);
+    const double vmax = follower_->options().max_velocity_x;
+    const double rmax = deg2rad(follower_->options().max_velocity_rot_deg);
     c.vx = std::clamp(std::round(c.vx / qv) * qv, -vmax, vmax);
     c.vrot = std::clamp(std::round(c.vrot / qr) * qr, -rmax, rmax);
     const bool stopping = c.vx == 0.0 && c.vrot == 0.0;

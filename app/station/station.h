@@ -25,10 +25,10 @@ namespace ebba::app {
 struct StationOptions {
   sim::SimulationOptions sim;
   control::ControllerOptions control;
-  control::FollowerOptions follow;  // its max_velocity_x: follow_max_velocity_x's, resolved
-  // The follower's top forward speed (m/s). Unset: the robot's (robot.yaml `follower:
-  // max_velocity_x`; the hexapod's 0.15 m/s is the thesis' follower's, 5.3.1). Station::options()
-  // gives the one in force as follow.max_velocity_x.
+  // The trajectory follower's top forward speed (m/s). Unset: the robot's (robot.yaml `follower:
+  // max_velocity_x`; the hexapod's 0.15 m/s is the thesis' follower's, 5.3.1). The follower's
+  // other limits are the thesis' (control::FollowerOptions); Station::follower().options() has
+  // the ones in force, this speed resolved.
   std::optional<double> follow_max_velocity_x;
   EvaluationOptions evaluation;
   double snapshot_period_s = 0.01;  // render snapshot refresh (sim time)

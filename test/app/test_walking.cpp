@@ -389,6 +389,28 @@ TEST(Walking, FollowPathOnFlat) {
   EXPECT_LT(driving.deviation, recording.deviation);
 }
 
+// The follower's top speed is the robot's unless the options give one, and a restart at the
+// start (the station's New run) keeps the one in force: the follower is made anew there.
+TEST(Walking, TheFollowersTopSpeedIsResolvedOnceAndKeptOnRestart) {
+  {
+    Station st(loadScenario("hexapod", "flat"));
+    EXPECT_DOUBLE_EQ(st.follower().options().max_velocity_x, 0.15);
+  }
+  StationOptions opt;
+  opt.follow_max_velocity_x = 0.06;
+  Station st(loadScenario("hexapod", "flat"), opt);
+  EXPECT_DOUBLE_EQ(st.follower().options().max_velocity_x, 0.06);
+  // The path runs straight ahead from the start: the follower commands its top speed.
+  st.setFollowPath(true);
+  st.run(3.0);
+  EXPECT_NEAR(st.status().command.vx, 0.06, 1e-9);
+  st.restartAtStart();
+  EXPECT_DOUBLE_EQ(st.follower().options().max_velocity_x, 0.06);
+  st.setFollowPath(true);
+  st.run(3.0);
+  EXPECT_NEAR(st.status().command.vx, 0.06, 1e-9);
+}
+
 // Leaving the track's bounds is a failure: the Station counts it and sets the robot back,
 // standing, onto the path (thesis 5.3.1); with reset_on_failure off it walks on.
 TEST(Walking, LeavingTheBoundsIsAFailureAndSetsTheRobotBack) {

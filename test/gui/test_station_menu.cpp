@@ -783,17 +783,17 @@ TEST(StationStartUp, FollowerTopSpeedIsTheRobotsUnlessGiven) {
   StationWindowOptions o = options("maxvel");
   {
     MainWindow w(o);
-    EXPECT_DOUBLE_EQ(w.station().options().follow.max_velocity_x, 0.15);
+    EXPECT_DOUBLE_EQ(w.station().follower().options().max_velocity_x, 0.15);
   }
   o.robot = "quadruped";
   {
     MainWindow w(o);
-    EXPECT_DOUBLE_EQ(w.station().options().follow.max_velocity_x, 0.1);
+    EXPECT_DOUBLE_EQ(w.station().follower().options().max_velocity_x, 0.1);
   }
   o.max_velocity = 0.06;
   {
     MainWindow w(o);
-    EXPECT_DOUBLE_EQ(w.station().options().follow.max_velocity_x, 0.06);
+    EXPECT_DOUBLE_EQ(w.station().follower().options().max_velocity_x, 0.06);
   }
   auto start = [](const QStringList& args) { return startBriefly(args, "ebba_menu_maxvel"); };
   for (const QString bad : {"2", "0", "fast"}) {
