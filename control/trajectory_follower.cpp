@@ -66,6 +66,15 @@ double TrajectoryFollower::headingAt(double s) const {
   return 0.0;
 }
 
+double quantizeToLimit(double v, double step, double limit) {
+  if (!(step > 0.0) || !(limit > 0.0)) return std::clamp(v, -std::fabs(limit), std::fabs(limit));
+  // The fewest steps of at most `step` that reach the limit (1e-9: a limit that is a multiple of
+  // the step up to rounding keeps it).
+  const double n = std::max(1.0, std::ceil(limit / step - 1e-9));
+  const double q = limit / n;
+  return std::clamp(std::round(v / q) * q, -limit, limit);
+}
+
 double TrajectoryFollower::effectiveHeadingGain() const {
   return hold_s_ > 0.0 ? std::min(options_.heading_gain, 1.0 / hold_s_) : options_.heading_gain;
 }

@@ -19,6 +19,12 @@ struct FollowerOptions {
   double goal_tolerance_m = 0.15;      // done within this distance of the path end
 };
 
+// `v` on the grid of equal steps of at most `step` from -limit to limit (limit on the grid, so
+// that the follower's top speed is commanded as it is: 0.15 m/s on a grid of 0.02 m/s steps
+// would round to 0.14 below it and to 0.16 past it), clamped to [-limit, limit]. A limit that
+// is a multiple of `step` keeps that grid. step <= 0: v clamped only.
+double quantizeToLimit(double v, double step, double limit);
+
 struct PathProgress {
   double s = 0.0;         // arc length of the closest point (m)
   double distance = 0.0;  // lateral distance to the path (m)

@@ -177,13 +177,13 @@ void Station::controlStep() {
     follower_->setCommandHold(hold);  // commands are held this long: keeps the heading loop stable
     control::VelocityCommand c = follower_->command(status_.base.position.head<2>(), yaw);
     status_.path_done = follower_->done();
-    // Quantized so that the behavior only changes when the command really does, and never past
-    // the follower's limits (0.15 m/s is not a multiple of the 0.02 m/s step).
-    const double qv = options_.follow_vx_step, qr = deg2rad(options_.follow_vrot_step_deg);
-    const double vmax = follower_->options().max_velocity_x;
-    const double rmax = deg2rad(follower_->options().max_velocity_rot_deg);
-    c.vx = std::clamp(std::round(c.vx / qv) * qv, -vmax, vmax);
-    c.vrot = std::clamp(std::round(c.vrot / qr) * qr, -rmax, rmax);
+    // Quantized so that the behavior only changes when the command really does, on grids that
+    // hold the follower's limits: its top speed is commanded when the target point lies ahead
+    // (5.3.1), and never more.
+    const control::FollowerOptions& fo = follower_->options();
+    c.vx = control::quantizeToLimit(c.vx, options_.follow_vx_step, fo.max_velocity_x);
+    c.vrot = control::quantizeToLimit(c.vrot, deg2rad(options_.follow_vrot_step_deg),
+                                      deg2rad(fo.max_velocity_rot_deg));
     const bool stopping = c.vx == 0.0 && c.vrot == 0.0;
     if ((c.vx != applied_velocity_.vx || c.vrot != applied_velocity_.vrot ||
          c.vy != applied_velocity_.vy) &&

@@ -261,6 +261,31 @@ TEST(TrajectoryFollower, TargetsAheadAndLimitsTheTurnRate) {
   EXPECT_TRUE(f.done());
 }
 
+// The follower's commands are quantized on a grid that holds its limits: the top speed is
+// commanded as it is (0.15 m/s on 0.02 m/s steps: steps of 0.01875), a limit that is a multiple
+// of the step keeps the step, and nothing passes the limits.
+TEST(TrajectoryFollower, CommandsAreQuantizedOnAGridThatHoldsTheLimits) {
+  EXPECT_DOUBLE_EQ(quantizeToLimit(0.1499, 0.02, 0.15), 0.15);  // was 0.14
+  EXPECT_DOUBLE_EQ(quantizeToLimit(0.15, 0.02, 0.15), 0.15);
+  EXPECT_DOUBLE_EQ(quantizeToLimit(0.3, 0.02, 0.15), 0.15);
+  EXPECT_DOUBLE_EQ(quantizeToLimit(-0.3, 0.02, 0.15), -0.15);
+  EXPECT_NEAR(quantizeToLimit(0.14, 0.02, 0.15), 0.13125, 1e-12);  // 7 steps of 0.01875
+  EXPECT_DOUBLE_EQ(quantizeToLimit(0.004, 0.02, 0.15), 0.0);
+  // A multiple of the step: the grid of the step (the quadruped's 0.1 m/s, the turn rate's
+  // 10 deg/s on 2 deg/s steps).
+  EXPECT_NEAR(quantizeToLimit(0.0799, 0.02, 0.1), 0.08, 1e-12);
+  EXPECT_NEAR(quantizeToLimit(0.0999, 0.02, 0.1), 0.1, 1e-12);
+  EXPECT_NEAR(quantizeToLimit(7.1, 2.0, 10.0), 8.0, 1e-12);
+  EXPECT_NEAR(quantizeToLimit(5.2 * M_PI / 180.0, 2.0 * M_PI / 180.0, 10.0 * M_PI / 180.0),
+              6.0 * M_PI / 180.0, 1e-12);
+  // A limit below the step: one step, the limit.
+  EXPECT_DOUBLE_EQ(quantizeToLimit(0.004, 0.02, 0.01), 0.0);
+  EXPECT_DOUBLE_EQ(quantizeToLimit(0.006, 0.02, 0.01), 0.01);
+  // No step: clamped only.
+  EXPECT_DOUBLE_EQ(quantizeToLimit(0.1234, 0.0, 0.15), 0.1234);
+  EXPECT_DOUBLE_EQ(quantizeToLimit(0.2, 0.0, 0.15), 0.15);
+}
+
 // The whole controller on a synthetic stand (no physics): the stop logic ends with every leg in
 // stance within one cycle, and walking resumes with the leg that was due.
 TEST(WalkingController, StopsWithinOneCycleAndResumesWithTheNextLeg) {
