@@ -160,14 +160,14 @@ TEST(Autonomous, ModelBasedQuadrupedFollowsAVelocityProfile) {
 // configurator, given the two scripted operators' knowledge (the shipped demo library), chooses
 // other behaviors than the defaults, completes the step without a failure on every one of five
 // seeds, as the empty library (the default tripod) does, and scores higher overall on every seed.
-// Measured (gcc Release, the hexapod's physics, its follower at 0.15 m/s): the knowledge scores
-// 76.5 / 72.7 / 74.4 / 74.7 / 75.0 % against 72.5 / 70.6 / 71.4 / 73.6 / 72.4 % (leads +4.0,
-// +2.1, +3.0, +1.1, +2.6: it spends 1.24 - 1.38 Wh/m against 1.81 - 3.24). With the follower's
-// command quantized below its top speed (0.14 m/s) the leads were +5.6, +3.7, +2.8, +2.0, +3.3.
-// The lead needs the same-gait merge (MergeRule::SameGait): eq. 5.7 over all gaits (`--merge
-// all`) merged the flat operator's tripods with the climbing operator's gait 0.5 into
-// phase_shift 0.17 (the centre of mass outside the support polygon) and scored below the empty
-// library (measured at 0.1 m/s: median 59.6 against 61.3 %).
+// At the speed the demo operators walked (their experiences reach 0.13 m/s, median 0.095), so
+// the follower's top speed is pinned to 0.1 m/s. Measured (gcc Release, the hexapod's physics):
+// the knowledge scores 81.0 / 83.0 / 81.4 / 83.0 / 82.1 % against 73.0 / 75.0 / 73.2 / 72.6 /
+// 73.0 % (leads +8.0 .. +10.4); at the hexapod's 0.15 m/s, beyond what the demo knowledge holds,
+// the leads shrink to +1.1 .. +4.0. The lead needs the same-gait merge (MergeRule::SameGait):
+// eq. 5.7 over all gaits (`--merge all`) merged the flat operator's tripods with the climbing
+// operator's gait 0.5 into phase_shift 0.17 (the centre of mass outside the support polygon) and
+// scored below the empty library (median 59.6 against 61.3 % when measured).
 TEST(Autonomous, CaseBasedOverAStepWithTheDemoKnowledgeCompletesIt) {
   const std::string cli = EBBA_CLI;
   const std::string demo = (tmpDir() / "ebba_auto_demo.ebba").string();
@@ -187,8 +187,8 @@ TEST(Autonomous, CaseBasedOverAStepWithTheDemoKnowledgeCompletesIt) {
         (tmpDir() / ("ebba_step_" + fs::path(lib).stem().string() + std::to_string(seed) + ".json"))
             .string();
     EXPECT_EQ(sh(cli + " run --robot hexapod --track " + track + " --mode cbr --library " + lib +
-                 " --max-time 120 --seed " + std::to_string(seed) + " --report " + report +
-                 " > /dev/null"),
+                 " --max-time 120 --max-velocity 0.1 --seed " + std::to_string(seed) +
+                 " --report " + report + " > /dev/null"),
               0);
     std::ifstream in(report);
     return nlohmann::json::parse(in);
@@ -214,7 +214,7 @@ TEST(Autonomous, CaseBasedOverAStepWithTheDemoKnowledgeCompletesIt) {
   for (size_t i = 0; i < overall_lead.size(); ++i) {
     EXPECT_GT(overall_lead[i], 0.0) << "seed " << i + 1 << ": the knowledge does not pay";
   }
-  EXPECT_GT(median(overall_lead), 2.0) << "the knowledge does not pay over the step";
+  EXPECT_GT(median(overall_lead), 3.0) << "the knowledge does not pay over the step";
 }
 
 // `ebba run --obstacle-clearance M` / `--no-obstacle-clearance` (the model-based configurator's
