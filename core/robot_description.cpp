@@ -504,7 +504,9 @@ RobotDescription loadRobotDescription(const std::string& dir) {
     r.follow_max_velocity_x = f.get("max_velocity_x", r.follow_max_velocity_x);
     if (!(r.follow_max_velocity_x >= RobotDescription::kMinFollowVelocity &&
           r.follow_max_velocity_x <= RobotDescription::kMaxFollowVelocity))
-      f["max_velocity_x"].fail("must be 0.01 .. 1 m/s");
+      f["max_velocity_x"].fail("must be " + formatDouble(RobotDescription::kMinFollowVelocity) +
+                               " .. " + formatDouble(RobotDescription::kMaxFollowVelocity) +
+                               " m/s");
   }
   for (const char* k : {"behavior", "features", "library"}) {
     if (y.has(k)) r.extra.emplace(k, y[k]);

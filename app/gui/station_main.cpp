@@ -241,8 +241,11 @@ std::optional<Refusal> parseModes(const QCommandLineParser& parser, const Comman
     const double v = text.toDouble(&ok);
     if (!ok || !(v >= ebba::RobotDescription::kMinFollowVelocity &&
                  v <= ebba::RobotDescription::kMaxFollowVelocity))
-      return Refusal{"--max-velocity needs a speed from 0.01 to 1 m/s, not '" + text.toStdString() +
-                     "'"};
+      return Refusal{"--max-velocity needs a speed from " +
+                     QString::number(ebba::RobotDescription::kMinFollowVelocity).toStdString() +
+                     " to " +
+                     QString::number(ebba::RobotDescription::kMaxFollowVelocity).toStdString() +
+                     " m/s, not '" + text.toStdString() + "'"};
     o.max_velocity = v;
   }
   if ((parser.isSet(cl.showMap) || parser.isSet(cl.showRays)) &&
