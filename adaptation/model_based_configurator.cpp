@@ -20,7 +20,9 @@
 
 #include "adaptation/cmaes.h"
 #include "adaptation/pso.h"
+#include "control/velocity_helper.h"
 #include "core/input_error.h"
+#include "core/units.h"
 
 namespace ebba::adaptation {
 
@@ -123,13 +125,41 @@ CostTerms costOf(const PerformanceModel& model, const ConfiguratorOptions& o,
   return costFrom(o, t, w, weight_sum, mean, var);
 }
 
+// The parameters the inverse of eq. 3.9 sets, with the commanded feature each follows.
+struct VelocityParam {
+  int feature;
+  control::Param param;
+};
+constexpr std::array<VelocityParam, 3> kVelocityParams{{
+    {static_cast<int>(PerformanceFeature::velocity_x), control::Param::step_length_x},
+    {static_cast<int>(PerformanceFeature::velocity_y), control::Param::step_length_y},
+    {static_cast<int>(PerformanceFeature::velocity_rot), control::Param::turn_rate},
+}};
+
 }  // namespace
+
+control::Behavior ModelBasedConfigurator::applied(const control::Behavior& b,
+                                                  const Performance& commanded) const {
+  if (!opt_.step_lengths_from_command) return b;
+  const auto value = [&](int f, double scale) {
+    return std::isfinite(commanded[f]) ? commanded[f] * scale : 0.0;
+  };
+  // velocity_rot is in deg/s, the command's turn rate in rad/s.
+  const control::VelocityCommand cmd{value(kVelocityParams[0].feature, 1.0),
+                                     value(kVelocityParams[1].feature, 1.0),
+                                     value(kVelocityParams[2].feature, deg2rad(1.0))};
+  control::Behavior out = control::behaviorForVelocity(b, cmd, model_.config().behavior);
+  for (const VelocityParam& v : kVelocityParams) {
+    if (!std::isfinite(commanded[v.feature])) out[v.param] = b[v.param];  // not commanded
+  }
+  return out;
+}
 
 CostTerms ModelBasedConfigurator::evaluate(const control::Behavior& b, const std::string& action,
                                            const Performance& commanded, const Context& z,
                                            const std::array<double, kPerformanceSize>& w) const {
   Problem p = prepare(action, commanded, z, w);
-  p.x = model_.input(b, z);
+  p.x = model_.input(applied(b, commanded), z);
   return costOf(model_, opt_, p.t, p.w, p.weight_sum, p.x, p.mean);
 }
 
@@ -141,17 +171,37 @@ ConfiguratorResult ModelBasedConfigurator::solve(
   const std::vector<int>& idx = model_.adaptable();
   const LibraryConfig& c = model_.config();
 
+  // The searched inputs: positions in idx (all of them, or without the parameters that
+  // step_lengths_from_command derives from the command).
+  std::vector<int> searched;
+  bool derived = false;
+  for (int k = 0; k < nb; ++k) {
+    bool from_command = false;
+    for (const VelocityParam& v : kVelocityParams) {
+      from_command =
+          from_command || (opt_.step_lengths_from_command && idx[k] == static_cast<int>(v.param) &&
+                           std::isfinite(commanded[v.feature]));
+    }
+    if (from_command)
+      derived = true;
+    else
+      searched.push_back(k);
+  }
+  const int ns = static_cast<int>(searched.size());
+
   Box box;
-  box.lower = Eigen::VectorXd::Zero(nb);
-  box.upper = Eigen::VectorXd::Ones(nb);
+  box.lower = Eigen::VectorXd::Zero(ns);
+  box.upper = Eigen::VectorXd::Ones(ns);
   OptimizerBudget budget;
   budget.max_evaluations = opt_.max_evaluations;
   budget.max_seconds = opt_.max_seconds;
 
   const control::Behavior start = opt_.start ? *opt_.start : c.behavior.defaults();
-  Eigen::VectorXd x0(nb);
-  for (int k = 0; k < nb; ++k)
-    x0(k) = std::min(1.0, std::max(0.0, model_.normalizeParam(idx[k], start[idx[k]])));
+  Eigen::VectorXd x0(ns);
+  for (int j = 0; j < ns; ++j) {
+    const int i = idx[searched[j]];
+    x0(j) = std::min(1.0, std::max(0.0, model_.normalizeParam(i, start[i])));
+  }
   // A step up ahead: the foot lift clears it (ConfiguratorOptions::obstacle_clearance_m).
   // (The optimizers need a box of some width: beyond the limit the lift is set to it below.)
   const int lift = static_cast<int>(control::Param::step_length_z);
@@ -160,54 +210,71 @@ ConfiguratorResult ModelBasedConfigurator::solve(
                      obstacle > 0.0 && c.adaptable[lift];
   const double min_lift = clear ? obstacle + opt_.obstacle_clearance_m : 0.0;
   if (clear) {
-    const int k = static_cast<int>(std::find(idx.begin(), idx.end(), lift) - idx.begin());
-    box.lower(k) = std::min(1.0 - 1e-6, std::max(0.0, model_.normalizeParam(lift, min_lift)));
-    x0(k) = std::max(x0(k), box.lower(k));
+    for (int j = 0; j < ns; ++j) {
+      if (idx[searched[j]] != lift) continue;
+      box.lower(j) = std::min(1.0 - 1e-6, std::max(0.0, model_.normalizeParam(lift, min_lift)));
+      x0(j) = std::max(x0(j), box.lower(j));
+    }
   }
+
+  // A candidate's behavior: the defaults, its searched parameters, then the derived ones.
+  control::Behavior cand = c.behavior.defaults();
+  const auto behaviorOf = [&](const Eigen::VectorXd& xs) {
+    for (int j = 0; j < ns; ++j)
+      cand[idx[searched[j]]] = model_.denormalizeParam(idx[searched[j]], xs(j));
+    return applied(cand, commanded);
+  };
 
   std::unique_ptr<AskTellOptimizer> opt;
-  switch (opt_.optimizer) {
-    case ConfiguratorOptimizer::Cmaes: {
-      CmaesOptions co;
-      co.x0 = x0;
-      co.sigma0 = 0.3;
-      co.population = opt_.population;
-      co.tol_fun = opt_.tol_fun;
-      co.tol_x = opt_.tol_x;
-      co.seed = opt_.seed;
-      opt = std::make_unique<Cmaes>(nb, co, box, budget);
-      break;
+  StopReason why = StopReason::None;
+  if (ns > 0) {
+    switch (opt_.optimizer) {
+      case ConfiguratorOptimizer::Cmaes: {
+        CmaesOptions co;
+        co.x0 = x0;
+        co.sigma0 = 0.3;
+        co.population = opt_.population;
+        co.tol_fun = opt_.tol_fun;
+        co.tol_x = opt_.tol_x;
+        co.seed = opt_.seed;
+        opt = std::make_unique<Cmaes>(ns, co, box, budget);
+        break;
+      }
+      case ConfiguratorOptimizer::Pso: {
+        PsoOptions po;
+        po.particles = opt_.population;
+        po.stall_iterations = opt_.pso_stall_iterations;
+        po.stall_tolerance = opt_.tol_fun;
+        po.seed = opt_.seed;
+        opt = std::make_unique<Pso>(ns, po, box, budget);
+        break;
+      }
     }
-    case ConfiguratorOptimizer::Pso: {
-      PsoOptions po;
-      po.particles = opt_.population;
-      po.stall_iterations = opt_.pso_stall_iterations;
-      po.stall_tolerance = opt_.tol_fun;
-      po.seed = opt_.seed;
-      opt = std::make_unique<Pso>(nb, po, box, budget);
-      break;
-    }
+
+    // A generation (swarm) at a time: one batched prediction for all its candidates.
+    why = opt->minimizeBatch([&](const std::vector<Eigen::VectorXd>& xbs, std::vector<double>& f) {
+      const Eigen::Index n = static_cast<Eigen::Index>(xbs.size());
+      if (p.xs.cols() != n) {
+        p.xs = p.x.replicate(1, n);  // the context rows stay as prepared
+        p.means.resize(kPerformanceSize, n);
+        p.variances.resize(n);
+      }
+      for (Eigen::Index j = 0; j < n; ++j) {
+        if (derived) {
+          const control::Behavior b = behaviorOf(xbs[j]);
+          for (int k = 0; k < nb; ++k) p.xs(k, j) = model_.normalizeParam(idx[k], b[idx[k]]);
+        } else {
+          for (int k = 0; k < ns; ++k) p.xs(searched[k], j) = xbs[j](k);
+        }
+      }
+      model_.predictNormalizedBatch(p.xs, p.means, p.variances);
+      for (Eigen::Index j = 0; j < n; ++j)
+        f[j] = costFrom(opt_, p.t, p.w, p.weight_sum, p.means.col(j), p.variances(j)).total;
+    });
   }
 
-  // A generation (swarm) at a time: one batched prediction for all its candidates.
-  const StopReason why =
-      opt->minimizeBatch([&](const std::vector<Eigen::VectorXd>& xbs, std::vector<double>& f) {
-        const Eigen::Index n = static_cast<Eigen::Index>(xbs.size());
-        if (p.xs.cols() != n) {
-          p.xs = p.x.replicate(1, n);  // the context rows stay as prepared
-          p.means.resize(kPerformanceSize, n);
-          p.variances.resize(n);
-        }
-        for (Eigen::Index j = 0; j < n; ++j) p.xs.col(j).head(nb) = xbs[j];
-        model_.predictNormalizedBatch(p.xs, p.means, p.variances);
-        for (Eigen::Index j = 0; j < n; ++j)
-          f[j] = costFrom(opt_, p.t, p.w, p.weight_sum, p.means.col(j), p.variances(j)).total;
-      });
-
   ConfiguratorResult r;
-  r.behavior = c.behavior.defaults();
-  const Eigen::VectorXd& best = opt->best();
-  for (int k = 0; k < nb; ++k) r.behavior[idx[k]] = model_.denormalizeParam(idx[k], best(k));
+  r.behavior = ns > 0 ? behaviorOf(opt->best()) : applied(cand, commanded);
   if (clear) r.behavior[lift] = std::max(r.behavior[lift], min_lift);
   // Exactly the limits, in spite of rounding in denormalize.
   r.behavior = c.behavior.clamp(r.behavior);
@@ -217,10 +284,10 @@ ConfiguratorResult ModelBasedConfigurator::solve(
   model_.predictNormalized(p.x, p.mean, &var);
   r.predicted = model_.denormalize(p.mean, var);
   r.target = p.target;
-  r.evaluations = opt->evaluations();
+  r.evaluations = opt ? opt->evaluations() : 0;
   r.stop = why;
-  r.converged = why == StopReason::TolFun || why == StopReason::TolX;
-  r.seconds = opt->elapsedSeconds();
+  r.converged = !opt || why == StopReason::TolFun || why == StopReason::TolX;
+  r.seconds = opt ? opt->elapsedSeconds() : 0.0;
   return r;
 }
 

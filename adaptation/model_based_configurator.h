@@ -57,6 +57,13 @@ struct ConfiguratorOptions {
   // (a swing below the edge stalls the robot at it: the walk's cycles there are no experience the
   // model could learn the cost from). Negative: off, the whole range as in the thesis.
   double obstacle_clearance_m = 0.05;
+  // EBBA's addition for its eq39 velocity source (app/station/autonomous_mode.h): the commanded
+  // velocities' parameters (step_length_x / y, turn_rate for velocity_x / y / rot) are not
+  // searched but set per candidate by the inverse of eq. 3.9 at the candidate's t_cycle and
+  // shift (control::behaviorForVelocity, clamped to the library's limits), so that the model
+  // predicts the behavior the robot is given, not one whose step lengths are then replaced.
+  // false: every adaptable parameter is searched (thesis 6.1).
+  bool step_lengths_from_command = false;
 };
 
 // The three terms of the cost of one candidate (all in normalized units).
@@ -91,7 +98,11 @@ class ModelBasedConfigurator {
   ConfiguratorResult solve(const std::string& action, const Performance& commanded,
                            const Context& z, const std::array<double, kPerformanceSize>& w) const;
 
-  // The cost of one behavior (its adaptable parameters) for the same inputs.
+  // The behavior the cost is evaluated at for a candidate `b`: b itself, or with
+  // step_lengths_from_command its step lengths and turn rate for the commanded velocities.
+  control::Behavior applied(const control::Behavior& b, const Performance& commanded) const;
+
+  // The cost of one behavior (its adaptable parameters, as applied()) for the same inputs.
   CostTerms evaluate(const control::Behavior& b, const std::string& action,
                      const Performance& commanded, const Context& z,
                      const std::array<double, kPerformanceSize>& w) const;

@@ -49,7 +49,7 @@ const char* kUsage =
     "                [--context-exponent G] [--velocity-source experience|eq39|hybrid]\n"
     "                [--optimizer cmaes|pso] [--no-uncertainty] [--budget-s S=1]\n"
     "                [--obstacle-clearance M=0.05 | --no-obstacle-clearance]\n"
-    "                [--model-posterior targets|sparse]\n"
+    "                [--model-posterior targets|sparse] [--model-step-lengths searched|command]\n"
     "                [--quiet] [--perception sensed|ground-truth]\n"
     "                [--perception-pose truth|odometry] [--edr-inhibition axes|corner]\n"
     "                [--lift-guard S=0] [--lift-guard-margin M=0.02]\n"

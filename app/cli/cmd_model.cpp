@@ -14,6 +14,7 @@
 #include "adaptation/model_based_configurator.h"
 #include "adaptation/performance_model.h"
 #include "app/cli/cli.h"
+#include "app/station/autonomous_mode.h"
 #include "core/input_error.h"
 #include "core/number_text.h"
 
@@ -44,11 +45,14 @@ const char* kUsage =
     "  solve   --model MODEL --target velocity_x=0.1,... [--action walk] [--context ...]\n"
     "          [--prio w1,...,w10 | --prio-file FILE.yaml] [--optimizer cmaes|pso]\n"
     "          [--budget-s 1] [--max-evals 20000] [--no-uncertainty] [--error squared|absolute]\n"
-    "          [--seed 1] [--out BEHAVIOR.yaml] [--json]\n"
+    "          [--seed 1] [--step-lengths searched|command] [--out BEHAVIOR.yaml] [--json]\n"
     "      minimizes c = w^T err(a, p) + u (eq. 6.5); commanded features not given in\n"
     "      --target are left out of the cost; meta targets are the best limits; --prio\n"
     "      defaults to Table 5.2 (velocity_x 0.8, velocity_y 0.2, velocity_rot 1, ssm, epd,\n"
-    "      vibration 0.1); a prio file maps feature names to weights (missing: 0)\n"
+    "      vibration 0.1); a prio file maps feature names to weights (missing: 0);\n"
+    "      --step-lengths command: step_length_x / y and turn_rate are not searched but\n"
+    "      eq. 3.9's for the target velocities at each candidate's cycle (as ebba run\n"
+    "      --model-step-lengths command)\n"
     "examples:\n"
     "  ebba model train --library in.ebba --setup sim --out walk.model\n"
     "  ebba model slice --model walk.model --param t_cycle --out t_cycle.csv\n"
@@ -305,6 +309,8 @@ int modelSolve(Args& args) {
     throw InputError("model solve: --error must be squared or absolute");
   o.error = err == "squared" ? ErrorFunction::Squared : ErrorFunction::Absolute;
   o.seed = static_cast<std::uint64_t>(args.integer("seed", 1, 0, (1LL << 53)));
+  o.step_lengths_from_command = ebba::app::parseModelStepLengths(
+      args.str("step-lengths", "searched"), "model solve: --step-lengths");
   const std::string out = args.str("out", "");
   const bool as_json = args.flag("json");
   args.finish();

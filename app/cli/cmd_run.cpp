@@ -199,7 +199,8 @@ EBBA_COMMAND(
     "         [--optimizer cmaes|pso] [--no-uncertainty] [--model-posterior targets|sparse]\n"
     "         [--budget-s S=1]\n"
     "         [--obstacle-clearance M=0.05 | --no-obstacle-clearance]\n"
-    "         [--velocity-source experience|eq39|hybrid] [--live S]\n"
+    "         [--velocity-source experience|eq39|hybrid] [--model-step-lengths searched|command]\n"
+    "         [--live S]\n"
     "         [--perception sensed|ground-truth] [--perception-pose truth|odometry]\n"
     "         [--edr-inhibition axes|corner] [--lift-guard S=0] [--lift-guard-margin M=0.02]\n"
     "         [--attitude-gain K=0] [--gravity-com-rate R=1] [--controller FILE]\n"
@@ -227,6 +228,10 @@ EBBA_COMMAND(
     "  --budget-s S: model-based, each search's wall-clock limit (thesis 7.1: 1 s); with it\n"
     "    a run depends on the machine's load, 0: only the evaluation limit, the same run at\n"
     "    every load.\n"
+    "  --model-step-lengths: model-based, the step lengths and turn rate of the search's\n"
+    "    candidates: varied by the search as the thesis (searched, the default; eq. 3.9\n"
+    "    replaces them afterwards) or eq. 3.9's for the command at each candidate's cycle, so\n"
+    "    that the model predicts the behavior applied (command; needs --velocity-source eq39).\n"
     "  --live S: the current scores on stderr every S seconds of simulated time.\n"
     "  --trace: one CSV row per control period, as ebba walk --trace writes it.",
     cmdRun);

@@ -2,6 +2,7 @@
 
 #include <cstdio>
 
+#include "app/station/configurator_options.h"
 #include "control/controller_file.h"
 #include "core/input_error.h"
 
@@ -153,37 +154,16 @@ void followArgs(Args& args, StationOptions& o) {
 }
 
 void configuratorArgs(Args& args, const std::string& command, AutonomousOptions& o) {
-  const std::string c = command + ": ";
-  o.k = static_cast<int>(args.integer("k", o.k, 1, 50));
-  if (args.has("context-exponent")) {
-    o.context_exponent =
-        args.num("context-exponent", adaptation::kEq52ContextExponent,
-                 adaptation::kEq52ContextExponent, adaptation::kMaxContextExponent);
-  }
-  o.merge =
-      adaptation::parseMergeRule(args.str("merge", adaptation::toString(o.merge)), c + "--merge");
-  o.velocity_source = parseVelocitySource(args.str("velocity-source", toString(o.velocity_source)),
-                                          c + "--velocity-source");
-  // The model-based configurator's search (thesis 6.1): the optimizer, and eq. 6.1 (no
-  // uncertainty term) instead of eq. 6.5.
-  o.model.optimizer = adaptation::parseOptimizer(
-      args.str("optimizer", adaptation::toString(o.model.optimizer)), c + "--optimizer");
-  if (args.flag("no-uncertainty")) o.model.use_uncertainty = false;
-  // The search's wall-clock limit (thesis 7.1: 1 s). It makes a model-based run depend on the
-  // machine's load; 0 leaves only the evaluation limit, and the run is the same at every load.
-  o.model.max_seconds = args.num("budget-s", o.model.max_seconds, 0.0, 3600.0);
-  // The foot lift over a step ahead (ConfiguratorOptions::obstacle_clearance_m; off: the thesis).
-  const bool noClearance = args.flag("no-obstacle-clearance");
-  if (noClearance && args.has("obstacle-clearance")) {
-    throw InputError(c + "--obstacle-clearance and --no-obstacle-clearance exclude each other");
-  }
-  if (args.has("obstacle-clearance")) {
-    o.model.obstacle_clearance_m = args.num("obstacle-clearance", 0.05, 0.0, 0.3);
-  }
-  if (noClearance) o.model.obstacle_clearance_m = -1.0;
-  o.model_posterior = adaptation::parseSogprPosterior(
-      args.str("model-posterior", adaptation::toString(o.model_posterior)),
-      c + "--model-posterior");
+  // One parser for every front end (app/station/configurator_options.h); Args marks each option
+  // it hands over as consumed.
+  parseConfiguratorOptions(
+      [&args](const ConfiguratorOption& opt) -> std::optional<std::string> {
+        if (!opt.value_name)
+          return args.flag(opt.name) ? std::optional<std::string>("") : std::nullopt;
+        if (!args.has(opt.name)) return std::nullopt;
+        return args.str(opt.name, "");
+      },
+      command, o);
 }
 
 std::optional<double> maxVelocityArg(Args& args) {

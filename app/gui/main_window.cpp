@@ -206,7 +206,7 @@ MainWindow::MainWindow(const StationWindowOptions& options, QWidget* parent)
   // experience: the Session then runs without one and the window says so.
   library_error_ = checkLibrary(library_path_, scenario.robot->name, so.recorder);
   so.library = library_error_.empty() ? library_path_ : std::string();
-  so.autonomous.velocity_source = options_.velocity_source;
+  so.autonomous = options_.autonomous;
   so.station.evaluation.perception = options_.perception;
   so.station.evaluation.perception_pose = options_.perception_pose;
   so.station.perception_overlays = options_.perception == Perception::Sensed;

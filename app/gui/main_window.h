@@ -45,7 +45,9 @@ struct StationWindowOptions {
   std::string operator_name;
   bool gl = true;
   double speed = 1.0;  // 0 = as fast as possible
-  VelocitySource velocity_source = AutonomousOptions{}.velocity_source;
+  // The configurators' options (k, merge, velocity source, the model-based search's, ...; the
+  // mode and learning are the window's), as ebba run takes them (configurator_options.h).
+  AutonomousOptions autonomous;
   // The mode to start in; an autonomous one follows the path from the start (refused with a
   // dialog, and manual, without a usable library).
   Mode mode = Mode::Manual;

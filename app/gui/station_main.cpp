@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "app/gui/main_window.h"
+#include "app/station/configurator_options.h"
 #include "control/controller_file.h"
 #include "core/input_error.h"
 #include "core/resources.h"
@@ -88,12 +89,16 @@ struct CommandLine {
                           "Start in this mode: manual, cbr (autonomous case-based) or model "
                           "(autonomous model-based); autonomous modes follow the path.",
                           "MODE", "manual"};
-  QCommandLineOption velocity{
-      "velocity-source",
-      "Autonomous modes: step lengths and turn rate from the experience, from eq. 3.9 (eq39), "
-      "or eq. 3.9 corrected by the experience (hybrid).",
-      "SOURCE",
-      QString::fromStdString(ebba::app::toString(ebba::app::AutonomousOptions{}.velocity_source))};
+  // The configurators' options, as ebba run takes them (--k, --merge, --velocity-source, the
+  // model-based search's --optimizer, --budget-s, ...).
+  std::vector<QCommandLineOption> configurator = [] {
+    std::vector<QCommandLineOption> v;
+    for (const ebba::app::ConfiguratorOption& o : ebba::app::configuratorOptions()) {
+      v.emplace_back(QString(o.name), QString(o.help),
+                     o.value_name ? QString(o.value_name) : QString());
+    }
+    return v;
+  }();
   QCommandLineOption shot{"screenshot", "Write a PNG of the whole window (with --quit-after).",
                           "FILE"};
   QCommandLineOption quit{"quit-after", "Run S seconds of simulated time, then quit.", "S"};
@@ -161,12 +166,13 @@ struct CommandLine {
     parser.setApplicationDescription(
         "EBBA operator station: drive and tune legged robots, record knowledge bases.");
     parser.addHelpOption();
-    parser.addOptions({robot,          track,           package,      library,        op,
-                       record,         follow,          mode,         velocity,       perception,
-                       perceptionPose, showMap,         showRays,     shot,           quit,
-                       speed,          stats,           windowSize,   compare,        edrInhibition,
-                       liftGuard,      liftGuardMargin, attitudeGain, gravityComRate, controller,
-                       physics,        maxVelocity});
+    parser.addOptions({robot,           track,        package,        library,       op,
+                       record,          follow,       mode,           perception,    perceptionPose,
+                       showMap,         showRays,     shot,           quit,          speed,
+                       stats,           windowSize,   compare,        edrInhibition, liftGuard,
+                       liftGuardMargin, attitudeGain, gravityComRate, controller,    physics,
+                       maxVelocity});
+    for (const QCommandLineOption& o : configurator) parser.addOption(o);
   }
 };
 
@@ -215,13 +221,19 @@ std::optional<Refusal> parseRun(const QCommandLineParser& parser, const CommandL
   return std::nullopt;
 }
 
-// --mode, --velocity-source, --perception, --perception-pose, --physics, --max-velocity,
-// --show-map and --show-rays.
+// --mode, the configurators' options (--velocity-source, --k, ...), --perception,
+// --perception-pose, --physics, --max-velocity, --show-map and --show-rays.
 std::optional<Refusal> parseModes(const QCommandLineParser& parser, const CommandLine& cl,
                                   ebba::app::StationWindowOptions& o) {
   try {
     o.mode = ebba::app::parseMode(parser.value(cl.mode).toStdString());
-    o.velocity_source = ebba::app::parseVelocitySource(parser.value(cl.velocity).toStdString());
+    ebba::app::parseConfiguratorOptions(
+        [&parser](const ebba::app::ConfiguratorOption& opt) -> std::optional<std::string> {
+          if (!parser.isSet(opt.name)) return std::nullopt;
+          if (!opt.value_name) return std::string();
+          return parser.value(opt.name).toStdString();
+        },
+        "", o.autonomous);
   } catch (const ebba::InputError& e) {
     return Refusal{e.what()};
   }
@@ -413,16 +425,20 @@ void printStats(ebba::app::MainWindow& window, double wall_s, double sim_s, doub
   // What the walking controller ran with, as ebba's reports name it.
   const std::string controller =
       ebba::app::controllerJson(window.station().options().control).dump();
+  // ... and the configurators' options, as ebba run's report names them.
+  const std::string configurator =
+      ebba::app::configuratorJson(window.session().options().autonomous).dump();
   std::printf(
       "{\"frames\": %d, \"wall_s\": %.3f, \"fps\": %.1f, \"render_ms_per_frame\": %.2f, "
       "\"frame_ms\": {\"p50\": %.2f, \"p95\": %.2f, \"p99\": %.2f, \"max\": %.2f, \"n\": %zu}, "
       "\"sim_time_s\": %.3f, \"real_time_factor\": %.3f, \"real_time_factor_requested\": %s, "
       "\"view_share\": %.3f, \"window\": [%d, %d], \"view\": [%d, %d], \"gl\": %s, "
-      "\"controller\": %s}\n",
+      "\"controller\": %s, \"configurator\": %s}\n",
       frames, wall_s, frames / std::max(1e-9, wall_s), frames ? 1000.0 * render / frames : 0.0,
       pct(0.5), pct(0.95), pct(0.99), ms.empty() ? 0.0 : ms.back(), ms.size(), sim_s,
       sim_s / std::max(1e-9, wall_s), requested.c_str(), share, w.width(), w.height(), v.width(),
-      v.height(), window.sceneView()->hasGl() ? "true" : "false", controller.c_str());
+      v.height(), window.sceneView()->hasGl() ? "true" : "false", controller.c_str(),
+      configurator.c_str());
 }
 
 }  // namespace

@@ -72,6 +72,9 @@ std::string configuratorDifferences(const AutonomousOptions& o) {
       s << "off";
     }
   }
+  if (o.model.step_lengths_from_command != d.model.step_lengths_from_command) {
+    s << ", model step lengths " << modelStepLengthsName(o.model.step_lengths_from_command);
+  }
   if (o.model_posterior != d.model_posterior) {
     s << ", model posterior " << adaptation::toString(o.model_posterior);
   }

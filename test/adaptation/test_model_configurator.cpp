@@ -11,6 +11,7 @@
 
 #include "adaptation/model_based_configurator.h"
 #include "adaptation/performance_model.h"
+#include "control/velocity_helper.h"
 #include "core/input_error.h"
 #include "kb_test_util.h"
 
@@ -301,6 +302,48 @@ TEST(ModelBasedConfigurator, AbsoluteErrorUsesTheStd) {
   const ConfiguratorResult r = conf.solve("walk", commandedVx(0.1), {0, 0, 0, 0}, weights(1, 0.3));
   EXPECT_NEAR(r.cost.uncertainty, 1.3 * std::sqrt(r.predicted.variance), 1e-12);
   EXPECT_NEAR(truth(r.behavior, {0, 0, 0, 0})[kVx], 0.1, 0.015);
+}
+
+// With the step lengths from the command (the autonomous mode's eq39 source) the search varies
+// the other parameters and predicts each candidate as eq. 3.9 applies it. The synthetic robot
+// walks at 2 step_length_x / t_cycle, eq. 3.9 assumes 1 / ((1 - t_shift) t_cycle): the free
+// search's choice, once eq. 3.9 has replaced its step length, is far from the best applied one.
+TEST(ModelBasedConfigurator, WithTheStepLengthsFromTheCommandItSearchesTheAppliedBehavior) {
+  const PerformanceModel& m = denseModel();
+  const LibraryConfig& c = m.config();
+  ConfiguratorOptions o;
+  o.step_lengths_from_command = true;
+  const ModelBasedConfigurator conf(m, o);
+  const Performance a = commandedVx(0.1);
+  const Context z{0, 0, 0, 0};
+  const auto w = weights(1, 0.3);
+  const control::VelocityCommand cmd{0.1, 0.0, 0.0};
+  const ConfiguratorResult r = conf.solve("walk", a, z, w);
+  EXPECT_TRUE(r.converged) << toString(r.stop);
+  const control::Behavior eq39 = control::behaviorForVelocity(r.behavior, cmd, c.behavior);
+  EXPECT_NEAR(r.behavior[Param::step_length_x], eq39[Param::step_length_x], 1e-12);
+  EXPECT_EQ(conf.applied(r.behavior, a)[Param::step_length_x], r.behavior[Param::step_length_x]);
+  EXPECT_NEAR(conf.evaluate(r.behavior, "walk", a, z, w).total, r.cost.total, 1e-12);
+  // The true optimum of the applied behaviors, by grid search over t_cycle and step_length_z.
+  double best = 1e9;
+  for (int j = 0; j <= 240; ++j) {
+    for (int k = 0; k <= 32; ++k) {
+      control::Behavior b = c.behavior.defaults();
+      b[Param::t_cycle] = 2.0 + 6.0 * j / 240.0;
+      b[Param::step_length_z] = 0.04 + 0.16 * k / 32.0;
+      best = std::min(best,
+                      trueCost(c, control::behaviorForVelocity(b, cmd, c.behavior), 0.1, 1.0, 0.3));
+    }
+  }
+  const double as_applied = trueCost(c, r.behavior, 0.1, 1.0, 0.3);
+  EXPECT_LT(as_applied, best + 0.003);
+  const ConfiguratorResult free = ModelBasedConfigurator(m).solve("walk", a, z, w);
+  const double free_applied =
+      trueCost(c, control::behaviorForVelocity(free.behavior, cmd, c.behavior), 0.1, 1.0, 0.3);
+  EXPECT_GT(free_applied, as_applied + 0.01) << free_applied << " vs " << as_applied;
+  // Without a command for velocity_x the step length is searched as before.
+  const ConfiguratorResult open = conf.solve("walk", commandedVx(kNaN), z, weights(0, 1));
+  EXPECT_EQ(conf.applied(open.behavior, commandedVx(kNaN)), open.behavior);
 }
 
 TEST(PerformanceModel, SaveLoadRoundTripPredictsIdentically) {

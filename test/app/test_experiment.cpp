@@ -395,6 +395,13 @@ TEST(Experiment, BadInputIsExit2NamingTheOptionOrFile) {
       {base + " --robot hexapod --track flat --library " + lib + " --budget-s -1", "--budget-s"},
       {base + " --robot hexapod --track flat --library " + lib + " --velocity-source x",
        "--velocity-source"},
+      {base + " --robot hexapod --track flat --library " + lib + " --model-step-lengths x",
+       "--model-step-lengths: unknown rule 'x' (one of searched, command)"},
+      {base + " --robot hexapod --track flat --library " + lib +
+           " --model-step-lengths command --velocity-source experience",
+       "--model-step-lengths command needs --velocity-source eq39, not experience"},
+      {base + " --robot hexapod --track flat --library " + lib + " --k 2.5",
+       "option --k: '2.5' is not an integer"},
       {base + " --robot hexapod --track flat --library " + lib +
            " --obstacle-clearance 0.1 --no-obstacle-clearance",
        "exclude each other"},

@@ -349,6 +349,55 @@ INSTANTIATE_TEST_SUITE_P(AllSources, VelocitySourceRun,
                                            VelocitySource::Hybrid),
                          [](const auto& info) { return std::string(toString(info.param)); });
 
+// The model-based search with the step lengths of eq. 3.9 (--model-step-lengths command):
+// what it chose is what is applied, and its prediction is the model's at the applied behavior.
+// Searched (the thesis' 6.1), the chosen step length is not the one eq. 3.9 applies.
+TEST(ModelStepLengths, TheSearchPredictsTheAppliedBehavior) {
+  EXPECT_FALSE(parseModelStepLengths("searched"));
+  EXPECT_TRUE(parseModelStepLengths("command"));
+  EXPECT_THROW(parseModelStepLengths("eq39"), InputError);
+  using control::Param;
+  // The decision after 4 s, and the model's predictions at its chosen and its applied behavior.
+  struct Seen {
+    Decision d;
+    adaptation::PerformancePrediction chosen, applied;
+  };
+  const auto decide = [](bool from_command) {
+    SessionOptions o;
+    o.library = recordedLibrary();
+    o.create_library = false;
+    o.mode = Mode::ModelBased;
+    o.autonomous.model.step_lengths_from_command = from_command;
+    o.autonomous.model.max_seconds = 0.0;  // evaluations only: the same at every load
+    Session s(loadScenario("hexapod", "flat"), o);
+    s.apply(command::FollowPath{true});
+    s.drive(4.0, false);
+    Seen seen;
+    seen.d = s.autonomous()->lastDecision();
+    EXPECT_GE(seen.d.time_s, 0.0);
+    EXPECT_GT(s.station().status().command.vx, 0.0);
+    seen.chosen = s.autonomous()->model()->predict(seen.d.behavior, seen.d.z);
+    seen.applied = s.autonomous()->model()->predict(seen.d.applied, seen.d.z);
+    return seen;
+  };
+  const Seen command = decide(true);
+  EXPECT_EQ(command.d.behavior, command.d.applied);
+  EXPECT_NEAR(command.d.expected[0], command.applied.mean[0], 1e-9);
+  // Searched, the prediction is the one at the chosen behavior, whose step lengths eq. 3.9 then
+  // replaces (on this library's flat-ground data by nearly the same).
+  const Seen searched = decide(false);
+  EXPECT_NE(searched.d.behavior[Param::step_length_x], searched.d.applied[Param::step_length_x]);
+  EXPECT_NEAR(searched.d.expected[0], searched.chosen.mean[0], 1e-9);
+  // Only with eq. 3.9 as the velocity source, which applies these step lengths.
+  SessionOptions bad;
+  bad.library = recordedLibrary();
+  bad.create_library = false;
+  bad.mode = Mode::ModelBased;
+  bad.autonomous.model.step_lengths_from_command = true;
+  bad.autonomous.velocity_source = VelocitySource::Hybrid;
+  EXPECT_THROW(Session(loadScenario("hexapod", "flat"), bad), InputError);
+}
+
 // The station window's threading, headless: a StationRunner steps the Session's Station in its
 // worker thread as fast as it can while this thread posts commands and reads the published
 // views, as the GUI thread does. Every command reaches the station at a step boundary, the

@@ -808,6 +808,54 @@ TEST(StationStartUp, FollowerTopSpeedIsTheRobotsUnlessGiven) {
   EXPECT_EQ(code, 0) << err;
 }
 
+// The configurators' options are ebba run's (one table and parser, configurator_options.h): the
+// station's Session runs with those given (--stats names them as ebba run's report does), and a
+// bad one is refused at start-up with ebba run's message.
+TEST(StationStartUp, TheConfiguratorsOptionsAreEbbaRuns) {
+  QByteArray out;
+  const auto [code, err] = startBriefly(
+      {"--k", "4", "--merge", "all", "--context-exponent", "20", "--velocity-source", "eq39",
+       "--optimizer", "pso", "--no-uncertainty", "--budget-s", "0", "--no-obstacle-clearance",
+       "--model-step-lengths", "command", "--model-posterior", "targets", "--stats"},
+      "ebba_menu_conf", &out);
+  ASSERT_EQ(code, 0) << err;
+  const QJsonObject c = QJsonDocument::fromJson(out.mid(out.lastIndexOf('\n') + 1))
+                            .object()["configurator"]
+                            .toObject();
+  EXPECT_EQ(c["k"].toInt(), 4) << out.toStdString();
+  EXPECT_EQ(c["merge"].toString(), "all");
+  EXPECT_EQ(c["context_exponent"].toDouble(), 20.0);
+  EXPECT_EQ(c["velocity_source"].toString(), "eq39");
+  EXPECT_EQ(c["optimizer"].toString(), "pso");
+  EXPECT_EQ(c["uncertainty"].toBool(), false);
+  EXPECT_EQ(c["search_budget_s"].toDouble(), 0.0);
+  EXPECT_TRUE(c["obstacle_clearance_m"].isNull());
+  EXPECT_EQ(c["model_step_lengths"].toString(), "command");
+  EXPECT_EQ(c["model_posterior"].toString(), "targets");
+  // Not given: the defaults.
+  QByteArray plain;
+  ASSERT_EQ(startBriefly({"--stats"}, "ebba_menu_conf", &plain).first, 0);
+  const QJsonObject d = QJsonDocument::fromJson(plain.mid(plain.lastIndexOf('\n') + 1))
+                            .object()["configurator"]
+                            .toObject();
+  EXPECT_EQ(d["k"].toInt(), 3) << plain.toStdString();
+  EXPECT_EQ(d["optimizer"].toString(), "cmaes");
+  EXPECT_EQ(d["search_budget_s"].toDouble(), 1.0);
+  EXPECT_EQ(d["model_step_lengths"].toString(), "searched");
+  for (const auto& [args, message] :
+       {std::pair<QStringList, std::string>{{"--k", "0"},
+                                            "option --k: 0 is out of range (1 to 50)"},
+        {{"--budget-s", "-1"}, "option --budget-s: -1 is out of range (0 to 3600)"},
+        {{"--optimizer", "simplex"}, "--optimizer: unknown optimizer 'simplex'"},
+        {{"--obstacle-clearance", "0.1", "--no-obstacle-clearance"}, "exclude each other"},
+        {{"--model-step-lengths", "command", "--velocity-source", "hybrid"},
+         "--model-step-lengths command needs --velocity-source eq39, not hybrid"}}) {
+    const auto [badCode, badErr] = startBriefly(args, "ebba_menu_conf");
+    EXPECT_EQ(badCode, 2) << message << badErr;
+    EXPECT_NE(badErr.find(message), std::string::npos) << badErr;
+  }
+}
+
 // --- --stats: the frame statistics of a real station ---------------------------------------
 
 TEST(StationStats, StatsReportFramePercentilesSpeedAndTheViewsShare) {

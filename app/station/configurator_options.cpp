@@ -1,0 +1,122 @@
+// The configurators' command-line options (configurator_options.h).
+#include "app/station/configurator_options.h"
+
+#include <cmath>
+#include <map>
+
+#include "adaptation/case_base.h"
+#include "core/input_error.h"
+#include "core/number_text.h"
+
+namespace ebba::app {
+
+namespace {
+
+constexpr int kMinK = 1, kMaxK = 50;
+constexpr double kMaxBudgetS = 3600.0, kMaxClearanceM = 0.3;
+
+double numberIn(const std::string& text, double min, double max, const std::string& prefix) {
+  const auto v = parseDouble(text);
+  if (!v || !std::isfinite(*v)) throw InputError(prefix + "'" + text + "' is not a number");
+  if (*v < min || *v > max) {
+    throw InputError(prefix + formatDouble(*v) + " is out of range (" + formatDouble(min) + " to " +
+                     formatDouble(max) + ")");
+  }
+  return *v;
+}
+
+}  // namespace
+
+const std::vector<ConfiguratorOption>& configuratorOptions() {
+  static const std::vector<ConfiguratorOption> table = {
+      {"k", "K", "Case-based: how many of the best cases eq. 5.7 merges (1 - 50, default 3)."},
+      {"context-exponent", "G",
+       "Case-based: s_c = s_a s_z^G (1: eq. 5.2; default: the library's, else 1)."},
+      {"merge", "RULE",
+       "Case-based: merge the k best cases of the best case's gait (same-gait, the default) or "
+       "all of them (all)."},
+      {"velocity-source", "SOURCE",
+       "Autonomous modes: step lengths and turn rate from the experience, from eq. 3.9 (eq39, "
+       "the default), or eq. 3.9 corrected by the experience (hybrid)."},
+      {"optimizer", "NAME", "Model-based: the search, cmaes (the default) or pso (thesis 6.1)."},
+      {"no-uncertainty", nullptr,
+       "Model-based: the cost without the uncertainty term (eq. 6.1 instead of eq. 6.5)."},
+      {"budget-s", "S",
+       "Model-based: each search's wall-clock limit (thesis 7.1: 1 s; 0: the evaluation limit "
+       "alone, the same run at every load)."},
+      {"obstacle-clearance", "M",
+       "Model-based: over a step ahead the foot lift is searched from its height plus M metres "
+       "(0 - 0.3, default 0.05)."},
+      {"no-obstacle-clearance", nullptr,
+       "Model-based: the foot lift's whole range also over a step (the thesis)."},
+      {"model-step-lengths", "RULE",
+       "Model-based: the search varies the step lengths (searched, the default, thesis 6.1) or "
+       "takes eq. 3.9's for the command (command; with --velocity-source eq39)."},
+      {"model-posterior", "P",
+       "Model-based: the performance model trained from the library, SOGPR's sparse posterior "
+       "(sparse, the default) or the thesis' sliding window (targets)."},
+  };
+  return table;
+}
+
+void parseConfiguratorOptions(const ConfiguratorOptionValue& value, const std::string& command,
+                              AutonomousOptions& o) {
+  const std::string c = command.empty() ? std::string() : command + ": ";
+  std::map<std::string, std::optional<std::string>> v;
+  for (const ConfiguratorOption& opt : configuratorOptions()) v[opt.name] = value(opt);
+  const auto given = [&](const char* name) { return v.at(name).has_value(); };
+  const auto text = [&](const char* name) { return *v.at(name); };
+  const auto prefix = [&](const char* name) { return c + "option --" + name + ": "; };
+  if (given("k")) {
+    const auto k = parseInteger(text("k"));
+    if (!k) throw InputError(prefix("k") + "'" + text("k") + "' is not an integer");
+    if (*k < kMinK || *k > kMaxK) {
+      throw InputError(prefix("k") + std::to_string(*k) + " is out of range (" +
+                       std::to_string(kMinK) + " to " + std::to_string(kMaxK) + ")");
+    }
+    o.k = static_cast<int>(*k);
+  }
+  if (given("context-exponent")) {
+    o.context_exponent = numberIn(text("context-exponent"), adaptation::kEq52ContextExponent,
+                                  adaptation::kMaxContextExponent, prefix("context-exponent"));
+  }
+  if (given("merge")) o.merge = adaptation::parseMergeRule(text("merge"), c + "--merge");
+  if (given("velocity-source")) {
+    o.velocity_source = parseVelocitySource(text("velocity-source"), c + "--velocity-source");
+  }
+  // The model-based configurator's search (thesis 6.1): the optimizer, and eq. 6.1 (no
+  // uncertainty term) instead of eq. 6.5.
+  if (given("optimizer")) {
+    o.model.optimizer = adaptation::parseOptimizer(text("optimizer"), c + "--optimizer");
+  }
+  if (given("no-uncertainty")) o.model.use_uncertainty = false;
+  // The search's wall-clock limit (thesis 7.1: 1 s). It makes a model-based run depend on the
+  // machine's load; 0 leaves only the evaluation limit, and the run is the same at every load.
+  if (given("budget-s")) {
+    o.model.max_seconds = numberIn(text("budget-s"), 0.0, kMaxBudgetS, prefix("budget-s"));
+  }
+  // The foot lift over a step ahead (ConfiguratorOptions::obstacle_clearance_m; off: the thesis).
+  if (given("obstacle-clearance") && given("no-obstacle-clearance")) {
+    throw InputError(c + "--obstacle-clearance and --no-obstacle-clearance exclude each other");
+  }
+  if (given("obstacle-clearance")) {
+    o.model.obstacle_clearance_m =
+        numberIn(text("obstacle-clearance"), 0.0, kMaxClearanceM, prefix("obstacle-clearance"));
+  }
+  if (given("no-obstacle-clearance")) o.model.obstacle_clearance_m = -1.0;
+  // The step lengths of the search's candidates: searched (thesis 6.1) or eq. 3.9's.
+  if (given("model-step-lengths")) {
+    o.model.step_lengths_from_command =
+        parseModelStepLengths(text("model-step-lengths"), c + "--model-step-lengths");
+  }
+  if (o.model.step_lengths_from_command && o.velocity_source != VelocitySource::Eq39) {
+    throw InputError(c + "--model-step-lengths command needs --velocity-source eq39, not " +
+                     toString(o.velocity_source));
+  }
+  if (given("model-posterior")) {
+    o.model_posterior =
+        adaptation::parseSogprPosterior(text("model-posterior"), c + "--model-posterior");
+  }
+}
+
+}  // namespace ebba::app

@@ -1,0 +1,35 @@
+// The configurators' options as the command lines take them (ebba run, ebba experiment
+// fixed-vs-adaptive and ebba-station): one table and one parser, so that every front end accepts
+// the same names, values and ranges and refuses bad ones with the same message.
+#pragma once
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "app/station/autonomous_mode.h"
+
+namespace ebba::app {
+
+struct ConfiguratorOption {
+  const char* name;        // without the leading "--"
+  const char* value_name;  // nullptr: a flag
+  const char* help;        // one sentence, for a --help listing
+};
+// In the order the usage texts list them: --k, --context-exponent, --merge, --velocity-source,
+// --optimizer, --no-uncertainty, --budget-s, --obstacle-clearance, --no-obstacle-clearance,
+// --model-step-lengths, --model-posterior.
+const std::vector<ConfiguratorOption>& configuratorOptions();
+
+// The value of one option on a command line: nullopt when not given, "" for a flag given.
+using ConfiguratorOptionValue =
+    std::function<std::optional<std::string>(const ConfiguratorOption&)>;
+
+// Sets the options `value` reports given on top of `o`. A bad value, a value out of its range or
+// two options that exclude each other are an InputError beginning with `command` (when not empty)
+// and naming the option (e.g. "run: option --k: 0 is out of range (1 to 50)").
+void parseConfiguratorOptions(const ConfiguratorOptionValue& value, const std::string& command,
+                              AutonomousOptions& o);
+
+}  // namespace ebba::app
