@@ -155,8 +155,23 @@ BehaviorGenerator BehaviorGenerator::fromYaml(const YamlNode& root, const Behavi
     root["noise"].fail("noise is a share of the parameter range, between 0 and 1");
   }
   if (root.has("velocity")) {
-    const auto v = root["velocity"].asDoubles(3);
-    g.velocity = control::VelocityCommand{v[0], v[1], deg2rad(v[2])};
+    // [vx, vy, vrot] or a list of them.
+    const YamlNode vel = root["velocity"];
+    std::vector<YamlNode> items;
+    if (vel.isSequence() && vel.size() > 0 && vel.at(0).isSequence()) {
+      for (size_t i = 0; i < vel.size(); ++i) items.push_back(vel.at(i));
+    } else {
+      items.push_back(vel);
+    }
+    for (const YamlNode& item : items) {
+      const auto v = item.asDoubles(3);
+      g.velocities.push_back(control::VelocityCommand{v[0], v[1], deg2rad(v[2])});
+    }
+    if (behaviors * static_cast<double>(g.velocities.size()) >
+        static_cast<double>(BehaviorGenerator::kMaxBehaviors)) {
+      vel.fail("the grid has more than " + std::to_string(BehaviorGenerator::kMaxBehaviors) +
+               " behaviors (the product of the value counts times the velocities)");
+    }
     for (const auto& p : g.parameters) {
       if (p.index == static_cast<int>(Param::step_length_x) ||
           p.index == static_cast<int>(Param::step_length_y) ||
@@ -180,14 +195,27 @@ BehaviorGenerator BehaviorGenerator::fromYaml(const YamlNode& root, const Behavi
   return BehaviorGenerator(std::move(g), schema);
 }
 
-size_t BehaviorGenerator::count() const {
+namespace {
+
+size_t combinations(const BehaviorGrid& g) {
   size_t n = 1;
-  for (const auto& p : grid_.parameters) n *= p.values.size();
+  for (const auto& p : g.parameters) n *= p.values.size();
   return n;
+}
+
+}  // namespace
+
+size_t BehaviorGenerator::count() const {
+  return combinations(grid_) * std::max<size_t>(1, grid_.velocities.size());
 }
 
 Behavior BehaviorGenerator::behavior(size_t i, std::uint64_t seed) const {
   Behavior b = grid_.base;
+  // The velocity is the outermost digit; the combination of values and its noise come from the
+  // index within one velocity's behaviors.
+  const size_t n = combinations(grid_);
+  const size_t velocity = i / n;
+  i %= n;
   // Mixed radix, the last parameter fastest.
   size_t rest = i;
   std::vector<size_t> digit(grid_.parameters.size());
@@ -207,7 +235,9 @@ Behavior BehaviorGenerator::behavior(size_t i, std::uint64_t seed) const {
     const auto& l = schema_.limits(p.index);
     b[p.index] = std::clamp(v, l.min, l.max);
   }
-  if (grid_.velocity) b = control::behaviorForVelocity(b, *grid_.velocity, schema_);
+  if (!grid_.velocities.empty()) {
+    b = control::behaviorForVelocity(b, grid_.velocities.at(velocity), schema_);
+  }
   return schema_.clamp(b);
 }
 

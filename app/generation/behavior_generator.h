@@ -28,9 +28,11 @@ struct BehaviorGrid {
   double noise = 0.0;                     // share of each parameter's range, uniform +-noise
   control::Behavior base;                 // the fixed parameters
   std::string base_name = "default";
-  std::optional<control::VelocityCommand> velocity;  // step lengths / turn from eq. 3.9 inverse
-  double evaluation_s = 20.0;                        // simulated walking time per pair
-  int warmup_cycles = 1;                             // first evaluated cycles not stored
+  // Step lengths and turn rate from the inverse of eq. 3.9, each grid behavior at each of these
+  // velocities (empty: none, the step lengths are parameters like the others).
+  std::vector<control::VelocityCommand> velocities;
+  double evaluation_s = 20.0;  // simulated walking time per pair
+  int warmup_cycles = 1;       // first evaluated cycles not stored
 };
 
 class BehaviorGenerator {
@@ -48,10 +50,13 @@ class BehaviorGenerator {
   static BehaviorGenerator load(const std::string& file, const control::BehaviorSchema& schema);
   static BehaviorGenerator fromYaml(const YamlNode& root, const control::BehaviorSchema& schema);
 
-  // The product of the values per parameter.
+  // The product of the values per parameter, times the number of velocities (if any).
   size_t count() const;
   // Behavior `i` of the grid (0 <= i < count()), with the noise of `seed`: the same seed and
-  // index always give the same behavior, whatever else is generated.
+  // index always give the same behavior, whatever else is generated. With several velocities
+  // the first velocity's behaviors come first; the same combination of values has the same
+  // noise at every velocity (and the first velocity's behaviors are those of a grid with that
+  // velocity alone).
   control::Behavior behavior(size_t i, std::uint64_t seed) const;
   // All of them, in index order.
   std::vector<control::Behavior> behaviors(std::uint64_t seed) const;

@@ -15,8 +15,8 @@ recordings:
 generation:
   scenarios: ../generation/obstacles.yaml
   grid:
-    quick: ../generation/hexapod_standard_quick.yaml   # 16 behaviors x 21 scenes
-    full: ../generation/hexapod_grid.yaml              # 81 behaviors x 21 scenes
+    quick: ../generation/hexapod_standard_quick.yaml   # 32 behaviors x 21 scenes
+    full: ../generation/hexapod_grid.yaml              # 162 behaviors x 21 scenes
 # Stored in the library for the case-based configurator: s_c = s_a s_z^20 instead of eq. 5.2's
 # s_a s_z (README: ebba run, --context-exponent). Measured with the quick base over seeds 1 - 5,
 # median overall with 20 against 1: drc 74.3 / 72.0 %, indoor 72.3 / 61.4 % (1 / 2 failures),

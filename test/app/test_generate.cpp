@@ -140,6 +140,40 @@ TEST(GenerateGrid, NoiseIsSeededAndStaysWithinTheLimits) {
   EXPECT_EQ(g.behavior(4, 7), a[4]);
 }
 
+// A list of velocities: every combination of values at each of them, the first velocity's
+// behaviors first and identical to those of a grid with that velocity alone; the same
+// combination has the same noise at every velocity, its step lengths follow eq. 3.9 for each.
+TEST(GenerateGrid, AListOfVelocitiesGivesEveryBehaviorAtEach) {
+  const std::string base =
+      "parameters:\n"
+      "  t_cycle: {range: [2, 8], values: 3}\n"
+      "  phase_shift: {values: [0.2, 1.0]}\n"
+      "noise: 0.1\n";
+  const BehaviorGenerator both = grid(base + "velocity: [[0.06, 0, 0], [0.12, 0, 0]]\n");
+  const BehaviorGenerator slow = grid(base + "velocity: [0.06, 0, 0]\n");
+  const BehaviorGenerator fast = grid(base + "velocity: [0.12, 0, 0]\n");
+  ASSERT_EQ(both.count(), 12u);
+  ASSERT_EQ(slow.count(), 6u);
+  using control::Param;
+  for (size_t i = 0; i < 6; ++i) {
+    EXPECT_EQ(both.behavior(i, 3), slow.behavior(i, 3)) << i;
+    EXPECT_EQ(both.behavior(6 + i, 3), fast.behavior(i, 3)) << i;
+    EXPECT_EQ(both.behavior(6 + i, 3)[Param::t_cycle], both.behavior(i, 3)[Param::t_cycle]);
+    // eq. 3.9's step for each velocity, clamped to the 0.25 m limit at the longest cycles.
+    for (const auto& [b, v] :
+         {std::pair{both.behavior(i, 3), 0.06}, {both.behavior(6 + i, 3), 0.12}}) {
+      EXPECT_NEAR(b[Param::step_length_x],
+                  std::min(0.25, v * (1.0 - control::effectiveShift(b)) * b[Param::t_cycle]),
+                  1e-12);
+    }
+    EXPECT_GT(both.behavior(6 + i, 3)[Param::step_length_x],
+              both.behavior(i, 3)[Param::step_length_x] - 1e-12);
+  }
+  std::string msg;
+  EXPECT_EQ(errorLine([&] { grid(base + "velocity: [[0.06, 0, 0], [0.12, 0]]\n"); }, &msg), 5);
+  EXPECT_EQ(errorLine([&] { grid(base + "velocity: []\n"); }, &msg), 5);
+}
+
 TEST(GenerateGrid, MistakesNameTheFileAndLine) {
   std::string msg;
   EXPECT_EQ(
