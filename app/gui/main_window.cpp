@@ -26,6 +26,7 @@
 #include "adaptation/features.h"
 #include "adaptation/run_trace.h"
 #include "app/station/autonomous_mode.h"
+#include "app/station/configurator_options.h"
 #include "app/station/experience_recorder.h"
 #include "app/station/run_scorer.h"
 #include "core/input_error.h"
@@ -214,6 +215,12 @@ MainWindow::MainWindow(const StationWindowOptions& options, QWidget* parent)
   if (options_.rigid_physics) so.station.sim.physics = sim::PhysicsParams{};
   so.station.follow_max_velocity_x = options_.max_velocity;
   controller_note_ = controllerNote(options_.control);
+  // The configurators' options that are not ebba run's defaults, named in the overlay as the
+  // controller's are (they decide what the autonomous modes do).
+  const std::string conf = configuratorDifferences(options_.autonomous, true);
+  if (!conf.empty()) {
+    configurator_note_ = tr("configurator: %1").arg(QString::fromStdString(conf.substr(2)));
+  }
   // The start mode is the Session's from its first step: no run of another mode before it.
   const bool startAutonomous = isAutonomous(options_.mode) && library_error_.empty();
   if (startAutonomous) so.mode = options_.mode;
@@ -872,6 +879,7 @@ void MainWindow::refresh() {
     o.notes << line;
   }
   if (!controller_note_.isEmpty()) o.notes << controller_note_;
+  if (!configurator_note_.isEmpty()) o.notes << configurator_note_;
   view_->setOverlayStatus(o);
   emit refreshed(snap->time_s);
 }

@@ -195,7 +195,8 @@ class MainWindow : public QMainWindow {
   std::unique_ptr<StationRunner> runner_;
   std::string library_path_;
   std::string library_error_;
-  QString controller_note_;  // the overlay's controller line (empty: the thesis' controller)
+  QString controller_note_;    // the overlay's controller line (empty: the thesis' controller)
+  QString configurator_note_;  // ... and its configurator line (empty: ebba run's defaults)
   widgets::SceneView* view_ = nullptr;
   widgets::BehaviorPanel* behavior_ = nullptr;
   widgets::PrioritizationPanel* prio_ = nullptr;

@@ -2,7 +2,9 @@
 #include "app/station/configurator_options.h"
 
 #include <cmath>
+#include <locale>
 #include <map>
+#include <sstream>
 
 #include "adaptation/case_base.h"
 #include "core/input_error.h"
@@ -117,6 +119,45 @@ void parseConfiguratorOptions(const ConfiguratorOptionValue& value, const std::s
     o.model_posterior =
         adaptation::parseSogprPosterior(text("model-posterior"), c + "--model-posterior");
   }
+}
+
+std::string configuratorDifferences(const AutonomousOptions& o, bool k_and_merge) {
+  const AutonomousOptions d;
+  std::ostringstream s;
+  s.imbue(std::locale::classic());
+  if (k_and_merge && o.k != d.k) s << ", K " << o.k;
+  if (k_and_merge && o.merge != d.merge) s << ", merge " << adaptation::toString(o.merge);
+  if (o.context_exponent) s << ", context exponent " << *o.context_exponent;
+  if (o.velocity_source != d.velocity_source) {
+    s << ", velocity source " << toString(o.velocity_source);
+  }
+  if (o.model.optimizer != d.model.optimizer) {
+    s << ", optimizer " << adaptation::toString(o.model.optimizer);
+  }
+  if (o.model.use_uncertainty != d.model.use_uncertainty) s << ", no uncertainty (eq. 6.1)";
+  if (o.model.max_seconds != d.model.max_seconds) {
+    s << ", search budget ";
+    if (o.model.max_seconds > 0.0) {
+      s << o.model.max_seconds << " s";
+    } else {
+      s << "unlimited (evaluations only)";
+    }
+  }
+  if (o.model.obstacle_clearance_m != d.model.obstacle_clearance_m) {
+    s << ", obstacle clearance ";
+    if (o.model.obstacle_clearance_m >= 0.0) {
+      s << o.model.obstacle_clearance_m << " m";
+    } else {
+      s << "off";
+    }
+  }
+  if (o.model.step_lengths_from_command != d.model.step_lengths_from_command) {
+    s << ", model step lengths " << modelStepLengthsName(o.model.step_lengths_from_command);
+  }
+  if (o.model_posterior != d.model_posterior) {
+    s << ", model posterior " << adaptation::toString(o.model_posterior);
+  }
+  return s.str();
 }
 
 }  // namespace ebba::app

@@ -32,4 +32,10 @@ using ConfiguratorOptionValue =
 void parseConfiguratorOptions(const ConfiguratorOptionValue& value, const std::string& command,
                               AutonomousOptions& o);
 
+// The options of `o` that are not ebba run's defaults, in words for a header line or the
+// station's overlay: ", velocity source hybrid, optimizer pso, ..." ("" when every one is the
+// default). K and the merge rule lead it with `k_and_merge` (the experiment's summary names them
+// always, on their own).
+std::string configuratorDifferences(const AutonomousOptions& o, bool k_and_merge = false);
+
 }  // namespace ebba::app

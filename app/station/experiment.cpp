@@ -15,6 +15,7 @@
 
 #include "adaptation/case_base.h"
 #include "adaptation/knowledge_base.h"
+#include "app/station/configurator_options.h"
 #include "app/station/experiment_util.h"
 #include "app/station/session.h"
 #include "core/input_error.h"
@@ -40,45 +41,6 @@ nlohmann::json prioritizationJson(const adaptation::Prioritization& p) {
     wz[adaptation::contextInfo()[i].name] = p.w_z[i];
   }
   return {{"name", p.name}, {"w", w}, {"w_z", wz}};
-}
-
-// The configurators' options that are not `ebba run`'s defaults, for the summary's header line:
-// ", velocity source hybrid, optimizer pso, ..." ("" when every one is the default).
-std::string configuratorDifferences(const AutonomousOptions& o) {
-  const AutonomousOptions d;
-  std::ostringstream s;
-  s.imbue(std::locale::classic());
-  if (o.context_exponent) s << ", context exponent " << *o.context_exponent;
-  if (o.velocity_source != d.velocity_source) {
-    s << ", velocity source " << toString(o.velocity_source);
-  }
-  if (o.model.optimizer != d.model.optimizer) {
-    s << ", optimizer " << adaptation::toString(o.model.optimizer);
-  }
-  if (o.model.use_uncertainty != d.model.use_uncertainty) s << ", no uncertainty (eq. 6.1)";
-  if (o.model.max_seconds != d.model.max_seconds) {
-    s << ", search budget ";
-    if (o.model.max_seconds > 0.0) {
-      s << o.model.max_seconds << " s";
-    } else {
-      s << "unlimited (evaluations only)";
-    }
-  }
-  if (o.model.obstacle_clearance_m != d.model.obstacle_clearance_m) {
-    s << ", obstacle clearance ";
-    if (o.model.obstacle_clearance_m >= 0.0) {
-      s << o.model.obstacle_clearance_m << " m";
-    } else {
-      s << "off";
-    }
-  }
-  if (o.model.step_lengths_from_command != d.model.step_lengths_from_command) {
-    s << ", model step lengths " << modelStepLengthsName(o.model.step_lengths_from_command);
-  }
-  if (o.model_posterior != d.model_posterior) {
-    s << ", model posterior " << adaptation::toString(o.model_posterior);
-  }
-  return s.str();
 }
 
 }  // namespace

@@ -812,6 +812,28 @@ TEST(StationStartUp, FollowerTopSpeedIsTheRobotsUnlessGiven) {
 // station's Session runs with those given (--stats names them as ebba run's report does), and a
 // bad one is refused at start-up with ebba run's message.
 TEST(StationStartUp, TheConfiguratorsOptionsAreEbbaRuns) {
+  // The options that are not the defaults are named in the overlay, as the controller's are.
+  {
+    StationWindowOptions o = options("conf");
+    o.autonomous.k = 5;
+    o.autonomous.model.optimizer = adaptation::ConfiguratorOptimizer::Pso;
+    o.autonomous.model.max_seconds = 0.0;
+    MainWindow w(o);
+    EXPECT_EQ(w.session().options().autonomous.k, 5);
+    w.show();
+    const QString line =
+        "configurator: K 5, optimizer pso, search budget unlimited (evaluations only)";
+    EXPECT_TRUE(waitUntil([&] { return w.sceneView()->overlayLines().contains(line); }, 20000))
+        << w.sceneView()->overlayLines().join(" | ").toStdString();
+  }
+  {
+    MainWindow w(options("conf"));
+    w.show();
+    EXPECT_TRUE(waitUntil([&] { return !w.sceneView()->overlayLines().isEmpty(); }, 20000));
+    for (const QString& l : w.sceneView()->overlayLines()) {
+      EXPECT_FALSE(l.startsWith("configurator:")) << l.toStdString();
+    }
+  }
   QByteArray out;
   const auto [code, err] = startBriefly(
       {"--k", "4", "--merge", "all", "--context-exponent", "20", "--velocity-source", "eq39",
