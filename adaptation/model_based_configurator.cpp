@@ -136,6 +136,15 @@ constexpr std::array<VelocityParam, 3> kVelocityParams{{
     {static_cast<int>(PerformanceFeature::velocity_rot), control::Param::turn_rate},
 }};
 
+// With step_lengths_from_command, the parameter eq. 3.9 sets for a commanded velocity.
+bool fromCommand(const ConfiguratorOptions& o, int param, const Performance& commanded) {
+  if (!o.step_lengths_from_command) return false;
+  for (const VelocityParam& v : kVelocityParams) {
+    if (param == static_cast<int>(v.param)) return std::isfinite(commanded[v.feature]);
+  }
+  return false;
+}
+
 }  // namespace
 
 control::Behavior ModelBasedConfigurator::applied(const control::Behavior& b,
@@ -150,7 +159,7 @@ control::Behavior ModelBasedConfigurator::applied(const control::Behavior& b,
                                      value(kVelocityParams[2].feature, deg2rad(1.0))};
   control::Behavior out = control::behaviorForVelocity(b, cmd, model_.config().behavior);
   for (const VelocityParam& v : kVelocityParams) {
-    if (!std::isfinite(commanded[v.feature])) out[v.param] = b[v.param];  // not commanded
+    if (!fromCommand(opt_, static_cast<int>(v.param), commanded)) out[v.param] = b[v.param];
   }
   return out;
 }
@@ -174,20 +183,11 @@ ConfiguratorResult ModelBasedConfigurator::solve(
   // The searched inputs: positions in idx (all of them, or without the parameters that
   // step_lengths_from_command derives from the command).
   std::vector<int> searched;
-  bool derived = false;
   for (int k = 0; k < nb; ++k) {
-    bool from_command = false;
-    for (const VelocityParam& v : kVelocityParams) {
-      from_command =
-          from_command || (opt_.step_lengths_from_command && idx[k] == static_cast<int>(v.param) &&
-                           std::isfinite(commanded[v.feature]));
-    }
-    if (from_command)
-      derived = true;
-    else
-      searched.push_back(k);
+    if (!fromCommand(opt_, idx[k], commanded)) searched.push_back(k);
   }
   const int ns = static_cast<int>(searched.size());
+  const bool derived = ns < nb;
 
   Box box;
   box.lower = Eigen::VectorXd::Zero(ns);
@@ -274,7 +274,7 @@ ConfiguratorResult ModelBasedConfigurator::solve(
   }
 
   ConfiguratorResult r;
-  r.behavior = ns > 0 ? behaviorOf(opt->best()) : applied(cand, commanded);
+  r.behavior = behaviorOf(opt ? opt->best() : Eigen::VectorXd(0));
   if (clear) r.behavior[lift] = std::max(r.behavior[lift], min_lift);
   // Exactly the limits, in spite of rounding in denormalize.
   r.behavior = c.behavior.clamp(r.behavior);

@@ -14,7 +14,7 @@
 #include "adaptation/model_based_configurator.h"
 #include "adaptation/performance_model.h"
 #include "app/cli/cli.h"
-#include "app/station/autonomous_mode.h"
+#include "app/station/configurator_options.h"
 #include "core/input_error.h"
 #include "core/number_text.h"
 

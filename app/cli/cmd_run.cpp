@@ -9,6 +9,7 @@
 #include "app/cli/cli.h"
 #include "app/cli/physics_args.h"
 #include "app/cli/walk_trace.h"
+#include "app/station/configurator_options.h"
 #include "app/station/session.h"
 #include "app/station/velocity_profile.h"
 #include "core/input_error.h"
@@ -120,17 +121,17 @@ nlohmann::json compute(const RunRequest& r, bool& diverged) {
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const auto view = session.view();
   const AutonomousMode& a = *session.autonomous();
+  const nlohmann::json configurator = configuratorJson(r.session.autonomous);
   nlohmann::json report = {
       {"robot", view->robot},
       {"track", view->track},
       {"mode", modeName(view->mode)},
-      {"velocity_source", toString(r.session.autonomous.velocity_source)},
-      {"merge", adaptation::toString(r.session.autonomous.merge)},
-      {"obstacle_clearance_m", r.session.autonomous.model.obstacle_clearance_m >= 0.0
-                                   ? nlohmann::json(r.session.autonomous.model.obstacle_clearance_m)
-                                   : nlohmann::json(nullptr)},
-      {"search_budget_s", r.session.autonomous.model.max_seconds},
-      {"configurator", configuratorJson(r.session.autonomous)},
+      // Named at the top level before `configurator` held them all; kept for the reports' readers.
+      {"velocity_source", configurator.at("velocity_source")},
+      {"merge", configurator.at("merge")},
+      {"obstacle_clearance_m", configurator.at("obstacle_clearance_m")},
+      {"search_budget_s", configurator.at("search_budget_s")},
+      {"configurator", configurator},
       {"seed", r.seed},
       {"scores", view->scores.json()},
       {"traversal_time_s", station.time()},

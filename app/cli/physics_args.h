@@ -87,12 +87,10 @@ void followArgs(Args& args, StationOptions& o);
 std::optional<double> maxVelocityArg(Args& args);
 
 // The configurators' options of `ebba run` and `experiment fixed-vs-adaptive` (README: ebba
-// run): --k K (1 .. 50), --context-exponent G, --merge same-gait|all,
-// --velocity-source experience|eq39|hybrid, and the model-based search's --optimizer cmaes|pso,
-// --no-uncertainty, --budget-s S (0 .. 3600), --obstacle-clearance M (0 .. 0.3) or
-// --no-obstacle-clearance, and --model-posterior sparse|targets. Options not given keep o's
-// values (--wait-for-evaluation is `ebba run`'s alone: it changes the follower's hold). Throws
-// InputError from `command` naming the option.
+// run), those of the table app/station/configurator_options.h shares with the station (--k,
+// --merge, --velocity-source, the model-based search's --optimizer, --budget-s, ...). Options
+// not given keep o's values (--wait-for-evaluation is `ebba run`'s alone: it changes the
+// follower's hold). Throws InputError from `command` naming the option.
 void configuratorArgs(Args& args, const std::string& command, AutonomousOptions& o);
 
 // "quickstep" or "exact".

@@ -214,16 +214,15 @@ Behavior BehaviorGenerator::behavior(size_t i, std::uint64_t seed) const {
   // The velocity is the outermost digit; the combination of values and its noise come from the
   // index within one velocity's behaviors.
   const size_t n = combinations(grid_);
-  const size_t velocity = i / n;
-  i %= n;
+  const size_t velocity = i / n, combination = i % n;
   // Mixed radix, the last parameter fastest.
-  size_t rest = i;
+  size_t rest = combination;
   std::vector<size_t> digit(grid_.parameters.size());
   for (size_t k = grid_.parameters.size(); k-- > 0;) {
     digit[k] = rest % grid_.parameters[k].values.size();
     rest /= grid_.parameters[k].values.size();
   }
-  std::uint64_t state = mixSeed(seed ^ mixSeed(static_cast<std::uint64_t>(i) + 1));
+  std::uint64_t state = mixSeed(seed ^ mixSeed(static_cast<std::uint64_t>(combination) + 1));
   for (size_t k = 0; k < grid_.parameters.size(); ++k) {
     const GridParameter& p = grid_.parameters[k];
     double v = p.values[digit[k]];

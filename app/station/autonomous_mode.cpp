@@ -38,32 +38,11 @@ VelocitySource parseVelocitySource(const std::string& name, const std::string& f
   throw InputError(field + ": unknown velocity source '" + name + "' (one of " + names + ")");
 }
 
-const char* modelStepLengthsName(bool from_command) {
-  return from_command ? "command" : "searched";
-}
-
-bool parseModelStepLengths(const std::string& name, const std::string& field) {
-  if (name == modelStepLengthsName(false)) return false;
-  if (name == modelStepLengthsName(true)) return true;
-  throw InputError(field + ": unknown rule '" + name + "' (one of " + modelStepLengthsName(false) +
-                   ", " + modelStepLengthsName(true) + ")");
-}
-
-nlohmann::json configuratorJson(const AutonomousOptions& o) {
-  return {{"k", o.k},
-          {"merge", adaptation::toString(o.merge)},
-          {"context_exponent",
-           o.context_exponent ? nlohmann::json(*o.context_exponent) : nlohmann::json(nullptr)},
-          {"wait_for_evaluation", o.wait_for_evaluation},
-          {"velocity_source", toString(o.velocity_source)},
-          {"optimizer", adaptation::toString(o.model.optimizer)},
-          {"uncertainty", o.model.use_uncertainty},
-          {"search_budget_s", o.model.max_seconds},
-          {"obstacle_clearance_m", o.model.obstacle_clearance_m >= 0.0
-                                       ? nlohmann::json(o.model.obstacle_clearance_m)
-                                       : nlohmann::json(nullptr)},
-          {"model_step_lengths", modelStepLengthsName(o.model.step_lengths_from_command)},
-          {"model_posterior", adaptation::toString(o.model_posterior)}};
+void requireConsistentOptions(const AutonomousOptions& o, const std::string& prefix) {
+  if (o.model.step_lengths_from_command && o.velocity_source != VelocitySource::Eq39) {
+    throw InputError(prefix + "--model-step-lengths command needs --velocity-source eq39, not " +
+                     toString(o.velocity_source));
+  }
 }
 
 namespace {
@@ -98,14 +77,7 @@ AutonomousMode::AutonomousMode(const Station& station, const adaptation::Behavio
     throw InputError("autonomous mode: '" + std::string(modeName(options_.mode)) +
                      "' is not a configurator");
   }
-  // The step lengths of eq. 3.9 in the search are those the eq39 source applies; with the
-  // others the applied ones would differ from the ones predicted.
-  if (options_.model.step_lengths_from_command &&
-      options_.velocity_source != VelocitySource::Eq39) {
-    throw InputError(
-        std::string("--model-step-lengths command needs --velocity-source eq39, not ") +
-        toString(options_.velocity_source));
-  }
+  requireConsistentOptions(options_);
   if (options_.mode == Mode::CaseBased) {
     adaptation::CaseBasedConfiguratorOptions o;
     o.k = options_.k;

@@ -7,7 +7,6 @@
 #pragma once
 
 #include <memory>
-#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 
@@ -24,8 +23,8 @@ namespace ebba::app {
 // always chooses gait and posture; for the velocity parts:
 //   experience  the merged or optimized behavior as it is (the thesis' way, 5.3 and 7.1)
 //   eq39        the inverse of eq. 3.9 for the command at the chosen t_cycle and t_shift
-//               (model-based with --model-step-lengths command: the search predicts each
-//               candidate at these, ConfiguratorOptions::step_lengths_from_command)
+//               (model-based with --model-step-lengths command, configurator_options.h: the
+//               search predicts each candidate at these)
 //   hybrid      eq. 3.9 corrected by the ratio of achieved to theoretical velocity of the
 //               experiences the configurator drew on (case-based: the merged cases' mean
 //               performance; model-based: the predicted velocity at the chosen behavior)
@@ -39,17 +38,6 @@ const char* toString(VelocitySource v);
 // InputError naming `field` and listing the names for another one.
 VelocitySource parseVelocitySource(const std::string& name,
                                    const std::string& field = "--velocity-source");
-
-// Where the model-based search takes the step lengths and turn rate of its candidates from
-// (adaptation::ConfiguratorOptions::step_lengths_from_command):
-//   searched  the search varies them as every other adaptable parameter (thesis 6.1); with the
-//             eq39 or hybrid velocity source they are replaced once it has chosen
-//   command   the inverse of eq. 3.9 for the command at each candidate's t_cycle and shift, so
-//             the model predicts the behavior that is applied (the eq39 velocity source only)
-const char* modelStepLengthsName(bool from_command);
-// true for "command"; InputError naming `field` for anything but the two names.
-bool parseModelStepLengths(const std::string& name,
-                           const std::string& field = "--model-step-lengths");
 
 struct AutonomousOptions {
   Mode mode = Mode::CaseBased;  // an autonomous mode (InputError for Mode::Manual)
@@ -73,12 +61,10 @@ struct AutonomousOptions {
   adaptation::SogprPosterior model_posterior = adaptation::SogprPosterior::Sparse;
 };
 
-// The configurators' options a run depends on, as reports and summaries name them: k, merge,
-// context_exponent (null: the library's), wait_for_evaluation, velocity_source, and the
-// model-based search's optimizer, uncertainty (eq. 6.5; false: eq. 6.1), search_budget_s,
-// obstacle_clearance_m (null: off), model_step_lengths (modelStepLengthsName) and
-// model_posterior. Not the mode, learning or the setup.
-nlohmann::json configuratorJson(const AutonomousOptions& o);
+// The rule between the options: the step lengths of eq. 3.9 in the model-based search
+// (model.step_lengths_from_command) are those the eq39 velocity source applies, so they need it.
+// InputError beginning with `prefix` otherwise.
+void requireConsistentOptions(const AutonomousOptions& o, const std::string& prefix = "");
 
 // One case of the ranking the configurator used (the expert-system view of thesis 5.2).
 struct RankedCaseView {

@@ -29,6 +29,34 @@ double numberIn(const std::string& text, double min, double max, const std::stri
 
 }  // namespace
 
+const char* modelStepLengthsName(bool from_command) {
+  return from_command ? "command" : "searched";
+}
+
+bool parseModelStepLengths(const std::string& name, const std::string& field) {
+  if (name == modelStepLengthsName(false)) return false;
+  if (name == modelStepLengthsName(true)) return true;
+  throw InputError(field + ": unknown rule '" + name + "' (one of " + modelStepLengthsName(false) +
+                   ", " + modelStepLengthsName(true) + ")");
+}
+
+nlohmann::json configuratorJson(const AutonomousOptions& o) {
+  return {{"k", o.k},
+          {"merge", adaptation::toString(o.merge)},
+          {"context_exponent",
+           o.context_exponent ? nlohmann::json(*o.context_exponent) : nlohmann::json(nullptr)},
+          {"wait_for_evaluation", o.wait_for_evaluation},
+          {"velocity_source", toString(o.velocity_source)},
+          {"optimizer", adaptation::toString(o.model.optimizer)},
+          {"uncertainty", o.model.use_uncertainty},
+          {"search_budget_s", o.model.max_seconds},
+          {"obstacle_clearance_m", o.model.obstacle_clearance_m >= 0.0
+                                       ? nlohmann::json(o.model.obstacle_clearance_m)
+                                       : nlohmann::json(nullptr)},
+          {"model_step_lengths", modelStepLengthsName(o.model.step_lengths_from_command)},
+          {"model_posterior", adaptation::toString(o.model_posterior)}};
+}
+
 const std::vector<ConfiguratorOption>& configuratorOptions() {
   static const std::vector<ConfiguratorOption> table = {
       {"k", "K", "Case-based: how many of the best cases eq. 5.7 merges (1 - 50, default 3)."},
@@ -111,10 +139,7 @@ void parseConfiguratorOptions(const ConfiguratorOptionValue& value, const std::s
     o.model.step_lengths_from_command =
         parseModelStepLengths(text("model-step-lengths"), c + "--model-step-lengths");
   }
-  if (o.model.step_lengths_from_command && o.velocity_source != VelocitySource::Eq39) {
-    throw InputError(c + "--model-step-lengths command needs --velocity-source eq39, not " +
-                     toString(o.velocity_source));
-  }
+  requireConsistentOptions(o, c);
   if (given("model-posterior")) {
     o.model_posterior =
         adaptation::parseSogprPosterior(text("model-posterior"), c + "--model-posterior");

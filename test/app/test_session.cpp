@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "adaptation/case_based_configurator.h"
+#include "app/station/configurator_options.h"
 #include "app/station/session.h"
 #include "app/station/station_runner.h"
 #include "control/velocity_helper.h"

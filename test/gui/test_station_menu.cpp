@@ -655,6 +655,11 @@ std::pair<int, std::string> startBriefly(const QStringList& args, const std::str
   return {p.exitCode(), p.readAllStandardError().toStdString()};
 }
 
+// The JSON object `--stats` prints as the last line of the station's stdout.
+QJsonObject statsOf(const QByteArray& out) {
+  return QJsonDocument::fromJson(out.mid(out.lastIndexOf('\n') + 1)).object();
+}
+
 }  // namespace
 
 TEST(StationStartUp, BadPerceptionOptionsAreRefusedNamingTheOption) {
@@ -755,8 +760,7 @@ TEST(StationStartUp, ControllerOptionsReachTheStationAndBadOnesAreRefused) {
                     "--gravity-com-rate", "3", "--stats"},
                    "ebba_menu_ctrl", &out);
   ASSERT_EQ(fileCode, 0) << fileErr;
-  const QJsonObject c =
-      QJsonDocument::fromJson(out.mid(out.lastIndexOf('\n') + 1)).object()["controller"].toObject();
+  const QJsonObject c = statsOf(out)["controller"].toObject();
   EXPECT_EQ(c["edr_inhibition"].toString(), "corner") << out.toStdString();
   EXPECT_EQ(c["lift_guard_s"].toDouble(), 2.0);
   EXPECT_EQ(c["attitude_gain"].toDouble(), 0.1);
@@ -841,9 +845,7 @@ TEST(StationStartUp, TheConfiguratorsOptionsAreEbbaRuns) {
        "--model-step-lengths", "command", "--model-posterior", "targets", "--stats"},
       "ebba_menu_conf", &out);
   ASSERT_EQ(code, 0) << err;
-  const QJsonObject c = QJsonDocument::fromJson(out.mid(out.lastIndexOf('\n') + 1))
-                            .object()["configurator"]
-                            .toObject();
+  const QJsonObject c = statsOf(out)["configurator"].toObject();
   EXPECT_EQ(c["k"].toInt(), 4) << out.toStdString();
   EXPECT_EQ(c["merge"].toString(), "all");
   EXPECT_EQ(c["context_exponent"].toDouble(), 20.0);
@@ -857,9 +859,7 @@ TEST(StationStartUp, TheConfiguratorsOptionsAreEbbaRuns) {
   // Not given: the defaults.
   QByteArray plain;
   ASSERT_EQ(startBriefly({"--stats"}, "ebba_menu_conf", &plain).first, 0);
-  const QJsonObject d = QJsonDocument::fromJson(plain.mid(plain.lastIndexOf('\n') + 1))
-                            .object()["configurator"]
-                            .toObject();
+  const QJsonObject d = statsOf(plain)["configurator"].toObject();
   EXPECT_EQ(d["k"].toInt(), 3) << plain.toStdString();
   EXPECT_EQ(d["optimizer"].toString(), "cmaes");
   EXPECT_EQ(d["search_budget_s"].toDouble(), 1.0);
@@ -893,8 +893,7 @@ TEST(StationStats, StatsReportFramePercentilesSpeedAndTheViewsShare) {
   ASSERT_TRUE(p.waitForFinished(120000));
   ASSERT_EQ(p.exitCode(), 0) << p.readAllStandardError().toStdString();
   const QByteArray out = p.readAllStandardOutput().trimmed();
-  const QByteArray last = out.mid(out.lastIndexOf('\n') + 1);
-  const QJsonObject j = QJsonDocument::fromJson(last).object();
+  const QJsonObject j = statsOf(out);
   ASSERT_FALSE(j.isEmpty()) << out.toStdString();
   // sim_time_s is what was simulated while the event loop ran (the simulation thread starts a
   // little before it), so at most the 2 s asked for, and most of it.
